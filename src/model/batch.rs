@@ -1,0 +1,154 @@
+//! Many parameter sets at once: the throughput engine behind sweeps.
+//!
+//! Independent parameter sets have no dependency between them, so they are advanced
+//! together in blocks of [`LANES`] systems laid out as structure of arrays: each matrix
+//! entry of Φ, Γ0 and Γ1 is an array over the block, and the inner loop over lanes is
+//! plain arithmetic the compiler turns into SIMD. Every system sees the same road samples
+//! and starts from the same state; only per-run summaries are kept, never the samples.
+
+use super::STATES;
+use super::discrete::Discrete;
+use super::params::Params;
+use serde::Serialize;
+
+/// Systems advanced together in one block.
+pub const LANES: usize = 8;
+
+/// Summary metrics of one run of a batch, over all its samples.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, utoipa::ToSchema)]
+pub struct RunSummary {
+    /// RMS sprung displacement [m].
+    pub z_s_rms: f64,
+    /// Largest |z_s| [m].
+    pub z_s_max_abs: f64,
+    /// RMS suspension travel z_s − z_u [m].
+    pub travel_rms: f64,
+    /// Largest |z_s − z_u| [m].
+    pub travel_max_abs: f64,
+    /// RMS sprung acceleration [m/s²].
+    pub a_s_rms: f64,
+}
+
+type Lane = [f64; LANES];
+
+/// Per-block coefficients, one array per scalar of the single-run update.
+struct Block {
+    phi: [[Lane; STATES]; STATES],
+    gamma0: [Lane; STATES],
+    gamma1: [Lane; STATES],
+    k_over_m: Lane,
+    c_over_m: Lane,
+}
+
+impl Block {
+    fn new(params: &[Params], step_s: f64) -> Self {
+        let mut b = Self {
+            phi: [[[0.0; LANES]; STATES]; STATES],
+            gamma0: [[0.0; LANES]; STATES],
+            gamma1: [[0.0; LANES]; STATES],
+            k_over_m: [0.0; LANES],
+            c_over_m: [0.0; LANES],
+        };
+        for lane in 0..LANES {
+            // A short last block repeats its last system; those lanes are discarded.
+            let p = &params[lane.min(params.len() - 1)];
+            let d = Discrete::new(p, step_s);
+            for i in 0..STATES {
+                for j in 0..STATES {
+                    b.phi[i][j][lane] = d.phi[(i, j)];
+                }
+                b.gamma0[i][lane] = d.gamma0[i];
+                b.gamma1[i][lane] = d.gamma1[i];
+            }
+            b.k_over_m[lane] = p.k_s / p.m_s;
+            b.c_over_m[lane] = p.c_s / p.m_s;
+        }
+        b
+    }
+
+    fn run(&self, q0: [f64; STATES], z_r: &[f64]) -> [RunSummary; LANES] {
+        let mut x: [Lane; STATES] = q0.map(|v| [v; LANES]);
+        let mut sum_zs = [0.0; LANES];
+        let mut max_zs = [0.0; LANES];
+        let mut sum_tr = [0.0; LANES];
+        let mut max_tr = [0.0; LANES];
+        let mut sum_as = [0.0; LANES];
+        let p = &self.phi;
+        let (g0, g1) = (&self.gamma0, &self.gamma1);
+        let mut accumulate = |x: &[Lane; STATES]| {
+            for l in 0..LANES {
+                let zs = x[2][l];
+                let tr = zs - x[0][l];
+                let a_s =
+                    self.k_over_m[l] * (x[0][l] - zs) + self.c_over_m[l] * (x[1][l] - x[3][l]);
+                sum_zs[l] += zs * zs;
+                sum_tr[l] += tr * tr;
+                sum_as[l] += a_s * a_s;
+                let (azs, atr) = (zs.abs(), tr.abs());
+                max_zs[l] = if azs > max_zs[l] { azs } else { max_zs[l] };
+                max_tr[l] = if atr > max_tr[l] { atr } else { max_tr[l] };
+            }
+        };
+        accumulate(&x);
+        for w in z_r.windows(2) {
+            let (u0, u1) = (w[0], w[1]);
+            let mut y = [[0.0; LANES]; STATES];
+            for (i, yi) in y.iter_mut().enumerate() {
+                for l in 0..LANES {
+                    yi[l] = (p[i][0][l] * x[0][l] + p[i][1][l] * x[1][l])
+                        + (p[i][2][l] * x[2][l] + p[i][3][l] * x[3][l])
+                        + (g0[i][l] * u0 + g1[i][l] * u1);
+                }
+            }
+            x = y;
+            accumulate(&x);
+        }
+        let n = z_r.len().max(1) as f64;
+        std::array::from_fn(|l| RunSummary {
+            z_s_rms: (sum_zs[l] / n).sqrt(),
+            z_s_max_abs: max_zs[l],
+            travel_rms: (sum_tr[l] / n).sqrt(),
+            travel_max_abs: max_tr[l],
+            a_s_rms: (sum_as[l] / n).sqrt(),
+        })
+    }
+}
+
+/// Simulates every parameter set on the same road samples from the same initial state
+/// `q0 = [z_u, v_u, z_s, v_s]`, on `threads` threads, and returns one summary per set.
+#[must_use]
+pub fn simulate_batch(
+    params: &[Params],
+    step_s: f64,
+    q0: [f64; STATES],
+    z_r: &[f64],
+    threads: usize,
+) -> Vec<RunSummary> {
+    let blocks: Vec<&[Params]> = params.chunks(LANES).collect();
+    let threads = threads.clamp(1, blocks.len().max(1));
+    let per_thread = blocks.len().div_ceil(threads);
+    let mut out = Vec::with_capacity(params.len());
+    std::thread::scope(|scope| {
+        let handles: Vec<_> = blocks
+            .chunks(per_thread.max(1))
+            .map(|group| {
+                scope.spawn(move || {
+                    group
+                        .iter()
+                        .flat_map(|chunk| {
+                            let summaries = Block::new(chunk, step_s).run(q0, z_r);
+                            summaries.into_iter().take(chunk.len())
+                        })
+                        .collect::<Vec<_>>()
+                })
+            })
+            .collect();
+        for h in handles {
+            match h.join() {
+                Ok(part) => out.extend(part),
+                Err(panic) => std::panic::resume_unwind(panic),
+            }
+        }
+    });
+    out
+}

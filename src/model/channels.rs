@@ -1,0 +1,230 @@
+//! Output channels of a run: names, units, and the channels derived from the states.
+//!
+//! A simulated run stores only the road input and the four states; `t` follows from the
+//! sample rate, and accelerations, suspension travel and dynamic tire force are computed
+//! from the states when they are read:
+//!
+//! - `a_u`, `a_s`: rows 2 and 4 of `A·q + B·z_r + B_dot·ż_r` [m/s²];
+//! - `travel = z_s − z_u` [m] (positive when the suspension extends);
+//! - `tire_force = k_t·(z_r − z_u) + c_t·(ż_r − v_u)` [N], the dynamic part, positive in
+//!   compression.
+//!
+//! `ż_r` at sample k is the slope of the held input over the step that starts there (the
+//! slope of the last step at the last sample), which is what the engine integrated.
+
+use super::params::Params;
+use serde::{Deserialize, Serialize};
+use std::borrow::Cow;
+
+/// One named output channel.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize, utoipa::ToSchema)]
+#[serde(rename_all = "snake_case")]
+pub enum Channel {
+    /// Time [s].
+    T,
+    /// Road displacement [m].
+    ZR,
+    /// Unsprung displacement [m].
+    ZU,
+    /// Sprung displacement [m].
+    ZS,
+    /// Unsprung velocity [m/s].
+    VU,
+    /// Sprung velocity [m/s].
+    VS,
+    /// Unsprung acceleration [m/s²].
+    AU,
+    /// Sprung acceleration [m/s²].
+    AS,
+    /// Suspension travel z_s − z_u [m].
+    Travel,
+    /// Dynamic tire force [N].
+    TireForce,
+}
+
+impl Channel {
+    /// Every channel of a simulated run, in output order.
+    pub const ALL: [Self; 10] = [
+        Self::T,
+        Self::ZR,
+        Self::ZU,
+        Self::ZS,
+        Self::VU,
+        Self::VS,
+        Self::AU,
+        Self::AS,
+        Self::Travel,
+        Self::TireForce,
+    ];
+
+    /// The wire name.
+    #[must_use]
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::T => "t",
+            Self::ZR => "z_r",
+            Self::ZU => "z_u",
+            Self::ZS => "z_s",
+            Self::VU => "v_u",
+            Self::VS => "v_s",
+            Self::AU => "a_u",
+            Self::AS => "a_s",
+            Self::Travel => "travel",
+            Self::TireForce => "tire_force",
+        }
+    }
+
+    /// SI unit of the channel.
+    #[must_use]
+    pub fn unit(self) -> &'static str {
+        match self {
+            Self::T => "s",
+            Self::ZR | Self::ZU | Self::ZS | Self::Travel => "m",
+            Self::VU | Self::VS => "m/s",
+            Self::AU | Self::AS => "m/s^2",
+            Self::TireForce => "N",
+        }
+    }
+
+    /// The channel with this wire name.
+    #[must_use]
+    pub fn parse(name: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|c| c.name() == name)
+    }
+
+    /// Whether `offset_m` applies: an absolute displacement of a mass or of the road.
+    #[must_use]
+    pub fn is_position(self) -> bool {
+        matches!(self, Self::ZR | Self::ZU | Self::ZS)
+    }
+}
+
+/// The stored part of a simulated run: the road input and the states on the run's grid.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SimulatedSeries {
+    pub z_r: Vec<f64>,
+    pub z_u: Vec<f64>,
+    pub v_u: Vec<f64>,
+    pub z_s: Vec<f64>,
+    pub v_s: Vec<f64>,
+    pub params: Params,
+    pub sample_rate_hz: f64,
+}
+
+impl SimulatedSeries {
+    /// Stored channels and their order in storage.
+    pub const STORED: [Channel; 5] = [
+        Channel::ZR,
+        Channel::ZU,
+        Channel::VU,
+        Channel::ZS,
+        Channel::VS,
+    ];
+
+    /// A series for `z_r` with all states zero.
+    #[must_use]
+    pub fn zeroed(z_r: Vec<f64>, params: Params, sample_rate_hz: f64) -> Self {
+        let n = z_r.len();
+        Self {
+            z_r,
+            z_u: vec![0.0; n],
+            v_u: vec![0.0; n],
+            z_s: vec![0.0; n],
+            v_s: vec![0.0; n],
+            params,
+            sample_rate_hz,
+        }
+    }
+
+    #[must_use]
+    pub fn len(&self) -> usize {
+        self.z_r.len()
+    }
+
+    #[must_use]
+    pub fn is_empty(&self) -> bool {
+        self.z_r.is_empty()
+    }
+
+    /// The stored slice of a stored channel.
+    #[must_use]
+    pub fn stored(&self, channel: Channel) -> Option<&[f64]> {
+        Some(match channel {
+            Channel::ZR => &self.z_r,
+            Channel::ZU => &self.z_u,
+            Channel::VU => &self.v_u,
+            Channel::ZS => &self.z_s,
+            Channel::VS => &self.v_s,
+            _ => return None,
+        })
+    }
+
+    fn road_velocity(&self) -> Vec<f64> {
+        let n = self.len();
+        let fs = self.sample_rate_hz;
+        (0..n)
+            .map(|k| match n {
+                0 | 1 => 0.0,
+                _ if k + 1 < n => (self.z_r[k + 1] - self.z_r[k]) * fs,
+                _ => (self.z_r[k] - self.z_r[k - 1]) * fs,
+            })
+            .collect()
+    }
+
+    /// Any channel, computed from the stored ones when it is not stored.
+    #[must_use]
+    pub fn channel(&self, channel: Channel) -> Cow<'_, [f64]> {
+        if let Some(s) = self.stored(channel) {
+            return Cow::Borrowed(s);
+        }
+        let p = self.params;
+        let n = self.len();
+        let derived: Vec<f64> = match channel {
+            Channel::T => (0..n).map(|k| k as f64 / self.sample_rate_hz).collect(),
+            Channel::Travel => self.z_s.iter().zip(&self.z_u).map(|(s, u)| s - u).collect(),
+            Channel::AS => (0..n)
+                .map(|k| {
+                    (p.k_s * (self.z_u[k] - self.z_s[k]) + p.c_s * (self.v_u[k] - self.v_s[k]))
+                        / p.m_s
+                })
+                .collect(),
+            Channel::AU => {
+                let zr_dot = self.road_velocity();
+                (0..n)
+                    .map(|k| {
+                        let suspension = p.k_s * (self.z_s[k] - self.z_u[k])
+                            + p.c_s * (self.v_s[k] - self.v_u[k]);
+                        let tire =
+                            p.k_t * (self.z_r[k] - self.z_u[k]) + p.c_t * (zr_dot[k] - self.v_u[k]);
+                        (suspension + tire) / p.m_u
+                    })
+                    .collect()
+            }
+            Channel::TireForce => {
+                let zr_dot = self.road_velocity();
+                (0..n)
+                    .map(|k| {
+                        p.k_t * (self.z_r[k] - self.z_u[k]) + p.c_t * (zr_dot[k] - self.v_u[k])
+                    })
+                    .collect()
+            }
+            Channel::ZR | Channel::ZU | Channel::VU | Channel::ZS | Channel::VS => {
+                unreachable!("stored channels returned above")
+            }
+        };
+        Cow::Owned(derived)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_channel_name_round_trips() {
+        for c in Channel::ALL {
+            assert_eq!(Channel::parse(c.name()), Some(c));
+        }
+        assert_eq!(Channel::parse("y"), None);
+    }
+}

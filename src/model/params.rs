@@ -1,0 +1,190 @@
+//! Linear quarter-car parameters, SI units, validated on construction.
+
+use super::validation::{Checker, ValidationError};
+use serde::{Deserialize, Serialize};
+
+/// The six physical parameters of the linear 2-DOF model. Field names are the wire names.
+///
+/// Construct through [`Params::new`] (or [`ParamsInput::validate`]) so that every value is
+/// finite, masses and stiffnesses are positive and dampings are non-negative.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Params {
+    /// Sprung mass m_s [kg].
+    pub m_s: f64,
+    /// Unsprung mass m_u [kg].
+    pub m_u: f64,
+    /// Suspension stiffness k_s [N/m].
+    pub k_s: f64,
+    /// Suspension damping c_s [N·s/m].
+    pub c_s: f64,
+    /// Tire stiffness k_t [N/m].
+    pub k_t: f64,
+    /// Tire damping c_t [N·s/m].
+    pub c_t: f64,
+}
+
+/// Parameters as they arrive on the wire, before validation.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize, Serialize, utoipa::ToSchema)]
+#[serde(deny_unknown_fields)]
+pub struct ParamsInput {
+    /// Sprung mass m_s [kg], > 0.
+    pub m_s: f64,
+    /// Unsprung mass m_u [kg], > 0.
+    pub m_u: f64,
+    /// Suspension stiffness k_s [N/m], > 0.
+    pub k_s: f64,
+    /// Suspension damping c_s [N·s/m], >= 0.
+    pub c_s: f64,
+    /// Tire stiffness k_t [N/m], > 0.
+    pub k_t: f64,
+    /// Tire damping c_t [N·s/m], >= 0; 0 when absent.
+    #[serde(default)]
+    pub c_t: f64,
+}
+
+impl ParamsInput {
+    /// Checks every field, reporting pointers under `prefix` (e.g. `/params`).
+    ///
+    /// # Errors
+    /// One [`super::validation::FieldError`] per invalid field.
+    pub fn validate(&self, prefix: &str) -> Result<Params, ValidationError> {
+        let mut check = Checker::new();
+        self.check_into(prefix, &mut check);
+        check.finish(self.to_params_unchecked())
+    }
+
+    /// Adds this input's field errors to an ongoing check.
+    pub fn check_into(&self, prefix: &str, check: &mut Checker) {
+        for (name, value) in [
+            ("m_s", self.m_s),
+            ("m_u", self.m_u),
+            ("k_s", self.k_s),
+            ("k_t", self.k_t),
+        ] {
+            check.positive(&format!("{prefix}/{name}"), value);
+        }
+        for (name, value) in [("c_s", self.c_s), ("c_t", self.c_t)] {
+            check.non_negative(&format!("{prefix}/{name}"), value);
+        }
+    }
+
+    fn to_params_unchecked(self) -> Params {
+        Params {
+            m_s: self.m_s,
+            m_u: self.m_u,
+            k_s: self.k_s,
+            c_s: self.c_s,
+            k_t: self.k_t,
+            c_t: self.c_t,
+        }
+    }
+}
+
+impl From<Params> for ParamsInput {
+    fn from(p: Params) -> Self {
+        Self {
+            m_s: p.m_s,
+            m_u: p.m_u,
+            k_s: p.k_s,
+            c_s: p.c_s,
+            k_t: p.k_t,
+            c_t: p.c_t,
+        }
+    }
+}
+
+impl Params {
+    /// The paper's Table 1 bench: m_s 1.6 kg, m_u 0.6 kg, k_s 200 N/m, c_s 8 N·s/m,
+    /// k_t 10 000 N/m, no tire damping.
+    pub const TABLE1: Self = Self {
+        m_s: 1.6,
+        m_u: 0.6,
+        k_s: 200.0,
+        c_s: 8.0,
+        k_t: 10_000.0,
+        c_t: 0.0,
+    };
+
+    /// Validated constructor.
+    ///
+    /// # Errors
+    /// When a mass or stiffness is not finite and positive, or a damping is negative.
+    pub fn new(
+        m_s: f64,
+        m_u: f64,
+        k_s: f64,
+        c_s: f64,
+        k_t: f64,
+        c_t: f64,
+    ) -> Result<Self, ValidationError> {
+        ParamsInput {
+            m_s,
+            m_u,
+            k_s,
+            c_s,
+            k_t,
+            c_t,
+        }
+        .validate("")
+    }
+
+    /// The same parameters with both dampings set to zero.
+    #[must_use]
+    pub fn undamped(self) -> Self {
+        Self {
+            c_s: 0.0,
+            c_t: 0.0,
+            ..self
+        }
+    }
+
+    /// Static deflection of the tire under the total weight, (m_s + m_u)·g / k_t [m].
+    #[must_use]
+    pub fn tire_static_deflection_m(&self) -> f64 {
+        (self.m_s + self.m_u) * STANDARD_GRAVITY / self.k_t
+    }
+
+    /// Static load on the tire, (m_s + m_u)·g [N].
+    #[must_use]
+    pub fn static_tire_load_n(&self) -> f64 {
+        (self.m_s + self.m_u) * STANDARD_GRAVITY
+    }
+}
+
+/// Standard gravity g [m/s²].
+pub const STANDARD_GRAVITY: f64 = 9.80665;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn rejects_negative_stiffness_with_its_pointer() {
+        let err = Params::new(1.6, 0.6, -5.0, 8.0, 1e4, 0.0).unwrap_err();
+        assert_eq!(err.errors.len(), 1);
+        assert_eq!(err.pointer(), "/k_s");
+    }
+
+    #[test]
+    fn reports_every_bad_field() {
+        let input = ParamsInput {
+            m_s: 0.0,
+            m_u: f64::NAN,
+            k_s: 1.0,
+            c_s: -1.0,
+            k_t: f64::INFINITY,
+            c_t: 0.0,
+        };
+        let err = input.validate("/params").unwrap_err();
+        let pointers: Vec<&str> = err.errors.iter().map(|e| e.pointer.as_str()).collect();
+        assert_eq!(
+            pointers,
+            ["/params/m_s", "/params/m_u", "/params/k_t", "/params/c_s"]
+        );
+    }
+
+    #[test]
+    fn accepts_zero_damping() {
+        assert!(Params::new(1.0, 1.0, 1.0, 0.0, 1.0, 0.0).is_ok());
+    }
+}
