@@ -3,7 +3,23 @@
 //! The pure core (`model`, `wire`) has no I/O and no async; the shell (`store`, `sim`,
 //! `api`, `app`) does the I/O around it. Imports point from the shell to the core only.
 
+/// The HTTP API and pages.
+pub mod api;
+/// Building and running the server.
+pub mod app;
+/// Engine benchmarks shared by `quartercar bench` and `benches/`.
+pub mod bench;
+/// The command line.
+pub mod cli;
+/// Columnar JSON and CSV renderings of samples.
+pub mod export;
 /// The linear 2-DOF model: parameters, excitations, exact engine, modes, responses.
 pub mod model;
+/// The worker pool that runs simulation jobs.
+pub mod sim;
+/// SQLite storage: migrations, runs, samples, jobs.
+pub mod store;
+/// Logging set-up.
+pub mod telemetry;
 /// JSON request bodies with error locations.
 pub mod wire;

@@ -92,6 +92,22 @@ impl Channel {
         Self::ALL.into_iter().find(|c| c.name() == name)
     }
 
+    /// The stored channels this channel is computed from (itself when stored).
+    #[must_use]
+    pub fn dependencies(self) -> &'static [Self] {
+        match self {
+            Self::T => &[],
+            Self::ZR => &[Self::ZR],
+            Self::ZU => &[Self::ZU],
+            Self::ZS => &[Self::ZS],
+            Self::VU => &[Self::VU],
+            Self::VS => &[Self::VS],
+            Self::Travel => &[Self::ZS, Self::ZU],
+            Self::AS => &[Self::ZU, Self::ZS, Self::VU, Self::VS],
+            Self::AU | Self::TireForce => &[Self::ZR, Self::ZU, Self::ZS, Self::VU, Self::VS],
+        }
+    }
+
     /// Whether `offset_m` applies: an absolute displacement of a mass or of the road.
     #[must_use]
     pub fn is_position(self) -> bool {
@@ -109,6 +125,8 @@ pub struct SimulatedSeries {
     pub v_s: Vec<f64>,
     pub params: Params,
     pub sample_rate_hz: f64,
+    /// Samples per channel.
+    pub n_samples: usize,
 }
 
 impl SimulatedSeries {
@@ -133,17 +151,40 @@ impl SimulatedSeries {
             v_s: vec![0.0; n],
             params,
             sample_rate_hz,
+            n_samples: n,
+        }
+    }
+
+    /// Rebuilds a series from stored channels. Channels not given are left empty, so only
+    /// channels whose [`Channel::dependencies`] were given may be read from it.
+    #[must_use]
+    pub fn from_stored(
+        mut stored: std::collections::BTreeMap<String, Vec<f64>>,
+        n_samples: usize,
+        params: Params,
+        sample_rate_hz: f64,
+    ) -> Self {
+        let mut take = |c: Channel| stored.remove(c.name()).unwrap_or_default();
+        Self {
+            z_r: take(Channel::ZR),
+            z_u: take(Channel::ZU),
+            v_u: take(Channel::VU),
+            z_s: take(Channel::ZS),
+            v_s: take(Channel::VS),
+            params,
+            sample_rate_hz,
+            n_samples,
         }
     }
 
     #[must_use]
     pub fn len(&self) -> usize {
-        self.z_r.len()
+        self.n_samples
     }
 
     #[must_use]
     pub fn is_empty(&self) -> bool {
-        self.z_r.is_empty()
+        self.n_samples == 0
     }
 
     /// The stored slice of a stored channel.
@@ -226,5 +267,32 @@ mod tests {
             assert_eq!(Channel::parse(c.name()), Some(c));
         }
         assert_eq!(Channel::parse("y"), None);
+    }
+
+    #[test]
+    fn every_channel_can_be_read_from_its_dependencies_alone() {
+        let n = 5;
+        let full = SimulatedSeries {
+            z_r: vec![0.1; n],
+            z_u: vec![0.2; n],
+            v_u: vec![0.3; n],
+            z_s: vec![0.4; n],
+            v_s: vec![0.5; n],
+            params: Params {
+                c_t: 1.0,
+                ..Params::TABLE1
+            },
+            sample_rate_hz: 10.0,
+            n_samples: n,
+        };
+        for c in Channel::ALL {
+            let stored = c
+                .dependencies()
+                .iter()
+                .map(|d| (d.name().to_string(), full.stored(*d).unwrap().to_vec()))
+                .collect();
+            let partial = SimulatedSeries::from_stored(stored, n, full.params, 10.0);
+            assert_eq!(partial.channel(c), full.channel(c), "{}", c.name());
+        }
     }
 }

@@ -18,25 +18,22 @@ pub const PROGRESS_CHUNK: usize = 1 << 16;
 #[error("simulation cancelled")]
 pub struct Cancelled;
 
-/// Output slices for the four states, each as long as the input.
-pub struct StateOut<'a> {
-    pub z_u: &'a mut [f64],
-    pub v_u: &'a mut [f64],
-    pub z_s: &'a mut [f64],
-    pub v_s: &'a mut [f64],
+/// The four state series being written, one `Vec` each, appended to in step order.
+pub struct StateVecs<'a> {
+    pub z_u: &'a mut Vec<f64>,
+    pub v_u: &'a mut Vec<f64>,
+    pub z_s: &'a mut Vec<f64>,
+    pub v_s: &'a mut Vec<f64>,
 }
 
-/// Propagates `q0` through the road samples `z_r`: `out[k]` is the state at sample k
-/// (`out[0] = q0`). Returns the state at the last sample.
-pub fn propagate(d: &Discrete, q0: [f64; STATES], z_r: &[f64], out: StateOut<'_>) -> [f64; STATES] {
-    let n = z_r.len();
-    assert!(
-        out.z_u.len() == n && out.v_u.len() == n && out.z_s.len() == n && out.v_s.len() == n,
-        "output slices must match the input length"
-    );
-    if n == 0 {
-        return q0;
-    }
+/// Propagates `q0` through the road samples `z_r`, appending the state after each of the
+/// `z_r.len() − 1` steps to `out`. Returns the last state.
+pub fn propagate(
+    d: &Discrete,
+    q0: [f64; STATES],
+    z_r: &[f64],
+    out: StateVecs<'_>,
+) -> [f64; STATES] {
     let p = &d.phi;
     let (p00, p01, p02, p03) = (p[(0, 0)], p[(0, 1)], p[(0, 2)], p[(0, 3)]);
     let (p10, p11, p12, p13) = (p[(1, 0)], p[(1, 1)], p[(1, 2)], p[(1, 3)]);
@@ -45,26 +42,23 @@ pub fn propagate(d: &Discrete, q0: [f64; STATES], z_r: &[f64], out: StateOut<'_>
     let (a0, a1, a2, a3) = (d.gamma0[0], d.gamma0[1], d.gamma0[2], d.gamma0[3]);
     let (b0, b1, b2, b3) = (d.gamma1[0], d.gamma1[1], d.gamma1[2], d.gamma1[3]);
     let [mut x0, mut x1, mut x2, mut x3] = q0;
-    out.z_u[0] = x0;
-    out.v_u[0] = x1;
-    out.z_s[0] = x2;
-    out.v_s[0] = x3;
-    let outputs = out.z_u[1..]
-        .iter_mut()
-        .zip(out.v_u[1..].iter_mut())
-        .zip(out.z_s[1..].iter_mut())
-        .zip(out.v_s[1..].iter_mut());
-    for (w, (((zu, vu), zs), vs)) in z_r.windows(2).zip(outputs) {
+    let steps = z_r.len().saturating_sub(1);
+    out.z_u.reserve(steps);
+    out.v_u.reserve(steps);
+    out.z_s.reserve(steps);
+    out.v_s.reserve(steps);
+    for w in z_r.windows(2) {
         let (u0, u1) = (w[0], w[1]);
+        // The input terms do not depend on the state: added last, they stay off the chain.
         let y0 = (p00 * x0 + p01 * x1) + (p02 * x2 + p03 * x3) + (a0 * u0 + b0 * u1);
         let y1 = (p10 * x0 + p11 * x1) + (p12 * x2 + p13 * x3) + (a1 * u0 + b1 * u1);
         let y2 = (p20 * x0 + p21 * x1) + (p22 * x2 + p23 * x3) + (a2 * u0 + b2 * u1);
         let y3 = (p30 * x0 + p31 * x1) + (p32 * x2 + p33 * x3) + (a3 * u0 + b3 * u1);
         (x0, x1, x2, x3) = (y0, y1, y2, y3);
-        *zu = x0;
-        *vu = x1;
-        *zs = x2;
-        *vs = x3;
+        out.z_u.push(x0);
+        out.v_u.push(x1);
+        out.z_s.push(x2);
+        out.v_s.push(x3);
     }
     [x0, x1, x2, x3]
 }
@@ -81,34 +75,36 @@ pub fn simulate(
     let n = spec.n_samples;
     let z_r = spec.excitation.sample(&spec.grid());
     let d = Discrete::new(&spec.params, spec.step_s());
-    let mut series = SimulatedSeries::zeroed(z_r, spec.params, spec.sample_rate_hz);
-    let mut q = spec.initial;
-    // Chunks overlap by one sample so each starts from the previous chunk's last state.
+    let q0 = spec.initial;
+    let mut states: [Vec<f64>; STATES] = std::array::from_fn(|i| {
+        let mut v = Vec::with_capacity(n);
+        v.push(q0[i]);
+        v
+    });
+    let mut q = q0;
+    // Chunks overlap by one sample: each step needs the road at both of its ends.
     let mut start = 0;
-    loop {
+    while start + 1 < n {
         if control(start as f64 / n as f64).is_break() {
             return Err(Cancelled);
         }
-        let end = (start + PROGRESS_CHUNK).min(n);
-        let s = &mut series;
-        q = propagate(
-            &d,
-            q,
-            &s.z_r[start..end],
-            StateOut {
-                z_u: &mut s.z_u[start..end],
-                v_u: &mut s.v_u[start..end],
-                z_s: &mut s.z_s[start..end],
-                v_s: &mut s.v_s[start..end],
-            },
-        );
-        if end == n {
-            break;
-        }
-        start = end - 1;
+        let end = (start + PROGRESS_CHUNK).min(n - 1);
+        let [z_u, v_u, z_s, v_s] = &mut states;
+        q = propagate(&d, q, &z_r[start..=end], StateVecs { z_u, v_u, z_s, v_s });
+        start = end;
     }
     let _ = control(1.0);
-    Ok(series)
+    let [z_u, v_u, z_s, v_s] = states;
+    Ok(SimulatedSeries {
+        z_r,
+        z_u,
+        v_u,
+        z_s,
+        v_s,
+        params: spec.params,
+        sample_rate_hz: spec.sample_rate_hz,
+        n_samples: n,
+    })
 }
 
 /// Simulates without progress reporting.

@@ -7,17 +7,31 @@
 /// Samples between exact re-anchorings of the rotating phasor.
 pub const RESYNC: usize = 256;
 
+/// Independent phasors rotated side by side (samples k, k+1, …, k+PHASORS−1), so the
+/// recurrences do not wait on each other and the compiler can vectorise them.
+const PHASORS: usize = 4;
+
 /// Adds `amplitude·sin(omega_per_sample·k + phase_rad)` to `out[k]` for every k.
 pub fn add_sine(out: &mut [f64], amplitude: f64, omega_per_sample: f64, phase_rad: f64) {
-    let (rot_s, rot_c) = omega_per_sample.sin_cos();
+    let (rot_s, rot_c) = (omega_per_sample * PHASORS as f64).sin_cos();
     for (block, chunk) in out.chunks_mut(RESYNC).enumerate() {
-        let k0 = (block * RESYNC) as f64;
-        let (mut s, mut c) = (omega_per_sample * k0 + phase_rad).sin_cos();
-        for value in chunk {
-            *value += amplitude * s;
-            let next_s = s * rot_c + c * rot_s;
-            c = c * rot_c - s * rot_s;
-            s = next_s;
+        let k0 = block * RESYNC;
+        let mut s = [0.0; PHASORS];
+        let mut c = [0.0; PHASORS];
+        for j in 0..PHASORS {
+            (s[j], c[j]) = (omega_per_sample * (k0 + j) as f64 + phase_rad).sin_cos();
+        }
+        let mut groups = chunk.chunks_exact_mut(PHASORS);
+        for group in &mut groups {
+            for j in 0..PHASORS {
+                group[j] += amplitude * s[j];
+                let next_s = s[j] * rot_c + c[j] * rot_s;
+                c[j] = c[j] * rot_c - s[j] * rot_s;
+                s[j] = next_s;
+            }
+        }
+        for (value, sj) in groups.into_remainder().iter_mut().zip(s) {
+            *value += amplitude * sj;
         }
     }
 }

@@ -7,7 +7,7 @@ use serde::{Deserialize, Serialize};
 ///
 /// Construct through [`Params::new`] (or [`ParamsInput::validate`]) so that every value is
 /// finite, masses and stiffnesses are positive and dampings are non-negative.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, utoipa::ToSchema)]
 pub struct Params {
     /// Sprung mass m_s [kg].
     pub m_s: f64,

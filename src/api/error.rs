@@ -1,0 +1,211 @@
+//! Every error the API returns, rendered as `application/problem+json` (RFC 9457).
+//!
+//! Each problem has a stable machine `code` (its `type` is `/docs/problems#CODE`), a
+//! `title`, the HTTP `status`, a `detail` for humans, and where it applies the `pointer`
+//! (JSON pointer of the field at fault), the query `parameter`, or the `line`/`column`.
+//! Server faults are logged with their cause and answered with a generic 500.
+
+use crate::model::validation::ValidationError;
+use crate::store::StoreError;
+use crate::wire::JsonError;
+use axum::http::{HeaderValue, StatusCode, header};
+use axum::response::{IntoResponse, Response};
+use serde_json::{Map, Value, json};
+
+/// An API error: status, stable code and the problem document's members.
+#[derive(Debug, Clone)]
+pub struct ApiError {
+    pub status: StatusCode,
+    pub code: &'static str,
+    pub title: &'static str,
+    pub detail: String,
+    /// Extension members: `pointer`, `parameter`, `line`, `column`, `errors`, …
+    pub extra: Map<String, Value>,
+    pub retry_after_s: Option<u64>,
+}
+
+impl ApiError {
+    #[must_use]
+    pub fn new(
+        status: StatusCode,
+        code: &'static str,
+        title: &'static str,
+        detail: impl Into<String>,
+    ) -> Self {
+        Self {
+            status,
+            code,
+            title,
+            detail: detail.into(),
+            extra: Map::new(),
+            retry_after_s: None,
+        }
+    }
+
+    /// Adds an extension member.
+    #[must_use]
+    pub fn with(mut self, key: &str, value: impl Into<Value>) -> Self {
+        self.extra.insert(key.to_string(), value.into());
+        self
+    }
+
+    #[must_use]
+    pub fn not_found(what: &str) -> Self {
+        Self::new(
+            StatusCode::NOT_FOUND,
+            "not_found",
+            "Not found",
+            format!("no {what} with that id"),
+        )
+    }
+
+    /// A bad query parameter.
+    #[must_use]
+    pub fn bad_parameter(parameter: &str, detail: impl Into<String>) -> Self {
+        Self::new(
+            StatusCode::UNPROCESSABLE_ENTITY,
+            "invalid_parameters",
+            "Invalid parameters",
+            detail,
+        )
+        .with("parameter", parameter)
+    }
+
+    #[must_use]
+    pub fn internal() -> Self {
+        Self::new(
+            StatusCode::INTERNAL_SERVER_ERROR,
+            "internal",
+            "Internal error",
+            "the server failed to handle the request; it has been logged",
+        )
+    }
+
+    #[must_use]
+    pub fn payload_too_large(detail: impl Into<String>) -> Self {
+        Self::new(
+            StatusCode::PAYLOAD_TOO_LARGE,
+            "payload_too_large",
+            "Payload too large",
+            detail,
+        )
+    }
+
+    #[must_use]
+    pub fn unsupported_media_type(detail: impl Into<String>) -> Self {
+        Self::new(
+            StatusCode::UNSUPPORTED_MEDIA_TYPE,
+            "unsupported_media_type",
+            "Unsupported media type",
+            detail,
+        )
+    }
+}
+
+impl From<ValidationError> for ApiError {
+    fn from(e: ValidationError) -> Self {
+        let errors: Vec<Value> = e
+            .errors
+            .iter()
+            .map(|f| json!({"pointer": f.pointer, "detail": f.message}))
+            .collect();
+        Self::new(
+            StatusCode::UNPROCESSABLE_ENTITY,
+            "invalid_parameters",
+            "Invalid parameters",
+            e.to_string(),
+        )
+        .with("pointer", e.pointer())
+        .with("errors", errors)
+    }
+}
+
+impl From<JsonError> for ApiError {
+    fn from(e: JsonError) -> Self {
+        match e {
+            JsonError::Syntax {
+                message,
+                line,
+                column,
+            } => Self::new(
+                StatusCode::BAD_REQUEST,
+                "invalid_json",
+                "Malformed JSON",
+                format!("the body is not valid JSON: {message}"),
+            )
+            .with("line", line)
+            .with("column", column),
+            JsonError::Data { pointer, message } => Self::new(
+                StatusCode::UNPROCESSABLE_ENTITY,
+                "invalid_parameters",
+                "Invalid parameters",
+                format!("{pointer}: {message}"),
+            )
+            .with("pointer", pointer.clone())
+            .with(
+                "errors",
+                vec![json!({"pointer": pointer, "detail": message})],
+            ),
+        }
+    }
+}
+
+impl From<StoreError> for ApiError {
+    fn from(e: StoreError) -> Self {
+        match e {
+            StoreError::NotFound => Self::not_found("resource"),
+            StoreError::QueueFull { capacity } => {
+                let mut err = Self::new(
+                    StatusCode::TOO_MANY_REQUESTS,
+                    "queue_full",
+                    "Job queue full",
+                    format!("{capacity} jobs are already waiting; retry shortly"),
+                );
+                err.retry_after_s = Some(1);
+                err
+            }
+            StoreError::Busy => {
+                let mut err = Self::new(
+                    StatusCode::SERVICE_UNAVAILABLE,
+                    "unavailable",
+                    "Database busy",
+                    "the database stayed locked; retry shortly",
+                );
+                err.retry_after_s = Some(1);
+                err
+            }
+            other => {
+                tracing::error!(error = %other, "storage failure");
+                Self::internal()
+            }
+        }
+    }
+}
+
+impl IntoResponse for ApiError {
+    fn into_response(self) -> Response {
+        let mut body = Map::new();
+        body.insert(
+            "type".into(),
+            format!("/docs/problems#{}", self.code).into(),
+        );
+        body.insert("title".into(), self.title.into());
+        body.insert("status".into(), self.status.as_u16().into());
+        body.insert("detail".into(), self.detail.into());
+        body.insert("code".into(), self.code.into());
+        body.extend(self.extra);
+        let mut response = (self.status, Value::Object(body).to_string()).into_response();
+        let headers = response.headers_mut();
+        headers.insert(
+            header::CONTENT_TYPE,
+            HeaderValue::from_static("application/problem+json"),
+        );
+        if let Some(s) = self.retry_after_s {
+            headers.insert(header::RETRY_AFTER, HeaderValue::from(s));
+        }
+        response
+    }
+}
+
+/// Result of a handler.
+pub type ApiResult<T> = Result<T, ApiError>;

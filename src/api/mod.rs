@@ -1,0 +1,117 @@
+//! The HTTP API (JSON under `/api/v1`), its OpenAPI document and the pages.
+//!
+//! Handlers only validate, enqueue and read; the worker pool runs jobs and the store owns
+//! every query. All errors are problem documents (see [`error`]).
+
+pub mod error;
+pub mod extract;
+pub mod health;
+pub mod jobs;
+pub mod modal;
+pub mod openapi;
+pub mod pages;
+pub mod runs;
+pub mod samples;
+pub mod simulations;
+pub mod views;
+
+use crate::sim::SimPool;
+use crate::store::Store;
+use axum::Router;
+use axum::extract::DefaultBodyLimit;
+use axum::http::{Request, StatusCode};
+use axum::response::IntoResponse;
+use error::ApiError;
+use std::sync::Arc;
+use std::time::Duration;
+use tower_http::catch_panic::CatchPanicLayer;
+use tower_http::compression::CompressionLayer;
+use tower_http::timeout::TimeoutLayer;
+use tower_http::trace::TraceLayer;
+use utoipa_axum::router::OpenApiRouter;
+use utoipa_axum::routes;
+
+/// Limits and settings the handlers read.
+#[derive(Debug, Clone)]
+pub struct ApiConfig {
+    /// Most samples one simulated run may have.
+    pub max_samples: usize,
+    /// Largest JSON request body [bytes].
+    pub max_body_bytes: usize,
+    /// Number of workers (reported by `/healthz`).
+    pub workers: usize,
+}
+
+/// What every handler can reach.
+#[derive(Clone)]
+pub struct AppState {
+    pub store: Store,
+    pub pool: SimPool,
+    pub config: Arc<ApiConfig>,
+}
+
+/// Longest a request may take: above the 60 s of `?wait=`.
+pub const REQUEST_TIMEOUT: Duration = Duration::from_secs(90);
+
+/// The routes under `/api/v1` with their OpenAPI descriptions.
+fn api_routes() -> OpenApiRouter<AppState> {
+    OpenApiRouter::new()
+        .routes(routes!(simulations::create_simulation))
+        .routes(routes!(runs::list_runs))
+        .routes(routes!(runs::get_run, runs::delete_run))
+        .routes(routes!(runs::get_samples))
+        .routes(routes!(jobs::get_job, jobs::cancel_job))
+        .routes(routes!(modal::compute_modal))
+}
+
+/// The whole application router and its OpenAPI document.
+pub fn router(state: AppState) -> Router {
+    let max_body = state.config.max_body_bytes;
+    let (router, doc) = OpenApiRouter::with_openapi(openapi::base_document())
+        .nest("/api/v1", api_routes())
+        .routes(routes!(health::health))
+        .split_for_parts();
+    let doc = Arc::new(doc);
+    router
+        .route(
+            "/api/v1/openapi.json",
+            axum::routing::get(move || openapi::serve(doc.clone())),
+        )
+        .merge(pages::router())
+        .fallback(|| async {
+            ApiError::new(
+                StatusCode::NOT_FOUND,
+                "not_found",
+                "Not found",
+                "no such route",
+            )
+        })
+        .method_not_allowed_fallback(|| async {
+            ApiError::new(
+                StatusCode::METHOD_NOT_ALLOWED,
+                "method_not_allowed",
+                "Method not allowed",
+                "this route does not take that method",
+            )
+        })
+        .with_state(state)
+        .layer(DefaultBodyLimit::max(max_body))
+        .layer(CompressionLayer::new())
+        .layer(CatchPanicLayer::custom(|_panic| {
+            tracing::error!("a handler panicked");
+            ApiError::internal().into_response()
+        }))
+        .layer(TimeoutLayer::with_status_code(
+            StatusCode::SERVICE_UNAVAILABLE,
+            REQUEST_TIMEOUT,
+        ))
+        .layer(
+            TraceLayer::new_for_http().make_span_with(|req: &Request<_>| {
+                let matched = req
+                    .extensions()
+                    .get::<axum::extract::MatchedPath>()
+                    .map(axum::extract::MatchedPath::as_str);
+                tracing::info_span!("request", method = %req.method(), uri = %req.uri(), matched)
+            }),
+        )
+}

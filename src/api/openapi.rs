@@ -1,0 +1,36 @@
+//! The OpenAPI 3 document, generated from the handlers' annotations.
+
+use axum::Json;
+use axum::response::IntoResponse;
+use std::sync::Arc;
+use utoipa::OpenApi;
+
+#[derive(OpenApi)]
+#[openapi(
+    info(
+        title = "quartercar",
+        description = "Results server of a 1:10 quarter-car suspension bench: simulations of the \
+            linear 2-DOF model, Tracker experiments, analysis and comparison. SI units throughout; \
+            displacements are deviations from static equilibrium, positive up. Errors are \
+            application/problem+json with a stable `code`."
+    ),
+    tags(
+        (name = "simulations", description = "Queue simulations of the 2-DOF model"),
+        (name = "runs", description = "Stored runs and their samples"),
+        (name = "jobs", description = "Job status and cancellation"),
+        (name = "model", description = "Synchronous model computations"),
+        (name = "service", description = "Health")
+    )
+)]
+struct ApiDoc;
+
+/// The document before the routes are added.
+#[must_use]
+pub fn base_document() -> utoipa::openapi::OpenApi {
+    ApiDoc::openapi()
+}
+
+/// `GET /api/v1/openapi.json`.
+pub async fn serve(doc: Arc<utoipa::openapi::OpenApi>) -> impl IntoResponse {
+    Json(doc.as_ref().clone())
+}

@@ -1,0 +1,212 @@
+//! Runs: fetch, list, delete, and their samples.
+
+use super::AppState;
+use super::error::{ApiError, ApiResult};
+use super::extract::{AppPath, AppQuery};
+use super::samples::{SampleFormat, load_channels, parse_channels, render};
+use super::views::RunView;
+use crate::store::runs::RunFilter;
+use axum::Json;
+use axum::extract::{RawQuery, State};
+use axum::http::StatusCode;
+use axum::response::{IntoResponse, Response};
+use serde::{Deserialize, Serialize};
+
+/// Default and largest page size of the runs list.
+pub const DEFAULT_LIMIT: i64 = 50;
+pub const MAX_LIMIT: i64 = 500;
+
+/// One page of runs, newest first.
+#[derive(Debug, Serialize, utoipa::ToSchema)]
+pub struct RunPage {
+    pub runs: Vec<RunView>,
+    /// Pass as `cursor` for the next page; absent on the last page.
+    pub next_cursor: Option<String>,
+}
+
+#[derive(Debug, Deserialize, utoipa::IntoParams)]
+#[into_params(parameter_in = Query)]
+pub struct SamplesQuery {
+    /// Comma-separated channel names (default: all), e.g. `t,z_s`.
+    pub channels: Option<String>,
+    /// `json` (default) or `csv` (a download).
+    pub format: Option<SampleFormat>,
+}
+
+/// Query of the runs list (the `tag` parameter may repeat).
+#[derive(Debug, Deserialize, utoipa::IntoParams)]
+#[into_params(parameter_in = Query)]
+#[allow(dead_code)]
+pub struct ListQuery {
+    /// `simulation` or `experiment`.
+    pub kind: Option<String>,
+    /// Case-insensitive part of the name.
+    pub name: Option<String>,
+    /// `KEY:VALUE`; repeat for several tags (all must match).
+    pub tag: Option<String>,
+    /// Page size, 1–500 (default 50).
+    pub limit: Option<i64>,
+    /// Opaque cursor from the previous page's `next_cursor`.
+    pub cursor: Option<String>,
+}
+
+fn parse_list_query(raw: Option<&str>) -> ApiResult<RunFilter> {
+    let mut filter = RunFilter {
+        limit: DEFAULT_LIMIT,
+        ..RunFilter::default()
+    };
+    for (key, value) in form_urlencoded::parse(raw.unwrap_or("").as_bytes()) {
+        let value = value.into_owned();
+        match key.as_ref() {
+            "kind" => {
+                if value != "simulation" && value != "experiment" {
+                    return Err(ApiError::bad_parameter(
+                        "kind",
+                        "kind must be `simulation` or `experiment`",
+                    ));
+                }
+                filter.kind = Some(value);
+            }
+            "name" => filter.name = Some(value).filter(|v| !v.is_empty()),
+            "tag" => {
+                let (k, v) = value.split_once(':').ok_or_else(|| {
+                    ApiError::bad_parameter("tag", "tag must be KEY:VALUE, e.g. group:3")
+                })?;
+                filter.tags.push((k.to_string(), v.to_string()));
+            }
+            "limit" => {
+                filter.limit = value
+                    .parse::<i64>()
+                    .ok()
+                    .filter(|l| (1..=MAX_LIMIT).contains(l))
+                    .ok_or_else(|| {
+                        ApiError::bad_parameter("limit", format!("limit must be 1 to {MAX_LIMIT}"))
+                    })?;
+            }
+            "cursor" => {
+                filter.before_seq = Some(decode_cursor(&value).ok_or_else(|| {
+                    ApiError::bad_parameter("cursor", "cursor is not one this server issued")
+                })?);
+            }
+            other => {
+                return Err(ApiError::bad_parameter(
+                    other,
+                    format!("unknown query parameter `{other}`"),
+                ));
+            }
+        }
+    }
+    Ok(filter)
+}
+
+fn encode_cursor(seq: i64) -> String {
+    format!("s{seq:x}")
+}
+
+fn decode_cursor(cursor: &str) -> Option<i64> {
+    i64::from_str_radix(cursor.strip_prefix('s')?, 16)
+        .ok()
+        .filter(|s| *s > 0)
+}
+
+/// Lists runs, newest first.
+#[utoipa::path(get, path = "/runs", tag = "runs", params(ListQuery),
+    responses((status = 200, body = RunPage), (status = 422, description = "bad query")))]
+pub async fn list_runs(
+    State(state): State<AppState>,
+    RawQuery(raw): RawQuery,
+) -> ApiResult<Json<RunPage>> {
+    let filter = parse_list_query(raw.as_deref())?;
+    let rows = state.store.list_runs(&filter).await?;
+    let next_cursor = (rows.len() as i64 == filter.limit)
+        .then(|| rows.last().map(|r| encode_cursor(r.seq)))
+        .flatten();
+    let runs = rows
+        .into_iter()
+        .map(RunView::from_row)
+        .collect::<Result<Vec<_>, _>>()?;
+    Ok(Json(RunPage { runs, next_cursor }))
+}
+
+/// One run with its parameters, channels and analysis.
+#[utoipa::path(get, path = "/runs/{id}", tag = "runs",
+    params(("id" = String, Path, description = "run id")),
+    responses((status = 200, body = RunView), (status = 404, description = "no such run")))]
+pub async fn get_run(
+    State(state): State<AppState>,
+    AppPath(id): AppPath,
+) -> ApiResult<Json<RunView>> {
+    let row = state.store.get_run(&id).await.map_err(not_found("run"))?;
+    Ok(Json(RunView::from_row(row)?))
+}
+
+/// Deletes a run with its samples and job.
+#[utoipa::path(delete, path = "/runs/{id}", tag = "runs",
+    params(("id" = String, Path, description = "run id")),
+    responses((status = 204, description = "deleted"), (status = 404, description = "no such run")))]
+pub async fn delete_run(
+    State(state): State<AppState>,
+    AppPath(id): AppPath,
+) -> ApiResult<StatusCode> {
+    state
+        .store
+        .delete_run(&id)
+        .await
+        .map_err(not_found("run"))?;
+    Ok(StatusCode::NO_CONTENT)
+}
+
+/// The run's samples as columnar JSON or CSV.
+#[utoipa::path(get, path = "/runs/{id}/samples", tag = "runs",
+    params(("id" = String, Path, description = "run id"), SamplesQuery),
+    responses((status = 200, description = "columnar JSON `{\"t\": [...], ...}` or CSV"),
+        (status = 404, description = "no such run"), (status = 409, description = "not finished")))]
+pub async fn get_samples(
+    State(state): State<AppState>,
+    AppPath(id): AppPath,
+    AppQuery(q): AppQuery<SamplesQuery>,
+) -> ApiResult<Response> {
+    let channels = parse_channels(q.channels.as_deref())?;
+    let run = state.store.get_run(&id).await.map_err(not_found("run"))?;
+    let (series, channels) = load_channels(&state.store, &run, &channels).await?;
+    let format = q.format.unwrap_or(SampleFormat::Json);
+    Ok(
+        tokio::task::spawn_blocking(move || render(&run, &series, &channels, format))
+            .await
+            .map_err(|_| ApiError::internal())?
+            .into_response(),
+    )
+}
+
+/// Maps `NotFound` to a 404 naming `what`.
+pub fn not_found(what: &'static str) -> impl Fn(crate::store::StoreError) -> ApiError {
+    move |e| match e {
+        crate::store::StoreError::NotFound => ApiError::not_found(what),
+        other => other.into(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn cursor_round_trips_and_rejects_garbage() {
+        assert_eq!(decode_cursor(&encode_cursor(12345)), Some(12345));
+        assert_eq!(decode_cursor("12345"), None);
+        assert_eq!(decode_cursor("szz"), None);
+    }
+
+    #[test]
+    fn repeated_tags_all_apply() {
+        let f = parse_list_query(Some("tag=group:3&tag=load_kg:2&limit=10")).unwrap();
+        assert_eq!(f.tags.len(), 2);
+        assert_eq!(f.limit, 10);
+    }
+
+    #[test]
+    fn a_tag_without_colon_is_rejected() {
+        let e = parse_list_query(Some("tag=group")).unwrap_err();
+        assert_eq!(e.extra["parameter"], "tag");
+    }
+}

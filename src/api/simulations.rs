@@ -1,0 +1,71 @@
+//! `POST /api/v1/simulations`: validate, commit the job, optionally wait for it.
+
+use super::AppState;
+use super::error::{ApiError, ApiResult};
+use super::extract::{AppJson, AppQuery};
+use super::views::RunView;
+use crate::model::spec::SimulationRequest;
+use axum::Json;
+use axum::extract::State;
+use axum::http::{HeaderValue, StatusCode, header};
+use axum::response::{IntoResponse, Response};
+use serde::Deserialize;
+use std::time::Duration;
+
+/// Longest `?wait=` [s].
+pub const MAX_WAIT_S: f64 = 60.0;
+
+#[derive(Debug, Deserialize, utoipa::IntoParams)]
+#[into_params(parameter_in = Query)]
+pub struct WaitQuery {
+    /// Seconds to wait for the result (0–60): 201 with the finished run, or 202 if not done.
+    pub wait: Option<f64>,
+}
+
+/// Queues a simulation.
+#[utoipa::path(post, path = "/simulations", tag = "simulations", params(WaitQuery),
+    request_body = SimulationRequest,
+    responses(
+        (status = 201, body = RunView, description = "finished within `wait`"),
+        (status = 202, body = RunView, description = "queued"),
+        (status = 400, description = "malformed JSON"),
+        (status = 422, description = "invalid field, with `pointer`"),
+        (status = 429, description = "queue full, with Retry-After")))]
+pub async fn create_simulation(
+    State(state): State<AppState>,
+    AppQuery(q): AppQuery<WaitQuery>,
+    AppJson(request): AppJson<SimulationRequest>,
+) -> ApiResult<Response> {
+    let wait = match q.wait {
+        None => None,
+        Some(w) if w.is_finite() && (0.0..=MAX_WAIT_S).contains(&w) => Some(w),
+        Some(_) => {
+            return Err(ApiError::bad_parameter(
+                "wait",
+                format!("wait must be 0 to {MAX_WAIT_S} seconds"),
+            ));
+        }
+    };
+    let sim = request.validate(state.config.max_samples)?;
+    let queued = state.pool.submit(&sim).await?;
+    let finished = match wait {
+        Some(w) if w > 0.0 => {
+            state
+                .pool
+                .wait_for(&queued.run_id, Duration::from_secs_f64(w))
+                .await?
+        }
+        _ => false,
+    };
+    let run = RunView::from_row(state.store.get_run(&queued.run_id).await?)?;
+    let status = if finished {
+        StatusCode::CREATED
+    } else {
+        StatusCode::ACCEPTED
+    };
+    let mut response = (status, Json(run)).into_response();
+    if let Ok(location) = HeaderValue::from_str(&format!("/api/v1/runs/{}", queued.run_id)) {
+        response.headers_mut().insert(header::LOCATION, location);
+    }
+    Ok(response)
+}

@@ -1,0 +1,166 @@
+//! What the API returns for runs and jobs: stored rows turned into JSON documents.
+
+use crate::model::channels::Channel;
+use crate::store::StoreError;
+use crate::store::jobs::JobRow;
+use crate::store::runs::RunRow;
+use serde::Serialize;
+use serde_json::Value;
+use std::collections::BTreeMap;
+
+/// One channel of a run.
+#[derive(Debug, Serialize, utoipa::ToSchema)]
+pub struct ChannelView {
+    pub name: String,
+    /// SI unit.
+    pub unit: &'static str,
+    /// Add to the values for absolute heights (e.g. the rest height of a release) [m].
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub offset_m: Option<f64>,
+}
+
+/// The job that computes a run.
+#[derive(Debug, Serialize, utoipa::ToSchema)]
+pub struct JobRef {
+    pub id: String,
+    pub status: String,
+    pub progress: f64,
+}
+
+/// A run as returned by `GET /api/v1/runs/{id}`.
+#[derive(Debug, Serialize, utoipa::ToSchema)]
+pub struct RunView {
+    /// Opaque identifier.
+    pub id: String,
+    /// `simulation` or `experiment`.
+    pub kind: String,
+    pub name: String,
+    /// `queued`, `running`, `succeeded`, `failed` or `cancelled`.
+    pub status: String,
+    pub error: Option<String>,
+    /// RFC 3339 UTC.
+    pub created_at: String,
+    pub finished_at: Option<String>,
+    #[schema(value_type = Option<Object>)]
+    pub params: Option<Value>,
+    #[schema(value_type = Option<Object>)]
+    pub excitation: Option<Value>,
+    #[schema(value_type = Option<Object>)]
+    pub initial: Option<Value>,
+    pub duration_s: Option<f64>,
+    pub sample_rate_hz: Option<f64>,
+    pub n_samples: Option<i64>,
+    pub channels: Vec<ChannelView>,
+    pub tags: BTreeMap<String, String>,
+    pub notes: Option<String>,
+    /// Computed results; for a simulation at least `modal`.
+    #[schema(value_type = Option<Object>)]
+    pub analysis: Option<Value>,
+    pub job: Option<JobRef>,
+    /// Related resources.
+    pub links: BTreeMap<&'static str, String>,
+}
+
+fn parse_doc(text: Option<&str>, what: &str) -> Result<Option<Value>, StoreError> {
+    text.map(|t| serde_json::from_str(t).map_err(|e| StoreError::Corrupt(format!("{what}: {e}"))))
+        .transpose()
+}
+
+/// Channels a run offers.
+fn channels_of(run: &RunRow) -> Vec<ChannelView> {
+    if run.kind != "simulation" {
+        return Vec::new();
+    }
+    Channel::ALL
+        .iter()
+        .map(|c| ChannelView {
+            name: c.name().to_string(),
+            unit: c.unit(),
+            offset_m: if matches!(c, Channel::ZS | Channel::ZU) {
+                run.offset_m
+            } else {
+                None
+            },
+        })
+        .collect()
+}
+
+impl RunView {
+    /// Builds the view of a stored run.
+    ///
+    /// # Errors
+    /// [`StoreError::Corrupt`] when a stored document is not JSON.
+    pub fn from_row(run: RunRow) -> Result<Self, StoreError> {
+        let base = format!("/api/v1/runs/{}", run.id);
+        let mut links = BTreeMap::from([("self", base.clone())]);
+        links.insert("samples", format!("{base}/samples"));
+        let job = run.job_id.clone().map(|id| {
+            links.insert("job", format!("/api/v1/jobs/{id}"));
+            JobRef {
+                id,
+                status: run.job_status.clone().unwrap_or_default(),
+                progress: run.job_progress.unwrap_or(0.0),
+            }
+        });
+        Ok(Self {
+            channels: channels_of(&run),
+            params: parse_doc(run.params.as_deref(), "params")?,
+            excitation: parse_doc(run.excitation.as_deref(), "excitation")?,
+            initial: parse_doc(run.initial.as_deref(), "initial")?,
+            analysis: parse_doc(run.analysis.as_deref(), "analysis")?,
+            id: run.id,
+            kind: run.kind,
+            name: run.name,
+            status: run.status,
+            error: run.error,
+            created_at: run.created_at,
+            finished_at: run.finished_at,
+            duration_s: run.duration_s,
+            sample_rate_hz: run.sample_rate_hz,
+            n_samples: run.n_samples,
+            tags: run.tags,
+            notes: run.notes,
+            job,
+            links,
+        })
+    }
+}
+
+/// A job as returned by `GET /api/v1/jobs/{id}`.
+#[derive(Debug, Serialize, utoipa::ToSchema)]
+pub struct JobView {
+    pub id: String,
+    pub run_id: String,
+    pub status: String,
+    /// Fraction done, 0–1.
+    pub progress: f64,
+    pub attempts: i64,
+    pub cancel_requested: bool,
+    pub error: Option<String>,
+    pub created_at: String,
+    pub started_at: Option<String>,
+    pub finished_at: Option<String>,
+    pub links: BTreeMap<&'static str, String>,
+}
+
+impl From<JobRow> for JobView {
+    fn from(j: JobRow) -> Self {
+        let links = BTreeMap::from([
+            ("self", format!("/api/v1/jobs/{}", j.id)),
+            ("run", format!("/api/v1/runs/{}", j.run_id)),
+        ]);
+        Self {
+            id: j.id,
+            run_id: j.run_id,
+            status: j.status,
+            progress: j.progress,
+            attempts: j.attempts,
+            cancel_requested: j.cancel_requested,
+            error: j.error,
+            created_at: j.created_at,
+            started_at: j.started_at,
+            finished_at: j.finished_at,
+            links,
+        }
+    }
+}

@@ -1,0 +1,163 @@
+//! Building and running the server: the same code in production, tests and benchmarks.
+//!
+//! `App::build` opens and migrates the database, re-queues jobs a dead process left
+//! running, starts the workers and binds the listener (port 0 picks a free port).
+//! `App::run` serves until the shutdown future resolves, drains in-flight requests, then
+//! stops the workers.
+
+use crate::api::{ApiConfig, AppState, router};
+use crate::sim::{PoolConfig, SimPool, Workers};
+use crate::store::Store;
+use std::net::SocketAddr;
+use std::sync::Arc;
+use std::time::Duration;
+use tokio::net::TcpListener;
+
+/// Everything `serve` needs.
+#[derive(Debug, Clone)]
+pub struct ServeConfig {
+    /// Address to bind, e.g. `127.0.0.1:8080` (port 0 allowed).
+    pub bind: String,
+    /// SQLite file path or `sqlite://` URL.
+    pub database: String,
+    pub workers: usize,
+    pub queue_capacity: usize,
+    pub max_samples: usize,
+    pub max_body_bytes: usize,
+    /// Attempts before a job that keeps dying with the process is failed.
+    pub max_attempts: i64,
+    /// How long running jobs may take to finish at shutdown.
+    pub drain: Duration,
+}
+
+impl ServeConfig {
+    /// Defaults for a database path, bound to a free loopback port.
+    #[must_use]
+    pub fn for_database(database: &str) -> Self {
+        Self {
+            bind: "127.0.0.1:0".into(),
+            database: database.into(),
+            workers: std::thread::available_parallelism().map_or(2, usize::from),
+            queue_capacity: 10_000,
+            max_samples: crate::model::spec::DEFAULT_MAX_SAMPLES,
+            max_body_bytes: 32 << 20,
+            max_attempts: 3,
+            drain: Duration::from_secs(30),
+        }
+    }
+}
+
+/// A built server, bound and ready to run.
+pub struct App {
+    pub addr: SocketAddr,
+    listener: TcpListener,
+    state: AppState,
+    workers: Workers,
+    drain: Duration,
+}
+
+/// Why the server could not start.
+#[derive(Debug, thiserror::Error)]
+pub enum StartError {
+    #[error("database: {0}")]
+    Store(#[from] crate::store::StoreError),
+    #[error("cannot bind {bind}: {source}")]
+    Bind {
+        bind: String,
+        source: std::io::Error,
+    },
+}
+
+impl App {
+    /// Opens the store, recovers jobs, starts the workers and binds.
+    ///
+    /// # Errors
+    /// When the database cannot be opened or migrated, or the address cannot be bound.
+    pub async fn build(config: &ServeConfig) -> Result<Self, StartError> {
+        let store = Store::open(&config.database).await?;
+        let (requeued, failed) = store.requeue_unfinished_jobs(config.max_attempts).await?;
+        if requeued + failed > 0 {
+            tracing::info!(
+                requeued,
+                failed,
+                "recovered jobs left running by a previous process"
+            );
+        }
+        let listener =
+            TcpListener::bind(&config.bind)
+                .await
+                .map_err(|source| StartError::Bind {
+                    bind: config.bind.clone(),
+                    source,
+                })?;
+        let addr = listener.local_addr().map_err(|source| StartError::Bind {
+            bind: config.bind.clone(),
+            source,
+        })?;
+        let (pool, workers) = SimPool::start(
+            store.clone(),
+            PoolConfig {
+                workers: config.workers,
+                queue_capacity: config.queue_capacity,
+                max_attempts: config.max_attempts,
+            },
+        );
+        let state = AppState {
+            store,
+            pool,
+            config: Arc::new(ApiConfig {
+                max_samples: config.max_samples,
+                max_body_bytes: config.max_body_bytes,
+                workers: config.workers,
+            }),
+        };
+        Ok(Self {
+            addr,
+            listener,
+            state,
+            workers,
+            drain: config.drain,
+        })
+    }
+
+    /// Serves until `shutdown` resolves, then drains requests and stops the workers.
+    ///
+    /// # Errors
+    /// When the server fails while serving.
+    pub async fn run(
+        self,
+        shutdown: impl std::future::Future<Output = ()> + Send + 'static,
+    ) -> std::io::Result<()> {
+        let store = self.state.store.clone();
+        let app = router(self.state);
+        let served = axum::serve(self.listener, app)
+            .with_graceful_shutdown(shutdown)
+            .await;
+        self.workers.stop(self.drain).await;
+        store.close().await;
+        served
+    }
+}
+
+/// Resolves on Ctrl-C or SIGTERM.
+pub async fn shutdown_signal() {
+    let ctrl_c = async {
+        let _ = tokio::signal::ctrl_c().await;
+    };
+    #[cfg(unix)]
+    let term = async {
+        match tokio::signal::unix::signal(tokio::signal::unix::SignalKind::terminate()) {
+            Ok(mut s) => {
+                s.recv().await;
+            }
+            Err(_) => std::future::pending::<()>().await,
+        }
+    };
+    #[cfg(not(unix))]
+    let term = std::future::pending::<()>();
+    tokio::select! {
+        () = ctrl_c => {}
+        () = term => {}
+    }
+    tracing::info!("shutting down: draining requests and jobs");
+}

@@ -1,0 +1,117 @@
+//! The engine benchmarks behind `quartercar bench` (and `benches/engine.rs`).
+//!
+//! Each case is timed several times and the median kept; figures are samples per second
+//! (for a sweep, samples of all runs together). Nothing here asserts a speed: benchmarks
+//! measure, tests check correctness.
+
+use crate::model::batch::simulate_batch;
+use crate::model::excitation::{Excitation, Harmonic};
+use crate::model::linear::simulate_all;
+use crate::model::params::Params;
+use crate::model::spec::{SimSpec, sample_count};
+use serde::Serialize;
+use std::time::{Duration, Instant};
+
+/// One benchmark result.
+#[derive(Debug, Clone, Serialize)]
+pub struct CaseResult {
+    pub name: String,
+    /// Samples produced per repetition.
+    pub samples: u64,
+    /// Median wall time of one repetition [s].
+    pub seconds: f64,
+    pub samples_per_s: f64,
+}
+
+/// The harmonic run of the single-run cases: Table 1, 0.01 m at 2.9 Hz, 10 s.
+#[must_use]
+pub fn harmonic_spec(sample_rate_hz: f64) -> SimSpec {
+    SimSpec {
+        params: Params::TABLE1,
+        excitation: Excitation::Harmonic(Harmonic {
+            amplitude_m: 0.01,
+            frequency_hz: 2.9,
+            phase_deg: 0.0,
+        }),
+        initial: [0.0; 4],
+        duration_s: 10.0,
+        sample_rate_hz,
+        n_samples: sample_count(10.0, sample_rate_hz).unwrap_or(2),
+    }
+}
+
+/// The 1 000 parameter sets of the sweep case: 40 values of k_s in 100–1000 N/m times 25
+/// values of c_s in 2–40 N·s/m, the rest as Table 1.
+#[must_use]
+pub fn sweep_params() -> Vec<Params> {
+    let mut out = Vec::with_capacity(1000);
+    for i in 0..40 {
+        for j in 0..25 {
+            out.push(Params {
+                k_s: 100.0 + 900.0 * f64::from(i) / 39.0,
+                c_s: 2.0 + 38.0 * f64::from(j) / 24.0,
+                ..Params::TABLE1
+            });
+        }
+    }
+    out
+}
+
+/// Times `f` until at least `budget` has passed (at least 5, at most 200 repetitions) and
+/// returns the median.
+pub fn median_time(budget: Duration, mut f: impl FnMut()) -> Duration {
+    f(); // warm-up
+    let mut times = Vec::new();
+    let start = Instant::now();
+    while times.len() < 5 || (start.elapsed() < budget && times.len() < 200) {
+        let t = Instant::now();
+        f();
+        times.push(t.elapsed());
+    }
+    times.sort();
+    times[times.len() / 2]
+}
+
+fn result(name: &str, samples: u64, time: Duration) -> CaseResult {
+    let seconds = time.as_secs_f64();
+    CaseResult {
+        name: name.to_string(),
+        samples,
+        seconds,
+        samples_per_s: samples as f64 / seconds,
+    }
+}
+
+/// Runs every engine case with `threads` threads for the sweep.
+#[must_use]
+pub fn run_engine_cases(threads: usize, budget: Duration) -> Vec<CaseResult> {
+    let mut out = Vec::new();
+    for (name, rate) in [
+        ("linear_single_10k", 1000.0),
+        ("linear_single_1m", 100_000.0),
+    ] {
+        let spec = harmonic_spec(rate);
+        let time = median_time(budget, || {
+            std::hint::black_box(simulate_all(std::hint::black_box(&spec)));
+        });
+        out.push(result(name, spec.n_samples as u64, time));
+    }
+    let spec = harmonic_spec(1000.0);
+    let params = sweep_params();
+    let z_r = spec.excitation.sample(&spec.grid());
+    let time = median_time(budget, || {
+        std::hint::black_box(simulate_batch(
+            &params,
+            spec.step_s(),
+            [0.0; 4],
+            &z_r,
+            threads,
+        ));
+    });
+    out.push(result(
+        "linear_sweep_1000",
+        (params.len() * spec.n_samples) as u64,
+        time,
+    ));
+    out
+}

@@ -1,0 +1,91 @@
+//! Text renderings of sample columns (pure): columnar JSON and CSV.
+//!
+//! Columnar JSON is `{"t": [...], "z_s": [...]}`, the data shape of uPlot. CSV has a header
+//! row of channel names and one row per sample. Numbers are written in the shortest form
+//! that reads back to the same f64; a non-finite value (never stored, but a derived value
+//! could overflow) is written as `null` in JSON and left empty in CSV.
+
+use std::fmt::Write as _;
+
+/// A named column of values.
+pub type Column<'a> = (&'a str, &'a [f64]);
+
+fn push_number(out: &mut String, buf: &mut ryu::Buffer, v: f64, missing: &str) {
+    if v.is_finite() {
+        out.push_str(buf.format_finite(v));
+    } else {
+        out.push_str(missing);
+    }
+}
+
+/// Columnar JSON of the columns, in the given order.
+#[must_use]
+pub fn columns_json(columns: &[Column<'_>]) -> String {
+    let n: usize = columns.iter().map(|(_, v)| v.len()).sum();
+    let mut out = String::with_capacity(16 + n * 22);
+    out.push('{');
+    let mut buf = ryu::Buffer::new();
+    for (i, (name, values)) in columns.iter().enumerate() {
+        if i > 0 {
+            out.push(',');
+        }
+        let _ = write!(out, "{}:[", serde_json::Value::from(*name));
+        for (k, v) in values.iter().enumerate() {
+            if k > 0 {
+                out.push(',');
+            }
+            push_number(&mut out, &mut buf, *v, "null");
+        }
+        out.push(']');
+    }
+    out.push('}');
+    out
+}
+
+/// CSV of the columns (all of the first column's length; shorter ones leave cells empty).
+#[must_use]
+pub fn columns_csv(columns: &[Column<'_>]) -> String {
+    let n = columns.first().map_or(0, |(_, v)| v.len());
+    let mut out = String::with_capacity(64 + n * columns.len() * 22);
+    let header: Vec<&str> = columns.iter().map(|(name, _)| *name).collect();
+    out.push_str(&header.join(","));
+    out.push('\n');
+    let mut buf = ryu::Buffer::new();
+    for k in 0..n {
+        for (i, (_, values)) in columns.iter().enumerate() {
+            if i > 0 {
+                out.push(',');
+            }
+            if let Some(v) = values.get(k) {
+                push_number(&mut out, &mut buf, *v, "");
+            }
+        }
+        out.push('\n');
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn json_is_columnar_and_reads_back_exactly() {
+        let t = [0.0, 0.001];
+        let z = [1.0 / 3.0, f64::NAN];
+        let text = columns_json(&[("t", &t), ("z_s", &z)]);
+        let v: serde_json::Value = serde_json::from_str(&text).unwrap();
+        assert_eq!(v["z_s"][0].as_f64(), Some(1.0 / 3.0));
+        assert!(v["z_s"][1].is_null());
+    }
+
+    #[test]
+    fn csv_has_a_header_and_a_row_per_sample() {
+        let t = [0.0, 0.5];
+        let z = [1.5, -2.0];
+        assert_eq!(
+            columns_csv(&[("t", &t), ("z_s", &z)]),
+            "t,z_s\n0.0,1.5\n0.5,-2.0\n"
+        );
+    }
+}

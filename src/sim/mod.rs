@@ -1,0 +1,182 @@
+//! The worker pool: durable jobs in SQLite, a fixed number of workers, CPU work on
+//! blocking threads, waiters for `?wait=`, cancellation and graceful stop.
+//!
+//! The database row is the truth: `submit` commits the job before it returns, a worker
+//! claims it with an atomic update, and a job a dead process left `running` is queued
+//! again on the next start. The in-process `Notify` and waiter map only make things
+//! faster; nothing depends on them for correctness.
+
+pub mod worker;
+
+use crate::model::spec::Simulation;
+use crate::store::runs::{NewSimulation, Queued};
+use crate::store::{Store, StoreError};
+use std::collections::HashMap;
+use std::sync::{Arc, Mutex};
+use std::time::Duration;
+use tokio::sync::{Notify, oneshot, watch};
+use tokio::task::JoinHandle;
+
+/// Worker-pool settings.
+#[derive(Debug, Clone, Copy)]
+pub struct PoolConfig {
+    /// Number of workers (0 accepts jobs without running them).
+    pub workers: usize,
+    /// Most queued jobs; the next submission answers `queue_full`.
+    pub queue_capacity: usize,
+    /// Attempts before a job that keeps dying is failed.
+    pub max_attempts: i64,
+}
+
+pub(crate) struct Inner {
+    pub(crate) store: Store,
+    pub(crate) wake: Notify,
+    waiters: Mutex<HashMap<String, Vec<oneshot::Sender<()>>>>,
+    pub(crate) config: PoolConfig,
+}
+
+impl Inner {
+    /// Wakes everyone waiting for `run_id`.
+    pub(crate) fn finished(&self, run_id: &str) {
+        let senders = self
+            .waiters
+            .lock()
+            .map(|mut w| w.remove(run_id))
+            .unwrap_or_default();
+        for tx in senders.into_iter().flatten() {
+            let _ = tx.send(());
+        }
+    }
+}
+
+/// Handle to the pool, cheap to clone.
+#[derive(Clone)]
+pub struct SimPool {
+    inner: Arc<Inner>,
+}
+
+/// The running workers, to be stopped at shutdown.
+pub struct Workers {
+    stop: watch::Sender<bool>,
+    handles: Vec<JoinHandle<()>>,
+}
+
+impl Workers {
+    /// Stops claiming new jobs and waits up to `deadline` for running ones to finish.
+    /// Jobs still running after it stay `running` in the database and are queued again
+    /// on the next start.
+    pub async fn stop(self, deadline: Duration) {
+        let _ = self.stop.send(true);
+        let all = futures_join_all(self.handles);
+        if tokio::time::timeout(deadline, all).await.is_err() {
+            tracing::warn!("workers still busy after the shutdown deadline; their jobs will rerun");
+        }
+    }
+}
+
+async fn futures_join_all(handles: Vec<JoinHandle<()>>) {
+    for h in handles {
+        let _ = h.await;
+    }
+}
+
+impl SimPool {
+    /// Starts `config.workers` workers on `store`.
+    #[must_use]
+    pub fn start(store: Store, config: PoolConfig) -> (Self, Workers) {
+        let inner = Arc::new(Inner {
+            store,
+            wake: Notify::new(),
+            waiters: Mutex::new(HashMap::new()),
+            config,
+        });
+        let (stop, stop_rx) = watch::channel(false);
+        let handles = (0..config.workers)
+            .map(|n| tokio::spawn(worker::work(inner.clone(), stop_rx.clone(), n)))
+            .collect();
+        (Self { inner }, Workers { stop, handles })
+    }
+
+    #[must_use]
+    pub fn store(&self) -> &Store {
+        &self.inner.store
+    }
+
+    /// Commits a validated simulation as a queued job and wakes a worker.
+    ///
+    /// # Errors
+    /// [`StoreError::QueueFull`] when the queue is at capacity; database errors.
+    pub async fn submit(&self, sim: &Simulation) -> Result<Queued, StoreError> {
+        let new = new_simulation(sim)?;
+        let queued = self
+            .inner
+            .store
+            .insert_simulation(&new, self.inner.config.queue_capacity)
+            .await?;
+        self.inner.wake.notify_one();
+        Ok(queued)
+    }
+
+    /// Waits until the run has finished (any final status) or `timeout` passes. Returns
+    /// whether it finished.
+    ///
+    /// # Errors
+    /// Database errors; [`StoreError::NotFound`] if the run disappears.
+    pub async fn wait_for(&self, run_id: &str, timeout: Duration) -> Result<bool, StoreError> {
+        let (tx, rx) = oneshot::channel();
+        if let Ok(mut w) = self.inner.waiters.lock() {
+            w.entry(run_id.to_string()).or_default().push(tx);
+        }
+        // Checked after registering, so a completion in between is not missed.
+        let run = self.inner.store.get_run(run_id).await?;
+        if is_final(&run.status) {
+            return Ok(true);
+        }
+        match tokio::time::timeout(timeout, rx).await {
+            Ok(_) => Ok(true),
+            Err(_) => {
+                let run = self.inner.store.get_run(run_id).await?;
+                Ok(is_final(&run.status))
+            }
+        }
+    }
+}
+
+/// Whether a status is final.
+#[must_use]
+pub fn is_final(status: &str) -> bool {
+    matches!(status, "succeeded" | "failed" | "cancelled")
+}
+
+fn to_json<T: serde::Serialize>(value: &T) -> Result<String, StoreError> {
+    serde_json::to_string(value).map_err(|e| StoreError::Corrupt(e.to_string()))
+}
+
+fn new_simulation(sim: &Simulation) -> Result<NewSimulation, StoreError> {
+    let spec = &sim.spec;
+    let params = crate::model::params::ParamsInput::from(spec.params);
+    let request = crate::model::spec::SimulationRequest {
+        name: Some(sim.meta.name.clone()),
+        params,
+        excitation: serde_json::to_value(&spec.excitation)
+            .map_err(|e| StoreError::Corrupt(e.to_string()))?,
+        initial: sim.initial_input,
+        duration_s: spec.duration_s,
+        sample_rate_hz: spec.sample_rate_hz,
+        tags: sim.meta.tags.clone(),
+        notes: sim.meta.notes.clone(),
+    };
+    Ok(NewSimulation {
+        name: sim.meta.name.clone(),
+        tags: sim.meta.tags.clone(),
+        notes: sim.meta.notes.clone(),
+        params_json: to_json(&params)?,
+        excitation_json: to_json(&spec.excitation)?,
+        initial_json: sim.initial_input.as_ref().map(to_json).transpose()?,
+        duration_s: spec.duration_s,
+        sample_rate_hz: spec.sample_rate_hz,
+        n_samples: spec.n_samples as i64,
+        offset_m: spec.excitation.offset_m(),
+        spec_json: to_json(&request)?,
+    })
+}

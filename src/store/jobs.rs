@@ -1,0 +1,272 @@
+//! The durable job queue: claim, progress, completion, failure, cancellation, recovery.
+//!
+//! A run's `status` mirrors its job's and both change in the same transaction. Completion
+//! writes the samples, the analysis and `succeeded` together, and only while the job is
+//! still `running` in this attempt, so a result is stored exactly once.
+
+use super::{NOW, Store, StoreError, blob};
+
+/// A job as clients see it.
+#[derive(Debug, Clone, sqlx::FromRow)]
+pub struct JobRow {
+    pub seq: i64,
+    pub id: String,
+    pub run_id: String,
+    pub status: String,
+    pub progress: f64,
+    pub attempts: i64,
+    pub cancel_requested: bool,
+    pub error: Option<String>,
+    pub created_at: String,
+    pub started_at: Option<String>,
+    pub finished_at: Option<String>,
+}
+
+/// A job a worker has claimed.
+#[derive(Debug, Clone, sqlx::FromRow)]
+pub struct ClaimedJob {
+    pub seq: i64,
+    pub id: String,
+    pub run_seq: i64,
+    pub attempts: i64,
+    pub spec: String,
+}
+
+/// What a cancel request did.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum CancelOutcome {
+    /// A queued job was cancelled at once.
+    Cancelled,
+    /// A running job was asked to stop; it stops at its next progress check.
+    Requested,
+    /// The job had already finished; nothing changed.
+    AlreadyFinished,
+}
+
+const JOB_COLUMNS: &str = "j.seq, j.id, r.id as run_id, j.status, j.progress, j.attempts, \
+    j.cancel_requested, j.error, j.created_at, j.started_at, j.finished_at";
+
+impl Store {
+    /// Claims the oldest queued job, marking it and its run `running`.
+    ///
+    /// # Errors
+    /// Database errors.
+    pub async fn claim_next_job(&self) -> Result<Option<ClaimedJob>, StoreError> {
+        let mut tx = self.write.begin().await?;
+        let job: Option<ClaimedJob> = sqlx::query_as(&format!(
+            "update jobs set status = 'running', attempts = attempts + 1, started_at = {NOW}, \
+             progress = 0 \
+             where seq = (select seq from jobs where status = 'queued' order by seq limit 1) \
+             returning seq, id, run_seq, attempts, spec"
+        ))
+        .fetch_optional(&mut *tx)
+        .await?;
+        if let Some(job) = &job {
+            sqlx::query("update runs set status = 'running' where seq = ?")
+                .bind(job.run_seq)
+                .execute(&mut *tx)
+                .await?;
+        }
+        tx.commit().await?;
+        Ok(job)
+    }
+
+    /// Records progress (0–1) of a running job; returns whether a cancel was requested.
+    ///
+    /// # Errors
+    /// Database errors.
+    pub async fn set_progress(&self, job_seq: i64, progress: f64) -> Result<bool, StoreError> {
+        let cancel: Option<bool> = sqlx::query_scalar(
+            "update jobs set progress = ? where seq = ? and status = 'running' \
+             returning cancel_requested",
+        )
+        .bind(progress.clamp(0.0, 1.0))
+        .bind(job_seq)
+        .fetch_optional(&self.write)
+        .await?;
+        // A job that is gone (its run deleted) or no longer running should stop too.
+        Ok(cancel.unwrap_or(true))
+    }
+
+    /// Stores the results of a running job and marks it `succeeded`. Returns `false` (and
+    /// stores nothing) when the job is no longer running: cancelled, deleted or requeued.
+    ///
+    /// # Errors
+    /// Database errors.
+    pub async fn complete_job(
+        &self,
+        job: &ClaimedJob,
+        channels: &[(&str, &[f64])],
+        analysis_json: &str,
+        n_samples: i64,
+    ) -> Result<bool, StoreError> {
+        let mut tx = self.write.begin().await?;
+        let done = sqlx::query(&format!(
+            "update jobs set status = 'succeeded', progress = 1, finished_at = {NOW} \
+             where seq = ? and status = 'running' and attempts = ?"
+        ))
+        .bind(job.seq)
+        .bind(job.attempts)
+        .execute(&mut *tx)
+        .await?;
+        if done.rows_affected() == 0 {
+            return Ok(false);
+        }
+        for (name, values) in channels {
+            sqlx::query("insert into run_channels (run_seq, name, data) values (?, ?, ?)")
+                .bind(job.run_seq)
+                .bind(*name)
+                .bind(blob::encode(values))
+                .execute(&mut *tx)
+                .await?;
+        }
+        sqlx::query(&format!(
+            "update runs set status = 'succeeded', finished_at = {NOW}, analysis = ?, \
+             n_samples = ? where seq = ?"
+        ))
+        .bind(analysis_json)
+        .bind(n_samples)
+        .bind(job.run_seq)
+        .execute(&mut *tx)
+        .await?;
+        tx.commit().await?;
+        Ok(true)
+    }
+
+    /// Ends a running job with `status` (`failed` or `cancelled`) and a reason.
+    ///
+    /// # Errors
+    /// Database errors.
+    pub async fn finish_job_unsuccessfully(
+        &self,
+        job: &ClaimedJob,
+        status: &str,
+        reason: &str,
+    ) -> Result<(), StoreError> {
+        let mut tx = self.write.begin().await?;
+        let done = sqlx::query(&format!(
+            "update jobs set status = ?, error = ?, finished_at = {NOW} \
+             where seq = ? and status = 'running'"
+        ))
+        .bind(status)
+        .bind(reason)
+        .bind(job.seq)
+        .execute(&mut *tx)
+        .await?;
+        if done.rows_affected() > 0 {
+            sqlx::query(&format!(
+                "update runs set status = ?, error = ?, finished_at = {NOW} where seq = ?"
+            ))
+            .bind(status)
+            .bind(reason)
+            .bind(job.run_seq)
+            .execute(&mut *tx)
+            .await?;
+        }
+        tx.commit().await?;
+        Ok(())
+    }
+
+    /// Cancels a job: at once when queued, at its next progress check when running.
+    ///
+    /// # Errors
+    /// [`StoreError::NotFound`] for an unknown job.
+    pub async fn cancel_job(&self, job_id: &str) -> Result<CancelOutcome, StoreError> {
+        let mut tx = self.write.begin().await?;
+        let (seq, run_seq, status): (i64, i64, String) =
+            sqlx::query_as("select seq, run_seq, status from jobs where id = ?")
+                .bind(job_id)
+                .fetch_one(&mut *tx)
+                .await?;
+        let outcome = match status.as_str() {
+            "queued" => {
+                sqlx::query(&format!(
+                    "update jobs set status = 'cancelled', error = 'cancelled by request', \
+                     finished_at = {NOW} where seq = ?"
+                ))
+                .bind(seq)
+                .execute(&mut *tx)
+                .await?;
+                sqlx::query(&format!(
+                    "update runs set status = 'cancelled', error = 'cancelled by request', \
+                     finished_at = {NOW} where seq = ?"
+                ))
+                .bind(run_seq)
+                .execute(&mut *tx)
+                .await?;
+                CancelOutcome::Cancelled
+            }
+            "running" => {
+                sqlx::query("update jobs set cancel_requested = 1 where seq = ?")
+                    .bind(seq)
+                    .execute(&mut *tx)
+                    .await?;
+                CancelOutcome::Requested
+            }
+            _ => CancelOutcome::AlreadyFinished,
+        };
+        tx.commit().await?;
+        Ok(outcome)
+    }
+
+    /// On start: jobs left `running` by a dead process go back to `queued`, unless they
+    /// have used `max_attempts`, in which case they fail. Returns (requeued, failed).
+    ///
+    /// # Errors
+    /// Database errors.
+    pub async fn requeue_unfinished_jobs(
+        &self,
+        max_attempts: i64,
+    ) -> Result<(u64, u64), StoreError> {
+        let mut tx = self.write.begin().await?;
+        let reason = format!("gave up after {max_attempts} attempts that did not finish");
+        let failed = sqlx::query(&format!(
+            "update jobs set status = 'failed', error = ?, finished_at = {NOW} \
+             where status = 'running' and attempts >= ?"
+        ))
+        .bind(&reason)
+        .bind(max_attempts)
+        .execute(&mut *tx)
+        .await?
+        .rows_affected();
+        let requeued =
+            sqlx::query("update jobs set status = 'queued', progress = 0 where status = 'running'")
+                .execute(&mut *tx)
+                .await?
+                .rows_affected();
+        sqlx::query(
+            "update runs set status = (select j.status from jobs j where j.run_seq = runs.seq), \
+             error = (select j.error from jobs j where j.run_seq = runs.seq) \
+             where status = 'running'",
+        )
+        .execute(&mut *tx)
+        .await?;
+        tx.commit().await?;
+        Ok((requeued, failed))
+    }
+
+    /// One job by its public id.
+    ///
+    /// # Errors
+    /// [`StoreError::NotFound`] when there is none.
+    pub async fn get_job(&self, id: &str) -> Result<JobRow, StoreError> {
+        Ok(sqlx::query_as(&format!(
+            "select {JOB_COLUMNS} from jobs j join runs r on r.seq = j.run_seq where j.id = ?"
+        ))
+        .bind(id)
+        .fetch_one(&self.read)
+        .await?)
+    }
+
+    /// Number of queued jobs.
+    ///
+    /// # Errors
+    /// Database errors.
+    pub async fn queued_jobs(&self) -> Result<i64, StoreError> {
+        Ok(
+            sqlx::query_scalar("select count(*) from jobs where status = 'queued'")
+                .fetch_one(&self.read)
+                .await?,
+        )
+    }
+}

@@ -1,0 +1,145 @@
+//! SQLite storage through sqlx: connection set-up, migrations, and the queries of runs,
+//! samples and jobs. Handlers and workers call these functions; no SQL lives elsewhere.
+//!
+//! Writes go through a pool of exactly one connection, so write transactions never race
+//! each other for the lock ("database is locked" cannot happen inside one process), and
+//! reads use a separate pool that WAL mode lets run beside the writer.
+
+pub mod blob;
+pub mod jobs;
+pub mod runs;
+
+use sqlx::sqlite::{
+    SqliteConnectOptions, SqliteJournalMode, SqlitePool, SqlitePoolOptions, SqliteSynchronous,
+};
+use std::path::PathBuf;
+use std::str::FromStr;
+use std::time::Duration;
+
+/// The migrations in `migrations/`, embedded at compile time.
+pub static MIGRATOR: sqlx::migrate::Migrator = sqlx::migrate!();
+
+/// How long a connection waits for a lock held by another process before giving up.
+pub const BUSY_TIMEOUT: Duration = Duration::from_secs(10);
+
+/// Storage failures, split by what the caller can do about them.
+#[derive(Debug, thiserror::Error)]
+pub enum StoreError {
+    #[error("not found")]
+    NotFound,
+    /// The job queue is at capacity.
+    #[error("the job queue is full ({capacity} jobs waiting)")]
+    QueueFull { capacity: usize },
+    /// The database stayed locked beyond the busy timeout.
+    #[error("the database is busy")]
+    Busy,
+    /// A stored document could not be read back.
+    #[error("corrupt stored data: {0}")]
+    Corrupt(String),
+    #[error(transparent)]
+    Sqlx(sqlx::Error),
+    #[error(transparent)]
+    Migrate(#[from] sqlx::migrate::MigrateError),
+    #[error("cannot create the database folder {path}: {source}")]
+    Folder {
+        path: PathBuf,
+        source: std::io::Error,
+    },
+}
+
+impl From<sqlx::Error> for StoreError {
+    fn from(e: sqlx::Error) -> Self {
+        match &e {
+            sqlx::Error::RowNotFound => Self::NotFound,
+            sqlx::Error::Database(db)
+                if db
+                    .code()
+                    .is_some_and(|c| c == "5" || c == "6" || c == "517") =>
+            {
+                Self::Busy
+            }
+            _ => Self::Sqlx(e),
+        }
+    }
+}
+
+/// The class's shared database.
+#[derive(Debug, Clone)]
+pub struct Store {
+    write: SqlitePool,
+    read: SqlitePool,
+}
+
+/// Connection options from a file path or a `sqlite://` URL, with every pragma explicit.
+///
+/// # Errors
+/// When the URL cannot be parsed.
+pub fn connect_options(database: &str) -> Result<SqliteConnectOptions, StoreError> {
+    let options = if database.starts_with("sqlite:") {
+        SqliteConnectOptions::from_str(database)?
+    } else {
+        SqliteConnectOptions::new().filename(database)
+    };
+    Ok(options
+        .create_if_missing(true)
+        .journal_mode(SqliteJournalMode::Wal)
+        // NORMAL in WAL mode survives a process crash; only power loss may lose the
+        // last commits.
+        .synchronous(SqliteSynchronous::Normal)
+        .busy_timeout(BUSY_TIMEOUT)
+        .foreign_keys(true))
+}
+
+impl Store {
+    /// Opens (creating the file and its folder) and migrates the database.
+    ///
+    /// # Errors
+    /// When the folder or file cannot be created, or a migration fails.
+    pub async fn open(database: &str) -> Result<Self, StoreError> {
+        let options = connect_options(database)?;
+        let file = options.get_filename().to_path_buf();
+        if let Some(parent) = file.parent()
+            && !parent.as_os_str().is_empty()
+            && file.as_os_str() != ":memory:"
+        {
+            std::fs::create_dir_all(parent).map_err(|source| StoreError::Folder {
+                path: parent.to_path_buf(),
+                source,
+            })?;
+        }
+        let write = SqlitePoolOptions::new()
+            .max_connections(1)
+            .connect_with(options.clone())
+            .await?;
+        MIGRATOR.run(&write).await?;
+        let read = SqlitePoolOptions::new()
+            .max_connections(8)
+            .connect_with(options.read_only(true))
+            .await?;
+        Ok(Self { write, read })
+    }
+
+    /// Closes both pools, waiting for connections to return.
+    pub async fn close(&self) {
+        self.write.close().await;
+        self.read.close().await;
+    }
+
+    /// Checks that the database answers a trivial query.
+    ///
+    /// # Errors
+    /// When it does not.
+    pub async fn ping(&self) -> Result<(), StoreError> {
+        sqlx::query("select 1").execute(&self.read).await?;
+        Ok(())
+    }
+}
+
+/// A new opaque identifier (128 random bits, hex).
+#[must_use]
+pub fn new_id() -> String {
+    uuid::Uuid::new_v4().simple().to_string()
+}
+
+/// The current time as RFC 3339 UTC with milliseconds, as SQLite writes it.
+pub const NOW: &str = "strftime('%Y-%m-%dT%H:%M:%fZ', 'now')";

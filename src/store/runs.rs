@@ -1,0 +1,294 @@
+//! Queries on runs, their tags and their sample channels.
+
+use super::{NOW, Store, StoreError, blob, new_id};
+use sqlx::{QueryBuilder, Row, Sqlite};
+use std::collections::BTreeMap;
+
+/// A stored run, as read back (JSON documents still as text).
+#[derive(Debug, Clone, sqlx::FromRow)]
+pub struct RunRow {
+    pub seq: i64,
+    pub id: String,
+    pub kind: String,
+    pub name: String,
+    pub status: String,
+    pub error: Option<String>,
+    pub created_at: String,
+    pub finished_at: Option<String>,
+    pub params: Option<String>,
+    pub excitation: Option<String>,
+    pub initial: Option<String>,
+    pub duration_s: Option<f64>,
+    pub sample_rate_hz: Option<f64>,
+    pub n_samples: Option<i64>,
+    pub offset_m: Option<f64>,
+    pub notes: Option<String>,
+    pub analysis: Option<String>,
+    pub job_id: Option<String>,
+    pub job_status: Option<String>,
+    pub job_progress: Option<f64>,
+    #[sqlx(skip)]
+    pub tags: BTreeMap<String, String>,
+}
+
+/// A simulation to queue: the run's row and the job that will compute it.
+#[derive(Debug, Clone)]
+pub struct NewSimulation {
+    pub name: String,
+    pub tags: BTreeMap<String, String>,
+    pub notes: Option<String>,
+    pub params_json: String,
+    pub excitation_json: String,
+    pub initial_json: Option<String>,
+    pub duration_s: f64,
+    pub sample_rate_hz: f64,
+    pub n_samples: i64,
+    pub offset_m: Option<f64>,
+    /// The request the worker runs.
+    pub spec_json: String,
+}
+
+/// Identifiers of a newly queued run and its job.
+#[derive(Debug, Clone)]
+pub struct Queued {
+    pub run_seq: i64,
+    pub run_id: String,
+    pub job_id: String,
+}
+
+/// Filters of `GET /api/v1/runs`.
+#[derive(Debug, Clone, Default)]
+pub struct RunFilter {
+    pub kind: Option<String>,
+    /// Case-insensitive substring of the name.
+    pub name: Option<String>,
+    /// Every `(key, value)` must match.
+    pub tags: Vec<(String, String)>,
+    /// Only runs older than this `seq` (the cursor).
+    pub before_seq: Option<i64>,
+    pub limit: i64,
+}
+
+const RUN_COLUMNS: &str = "r.seq, r.id, r.kind, r.name, r.status, r.error, r.created_at, \
+    r.finished_at, r.params, r.excitation, r.initial, r.duration_s, r.sample_rate_hz, \
+    r.n_samples, r.offset_m, r.notes, r.analysis, j.id as job_id, j.status as job_status, \
+    j.progress as job_progress";
+
+impl Store {
+    /// Inserts a run and its queued job in one transaction, unless `capacity` jobs are
+    /// already waiting.
+    ///
+    /// # Errors
+    /// [`StoreError::QueueFull`] at capacity; database errors.
+    pub async fn insert_simulation(
+        &self,
+        new: &NewSimulation,
+        capacity: usize,
+    ) -> Result<Queued, StoreError> {
+        let mut tx = self.write.begin().await?;
+        let waiting: i64 = sqlx::query_scalar("select count(*) from jobs where status = 'queued'")
+            .fetch_one(&mut *tx)
+            .await?;
+        if waiting as usize >= capacity {
+            return Err(StoreError::QueueFull { capacity });
+        }
+        let run_id = new_id();
+        let run_seq: i64 = sqlx::query_scalar(&format!(
+            "insert into runs (id, kind, name, status, created_at, params, excitation, initial, \
+             duration_s, sample_rate_hz, n_samples, offset_m, notes) \
+             values (?, 'simulation', ?, 'queued', {NOW}, ?, ?, ?, ?, ?, ?, ?, ?) returning seq"
+        ))
+        .bind(&run_id)
+        .bind(&new.name)
+        .bind(&new.params_json)
+        .bind(&new.excitation_json)
+        .bind(&new.initial_json)
+        .bind(new.duration_s)
+        .bind(new.sample_rate_hz)
+        .bind(new.n_samples)
+        .bind(new.offset_m)
+        .bind(&new.notes)
+        .fetch_one(&mut *tx)
+        .await?;
+        for (key, value) in &new.tags {
+            sqlx::query("insert into run_tags (run_seq, key, value) values (?, ?, ?)")
+                .bind(run_seq)
+                .bind(key)
+                .bind(value)
+                .execute(&mut *tx)
+                .await?;
+        }
+        let job_id = new_id();
+        sqlx::query(&format!(
+            "insert into jobs (id, run_seq, status, spec, created_at) values (?, ?, 'queued', ?, {NOW})"
+        ))
+        .bind(&job_id)
+        .bind(run_seq)
+        .bind(&new.spec_json)
+        .execute(&mut *tx)
+        .await?;
+        tx.commit().await?;
+        Ok(Queued {
+            run_seq,
+            run_id,
+            job_id,
+        })
+    }
+
+    async fn attach_tags(&self, runs: &mut [RunRow]) -> Result<(), StoreError> {
+        if runs.is_empty() {
+            return Ok(());
+        }
+        let mut q = QueryBuilder::<Sqlite>::new(
+            "select run_seq, key, value from run_tags where run_seq in (",
+        );
+        let mut list = q.separated(", ");
+        for r in runs.iter() {
+            list.push_bind(r.seq);
+        }
+        q.push(")");
+        let rows = q.build().fetch_all(&self.read).await?;
+        for row in rows {
+            let seq: i64 = row.get(0);
+            if let Some(run) = runs.iter_mut().find(|r| r.seq == seq) {
+                run.tags.insert(row.get(1), row.get(2));
+            }
+        }
+        Ok(())
+    }
+
+    /// One run by its public id.
+    ///
+    /// # Errors
+    /// [`StoreError::NotFound`] when there is none.
+    pub async fn get_run(&self, id: &str) -> Result<RunRow, StoreError> {
+        let mut run: RunRow = sqlx::query_as(&format!(
+            "select {RUN_COLUMNS} from runs r left join jobs j on j.run_seq = r.seq where r.id = ?"
+        ))
+        .bind(id)
+        .fetch_one(&self.read)
+        .await?;
+        self.attach_tags(std::slice::from_mut(&mut run)).await?;
+        Ok(run)
+    }
+
+    /// Runs matching `filter`, newest first.
+    ///
+    /// # Errors
+    /// Database errors.
+    pub async fn list_runs(&self, filter: &RunFilter) -> Result<Vec<RunRow>, StoreError> {
+        let mut q = QueryBuilder::<Sqlite>::new(format!(
+            "select {RUN_COLUMNS} from runs r left join jobs j on j.run_seq = r.seq where 1 = 1"
+        ));
+        if let Some(kind) = &filter.kind {
+            q.push(" and r.kind = ").push_bind(kind.clone());
+        }
+        if let Some(name) = &filter.name {
+            let escaped = name
+                .replace('\\', "\\\\")
+                .replace('%', "\\%")
+                .replace('_', "\\_");
+            q.push(" and r.name like ")
+                .push_bind(format!("%{escaped}%"))
+                .push(" escape '\\'");
+        }
+        for (key, value) in &filter.tags {
+            q.push(" and exists (select 1 from run_tags t where t.run_seq = r.seq and t.key = ")
+                .push_bind(key.clone())
+                .push(" and t.value = ")
+                .push_bind(value.clone())
+                .push(")");
+        }
+        if let Some(before) = filter.before_seq {
+            q.push(" and r.seq < ").push_bind(before);
+        }
+        q.push(" order by r.seq desc limit ")
+            .push_bind(filter.limit);
+        let mut runs: Vec<RunRow> = q.build_query_as().fetch_all(&self.read).await?;
+        self.attach_tags(&mut runs).await?;
+        Ok(runs)
+    }
+
+    /// Deletes a run with its samples, tags and job.
+    ///
+    /// # Errors
+    /// [`StoreError::NotFound`] when there is none.
+    pub async fn delete_run(&self, id: &str) -> Result<(), StoreError> {
+        let done = sqlx::query("delete from runs where id = ?")
+            .bind(id)
+            .execute(&self.write)
+            .await?;
+        if done.rows_affected() == 0 {
+            return Err(StoreError::NotFound);
+        }
+        Ok(())
+    }
+
+    /// The stored channels of a run, decoded, in storage order of `names`.
+    ///
+    /// # Errors
+    /// [`StoreError::Corrupt`] when a blob is not a whole number of f64 values.
+    pub async fn get_channels(
+        &self,
+        run_seq: i64,
+        names: &[&str],
+    ) -> Result<BTreeMap<String, Vec<f64>>, StoreError> {
+        let mut q =
+            QueryBuilder::<Sqlite>::new("select name, data from run_channels where run_seq = ");
+        q.push_bind(run_seq).push(" and name in (");
+        let mut list = q.separated(", ");
+        for n in names {
+            list.push_bind(n.to_string());
+        }
+        q.push(")");
+        let rows = q.build().fetch_all(&self.read).await?;
+        let mut out = BTreeMap::new();
+        for row in rows {
+            let name: String = row.get(0);
+            let data: Vec<u8> = row.get(1);
+            let values = blob::decode(&data)
+                .ok_or_else(|| StoreError::Corrupt(format!("channel {name} of run {run_seq}")))?;
+            out.insert(name, values);
+        }
+        Ok(out)
+    }
+
+    /// Total size of the database file in bytes (page count × page size).
+    ///
+    /// # Errors
+    /// Database errors.
+    pub async fn file_size_bytes(&self) -> Result<i64, StoreError> {
+        let pages: i64 = sqlx::query_scalar("pragma page_count")
+            .fetch_one(&self.write)
+            .await?;
+        let size: i64 = sqlx::query_scalar("pragma page_size")
+            .fetch_one(&self.write)
+            .await?;
+        Ok(pages * size)
+    }
+
+    /// Rebuilds the file without free pages and folds the WAL into it.
+    ///
+    /// # Errors
+    /// Database errors.
+    pub async fn vacuum(&self) -> Result<(), StoreError> {
+        sqlx::query("vacuum").execute(&self.write).await?;
+        sqlx::query("pragma wal_checkpoint(truncate)")
+            .execute(&self.write)
+            .await?;
+        Ok(())
+    }
+}
+
+impl Store {
+    /// The public id of a run.
+    ///
+    /// # Errors
+    /// [`StoreError::NotFound`] when there is none.
+    pub async fn run_id(&self, run_seq: i64) -> Result<String, StoreError> {
+        Ok(sqlx::query_scalar("select id from runs where seq = ?")
+            .bind(run_seq)
+            .fetch_one(&self.read)
+            .await?)
+    }
+}
