@@ -66,6 +66,9 @@ impl Block {
         b
     }
 
+    /// Always inlined, so that the wide-vector entry points below compile it with their
+    /// target features.
+    #[inline(always)]
     fn run(&self, q0: [f64; STATES], z_r: &[f64]) -> [RunSummary; LANES] {
         let mut x: [Lane; STATES] = q0.map(|v| [v; LANES]);
         let mut sum_zs = [0.0; LANES];
@@ -114,6 +117,38 @@ impl Block {
     }
 }
 
+/// [`Block::run`] compiled for AVX-512 (eight f64 lanes per instruction).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f")]
+fn run_avx512(block: &Block, q0: [f64; STATES], z_r: &[f64]) -> [RunSummary; LANES] {
+    block.run(q0, z_r)
+}
+
+/// [`Block::run`] compiled for AVX2 (four f64 lanes per instruction).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn run_avx2(block: &Block, q0: [f64; STATES], z_r: &[f64]) -> [RunSummary; LANES] {
+    block.run(q0, z_r)
+}
+
+/// Runs a block with the widest vectors this CPU has. Every path does the same arithmetic
+/// in the same order (no fused multiply-add), so the results are identical bit for bit.
+#[allow(unsafe_code)]
+fn run_block(block: &Block, q0: [f64; STATES], z_r: &[f64]) -> [RunSummary; LANES] {
+    #[cfg(target_arch = "x86_64")]
+    {
+        if std::arch::is_x86_feature_detected!("avx512f") {
+            // SAFETY: the CPU supports AVX-512F, checked on the line above.
+            return unsafe { run_avx512(block, q0, z_r) };
+        }
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the CPU supports AVX2, checked on the line above.
+            return unsafe { run_avx2(block, q0, z_r) };
+        }
+    }
+    block.run(q0, z_r)
+}
+
 /// Simulates every parameter set on the same road samples from the same initial state
 /// `q0 = [z_u, v_u, z_s, v_s]`, on `threads` threads, and returns one summary per set.
 #[must_use]
@@ -136,7 +171,7 @@ pub fn simulate_batch(
                     group
                         .iter()
                         .flat_map(|chunk| {
-                            let summaries = Block::new(chunk, step_s).run(q0, z_r);
+                            let summaries = run_block(&Block::new(chunk, step_s), q0, z_r);
                             summaries.into_iter().take(chunk.len())
                         })
                         .collect::<Vec<_>>()
@@ -151,4 +186,73 @@ pub fn simulate_batch(
         }
     });
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::excitation::{Excitation, Harmonic};
+    use crate::model::linear::simulate_all;
+    use crate::model::spec::{SimSpec, sample_count};
+
+    fn rms(v: &[f64]) -> f64 {
+        (v.iter().map(|x| x * x).sum::<f64>() / v.len() as f64).sqrt()
+    }
+
+    fn max_abs(v: &[f64]) -> f64 {
+        v.iter().fold(0.0, |m, x| m.max(x.abs()))
+    }
+
+    #[test]
+    fn batch_summaries_equal_single_runs_including_a_short_last_block() {
+        let params: Vec<Params> = (0..19)
+            .map(|i| Params {
+                k_s: 100.0 + 50.0 * f64::from(i),
+                c_s: 2.0 + f64::from(i),
+                ..Params::TABLE1
+            })
+            .collect();
+        let excitation = Excitation::Harmonic(Harmonic {
+            amplitude_m: 0.01,
+            frequency_hz: 2.9,
+            phase_deg: 0.0,
+        });
+        let rate = 500.0;
+        let n = sample_count(4.0, rate).unwrap();
+        let q0 = [0.001, 0.0, 0.002, 0.0];
+        let grid = crate::model::excitation::Grid {
+            n_samples: n,
+            sample_rate_hz: rate,
+        };
+        let z_r = excitation.sample(&grid);
+        let batch = simulate_batch(&params, 1.0 / rate, q0, &z_r, 2);
+        assert_eq!(batch.len(), params.len());
+        for (p, summary) in params.iter().zip(&batch) {
+            let single = simulate_all(&SimSpec {
+                params: *p,
+                excitation: excitation.clone(),
+                initial: q0,
+                duration_s: 4.0,
+                sample_rate_hz: rate,
+                n_samples: n,
+            });
+            let travel: Vec<f64> = single
+                .channel(crate::model::channels::Channel::Travel)
+                .into_owned();
+            let a_s: Vec<f64> = single
+                .channel(crate::model::channels::Channel::AS)
+                .into_owned();
+            let close = |a: f64, b: f64| (a - b).abs() <= 1e-12 * b.abs().max(1e-300);
+            assert!(close(summary.z_s_rms, rms(&single.z_s)));
+            assert!(close(summary.z_s_max_abs, max_abs(&single.z_s)));
+            assert!(close(summary.travel_rms, rms(&travel)));
+            assert!(close(summary.travel_max_abs, max_abs(&travel)));
+            assert!(
+                close(summary.a_s_rms, rms(&a_s)),
+                "{} vs {}",
+                summary.a_s_rms,
+                rms(&a_s)
+            );
+        }
+    }
 }

@@ -55,16 +55,25 @@ impl ParamsInput {
 
     /// Adds this input's field errors to an ongoing check.
     pub fn check_into(&self, prefix: &str, check: &mut Checker) {
-        for (name, value) in [
-            ("m_s", self.m_s),
-            ("m_u", self.m_u),
-            ("k_s", self.k_s),
-            ("k_t", self.k_t),
+        for (name, value, range) in [
+            ("m_s", self.m_s, MASS_RANGE_KG),
+            ("m_u", self.m_u, MASS_RANGE_KG),
+            ("k_s", self.k_s, STIFFNESS_RANGE_N_M),
+            ("k_t", self.k_t, STIFFNESS_RANGE_N_M),
         ] {
-            check.positive(&format!("{prefix}/{name}"), value);
+            let pointer = format!("{prefix}/{name}");
+            if value.is_finite() && value > 0.0 {
+                check.within(&pointer, value, range.0, range.1);
+            } else {
+                check.positive(&pointer, value);
+            }
         }
         for (name, value) in [("c_s", self.c_s), ("c_t", self.c_t)] {
-            check.non_negative(&format!("{prefix}/{name}"), value);
+            let pointer = format!("{prefix}/{name}");
+            check.non_negative(&pointer, value);
+            if value.is_finite() && value > MAX_DAMPING_N_S_M {
+                check.within(&pointer, value, 0.0, MAX_DAMPING_N_S_M);
+            }
         }
     }
 
@@ -151,6 +160,13 @@ impl Params {
     }
 }
 
+/// Accepted masses [kg]: from a 1 mg model to a 1 000 t vehicle.
+pub const MASS_RANGE_KG: (f64, f64) = (1e-6, 1e6);
+/// Accepted stiffnesses [N/m].
+pub const STIFFNESS_RANGE_N_M: (f64, f64) = (1e-3, 1e12);
+/// Largest accepted damping [N·s/m].
+pub const MAX_DAMPING_N_S_M: f64 = 1e9;
+
 /// Standard gravity g [m/s²].
 pub const STANDARD_GRAVITY: f64 = 9.80665;
 
@@ -181,6 +197,13 @@ mod tests {
             pointers,
             ["/params/m_s", "/params/m_u", "/params/k_t", "/params/c_s"]
         );
+    }
+
+    #[test]
+    fn rejects_absurd_magnitudes_that_would_overflow() {
+        let err = Params::new(1e-300, 0.6, 1e300, 8.0, 1e4, 0.0).unwrap_err();
+        let pointers: Vec<&str> = err.errors.iter().map(|e| e.pointer.as_str()).collect();
+        assert_eq!(pointers, ["/m_s", "/k_s"]);
     }
 
     #[test]

@@ -1,0 +1,167 @@
+//! Durability: jobs accepted before the process is killed (SIGKILL) finish after a restart,
+//! each exactly once. These tests run the real binary as a child process.
+
+use crate::helpers::harmonic_request;
+use serde_json::Value;
+use sqlx::Row;
+use std::io::{BufRead, BufReader};
+use std::path::Path;
+use std::process::{Child, Command, Stdio};
+use std::time::Duration;
+
+struct Server {
+    child: Child,
+    base: String,
+}
+
+fn start(db: &Path, workers: usize) -> Server {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_quartercar"))
+        .args(["serve", "--bind", "127.0.0.1:0", "--database"])
+        .arg(db)
+        .args(["--workers", &workers.to_string()])
+        .env("RUST_LOG", "warn")
+        .stdout(Stdio::piped())
+        .stderr(Stdio::null())
+        .spawn()
+        .expect("the binary starts");
+    let mut line = String::new();
+    BufReader::new(child.stdout.take().unwrap())
+        .read_line(&mut line)
+        .expect("it prints its address");
+    let base = line
+        .trim()
+        .strip_prefix("listening on ")
+        .unwrap_or_else(|| panic!("unexpected first line {line:?}"))
+        .to_string();
+    assert!(base.starts_with("http://127.0.0.1:"), "{base}");
+    Server { child, base }
+}
+
+async fn submit(client: &reqwest::Client, base: &str, request: &Value) -> String {
+    let r = client
+        .post(format!("{base}/api/v1/simulations"))
+        .json(request)
+        .send()
+        .await
+        .unwrap();
+    assert_eq!(r.status().as_u16(), 202);
+    let run: Value = r.json().await.unwrap();
+    run["id"].as_str().unwrap().to_string()
+}
+
+async fn wait_all_succeeded(client: &reqwest::Client, base: &str, ids: &[String]) {
+    for id in ids {
+        let mut status = String::new();
+        for _ in 0..1200 {
+            let run: Value = client
+                .get(format!("{base}/api/v1/runs/{id}"))
+                .send()
+                .await
+                .unwrap()
+                .json()
+                .await
+                .unwrap();
+            status = run["status"].as_str().unwrap().to_string();
+            if status != "queued" && status != "running" {
+                break;
+            }
+            tokio::time::sleep(Duration::from_millis(50)).await;
+        }
+        assert_eq!(status, "succeeded", "run {id}");
+    }
+}
+
+/// Channels stored per run and job attempts, read from the database file itself.
+async fn stored_rows(db: &Path) -> Vec<(String, i64, i64)> {
+    let url = format!("sqlite://{}", db.display());
+    let pool = sqlx::SqlitePool::connect(&url).await.unwrap();
+    let rows = sqlx::query(
+        "select r.id, (select count(*) from run_channels c where c.run_seq = r.seq), j.attempts \
+         from runs r join jobs j on j.run_seq = r.seq order by r.seq",
+    )
+    .fetch_all(&pool)
+    .await
+    .unwrap();
+    pool.close().await;
+    rows.iter()
+        .map(|r| (r.get(0), r.get(1), r.get(2)))
+        .collect()
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn queued_jobs_survive_sigkill_and_run_once_after_restart() {
+    let dir = tempfile::tempdir().unwrap();
+    let db = dir.path().join("class.db");
+    let client = reqwest::Client::new();
+    let mut server = start(&db, 0);
+    let mut ids = Vec::new();
+    for _ in 0..6 {
+        ids.push(submit(&client, &server.base, &harmonic_request()).await);
+    }
+    server.child.kill().unwrap(); // SIGKILL: no chance to clean up
+    server.child.wait().unwrap();
+    let mut server = start(&db, 2);
+    wait_all_succeeded(&client, &server.base, &ids).await;
+    server.child.kill().unwrap();
+    server.child.wait().unwrap();
+    let rows = stored_rows(&db).await;
+    assert_eq!(rows.len(), 6, "no run lost, none added");
+    for (id, channels, attempts) in rows {
+        assert_eq!(channels, 5, "run {id} stored its channels exactly once");
+        assert_eq!(attempts, 1);
+    }
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn a_job_killed_while_running_reruns_and_stores_one_result() {
+    let dir = tempfile::tempdir().unwrap();
+    let db = dir.path().join("class.db");
+    let client = reqwest::Client::new();
+    let mut server = start(&db, 1);
+    let mut request = harmonic_request();
+    request["duration_s"] = serde_json::json!(1999.9);
+    let mut ids = Vec::new();
+    for _ in 0..4 {
+        ids.push(submit(&client, &server.base, &request).await);
+    }
+    // Kill as soon as the first job is seen running.
+    for _ in 0..400 {
+        let run: Value = client
+            .get(format!("{}/api/v1/runs/{}", server.base, ids[0]))
+            .send()
+            .await
+            .unwrap()
+            .json()
+            .await
+            .unwrap();
+        if run["status"] == "running" {
+            break;
+        }
+        tokio::time::sleep(Duration::from_millis(5)).await;
+    }
+    server.child.kill().unwrap();
+    server.child.wait().unwrap();
+    let mut server = start(&db, 2);
+    wait_all_succeeded(&client, &server.base, &ids).await;
+    let samples: Value = client
+        .get(format!(
+            "{}/api/v1/runs/{}/samples?channels=z_s",
+            server.base, ids[0]
+        ))
+        .send()
+        .await
+        .unwrap()
+        .json()
+        .await
+        .unwrap();
+    assert_eq!(samples["z_s"].as_array().unwrap().len(), 1_999_901);
+    server.child.kill().unwrap();
+    server.child.wait().unwrap();
+    let rows = stored_rows(&db).await;
+    assert_eq!(rows.len(), 4);
+    assert!(rows.iter().all(|(_, channels, _)| *channels == 5));
+    assert!(
+        rows.iter().any(|(_, _, attempts)| *attempts >= 2),
+        "the interrupted job ran again: {rows:?}"
+    );
+}

@@ -1,0 +1,42 @@
+//! The on-disk cost of samples: at most 8.5 bytes per stored value on a 100-run database.
+
+use crate::helpers::{harmonic_request, spawn_app};
+use sqlx::Row;
+
+/// The budget per stored sample value, including SQLite's page overhead [bytes].
+const MAX_BYTES_PER_VALUE: f64 = 8.5;
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn a_hundred_runs_cost_at_most_8_5_bytes_per_stored_value() {
+    let app = spawn_app().await;
+    for i in 0..100 {
+        let mut request = harmonic_request();
+        request["name"] = serde_json::json!(format!("run {i}"));
+        let (status, _) = app.post_json("/api/v1/simulations?wait=30", &request).await;
+        assert_eq!(status, 201);
+    }
+    let db = app.db_path.clone();
+    let _dir = app.stop().await;
+    let pool = sqlx::SqlitePool::connect(&format!("sqlite://{}", db.display()))
+        .await
+        .unwrap();
+    sqlx::query("vacuum").execute(&pool).await.unwrap();
+    sqlx::query("pragma wal_checkpoint(truncate)")
+        .execute(&pool)
+        .await
+        .unwrap();
+    let values: i64 = sqlx::query("select sum(length(data)) / 8 from run_channels")
+        .fetch_one(&pool)
+        .await
+        .unwrap()
+        .get(0);
+    pool.close().await;
+    assert_eq!(values, 100 * 5 * 10_001);
+    let bytes = std::fs::metadata(&db).unwrap().len() as f64;
+    let per_value = bytes / values as f64;
+    println!("{per_value:.4} bytes per stored value ({bytes} bytes, {values} values)");
+    assert!(
+        per_value <= MAX_BYTES_PER_VALUE,
+        "{per_value:.3} bytes per value"
+    );
+}
