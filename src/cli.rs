@@ -44,6 +44,13 @@ pub enum Command {
         /// `{"m_s": …}` or the body of POST /api/v1/modal.
         params: PathBuf,
     },
+    /// Check a running server's /healthz (exit status 0 when healthy), for container
+    /// health checks on images without curl.
+    Health {
+        /// The health URL.
+        #[arg(long, default_value = "http://127.0.0.1:8080/healthz")]
+        url: String,
+    },
     /// Run the engine benchmarks.
     Bench {
         /// Print `{"cases": [...]}` as JSON.
@@ -194,6 +201,35 @@ fn bench(json: bool, threads: Option<usize>, seconds: f64) -> anyhow::Result<()>
     Ok(())
 }
 
+/// A plain HTTP/1.1 GET of `url` (http only); succeeds on a 200 answer.
+async fn check_health(url: &str) -> anyhow::Result<()> {
+    use tokio::io::{AsyncReadExt, AsyncWriteExt};
+    let rest = url
+        .strip_prefix("http://")
+        .ok_or_else(|| anyhow::anyhow!("only http:// URLs are supported: {url}"))?;
+    let (host, path) = rest
+        .split_once('/')
+        .map_or((rest, "/".to_string()), |(h, p)| (h, format!("/{p}")));
+    let mut stream =
+        tokio::time::timeout(Duration::from_secs(5), tokio::net::TcpStream::connect(host))
+            .await
+            .map_err(|_| anyhow::anyhow!("timed out connecting to {host}"))??;
+    let request = format!("GET {path} HTTP/1.1\r\nHost: {host}\r\nConnection: close\r\n\r\n");
+    stream.write_all(request.as_bytes()).await?;
+    let mut answer = Vec::new();
+    tokio::time::timeout(Duration::from_secs(5), stream.read_to_end(&mut answer))
+        .await
+        .map_err(|_| anyhow::anyhow!("timed out waiting for {url}"))??;
+    let answer = String::from_utf8_lossy(&answer);
+    let status_line = answer.lines().next().unwrap_or("");
+    if status_line.split_whitespace().nth(1) == Some("200") {
+        println!("healthy");
+        Ok(())
+    } else {
+        Err(anyhow::anyhow!("unhealthy: {status_line}"))
+    }
+}
+
 /// Runs the parsed command.
 ///
 /// # Errors
@@ -209,6 +245,7 @@ pub async fn run(cli: Cli) -> anyhow::Result<()> {
         }
         Command::Simulate { spec, format, out } => simulate_file(&spec, format, out.as_ref()),
         Command::Modal { params } => modal_file(&params),
+        Command::Health { url } => check_health(&url).await,
         Command::Bench {
             json,
             threads,

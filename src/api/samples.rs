@@ -3,6 +3,7 @@
 use super::error::{ApiError, ApiResult};
 use crate::export::{Column, columns_csv, columns_json};
 use crate::model::channels::{Channel, SimulatedSeries};
+use crate::model::excitation::{Excitation, Grid};
 use crate::model::params::ParamsInput;
 use crate::store::Store;
 use crate::store::runs::RunRow;
@@ -72,15 +73,29 @@ pub async fn load_channels(
         .collect();
     needed.sort_unstable();
     needed.dedup();
-    let stored = store.get_channels(run.seq, &needed).await?;
+    let mut stored = store.get_channels(run.seq, &needed).await?;
+    let n = usize::try_from(run.n_samples.unwrap_or(0)).unwrap_or(0);
+    let sample_rate_hz = run.sample_rate_hz.unwrap_or(1.0);
+    if needed.contains(&Channel::ZR.name()) {
+        let excitation = run
+            .excitation
+            .as_deref()
+            .and_then(|e| serde_json::from_str(e).ok())
+            .and_then(|e| Excitation::from_json(e, "").ok())
+            .ok_or_else(ApiError::internal)?;
+        let grid = Grid {
+            n_samples: n,
+            sample_rate_hz,
+        };
+        stored.insert(Channel::ZR.name().to_string(), excitation.sample(&grid));
+    }
     let params: ParamsInput = run
         .params
         .as_deref()
         .and_then(|p| serde_json::from_str(p).ok())
         .ok_or_else(ApiError::internal)?;
     let params = params.validate("").map_err(|_| ApiError::internal())?;
-    let n = usize::try_from(run.n_samples.unwrap_or(0)).unwrap_or(0);
-    let series = SimulatedSeries::from_stored(stored, n, params, run.sample_rate_hz.unwrap_or(1.0));
+    let series = SimulatedSeries::from_stored(stored, n, params, sample_rate_hz);
     Ok((series, channels.to_vec()))
 }
 

@@ -47,16 +47,13 @@ pub async fn create_simulation(
         }
     };
     let sim = request.validate(state.config.max_samples)?;
-    let queued = state.pool.submit(&sim).await?;
+    let wait = wait.filter(|w| *w > 0.0);
+    let mut submitted = state.pool.submit(&sim, wait.is_some()).await?;
     let finished = match wait {
-        Some(w) if w > 0.0 => {
-            state
-                .pool
-                .wait_for(&queued.run_id, Duration::from_secs_f64(w))
-                .await?
-        }
-        _ => false,
+        Some(w) => submitted.wait(Duration::from_secs_f64(w)).await,
+        None => false,
     };
+    let queued = &submitted.queued;
     let run = RunView::from_row(state.store.get_run(&queued.run_id).await?)?;
     let status = if finished {
         StatusCode::CREATED

@@ -1,8 +1,8 @@
 //! Output channels of a run: names, units, and the channels derived from the states.
 //!
-//! A simulated run stores only the road input and the four states; `t` follows from the
-//! sample rate, and accelerations, suspension travel and dynamic tire force are computed
-//! from the states when they are read:
+//! A simulated run stores only the four states; `t` follows from the sample rate, `z_r`
+//! from the excitation, and accelerations, suspension travel and dynamic tire force are
+//! computed from the states and the road when they are read:
 //!
 //! - `a_u`, `a_s`: rows 2 and 4 of `A·q + B·z_r + B_dot·ż_r` [m/s²];
 //! - `travel = z_s − z_u` [m] (positive when the suspension extends);
@@ -92,7 +92,7 @@ impl Channel {
         Self::ALL.into_iter().find(|c| c.name() == name)
     }
 
-    /// The stored channels this channel is computed from (itself when stored).
+    /// The sampled channels (states and road) this channel is computed from.
     #[must_use]
     pub fn dependencies(self) -> &'static [Self] {
         match self {
@@ -130,14 +130,8 @@ pub struct SimulatedSeries {
 }
 
 impl SimulatedSeries {
-    /// Stored channels and their order in storage.
-    pub const STORED: [Channel; 5] = [
-        Channel::ZR,
-        Channel::ZU,
-        Channel::VU,
-        Channel::ZS,
-        Channel::VS,
-    ];
+    /// Channels kept in storage: the states. (`z_r` is regenerated from the excitation.)
+    pub const STORED: [Channel; 4] = [Channel::ZU, Channel::VU, Channel::ZS, Channel::VS];
 
     /// A series for `z_r` with all states zero.
     #[must_use]
@@ -187,7 +181,7 @@ impl SimulatedSeries {
         self.n_samples == 0
     }
 
-    /// The stored slice of a stored channel.
+    /// The slice of a channel held as samples (the states and the road).
     #[must_use]
     pub fn stored(&self, channel: Channel) -> Option<&[f64]> {
         Some(match channel {

@@ -102,50 +102,50 @@ impl SimPool {
         &self.inner.store
     }
 
-    /// Commits a validated simulation as a queued job and wakes a worker.
+    /// Commits a validated simulation as a queued job and wakes a worker. With `wait`, a
+    /// completion signal is registered before the job exists, so none can be missed.
     ///
     /// # Errors
     /// [`StoreError::QueueFull`] when the queue is at capacity; database errors.
-    pub async fn submit(&self, sim: &Simulation) -> Result<Queued, StoreError> {
+    pub async fn submit(&self, sim: &Simulation, wait: bool) -> Result<Submitted, StoreError> {
         let new = new_simulation(sim)?;
+        let run_id = crate::store::new_id();
+        let done = wait.then(|| {
+            let (tx, rx) = oneshot::channel();
+            if let Ok(mut w) = self.inner.waiters.lock() {
+                w.entry(run_id.clone()).or_default().push(tx);
+            }
+            rx
+        });
         let queued = self
             .inner
             .store
-            .insert_simulation(&new, self.inner.config.queue_capacity)
-            .await?;
+            .insert_simulation(&run_id, &new, self.inner.config.queue_capacity)
+            .await;
+        if queued.is_err() {
+            self.inner.finished(&run_id);
+        }
+        let queued = queued?;
         self.inner.wake.notify_one();
-        Ok(queued)
-    }
-
-    /// Waits until the run has finished (any final status) or `timeout` passes. Returns
-    /// whether it finished.
-    ///
-    /// # Errors
-    /// Database errors; [`StoreError::NotFound`] if the run disappears.
-    pub async fn wait_for(&self, run_id: &str, timeout: Duration) -> Result<bool, StoreError> {
-        let (tx, rx) = oneshot::channel();
-        if let Ok(mut w) = self.inner.waiters.lock() {
-            w.entry(run_id.to_string()).or_default().push(tx);
-        }
-        // Checked after registering, so a completion in between is not missed.
-        let run = self.inner.store.get_run(run_id).await?;
-        if is_final(&run.status) {
-            return Ok(true);
-        }
-        match tokio::time::timeout(timeout, rx).await {
-            Ok(_) => Ok(true),
-            Err(_) => {
-                let run = self.inner.store.get_run(run_id).await?;
-                Ok(is_final(&run.status))
-            }
-        }
+        Ok(Submitted { queued, done })
     }
 }
 
-/// Whether a status is final.
-#[must_use]
-pub fn is_final(status: &str) -> bool {
-    matches!(status, "succeeded" | "failed" | "cancelled")
+/// A queued simulation and, when asked for, the signal of its completion.
+pub struct Submitted {
+    pub queued: Queued,
+    done: Option<oneshot::Receiver<()>>,
+}
+
+impl Submitted {
+    /// Waits up to `timeout` for the run to finish (any final status); returns whether it
+    /// did. Without a registered signal it returns `false` at once.
+    pub async fn wait(&mut self, timeout: Duration) -> bool {
+        match self.done.as_mut() {
+            Some(rx) => matches!(tokio::time::timeout(timeout, rx).await, Ok(Ok(()))),
+            None => false,
+        }
+    }
 }
 
 fn to_json<T: serde::Serialize>(value: &T) -> Result<String, StoreError> {

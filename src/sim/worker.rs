@@ -164,7 +164,5 @@ async fn run_job(inner: &Inner, job: ClaimedJob) {
         ),
         Err(e) => tracing::error!(error = %e, "cannot store the job's outcome; it will rerun"),
     }
-    if let Ok(run_id) = inner.store.run_id(job.run_seq).await {
-        inner.finished(&run_id);
-    }
+    inner.finished(&job.run_id);
 }

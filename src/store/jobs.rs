@@ -28,6 +28,8 @@ pub struct ClaimedJob {
     pub seq: i64,
     pub id: String,
     pub run_seq: i64,
+    #[sqlx(default)]
+    pub run_id: String,
     pub attempts: i64,
     pub spec: String,
 }
@@ -53,7 +55,7 @@ impl Store {
     /// Database errors.
     pub async fn claim_next_job(&self) -> Result<Option<ClaimedJob>, StoreError> {
         let mut tx = self.write.begin().await?;
-        let job: Option<ClaimedJob> = sqlx::query_as(&format!(
+        let mut job: Option<ClaimedJob> = sqlx::query_as(&format!(
             "update jobs set status = 'running', attempts = attempts + 1, started_at = {NOW}, \
              progress = 0 \
              where seq = (select seq from jobs where status = 'queued' order by seq limit 1) \
@@ -61,11 +63,12 @@ impl Store {
         ))
         .fetch_optional(&mut *tx)
         .await?;
-        if let Some(job) = &job {
-            sqlx::query("update runs set status = 'running' where seq = ?")
-                .bind(job.run_seq)
-                .execute(&mut *tx)
-                .await?;
+        if let Some(job) = &mut job {
+            job.run_id =
+                sqlx::query_scalar("update runs set status = 'running' where seq = ? returning id")
+                    .bind(job.run_seq)
+                    .fetch_one(&mut *tx)
+                    .await?;
         }
         tx.commit().await?;
         Ok(job)
@@ -112,13 +115,16 @@ impl Store {
         if done.rows_affected() == 0 {
             return Ok(false);
         }
-        for (name, values) in channels {
-            sqlx::query("insert into run_channels (run_seq, name, data) values (?, ?, ?)")
-                .bind(job.run_seq)
-                .bind(*name)
-                .bind(blob::encode(values))
-                .execute(&mut *tx)
-                .await?;
+        if !channels.is_empty() {
+            let mut insert = sqlx::QueryBuilder::<sqlx::Sqlite>::new(
+                "insert into run_channels (run_seq, name, data) ",
+            );
+            insert.push_values(channels, |mut row, (name, values)| {
+                row.push_bind(job.run_seq)
+                    .push_bind(*name)
+                    .push_bind(blob::encode(values));
+            });
+            insert.build().execute(&mut *tx).await?;
         }
         sqlx::query(&format!(
             "update runs set status = 'succeeded', finished_at = {NOW}, analysis = ?, \

@@ -27,7 +27,8 @@ pub struct RunRow {
     pub job_id: Option<String>,
     pub job_status: Option<String>,
     pub job_progress: Option<f64>,
-    #[sqlx(skip)]
+    /// The tags as a JSON object, as SQLite's `json_group_object` writes it.
+    #[sqlx(json)]
     pub tags: BTreeMap<String, String>,
 }
 
@@ -72,7 +73,8 @@ pub struct RunFilter {
 const RUN_COLUMNS: &str = "r.seq, r.id, r.kind, r.name, r.status, r.error, r.created_at, \
     r.finished_at, r.params, r.excitation, r.initial, r.duration_s, r.sample_rate_hz, \
     r.n_samples, r.offset_m, r.notes, r.analysis, j.id as job_id, j.status as job_status, \
-    j.progress as job_progress";
+    j.progress as job_progress, \
+    (select coalesce(json_group_object(t.key, t.value), '{}') from run_tags t where t.run_seq = r.seq) as tags";
 
 impl Store {
     /// Inserts a run and its queued job in one transaction, unless `capacity` jobs are
@@ -82,6 +84,7 @@ impl Store {
     /// [`StoreError::QueueFull`] at capacity; database errors.
     pub async fn insert_simulation(
         &self,
+        run_id: &str,
         new: &NewSimulation,
         capacity: usize,
     ) -> Result<Queued, StoreError> {
@@ -92,13 +95,12 @@ impl Store {
         if waiting as usize >= capacity {
             return Err(StoreError::QueueFull { capacity });
         }
-        let run_id = new_id();
         let run_seq: i64 = sqlx::query_scalar(&format!(
             "insert into runs (id, kind, name, status, created_at, params, excitation, initial, \
              duration_s, sample_rate_hz, n_samples, offset_m, notes) \
              values (?, 'simulation', ?, 'queued', {NOW}, ?, ?, ?, ?, ?, ?, ?, ?) returning seq"
         ))
-        .bind(&run_id)
+        .bind(run_id)
         .bind(&new.name)
         .bind(&new.params_json)
         .bind(&new.excitation_json)
@@ -130,31 +132,9 @@ impl Store {
         tx.commit().await?;
         Ok(Queued {
             run_seq,
-            run_id,
+            run_id: run_id.to_string(),
             job_id,
         })
-    }
-
-    async fn attach_tags(&self, runs: &mut [RunRow]) -> Result<(), StoreError> {
-        if runs.is_empty() {
-            return Ok(());
-        }
-        let mut q = QueryBuilder::<Sqlite>::new(
-            "select run_seq, key, value from run_tags where run_seq in (",
-        );
-        let mut list = q.separated(", ");
-        for r in runs.iter() {
-            list.push_bind(r.seq);
-        }
-        q.push(")");
-        let rows = q.build().fetch_all(&self.read).await?;
-        for row in rows {
-            let seq: i64 = row.get(0);
-            if let Some(run) = runs.iter_mut().find(|r| r.seq == seq) {
-                run.tags.insert(row.get(1), row.get(2));
-            }
-        }
-        Ok(())
     }
 
     /// One run by its public id.
@@ -162,13 +142,12 @@ impl Store {
     /// # Errors
     /// [`StoreError::NotFound`] when there is none.
     pub async fn get_run(&self, id: &str) -> Result<RunRow, StoreError> {
-        let mut run: RunRow = sqlx::query_as(&format!(
+        let run: RunRow = sqlx::query_as(&format!(
             "select {RUN_COLUMNS} from runs r left join jobs j on j.run_seq = r.seq where r.id = ?"
         ))
         .bind(id)
         .fetch_one(&self.read)
         .await?;
-        self.attach_tags(std::slice::from_mut(&mut run)).await?;
         Ok(run)
     }
 
@@ -204,9 +183,7 @@ impl Store {
         }
         q.push(" order by r.seq desc limit ")
             .push_bind(filter.limit);
-        let mut runs: Vec<RunRow> = q.build_query_as().fetch_all(&self.read).await?;
-        self.attach_tags(&mut runs).await?;
-        Ok(runs)
+        Ok(q.build_query_as().fetch_all(&self.read).await?)
     }
 
     /// Deletes a run with its samples, tags and job.
@@ -277,18 +254,5 @@ impl Store {
             .execute(&self.write)
             .await?;
         Ok(())
-    }
-}
-
-impl Store {
-    /// The public id of a run.
-    ///
-    /// # Errors
-    /// [`StoreError::NotFound`] when there is none.
-    pub async fn run_id(&self, run_seq: i64) -> Result<String, StoreError> {
-        Ok(sqlx::query_scalar("select id from runs where seq = ?")
-            .bind(run_seq)
-            .fetch_one(&self.read)
-            .await?)
     }
 }

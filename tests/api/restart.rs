@@ -37,6 +37,17 @@ fn start(db: &Path, workers: usize) -> Server {
     Server { child, base }
 }
 
+/// Runs `quartercar health` (the container health check) against `url`.
+fn health(url: &str) -> bool {
+    Command::new(env!("CARGO_BIN_EXE_quartercar"))
+        .args(["health", "--url", url])
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .status()
+        .expect("the binary runs")
+        .success()
+}
+
 async fn submit(client: &reqwest::Client, base: &str, request: &Value) -> String {
     let r = client
         .post(format!("{base}/api/v1/simulations"))
@@ -102,12 +113,20 @@ async fn queued_jobs_survive_sigkill_and_run_once_after_restart() {
     server.child.wait().unwrap();
     let mut server = start(&db, 2);
     wait_all_succeeded(&client, &server.base, &ids).await;
+    assert!(
+        health(&format!("{}/healthz", server.base)),
+        "the health command sees the server"
+    );
     server.child.kill().unwrap();
     server.child.wait().unwrap();
+    assert!(
+        !health(&format!("{}/healthz", server.base)),
+        "and reports a dead one"
+    );
     let rows = stored_rows(&db).await;
     assert_eq!(rows.len(), 6, "no run lost, none added");
     for (id, channels, attempts) in rows {
-        assert_eq!(channels, 5, "run {id} stored its channels exactly once");
+        assert_eq!(channels, 4, "run {id} stored its channels exactly once");
         assert_eq!(attempts, 1);
     }
 }
@@ -159,7 +178,7 @@ async fn a_job_killed_while_running_reruns_and_stores_one_result() {
     server.child.wait().unwrap();
     let rows = stored_rows(&db).await;
     assert_eq!(rows.len(), 4);
-    assert!(rows.iter().all(|(_, channels, _)| *channels == 5));
+    assert!(rows.iter().all(|(_, channels, _)| *channels == 4));
     assert!(
         rows.iter().any(|(_, _, attempts)| *attempts >= 2),
         "the interrupted job ran again: {rows:?}"

@@ -31,7 +31,7 @@ async fn a_hundred_runs_cost_at_most_8_5_bytes_per_stored_value() {
         .unwrap()
         .get(0);
     pool.close().await;
-    assert_eq!(values, 100 * 5 * 10_001);
+    assert_eq!(values, 100 * 4 * 10_001);
     let bytes = std::fs::metadata(&db).unwrap().len() as f64;
     let per_value = bytes / values as f64;
     println!("{per_value:.4} bytes per stored value ({bytes} bytes, {values} values)");

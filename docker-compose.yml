@@ -1,0 +1,24 @@
+# The class server with its SQLite database on a named volume.
+services:
+  quartercar:
+    build: .
+    image: quartercar:latest
+    environment:
+      QUARTERCAR_BIND: "0.0.0.0:8080"
+      QUARTERCAR_DATABASE: "/data/quartercar.db"
+      RUST_LOG: "info"
+    ports:
+      - "8080:8080"
+    volumes:
+      - quartercar-data:/data
+    # SIGTERM drains requests and lets running jobs finish before the deadline.
+    stop_grace_period: 40s
+    healthcheck:
+      # The slim image has no curl; the binary's own request is enough.
+      test: ["CMD", "quartercar", "health", "--url", "http://127.0.0.1:8080/healthz"]
+      interval: 30s
+      timeout: 5s
+      retries: 3
+
+volumes:
+  quartercar-data:
