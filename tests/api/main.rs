@@ -1,6 +1,7 @@
 //! Black-box tests of the HTTP API against the real server on 127.0.0.1:0, each with a
 //! fresh SQLite file. One binary, so it links once.
 
+mod cli;
 mod helpers;
 mod jobs;
 mod modal;

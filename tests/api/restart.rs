@@ -184,3 +184,32 @@ async fn a_job_killed_while_running_reruns_and_stores_one_result() {
         "the interrupted job ran again: {rows:?}"
     );
 }
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn sigterm_drains_and_exits_cleanly_after_finishing_the_running_job() {
+    let dir = tempfile::tempdir().unwrap();
+    let db = dir.path().join("class.db");
+    let client = reqwest::Client::new();
+    let mut server = start(&db, 1);
+    let id = submit(&client, &server.base, &harmonic_request()).await;
+    let status = Command::new("kill")
+        .args(["-TERM", &server.child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(status.success());
+    let mut exited = None;
+    for _ in 0..200 {
+        if let Some(code) = server.child.try_wait().unwrap() {
+            exited = Some(code);
+            break;
+        }
+        tokio::time::sleep(Duration::from_millis(50)).await;
+    }
+    let code = exited.expect("the server stops within 10 s of SIGTERM");
+    assert!(code.success(), "exit status {code}");
+    // The accepted job is either finished or still queued for the next start, never lost.
+    let mut server = start(&db, 1);
+    wait_all_succeeded(&client, &server.base, &[id]).await;
+    server.child.kill().unwrap();
+    server.child.wait().unwrap();
+}
