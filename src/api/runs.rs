@@ -3,7 +3,7 @@
 use super::AppState;
 use super::error::{ApiError, ApiResult};
 use super::extract::{AppPath, AppQuery};
-use super::samples::{SampleFormat, load_channels, parse_channels, render};
+use super::samples::{SampleFormat, load_channels, offered_channels, parse_channels, render};
 use super::views::RunView;
 use crate::store::runs::RunFilter;
 use axum::Json;
@@ -166,8 +166,11 @@ pub async fn get_samples(
     AppPath(id): AppPath,
     AppQuery(q): AppQuery<SamplesQuery>,
 ) -> ApiResult<Response> {
-    let channels = parse_channels(q.channels.as_deref())?;
+    let mut channels = parse_channels(q.channels.as_deref())?;
     let run = state.store.get_run(&id).await.map_err(not_found("run"))?;
+    if q.channels.as_deref().is_none_or(|l| l.trim().is_empty()) {
+        channels = offered_channels(&run).to_vec();
+    }
     let (series, channels) = load_channels(&state.store, &run, &channels).await?;
     let format = q.format.unwrap_or(SampleFormat::Json);
     Ok(

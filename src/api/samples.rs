@@ -89,14 +89,25 @@ pub async fn load_channels(
         };
         stored.insert(Channel::ZR.name().to_string(), excitation.sample(&grid));
     }
-    let params: ParamsInput = run
-        .params
+    let input = stored_params(run).ok_or_else(ApiError::internal)?;
+    let params = input.validate("").map_err(|_| ApiError::internal())?;
+    let series =
+        SimulatedSeries::from_stored(stored, n, params, sample_rate_hz).with_terms(input.terms());
+    Ok((series, channels.to_vec()))
+}
+
+/// The parameters a run was simulated with, as stored.
+#[must_use]
+pub fn stored_params(run: &RunRow) -> Option<ParamsInput> {
+    run.params
         .as_deref()
         .and_then(|p| serde_json::from_str(p).ok())
-        .ok_or_else(ApiError::internal)?;
-    let params = params.validate("").map_err(|_| ApiError::internal())?;
-    let series = SimulatedSeries::from_stored(stored, n, params, sample_rate_hz);
-    Ok((series, channels.to_vec()))
+}
+
+/// The channels a simulated run offers: `contact` too when it models lift-off.
+#[must_use]
+pub fn offered_channels(run: &RunRow) -> &'static [Channel] {
+    stored_params(run).map_or(&Channel::ALL, |p| Channel::of_run(&p.terms()))
 }
 
 /// A file name safe in a Content-Disposition header.

@@ -71,7 +71,7 @@ fn channels_of(run: &RunRow) -> Vec<ChannelView> {
     if run.kind != "simulation" {
         return Vec::new();
     }
-    Channel::ALL
+    super::samples::offered_channels(run)
         .iter()
         .map(|c| ChannelView {
             name: c.name().to_string(),

@@ -9,9 +9,17 @@
 //! - `tire_force = k_t·(z_r − z_u) + c_t·(ż_r − v_u)` [N], the dynamic part, positive in
 //!   compression.
 //!
+//! - `contact`: 1 while the tire touches the road, 0 in flight (always 1 unless the run
+//!   models lift-off).
+//!
+//! Runs with nonlinear terms ([`Terms`]) compute the accelerations, the tire force and
+//! `contact` with the same force law the integrator used ([`nonlinear::evaluate`]); with
+//! every term off it is the linear model's.
+//!
 //! `ż_r` at sample k is the slope of the held input over the step that starts there (the
 //! slope of the last step at the last sample), which is what the engine integrated.
 
+use super::nonlinear::{self, Terms};
 use super::params::Params;
 use serde::{Deserialize, Serialize};
 use std::borrow::Cow;
@@ -40,10 +48,12 @@ pub enum Channel {
     Travel,
     /// Dynamic tire force [N].
     TireForce,
+    /// Tire on the road (1) or in flight (0) [-].
+    Contact,
 }
 
 impl Channel {
-    /// Every channel of a simulated run, in output order.
+    /// Every channel of a linear simulated run, in output order.
     pub const ALL: [Self; 10] = [
         Self::T,
         Self::ZR,
@@ -56,6 +66,31 @@ impl Channel {
         Self::Travel,
         Self::TireForce,
     ];
+
+    /// Every channel there is: [`Self::ALL`] and `contact`.
+    pub const EVERY: [Self; 11] = [
+        Self::T,
+        Self::ZR,
+        Self::ZU,
+        Self::ZS,
+        Self::VU,
+        Self::VS,
+        Self::AU,
+        Self::AS,
+        Self::Travel,
+        Self::TireForce,
+        Self::Contact,
+    ];
+
+    /// The channels a run offers: [`Self::ALL`], plus `contact` when it models lift-off.
+    #[must_use]
+    pub fn of_run(terms: &Terms) -> &'static [Self] {
+        if terms.lift_off {
+            &Self::EVERY
+        } else {
+            &Self::ALL
+        }
+    }
 
     /// The wire name.
     #[must_use]
@@ -71,6 +106,7 @@ impl Channel {
             Self::AS => "a_s",
             Self::Travel => "travel",
             Self::TireForce => "tire_force",
+            Self::Contact => "contact",
         }
     }
 
@@ -83,13 +119,14 @@ impl Channel {
             Self::VU | Self::VS => "m/s",
             Self::AU | Self::AS => "m/s^2",
             Self::TireForce => "N",
+            Self::Contact => "1",
         }
     }
 
     /// The channel with this wire name.
     #[must_use]
     pub fn parse(name: &str) -> Option<Self> {
-        Self::ALL.into_iter().find(|c| c.name() == name)
+        Self::EVERY.into_iter().find(|c| c.name() == name)
     }
 
     /// The sampled channels (states and road) this channel is computed from.
@@ -104,7 +141,9 @@ impl Channel {
             Self::VS => &[Self::VS],
             Self::Travel => &[Self::ZS, Self::ZU],
             Self::AS => &[Self::ZU, Self::ZS, Self::VU, Self::VS],
-            Self::AU | Self::TireForce => &[Self::ZR, Self::ZU, Self::ZS, Self::VU, Self::VS],
+            Self::AU | Self::TireForce | Self::Contact => {
+                &[Self::ZR, Self::ZU, Self::ZS, Self::VU, Self::VS]
+            }
         }
     }
 
@@ -124,6 +163,8 @@ pub struct SimulatedSeries {
     pub z_s: Vec<f64>,
     pub v_s: Vec<f64>,
     pub params: Params,
+    /// The nonlinear terms the run was simulated with ([`Terms::NONE`] for linear runs).
+    pub terms: Terms,
     pub sample_rate_hz: f64,
     /// Samples per channel.
     pub n_samples: usize,
@@ -144,6 +185,7 @@ impl SimulatedSeries {
             z_s: vec![0.0; n],
             v_s: vec![0.0; n],
             params,
+            terms: Terms::NONE,
             sample_rate_hz,
             n_samples: n,
         }
@@ -166,9 +208,16 @@ impl SimulatedSeries {
             z_s: take(Channel::ZS),
             v_s: take(Channel::VS),
             params,
+            terms: Terms::NONE,
             sample_rate_hz,
             n_samples,
         }
+    }
+
+    /// The same series, read with the force law of `terms`.
+    #[must_use]
+    pub fn with_terms(self, terms: Terms) -> Self {
+        Self { terms, ..self }
     }
 
     #[must_use]
@@ -197,6 +246,10 @@ impl SimulatedSeries {
     fn road_velocity(&self) -> Vec<f64> {
         let n = self.len();
         let fs = self.sample_rate_hz;
+        if self.z_r.len() != n {
+            // Not loaded: only channels that do not depend on the road are being read.
+            return vec![0.0; n];
+        }
         (0..n)
             .map(|k| match n {
                 0 | 1 => 0.0,
@@ -217,29 +270,26 @@ impl SimulatedSeries {
         let derived: Vec<f64> = match channel {
             Channel::T => (0..n).map(|k| k as f64 / self.sample_rate_hz).collect(),
             Channel::Travel => self.z_s.iter().zip(&self.z_u).map(|(s, u)| s - u).collect(),
-            Channel::AS => (0..n)
-                .map(|k| {
-                    (p.k_s * (self.z_u[k] - self.z_s[k]) + p.c_s * (self.v_u[k] - self.v_s[k]))
-                        / p.m_s
-                })
-                .collect(),
-            Channel::AU => {
+            Channel::AS | Channel::AU | Channel::TireForce | Channel::Contact => {
                 let zr_dot = self.road_velocity();
+                let z_r = |k: usize| {
+                    if self.z_r.is_empty() {
+                        0.0
+                    } else {
+                        self.z_r[k]
+                    }
+                };
+                let zr_dot = |k: usize| zr_dot.get(k).copied().unwrap_or(0.0);
                 (0..n)
                     .map(|k| {
-                        let suspension = p.k_s * (self.z_s[k] - self.z_u[k])
-                            + p.c_s * (self.v_s[k] - self.v_u[k]);
-                        let tire =
-                            p.k_t * (self.z_r[k] - self.z_u[k]) + p.c_t * (zr_dot[k] - self.v_u[k]);
-                        (suspension + tire) / p.m_u
-                    })
-                    .collect()
-            }
-            Channel::TireForce => {
-                let zr_dot = self.road_velocity();
-                (0..n)
-                    .map(|k| {
-                        p.k_t * (self.z_r[k] - self.z_u[k]) + p.c_t * (zr_dot[k] - self.v_u[k])
+                        let q = [self.z_u[k], self.v_u[k], self.z_s[k], self.v_s[k]];
+                        let e = nonlinear::evaluate(&p, &self.terms, &q, z_r(k), zr_dot(k));
+                        match channel {
+                            Channel::AS => e.a_s,
+                            Channel::AU => e.a_u,
+                            Channel::TireForce => e.tire_force,
+                            _ => f64::from(u8::from(e.contact)),
+                        }
                     })
                     .collect()
             }
@@ -257,7 +307,7 @@ mod tests {
 
     #[test]
     fn every_channel_name_round_trips() {
-        for c in Channel::ALL {
+        for c in Channel::EVERY {
             assert_eq!(Channel::parse(c.name()), Some(c));
         }
         assert_eq!(Channel::parse("y"), None);
@@ -276,16 +326,22 @@ mod tests {
                 c_t: 1.0,
                 ..Params::TABLE1
             },
+            terms: Terms {
+                f_c_s: 0.5,
+                lift_off: true,
+                ..Terms::NONE
+            },
             sample_rate_hz: 10.0,
             n_samples: n,
         };
-        for c in Channel::ALL {
+        for c in Channel::EVERY {
             let stored = c
                 .dependencies()
                 .iter()
                 .map(|d| (d.name().to_string(), full.stored(*d).unwrap().to_vec()))
                 .collect();
-            let partial = SimulatedSeries::from_stored(stored, n, full.params, 10.0);
+            let partial =
+                SimulatedSeries::from_stored(stored, n, full.params, 10.0).with_terms(full.terms);
             assert_eq!(partial.channel(c), full.channel(c), "{}", c.name());
         }
     }

@@ -102,6 +102,7 @@ pub fn simulate(
         z_s,
         v_s,
         params: spec.params,
+        terms: super::nonlinear::Terms::NONE,
         sample_rate_hz: spec.sample_rate_hz,
         n_samples: n,
     })

@@ -1,4 +1,4 @@
-//! The linear 2-DOF quarter-car model: pure code, no I/O, no async, no clock.
+//! The 2-DOF quarter-car model, linear and with the bench's nonlinear terms: pure code, no I/O, no async, no clock.
 //!
 //! Conventions used throughout the crate:
 //! - SI units everywhere (m, s, kg, N/m, N·s/m, Hz). Phases are in degrees, negative is lag.
@@ -17,9 +17,11 @@
 pub mod batch;
 pub mod channels;
 pub mod discrete;
+pub mod dopri;
 pub mod excitation;
 pub mod linear;
 pub mod modal;
+pub mod nonlinear;
 pub mod oscillator;
 pub mod params;
 pub mod response;

@@ -1,5 +1,6 @@
 //! Linear quarter-car parameters, SI units, validated on construction.
 
+use super::nonlinear::{BumpStop, Terms};
 use super::validation::{Checker, ValidationError};
 use serde::{Deserialize, Serialize};
 
@@ -23,7 +24,9 @@ pub struct Params {
     pub c_t: f64,
 }
 
-/// Parameters as they arrive on the wire, before validation.
+/// Parameters as they arrive on the wire, before validation: the linear six and the
+/// optional nonlinear terms of [`super::nonlinear`] (all off when absent, and then left out
+/// when written back).
 #[derive(Debug, Clone, Copy, PartialEq, Deserialize, Serialize, utoipa::ToSchema)]
 #[serde(deny_unknown_fields)]
 pub struct ParamsInput {
@@ -40,6 +43,23 @@ pub struct ParamsInput {
     /// Tire damping c_t [N·s/m], >= 0; 0 when absent.
     #[serde(default)]
     pub c_t: f64,
+    /// Coulomb friction on the sprung guide f_c_s [N], >= 0; 0 (off) when absent.
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub f_c_s: f64,
+    /// Coulomb friction on the unsprung guide f_c_u [N], >= 0; 0 (off) when absent.
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub f_c_u: f64,
+    /// Whether the tire may leave the road (contact force never negative); false when absent.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub lift_off: bool,
+    /// Travel limits with a contact stiffness; none when absent.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub bump_stop: Option<BumpStop>,
+}
+
+#[allow(clippy::trivially_copy_pass_by_ref)]
+fn is_zero(v: &f64) -> bool {
+    *v == 0.0
 }
 
 impl ParamsInput {
@@ -75,6 +95,35 @@ impl ParamsInput {
                 check.within(&pointer, value, 0.0, MAX_DAMPING_N_S_M);
             }
         }
+        self.terms().check_into(prefix, check);
+    }
+
+    /// The nonlinear terms as given (checked by [`Self::check_into`]).
+    #[must_use]
+    pub fn terms(&self) -> Terms {
+        Terms {
+            f_c_s: self.f_c_s,
+            f_c_u: self.f_c_u,
+            lift_off: self.lift_off,
+            bump_stop: self.bump_stop,
+        }
+    }
+
+    /// The wire form of validated parameters and terms.
+    #[must_use]
+    pub fn from_parts(p: Params, terms: Terms) -> Self {
+        Self {
+            m_s: p.m_s,
+            m_u: p.m_u,
+            k_s: p.k_s,
+            c_s: p.c_s,
+            k_t: p.k_t,
+            c_t: p.c_t,
+            f_c_s: terms.f_c_s,
+            f_c_u: terms.f_c_u,
+            lift_off: terms.lift_off,
+            bump_stop: terms.bump_stop,
+        }
     }
 
     fn to_params_unchecked(self) -> Params {
@@ -91,14 +140,7 @@ impl ParamsInput {
 
 impl From<Params> for ParamsInput {
     fn from(p: Params) -> Self {
-        Self {
-            m_s: p.m_s,
-            m_u: p.m_u,
-            k_s: p.k_s,
-            c_s: p.c_s,
-            k_t: p.k_t,
-            c_t: p.c_t,
-        }
+        Self::from_parts(p, Terms::NONE)
     }
 }
 
@@ -126,14 +168,14 @@ impl Params {
         k_t: f64,
         c_t: f64,
     ) -> Result<Self, ValidationError> {
-        ParamsInput {
+        ParamsInput::from(Params {
             m_s,
             m_u,
             k_s,
             c_s,
             k_t,
             c_t,
-        }
+        })
         .validate("")
     }
 
@@ -189,7 +231,7 @@ mod tests {
             k_s: 1.0,
             c_s: -1.0,
             k_t: f64::INFINITY,
-            c_t: 0.0,
+            ..ParamsInput::from(Params::TABLE1)
         };
         let err = input.validate("/params").unwrap_err();
         let pointers: Vec<&str> = err.errors.iter().map(|e| e.pointer.as_str()).collect();

@@ -5,6 +5,7 @@
 
 use super::STATES;
 use super::excitation::{Excitation, Grid, Initial};
+use super::nonlinear::Terms;
 use super::params::{Params, ParamsInput};
 use super::validation::{Checker, ValidationError};
 use serde::{Deserialize, Serialize};
@@ -131,6 +132,8 @@ pub struct Simulation {
     pub spec: SimSpec,
     /// The initial state as given (`None` when the excitation sets it).
     pub initial_input: Option<Initial>,
+    /// The nonlinear terms ([`Terms::NONE`] for the exact linear engine).
+    pub terms: Terms,
 }
 
 /// Number of samples of a grid, or `None` when it is not finite or too large.
@@ -215,6 +218,7 @@ impl SimulationRequest {
             meta,
             spec,
             initial_input: self.initial,
+            terms: self.params.terms(),
         })
     }
 }

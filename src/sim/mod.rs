@@ -154,7 +154,7 @@ fn to_json<T: serde::Serialize>(value: &T) -> Result<String, StoreError> {
 
 fn new_simulation(sim: &Simulation) -> Result<NewSimulation, StoreError> {
     let spec = &sim.spec;
-    let params = crate::model::params::ParamsInput::from(spec.params);
+    let params = crate::model::params::ParamsInput::from_parts(spec.params, sim.terms);
     let request = crate::model::spec::SimulationRequest {
         name: Some(sim.meta.name.clone()),
         params,

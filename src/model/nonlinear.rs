@@ -1,0 +1,513 @@
+//! The nonlinear bench model: the linear 2-DOF model plus the effects the paper blames
+//! for its unexplained 1.7 Hz, each off by default.
+//!
+//! - **Coulomb friction** of the linear bearings on the guide rods, `f_c_s` on the sprung
+//!   mass and `f_c_u` on the unsprung mass [N], acting against each mass's *absolute*
+//!   velocity (the rods are fixed to the frame). It is regularised as
+//!   `F = −f_c·tanh(v / v_ε)` with `v_ε` = [`FRICTION_V_EPS_M_S`] = 0.1 mm/s. Why not a
+//!   switching stick-slip model: the tanh law is smooth, so the adaptive integrator's error
+//!   control stays valid and needs no event location, it is strictly dissipative
+//!   (`F·v ≤ 0`, so energy can only fall), and it is differentiable in `f_c`, which the
+//!   parameter fit needs. Its price is creep: a "stuck" mass still moves at most `v_ε`
+//!   (0.1 mm/s) towards equilibrium, so it stops inside the dead band `|x| ≤ f_c/k` rather
+//!   than at its edge. Away from stick the force is within 1e-4 of `f_c` once `|v| > 5·v_ε`.
+//! - **Tire lift-off**: the tire only pushes. With the static load `W = (m_s + m_u)·g` and
+//!   the linear dynamic tire force `F_t = k_t·(z_r − z_u) + c_t·(ż_r − v_u)`, the total
+//!   contact force is `max(0, W + F_t)`, so the dynamic force is clipped at `−W` and the
+//!   wheel flies when it would pull. The `contact` channel is 1 on the road, 0 in flight.
+//! - **Bump stops**: suspension travel `z_s − z_u` (from static equilibrium) is limited to
+//!   `[−compression_m, extension_m]`; beyond a limit a contact spring of stiffness `k_n_m`
+//!   acts on the excess (a linear, undamped stop).
+//!
+//! Positions stay deviations from static equilibrium; gravity enters only through `W` in
+//! the lift-off law. With every term off the equations are exactly the linear model's,
+//! and [`simulate`] is only used when some term is on (the worker runs the exact FOH
+//! engine otherwise). Integration is Dormand–Prince 5(4) ([`super::dopri`]) with the
+//! default tolerances (rtol 1e-9, atol 1e-12 in m and m/s). The road is the same
+//! first-order hold on the samples as in the linear engine; samples where its slope
+//! changes are segment boundaries the integrator lands on exactly.
+
+use super::channels::SimulatedSeries;
+use super::dopri::{Dopri5, DopriError, SampleCursor, Tolerances};
+use super::params::{Params, STANDARD_GRAVITY, STIFFNESS_RANGE_N_M};
+use super::spec::SimSpec;
+use super::validation::Checker;
+use super::{STATES, V_S, V_U, Z_S, Z_U};
+use serde::{Deserialize, Serialize};
+use std::ops::ControlFlow;
+
+/// Velocity scale of the friction regularisation `tanh(v / v_ε)` [m/s].
+pub const FRICTION_V_EPS_M_S: f64 = 1e-4;
+/// Largest accepted friction force [N].
+pub const MAX_FRICTION_N: f64 = 1e6;
+/// Largest accepted bump-stop clearance [m].
+pub const MAX_CLEARANCE_M: f64 = 1e3;
+/// Samples between two calls of the progress callback.
+const PROGRESS_EVERY: usize = 1 << 14;
+
+/// Travel limits with a contact stiffness.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, utoipa::ToSchema)]
+#[serde(deny_unknown_fields)]
+pub struct BumpStop {
+    /// Free travel in compression from static equilibrium, > 0 [m].
+    pub compression_m: f64,
+    /// Free travel in extension from static equilibrium, > 0 [m].
+    pub extension_m: f64,
+    /// Stiffness of the stop beyond either limit, > 0 [N/m].
+    pub k_n_m: f64,
+}
+
+/// The optional nonlinear terms, all off by default.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, utoipa::ToSchema)]
+pub struct Terms {
+    /// Coulomb friction on the sprung guide f_c_s [N], >= 0.
+    pub f_c_s: f64,
+    /// Coulomb friction on the unsprung guide f_c_u [N], >= 0.
+    pub f_c_u: f64,
+    /// Whether the tire may leave the road.
+    pub lift_off: bool,
+    pub bump_stop: Option<BumpStop>,
+}
+
+impl Terms {
+    /// Every term off: the linear model.
+    pub const NONE: Self = Self {
+        f_c_s: 0.0,
+        f_c_u: 0.0,
+        lift_off: false,
+        bump_stop: None,
+    };
+
+    /// Whether every term is off, so the exact linear engine applies.
+    #[must_use]
+    pub fn is_linear(&self) -> bool {
+        self.f_c_s == 0.0 && self.f_c_u == 0.0 && !self.lift_off && self.bump_stop.is_none()
+    }
+
+    /// Adds field errors under `prefix` (e.g. `/params`).
+    pub fn check_into(&self, prefix: &str, check: &mut Checker) {
+        for (name, value) in [("f_c_s", self.f_c_s), ("f_c_u", self.f_c_u)] {
+            check.within(&format!("{prefix}/{name}"), value, 0.0, MAX_FRICTION_N);
+        }
+        if let Some(b) = &self.bump_stop {
+            let at = |f: &str| format!("{prefix}/bump_stop/{f}");
+            for (name, value) in [
+                ("compression_m", b.compression_m),
+                ("extension_m", b.extension_m),
+            ] {
+                if value.is_finite() && value > 0.0 {
+                    check.within(&at(name), value, 0.0, MAX_CLEARANCE_M);
+                } else {
+                    check.positive(&at(name), value);
+                }
+            }
+            check.within(
+                &at("k_n_m"),
+                b.k_n_m,
+                STIFFNESS_RANGE_N_M.0,
+                STIFFNESS_RANGE_N_M.1,
+            );
+        }
+    }
+}
+
+/// Forces and accelerations of one state.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Evaluation {
+    /// Unsprung acceleration [m/s²].
+    pub a_u: f64,
+    /// Sprung acceleration [m/s²].
+    pub a_s: f64,
+    /// Dynamic tire force, positive in compression, clipped at −W with lift-off [N].
+    pub tire_force: f64,
+    /// Whether the tire touches the road.
+    pub contact: bool,
+}
+
+/// Friction force on a mass moving at `v` [N].
+#[inline]
+#[must_use]
+pub fn coulomb(f_c: f64, v: f64) -> f64 {
+    if f_c == 0.0 {
+        0.0
+    } else {
+        -f_c * (v / FRICTION_V_EPS_M_S).tanh()
+    }
+}
+
+/// Force of the bump stops at suspension travel `travel` (positive extension), with the
+/// sign of a spring between the masses [N].
+#[inline]
+fn bump_force(stop: Option<&BumpStop>, travel: f64) -> f64 {
+    match stop {
+        Some(b) if travel > b.extension_m => b.k_n_m * (travel - b.extension_m),
+        Some(b) if travel < -b.compression_m => b.k_n_m * (travel + b.compression_m),
+        _ => 0.0,
+    }
+}
+
+/// The model's right-hand side at state `q` with road `z_r`, `ż_r`.
+#[inline]
+#[must_use]
+pub fn evaluate(
+    p: &Params,
+    terms: &Terms,
+    q: &[f64; STATES],
+    z_r: f64,
+    z_r_dot: f64,
+) -> Evaluation {
+    let travel = q[Z_S] - q[Z_U];
+    let suspension =
+        p.k_s * travel + p.c_s * (q[V_S] - q[V_U]) + bump_force(terms.bump_stop.as_ref(), travel);
+    let linear_tire = p.k_t * (z_r - q[Z_U]) + p.c_t * (z_r_dot - q[V_U]);
+    let weight = (p.m_s + p.m_u) * STANDARD_GRAVITY;
+    let (tire_force, contact) = if terms.lift_off && linear_tire <= -weight {
+        (-weight, false)
+    } else {
+        (linear_tire, true)
+    };
+    Evaluation {
+        a_u: (suspension + tire_force + coulomb(terms.f_c_u, q[V_U])) / p.m_u,
+        a_s: (coulomb(terms.f_c_s, q[V_S]) - suspension) / p.m_s,
+        tire_force,
+        contact,
+    }
+}
+
+/// Mechanical energy of the unforced system (`z_r = 0`) [J]: kinetic energy, the
+/// suspension and bump-stop springs, and the tire's potential including the work against
+/// the static load once the wheel is off the road.
+#[must_use]
+pub fn energy(p: &Params, terms: &Terms, q: &[f64; STATES]) -> f64 {
+    let travel = q[Z_S] - q[Z_U];
+    let kinetic = 0.5 * (p.m_u * q[V_U] * q[V_U] + p.m_s * q[V_S] * q[V_S]);
+    let suspension = 0.5 * p.k_s * travel * travel;
+    let stop = terms.bump_stop.map_or(0.0, |b| {
+        let excess = (travel - b.extension_m).max(0.0) + (-b.compression_m - travel).max(0.0);
+        0.5 * b.k_n_m * excess * excess
+    });
+    let z_u = q[Z_U];
+    let lift = (p.m_s + p.m_u) * STANDARD_GRAVITY / p.k_t;
+    let tire = if terms.lift_off && z_u > lift {
+        // Continuous with ½·k_t·z_u² at z_u = lift, slope W beyond it.
+        p.k_t * lift * (z_u - lift) + 0.5 * p.k_t * lift * lift
+    } else {
+        0.5 * p.k_t * z_u * z_u
+    };
+    kinetic + suspension + stop + tire
+}
+
+/// Why a nonlinear run did not finish.
+#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
+pub enum NonlinearError {
+    #[error("simulation cancelled")]
+    Cancelled,
+    #[error(transparent)]
+    Integrator(DopriError),
+}
+
+/// Simulates `spec` with `terms` by adaptive integration on the spec's grid. `control` is
+/// called with the fraction done every few thousand samples and may stop the run.
+///
+/// # Errors
+/// [`NonlinearError::Cancelled`] when `control` breaks; the integrator's error when the
+/// run is too stiff or leaves double precision.
+pub fn simulate(
+    spec: &SimSpec,
+    terms: &Terms,
+    control: &mut dyn FnMut(f64) -> ControlFlow<()>,
+) -> Result<SimulatedSeries, NonlinearError> {
+    let n = spec.n_samples;
+    let fs = spec.sample_rate_hz;
+    let z_r = spec.excitation.sample(&spec.grid());
+    let p = spec.params;
+    let mut states: [Vec<f64>; STATES] = std::array::from_fn(|i| {
+        let mut v = Vec::with_capacity(n);
+        v.push(spec.initial[i]);
+        v
+    });
+    let slope = |k: usize| (z_r[k + 1] - z_r[k]) * fs;
+    let h0 = (1.0 / fs).min(1e-3);
+    let max_steps = 2_000u64.saturating_mul(n as u64).saturating_add(100_000);
+    let mut solver = Dopri5::new(0.0, spec.initial, h0, Tolerances::default(), max_steps);
+    let mut cursor = SampleCursor {
+        next: 1,
+        n,
+        sample_rate_hz: fs,
+    };
+    let mut emit = |j: usize, y: &[f64; STATES]| {
+        for (s, v) in states.iter_mut().zip(y) {
+            s.push(*v);
+        }
+        if j.is_multiple_of(PROGRESS_EVERY) {
+            control(j as f64 / n as f64)
+        } else {
+            ControlFlow::Continue(())
+        }
+    };
+    let mut start = 0;
+    while start + 1 < n {
+        // The segment runs to the next sample where the held road's slope changes.
+        let s = slope(start);
+        let mut end = start + 1;
+        while end + 1 < n && slope(end) == s {
+            end += 1;
+        }
+        let (t0, z0) = (start as f64 / fs, z_r[start]);
+        let rhs = |t: f64, q: &[f64; STATES]| {
+            let e = evaluate(&p, terms, q, z0 + s * (t - t0), s);
+            [q[V_U], e.a_u, q[V_S], e.a_s]
+        };
+        solver
+            .advance_to(&rhs, end as f64 / fs, &mut cursor, &mut emit)
+            .map_err(|e| match e {
+                DopriError::Stopped => NonlinearError::Cancelled,
+                other => NonlinearError::Integrator(other),
+            })?;
+        start = end;
+    }
+    let _ = control(1.0);
+    let [z_u, v_u, z_s, v_s] = states;
+    Ok(SimulatedSeries {
+        z_r,
+        z_u,
+        v_u,
+        z_s,
+        v_s,
+        params: p,
+        terms: *terms,
+        sample_rate_hz: fs,
+        n_samples: n,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::excitation::{Excitation, Harmonic, Release};
+    use crate::model::linear::simulate_all;
+    use crate::model::spec::sample_count;
+
+    fn spec(
+        params: Params,
+        excitation: Excitation,
+        initial: [f64; 4],
+        rate: f64,
+        t: f64,
+    ) -> SimSpec {
+        SimSpec {
+            params,
+            excitation,
+            initial,
+            duration_s: t,
+            sample_rate_hz: rate,
+            n_samples: sample_count(t, rate).unwrap(),
+        }
+    }
+
+    fn run(spec: &SimSpec, terms: &Terms) -> SimulatedSeries {
+        simulate(spec, terms, &mut |_| ControlFlow::Continue(())).unwrap()
+    }
+
+    fn worst_difference(a: &SimulatedSeries, b: &SimulatedSeries) -> f64 {
+        [(&a.z_s, &b.z_s), (&a.z_u, &b.z_u)]
+            .iter()
+            .flat_map(|(x, y)| x.iter().zip(y.iter()).map(|(p, q)| (p - q).abs()))
+            .fold(0.0, f64::max)
+    }
+
+    #[test]
+    fn with_every_term_off_it_reproduces_the_exact_linear_engine_to_1e_7_m() {
+        let release = spec(
+            Params::TABLE1,
+            Excitation::None,
+            [0.0, 0.0, 0.05, 0.0],
+            60.0,
+            10.0,
+        );
+        let d = worst_difference(&run(&release, &Terms::NONE), &simulate_all(&release));
+        assert!(d < 1e-7, "free response differs by {d} m");
+        let forced = spec(
+            Params {
+                c_t: 2.0,
+                ..Params::TABLE1
+            },
+            Excitation::Harmonic(Harmonic {
+                amplitude_m: 0.01,
+                frequency_hz: 3.9,
+                phase_deg: 0.0,
+            }),
+            [0.0; 4],
+            1000.0,
+            3.0,
+        );
+        let d = worst_difference(&run(&forced, &Terms::NONE), &simulate_all(&forced));
+        assert!(d < 1e-7, "forced response differs by {d} m");
+    }
+
+    /// Peaks of `x` (strict local maxima above `floor`).
+    fn maxima(x: &[f64], floor: f64) -> Vec<f64> {
+        x.windows(3)
+            .filter(|w| w[1] > w[0] && w[1] >= w[2] && w[1] > floor)
+            .map(|w| w[1])
+            .collect()
+    }
+
+    #[test]
+    fn coulomb_friction_alone_decays_linearly_by_4_fc_over_k_per_cycle_and_stops_in_the_dead_band()
+    {
+        // 1-DOF reduction: a very stiff tire pins the wheel, so the body sees k_s in series
+        // with k_t, no viscous damping, friction on the body only.
+        let p = Params {
+            c_s: 0.0,
+            k_t: 1e6,
+            ..Params::TABLE1
+        };
+        let k = p.k_s * p.k_t / (p.k_s + p.k_t);
+        let f_c = 0.2;
+        let terms = Terms {
+            f_c_s: f_c,
+            ..Terms::NONE
+        };
+        let run = run(
+            &spec(p, Excitation::None, [0.0, 0.0, 0.05, 0.0], 2000.0, 10.0),
+            &terms,
+        );
+        let peaks = maxima(&run.z_s, 2.0 * f_c / k);
+        assert!(peaks.len() >= 8, "{peaks:?}");
+        let expected = 4.0 * f_c / k;
+        for w in peaks.windows(2) {
+            let drop = w[0] - w[1];
+            assert!(
+                (drop / expected - 1.0).abs() < 0.01,
+                "drop {drop} vs {expected}"
+            );
+        }
+        let band = f_c / k;
+        let last = run.z_s[run.len() - 1];
+        assert!(last.abs() <= band, "rests at {last}, band {band}");
+        let tail = &run.v_s[run.len() - 2000..];
+        assert!(tail.iter().all(|v| v.abs() <= FRICTION_V_EPS_M_S));
+    }
+
+    #[test]
+    fn a_big_release_lifts_the_tire_and_contact_reports_it() {
+        let mut s = spec(Params::TABLE1, Excitation::None, [0.0; 4], 1000.0, 2.0);
+        s.excitation = Excitation::Release(Release {
+            from_height_m: None,
+            rest_height_m: None,
+            displacement_m: Some(0.18),
+            lift: crate::model::excitation::Lift::Bench,
+        });
+        s.initial = s.excitation.initial_state(&s.params).unwrap();
+        let terms = Terms {
+            lift_off: true,
+            ..Terms::NONE
+        };
+        let series = run(&s, &terms);
+        let contact = series.channel(crate::model::channels::Channel::Contact);
+        let flying = contact.iter().filter(|c| **c == 0.0).count();
+        assert!(flying > 10, "{flying}");
+        let weight = Params::TABLE1.static_tire_load_n();
+        let force = series.channel(crate::model::channels::Channel::TireForce);
+        assert!(force.iter().all(|f| *f >= -weight - 1e-9));
+    }
+
+    #[test]
+    fn bump_stops_limit_travel_near_their_clearance() {
+        let stop = BumpStop {
+            compression_m: 0.01,
+            extension_m: 0.01,
+            k_n_m: 1e5,
+        };
+        let terms = Terms {
+            bump_stop: Some(stop),
+            ..Terms::NONE
+        };
+        // Thrown upwards at 1 m/s from equilibrium: free, the travel would reach ~9 cm; the
+        // stop's spring takes the 0.8 J of kinetic energy within sqrt(2·0.8/1e5) = 4 mm.
+        let s = spec(
+            Params::TABLE1,
+            Excitation::None,
+            [0.0, 0.0, 0.0, 1.0],
+            1000.0,
+            1.0,
+        );
+        let free = simulate_all(&s);
+        let stopped = run(&s, &terms);
+        let max_travel = |r: &SimulatedSeries| {
+            r.z_s
+                .iter()
+                .zip(&r.z_u)
+                .map(|(a, b)| (a - b).abs())
+                .fold(0.0, f64::max)
+        };
+        assert!(max_travel(&free) > 0.05);
+        assert!(max_travel(&stopped) < 0.0145, "{}", max_travel(&stopped));
+    }
+
+    #[test]
+    fn validation_points_at_each_bad_nonlinear_field() {
+        let terms = Terms {
+            f_c_s: -1.0,
+            f_c_u: f64::NAN,
+            lift_off: true,
+            bump_stop: Some(BumpStop {
+                compression_m: 0.0,
+                extension_m: 0.1,
+                k_n_m: -5.0,
+            }),
+        };
+        let mut check = Checker::new();
+        terms.check_into("/params", &mut check);
+        let err = check.finish(()).unwrap_err();
+        let pointers: Vec<_> = err.errors.iter().map(|e| e.pointer.as_str()).collect();
+        assert_eq!(
+            pointers,
+            [
+                "/params/f_c_s",
+                "/params/f_c_u",
+                "/params/bump_stop/compression_m",
+                "/params/bump_stop/k_n_m"
+            ]
+        );
+    }
+
+    mod properties {
+        use super::*;
+        use proptest::prelude::*;
+
+        proptest! {
+            #![proptest_config(ProptestConfig::with_cases(24))]
+
+            #[test]
+            fn energy_never_grows_without_input(
+                k_s in 50.0f64..2000.0,
+                c_s in 0.0f64..20.0,
+                f_c_s in 0.0f64..2.0,
+                f_c_u in 0.0f64..2.0,
+                lift_off in any::<bool>(),
+                stops in any::<bool>(),
+                z_s in -0.2f64..0.2,
+                v_u in -1.0f64..1.0,
+            ) {
+                let p = Params { k_s, c_s, ..Params::TABLE1 };
+                let terms = Terms {
+                    f_c_s,
+                    f_c_u,
+                    lift_off,
+                    bump_stop: stops.then_some(BumpStop { compression_m: 0.03, extension_m: 0.05, k_n_m: 2e4 }),
+                };
+                let s = spec(p, Excitation::None, [0.0, v_u, z_s, 0.0], 500.0, 2.0);
+                let r = run(&s, &terms);
+                let mut previous = f64::INFINITY;
+                for k in 0..r.len() {
+                    let e = energy(&p, &terms, &[r.z_u[k], r.v_u[k], r.z_s[k], r.v_s[k]]);
+                    prop_assert!(e.is_finite());
+                    prop_assert!(e <= previous * (1.0 + 1e-7) + 1e-12, "energy rose at {}: {} -> {}", k, previous, e);
+                    previous = e;
+                }
+            }
+        }
+    }
+}
