@@ -1,8 +1,10 @@
 //! quartercar: the results server of a 1:10 quarter-car suspension teaching bench.
 //!
-//! The pure core (`model`, `wire`) has no I/O and no async; the shell (`store`, `sim`,
+//! The pure core (`model`, `analysis`, `wire`) has no I/O and no async; the shell (`store`, `sim`,
 //! `api`, `app`) does the I/O around it. Imports point from the shell to the core only.
 
+/// Pure analysis: parameter identification, sweep metrics (no I/O).
+pub mod analysis;
 /// The HTTP API and pages.
 pub mod api;
 /// Building and running the server.

@@ -206,6 +206,23 @@ pub enum NonlinearError {
     Integrator(DopriError),
 }
 
+/// Simulates `spec` with the right engine: the exact linear one when every term is off,
+/// the adaptive integrator otherwise.
+///
+/// # Errors
+/// As [`simulate`]; a linear run can only be cancelled.
+pub fn simulate_model(
+    spec: &SimSpec,
+    terms: &Terms,
+    control: &mut dyn FnMut(f64) -> ControlFlow<()>,
+) -> Result<SimulatedSeries, NonlinearError> {
+    if terms.is_linear() {
+        super::linear::simulate(spec, control).map_err(|_| NonlinearError::Cancelled)
+    } else {
+        simulate(spec, terms, control)
+    }
+}
+
 /// Simulates `spec` with `terms` by adaptive integration on the spec's grid. `control` is
 /// called with the fraction done every few thousand samples and may stop the run.
 ///

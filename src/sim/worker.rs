@@ -2,9 +2,8 @@
 
 use super::Inner;
 use crate::model::channels::SimulatedSeries;
-use crate::model::linear::{Cancelled, simulate};
 use crate::model::modal::modal_table;
-use crate::model::nonlinear::{self, NonlinearError};
+use crate::model::nonlinear::{NonlinearError, simulate_model};
 use crate::model::spec::SimulationRequest;
 use crate::store::jobs::ClaimedJob;
 use std::ops::ControlFlow;
@@ -71,14 +70,10 @@ fn compute(request: &str, progress: &AtomicU64, cancel: &AtomicBool) -> Result<O
             ControlFlow::Continue(())
         }
     };
-    let series = if sim.terms.is_linear() {
-        simulate(&sim.spec, &mut control).map_err(|Cancelled| Failure::Cancelled)?
-    } else {
-        nonlinear::simulate(&sim.spec, &sim.terms, &mut control).map_err(|e| match e {
-            NonlinearError::Cancelled => Failure::Cancelled,
-            NonlinearError::Integrator(e) => Failure::Failed(e.to_string()),
-        })?
-    };
+    let series = simulate_model(&sim.spec, &sim.terms, &mut control).map_err(|e| match e {
+        NonlinearError::Cancelled => Failure::Cancelled,
+        NonlinearError::Integrator(e) => Failure::Failed(e.to_string()),
+    })?;
     for channel in SimulatedSeries::STORED {
         if series
             .stored(channel)

@@ -1,0 +1,3 @@
+//! Pure analysis of runs and tracks: no I/O, no async, no clock.
+
+pub mod identify;
