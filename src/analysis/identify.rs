@@ -219,7 +219,7 @@ impl Transform {
         }
     }
 
-    fn from_value(self, p: f64) -> f64 {
+    fn to_unconstrained(self, p: f64) -> f64 {
         match self {
             Self::Identity => p,
             Self::Log => p.ln(),
@@ -491,7 +491,7 @@ pub fn fit(
         start_theta
             .iter()
             .zip(&model.transforms)
-            .map(|(p, t)| t.from_value(*p)),
+            .map(|(p, t)| t.to_unconstrained(*p)),
     );
     let problem = Problem {
         model: &model,
@@ -785,7 +785,7 @@ mod tests {
         ControlFlow::Continue(())
     }
 
-    use FitParam::{CS, FCS, KS, Offset, T0, Z0};
+    use FitParam::{CS, KS, Offset, T0, Z0};
 
     #[test]
     fn recovers_k_s_and_c_s_within_2_percent_from_a_noisy_60_fps_track() {

@@ -5,6 +5,7 @@
 
 pub mod error;
 pub mod extract;
+pub mod fits;
 pub mod health;
 pub mod jobs;
 pub mod modal;
@@ -13,6 +14,7 @@ pub mod pages;
 pub mod runs;
 pub mod samples;
 pub mod simulations;
+pub mod studies;
 pub mod views;
 
 use crate::sim::SimPool;
@@ -62,6 +64,8 @@ fn api_routes() -> OpenApiRouter<AppState> {
         .routes(routes!(runs::get_samples))
         .routes(routes!(jobs::get_job, jobs::cancel_job))
         .routes(routes!(modal::compute_modal))
+        .routes(routes!(fits::create_fit))
+        .routes(routes!(fits::get_fit))
 }
 
 /// The whole application router and its OpenAPI document.

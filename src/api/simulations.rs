@@ -22,6 +22,21 @@ pub struct WaitQuery {
     pub wait: Option<f64>,
 }
 
+/// Checks `?wait=`: `None` for no wait (absent or 0).
+///
+/// # Errors
+/// `invalid_parameters` outside 0–60 s.
+pub fn parse_wait(wait: Option<f64>) -> ApiResult<Option<f64>> {
+    match wait {
+        None => Ok(None),
+        Some(w) if w.is_finite() && (0.0..=MAX_WAIT_S).contains(&w) => Ok((w > 0.0).then_some(w)),
+        Some(_) => Err(ApiError::bad_parameter(
+            "wait",
+            format!("wait must be 0 to {MAX_WAIT_S} seconds"),
+        )),
+    }
+}
+
 /// Queues a simulation.
 #[utoipa::path(post, path = "/simulations", tag = "simulations", params(WaitQuery),
     request_body = SimulationRequest,
@@ -36,18 +51,8 @@ pub async fn create_simulation(
     AppQuery(q): AppQuery<WaitQuery>,
     AppJson(request): AppJson<SimulationRequest>,
 ) -> ApiResult<Response> {
-    let wait = match q.wait {
-        None => None,
-        Some(w) if w.is_finite() && (0.0..=MAX_WAIT_S).contains(&w) => Some(w),
-        Some(_) => {
-            return Err(ApiError::bad_parameter(
-                "wait",
-                format!("wait must be 0 to {MAX_WAIT_S} seconds"),
-            ));
-        }
-    };
+    let wait = parse_wait(q.wait)?;
     let sim = request.validate(state.config.max_samples)?;
-    let wait = wait.filter(|w| *w > 0.0);
     let mut submitted = state.pool.submit(&sim, wait.is_some()).await?;
     let finished = match wait {
         Some(w) => submitted.wait(Duration::from_secs_f64(w)).await,

@@ -130,7 +130,11 @@ impl RunView {
 #[derive(Debug, Serialize, utoipa::ToSchema)]
 pub struct JobView {
     pub id: String,
-    pub run_id: String,
+    /// `simulation`, `fit` or `sweep`.
+    pub kind: String,
+    /// The run a simulation job computes (absent for fits and sweeps).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub run_id: Option<String>,
     pub status: String,
     /// Fraction done, 0–1.
     pub progress: f64,
@@ -145,12 +149,21 @@ pub struct JobView {
 
 impl From<JobRow> for JobView {
     fn from(j: JobRow) -> Self {
-        let links = BTreeMap::from([
-            ("self", format!("/api/v1/jobs/{}", j.id)),
-            ("run", format!("/api/v1/runs/{}", j.run_id)),
-        ]);
+        let mut links = BTreeMap::from([("self", format!("/api/v1/jobs/{}", j.id))]);
+        match (&j.run_id, j.kind.as_str()) {
+            (Some(run), _) => {
+                links.insert("run", format!("/api/v1/runs/{run}"));
+            }
+            (None, "fit") => {
+                links.insert("fit", format!("/api/v1/fits/{}", j.id));
+            }
+            (None, _) => {
+                links.insert("sweep", format!("/api/v1/sweeps/{}", j.id));
+            }
+        }
         Self {
             id: j.id,
+            kind: j.kind,
             run_id: j.run_id,
             status: j.status,
             progress: j.progress,

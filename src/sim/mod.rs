@@ -6,6 +6,7 @@
 //! again on the next start. The in-process `Notify` and waiter map only make things
 //! faster; nothing depends on them for correctness.
 
+pub mod fit_job;
 pub mod worker;
 
 use crate::model::spec::Simulation;
@@ -110,13 +111,7 @@ impl SimPool {
     pub async fn submit(&self, sim: &Simulation, wait: bool) -> Result<Submitted, StoreError> {
         let new = new_simulation(sim)?;
         let run_id = crate::store::new_id();
-        let done = wait.then(|| {
-            let (tx, rx) = oneshot::channel();
-            if let Ok(mut w) = self.inner.waiters.lock() {
-                w.entry(run_id.clone()).or_default().push(tx);
-            }
-            rx
-        });
+        let done = self.register_waiter(&run_id, wait);
         let queued = self
             .inner
             .store
@@ -128,6 +123,73 @@ impl SimPool {
         let queued = queued?;
         self.inner.wake.notify_one();
         Ok(Submitted { queued, done })
+    }
+
+    /// Commits a fit or sweep (`kind`) as a queued job and wakes a worker. Returns the
+    /// job id and, with `wait`, its completion signal.
+    ///
+    /// # Errors
+    /// [`StoreError::QueueFull`] when the queue is at capacity; database errors.
+    pub async fn submit_study(
+        &self,
+        kind: &str,
+        spec_json: &str,
+        wait: bool,
+    ) -> Result<(String, Waiter), StoreError> {
+        // The job id is only known after the insert, so a waiter registers right after it;
+        // a job finishing in between is caught by re-reading its status (see `Waiter`).
+        let id = self
+            .inner
+            .store
+            .insert_study(kind, spec_json, self.inner.config.queue_capacity)
+            .await?;
+        let done = self.register_waiter(&id, wait);
+        self.inner.wake.notify_one();
+        Ok((id, Waiter { done }))
+    }
+
+    fn register_waiter(&self, key: &str, wait: bool) -> Option<oneshot::Receiver<()>> {
+        wait.then(|| {
+            let (tx, rx) = oneshot::channel();
+            if let Ok(mut w) = self.inner.waiters.lock() {
+                w.entry(key.to_string()).or_default().push(tx);
+            }
+            rx
+        })
+    }
+}
+
+/// The completion signal of a study, when one was asked for.
+pub struct Waiter {
+    done: Option<oneshot::Receiver<()>>,
+}
+
+impl Waiter {
+    /// Waits up to `timeout` for the signal, polling `finished` every 100 ms as well
+    /// (the job may have finished before the signal was registered).
+    pub async fn wait<F, Fut>(&mut self, timeout: Duration, finished: F) -> bool
+    where
+        F: Fn() -> Fut,
+        Fut: std::future::Future<Output = bool>,
+    {
+        let Some(rx) = self.done.as_mut() else {
+            return false;
+        };
+        let deadline = tokio::time::Instant::now() + timeout;
+        loop {
+            if finished().await {
+                return true;
+            }
+            let now = tokio::time::Instant::now();
+            if now >= deadline {
+                return false;
+            }
+            let slice = (deadline - now).min(Duration::from_millis(100));
+            if tokio::time::timeout(slice, &mut *rx).await.is_ok() {
+                // Signalled (or the signal dropped): the row says which.
+                return finished().await;
+            }
+        }
     }
 }
 
@@ -152,7 +214,7 @@ fn to_json<T: serde::Serialize>(value: &T) -> Result<String, StoreError> {
     serde_json::to_string(value).map_err(|e| StoreError::Corrupt(e.to_string()))
 }
 
-fn new_simulation(sim: &Simulation) -> Result<NewSimulation, StoreError> {
+pub(crate) fn new_simulation(sim: &Simulation) -> Result<NewSimulation, StoreError> {
     let spec = &sim.spec;
     let params = crate::model::params::ParamsInput::from_parts(spec.params, sim.terms);
     let request = crate::model::spec::SimulationRequest {

@@ -1,11 +1,14 @@
-//! One worker: claim a job, simulate it on a blocking thread, store the result.
+//! One worker: claim a job, compute it on a blocking thread, store the result.
+//!
+//! Jobs are simulations (their samples go to their run), fits and sweeps (their JSON
+//! result goes to the job row; a fit also stores the simulated run of its fitted model).
 
 use super::Inner;
 use crate::model::channels::SimulatedSeries;
 use crate::model::modal::modal_table;
 use crate::model::nonlinear::{NonlinearError, simulate_model};
 use crate::model::spec::SimulationRequest;
-use crate::store::jobs::ClaimedJob;
+use crate::store::jobs::{ClaimedJob, StudyRun};
 use std::ops::ControlFlow;
 use std::panic::AssertUnwindSafe;
 use std::sync::Arc;
@@ -20,16 +23,53 @@ const PROGRESS_INTERVAL: Duration = Duration::from_millis(250);
 const IDLE_POLL: Duration = Duration::from_secs(1);
 
 /// What a finished computation produced.
-struct Output {
-    series: SimulatedSeries,
-    analysis_json: String,
+pub(super) enum Output {
+    /// A simulation's samples and analysis, stored on its run.
+    Simulation {
+        series: Box<SimulatedSeries>,
+        analysis_json: String,
+    },
+    /// A fit's or sweep's result, with the run it produced, if any.
+    Study {
+        result_json: String,
+        run: Option<Box<ProducedRun>>,
+    },
+}
+
+/// A run a study produced: its row and its simulated samples.
+pub(super) struct ProducedRun {
+    pub run_id: String,
+    pub new: crate::store::runs::NewSimulation,
+    pub series: SimulatedSeries,
+    pub analysis_json: String,
 }
 
 /// Why a job did not succeed.
-enum Failure {
+pub(super) enum Failure {
     Cancelled,
     Failed(String),
 }
+
+/// Progress reporting and cancellation as seen by a computation.
+pub(super) struct Control<'a> {
+    progress: &'a AtomicU64,
+    cancel: &'a AtomicBool,
+}
+
+impl Control<'_> {
+    /// Records `fraction` (0–1) and says whether to go on.
+    pub(super) fn report(&self, fraction: f64) -> ControlFlow<()> {
+        self.progress.store(fraction.to_bits(), Ordering::Relaxed);
+        if self.cancel.load(Ordering::Relaxed) {
+            ControlFlow::Break(())
+        } else {
+            ControlFlow::Continue(())
+        }
+    }
+}
+
+/// Data a job needs from the store before it computes (a fit's track).
+pub(super) type Inputs = std::collections::BTreeMap<String, Vec<f64>>;
 
 /// The worker loop: runs until `stop` turns true.
 pub(crate) async fn work(inner: Arc<Inner>, mut stop: watch::Receiver<bool>, n: usize) {
@@ -56,21 +96,36 @@ pub(crate) async fn work(inner: Arc<Inner>, mut stop: watch::Receiver<bool>, n: 
     tracing::debug!(worker = n, "worker stopped");
 }
 
-fn compute(request: &str, progress: &AtomicU64, cancel: &AtomicBool) -> Result<Output, Failure> {
-    let request: SimulationRequest = serde_json::from_str(request)
-        .map_err(|e| Failure::Failed(format!("stored request unreadable: {e}")))?;
-    let sim = request
-        .validate(usize::MAX)
-        .map_err(|e| Failure::Failed(format!("stored request invalid: {e}")))?;
-    let mut control = |fraction: f64| {
-        progress.store(fraction.to_bits(), Ordering::Relaxed);
-        if cancel.load(Ordering::Relaxed) {
-            ControlFlow::Break(())
-        } else {
-            ControlFlow::Continue(())
+fn compute(
+    kind: &str,
+    spec: &str,
+    inputs: &Inputs,
+    control: &Control<'_>,
+) -> Result<Output, Failure> {
+    match kind {
+        "fit" => super::fit_job::compute(spec, inputs, control),
+        _ => {
+            let request: SimulationRequest = serde_json::from_str(spec)
+                .map_err(|e| Failure::Failed(format!("stored request unreadable: {e}")))?;
+            let sim = request
+                .validate(usize::MAX)
+                .map_err(|e| Failure::Failed(format!("stored request invalid: {e}")))?;
+            let series = simulate_checked(&sim, &mut |f| control.report(f))?;
+            let analysis = serde_json::json!({ "modal": modal_table(&sim.spec.params) });
+            Ok(Output::Simulation {
+                series: Box::new(series),
+                analysis_json: analysis.to_string(),
+            })
         }
-    };
-    let series = simulate_model(&sim.spec, &sim.terms, &mut control).map_err(|e| match e {
+    }
+}
+
+/// Simulates with the right engine and refuses non-finite samples.
+pub(super) fn simulate_checked(
+    sim: &crate::model::spec::Simulation,
+    control: &mut dyn FnMut(f64) -> ControlFlow<()>,
+) -> Result<SimulatedSeries, Failure> {
+    let series = simulate_model(&sim.spec, &sim.terms, control).map_err(|e| match e {
         NonlinearError::Cancelled => Failure::Cancelled,
         NonlinearError::Integrator(e) => Failure::Failed(e.to_string()),
     })?;
@@ -85,11 +140,15 @@ fn compute(request: &str, progress: &AtomicU64, cancel: &AtomicBool) -> Result<O
             )));
         }
     }
-    let analysis = serde_json::json!({ "modal": modal_table(&sim.spec.params) });
-    Ok(Output {
-        series,
-        analysis_json: analysis.to_string(),
-    })
+    Ok(series)
+}
+
+/// The channels of a simulated series that are kept in storage.
+fn stored_channels(series: &SimulatedSeries) -> Vec<(&'static str, &[f64])> {
+    SimulatedSeries::STORED
+        .iter()
+        .filter_map(|c| series.stored(*c).map(|v| (c.name(), v)))
+        .collect()
 }
 
 fn panic_message(panic: &(dyn std::any::Any + Send)) -> String {
@@ -104,10 +163,24 @@ async fn run_job(inner: &Inner, job: ClaimedJob) {
     let started = std::time::Instant::now();
     let progress = Arc::new(AtomicU64::new(0f64.to_bits()));
     let cancel = Arc::new(AtomicBool::new(false));
+    let inputs = match super::fit_job::load_inputs(&inner.store, &job).await {
+        Ok(inputs) => inputs,
+        Err(e) => {
+            tracing::error!(error = %e, "cannot load the job's inputs; it will rerun");
+            return;
+        }
+    };
     let mut task = {
-        let (progress, cancel, spec) = (progress.clone(), cancel.clone(), job.spec.clone());
+        let (progress, cancel) = (progress.clone(), cancel.clone());
+        let (kind, spec) = (job.kind.clone(), job.spec.clone());
         tokio::task::spawn_blocking(move || {
-            std::panic::catch_unwind(AssertUnwindSafe(|| compute(&spec, &progress, &cancel)))
+            std::panic::catch_unwind(AssertUnwindSafe(|| {
+                let control = Control {
+                    progress: &progress,
+                    cancel: &cancel,
+                };
+                compute(&kind, &spec, &inputs, &control)
+            }))
         })
     };
     let mut tick = tokio::time::interval(PROGRESS_INTERVAL);
@@ -134,14 +207,29 @@ async fn run_job(inner: &Inner, job: ClaimedJob) {
         Err(e) => Err(Failure::Failed(format!("internal error: {e}"))),
     };
     let stored = match outcome {
-        Ok(out) => {
-            let channels: Vec<(&str, &[f64])> = SimulatedSeries::STORED
-                .iter()
-                .filter_map(|c| out.series.stored(*c).map(|v| (c.name(), v)))
-                .collect();
+        Ok(Output::Simulation {
+            series,
+            analysis_json,
+        }) => inner
+            .store
+            .complete_job(
+                &job,
+                &stored_channels(&series),
+                &analysis_json,
+                series.len() as i64,
+            )
+            .await
+            .map(|_| "succeeded"),
+        Ok(Output::Study { result_json, run }) => {
+            let run = run.as_ref().map(|r| StudyRun {
+                run_id: r.run_id.clone(),
+                new: r.new.clone(),
+                channels: stored_channels(&r.series),
+                analysis_json: r.analysis_json.clone(),
+            });
             inner
                 .store
-                .complete_job(&job, &channels, &out.analysis_json, out.series.len() as i64)
+                .complete_study(&job, &result_json, run.as_ref())
                 .await
                 .map(|_| "succeeded")
         }
@@ -167,5 +255,5 @@ async fn run_job(inner: &Inner, job: ClaimedJob) {
         ),
         Err(e) => tracing::error!(error = %e, "cannot store the job's outcome; it will rerun"),
     }
-    inner.finished(&job.run_id);
+    inner.finished(job.waiter_key());
 }

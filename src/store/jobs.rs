@@ -4,14 +4,17 @@
 //! writes the samples, the analysis and `succeeded` together, and only while the job is
 //! still `running` in this attempt, so a result is stored exactly once.
 
-use super::{NOW, Store, StoreError, blob};
+use super::{NOW, Store, StoreError};
 
 /// A job as clients see it.
 #[derive(Debug, Clone, sqlx::FromRow)]
 pub struct JobRow {
     pub seq: i64,
     pub id: String,
-    pub run_id: String,
+    /// `simulation`, `fit` or `sweep`.
+    pub kind: String,
+    /// The run a simulation job computes; `None` for fits and sweeps.
+    pub run_id: Option<String>,
     pub status: String,
     pub progress: f64,
     pub attempts: i64,
@@ -20,6 +23,8 @@ pub struct JobRow {
     pub created_at: String,
     pub started_at: Option<String>,
     pub finished_at: Option<String>,
+    /// The JSON outcome of a fit or sweep.
+    pub result: Option<String>,
 }
 
 /// A job a worker has claimed.
@@ -27,11 +32,30 @@ pub struct JobRow {
 pub struct ClaimedJob {
     pub seq: i64,
     pub id: String,
-    pub run_seq: i64,
+    pub kind: String,
+    pub run_seq: Option<i64>,
     #[sqlx(default)]
-    pub run_id: String,
+    pub run_id: Option<String>,
     pub attempts: i64,
     pub spec: String,
+}
+
+impl ClaimedJob {
+    /// The key waiters of this job register under: its run's id, or its own for a study.
+    #[must_use]
+    pub fn waiter_key(&self) -> &str {
+        self.run_id.as_deref().unwrap_or(&self.id)
+    }
+}
+
+/// A run produced by a study (the simulated run of a fitted model), stored when the study
+/// completes.
+#[derive(Debug, Clone)]
+pub struct StudyRun<'a> {
+    pub run_id: String,
+    pub new: super::runs::NewSimulation,
+    pub channels: Vec<(&'a str, &'a [f64])>,
+    pub analysis_json: String,
 }
 
 /// What a cancel request did.
@@ -45,8 +69,8 @@ pub enum CancelOutcome {
     AlreadyFinished,
 }
 
-const JOB_COLUMNS: &str = "j.seq, j.id, r.id as run_id, j.status, j.progress, j.attempts, \
-    j.cancel_requested, j.error, j.created_at, j.started_at, j.finished_at";
+const JOB_COLUMNS: &str = "j.seq, j.id, j.kind, r.id as run_id, j.status, j.progress, \
+    j.attempts, j.cancel_requested, j.error, j.created_at, j.started_at, j.finished_at, j.result";
 
 impl Store {
     /// Claims the oldest queued job, marking it and its run `running`.
@@ -59,16 +83,19 @@ impl Store {
             "update jobs set status = 'running', attempts = attempts + 1, started_at = {NOW}, \
              progress = 0 \
              where seq = (select seq from jobs where status = 'queued' order by seq limit 1) \
-             returning seq, id, run_seq, attempts, spec"
+             returning seq, id, kind, run_seq, attempts, spec"
         ))
         .fetch_optional(&mut *tx)
         .await?;
-        if let Some(job) = &mut job {
-            job.run_id =
+        if let Some(job) = &mut job
+            && let Some(run_seq) = job.run_seq
+        {
+            job.run_id = Some(
                 sqlx::query_scalar("update runs set status = 'running' where seq = ? returning id")
-                    .bind(job.run_seq)
+                    .bind(run_seq)
                     .fetch_one(&mut *tx)
-                    .await?;
+                    .await?,
+            );
         }
         tx.commit().await?;
         Ok(job)
@@ -115,26 +142,91 @@ impl Store {
         if done.rows_affected() == 0 {
             return Ok(false);
         }
-        if !channels.is_empty() {
-            let mut insert = sqlx::QueryBuilder::<sqlx::Sqlite>::new(
-                "insert into run_channels (run_seq, name, data) ",
-            );
-            insert.push_values(channels, |mut row, (name, values)| {
-                row.push_bind(job.run_seq)
-                    .push_bind(*name)
-                    .push_bind(blob::encode(values));
-            });
-            insert.build().execute(&mut *tx).await?;
-        }
+        let run_seq = job
+            .run_seq
+            .ok_or_else(|| StoreError::Corrupt(format!("simulation job {} has no run", job.id)))?;
+        super::runs::insert_channel_rows(&mut tx, run_seq, channels).await?;
         sqlx::query(&format!(
             "update runs set status = 'succeeded', finished_at = {NOW}, analysis = ?, \
              n_samples = ? where seq = ?"
         ))
         .bind(analysis_json)
         .bind(n_samples)
-        .bind(job.run_seq)
+        .bind(run_seq)
         .execute(&mut *tx)
         .await?;
+        tx.commit().await?;
+        Ok(true)
+    }
+
+    /// Queues a fit or sweep (`kind`) with its validated request, unless `capacity` jobs
+    /// are already waiting. Returns the job's public id.
+    ///
+    /// # Errors
+    /// [`StoreError::QueueFull`] at capacity; database errors.
+    pub async fn insert_study(
+        &self,
+        kind: &str,
+        spec_json: &str,
+        capacity: usize,
+    ) -> Result<String, StoreError> {
+        let mut tx = self.write.begin().await?;
+        let waiting: i64 = sqlx::query_scalar("select count(*) from jobs where status = 'queued'")
+            .fetch_one(&mut *tx)
+            .await?;
+        if waiting as usize >= capacity {
+            return Err(StoreError::QueueFull { capacity });
+        }
+        let id = super::new_id();
+        sqlx::query(&format!(
+            "insert into jobs (id, kind, status, spec, created_at) values (?, ?, 'queued', ?, {NOW})"
+        ))
+        .bind(&id)
+        .bind(kind)
+        .bind(spec_json)
+        .execute(&mut *tx)
+        .await?;
+        tx.commit().await?;
+        Ok(id)
+    }
+
+    /// Stores a study's result, and the run it produced if any, and marks it `succeeded`,
+    /// all in one transaction. Returns `false` (storing nothing) when the job is no longer
+    /// running in this attempt.
+    ///
+    /// # Errors
+    /// Database errors.
+    pub async fn complete_study(
+        &self,
+        job: &ClaimedJob,
+        result_json: &str,
+        run: Option<&StudyRun<'_>>,
+    ) -> Result<bool, StoreError> {
+        let mut tx = self.write.begin().await?;
+        let done = sqlx::query(&format!(
+            "update jobs set status = 'succeeded', progress = 1, finished_at = {NOW}, result = ? \
+             where seq = ? and status = 'running' and attempts = ?"
+        ))
+        .bind(result_json)
+        .bind(job.seq)
+        .bind(job.attempts)
+        .execute(&mut *tx)
+        .await?;
+        if done.rows_affected() == 0 {
+            return Ok(false);
+        }
+        if let Some(run) = run {
+            let run_seq =
+                super::runs::insert_run_row(&mut tx, &run.run_id, &run.new, "succeeded").await?;
+            sqlx::query(&format!(
+                "update runs set finished_at = {NOW}, analysis = ? where seq = ?"
+            ))
+            .bind(&run.analysis_json)
+            .bind(run_seq)
+            .execute(&mut *tx)
+            .await?;
+            super::runs::insert_channel_rows(&mut tx, run_seq, &run.channels).await?;
+        }
         tx.commit().await?;
         Ok(true)
     }
@@ -179,7 +271,7 @@ impl Store {
     /// [`StoreError::NotFound`] for an unknown job.
     pub async fn cancel_job(&self, job_id: &str) -> Result<CancelOutcome, StoreError> {
         let mut tx = self.write.begin().await?;
-        let (seq, run_seq, status): (i64, i64, String) =
+        let (seq, run_seq, status): (i64, Option<i64>, String) =
             sqlx::query_as("select seq, run_seq, status from jobs where id = ?")
                 .bind(job_id)
                 .fetch_one(&mut *tx)
@@ -257,7 +349,7 @@ impl Store {
     /// [`StoreError::NotFound`] when there is none.
     pub async fn get_job(&self, id: &str) -> Result<JobRow, StoreError> {
         Ok(sqlx::query_as(&format!(
-            "select {JOB_COLUMNS} from jobs j join runs r on r.seq = j.run_seq where j.id = ?"
+            "select {JOB_COLUMNS} from jobs j left join runs r on r.seq = j.run_seq where j.id = ?"
         ))
         .bind(id)
         .fetch_one(&self.read)

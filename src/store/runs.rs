@@ -57,6 +57,61 @@ pub struct Queued {
     pub job_id: String,
 }
 
+/// Inserts a simulation run's row and tags with `status`; returns its `seq`.
+pub(crate) async fn insert_run_row(
+    tx: &mut sqlx::Transaction<'_, Sqlite>,
+    run_id: &str,
+    new: &NewSimulation,
+    status: &str,
+) -> Result<i64, StoreError> {
+    let run_seq: i64 = sqlx::query_scalar(&format!(
+        "insert into runs (id, kind, name, status, created_at, params, excitation, initial, \
+         duration_s, sample_rate_hz, n_samples, offset_m, notes) \
+         values (?, 'simulation', ?, ?, {NOW}, ?, ?, ?, ?, ?, ?, ?, ?) returning seq"
+    ))
+    .bind(run_id)
+    .bind(&new.name)
+    .bind(status)
+    .bind(&new.params_json)
+    .bind(&new.excitation_json)
+    .bind(&new.initial_json)
+    .bind(new.duration_s)
+    .bind(new.sample_rate_hz)
+    .bind(new.n_samples)
+    .bind(new.offset_m)
+    .bind(&new.notes)
+    .fetch_one(&mut **tx)
+    .await?;
+    for (key, value) in &new.tags {
+        sqlx::query("insert into run_tags (run_seq, key, value) values (?, ?, ?)")
+            .bind(run_seq)
+            .bind(key)
+            .bind(value)
+            .execute(&mut **tx)
+            .await?;
+    }
+    Ok(run_seq)
+}
+
+/// Inserts sample channels of a run, one little-endian f64 blob each.
+pub(crate) async fn insert_channel_rows(
+    tx: &mut sqlx::Transaction<'_, Sqlite>,
+    run_seq: i64,
+    channels: &[(&str, &[f64])],
+) -> Result<(), StoreError> {
+    if channels.is_empty() {
+        return Ok(());
+    }
+    let mut insert = QueryBuilder::<Sqlite>::new("insert into run_channels (run_seq, name, data) ");
+    insert.push_values(channels, |mut row, (name, values)| {
+        row.push_bind(run_seq)
+            .push_bind(*name)
+            .push_bind(blob::encode(values));
+    });
+    insert.build().execute(&mut **tx).await?;
+    Ok(())
+}
+
 /// Filters of `GET /api/v1/runs`.
 #[derive(Debug, Clone, Default)]
 pub struct RunFilter {
@@ -95,31 +150,7 @@ impl Store {
         if waiting as usize >= capacity {
             return Err(StoreError::QueueFull { capacity });
         }
-        let run_seq: i64 = sqlx::query_scalar(&format!(
-            "insert into runs (id, kind, name, status, created_at, params, excitation, initial, \
-             duration_s, sample_rate_hz, n_samples, offset_m, notes) \
-             values (?, 'simulation', ?, 'queued', {NOW}, ?, ?, ?, ?, ?, ?, ?, ?) returning seq"
-        ))
-        .bind(run_id)
-        .bind(&new.name)
-        .bind(&new.params_json)
-        .bind(&new.excitation_json)
-        .bind(&new.initial_json)
-        .bind(new.duration_s)
-        .bind(new.sample_rate_hz)
-        .bind(new.n_samples)
-        .bind(new.offset_m)
-        .bind(&new.notes)
-        .fetch_one(&mut *tx)
-        .await?;
-        for (key, value) in &new.tags {
-            sqlx::query("insert into run_tags (run_seq, key, value) values (?, ?, ?)")
-                .bind(run_seq)
-                .bind(key)
-                .bind(value)
-                .execute(&mut *tx)
-                .await?;
-        }
+        let run_seq = insert_run_row(&mut tx, run_id, new, "queued").await?;
         let job_id = new_id();
         sqlx::query(&format!(
             "insert into jobs (id, run_seq, status, spec, created_at) values (?, ?, 'queued', ?, {NOW})"

@@ -1,0 +1,326 @@
+//! The body of `POST /api/v1/fits` (and of `quartercar fit`), its validation against the
+//! experiment's track, and the start values taken from the track when not given.
+//!
+//! Start values not in the request come from the track (release runs):
+//! - `offset`: mean sprung height over the last 20 % of the track [m] (where it has settled);
+//! - `z0`: first sprung height minus `offset` [m] (the bench is held before release);
+//! - `t0`: the time of the sample before the first that has moved by more than 10 % of
+//!   `z0` from the first [s] (`t[0]` with an excitation);
+//! - `offset_u`: mean unsprung height over the last 20 % [m], when `z_u` is fitted.
+
+use super::identify::{FitParam, FitSpec, Track};
+use crate::model::excitation::{Excitation, Grid, Lift};
+use crate::model::params::ParamsInput;
+use crate::model::spec::sample_count;
+use crate::model::validation::{Checker, ValidationError};
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
+
+/// Most free parameters of one fit.
+pub const MAX_FREE: usize = 12;
+
+/// Start values of the track parameters; each is estimated from the track when absent.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Deserialize, Serialize, utoipa::ToSchema)]
+#[serde(deny_unknown_fields)]
+pub struct StartValues {
+    /// Equilibrium height of the sprung marker [m].
+    pub offset: Option<f64>,
+    /// Equilibrium height of the unsprung marker [m].
+    pub offset_u: Option<f64>,
+    /// Release time in the track's clock [s].
+    pub t0: Option<f64>,
+    /// Release displacement above equilibrium [m].
+    pub z0: Option<f64>,
+}
+
+/// Body of `POST /api/v1/fits`.
+#[derive(Debug, Clone, Deserialize, Serialize, utoipa::ToSchema)]
+#[serde(deny_unknown_fields)]
+pub struct FitRequest {
+    /// Id of the experiment run whose track is fitted.
+    pub experiment: String,
+    /// Tracked channels to fit: `["z_s"]` (default) or `["z_s", "z_u"]`.
+    #[serde(default = "default_channels")]
+    pub channels: Vec<String>,
+    /// Start values of the model parameters (also the values of those not free), with the
+    /// nonlinear options (`f_c_s`, `f_c_u`, `lift_off`, `bump_stop`).
+    pub model: ParamsInput,
+    /// Parameters to fit: `m_s m_u k_s c_s k_t c_t f_c_s f_c_u offset offset_u t0 z0`.
+    pub free: Vec<FitParam>,
+    /// Optional `[lo, hi]` per free parameter.
+    #[serde(default)]
+    #[schema(value_type = Object)]
+    pub bounds: BTreeMap<FitParam, [f64; 2]>,
+    /// A road excitation that drove the bench (from rest); absent for a release.
+    #[serde(default)]
+    #[schema(value_type = Option<Object>)]
+    pub excitation: Option<serde_json::Value>,
+    /// How the bench was lifted before a release (default `bench`).
+    #[serde(default)]
+    pub lift: Lift,
+    #[serde(default)]
+    pub start: StartValues,
+    /// Also fit viscous and viscous + Coulomb models for the model-choice table (default true).
+    #[serde(default = "yes")]
+    pub compare_models: bool,
+}
+
+fn default_channels() -> Vec<String> {
+    vec!["z_s".to_string()]
+}
+
+fn yes() -> bool {
+    true
+}
+
+/// Mean of the last fifth of `x`.
+fn settled(x: &[f64]) -> f64 {
+    let tail = &x[x.len() - (x.len() / 5).max(1)..];
+    tail.iter().sum::<f64>() / tail.len() as f64
+}
+
+impl FitRequest {
+    /// Whether the unsprung track is fitted too.
+    #[must_use]
+    pub fn uses_z_u(&self) -> bool {
+        self.channels.iter().any(|c| c == "z_u")
+    }
+
+    /// Validates the request against `track` (whose `z_u` must be present when asked for)
+    /// and fills the start values from it.
+    ///
+    /// # Errors
+    /// Every invalid field, with pointers relative to the request body.
+    pub fn validate(&self, track: &Track<'_>) -> Result<FitSpec, ValidationError> {
+        let mut check = Checker::new();
+        self.model.check_into("/model", &mut check);
+        for (i, c) in self.channels.iter().enumerate() {
+            if c != "z_s" && c != "z_u" {
+                check.push(format!("/channels/{i}"), "channels are `z_s` and `z_u`");
+            } else if c == "z_u" && track.z_u.is_none() {
+                check.push(format!("/channels/{i}"), "this experiment has no z_u track");
+            }
+        }
+        if !self.channels.iter().any(|c| c == "z_s") {
+            check.push(
+                "/channels",
+                "the sprung track `z_s` is always fitted: list it",
+            );
+        }
+        let mut free = Vec::new();
+        if self.free.is_empty() || self.free.len() > MAX_FREE {
+            check.push("/free", format!("list 1 to {MAX_FREE} parameters to fit"));
+        }
+        for (i, p) in self.free.iter().enumerate() {
+            if free.contains(p) {
+                check.push(
+                    format!("/free/{i}"),
+                    format!("`{}` is listed twice", p.name()),
+                );
+            } else if *p == FitParam::Z0 && self.excitation.is_some() {
+                check.push(
+                    format!("/free/{i}"),
+                    "`z0` is the release displacement: a driven run starts from rest",
+                );
+            } else if *p == FitParam::OffsetU && !self.uses_z_u() {
+                check.push(format!("/free/{i}"), "`offset_u` needs the `z_u` channel");
+            } else {
+                free.push(*p);
+            }
+        }
+        if self.uses_z_u() && !free.contains(&FitParam::OffsetU) {
+            free.push(FitParam::OffsetU);
+        }
+        let mut bounds = BTreeMap::new();
+        for (p, [lo, hi]) in &self.bounds {
+            let pointer = format!("/bounds/{}", p.name());
+            if !self.free.contains(p) {
+                check.push(pointer, "bounds apply to free parameters only");
+            } else if !(lo.is_finite() && hi.is_finite() && lo < hi) {
+                check.push(pointer, "must be [lo, hi] with finite lo < hi");
+            } else if p.is_positive() && *lo < 0.0 {
+                check.push(pointer, "a physical parameter cannot be negative");
+            } else {
+                bounds.insert(*p, (*lo, *hi));
+            }
+        }
+        for (name, v) in [
+            ("offset", self.start.offset),
+            ("offset_u", self.start.offset_u),
+            ("t0", self.start.t0),
+            ("z0", self.start.z0),
+        ] {
+            if let Some(v) = v {
+                check.within(&format!("/start/{name}"), v, -1e3, 1e3);
+            }
+        }
+        let n_residuals = track.t.len() * if self.uses_z_u() { 2 } else { 1 };
+        if n_residuals <= free.len() + 1 {
+            check.push(
+                "/experiment",
+                format!(
+                    "the track has {n_residuals} values: too few for {} free parameters",
+                    free.len()
+                ),
+            );
+        }
+        let span = track.t[track.t.len() - 1] - track.t[0];
+        let excitation = match &self.excitation {
+            None => None,
+            Some(e) => match Excitation::from_json(e.clone(), "/excitation") {
+                Ok(e) => {
+                    let grid = Grid {
+                        n_samples: sample_count(span.max(1e-3), 1000.0).unwrap_or(2),
+                        sample_rate_hz: 1000.0,
+                    };
+                    e.check_into("/excitation", &grid, &mut check);
+                    if matches!(e, Excitation::Release(_)) {
+                        check.push(
+                            "/excitation",
+                            "a release is the default: leave `excitation` out",
+                        );
+                    }
+                    Some(e)
+                }
+                Err(err) => {
+                    for f in err.errors {
+                        check.push(f.pointer, f.message);
+                    }
+                    None
+                }
+            },
+        };
+        let params = self.model.validate("/model");
+        let Ok(params) = params else {
+            return Err(check.finish(()).unwrap_err());
+        };
+        let offset = self.start.offset.unwrap_or_else(|| settled(track.z_s));
+        let z0 = self.start.z0.unwrap_or(track.z_s[0] - offset);
+        let t0 = self.start.t0.unwrap_or_else(|| {
+            if excitation.is_some() {
+                return track.t[0];
+            }
+            let moved = track
+                .z_s
+                .iter()
+                .position(|z| (z - track.z_s[0]).abs() > 0.1 * z0.abs())
+                .unwrap_or(0);
+            track.t[moved.saturating_sub(1)]
+        });
+        let offset_u = self
+            .start
+            .offset_u
+            .or_else(|| track.z_u.map(settled))
+            .unwrap_or(0.0);
+        let mut spec = FitSpec {
+            params,
+            terms: self.model.terms(),
+            excitation,
+            lift: self.lift,
+            offset_m: offset,
+            offset_u_m: offset_u,
+            t0_s: t0,
+            z0_m: z0,
+            free,
+            bounds,
+        };
+        clamp_starts_into_bounds(&mut spec);
+        check.finish(spec)
+    }
+}
+
+/// Moves start values that lie outside their bounds to the nearest bound's inside.
+fn clamp_starts_into_bounds(spec: &mut FitSpec) {
+    for (p, (lo, hi)) in spec.bounds.clone() {
+        let inside = |v: f64| v.clamp(lo + 1e-6 * (hi - lo), hi - 1e-6 * (hi - lo));
+        match p {
+            FitParam::MS => spec.params.m_s = inside(spec.params.m_s),
+            FitParam::MU => spec.params.m_u = inside(spec.params.m_u),
+            FitParam::KS => spec.params.k_s = inside(spec.params.k_s),
+            FitParam::CS => spec.params.c_s = inside(spec.params.c_s),
+            FitParam::KT => spec.params.k_t = inside(spec.params.k_t),
+            FitParam::CT => spec.params.c_t = inside(spec.params.c_t),
+            FitParam::FCS => spec.terms.f_c_s = inside(spec.terms.f_c_s),
+            FitParam::FCU => spec.terms.f_c_u = inside(spec.terms.f_c_u),
+            FitParam::Offset => spec.offset_m = inside(spec.offset_m),
+            FitParam::OffsetU => spec.offset_u_m = inside(spec.offset_u_m),
+            FitParam::T0 => spec.t0_s = inside(spec.t0_s),
+            FitParam::Z0 => spec.z0_m = inside(spec.z0_m),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use serde_json::json;
+
+    fn track() -> (Vec<f64>, Vec<f64>) {
+        let t: Vec<f64> = (0..100).map(|k| f64::from(k) / 60.0).collect();
+        let z = t
+            .iter()
+            .map(|t| {
+                if *t < 0.5 {
+                    0.42
+                } else {
+                    0.37 + 0.05 * (-5.0 * (t - 0.5)).exp()
+                }
+            })
+            .collect();
+        (t, z)
+    }
+
+    fn request(body: serde_json::Value) -> FitRequest {
+        serde_json::from_value(body).unwrap()
+    }
+
+    #[test]
+    fn start_values_come_from_the_track() {
+        let (t, z) = track();
+        let tr = Track {
+            t: &t,
+            z_s: &z,
+            z_u: None,
+        };
+        let spec = request(json!({
+            "experiment": "x", "free": ["k_s", "c_s", "offset"],
+            "model": {"m_s": 1.6, "m_u": 0.6, "k_s": 200, "c_s": 8, "k_t": 10000}
+        }))
+        .validate(&tr)
+        .unwrap();
+        assert!((spec.offset_m - 0.37).abs() < 0.005, "{}", spec.offset_m);
+        assert!((spec.z0_m - 0.05).abs() < 0.005);
+        // Released at 0.5 s: found within two frames.
+        assert!((spec.t0_s - 0.5).abs() <= 2.0 / 60.0, "{}", spec.t0_s);
+    }
+
+    #[test]
+    fn every_mistake_has_its_pointer() {
+        let (t, z) = track();
+        let tr = Track {
+            t: &t,
+            z_s: &z,
+            z_u: None,
+        };
+        let err = request(json!({
+            "experiment": "x", "channels": ["z_s", "z_u"], "free": ["k_s", "k_s", "z0"],
+            "bounds": {"c_s": [0, 1], "k_s": [5, 1]},
+            "excitation": {"kind": "harmonic", "amplitude_m": 0.01, "frequency_hz": 3},
+            "model": {"m_s": 1.6, "m_u": 0.6, "k_s": -200, "c_s": 8, "k_t": 10000}
+        }))
+        .validate(&tr)
+        .unwrap_err();
+        let pointers: Vec<_> = err.errors.iter().map(|e| e.pointer.as_str()).collect();
+        assert_eq!(
+            pointers,
+            [
+                "/model/k_s",
+                "/channels/1",
+                "/free/1",
+                "/free/2",
+                "/bounds/k_s",
+                "/bounds/c_s"
+            ]
+        );
+    }
+}

@@ -1,0 +1,178 @@
+//! Starting the real application for a test, request helpers, and a synthetic experiment.
+
+use quartercar::app::{App, ServeConfig};
+use serde_json::Value;
+use std::path::PathBuf;
+use tempfile::TempDir;
+use tokio::sync::oneshot;
+
+pub struct TestApp {
+    pub base: String,
+    pub client: reqwest::Client,
+    pub db_path: PathBuf,
+    _shutdown: oneshot::Sender<()>,
+    _dir: TempDir,
+}
+
+/// Starts the app on a free loopback port with a fresh database and two workers.
+pub async fn spawn_app() -> TestApp {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let db_path = dir.path().join("quartercar.db");
+    let mut config = ServeConfig::for_database(db_path.to_str().unwrap());
+    config.workers = 2;
+    let app = App::build(&config).await.expect("app starts");
+    let base = format!("http://{}", app.addr);
+    let (tx, rx) = oneshot::channel::<()>();
+    tokio::spawn(app.run(async {
+        let _ = rx.await;
+    }));
+    TestApp {
+        base,
+        client: reqwest::Client::new(),
+        db_path,
+        _shutdown: tx,
+        _dir: dir,
+    }
+}
+
+impl TestApp {
+    pub fn url(&self, path: &str) -> String {
+        format!("{}{path}", self.base)
+    }
+
+    pub async fn get_json(&self, path: &str) -> (u16, Value) {
+        let r = self
+            .client
+            .get(self.url(path))
+            .send()
+            .await
+            .expect("request");
+        let status = r.status().as_u16();
+        (status, r.json().await.unwrap_or(Value::Null))
+    }
+
+    pub async fn post_json(&self, path: &str, body: &Value) -> (u16, Value) {
+        let r = self
+            .client
+            .post(self.url(path))
+            .json(body)
+            .send()
+            .await
+            .expect("request");
+        let status = r.status().as_u16();
+        (status, r.json().await.unwrap_or(Value::Null))
+    }
+
+    /// Number of jobs of every kind in the database.
+    pub async fn job_count(&self) -> i64 {
+        let pool = self.db().await;
+        let n = sqlx::query_scalar("select count(*) from jobs")
+            .fetch_one(&pool)
+            .await
+            .expect("count");
+        pool.close().await;
+        n
+    }
+
+    async fn db(&self) -> sqlx::SqlitePool {
+        sqlx::SqlitePool::connect_with(
+            quartercar::store::connect_options(self.db_path.to_str().unwrap()).unwrap(),
+        )
+        .await
+        .expect("db")
+    }
+
+    /// Inserts an experiment run with channels `t`, `z_s` (and `z_u`) straight into the
+    /// database, as the experiments upload will. (Merge note: once `POST /api/v1/experiments`
+    /// is on this branch, this can upload a Tracker file instead.)
+    pub async fn insert_experiment(&self, t: &[f64], z_s: &[f64], z_u: Option<&[f64]>) -> String {
+        let pool = self.db().await;
+        let id = quartercar::store::new_id();
+        let seq: i64 = sqlx::query_scalar(
+            "insert into runs (id, kind, name, status, created_at, n_samples) \
+             values (?, 'experiment', 'bench release', 'succeeded', '2026-01-01T00:00:00Z', ?) \
+             returning seq",
+        )
+        .bind(&id)
+        .bind(t.len() as i64)
+        .fetch_one(&pool)
+        .await
+        .expect("insert run");
+        let mut channels = vec![("t", t), ("z_s", z_s)];
+        if let Some(z_u) = z_u {
+            channels.push(("z_u", z_u));
+        }
+        for (name, values) in channels {
+            let blob: Vec<u8> = values.iter().flat_map(|v| v.to_le_bytes()).collect();
+            sqlx::query("insert into run_channels (run_seq, name, data) values (?, ?, ?)")
+                .bind(seq)
+                .bind(name)
+                .bind(blob)
+                .execute(&pool)
+                .await
+                .expect("insert channel");
+        }
+        pool.close().await;
+        id
+    }
+}
+
+/// Asserts a 422 problem document whose `pointer` (or one of its `errors`) is `pointer`.
+pub fn assert_invalid(status: u16, body: &Value, pointer: &str) {
+    assert_eq!(status, 422, "{body}");
+    assert_eq!(body["code"], "invalid_parameters", "{body}");
+    let pointers: Vec<&str> = body["errors"]
+        .as_array()
+        .map(|e| e.iter().filter_map(|x| x["pointer"].as_str()).collect())
+        .unwrap_or_default();
+    assert!(
+        body["pointer"] == pointer || pointers.contains(&pointer),
+        "expected {pointer} in {body}"
+    );
+}
+
+/// A release track of the Table 1 bench at 60 fps for 5 s: held at 0.42 m until 0.2 s,
+/// released 0.05 m above its 0.37 m rest height, with Gaussian noise of `noise_m`.
+pub fn release_track(f_c_s: f64, noise_m: f64, seed: u64) -> (Vec<f64>, Vec<f64>) {
+    use quartercar::model::excitation::{Excitation, Lift, Release};
+    use quartercar::model::nonlinear::{Terms, simulate_model};
+    use quartercar::model::params::Params;
+    use quartercar::model::spec::SimSpec;
+    use rand_chacha::ChaCha8Rng;
+    use rand_core::{RngCore, SeedableRng};
+    let rate = 960.0;
+    let excitation = Excitation::Release(Release {
+        from_height_m: None,
+        rest_height_m: None,
+        displacement_m: Some(0.05),
+        lift: Lift::Bench,
+    });
+    let initial = excitation.initial_state(&Params::TABLE1).unwrap();
+    let spec = SimSpec {
+        params: Params::TABLE1,
+        excitation,
+        initial,
+        duration_s: 4.8,
+        sample_rate_hz: rate,
+        n_samples: 4609,
+    };
+    let terms = Terms {
+        f_c_s,
+        ..Terms::NONE
+    };
+    let run = simulate_model(&spec, &terms, &mut |_| std::ops::ControlFlow::Continue(())).unwrap();
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let mut uniform = || (rng.next_u64() >> 11) as f64 / (1u64 << 53) as f64;
+    let t: Vec<f64> = (0..=300).map(|k| f64::from(k) / 60.0).collect();
+    let z = t
+        .iter()
+        .map(|t| {
+            // 60 fps frames fall on every 16th sample of the 960 Hz run.
+            let k = ((t - 0.2) * rate).round().max(0.0) as usize;
+            let (a, b) = (uniform().max(1e-300), uniform());
+            let noise = noise_m * (-2.0 * a.ln()).sqrt() * (2.0 * std::f64::consts::PI * b).cos();
+            0.37 + run.z_s[k.min(run.z_s.len() - 1)] + noise
+        })
+        .collect();
+    (t, z)
+}
