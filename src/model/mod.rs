@@ -16,9 +16,11 @@
 
 pub mod batch;
 pub mod channels;
+pub mod design;
 pub mod discrete;
 pub mod dopri;
 pub mod excitation;
+pub mod iso2631;
 pub mod linear;
 pub mod modal;
 pub mod nonlinear;
@@ -26,6 +28,7 @@ pub mod oscillator;
 pub mod params;
 pub mod response;
 pub mod road;
+pub mod similitude;
 pub mod spec;
 pub mod validation;
 
