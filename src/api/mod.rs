@@ -3,6 +3,7 @@
 //! Handlers only validate, enqueue and read; the worker pool runs jobs and the store owns
 //! every query. All errors are problem documents (see [`error`]).
 
+pub mod design;
 pub mod error;
 pub mod extract;
 pub mod fits;
@@ -13,6 +14,7 @@ pub mod openapi;
 pub mod pages;
 pub mod runs;
 pub mod samples;
+pub mod scale;
 pub mod simulations;
 pub mod studies;
 pub mod views;
@@ -66,6 +68,8 @@ fn api_routes() -> OpenApiRouter<AppState> {
         .routes(routes!(modal::compute_modal))
         .routes(routes!(fits::create_fit))
         .routes(routes!(fits::get_fit))
+        .routes(routes!(design::create_design))
+        .routes(routes!(scale::scale))
 }
 
 /// The whole application router and its OpenAPI document.

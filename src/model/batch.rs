@@ -5,9 +5,18 @@
 //! entry of Φ, Γ0 and Γ1 is an array over the block, and the inner loop over lanes is
 //! plain arithmetic the compiler turns into SIMD. Every system sees the same road samples
 //! and starts from the same state; only per-run summaries are kept, never the samples.
+//!
+//! Besides displacement, travel and acceleration statistics, each lane runs the ISO 2631-1
+//! W_k filter ([`super::iso2631::WkFilter`], coefficients shared by the block) on its
+//! sprung acceleration, and accumulates the dynamic tire force and the samples at which
+//! the (linear) tire would pull on the road, i.e. would lift off. [`RunSummary::of_series`]
+//! computes the same summary from a stored series; it is the kernel's reference and the
+//! summary of nonlinear runs.
 
 use super::STATES;
+use super::channels::{Channel, SimulatedSeries};
 use super::discrete::Discrete;
+use super::iso2631::WkFilter;
 use super::params::Params;
 use serde::Serialize;
 
@@ -27,6 +36,43 @@ pub struct RunSummary {
     pub travel_max_abs: f64,
     /// RMS sprung acceleration [m/s²].
     pub a_s_rms: f64,
+    /// RMS of the W_k-weighted sprung acceleration [m/s²].
+    pub a_s_wk_rms: f64,
+    /// RMS dynamic tire force over the static tire load (m_s + m_u)·g [-].
+    pub tire_load_rms_ratio: f64,
+    /// Fraction of samples at which the tire force is not a push: lift-off for a
+    /// nonlinear run, "would lift off" for a linear one [-].
+    pub lift_off_fraction: f64,
+}
+
+impl RunSummary {
+    /// The summary of a stored series, weighting `a_s` with `wk`.
+    #[must_use]
+    pub fn of_series(series: &SimulatedSeries, wk: &WkFilter) -> Self {
+        let n = series.len().max(1) as f64;
+        let rms = |v: &[f64]| (v.iter().map(|x| x * x).sum::<f64>() / n).sqrt();
+        let max_abs = |v: &[f64]| v.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        let travel = series.channel(Channel::Travel);
+        let a_s = series.channel(Channel::AS);
+        let tire = series.channel(Channel::TireForce);
+        let weight = series.params.static_tire_load_n();
+        let lifted = if series.terms.lift_off {
+            let contact = series.channel(Channel::Contact);
+            contact.iter().filter(|c| **c == 0.0).count()
+        } else {
+            tire.iter().filter(|f| **f < -weight).count()
+        };
+        Self {
+            z_s_rms: rms(&series.z_s),
+            z_s_max_abs: max_abs(&series.z_s),
+            travel_rms: rms(&travel),
+            travel_max_abs: max_abs(&travel),
+            a_s_rms: rms(&a_s),
+            a_s_wk_rms: rms(&wk.apply(&a_s)),
+            tire_load_rms_ratio: rms(&tire) / weight,
+            lift_off_fraction: lifted as f64 / n,
+        }
+    }
 }
 
 type Lane = [f64; LANES];
@@ -38,16 +84,25 @@ struct Block {
     gamma1: [Lane; STATES],
     k_over_m: Lane,
     c_over_m: Lane,
+    k_t: Lane,
+    c_t: Lane,
+    /// Minus the static tire load −(m_s + m_u)·g [N].
+    neg_weight: Lane,
+    wk: WkFilter,
 }
 
 impl Block {
-    fn new(params: &[Params], step_s: f64) -> Self {
+    fn new(params: &[Params], step_s: f64, wk: &WkFilter) -> Self {
         let mut b = Self {
             phi: [[[0.0; LANES]; STATES]; STATES],
             gamma0: [[0.0; LANES]; STATES],
             gamma1: [[0.0; LANES]; STATES],
             k_over_m: [0.0; LANES],
             c_over_m: [0.0; LANES],
+            k_t: [0.0; LANES],
+            c_t: [0.0; LANES],
+            neg_weight: [0.0; LANES],
+            wk: *wk,
         };
         for lane in 0..LANES {
             // A short last block repeats its last system; those lanes are discarded.
@@ -62,6 +117,9 @@ impl Block {
             }
             b.k_over_m[lane] = p.k_s / p.m_s;
             b.c_over_m[lane] = p.c_s / p.m_s;
+            b.k_t[lane] = p.k_t;
+            b.c_t[lane] = p.c_t;
+            b.neg_weight[lane] = -p.static_tire_load_n();
         }
         b
     }
@@ -69,16 +127,22 @@ impl Block {
     /// Always inlined, so that the wide-vector entry points below compile it with their
     /// target features.
     #[inline(always)]
-    fn run(&self, q0: [f64; STATES], z_r: &[f64]) -> [RunSummary; LANES] {
+    fn run(&self, q0: [f64; STATES], z_r: &[f64], step_s: f64) -> [RunSummary; LANES] {
         let mut x: [Lane; STATES] = q0.map(|v| [v; LANES]);
         let mut sum_zs = [0.0; LANES];
         let mut max_zs = [0.0; LANES];
         let mut sum_tr = [0.0; LANES];
         let mut max_tr = [0.0; LANES];
         let mut sum_as = [0.0; LANES];
+        let mut sum_wk = [0.0; LANES];
+        let mut sum_tire = [0.0; LANES];
+        let mut lifted = [0.0; LANES];
+        let mut wk_state = [[[0.0; LANES]; 2]; 4];
         let p = &self.phi;
         let (g0, g1) = (&self.gamma0, &self.gamma1);
-        let mut accumulate = |x: &[Lane; STATES]| {
+        let fs = 1.0 / step_s;
+        let sections = self.wk.sections;
+        let mut accumulate = |x: &[Lane; STATES], u: f64, u_dot: f64| {
             for l in 0..LANES {
                 let zs = x[2][l];
                 let tr = zs - x[0][l];
@@ -90,11 +154,25 @@ impl Block {
                 let (azs, atr) = (zs.abs(), tr.abs());
                 max_zs[l] = if azs > max_zs[l] { azs } else { max_zs[l] };
                 max_tr[l] = if atr > max_tr[l] { atr } else { max_tr[l] };
+                let tire = self.k_t[l] * (u - x[0][l]) + self.c_t[l] * (u_dot - x[1][l]);
+                sum_tire[l] += tire * tire;
+                lifted[l] += if tire < self.neg_weight[l] { 1.0 } else { 0.0 };
+                // W_k cascade, transposed direct form II.
+                let mut v = a_s;
+                for (sec, st) in sections.iter().zip(wk_state.iter_mut()) {
+                    let y = sec.b[0] * v + st[0][l];
+                    st[0][l] = sec.b[1] * v - sec.a[0] * y + st[1][l];
+                    st[1][l] = sec.b[2] * v - sec.a[1] * y;
+                    v = y;
+                }
+                sum_wk[l] += v * v;
             }
         };
-        accumulate(&x);
+        let mut slope = 0.0;
         for w in z_r.windows(2) {
             let (u0, u1) = (w[0], w[1]);
+            slope = (u1 - u0) * fs;
+            accumulate(&x, u0, slope);
             let mut y = [[0.0; LANES]; STATES];
             for (i, yi) in y.iter_mut().enumerate() {
                 for l in 0..LANES {
@@ -104,8 +182,9 @@ impl Block {
                 }
             }
             x = y;
-            accumulate(&x);
         }
+        // The last sample keeps the slope of the last step, as the stored channels do.
+        accumulate(&x, z_r.last().copied().unwrap_or(0.0), slope);
         let n = z_r.len().max(1) as f64;
         std::array::from_fn(|l| RunSummary {
             z_s_rms: (sum_zs[l] / n).sqrt(),
@@ -113,6 +192,9 @@ impl Block {
             travel_rms: (sum_tr[l] / n).sqrt(),
             travel_max_abs: max_tr[l],
             a_s_rms: (sum_as[l] / n).sqrt(),
+            a_s_wk_rms: (sum_wk[l] / n).sqrt(),
+            tire_load_rms_ratio: (sum_tire[l] / n).sqrt() / -self.neg_weight[l],
+            lift_off_fraction: lifted[l] / n,
         })
     }
 }
@@ -120,37 +202,38 @@ impl Block {
 /// [`Block::run`] compiled for AVX-512 (eight f64 lanes per instruction).
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx512f")]
-fn run_avx512(block: &Block, q0: [f64; STATES], z_r: &[f64]) -> [RunSummary; LANES] {
-    block.run(q0, z_r)
+fn run_avx512(block: &Block, q0: [f64; STATES], z_r: &[f64], h: f64) -> [RunSummary; LANES] {
+    block.run(q0, z_r, h)
 }
 
 /// [`Block::run`] compiled for AVX2 (four f64 lanes per instruction).
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
-fn run_avx2(block: &Block, q0: [f64; STATES], z_r: &[f64]) -> [RunSummary; LANES] {
-    block.run(q0, z_r)
+fn run_avx2(block: &Block, q0: [f64; STATES], z_r: &[f64], h: f64) -> [RunSummary; LANES] {
+    block.run(q0, z_r, h)
 }
 
 /// Runs a block with the widest vectors this CPU has. Every path does the same arithmetic
 /// in the same order (no fused multiply-add), so the results are identical bit for bit.
 #[allow(unsafe_code)]
-fn run_block(block: &Block, q0: [f64; STATES], z_r: &[f64]) -> [RunSummary; LANES] {
+fn run_block(block: &Block, q0: [f64; STATES], z_r: &[f64], h: f64) -> [RunSummary; LANES] {
     #[cfg(target_arch = "x86_64")]
     {
         if std::arch::is_x86_feature_detected!("avx512f") {
             // SAFETY: the CPU supports AVX-512F, checked on the line above.
-            return unsafe { run_avx512(block, q0, z_r) };
+            return unsafe { run_avx512(block, q0, z_r, h) };
         }
         if std::arch::is_x86_feature_detected!("avx2") {
             // SAFETY: the CPU supports AVX2, checked on the line above.
-            return unsafe { run_avx2(block, q0, z_r) };
+            return unsafe { run_avx2(block, q0, z_r, h) };
         }
     }
-    block.run(q0, z_r)
+    block.run(q0, z_r, h)
 }
 
 /// Simulates every parameter set on the same road samples from the same initial state
-/// `q0 = [z_u, v_u, z_s, v_s]`, on `threads` threads, and returns one summary per set.
+/// `q0 = [z_u, v_u, z_s, v_s]`, on `threads` threads, and returns one summary per set,
+/// with W_k at the bench's own frequencies.
 #[must_use]
 pub fn simulate_batch(
     params: &[Params],
@@ -158,6 +241,26 @@ pub fn simulate_batch(
     q0: [f64; STATES],
     z_r: &[f64],
     threads: usize,
+) -> Vec<RunSummary> {
+    simulate_batch_weighted(
+        params,
+        step_s,
+        q0,
+        z_r,
+        threads,
+        &WkFilter::new(step_s, 1.0),
+    )
+}
+
+/// [`simulate_batch`] with the W_k filter `wk` (e.g. at full-car frequencies).
+#[must_use]
+pub fn simulate_batch_weighted(
+    params: &[Params],
+    step_s: f64,
+    q0: [f64; STATES],
+    z_r: &[f64],
+    threads: usize,
+    wk: &WkFilter,
 ) -> Vec<RunSummary> {
     let blocks: Vec<&[Params]> = params.chunks(LANES).collect();
     let threads = threads.clamp(1, blocks.len().max(1));
@@ -171,7 +274,8 @@ pub fn simulate_batch(
                     group
                         .iter()
                         .flat_map(|chunk| {
-                            let summaries = run_block(&Block::new(chunk, step_s), q0, z_r);
+                            let block = Block::new(chunk, step_s, wk);
+                            let summaries = run_block(&block, q0, z_r, step_s);
                             summaries.into_iter().take(chunk.len())
                         })
                         .collect::<Vec<_>>()
@@ -212,8 +316,9 @@ mod tests {
                 ..Params::TABLE1
             })
             .collect();
+        // 4 cm at 2.9 Hz: enough for the tire to pull at times (it would lift off).
         let excitation = Excitation::Harmonic(Harmonic {
-            amplitude_m: 0.01,
+            amplitude_m: 0.04,
             frequency_hz: 2.9,
             phase_deg: 0.0,
         });
@@ -253,6 +358,15 @@ mod tests {
                 summary.a_s_rms,
                 rms(&a_s)
             );
+            let reference = RunSummary::of_series(&single, &WkFilter::new(1.0 / rate, 1.0));
+            for (a, b) in [
+                (summary.a_s_wk_rms, reference.a_s_wk_rms),
+                (summary.tire_load_rms_ratio, reference.tire_load_rms_ratio),
+            ] {
+                assert!((a - b).abs() <= 1e-9 * b.abs(), "{a} vs {b}");
+            }
+            assert_eq!(summary.lift_off_fraction, reference.lift_off_fraction);
         }
+        assert!(batch.iter().any(|s| s.lift_off_fraction > 0.0));
     }
 }
