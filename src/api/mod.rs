@@ -17,6 +17,7 @@ pub mod samples;
 pub mod scale;
 pub mod simulations;
 pub mod studies;
+pub mod sweeps;
 pub mod views;
 
 use crate::sim::SimPool;
@@ -68,6 +69,8 @@ fn api_routes() -> OpenApiRouter<AppState> {
         .routes(routes!(modal::compute_modal))
         .routes(routes!(fits::create_fit))
         .routes(routes!(fits::get_fit))
+        .routes(routes!(sweeps::create_sweep))
+        .routes(routes!(sweeps::get_sweep))
         .routes(routes!(design::create_design))
         .routes(routes!(scale::scale))
 }

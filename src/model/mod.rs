@@ -30,6 +30,7 @@ pub mod response;
 pub mod road;
 pub mod similitude;
 pub mod spec;
+pub mod sweep;
 pub mod validation;
 
 /// Number of state variables: `[z_u, v_u, z_s, v_s]`.

@@ -25,7 +25,7 @@
 use super::modal::modal_table;
 use super::nonlinear::{BumpStop, Terms};
 use super::params::Params;
-use super::validation::{Checker, ValidationError};
+use super::validation::Checker;
 use serde::{Deserialize, Serialize};
 
 /// How time scales between the bench and the car.
@@ -212,16 +212,6 @@ pub fn groups(p: &Params, terms: &Terms) -> Groups {
         frequency_ratio: t.wheel_hop.f_natural_hz / t.body.f_natural_hz,
         friction_ratio: terms.f_c_s / (p.m_s * super::params::STANDARD_GRAVITY),
     }
-}
-
-/// Validates a scale standing alone.
-///
-/// # Errors
-/// Invalid factors, with pointers under `prefix`.
-pub fn validate_scale(scale: &ScaleInput, prefix: &str) -> Result<Factors, ValidationError> {
-    let mut check = Checker::new();
-    scale.check_into(prefix, &mut check);
-    check.finish(()).map(|()| scale.factors())
 }
 
 #[cfg(test)]

@@ -146,7 +146,7 @@ pub(super) fn compute(
         .map_err(|e| Failure::Failed(format!("cannot encode the result: {e}")))?;
     Ok(Output::Study {
         result_json,
-        run: Some(Box::new(run)),
+        runs: vec![run],
     })
 }
 

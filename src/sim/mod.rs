@@ -7,6 +7,7 @@
 //! faster; nothing depends on them for correctness.
 
 pub mod fit_job;
+pub mod sweep_job;
 pub mod worker;
 
 use crate::model::spec::Simulation;

@@ -29,10 +29,10 @@ pub(super) enum Output {
         series: Box<SimulatedSeries>,
         analysis_json: String,
     },
-    /// A fit's or sweep's result, with the run it produced, if any.
+    /// A fit's or sweep's result, with the runs it produced.
     Study {
         result_json: String,
-        run: Option<Box<ProducedRun>>,
+        runs: Vec<ProducedRun>,
     },
 }
 
@@ -104,6 +104,7 @@ fn compute(
 ) -> Result<Output, Failure> {
     match kind {
         "fit" => super::fit_job::compute(spec, inputs, control),
+        "sweep" => super::sweep_job::compute(spec, control),
         _ => {
             let request: SimulationRequest = serde_json::from_str(spec)
                 .map_err(|e| Failure::Failed(format!("stored request unreadable: {e}")))?;
@@ -220,16 +221,19 @@ async fn run_job(inner: &Inner, job: ClaimedJob) {
             )
             .await
             .map(|_| "succeeded"),
-        Ok(Output::Study { result_json, run }) => {
-            let run = run.as_ref().map(|r| StudyRun {
-                run_id: r.run_id.clone(),
-                new: r.new.clone(),
-                channels: stored_channels(&r.series),
-                analysis_json: r.analysis_json.clone(),
-            });
+        Ok(Output::Study { result_json, runs }) => {
+            let runs: Vec<StudyRun<'_>> = runs
+                .iter()
+                .map(|r| StudyRun {
+                    run_id: r.run_id.clone(),
+                    new: r.new.clone(),
+                    channels: stored_channels(&r.series),
+                    analysis_json: r.analysis_json.clone(),
+                })
+                .collect();
             inner
                 .store
-                .complete_study(&job, &result_json, run.as_ref())
+                .complete_study(&job, &result_json, &runs)
                 .await
                 .map(|_| "succeeded")
         }

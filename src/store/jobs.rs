@@ -48,8 +48,8 @@ impl ClaimedJob {
     }
 }
 
-/// A run produced by a study (the simulated run of a fitted model), stored when the study
-/// completes.
+/// A run produced by a study (a fitted model's run, a sweep point's trace), stored when
+/// the study completes.
 #[derive(Debug, Clone)]
 pub struct StudyRun<'a> {
     pub run_id: String,
@@ -190,7 +190,7 @@ impl Store {
         Ok(id)
     }
 
-    /// Stores a study's result, and the run it produced if any, and marks it `succeeded`,
+    /// Stores a study's result and the runs it produced, and marks it `succeeded`,
     /// all in one transaction. Returns `false` (storing nothing) when the job is no longer
     /// running in this attempt.
     ///
@@ -200,7 +200,7 @@ impl Store {
         &self,
         job: &ClaimedJob,
         result_json: &str,
-        run: Option<&StudyRun<'_>>,
+        runs: &[StudyRun<'_>],
     ) -> Result<bool, StoreError> {
         let mut tx = self.write.begin().await?;
         let done = sqlx::query(&format!(
@@ -215,7 +215,7 @@ impl Store {
         if done.rows_affected() == 0 {
             return Ok(false);
         }
-        if let Some(run) = run {
+        for run in runs {
             let run_seq =
                 super::runs::insert_run_row(&mut tx, &run.run_id, &run.new, "succeeded").await?;
             sqlx::query(&format!(

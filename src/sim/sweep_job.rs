@@ -1,0 +1,83 @@
+//! Sweep jobs: the grid runs on all cores of a worker's blocking thread; the table is
+//! stored as the job's result, and the traces of selected points as runs.
+
+use super::worker::{Control, Failure, Output, ProducedRun, simulate_checked};
+use crate::export::columns_json;
+use crate::model::modal::modal_table;
+use crate::model::sweep::{SweepRequest, SweepTable, run_sweep};
+use serde_json::json;
+use std::ops::ControlFlow;
+
+/// The stored result: `{"points", "vary", "metrics", "factors", "traces", "table"}` where
+/// `table` is columnar (`{"k_s": [...], "body_f_hz": [...]}`), one value per point.
+fn result_json(
+    points: usize,
+    request: &SweepRequest,
+    table: &SweepTable,
+    traces: &[(usize, String)],
+    factors: Option<&crate::model::similitude::Factors>,
+) -> String {
+    let columns: Vec<(&str, &[f64])> = table
+        .columns
+        .iter()
+        .map(|(n, v)| (n.as_str(), v.as_slice()))
+        .collect();
+    let head = json!({
+        "points": points,
+        "vary": request.vary.keys().collect::<Vec<_>>(),
+        "columns": table.columns.iter().map(|(n, _)| n).collect::<Vec<_>>(),
+        "factors": factors,
+        "traces": traces.iter().map(|(p, r)| json!({"point": p, "run": r})).collect::<Vec<_>>(),
+    })
+    .to_string();
+    // Splice the columnar table (written without an intermediate `Value`) into the object.
+    format!(
+        "{},\"table\":{}}}",
+        &head[..head.len() - 1],
+        columns_json(&columns)
+    )
+}
+
+pub(super) fn compute(spec: &str, control: &Control<'_>) -> Result<Output, Failure> {
+    let request: SweepRequest = serde_json::from_str(spec)
+        .map_err(|e| Failure::Failed(format!("stored sweep unreadable: {e}")))?;
+    let sweep = request
+        .clone()
+        .validate(usize::MAX)
+        .map_err(|e| Failure::Failed(format!("stored sweep invalid: {e}")))?;
+    let threads = std::thread::available_parallelism().map_or(2, usize::from);
+    let table =
+        run_sweep(&sweep, threads, &mut |f| control.report(0.95 * f)).ok_or(Failure::Cancelled)?;
+    let mut runs = Vec::new();
+    let mut traces = Vec::new();
+    for &point in &sweep.traces {
+        let mut sim = sweep.point_simulation(point);
+        sim.meta.name = format!("{} · sweep point {point}", sim.meta.name)
+            .chars()
+            .take(200)
+            .collect();
+        sim.meta
+            .tags
+            .insert("sweep_point".into(), point.to_string());
+        let series = simulate_checked(&sim, &mut |_| ControlFlow::Continue(()))?;
+        let new = super::new_simulation(&sim).map_err(|e| Failure::Failed(e.to_string()))?;
+        let run_id = crate::store::new_id();
+        traces.push((point, run_id.clone()));
+        runs.push(ProducedRun {
+            run_id,
+            new,
+            series,
+            analysis_json: json!({ "modal": modal_table(&sim.spec.params) }).to_string(),
+        });
+    }
+    Ok(Output::Study {
+        result_json: result_json(
+            sweep.points,
+            &request,
+            &table,
+            &traces,
+            sweep.factors.as_ref(),
+        ),
+        runs,
+    })
+}
