@@ -1,15 +1,23 @@
-//! The `quartercar` command line: `serve`, `simulate`, `modal`, `bench`.
+//! The `quartercar` command line: `serve`, `simulate`, `modal`, `sweep`, `fit`, `bench`.
+//!
+//! `sweep` and `fit` run the pure core in-process (no server) with progress bars on
+//! standard error, for lab scripts that prefer a terminal.
 
+use crate::analysis::fit_request::FitRequest;
+use crate::analysis::identify::{compare_models, fit_or_reuse};
 use crate::api::modal::ModalRequest;
 use crate::app::{App, ServeConfig, shutdown_signal};
 use crate::export::{Column, columns_csv, columns_json};
 use crate::model::channels::Channel;
-use crate::model::linear::simulate_all;
+use crate::model::nonlinear::simulate_model;
 use crate::model::params::ParamsInput;
 use crate::model::spec::{DEFAULT_MAX_SAMPLES, SimulationRequest};
+use crate::model::sweep::{SweepRequest, run_sweep};
+use crate::sim::fit_job::track_of;
 use crate::wire::{JsonError, parse_json};
 use clap::{Parser, Subcommand, ValueEnum};
 use std::io::Write;
+use std::ops::ControlFlow;
 use std::path::PathBuf;
 use std::time::Duration;
 
@@ -50,6 +58,37 @@ pub enum Command {
         /// The health URL.
         #[arg(long, default_value = "http://127.0.0.1:8080/healthz")]
         url: String,
+    },
+    /// Run a sweep spec file (the body of POST /api/v1/sweeps) without a server; prints
+    /// the table, one row per grid point.
+    Sweep {
+        /// The spec, JSON.
+        spec: PathBuf,
+        /// Output format of the table.
+        #[arg(long, value_enum, default_value_t = OutputFormat::Csv)]
+        format: OutputFormat,
+        /// Write here instead of standard output.
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Threads (default: all cores).
+        #[arg(long)]
+        threads: Option<usize>,
+    },
+    /// Fit the model to a track without a server: SPEC is the body of POST /api/v1/fits
+    /// (its `experiment` is ignored), TRACK a CSV with a header naming `t`, `z_s` and
+    /// optionally `z_u` (e.g. a run's samples CSV).
+    Fit {
+        /// The fit, JSON.
+        spec: PathBuf,
+        /// The track, CSV.
+        #[arg(long)]
+        track: PathBuf,
+        /// Print the full result as JSON instead of the summary.
+        #[arg(long)]
+        json: bool,
+        /// Also write the full result as JSON here.
+        #[arg(long)]
+        out: Option<PathBuf>,
     },
     /// Run the engine benchmarks.
     Bench {
@@ -137,8 +176,9 @@ fn simulate_file(
     let sim = request
         .validate(DEFAULT_MAX_SAMPLES)
         .map_err(|e| anyhow::anyhow!("{}: {e}", spec.display()))?;
-    let series = simulate_all(&sim.spec);
-    let owned: Vec<(Channel, std::borrow::Cow<'_, [f64]>)> = Channel::ALL
+    let series = simulate_model(&sim.spec, &sim.terms, &mut |_| ControlFlow::Continue(()))
+        .map_err(|e| anyhow::anyhow!("{}: {e}", spec.display()))?;
+    let owned: Vec<(Channel, std::borrow::Cow<'_, [f64]>)> = Channel::of_run(&sim.terms)
         .iter()
         .map(|c| (*c, series.channel(*c)))
         .collect();
@@ -176,6 +216,151 @@ fn modal_file(path: &PathBuf) -> anyhow::Result<()> {
     }
     let peak = response.frequency_response.z_s_peak;
     println!("peak |z_s/z_r| = {:.4} at {:.4} Hz", peak.mag, peak.f_hz);
+    Ok(())
+}
+
+fn progress_bar(len: u64, what: &str) -> indicatif::ProgressBar {
+    let bar = indicatif::ProgressBar::with_draw_target(
+        Some(len),
+        indicatif::ProgressDrawTarget::stderr(),
+    );
+    if let Ok(style) = indicatif::ProgressStyle::with_template(
+        "{msg} [{elapsed_precise}] {wide_bar} {percent:>3}% eta {eta}",
+    ) {
+        bar.set_style(style);
+    }
+    bar.set_message(what.to_string());
+    bar
+}
+
+fn sweep_file(
+    spec: &PathBuf,
+    format: OutputFormat,
+    out: Option<&PathBuf>,
+    threads: Option<usize>,
+) -> anyhow::Result<()> {
+    let request: SweepRequest = read_json(spec)?;
+    let sweep = request
+        .validate(DEFAULT_MAX_SAMPLES)
+        .map_err(|e| anyhow::anyhow!("{}: {e}", spec.display()))?;
+    if !sweep.traces.is_empty() {
+        eprintln!("quartercar: store_traces needs the server; ignored here");
+    }
+    let threads =
+        threads.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, usize::from));
+    let bar = progress_bar(1000, &format!("sweep of {} points", sweep.points));
+    let table = run_sweep(&sweep, threads, &mut |f| {
+        bar.set_position((f * 1000.0) as u64);
+        ControlFlow::Continue(())
+    })
+    .ok_or_else(|| anyhow::anyhow!("the sweep was stopped"))?;
+    bar.finish();
+    let columns: Vec<Column<'_>> = table
+        .columns
+        .iter()
+        .map(|(n, v)| (n.as_str(), v.as_slice()))
+        .collect();
+    let text = match format {
+        OutputFormat::Json => columns_json(&columns),
+        OutputFormat::Csv => columns_csv(&columns),
+    };
+    write_output(out, &text)
+}
+
+/// Reads a CSV track: a header row naming the columns, then numbers.
+fn read_track(path: &PathBuf) -> anyhow::Result<std::collections::BTreeMap<String, Vec<f64>>> {
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| anyhow::anyhow!("cannot read {}: {e}", path.display()))?;
+    let mut lines = text
+        .lines()
+        .enumerate()
+        .filter(|(_, l)| !l.trim().is_empty());
+    let (_, header) = lines
+        .next()
+        .ok_or_else(|| anyhow::anyhow!("{}: empty file", path.display()))?;
+    let names: Vec<String> = header.split(',').map(|n| n.trim().to_string()).collect();
+    let mut columns: Vec<Vec<f64>> = vec![Vec::new(); names.len()];
+    for (i, line) in lines {
+        for (c, cell) in line.split(',').enumerate().take(names.len()) {
+            let v: f64 = cell.trim().parse().map_err(|_| {
+                anyhow::anyhow!(
+                    "{} line {}, column {}: not a number: {cell:?}",
+                    path.display(),
+                    i + 1,
+                    c + 1
+                )
+            })?;
+            columns[c].push(v);
+        }
+    }
+    Ok(names.into_iter().zip(columns).collect())
+}
+
+fn fit_file(
+    spec: &PathBuf,
+    track: &PathBuf,
+    json: bool,
+    out: Option<&PathBuf>,
+) -> anyhow::Result<()> {
+    let request: FitRequest = read_json(spec)?;
+    let channels = read_track(track)?;
+    let track_data =
+        track_of(&channels).map_err(|e| anyhow::anyhow!("{}: {e}", track.display()))?;
+    let fit_spec = request
+        .validate(&track_data)
+        .map_err(|e| anyhow::anyhow!("{}: {e}", spec.display()))?;
+    let started = std::time::Instant::now();
+    let spinner = indicatif::ProgressBar::new_spinner();
+    spinner.set_draw_target(indicatif::ProgressDrawTarget::stderr());
+    let report = |n: usize| {
+        spinner.set_message(format!("fitting: {n} model evaluations"));
+        spinner.tick();
+        ControlFlow::Continue(())
+    };
+    let comparison = if request.compare_models {
+        Some(compare_models(track_data, &fit_spec, &report).map_err(|e| anyhow::anyhow!("{e}"))?)
+    } else {
+        None
+    };
+    let main = fit_or_reuse(track_data, &fit_spec, comparison.as_ref(), &report)
+        .map_err(|e| anyhow::anyhow!("{e}"))?;
+    spinner.finish_and_clear();
+    let choice = comparison.map(|c| c.choice);
+    let result = serde_json::json!({
+        "fit": main, "model_choice": choice, "seconds": started.elapsed().as_secs_f64()
+    });
+    if let Some(path) = out {
+        write_output(Some(path), &result.to_string())?;
+    }
+    if json {
+        return write_output(None, &format!("{result}\n"));
+    }
+    println!("{:<10} {:>14} {:>14}", "parameter", "value", "std. error");
+    for name in &main.names {
+        let e = main.estimates[name];
+        let se = e.std_error.map_or("—".to_string(), |s| format!("{s:.6}"));
+        println!("{name:<10} {:>14.6} {:>14}", e.value, se);
+    }
+    println!(
+        "RMS residual {:.3} mm → {:.3} mm; {} iterations, {} evaluations; {}",
+        main.rms_before_m * 1e3,
+        main.rms_after_m * 1e3,
+        main.iterations,
+        main.evaluations,
+        main.stop_reason
+    );
+    if let Some(c) = choice {
+        for k in &c.candidates {
+            println!(
+                "{:<16} RMS {:.3} mm  AIC {:.1}  BIC {:.1}",
+                k.model,
+                k.rms_m * 1e3,
+                k.aic,
+                k.bic
+            );
+        }
+        println!("{}", c.verdict);
+    }
     Ok(())
 }
 
@@ -246,6 +431,18 @@ pub async fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Simulate { spec, format, out } => simulate_file(&spec, format, out.as_ref()),
         Command::Modal { params } => modal_file(&params),
         Command::Health { url } => check_health(&url).await,
+        Command::Sweep {
+            spec,
+            format,
+            out,
+            threads,
+        } => sweep_file(&spec, format, out.as_ref(), threads),
+        Command::Fit {
+            spec,
+            track,
+            json,
+            out,
+        } => fit_file(&spec, &track, json, out.as_ref()),
         Command::Bench {
             json,
             threads,

@@ -37,7 +37,8 @@ pub struct StartValues {
 #[derive(Debug, Clone, Deserialize, Serialize, utoipa::ToSchema)]
 #[serde(deny_unknown_fields)]
 pub struct FitRequest {
-    /// Id of the experiment run whose track is fitted.
+    /// Id of the experiment run whose track is fitted (ignored by `quartercar fit`).
+    #[serde(default)]
     pub experiment: String,
     /// Tracked channels to fit: `["z_s"]` (default) or `["z_s", "z_u"]`.
     #[serde(default = "default_channels")]

@@ -681,6 +681,196 @@ pub fn model_choice_specs(spec: &FitSpec) -> (FitSpec, FitSpec) {
     (viscous, coulomb)
 }
 
+/// `spec` started at the values of `m` for every non-friction parameter (friction keeps
+/// its own start, inside its bounds).
+#[must_use]
+pub fn started_from(spec: &FitSpec, m: &FittedModel) -> FitSpec {
+    let mut out = spec.clone();
+    out.params = m.params;
+    out.offset_m = m.offset_m;
+    out.offset_u_m = m.offset_u_m;
+    out.t0_s = m.t0_s;
+    out.z0_m = m.z0_m;
+    for (p, (lo, hi)) in &spec.bounds {
+        let inside = |v: f64| v.clamp(lo + 1e-6 * (hi - lo), hi - 1e-6 * (hi - lo));
+        match p {
+            FitParam::MS => out.params.m_s = inside(out.params.m_s),
+            FitParam::MU => out.params.m_u = inside(out.params.m_u),
+            FitParam::KS => out.params.k_s = inside(out.params.k_s),
+            FitParam::CS => out.params.c_s = inside(out.params.c_s),
+            FitParam::KT => out.params.k_t = inside(out.params.k_t),
+            FitParam::CT => out.params.c_t = inside(out.params.c_t),
+            FitParam::Offset => out.offset_m = inside(out.offset_m),
+            FitParam::OffsetU => out.offset_u_m = inside(out.offset_u_m),
+            FitParam::T0 => out.t0_s = inside(out.t0_s),
+            FitParam::Z0 => out.z0_m = inside(out.z0_m),
+            FitParam::FCS | FitParam::FCU => {}
+        }
+    }
+    out
+}
+
+/// Fits `spec` in two stages when friction is free: first without friction, then with it
+/// from that optimum, from several friction starts (the given one and 1, 3 and 10 % of
+/// the body weight), keeping the lowest residual. The final rest position of a body with
+/// Coulomb friction depends steeply on the parameters (the number of half-cycles before
+/// it sticks), so the residual has several minima; a handful of starts from the viscous
+/// optimum finds the right one where a single start often does not.
+///
+/// # Errors
+/// As [`fit`].
+pub fn fit_staged(
+    track: Track<'_>,
+    spec: &FitSpec,
+    control: &dyn Fn(usize) -> ControlFlow<()>,
+) -> Result<FitOutcome, FitError> {
+    if !spec.free.iter().any(|p| p.is_friction()) {
+        return fit(track, spec, control);
+    }
+    let (viscous, _) = model_choice_specs(spec);
+    let first = fit(track, &viscous, control)?;
+    fit_from_viscous(track, spec, &first, control)
+}
+
+/// The second stage of [`fit_staged`], from the viscous fit `first`.
+fn fit_from_viscous(
+    track: Track<'_>,
+    spec: &FitSpec,
+    first: &FitOutcome,
+    control: &dyn Fn(usize) -> ControlFlow<()>,
+) -> Result<FitOutcome, FitError> {
+    let from = started_from(spec, &first.fitted);
+    let weight = spec.params.m_s * STANDARD_GRAVITY;
+    let mut best: Option<FitOutcome> = None;
+    let (mut iterations, mut evaluations) = (first.iterations, first.evaluations);
+    for share in [0.0, 0.01, 0.03, 0.1] {
+        let mut start = from.clone();
+        for p in &spec.free {
+            let value = if share == 0.0 {
+                friction_start(spec, *p)
+            } else {
+                share * weight
+            };
+            match p {
+                FitParam::FCS => start.terms.f_c_s = value,
+                FitParam::FCU => start.terms.f_c_u = value,
+                _ => {}
+            }
+        }
+        let out = fit(track, &clamp_friction(start), control)?;
+        iterations += out.iterations;
+        evaluations += out.evaluations;
+        if best.as_ref().is_none_or(|b| out.rss_m2 < b.rss_m2) {
+            best = Some(out);
+        }
+    }
+    let mut out = best.unwrap_or_else(|| first.clone());
+    if let Some(before) = rms_at_start(track, spec) {
+        out.rms_before_m = before;
+    }
+    out.iterations = iterations;
+    out.evaluations = evaluations;
+    Ok(out)
+}
+
+/// RMS residual of `spec` at its start values [m].
+fn rms_at_start(track: Track<'_>, spec: &FitSpec) -> Option<f64> {
+    let model = Model {
+        track,
+        spec,
+        transforms: Vec::new(),
+        rate_hz: simulation_rate_hz(track.t),
+    };
+    model.residuals(&model.apply(&[])).map(|r| rms(&r))
+}
+
+/// The start of a friction parameter: its given value, or 2 % of the body weight when off.
+fn friction_start(spec: &FitSpec, p: FitParam) -> f64 {
+    let given = match p {
+        FitParam::FCU => spec.terms.f_c_u,
+        _ => spec.terms.f_c_s,
+    };
+    if given > 0.0 {
+        given
+    } else {
+        0.02 * spec.params.m_s * STANDARD_GRAVITY
+    }
+}
+
+/// Friction starts moved inside their bounds.
+fn clamp_friction(mut spec: FitSpec) -> FitSpec {
+    for (p, (lo, hi)) in &spec.bounds {
+        let inside = |v: f64| v.clamp(lo + 1e-6 * (hi - lo), hi - 1e-6 * (hi - lo));
+        match p {
+            FitParam::FCS => spec.terms.f_c_s = inside(spec.terms.f_c_s),
+            FitParam::FCU => spec.terms.f_c_u = inside(spec.terms.f_c_u),
+            _ => {}
+        }
+    }
+    spec
+}
+
+/// The two fits of the model choice: viscous, and viscous + Coulomb staged from it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Comparison {
+    pub viscous: FitOutcome,
+    pub coulomb: FitOutcome,
+    pub choice: ModelChoice,
+}
+
+/// Runs the two fits of the model choice (the friction one staged from the viscous
+/// optimum) and builds the table.
+///
+/// # Errors
+/// As [`fit`].
+pub fn compare_models(
+    track: Track<'_>,
+    spec: &FitSpec,
+    control: &dyn Fn(usize) -> ControlFlow<()>,
+) -> Result<Comparison, FitError> {
+    let (viscous_spec, coulomb_spec) = model_choice_specs(spec);
+    let viscous = fit(track, &viscous_spec, control)?;
+    let coulomb = fit_from_viscous(track, &coulomb_spec, &viscous, control)?;
+    let choice = model_choice(&viscous, &coulomb);
+    Ok(Comparison {
+        viscous,
+        coulomb,
+        choice,
+    })
+}
+
+/// The requested fit, reusing a model-choice fit when it is the same fit.
+///
+/// # Errors
+/// As [`fit`].
+pub fn fit_or_reuse(
+    track: Track<'_>,
+    spec: &FitSpec,
+    comparison: Option<&Comparison>,
+    control: &dyn Fn(usize) -> ControlFlow<()>,
+) -> Result<FitOutcome, FitError> {
+    if let Some(c) = comparison {
+        let (viscous, coulomb) = model_choice_specs(spec);
+        if *spec == viscous {
+            return Ok(c.viscous.clone());
+        }
+        let sorted = |v: &[FitParam]| {
+            let mut v = v.to_vec();
+            v.sort_unstable();
+            v
+        };
+        if sorted(&spec.free) == sorted(&coulomb.free)
+            && spec.terms.f_c_u == 0.0
+            && spec.bounds == coulomb.bounds
+        {
+            // Same fit as the friction candidate (its parameters in the candidate's order) up
+            // to the friction start, which the staged fit tries several of anyway.
+            return Ok(c.coulomb.clone());
+        }
+    }
+    fit_staged(track, spec, control)
+}
+
 /// Builds the model-choice table from the two fits of [`model_choice_specs`].
 #[must_use]
 pub fn model_choice(viscous: &FitOutcome, coulomb: &FitOutcome) -> ModelChoice {
@@ -826,16 +1016,16 @@ mod tests {
             z_s: &z,
             z_u: None,
         };
-        let spec = start(&[KS, CS, Offset, T0, Z0], Terms::NONE);
-        let (viscous, coulomb) = model_choice_specs(&spec);
-        let with_friction = fit(track, &coulomb, &go).unwrap();
+        let spec = start(&[KS, CS, FitParam::FCS, Offset, T0, Z0], Terms::NONE);
+        let with_friction = fit_staged(track, &spec, &go).unwrap();
         let f = with_friction.estimates["f_c_s"];
         assert!((f.value / 0.4 - 1.0).abs() < 0.1, "{f:?}");
         assert!((with_friction.estimates["k_s"].value / 200.0 - 1.0).abs() < 0.02);
         assert!((with_friction.estimates["c_s"].value / 8.0 - 1.0).abs() < 0.02);
-        let without = fit(track, &viscous, &go).unwrap();
-        let choice = model_choice(&without, &with_friction);
+        let choice = compare_models(track, &spec, &go).unwrap().choice;
         assert!(choice.friction_explains_track, "{}", choice.verdict);
+        // The friction model contains the viscous one: it never fits worse.
+        assert!(choice.candidates[1].rss_m2 <= choice.candidates[0].rss_m2);
     }
 
     #[test]

@@ -4,7 +4,7 @@
 use super::worker::{Control, Failure, Inputs, Output, ProducedRun, simulate_checked};
 use crate::analysis::fit_request::FitRequest;
 use crate::analysis::identify::{
-    FitOutcome, FitSpec, ModelChoice, Track, fit, model_choice, model_choice_specs,
+    FitError, FitOutcome, ModelChoice, Track, compare_models, fit_or_reuse,
 };
 use crate::model::modal::modal_table;
 use crate::model::params::ParamsInput;
@@ -89,22 +89,11 @@ pub(super) async fn load_inputs(store: &Store, job: &ClaimedJob) -> Result<Input
         .await
 }
 
-/// One fit with progress mapped into `[from, from + span]` of the job.
-fn run_fit(
-    track: Track<'_>,
-    spec: &FitSpec,
-    control: &Control<'_>,
-    (from, span): (f64, f64),
-) -> Result<FitOutcome, Failure> {
-    let report = |evaluations: usize| {
-        // Evaluations have no known total: approach the end of the slice asymptotically.
-        let done = evaluations as f64 / (evaluations as f64 + 60.0);
-        control.report(from + span * done)
-    };
-    fit(track, spec, &report).map_err(|e| match e {
-        crate::analysis::identify::FitError::Cancelled => Failure::Cancelled,
+fn fit_failure(e: FitError) -> Failure {
+    match e {
+        FitError::Cancelled => Failure::Cancelled,
         other => Failure::Failed(other.to_string()),
-    })
+    }
 }
 
 pub(super) fn compute(
@@ -120,16 +109,14 @@ pub(super) fn compute(
         .request
         .validate(&track)
         .map_err(|e| Failure::Failed(format!("stored fit invalid: {e}")))?;
-    let phases = if job.request.compare_models { 3.0 } else { 1.0 };
-    let main = run_fit(track, &spec, control, (0.0, 1.0 / phases))?;
-    let choice = if job.request.compare_models {
-        let (viscous, coulomb) = model_choice_specs(&spec);
-        let a = run_fit(track, &viscous, control, (1.0 / 3.0, 1.0 / 3.0))?;
-        let b = run_fit(track, &coulomb, control, (2.0 / 3.0, 1.0 / 3.0))?;
-        Some(model_choice(&a, &b))
+    let report = |n: usize| control.report(0.95 * n as f64 / (n as f64 + 200.0));
+    let comparison = if job.request.compare_models {
+        Some(compare_models(track, &spec, &report).map_err(fit_failure)?)
     } else {
         None
     };
+    let main = fit_or_reuse(track, &spec, comparison.as_ref(), &report).map_err(fit_failure)?;
+    let choice = comparison.map(|c| c.choice);
     if control.report(0.99).is_break() {
         return Err(Failure::Cancelled);
     }
