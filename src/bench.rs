@@ -4,12 +4,20 @@
 //! (for a sweep, samples of all runs together). Nothing here asserts a speed: benchmarks
 //! measure, tests check correctness.
 
+use crate::analysis::fit_request::FitRequest;
+use crate::analysis::identify::{Track, fit_staged};
 use crate::model::batch::simulate_batch;
 use crate::model::excitation::{Excitation, Harmonic};
+use crate::model::excitation::{Lift, Release};
 use crate::model::linear::simulate_all;
+use crate::model::nonlinear::{Terms, simulate_model};
 use crate::model::params::Params;
+use crate::model::params::ParamsInput;
+use crate::model::spec::SimulationRequest;
 use crate::model::spec::{SimSpec, sample_count};
+use crate::model::sweep::{Spacing, SweepRequest, Vary, run_sweep};
 use serde::Serialize;
+use std::ops::ControlFlow;
 use std::time::{Duration, Instant};
 
 /// One benchmark result.
@@ -113,5 +121,163 @@ pub fn run_engine_cases(threads: usize, budget: Duration) -> Vec<CaseResult> {
         (params.len() * spec.n_samples) as u64,
         time,
     ));
+    out.extend(issue5_cases(threads, budget));
+    out
+}
+
+/// The nonlinear run of `nonlinear_single_10k`: the harmonic case with 0.3 N of friction
+/// on the body and tire lift-off.
+#[must_use]
+pub fn nonlinear_terms() -> Terms {
+    Terms {
+        f_c_s: 0.3,
+        lift_off: true,
+        ..Terms::NONE
+    }
+}
+
+/// The sweep of `sweep_10000`: 100 × 100 values of k_s (100–1000 N/m, log) and c_s
+/// (2–40 N·s/m) on the 10 s, 1 kHz harmonic run, every metric.
+#[must_use]
+pub fn sweep_10000_request() -> SweepRequest {
+    let base = SimulationRequest {
+        name: None,
+        params: ParamsInput::from(Params::TABLE1),
+        excitation: serde_json::json!({"kind": "harmonic", "amplitude_m": 0.01, "frequency_hz": 2.9}),
+        initial: None,
+        duration_s: 10.0,
+        sample_rate_hz: 1000.0,
+        tags: std::collections::BTreeMap::new(),
+        notes: None,
+    };
+    SweepRequest {
+        base,
+        vary: [
+            (
+                "k_s".to_string(),
+                Vary::Range {
+                    from: 100.0,
+                    to: 1000.0,
+                    steps: 100,
+                    scale: Spacing::Log,
+                },
+            ),
+            (
+                "c_s".to_string(),
+                Vary::Range {
+                    from: 2.0,
+                    to: 40.0,
+                    steps: 100,
+                    scale: Spacing::Linear,
+                },
+            ),
+        ]
+        .into_iter()
+        .collect(),
+        metrics: None,
+        scale: None,
+        store_traces: Vec::new(),
+    }
+}
+
+/// A 5 s, 60 fps release track of the Table 1 bench (0.05 m, released at 0.2 s, rest at
+/// 0.37 m) with `f_c_s` of friction and 0.7 mm of seeded Gaussian noise.
+#[must_use]
+pub fn release_track(f_c_s: f64) -> (Vec<f64>, Vec<f64>) {
+    use rand_core::{RngCore, SeedableRng};
+    let excitation = Excitation::Release(Release {
+        from_height_m: None,
+        rest_height_m: None,
+        displacement_m: Some(0.05),
+        lift: Lift::Bench,
+    });
+    let initial = excitation
+        .initial_state(&Params::TABLE1)
+        .unwrap_or([0.0; 4]);
+    let spec = SimSpec {
+        params: Params::TABLE1,
+        excitation,
+        initial,
+        duration_s: 4.8,
+        sample_rate_hz: 960.0,
+        n_samples: 4609,
+    };
+    let terms = Terms {
+        f_c_s,
+        ..Terms::NONE
+    };
+    let z = simulate_model(&spec, &terms, &mut |_| ControlFlow::Continue(()))
+        .map(|s| s.z_s)
+        .unwrap_or_default();
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
+    let mut uniform = || (rng.next_u64() >> 11) as f64 / (1u64 << 53) as f64;
+    let t: Vec<f64> = (0..=300).map(|k| f64::from(k) / 60.0).collect();
+    let track = t
+        .iter()
+        .map(|t| {
+            let k = (((t - 0.2) * 960.0).round().max(0.0) as usize).min(z.len().saturating_sub(1));
+            let (a, b) = (uniform().max(1e-300), uniform());
+            let noise = 0.7e-3 * (-2.0 * a.ln()).sqrt() * (2.0 * std::f64::consts::PI * b).cos();
+            0.37 + z.get(k).copied().unwrap_or(0.0) + noise
+        })
+        .collect();
+    (t, track)
+}
+
+/// The fit of the `fit_5s` cases: Table 1 masses and tire, k_s 150 and c_s 5 to start.
+#[must_use]
+pub fn fit_request(free: &[&str]) -> FitRequest {
+    serde_json::from_value(serde_json::json!({
+        "model": {"m_s": 1.6, "m_u": 0.6, "k_s": 150, "c_s": 5, "k_t": 10000},
+        "free": free,
+        "compare_models": false
+    }))
+    .unwrap_or_else(|e| unreachable!("a fixed request: {e}"))
+}
+
+fn issue5_cases(threads: usize, budget: Duration) -> Vec<CaseResult> {
+    let mut out = Vec::new();
+    let spec = harmonic_spec(1000.0);
+    let terms = nonlinear_terms();
+    let time = median_time(budget, || {
+        std::hint::black_box(
+            simulate_model(&spec, &terms, &mut |_| ControlFlow::Continue(())).ok(),
+        );
+    });
+    out.push(result("nonlinear_single_10k", spec.n_samples as u64, time));
+    if let Ok(sweep) = sweep_10000_request().validate(usize::MAX) {
+        let time = median_time(budget, || {
+            std::hint::black_box(run_sweep(&sweep, threads, &mut |_| {
+                ControlFlow::Continue(())
+            }));
+        });
+        out.push(result(
+            "sweep_10000",
+            (sweep.points * sweep.base.spec.n_samples) as u64,
+            time,
+        ));
+    }
+    for (name, f_c_s, free) in [
+        ("fit_5s", 0.0, &["k_s", "c_s", "offset", "t0", "z0"][..]),
+        (
+            "fit_5s_friction",
+            0.4,
+            &["k_s", "c_s", "f_c_s", "offset", "t0", "z0"][..],
+        ),
+    ] {
+        let (t, z) = release_track(f_c_s);
+        let track = Track {
+            t: &t,
+            z_s: &z,
+            z_u: None,
+        };
+        let Ok(fit_spec) = fit_request(free).validate(&track) else {
+            continue;
+        };
+        let time = median_time(budget, || {
+            std::hint::black_box(fit_staged(track, &fit_spec, &|_| ControlFlow::Continue(())).ok());
+        });
+        out.push(result(name, t.len() as u64, time));
+    }
     out
 }

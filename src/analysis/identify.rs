@@ -1017,12 +1017,14 @@ mod tests {
             z_u: None,
         };
         let spec = start(&[KS, CS, FitParam::FCS, Offset, T0, Z0], Terms::NONE);
-        let with_friction = fit_staged(track, &spec, &go).unwrap();
+        let comparison = compare_models(track, &spec, &go).unwrap();
+        let with_friction = fit_or_reuse(track, &spec, Some(&comparison), &go).unwrap();
+        assert_eq!(with_friction, comparison.coulomb);
         let f = with_friction.estimates["f_c_s"];
         assert!((f.value / 0.4 - 1.0).abs() < 0.1, "{f:?}");
         assert!((with_friction.estimates["k_s"].value / 200.0 - 1.0).abs() < 0.02);
         assert!((with_friction.estimates["c_s"].value / 8.0 - 1.0).abs() < 0.02);
-        let choice = compare_models(track, &spec, &go).unwrap().choice;
+        let choice = comparison.choice;
         assert!(choice.friction_explains_track, "{}", choice.verdict);
         // The friction model contains the viscous one: it never fits worse.
         assert!(choice.candidates[1].rss_m2 <= choice.candidates[0].rss_m2);
