@@ -13,7 +13,8 @@
 //! engaging) the error estimate grows, the step is rejected and shrunk until the kink is
 //! crossed within tolerance. Known discontinuities of the *input* are handled by the caller:
 //! [`Dopri5::advance_to`] integrates one smooth segment and never steps past its end, and
-//! the next segment starts with a fresh derivative (the FSAL stage is not reused across it).
+//! the next segment starts with a fresh derivative, or reuses the last stage when the
+//! caller says the right-hand side itself is continuous there (only its slope jumps).
 
 use std::ops::ControlFlow;
 
@@ -27,12 +28,14 @@ pub struct Tolerances {
 }
 
 impl Default for Tolerances {
-    /// rtol 1e-9, atol 1e-12: well below the 1e-7 m at which a nonlinear run must agree
-    /// with the exact linear engine, and far below a video track's ~1e-4 m noise.
+    /// rtol 1e-9, atol 1e-9 (m and m/s): well below the 1e-7 m at which a nonlinear run
+    /// must agree with the exact linear engine, and far below a video track's ~1e-4 m
+    /// noise. A smaller atol buys nothing measurable and makes a body stuck by friction
+    /// (velocity ~1e-5 m/s under the stiff tanh law) take very small steps.
     fn default() -> Self {
         Self {
             rtol: 1e-9,
-            atol: 1e-12,
+            atol: 1e-9,
         }
     }
 }
@@ -125,6 +128,8 @@ pub struct Dopri5<const N: usize> {
     tol: Tolerances,
     max_steps: u64,
     pub stats: Stats,
+    /// The derivative at `(t, y)` from the last step (FSAL), while it is still valid.
+    k_last: Option<[f64; N]>,
 }
 
 #[inline(always)]
@@ -149,13 +154,16 @@ impl<const N: usize> Dopri5<N> {
             tol,
             max_steps,
             stats: Stats::default(),
+            k_last: None,
         }
     }
 
     /// Integrates `y' = f(t, y)` from the current time to `t_end`, landing exactly on it,
     /// and calls `emit(j, y(t_j))` for every sample of `cursor` with `t < t_j ≤ t_end`
     /// (dense output inside steps, the step's end when it falls on a sample). `f` must be
-    /// smooth enough on `(t, t_end)`; discontinuities belong at segment ends.
+    /// smooth enough on `(t, t_end)`; discontinuities belong at segment ends. With
+    /// `continuous`, `f` equals the previous segment's right-hand side at the current
+    /// point (only its derivatives jump), so the last stage is reused as the first.
     ///
     /// # Errors
     /// [`DopriError`] when the step underflows, the budget runs out, the state is not
@@ -165,10 +173,16 @@ impl<const N: usize> Dopri5<N> {
         f: &impl Fn(f64, &[f64; N]) -> [f64; N],
         t_end: f64,
         cursor: &mut SampleCursor,
+        continuous: bool,
         emit: &mut impl FnMut(usize, &[f64; N]) -> ControlFlow<()>,
     ) -> Result<(), DopriError> {
-        let mut k1 = f(self.t, &self.y);
-        self.stats.evaluations += 1;
+        let mut k1 = match self.k_last.take() {
+            Some(k) if continuous => k,
+            _ => {
+                self.stats.evaluations += 1;
+                f(self.t, &self.y)
+            }
+        };
         let mut last_rejected = false;
         while self.t < t_end {
             if self.stats.accepted + self.stats.rejected >= self.max_steps {
@@ -250,6 +264,7 @@ impl<const N: usize> Dopri5<N> {
                 self.t = t_new;
                 self.y = y_new;
                 k1 = k7;
+                self.k_last = Some(k7);
                 // A landing step was cut short: keep the controller's proposal for the
                 // full step rather than the clipped one.
                 let base = if lands { self.h.max(h) } else { h };
@@ -303,7 +318,7 @@ mod tests {
             sample_rate_hz: fs,
         };
         let mut d = Dopri5::new(0.0, [1.0, 0.0], 1e-3, tol, 1_000_000);
-        d.advance_to(&f, t_end, &mut cursor, &mut |j, y| {
+        d.advance_to(&f, t_end, &mut cursor, false, &mut |j, y| {
             out[j] = *y;
             ControlFlow::Continue(())
         })
@@ -357,7 +372,7 @@ mod tests {
         };
         let mut d = Dopri5::new(0.0, [1.0], 0.37, Tolerances::default(), 10_000);
         let mut seen = Vec::new();
-        d.advance_to(&f, 0.5, &mut cursor, &mut |j, _| {
+        d.advance_to(&f, 0.5, &mut cursor, false, &mut |j, _| {
             seen.push(j);
             ControlFlow::Continue(())
         })
@@ -376,7 +391,9 @@ mod tests {
             sample_rate_hz: 1.0,
         };
         let mut d = Dopri5::new(0.0, [1.0], 1e-3, Tolerances::default(), 50);
-        let r = d.advance_to(&f, 1.0, &mut cursor, &mut |_, _| ControlFlow::Continue(()));
+        let r = d.advance_to(&f, 1.0, &mut cursor, false, &mut |_, _| {
+            ControlFlow::Continue(())
+        });
         assert!(r.is_err());
     }
 }

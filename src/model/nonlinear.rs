@@ -23,7 +23,7 @@
 //! the lift-off law. With every term off the equations are exactly the linear model's,
 //! and [`simulate`] is only used when some term is on (the worker runs the exact FOH
 //! engine otherwise). Integration is Dormand–Prince 5(4) ([`super::dopri`]) with the
-//! default tolerances (rtol 1e-9, atol 1e-12 in m and m/s). The road is the same
+//! default tolerances (rtol 1e-9, atol 1e-9 in m and m/s). The road is the same
 //! first-order hold on the samples as in the linear engine; samples where its slope
 //! changes are segment boundaries the integrator lands on exactly.
 
@@ -275,8 +275,11 @@ pub fn simulate(
             let e = evaluate(&p, terms, q, z0 + s * (t - t0), s);
             [q[V_U], e.a_u, q[V_S], e.a_s]
         };
+        // The road enters through z_r (continuous under the hold) and, with tire damping,
+        // through ż_r, which jumps at segment ends.
+        let continuous = p.c_t == 0.0;
         solver
-            .advance_to(&rhs, end as f64 / fs, &mut cursor, &mut emit)
+            .advance_to(&rhs, end as f64 / fs, &mut cursor, continuous, &mut emit)
             .map_err(|e| match e {
                 DopriError::Stopped => NonlinearError::Cancelled,
                 other => NonlinearError::Integrator(other),
