@@ -330,7 +330,11 @@ mod tests {
     fn harmonic_oscillator_matches_cosine_on_every_sample_including_dense_ones() {
         let omega = 2.0 * std::f64::consts::PI * 1.7;
         // 60 Hz output with steps much longer than a frame: most samples are dense output.
-        let (out, stats) = run_oscillator(omega, 10.0, 60.0, Tolerances::default());
+        let tight = Tolerances {
+            rtol: 1e-9,
+            atol: 1e-12,
+        };
+        let (out, stats) = run_oscillator(omega, 10.0, 60.0, tight);
         let worst = out
             .iter()
             .enumerate()
@@ -370,7 +374,11 @@ mod tests {
             n: 11,
             sample_rate_hz: 10.0,
         };
-        let mut d = Dopri5::new(0.0, [1.0], 0.37, Tolerances::default(), 10_000);
+        let tight = Tolerances {
+            rtol: 1e-10,
+            atol: 1e-12,
+        };
+        let mut d = Dopri5::new(0.0, [1.0], 0.37, tight, 10_000);
         let mut seen = Vec::new();
         d.advance_to(&f, 0.5, &mut cursor, false, &mut |j, _| {
             seen.push(j);
