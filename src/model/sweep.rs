@@ -442,10 +442,11 @@ pub fn run_sweep(
             summaries[start..end].copy_from_slice(&part);
         }
     }
-    let modal: Vec<Option<_>> = params
-        .iter()
-        .map(|p| need_modal.then(|| modal_table(p)))
-        .collect();
+    let modal: Vec<Option<_>> = if need_modal {
+        modal_tables(&params, threads)
+    } else {
+        vec![None; params.len()]
+    };
     let mut columns: Vec<(String, Vec<f64>)> = spec
         .axes
         .iter()
@@ -469,6 +470,28 @@ pub fn run_sweep(
     }
     let _ = control(1.0);
     Some(SweepTable { columns })
+}
+
+/// The modal tables of `params`, spread over `threads` threads.
+fn modal_tables(params: &[Params], threads: usize) -> Vec<Option<super::modal::ModalTable>> {
+    let per = params.len().div_ceil(threads.max(1)).max(1);
+    std::thread::scope(|scope| {
+        let handles: Vec<_> = params
+            .chunks(per)
+            .map(|chunk| {
+                scope.spawn(move || {
+                    chunk
+                        .iter()
+                        .map(|p| Some(modal_table(p)))
+                        .collect::<Vec<_>>()
+                })
+            })
+            .collect();
+        handles
+            .into_iter()
+            .flat_map(|h| h.join().unwrap_or_else(|p| std::panic::resume_unwind(p)))
+            .collect()
+    })
 }
 
 /// Summaries of nonlinear points, spread over `threads` threads (`None` where the
