@@ -11,10 +11,14 @@ pub mod app;
 pub mod bench;
 /// The command line.
 pub mod cli;
+/// Comparison of runs: alignment, common grid, metrics, decimation.
+pub mod compare;
 /// Columnar JSON and CSV renderings of samples.
 pub mod export;
 /// The linear 2-DOF model: parameters, excitations, exact engine, modes, responses.
 pub mod model;
+/// SVG and PNG plots.
+pub mod plot;
 /// The worker pool that runs simulation jobs.
 pub mod sim;
 /// SQLite storage: migrations, runs, samples, jobs.
