@@ -1,6 +1,6 @@
 //! quartercar: the results server of a 1:10 quarter-car suspension teaching bench.
 //!
-//! The pure core (`model`, `wire`) has no I/O and no async; the shell (`store`, `sim`,
+//! The pure core (`model`, `ingest`, `analysis`, `wire`) has no I/O and no async; the shell (`store`, `sim`,
 //! `api`, `app`) does the I/O around it. Imports point from the shell to the core only.
 
 /// The HTTP API and pages.
@@ -13,6 +13,8 @@ pub mod bench;
 pub mod cli;
 /// Columnar JSON and CSV renderings of samples.
 pub mod export;
+/// The Tracker parser: uploaded bytes to the bench's time series, with diagnostics.
+pub mod ingest;
 /// The linear 2-DOF model: parameters, excitations, exact engine, modes, responses.
 pub mod model;
 /// The worker pool that runs simulation jobs.

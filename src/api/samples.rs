@@ -49,7 +49,7 @@ pub fn parse_channels(list: Option<&str>) -> ApiResult<Vec<Channel>> {
 ///
 /// # Errors
 /// `not_ready` when the run has no samples yet; storage errors.
-pub async fn load_channels<'a>(
+pub async fn load_channels(
     store: &Store,
     run: &RunRow,
     channels: &[Channel],

@@ -1,0 +1,272 @@
+//! Parser for the text that Open Source Physics **Tracker** exports, turning a student's
+//! upload into the time series of the quarter-car bench.
+//!
+//! Pure code: [`parse_tracker`] takes the uploaded bytes and options and returns either
+//! a [`ParsedTrack`] or an [`IngestError`]; it does no I/O and keeps no state.
+//!
+//! # Conventions
+//!
+//! * Output is SI: time in seconds, positions in metres, velocities in m/s,
+//!   accelerations in m/s². Headers may carry a unit (`y (cm)`, `t[ms]`); columns
+//!   without one are taken to be in [`ParseOptions::default_length_unit`] (time in s).
+//! * `z_s` and `z_u` are Tracker's `y` (vertical, up) of the sprung and the unsprung
+//!   track, as absolute positions in Tracker's world frame: no offset is removed.
+//!   Tracker's `x` is horizontal and is never used for either.
+//! * Lines and columns in errors are 1-based; a "column" is the field index within the
+//!   line after splitting at the delimiter.
+//! * Accepted layouts: Tracker 6.x File > Export > Data (one or several tracks), the
+//!   data-table copy, Tracker ≤ 6.0.7 exports, and a bare column-name row; any of Tab,
+//!   comma, semicolon, space or a custom delimiter; `.` or `,` decimals; UTF-8 (with or
+//!   without BOM), UTF-16 with BOM, or Windows-1252.
+//! * No non-finite number is ever returned; missing cells are `None` in
+//!   [`ColumnInfo::values`] and rows lacking a needed value are dropped and counted in
+//!   [`Diagnostics::rows_dropped`].
+
+mod decode;
+mod delimiter;
+mod diagnostics;
+mod error;
+mod layout;
+mod lines;
+mod number;
+mod options;
+mod table;
+mod time;
+mod tracks;
+mod units;
+
+use serde::Serialize;
+
+pub use decode::TextEncoding;
+pub use delimiter::Delimiter;
+pub use diagnostics::{
+    ColumnUnit, Diagnostics, DroppedRows, Precision, TimeRecompute, TrackColumns, Variant,
+};
+pub use error::IngestError;
+pub use lines::LineEnding;
+pub use number::DecimalSeparator;
+pub use options::{LengthUnit, Limits, MAX_ABS_VALUE, MIN_ROWS, ParseOptions, TrackSelection};
+pub use units::{Conversion, Quantity, UnitSource};
+
+/// One parsed column (other than time), for previews.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ColumnInfo {
+    pub track: String,
+    /// Normalised name (`y`, `vx`, `θ`).
+    pub name: String,
+    /// Unit of `values`: the SI unit when converted, otherwise the header's unit.
+    pub unit: Option<String>,
+    /// One entry per kept row; `None` where the cell was empty or not a number.
+    pub values: Vec<Option<f64>>,
+}
+
+/// The bench data read from an upload.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ParsedTrack {
+    /// Time of each kept row (s), strictly increasing.
+    pub t: Vec<f64>,
+    /// Vertical position `y` of the sprung track (m), absolute.
+    pub z_s: Vec<f64>,
+    /// Vertical position `y` of the unsprung track (m), when the file has one.
+    pub z_u: Option<Vec<f64>>,
+    pub diagnostics: Diagnostics,
+    /// Every column of every track, in file order, aligned with `t`.
+    pub columns: Vec<ColumnInfo>,
+}
+
+/// Parses a Tracker export. See the module documentation for units and conventions.
+pub fn parse_tracker(bytes: &[u8], opts: &ParseOptions) -> Result<ParsedTrack, IngestError> {
+    opts.validate()?;
+    let limits = &opts.limits;
+    if bytes.len() > limits.max_bytes {
+        return Err(IngestError::TooLarge {
+            size: bytes.len(),
+            max: limits.max_bytes,
+        });
+    }
+    let (text, encoding) = decode::decode(bytes)?;
+    if text.trim().is_empty() {
+        return Err(IngestError::EmptyFile);
+    }
+    let mut lines = lines::Lines::new(&text);
+    let mut layout = layout::read(&mut lines, limits, opts.default_length_unit)?;
+    if layout.tracks.is_empty() {
+        return Err(IngestError::MissingPositionColumn {
+            line: layout.column_row_line,
+            track: String::from("(none)"),
+        });
+    }
+    let selection = tracks::select(&layout.tracks, &opts.tracks)?;
+    let y_of = |track: usize| {
+        layout
+            .find(track, "y")
+            .ok_or_else(|| IngestError::MissingPositionColumn {
+                line: layout.column_row_line,
+                track: layout.tracks[track].name.clone(),
+            })
+    };
+    let required = table::Required {
+        sprung: y_of(selection.sprung)?,
+        unsprung: selection.unsprung.map(y_of).transpose()?,
+    };
+    let mut table = table::read(&mut lines, &layout, required, limits.max_rows)?;
+    check_row_count(&table)?;
+
+    let time = time::regularise(&mut table.t, &table.frames, opts.fps);
+    let mut warnings = std::mem::take(&mut layout.warnings);
+    warnings.extend(selection.warnings);
+    warnings.extend(time_warnings(&time, opts.fps));
+    if table.dropped.unsprung_missing > 0 {
+        warnings.push(format!(
+            "{} rows without the unsprung track's y were dropped for both tracks",
+            table.dropped.unsprung_missing
+        ));
+    }
+    let owner = owners(&layout);
+    for (c, &count) in table.text_cells.iter().enumerate().filter(|(_, n)| **n > 0) {
+        warnings.push(format!(
+            "column `{}` of track `{}`: {count} cells are not numbers and were left empty",
+            layout.columns[c].name, layout.tracks[owner[c]].name
+        ));
+    }
+    let complete = |c: usize| {
+        table.values[c]
+            .iter()
+            .map(|v| v.unwrap_or_default())
+            .collect()
+    };
+    let z_s = complete(required.sprung);
+    let z_u = required.unsprung.map(complete);
+
+    let diagnostics = Diagnostics {
+        variant: layout.variant,
+        encoding,
+        line_ending: lines.ending(),
+        delimiter: layout.delimiter.clone(),
+        decimal_separator: table.decimal,
+        precision: table.precision,
+        tracks: layout
+            .tracks
+            .iter()
+            .map(|t| TrackColumns {
+                name: t.name.clone(),
+                columns: t
+                    .columns
+                    .iter()
+                    .map(|&c| layout.columns[c].name.clone())
+                    .collect(),
+            })
+            .collect(),
+        sprung_track: layout.tracks[selection.sprung].name.clone(),
+        unsprung_track: selection.unsprung.map(|u| layout.tracks[u].name.clone()),
+        rows_read: table.rows_read,
+        rows_kept: table.t.len(),
+        rows_dropped: table.dropped,
+        blank_lines: layout.blank_lines + table.blank_lines,
+        frame_interval_s: time.frame_interval_s,
+        frame_interval_max_deviation_s: time.max_deviation_s,
+        frame_interval_uniform: time.uniform,
+        time_rounded_to_ms: time.rounded_to_ms,
+        time_recomputed: time.recompute.is_some(),
+        time_recompute: time.recompute,
+        units: std::iter::once((None, &layout.time))
+            .chain(
+                layout
+                    .columns
+                    .iter()
+                    .enumerate()
+                    .map(|(c, col)| (Some(owner[c]), col)),
+            )
+            .map(|(track, col)| ColumnUnit {
+                track: track.map(|t| layout.tracks[t].name.clone()),
+                column: col.name.clone(),
+                header: col.header.clone(),
+                conversion: col.conversion.clone(),
+            })
+            .collect(),
+        warnings,
+    };
+    let columns = layout
+        .columns
+        .into_iter()
+        .zip(table.values)
+        .zip(owner)
+        .map(|((col, values), track)| ColumnInfo {
+            track: layout.tracks[track].name.clone(),
+            name: col.name,
+            unit: col
+                .conversion
+                .si_unit
+                .map(str::to_owned)
+                .or(col.conversion.unit),
+            values,
+        })
+        .collect();
+    Ok(ParsedTrack {
+        t: table.t,
+        z_s,
+        z_u,
+        diagnostics,
+        columns,
+    })
+}
+
+fn check_row_count(table: &table::Table) -> Result<(), IngestError> {
+    let kept = table.t.len();
+    if kept == 0 {
+        let dropped = table.dropped.total();
+        return Err(IngestError::NoDataRows {
+            detail: if dropped == 0 {
+                String::new()
+            } else {
+                format!(" ({dropped} rows were read, none with a time and the tracked y)")
+            },
+        });
+    }
+    if kept < MIN_ROWS {
+        return Err(IngestError::TooFewRows {
+            found: kept,
+            min: MIN_ROWS,
+        });
+    }
+    Ok(())
+}
+
+/// Track index owning each layout column.
+fn owners(layout: &layout::Layout) -> Vec<usize> {
+    let mut owner = vec![0; layout.columns.len()];
+    for (t, track) in layout.tracks.iter().enumerate() {
+        for &c in &track.columns {
+            owner[c] = t;
+        }
+    }
+    owner
+}
+
+fn time_warnings(time: &time::TimeBase, fps: Option<f64>) -> Vec<String> {
+    let mut warnings = Vec::new();
+    if !time.uniform {
+        warnings.push(format!(
+            "time steps are not uniform (largest deviation {:.4} s from the median {:.4} s); frames may have been skipped or dropped",
+            time.max_deviation_s, time.frame_interval_s
+        ));
+    }
+    if let Some(fps) = fps
+        && (time.frame_interval_s * fps - 1.0).abs() > 0.01
+    {
+        warnings.push(format!(
+            "the file's frame interval {:.5} s does not match the given {fps} fps; the given rate was used",
+            time.frame_interval_s
+        ));
+    }
+    match time.recompute {
+        Some(TimeRecompute::SnappedRate { fps }) => warnings.push(format!(
+            "times were rounded to 1 ms; they were rebuilt at exactly {fps:.3} fps"
+        )),
+        Some(TimeRecompute::UniformSpan { frame_interval_s }) => warnings.push(format!(
+            "times were rounded to 1 ms; they were rebuilt with a uniform step of {frame_interval_s:.6} s"
+        )),
+        _ => {}
+    }
+    warnings
+}
