@@ -3,6 +3,8 @@
 //! The pure core (`model`, `ingest`, `analysis`, `wire`) has no I/O and no async; the shell (`store`, `sim`,
 //! `api`, `app`) does the I/O around it. Imports point from the shell to the core only.
 
+/// Signal analysis of displacement channels: spectra, free decay, forced response.
+pub mod analysis;
 /// The HTTP API and pages.
 pub mod api;
 /// Building and running the server.

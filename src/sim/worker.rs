@@ -1,10 +1,11 @@
 //! One worker: claim a job, simulate it on a blocking thread, store the result.
 
 use super::Inner;
+use crate::analysis::{AnalysisContext, analyse_run};
 use crate::model::channels::SimulatedSeries;
 use crate::model::linear::{Cancelled, simulate};
 use crate::model::modal::modal_table;
-use crate::model::spec::SimulationRequest;
+use crate::model::spec::{SimSpec, SimulationRequest};
 use crate::store::jobs::ClaimedJob;
 use std::ops::ControlFlow;
 use std::panic::AssertUnwindSafe;
@@ -82,11 +83,29 @@ fn compute(request: &str, progress: &AtomicU64, cancel: &AtomicBool) -> Result<O
             )));
         }
     }
-    let analysis = serde_json::json!({ "modal": modal_table(&sim.spec.params) });
+    let analysis = run_analysis(&sim.spec, &series)
+        .map_err(|e| Failure::Failed(format!("cannot record the analysis: {e}")))?;
     Ok(Output {
         series,
         analysis_json: analysis.to_string(),
     })
+}
+
+/// `{"modal": …, "z_s": …, "z_u": …}`: the modes of the parameters and the displacement
+/// analysis of both masses, read as [`AnalysisContext::for_excitation`] says.
+fn run_analysis(spec: &SimSpec, series: &SimulatedSeries) -> serde_json::Result<serde_json::Value> {
+    let t: Vec<f64> = (0..series.len())
+        .map(|k| k as f64 / spec.sample_rate_hz)
+        .collect();
+    let ctx = AnalysisContext::for_excitation(&spec.excitation, &spec.params);
+    let mut doc = serde_json::to_value(analyse_run(&t, &series.z_s, Some(&series.z_u), &ctx))?;
+    if let serde_json::Value::Object(map) = &mut doc {
+        map.insert(
+            "modal".into(),
+            serde_json::to_value(modal_table(&spec.params))?,
+        );
+    }
+    Ok(doc)
 }
 
 fn panic_message(panic: &(dyn std::any::Any + Send)) -> String {

@@ -1,0 +1,250 @@
+//! Forced (cam or harmonic) tests: amplitude and phase of the steady state.
+//!
+//! The excitation frequency f is the one given in the context (e.g. cam rpm/60 × lobes)
+//! or else the interpolated spectral peak of the steady segment. On the steady segment
+//! ([`super::segment`]) z is fitted by linear least squares with
+//!
+//! z(t) ≈ offset + a·sin(2πft) + b·cos(2πft) = offset + A·sin(2πft + φ),
+//!
+//! A = √(a² + b²), φ = atan2(b, a), using the record's own time axis (t = 0 is the
+//! record's t = 0, not the segment start).
+//!
+//! **Phase convention**: φ in degrees, in (−180°, 180°], is the phase of the response
+//! relative to a sine that starts at t = 0; positive leads, negative lags. A simulation
+//! driven by z_r = Z·sin(2πft) from t = 0 therefore gives the phase of z_s/z_r, the sign
+//! convention of `reference.json` (−121.96° at 2.9 Hz for the Table 1 bench). Standard
+//! errors come from the fit's covariance by the delta method. With the road amplitude Z
+//! known, `amplitude_ratio` = A/Z is the measured |z_s/z_r| to set against the model's.
+
+use serde::Serialize;
+
+use super::lsq::fit_linear;
+use super::segment::{Segment, SegmentBasis, find_steady_state};
+use super::spectrum::PaddedSpectrum;
+use super::timebase::Timebase;
+use super::{AnalysisContext, Warning, finite};
+
+/// Where the analysed excitation frequency came from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum FrequencySource {
+    /// `excitation_frequency_hz` of the context.
+    Given,
+    /// The interpolated spectral peak of the steady segment.
+    SpectralPeak,
+}
+
+/// The steady-state response of a forced test.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct ForcedResponse {
+    /// Frequency of the fitted sine (Hz).
+    pub frequency_hz: f64,
+    pub frequency_source: FrequencySource,
+    /// Interpolated spectral peak of the steady segment (Hz).
+    pub spectral_peak_hz: Option<f64>,
+    /// Steady-state amplitude A (m).
+    pub amplitude_m: f64,
+    pub amplitude_se_m: Option<f64>,
+    /// Phase φ relative to sin(2πft) from t = 0 (deg), positive = leads.
+    pub phase_deg: f64,
+    pub phase_se_deg: Option<f64>,
+    /// Mean level of the steady state (the fit's offset) (m).
+    pub offset_m: f64,
+    /// RMS of the fit residuals (m).
+    pub residual_rms_m: f64,
+    /// Whole excitation cycles in the steady segment.
+    pub cycles_used: f64,
+    /// Road input amplitude from the context (m).
+    pub road_amplitude_m: Option<f64>,
+    /// A / road amplitude: the measured |z_s/z_r|.
+    pub amplitude_ratio: Option<f64>,
+}
+
+/// A sine of known frequency plus offset, fitted by linear least squares.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct SineFit {
+    /// a of a·sin 2πft (m).
+    pub sin_coefficient: f64,
+    /// b of b·cos 2πft (m).
+    pub cos_coefficient: f64,
+    pub offset: f64,
+    pub amplitude: f64,
+    pub amplitude_se: Option<f64>,
+    /// φ = atan2(b, a) (rad).
+    pub phase_rad: f64,
+    pub phase_se_rad: Option<f64>,
+    pub residual_rms: f64,
+}
+
+/// Fits offset + a·sin 2πft + b·cos 2πft to the `n` samples `sample(i) = (t_i, z_i)`.
+pub(crate) fn fit_sine(
+    n: usize,
+    sample: impl Fn(usize) -> (f64, f64),
+    frequency_hz: f64,
+) -> Option<SineFit> {
+    let omega = std::f64::consts::TAU * frequency_hz;
+    let fit = fit_linear::<3>(n, |i| {
+        let (t, z) = sample(i);
+        let (s, c) = (omega * t).sin_cos();
+        ([s, c, 1.0], z)
+    })?;
+    let [a, b, offset] = fit.coefficients;
+    let amplitude = a.hypot(b);
+    let (amplitude_se, phase_se_rad) = match fit.covariance {
+        Some(cov) if amplitude > 0.0 => {
+            let (vaa, vbb, vab) = (cov[(0, 0)], cov[(1, 1)], cov[(0, 1)]);
+            let a2 = amplitude * amplitude;
+            let var_amp = (a * a * vaa + b * b * vbb + 2.0 * a * b * vab) / a2;
+            let var_phase = (b * b * vaa + a * a * vbb - 2.0 * a * b * vab) / (a2 * a2);
+            (
+                Some(var_amp.max(0.0).sqrt()),
+                Some(var_phase.max(0.0).sqrt()),
+            )
+        }
+        _ => (None, None),
+    };
+    Some(SineFit {
+        sin_coefficient: a,
+        cos_coefficient: b,
+        offset,
+        amplitude,
+        amplitude_se,
+        phase_rad: b.atan2(a),
+        phase_se_rad,
+        residual_rms: fit.residual_rms,
+    })
+}
+
+/// Everything a forced test gives: the analysed segment, its spectrum and the response.
+pub(crate) struct ForcedAnalysis {
+    pub segment: Segment,
+    pub spectrum: PaddedSpectrum,
+    pub response: Option<ForcedResponse>,
+}
+
+/// Analyses a forced test on `tb` with marking noise σ = `noise` (m).
+pub(crate) fn analyse_forced(
+    tb: &Timebase,
+    noise: f64,
+    ctx: &AnalysisContext,
+    warnings: &mut Vec<Warning>,
+) -> ForcedAnalysis {
+    let mean_of = |z: &[f64]| z.iter().sum::<f64>() / z.len() as f64;
+    let first_guess = ctx.excitation_frequency_hz.or_else(|| {
+        PaddedSpectrum::new(&tb.z, tb.dt, mean_of(&tb.z))
+            .peak()
+            .map(|(_, p)| p.frequency_hz)
+    });
+    let steady = first_guess.map(|f| find_steady_state(tb, f, noise));
+    let start = steady.map_or(0, |s| s.start);
+    let basis = steady.map_or(SegmentBasis::WholeRecord, |s| s.basis);
+    if basis == SegmentBasis::WholeRecord {
+        warnings.push(Warning::new(
+            "no_steady_state",
+            "no steady state could be told apart from a transient; the whole record is analysed",
+        ));
+    }
+    let segment = Segment::from_uniform(tb, start, basis);
+    let steady_z = &tb.z[start..];
+    let spectrum = PaddedSpectrum::new(steady_z, tb.dt, mean_of(steady_z));
+    let spectral_peak_hz = spectrum.peak().map(|(_, p)| p.frequency_hz);
+    let (frequency_hz, frequency_source) = match (ctx.excitation_frequency_hz, spectral_peak_hz) {
+        (Some(f), _) => (f, FrequencySource::Given),
+        (None, Some(f)) => (f, FrequencySource::SpectralPeak),
+        (None, None) => {
+            warnings.push(Warning::new(
+                "no_excitation_frequency",
+                "no excitation frequency was given and the spectrum has no peak",
+            ));
+            return ForcedAnalysis {
+                segment,
+                spectrum,
+                response: None,
+            };
+        }
+    };
+    if let (FrequencySource::Given, Some(peak)) = (frequency_source, spectral_peak_hz)
+        && (peak / frequency_hz - 1.0).abs() > 0.02
+    {
+        warnings.push(Warning::new(
+            "excitation_frequency_mismatch",
+            format!(
+                "the given excitation frequency {frequency_hz:.4} Hz differs from the \
+                 spectral peak {peak:.4} Hz by more than 2 %"
+            ),
+        ));
+    }
+    let range = tb.original_range(segment.start_s, segment.end_s);
+    let fit = fit_sine(
+        range.len(),
+        |i| (tb.sample_t[range.start + i], tb.sample_z[range.start + i]),
+        frequency_hz,
+    );
+    let Some(fit) = fit else {
+        warnings.push(Warning::new(
+            "sine_fit_failed",
+            "the steady-state sine fit is singular",
+        ));
+        return ForcedAnalysis {
+            segment,
+            spectrum,
+            response: None,
+        };
+    };
+    let amplitude_ratio = ctx.road_amplitude_m.and_then(|r| finite(fit.amplitude / r));
+    let response = ForcedResponse {
+        frequency_hz,
+        frequency_source,
+        spectral_peak_hz,
+        amplitude_m: fit.amplitude,
+        amplitude_se_m: fit.amplitude_se.and_then(finite),
+        phase_deg: wrap_degrees(fit.phase_rad.to_degrees()),
+        phase_se_deg: fit.phase_se_rad.and_then(|p| finite(p.to_degrees())),
+        offset_m: fit.offset,
+        residual_rms_m: fit.residual_rms,
+        cycles_used: (segment.end_s - segment.start_s) * frequency_hz,
+        road_amplitude_m: ctx.road_amplitude_m,
+        amplitude_ratio,
+    };
+    ForcedAnalysis {
+        segment,
+        spectrum,
+        response: Some(response),
+    }
+}
+
+/// `deg` wrapped into (−180, 180].
+fn wrap_degrees(deg: f64) -> f64 {
+    let w = deg.rem_euclid(360.0);
+    if w > 180.0 { w - 360.0 } else { w }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn sine_fit_reads_amplitude_phase_and_offset() {
+        let f = 2.9;
+        let phi = (-121.96f64).to_radians();
+        let fit = fit_sine(
+            300,
+            |i| {
+                let t = i as f64 / 60.0;
+                (t, 0.4 + 0.007 * (std::f64::consts::TAU * f * t + phi).sin())
+            },
+            f,
+        )
+        .unwrap();
+        assert!((fit.amplitude - 0.007).abs() < 1e-12);
+        assert!((fit.phase_rad - phi).abs() < 1e-9);
+        assert!((fit.offset - 0.4).abs() < 1e-12);
+    }
+
+    #[test]
+    fn degrees_wrap_into_minus_180_to_180() {
+        assert_eq!(wrap_degrees(190.0), -170.0);
+        assert_eq!(wrap_degrees(-190.0), 170.0);
+        assert_eq!(wrap_degrees(180.0), 180.0);
+    }
+}

@@ -1,0 +1,176 @@
+//! Frequency and damping of a free decay from its Hann spectrum.
+//!
+//! The interpolated peak of the Hann-windowed spectrum of a decay x(t) = e^{−σt}cos(ω_d t + φ)
+//! lies at the damped frequency f_d: near the peak only the positive-frequency pole
+//! matters, and its windowed transform
+//!
+//! S(Δ) = ½·g(Δ) − ¼·g(Δ − Ω) − ¼·g(Δ + Ω),  g(Δ) = (1 − e^{−(σ + jΔ)T})/(σ + jΔ),
+//!
+//! (Δ = ω − ω_d, Ω = 2π/T, T the record length) is even in Δ. Its half-power width grows
+//! with σ from the window's own width (1.44/T Hz at σ = 0) towards ≈ 1.02·σ/π Hz for a
+//! decay much shorter than the record, where the window's rise shapes the envelope like
+//! t²e^{−σt}. The classical "Δf = 2ζf_n" holds for neither, so σ is found by solving
+//! width(σ) = measured half-power width (both sides monotone, bisection), and then
+//! ζ = σ/√(ω_d² + σ²), f_n = √(ω_d² + σ²)/2π. The negative-frequency pole is neglected:
+//! under the Hann window it contributes ~(σ/2ω_d)³ of the peak, 10⁻³ at ζ = 0.2.
+//!
+//! The damping is *resolvable* when the measured width exceeds the window's own width
+//! by more than 10 %; otherwise (light damping, short record) it is `None`, and so is
+//! f_n. The measured width is read where the padded spectrum crosses peak/√2, linearly
+//! interpolated between padded bins; if either crossing falls outside the spectrum it is
+//! not resolvable either.
+
+use std::f64::consts::{FRAC_1_SQRT_2, TAU};
+
+use nalgebra::Complex;
+use serde::Serialize;
+
+use super::spectrum::PaddedSpectrum;
+
+/// Measured width below this multiple of the window's own width is not resolvable.
+const RESOLVABLE_FACTOR: f64 = 1.1;
+
+/// The spectral estimate of a free decay.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct SpectralEstimate {
+    /// Interpolated Hann peak, the damped frequency f_d (Hz).
+    pub damped_frequency_hz: f64,
+    /// Peak amplitude (m).
+    pub peak_amplitude_m: f64,
+    /// Measured half-power (−3 dB) full width (Hz).
+    pub half_power_bandwidth_hz: Option<f64>,
+    /// Half-power width of the Hann window alone, for an undamped sine (Hz).
+    pub window_bandwidth_hz: f64,
+    /// ζ from the bandwidth, when resolvable.
+    pub damping_ratio: Option<f64>,
+    /// √(ω_d² + σ²)/2π, when the damping is resolvable (Hz).
+    pub natural_frequency_hz: Option<f64>,
+}
+
+/// The spectral estimate from the padded Hann spectrum of the decay about its rest value.
+pub(crate) fn spectral_estimate(spectrum: &PaddedSpectrum) -> Option<SpectralEstimate> {
+    let (k, peak) = spectrum.peak()?;
+    let length = spectrum.window_length_s();
+    let window_width = half_power_width(0.0, length)?;
+    let measured = measured_width_hz(spectrum, k, peak.amplitude_m);
+    let sigma = measured.and_then(|w| solve_sigma(TAU * w, length, window_width));
+    let omega_d = TAU * peak.frequency_hz;
+    let omega_n = sigma.map(|s| omega_d.hypot(s));
+    Some(SpectralEstimate {
+        damped_frequency_hz: peak.frequency_hz,
+        peak_amplitude_m: peak.amplitude_m,
+        half_power_bandwidth_hz: measured,
+        window_bandwidth_hz: window_width / TAU,
+        damping_ratio: sigma.zip(omega_n).map(|(s, w)| s / w),
+        natural_frequency_hz: omega_n.map(|w| w / TAU),
+    })
+}
+
+/// Width (Hz) between the crossings of peak/√2 on either side of padded bin `k`.
+fn measured_width_hz(spectrum: &PaddedSpectrum, k: usize, peak_amplitude: f64) -> Option<f64> {
+    let a = &spectrum.amplitudes;
+    let half = peak_amplitude * FRAC_1_SQRT_2;
+    // Fractional bin where the amplitude crosses `half` between bins i and j = i ± 1.
+    let crossing = |i: usize, j: usize| {
+        let u = (a[i] - half) / (a[i] - a[j]);
+        i as f64 + u * (j as f64 - i as f64)
+    };
+    let right = (k + 1..a.len())
+        .find(|&j| a[j] < half)
+        .map(|j| crossing(j - 1, j))?;
+    let left = (1..k)
+        .rev()
+        .find(|&j| a[j] < half)
+        .map(|j| crossing(j + 1, j))?;
+    Some((right - left) * spectrum.bin_hz)
+}
+
+/// S(Δ) of the module doc for decay rate `sigma` (1/s) and window length `length` (s).
+fn windowed_pole(delta: f64, sigma: f64, length: f64) -> Complex<f64> {
+    let g = |d: f64| {
+        let a = Complex::new(sigma, d);
+        let at = a * length;
+        if at.norm() < 1e-4 {
+            // (1 − e^{−x})/a with x = aT, by its series, to avoid cancellation.
+            Complex::new(length, 0.0) * (Complex::new(1.0, 0.0) - at / 2.0 + at * at / 6.0)
+        } else {
+            (Complex::new(1.0, 0.0) - (-at).exp()) / a
+        }
+    };
+    let omega = TAU / length;
+    g(delta) * 0.5 - g(delta - omega) * 0.25 - g(delta + omega) * 0.25
+}
+
+/// Full half-power width of |S(Δ)| (rad/s); `None` if it is not found.
+fn half_power_width(sigma: f64, length: f64) -> Option<f64> {
+    let half = windowed_pole(0.0, sigma, length).norm() * FRAC_1_SQRT_2;
+    let below = |d: f64| windowed_pole(d, sigma, length).norm() < half;
+    let step = TAU / length / 16.0;
+    let limit = 64.0 * TAU / length + 16.0 * sigma;
+    let mut hi = step;
+    while !below(hi) {
+        hi += step;
+        if hi > limit {
+            return None;
+        }
+    }
+    let mut lo = hi - step;
+    for _ in 0..60 {
+        let mid = 0.5 * (lo + hi);
+        if below(mid) { hi = mid } else { lo = mid }
+    }
+    Some(lo + hi)
+}
+
+/// σ whose width is `width` (rad/s); `None` if not resolvable against `window_width`.
+fn solve_sigma(width: f64, length: f64, window_width: f64) -> Option<f64> {
+    if !(width.is_finite() && width > RESOLVABLE_FACTOR * window_width) {
+        return None;
+    }
+    let too_narrow = |s: f64| half_power_width(s, length).is_some_and(|w| w < width);
+    let mut hi = width;
+    let mut doublings = 0;
+    while too_narrow(hi) {
+        hi *= 2.0;
+        doublings += 1;
+        if doublings > 60 {
+            return None;
+        }
+    }
+    let mut lo = 0.0;
+    for _ in 0..60 {
+        let mid = 0.5 * (lo + hi);
+        if too_narrow(mid) { lo = mid } else { hi = mid }
+    }
+    Some(0.5 * (lo + hi))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn window_alone_has_the_hann_half_power_width_of_1_44_over_t() {
+        let w = half_power_width(0.0, 10.0).unwrap() / TAU;
+        assert!((w - 0.1440).abs() < 1e-3, "{w}");
+    }
+
+    #[test]
+    fn short_decay_has_the_width_of_a_t_squared_envelope() {
+        // T ≫ 1/σ: |S|² ∝ (σ² + Δ²)⁻³, half power at Δ = σ·√(2^{1/3} − 1).
+        let sigma = 3.0;
+        let w = half_power_width(sigma, 100.0).unwrap();
+        let expected = 2.0 * sigma * (2f64.cbrt() - 1.0).sqrt();
+        assert!((w / expected - 1.0).abs() < 1e-3, "{w} vs {expected}");
+    }
+
+    #[test]
+    fn sigma_is_recovered_from_its_own_width() {
+        let (sigma, length) = (2.41, 10.0);
+        let width = half_power_width(sigma, length).unwrap();
+        let window = half_power_width(0.0, length).unwrap();
+        let back = solve_sigma(width, length, window).unwrap();
+        assert!((back / sigma - 1.0).abs() < 1e-9);
+        assert!(solve_sigma(window * 1.05, length, window).is_none());
+    }
+}

@@ -1,0 +1,128 @@
+//! The analysis stored with every run: `{"z_s": …, "z_u": …}`, one
+//! [`DisplacementAnalysis`] per displacement channel, or the reason it could not be made.
+//!
+//! A channel that cannot be analysed (a constant signal, too few samples) does not fail
+//! the run: its entry is `{"error": {"code", "message"}}` instead. Simulated and
+//! experimental runs are analysed by the same code, so their numbers compare field by
+//! field; [`AnalysisContext::for_excitation`] says how a simulated excitation is read.
+
+use super::{AnalysisContext, DisplacementAnalysis, TestKind, analyse_displacement};
+use crate::model::excitation::Excitation;
+use crate::model::params::Params;
+use serde::Serialize;
+
+/// Why a channel has no analysis.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct AnalysisFailure {
+    /// Stable code of the [`super::AnalysisError`], e.g. `constant_signal`.
+    pub code: &'static str,
+    pub message: String,
+}
+
+/// The analysis of one channel, or why there is none.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(untagged)]
+pub enum ChannelAnalysis {
+    Analysed(Box<DisplacementAnalysis>),
+    Failed { error: AnalysisFailure },
+}
+
+/// The analyses of a run's displacement channels.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RunAnalysis {
+    /// Sprung-mass displacement.
+    pub z_s: ChannelAnalysis,
+    /// Unsprung-mass displacement, when the run has it.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub z_u: Option<ChannelAnalysis>,
+}
+
+fn analyse_channel(t: &[f64], z: &[f64], ctx: &AnalysisContext) -> ChannelAnalysis {
+    match analyse_displacement(t, z, ctx) {
+        Ok(a) => ChannelAnalysis::Analysed(Box::new(a)),
+        Err(e) => ChannelAnalysis::Failed {
+            error: AnalysisFailure {
+                code: e.code(),
+                message: e.to_string(),
+            },
+        },
+    }
+}
+
+/// Analyses `z_s` and, when given, `z_u` against the times `t` (s); displacements in m.
+#[must_use]
+pub fn analyse_run(
+    t: &[f64],
+    z_s: &[f64],
+    z_u: Option<&[f64]>,
+    ctx: &AnalysisContext,
+) -> RunAnalysis {
+    RunAnalysis {
+        z_s: analyse_channel(t, z_s, ctx),
+        z_u: z_u.map(|z| analyse_channel(t, z, ctx)),
+    }
+}
+
+impl AnalysisContext {
+    /// How a simulated run is analysed: free after `none`, `release`, `step` and `bump`
+    /// (the response decays after the input stops changing); forced at the known
+    /// frequency after `harmonic` (road amplitude `amplitude_m`) and `cam`
+    /// (`rpm/60·lobes`, road amplitude `lift_m/2`); forced with the frequency found in
+    /// the data after `chirp`, `road` and `profile`.
+    #[must_use]
+    pub fn for_excitation(excitation: &Excitation, params: &Params) -> Self {
+        let (test, excitation_frequency_hz, road_amplitude_m) = match excitation {
+            Excitation::None
+            | Excitation::Release(_)
+            | Excitation::Step(_)
+            | Excitation::Bump(_) => (TestKind::Free, None, None),
+            Excitation::Harmonic(h) => (
+                TestKind::Forced,
+                Some(h.frequency_hz),
+                Some(h.amplitude_m.abs()).filter(|a| *a > 0.0),
+            ),
+            Excitation::Cam(c) => (
+                TestKind::Forced,
+                Some(c.rpm / 60.0 * f64::from(c.lobes)),
+                Some(c.lift_m.abs() / 2.0).filter(|a| *a > 0.0),
+            ),
+            Excitation::Chirp(_) | Excitation::Road(_) | Excitation::Profile(_) => {
+                (TestKind::Forced, None, None)
+            }
+        };
+        Self {
+            test,
+            excitation_frequency_hz,
+            road_amplitude_m,
+            params: Some(*params),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_constant_channel_is_stored_as_an_error_not_a_failure() {
+        let t: Vec<f64> = (0..100).map(|k| f64::from(k) / 60.0).collect();
+        let z = vec![0.37; 100];
+        let a = analyse_run(&t, &z, None, &AnalysisContext::free());
+        let json = serde_json::to_value(&a).unwrap();
+        assert_eq!(json["z_s"]["error"]["code"], "constant_signal");
+        assert!(json.get("z_u").is_none());
+    }
+
+    #[test]
+    fn a_cam_is_forced_at_rpm_over_60_times_lobes_with_half_the_lift() {
+        let cam: Excitation = Excitation::from_json(
+            serde_json::json!({"kind": "cam", "rpm": 90, "lift_m": 0.02, "lobes": 2}),
+            "",
+        )
+        .unwrap();
+        let ctx = AnalysisContext::for_excitation(&cam, &Params::TABLE1);
+        assert_eq!(ctx.test, TestKind::Forced);
+        assert_eq!(ctx.excitation_frequency_hz, Some(3.0));
+        assert_eq!(ctx.road_amplitude_m, Some(0.01));
+    }
+}
