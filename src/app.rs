@@ -13,6 +13,11 @@ use std::sync::Arc;
 use std::time::Duration;
 use tokio::net::TcpListener;
 
+/// Default largest uploaded Tracker file: 10 MiB.
+pub const DEFAULT_MAX_UPLOAD_BYTES: usize = 10 << 20;
+/// Default most data rows of an uploaded Tracker file.
+pub const DEFAULT_MAX_UPLOAD_ROWS: usize = 200_000;
+
 /// Everything `serve` needs.
 #[derive(Debug, Clone)]
 pub struct ServeConfig {
@@ -24,6 +29,10 @@ pub struct ServeConfig {
     pub queue_capacity: usize,
     pub max_samples: usize,
     pub max_body_bytes: usize,
+    /// Largest uploaded Tracker file [bytes].
+    pub max_upload_bytes: usize,
+    /// Most data rows in an uploaded Tracker file.
+    pub max_upload_rows: usize,
     /// Attempts before a job that keeps dying with the process is failed.
     pub max_attempts: i64,
     /// How long running jobs may take to finish at shutdown.
@@ -41,6 +50,8 @@ impl ServeConfig {
             queue_capacity: 10_000,
             max_samples: crate::model::spec::DEFAULT_MAX_SAMPLES,
             max_body_bytes: 32 << 20,
+            max_upload_bytes: DEFAULT_MAX_UPLOAD_BYTES,
+            max_upload_rows: DEFAULT_MAX_UPLOAD_ROWS,
             max_attempts: 3,
             drain: Duration::from_secs(30),
         }
@@ -108,6 +119,8 @@ impl App {
             config: Arc::new(ApiConfig {
                 max_samples: config.max_samples,
                 max_body_bytes: config.max_body_bytes,
+                max_upload_bytes: config.max_upload_bytes,
+                max_upload_rows: config.max_upload_rows,
                 workers: config.workers,
             }),
         };

@@ -1,7 +1,9 @@
 //! The `quartercar` command line: `serve`, `simulate`, `modal`, `bench`.
 
 use crate::api::modal::ModalRequest;
-use crate::app::{App, ServeConfig, shutdown_signal};
+use crate::app::{
+    App, DEFAULT_MAX_UPLOAD_BYTES, DEFAULT_MAX_UPLOAD_ROWS, ServeConfig, shutdown_signal,
+};
 use crate::export::{Column, columns_csv, columns_json};
 use crate::model::channels::Channel;
 use crate::model::linear::simulate_all;
@@ -84,6 +86,12 @@ pub struct ServeArgs {
     /// Largest JSON request body, in bytes.
     #[arg(long, env = "QUARTERCAR_MAX_BODY_BYTES", default_value_t = 32 << 20)]
     pub max_body_bytes: usize,
+    /// Largest uploaded Tracker file, in bytes (larger uploads get 413).
+    #[arg(long, env = "QUARTERCAR_MAX_UPLOAD_BYTES", default_value_t = DEFAULT_MAX_UPLOAD_BYTES)]
+    pub max_upload_bytes: usize,
+    /// Most data rows in an uploaded Tracker file (more get 413).
+    #[arg(long, env = "QUARTERCAR_MAX_UPLOAD_ROWS", default_value_t = DEFAULT_MAX_UPLOAD_ROWS)]
+    pub max_upload_rows: usize,
 }
 
 impl ServeArgs {
@@ -97,6 +105,8 @@ impl ServeArgs {
         c.queue_capacity = self.queue_capacity;
         c.max_samples = self.max_samples;
         c.max_body_bytes = self.max_body_bytes;
+        c.max_upload_bytes = self.max_upload_bytes;
+        c.max_upload_rows = self.max_upload_rows;
         c
     }
 }

@@ -4,6 +4,11 @@
 //! row of channel names and one row per sample. Numbers are written in the shortest form
 //! that reads back to the same f64; a non-finite value (never stored, but a derived value
 //! could overflow) is written as `null` in JSON and left empty in CSV.
+//!
+//! CSV text cells (the header) are defused for spreadsheets: a cell starting with `=`,
+//! `+`, `-` or `@` gets a leading `'` so it cannot run as a formula. Numbers are never
+//! touched (`-0.5` is a number, not a formula), and a cell holding the delimiter, a quote
+//! or a line break is quoted.
 
 use std::fmt::Write as _;
 
@@ -15,6 +20,21 @@ fn push_number(out: &mut String, buf: &mut ryu::Buffer, v: f64, missing: &str) {
         out.push_str(buf.format_finite(v));
     } else {
         out.push_str(missing);
+    }
+}
+
+/// A text cell safe in a spreadsheet: formula triggers defused, special characters quoted.
+#[must_use]
+pub fn csv_text_cell(text: &str) -> String {
+    let defused = if text.starts_with(['=', '+', '-', '@']) {
+        format!("'{text}")
+    } else {
+        text.to_string()
+    };
+    if defused.contains([',', '"', '\n', '\r']) {
+        format!("\"{}\"", defused.replace('"', "\"\""))
+    } else {
+        defused
     }
 }
 
@@ -47,7 +67,10 @@ pub fn columns_json(columns: &[Column<'_>]) -> String {
 pub fn columns_csv(columns: &[Column<'_>]) -> String {
     let n = columns.first().map_or(0, |(_, v)| v.len());
     let mut out = String::with_capacity(64 + n * columns.len() * 22);
-    let header: Vec<&str> = columns.iter().map(|(name, _)| *name).collect();
+    let header: Vec<String> = columns
+        .iter()
+        .map(|(name, _)| csv_text_cell(name))
+        .collect();
     out.push_str(&header.join(","));
     out.push('\n');
     let mut buf = ryu::Buffer::new();
@@ -77,6 +100,23 @@ mod tests {
         let v: serde_json::Value = serde_json::from_str(&text).unwrap();
         assert_eq!(v["z_s"][0].as_f64(), Some(1.0 / 3.0));
         assert!(v["z_s"][1].is_null());
+    }
+
+    #[test]
+    fn csv_headers_cannot_run_as_formulas_but_negative_numbers_stay_numbers() {
+        let v = [-0.5];
+        let text = columns_csv(&[("=HYPERLINK(\"x\")", &v), ("@sum", &v), ("z_s", &v)]);
+        assert_eq!(
+            text,
+            "\"'=HYPERLINK(\"\"x\"\")\",'@sum,z_s\n-0.5,-0.5,-0.5\n"
+        );
+    }
+
+    #[test]
+    fn every_channel_name_is_a_safe_csv_header_as_it_is() {
+        for c in crate::model::channels::Channel::ALL {
+            assert_eq!(csv_text_cell(c.name()), c.name());
+        }
     }
 
     #[test]

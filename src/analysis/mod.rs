@@ -54,7 +54,7 @@ pub use timebase::Timing;
 pub const DEFAULT_MAX_SPECTRUM_POINTS: usize = 4096;
 
 /// The kind of test the record comes from.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, serde::Deserialize, utoipa::ToSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum TestKind {
     /// Released from a displacement and left to decay.

@@ -5,6 +5,7 @@
 //! (JSON pointer of the field at fault), the query `parameter`, or the `line`/`column`.
 //! Server faults are logged with their cause and answered with a generic 500.
 
+use crate::ingest::IngestError;
 use crate::model::validation::ValidationError;
 use crate::store::StoreError;
 use crate::wire::JsonError;
@@ -117,6 +118,26 @@ impl From<ValidationError> for ApiError {
         )
         .with("pointer", e.pointer())
         .with("errors", errors)
+    }
+}
+
+impl From<IngestError> for ApiError {
+    /// The parser's own code and status (415 not text, 413 over a limit, 422 otherwise),
+    /// with `line` and `column` (1-based, in the decoded text) where they apply.
+    fn from(e: IngestError) -> Self {
+        let (status, title) = match e.http_status() {
+            415 => (StatusCode::UNSUPPORTED_MEDIA_TYPE, "Not a text file"),
+            413 => (StatusCode::PAYLOAD_TOO_LARGE, "Upload over a limit"),
+            _ => (StatusCode::UNPROCESSABLE_ENTITY, "Unreadable Tracker file"),
+        };
+        let mut err = Self::new(status, e.code(), title, e.to_string());
+        if let Some(line) = e.line() {
+            err = err.with("line", line);
+        }
+        if let Some(column) = e.column() {
+            err = err.with("column", column);
+        }
+        err
     }
 }
 

@@ -4,6 +4,8 @@
 //! every query. All errors are problem documents (see [`error`]).
 
 pub mod error;
+pub mod experiment_meta;
+pub mod experiments;
 pub mod extract;
 pub mod health;
 pub mod jobs;
@@ -13,6 +15,7 @@ pub mod pages;
 pub mod runs;
 pub mod samples;
 pub mod simulations;
+pub mod spectrum;
 pub mod views;
 
 use crate::sim::SimPool;
@@ -38,6 +41,10 @@ pub struct ApiConfig {
     pub max_samples: usize,
     /// Largest JSON request body [bytes].
     pub max_body_bytes: usize,
+    /// Largest uploaded Tracker file [bytes].
+    pub max_upload_bytes: usize,
+    /// Most data rows in an uploaded Tracker file.
+    pub max_upload_rows: usize,
     /// Number of workers (reported by `/healthz`).
     pub workers: usize,
 }
@@ -53,22 +60,34 @@ pub struct AppState {
 /// Longest a request may take: above the 60 s of `?wait=`.
 pub const REQUEST_TIMEOUT: Duration = Duration::from_secs(90);
 
-/// The routes under `/api/v1` with their OpenAPI descriptions.
-fn api_routes() -> OpenApiRouter<AppState> {
+/// The routes under `/api/v1` with their OpenAPI descriptions. The upload routes have
+/// their own body limit: the file limit plus room for metadata and multipart framing.
+fn api_routes(config: &ApiConfig) -> OpenApiRouter<AppState> {
+    let uploads = OpenApiRouter::new()
+        .routes(routes!(experiments::create_experiment))
+        .routes(routes!(experiments::preview_experiment))
+        .layer(DefaultBodyLimit::max(
+            config
+                .max_upload_bytes
+                .saturating_add(experiments::UPLOAD_OVERHEAD_BYTES),
+        ));
     OpenApiRouter::new()
         .routes(routes!(simulations::create_simulation))
         .routes(routes!(runs::list_runs))
         .routes(routes!(runs::get_run, runs::delete_run))
         .routes(routes!(runs::get_samples))
+        .routes(routes!(spectrum::get_spectrum))
+        .routes(routes!(experiments::get_original))
         .routes(routes!(jobs::get_job, jobs::cancel_job))
         .routes(routes!(modal::compute_modal))
+        .merge(uploads)
 }
 
 /// The whole application router and its OpenAPI document.
 pub fn router(state: AppState) -> Router {
     let max_body = state.config.max_body_bytes;
     let (router, doc) = OpenApiRouter::with_openapi(openapi::base_document())
-        .nest("/api/v1", api_routes())
+        .nest("/api/v1", api_routes(&state.config))
         .routes(routes!(health::health))
         .split_for_parts();
     let doc = Arc::new(doc);

@@ -17,6 +17,7 @@ use utoipa::OpenApi;
     tags(
         (name = "simulations", description = "Queue simulations of the 2-DOF model"),
         (name = "runs", description = "Stored runs and their samples"),
+        (name = "experiments", description = "Upload Tracker exports as experiment runs"),
         (name = "jobs", description = "Job status and cancellation"),
         (name = "model", description = "Synchronous model computations"),
         (name = "service", description = "Health")

@@ -3,8 +3,8 @@
 use super::AppState;
 use super::error::{ApiError, ApiResult};
 use super::extract::{AppPath, AppQuery};
-use super::samples::{SampleFormat, load_channels, parse_channels, render};
-use super::views::RunView;
+use super::samples::{SampleFormat, load_series, parse_channels, render};
+use super::views::{RunView, run_channels};
 use crate::store::runs::RunFilter;
 use axum::Json;
 use axum::extract::{RawQuery, State};
@@ -160,15 +160,16 @@ pub async fn delete_run(
 #[utoipa::path(get, path = "/runs/{id}/samples", tag = "runs",
     params(("id" = String, Path, description = "run id"), SamplesQuery),
     responses((status = 200, description = "columnar JSON `{\"t\": [...], ...}` or CSV"),
-        (status = 404, description = "no such run"), (status = 409, description = "not finished")))]
+        (status = 404, description = "no such run"), (status = 409, description = "not finished"),
+        (status = 422, description = "a channel the run lacks")))]
 pub async fn get_samples(
     State(state): State<AppState>,
     AppPath(id): AppPath,
     AppQuery(q): AppQuery<SamplesQuery>,
 ) -> ApiResult<Response> {
-    let channels = parse_channels(q.channels.as_deref())?;
     let run = state.store.get_run(&id).await.map_err(not_found("run"))?;
-    let (series, channels) = load_channels(&state.store, &run, &channels).await?;
+    let channels = parse_channels(q.channels.as_deref(), &run_channels(&run))?;
+    let series = load_series(&state.store, &run, &channels).await?;
     let format = q.format.unwrap_or(SampleFormat::Json);
     Ok(
         tokio::task::spawn_blocking(move || render(&run, &series, &channels, format))

@@ -4,6 +4,7 @@ use super::error::{ApiError, ApiResult};
 use crate::export::{Column, columns_csv, columns_json};
 use crate::model::channels::{Channel, SimulatedSeries};
 use crate::model::params::ParamsInput;
+use crate::model::series::{MeasuredSeries, RunSeries};
 use crate::store::Store;
 use crate::store::runs::RunRow;
 use axum::http::{HeaderValue, StatusCode, header};
@@ -18,26 +19,29 @@ pub enum SampleFormat {
     Csv,
 }
 
-/// Parses `channels=t,z_s`; every name must be a channel of the run. Empty means all.
+/// Parses `channels=t,z_s`; every name must be one of the run's `available` channels.
+/// Empty means all of them.
 ///
 /// # Errors
-/// `invalid_parameters` naming the unknown channel.
-pub fn parse_channels(list: Option<&str>) -> ApiResult<Vec<Channel>> {
+/// `invalid_parameters` naming the channel the run lacks.
+pub fn parse_channels(list: Option<&str>, available: &[Channel]) -> ApiResult<Vec<Channel>> {
     let Some(list) = list.filter(|l| !l.trim().is_empty()) else {
-        return Ok(Channel::ALL.to_vec());
+        return Ok(available.to_vec());
     };
     let mut out = Vec::new();
     for name in list.split(',').map(str::trim) {
-        let channel = Channel::parse(name).ok_or_else(|| {
-            let known: Vec<&str> = Channel::ALL.iter().map(|c| c.name()).collect();
-            ApiError::bad_parameter(
-                "channels",
-                format!(
-                    "unknown channel `{name}`; this run has: {}",
-                    known.join(", ")
-                ),
-            )
-        })?;
+        let channel = Channel::parse(name)
+            .filter(|c| available.contains(c))
+            .ok_or_else(|| {
+                let known: Vec<&str> = available.iter().map(|c| c.name()).collect();
+                ApiError::bad_parameter(
+                    "channels",
+                    format!(
+                        "unknown channel `{name}`; this run has: {}",
+                        known.join(", ")
+                    ),
+                )
+            })?;
         if !out.contains(&channel) {
             out.push(channel);
         }
@@ -45,15 +49,15 @@ pub fn parse_channels(list: Option<&str>) -> ApiResult<Vec<Channel>> {
     Ok(out)
 }
 
-/// Loads what `channels` need from storage and computes them.
+/// Loads from storage what `channels` need, as the run's kind of series.
 ///
 /// # Errors
 /// `not_ready` when the run has no samples yet; storage errors.
-pub async fn load_channels(
+pub async fn load_series(
     store: &Store,
     run: &RunRow,
     channels: &[Channel],
-) -> ApiResult<(SimulatedSeries, Vec<Channel>)> {
+) -> ApiResult<RunSeries> {
     if run.status != "succeeded" {
         return Err(ApiError::new(
             StatusCode::CONFLICT,
@@ -65,14 +69,12 @@ pub async fn load_channels(
             ),
         ));
     }
-    let mut needed: Vec<&str> = channels
-        .iter()
-        .flat_map(|c| c.dependencies())
-        .map(|c| c.name())
-        .collect();
-    needed.sort_unstable();
-    needed.dedup();
+    let simulated = run.kind == "simulation";
+    let needed = RunSeries::needed_for(simulated, channels);
     let stored = store.get_channels(run.seq, &needed).await?;
+    if !simulated {
+        return Ok(RunSeries::Measured(MeasuredSeries::from_stored(stored)));
+    }
     let params: ParamsInput = run
         .params
         .as_deref()
@@ -80,8 +82,12 @@ pub async fn load_channels(
         .ok_or_else(ApiError::internal)?;
     let params = params.validate("").map_err(|_| ApiError::internal())?;
     let n = usize::try_from(run.n_samples.unwrap_or(0)).unwrap_or(0);
-    let series = SimulatedSeries::from_stored(stored, n, params, run.sample_rate_hz.unwrap_or(1.0));
-    Ok((series, channels.to_vec()))
+    Ok(RunSeries::Simulated(SimulatedSeries::from_stored(
+        stored,
+        n,
+        params,
+        run.sample_rate_hz.unwrap_or(1.0),
+    )))
 }
 
 /// A file name safe in a Content-Disposition header.
@@ -101,16 +107,18 @@ pub fn download_name(name: &str, id: &str, extension: &str) -> String {
     format!("{stem}-{}.{extension}", &id[..id.len().min(8)])
 }
 
-/// Renders the channels of a simulated run.
+/// Renders the channels of a run (those it lacks are left out).
 #[must_use]
 pub fn render(
     run: &RunRow,
-    series: &SimulatedSeries,
+    series: &RunSeries,
     channels: &[Channel],
     format: SampleFormat,
 ) -> Response {
-    let owned: Vec<(Channel, Cow<'_, [f64]>)> =
-        channels.iter().map(|c| (*c, series.channel(*c))).collect();
+    let owned: Vec<(Channel, Cow<'_, [f64]>)> = channels
+        .iter()
+        .filter_map(|c| series.channel(*c).map(|v| (*c, v)))
+        .collect();
     let columns: Vec<Column<'_>> = owned.iter().map(|(c, v)| (c.name(), v.as_ref())).collect();
     match format {
         SampleFormat::Json => (

@@ -1,6 +1,7 @@
 //! What the API returns for runs and jobs: stored rows turned into JSON documents.
 
 use crate::model::channels::Channel;
+use crate::model::series::MeasuredSeries;
 use crate::store::StoreError;
 use crate::store::jobs::JobRow;
 use crate::store::runs::RunRow;
@@ -17,6 +18,25 @@ pub struct ChannelView {
     /// Add to the values for absolute heights (e.g. the rest height of a release) [m].
     #[serde(skip_serializing_if = "Option::is_none")]
     pub offset_m: Option<f64>,
+}
+
+/// The original file of an experiment.
+#[derive(Debug, Serialize, utoipa::ToSchema)]
+pub struct OriginalView {
+    pub filename: String,
+    pub media_type: String,
+    pub size_bytes: i64,
+    /// Lower-case hex SHA-256 of the bytes.
+    pub sha256: String,
+}
+
+/// What an experiment's uploader said, and the file they sent.
+#[derive(Debug, Serialize, utoipa::ToSchema)]
+pub struct ExperimentView {
+    /// `test`, `rpm`, `lobes`, `load_kg`, `units`, `fps`, `tracks` as validated.
+    #[schema(value_type = Object)]
+    pub metadata: Value,
+    pub original: OriginalView,
 }
 
 /// The job that computes a run.
@@ -53,9 +73,17 @@ pub struct RunView {
     pub channels: Vec<ChannelView>,
     pub tags: BTreeMap<String, String>,
     pub notes: Option<String>,
-    /// Computed results; for a simulation at least `modal`.
+    /// Computed results: `z_s` and `z_u` (displacement analyses, or `{"error": …}`), and
+    /// `modal` for a simulation.
     #[schema(value_type = Option<Object>)]
     pub analysis: Option<Value>,
+    /// Experiments only: the upload's metadata and its original file.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub experiment: Option<ExperimentView>,
+    /// Experiments only: how the Tracker file was read.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    #[schema(value_type = Option<Object>)]
+    pub diagnostics: Option<Value>,
     pub job: Option<JobRef>,
     /// Related resources.
     pub links: BTreeMap<&'static str, String>,
@@ -66,17 +94,31 @@ fn parse_doc(text: Option<&str>, what: &str) -> Result<Option<Value>, StoreError
         .transpose()
 }
 
-/// Channels a run offers.
-fn channels_of(run: &RunRow) -> Vec<ChannelView> {
-    if run.kind != "simulation" {
-        return Vec::new();
+/// The channels a run offers: every channel of a simulation; what an experiment stored.
+#[must_use]
+pub fn run_channels(run: &RunRow) -> Vec<Channel> {
+    if run.kind == "simulation" {
+        return Channel::ALL.to_vec();
     }
-    Channel::ALL
+    let stored: Vec<&str> = run
+        .stored_channels
+        .as_deref()
+        .unwrap_or("")
+        .split(',')
+        .collect();
+    MeasuredSeries::STORED
+        .into_iter()
+        .filter(|c| stored.contains(&c.name()))
+        .collect()
+}
+
+fn channels_of(run: &RunRow) -> Vec<ChannelView> {
+    run_channels(run)
         .iter()
         .map(|c| ChannelView {
             name: c.name().to_string(),
             unit: c.unit(),
-            offset_m: if matches!(c, Channel::ZS | Channel::ZU) {
+            offset_m: if run.kind == "simulation" && matches!(c, Channel::ZS | Channel::ZU) {
                 run.offset_m
             } else {
                 None
@@ -94,6 +136,25 @@ impl RunView {
         let base = format!("/api/v1/runs/{}", run.id);
         let mut links = BTreeMap::from([("self", base.clone())]);
         links.insert("samples", format!("{base}/samples"));
+        links.insert("spectrum", format!("{base}/spectrum"));
+        let experiment = match (
+            parse_doc(run.experiment.as_deref(), "experiment")?,
+            run.original_filename.clone(),
+        ) {
+            (Some(metadata), Some(filename)) => {
+                links.insert("original", format!("{base}/original"));
+                Some(ExperimentView {
+                    metadata,
+                    original: OriginalView {
+                        filename,
+                        media_type: run.original_media_type.clone().unwrap_or_default(),
+                        size_bytes: run.original_size_bytes.unwrap_or(0),
+                        sha256: run.original_sha256.clone().unwrap_or_default(),
+                    },
+                })
+            }
+            _ => None,
+        };
         let job = run.job_id.clone().map(|id| {
             links.insert("job", format!("/api/v1/jobs/{id}"));
             JobRef {
@@ -108,6 +169,8 @@ impl RunView {
             excitation: parse_doc(run.excitation.as_deref(), "excitation")?,
             initial: parse_doc(run.initial.as_deref(), "initial")?,
             analysis: parse_doc(run.analysis.as_deref(), "analysis")?,
+            diagnostics: parse_doc(run.diagnostics.as_deref(), "diagnostics")?,
+            experiment,
             id: run.id,
             kind: run.kind,
             name: run.name,

@@ -46,6 +46,7 @@ pub use error::IngestError;
 pub use lines::LineEnding;
 pub use number::DecimalSeparator;
 pub use options::{LengthUnit, Limits, MAX_ABS_VALUE, MIN_ROWS, ParseOptions, TrackSelection};
+pub use tracks::same_track_name;
 pub use units::{Conversion, Quantity, UnitSource};
 
 /// One parsed column (other than time), for previews.

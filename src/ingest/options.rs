@@ -32,7 +32,18 @@ impl Default for Limits {
 
 /// Length unit of columns whose header carries no unit (Tracker never writes units;
 /// the lengths are in whatever unit the calibration used).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[derive(
+    Debug,
+    Clone,
+    Copy,
+    PartialEq,
+    Eq,
+    Default,
+    serde::Serialize,
+    serde::Deserialize,
+    utoipa::ToSchema,
+)]
+#[serde(rename_all = "lowercase")]
 pub enum LengthUnit {
     #[default]
     M,
@@ -65,7 +76,10 @@ impl LengthUnit {
 /// `None` means "decide from the track names" (see the `tracks` module); a name is
 /// compared ignoring case, surrounding spaces, and the difference between `_` and a space
 /// (Tracker's table copy writes `mass_A` for `mass A`).
-#[derive(Debug, Clone, PartialEq, Eq, Default)]
+#[derive(
+    Debug, Clone, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize, utoipa::ToSchema,
+)]
+#[serde(deny_unknown_fields)]
 pub struct TrackSelection {
     pub sprung: Option<String>,
     pub unsprung: Option<String>,

@@ -24,6 +24,7 @@ pub mod oscillator;
 pub mod params;
 pub mod response;
 pub mod road;
+pub mod series;
 pub mod spec;
 pub mod validation;
 

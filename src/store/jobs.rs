@@ -4,7 +4,8 @@
 //! writes the samples, the analysis and `succeeded` together, and only while the job is
 //! still `running` in this attempt, so a result is stored exactly once.
 
-use super::{NOW, Store, StoreError, blob};
+use super::runs::insert_channels;
+use super::{NOW, Store, StoreError};
 
 /// A job as clients see it.
 #[derive(Debug, Clone, sqlx::FromRow)]
@@ -112,14 +113,7 @@ impl Store {
         if done.rows_affected() == 0 {
             return Ok(false);
         }
-        for (name, values) in channels {
-            sqlx::query("insert into run_channels (run_seq, name, data) values (?, ?, ?)")
-                .bind(job.run_seq)
-                .bind(*name)
-                .bind(blob::encode(values))
-                .execute(&mut *tx)
-                .await?;
-        }
+        insert_channels(&mut tx, job.run_seq, channels).await?;
         sqlx::query(&format!(
             "update runs set status = 'succeeded', finished_at = {NOW}, analysis = ?, \
              n_samples = ? where seq = ?"

@@ -6,6 +6,7 @@
 //! reads use a separate pool that WAL mode lets run beside the writer.
 
 pub mod blob;
+pub mod experiments;
 pub mod jobs;
 pub mod runs;
 

@@ -1,7 +1,7 @@
 //! Queries on runs, their tags and their sample channels.
 
 use super::{NOW, Store, StoreError, blob, new_id};
-use sqlx::{QueryBuilder, Row, Sqlite};
+use sqlx::{QueryBuilder, Row, Sqlite, SqliteConnection};
 use std::collections::BTreeMap;
 
 /// A stored run, as read back (JSON documents still as text).
@@ -27,6 +27,16 @@ pub struct RunRow {
     pub job_id: Option<String>,
     pub job_status: Option<String>,
     pub job_progress: Option<f64>,
+    /// Names of the stored channels, comma-separated.
+    pub stored_channels: Option<String>,
+    /// Experiments only: the upload's metadata (JSON).
+    pub experiment: Option<String>,
+    /// Experiments only: how the parser read the file (JSON).
+    pub diagnostics: Option<String>,
+    pub original_filename: Option<String>,
+    pub original_media_type: Option<String>,
+    pub original_size_bytes: Option<i64>,
+    pub original_sha256: Option<String>,
     #[sqlx(skip)]
     pub tags: BTreeMap<String, String>,
 }
@@ -72,7 +82,49 @@ pub struct RunFilter {
 const RUN_COLUMNS: &str = "r.seq, r.id, r.kind, r.name, r.status, r.error, r.created_at, \
     r.finished_at, r.params, r.excitation, r.initial, r.duration_s, r.sample_rate_hz, \
     r.n_samples, r.offset_m, r.notes, r.analysis, j.id as job_id, j.status as job_status, \
-    j.progress as job_progress";
+    j.progress as job_progress, \
+    (select group_concat(c.name) from run_channels c where c.run_seq = r.seq) as stored_channels, \
+    e.metadata as experiment, e.diagnostics, e.filename as original_filename, \
+    e.media_type as original_media_type, e.size_bytes as original_size_bytes, \
+    e.sha256 as original_sha256";
+
+/// The runs with their job (simulations) or experiment row (uploads).
+const RUN_SOURCES: &str = "runs r left join jobs j on j.run_seq = r.seq \
+    left join experiments e on e.run_seq = r.seq";
+
+/// Inserts a run's tags inside a write transaction.
+pub(super) async fn insert_tags(
+    tx: &mut SqliteConnection,
+    run_seq: i64,
+    tags: &BTreeMap<String, String>,
+) -> Result<(), StoreError> {
+    for (key, value) in tags {
+        sqlx::query("insert into run_tags (run_seq, key, value) values (?, ?, ?)")
+            .bind(run_seq)
+            .bind(key)
+            .bind(value)
+            .execute(&mut *tx)
+            .await?;
+    }
+    Ok(())
+}
+
+/// Inserts a run's sample channels (little-endian f64 blobs) inside a write transaction.
+pub(super) async fn insert_channels(
+    tx: &mut SqliteConnection,
+    run_seq: i64,
+    channels: &[(&str, &[f64])],
+) -> Result<(), StoreError> {
+    for (name, values) in channels {
+        sqlx::query("insert into run_channels (run_seq, name, data) values (?, ?, ?)")
+            .bind(run_seq)
+            .bind(*name)
+            .bind(blob::encode(values))
+            .execute(&mut *tx)
+            .await?;
+    }
+    Ok(())
+}
 
 impl Store {
     /// Inserts a run and its queued job in one transaction, unless `capacity` jobs are
@@ -110,14 +162,7 @@ impl Store {
         .bind(&new.notes)
         .fetch_one(&mut *tx)
         .await?;
-        for (key, value) in &new.tags {
-            sqlx::query("insert into run_tags (run_seq, key, value) values (?, ?, ?)")
-                .bind(run_seq)
-                .bind(key)
-                .bind(value)
-                .execute(&mut *tx)
-                .await?;
-        }
+        insert_tags(&mut tx, run_seq, &new.tags).await?;
         let job_id = new_id();
         sqlx::query(&format!(
             "insert into jobs (id, run_seq, status, spec, created_at) values (?, ?, 'queued', ?, {NOW})"
@@ -163,7 +208,7 @@ impl Store {
     /// [`StoreError::NotFound`] when there is none.
     pub async fn get_run(&self, id: &str) -> Result<RunRow, StoreError> {
         let mut run: RunRow = sqlx::query_as(&format!(
-            "select {RUN_COLUMNS} from runs r left join jobs j on j.run_seq = r.seq where r.id = ?"
+            "select {RUN_COLUMNS} from {RUN_SOURCES} where r.id = ?"
         ))
         .bind(id)
         .fetch_one(&self.read)
@@ -178,7 +223,7 @@ impl Store {
     /// Database errors.
     pub async fn list_runs(&self, filter: &RunFilter) -> Result<Vec<RunRow>, StoreError> {
         let mut q = QueryBuilder::<Sqlite>::new(format!(
-            "select {RUN_COLUMNS} from runs r left join jobs j on j.run_seq = r.seq where 1 = 1"
+            "select {RUN_COLUMNS} from {RUN_SOURCES} where 1 = 1"
         ));
         if let Some(kind) = &filter.kind {
             q.push(" and r.kind = ").push_bind(kind.clone());

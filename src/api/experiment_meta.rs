@@ -1,0 +1,426 @@
+//! What an uploader says about a Tracker file: the metadata of `POST /api/v1/experiments`,
+//! read from a JSON `metadata` part, plain form fields or query parameters, and validated
+//! with JSON pointers like a simulation request.
+//!
+//! Every field is optional. Units: `rpm` in rev/min, `load_kg` in kg, `fps` in frames per
+//! second, `params` in SI (kg, N/m, N·s/m). `units` is the length unit of columns whose
+//! header carries none (default `m`). The test is `forced` when `test` says so or `rpm` is
+//! given, otherwise `free`; a forced test's excitation frequency is `rpm/60·lobes` Hz.
+
+use super::error::ApiError;
+use crate::analysis::{AnalysisContext, TestKind};
+use crate::ingest::{LengthUnit, Limits, ParseOptions, TrackSelection};
+use crate::model::params::{Params, ParamsInput};
+use crate::model::spec::{MAX_NAME_CHARS, RunMeta};
+use crate::model::validation::{Checker, ValidationError};
+use serde::{Deserialize, Serialize};
+use serde_json::{Map, Value};
+use std::collections::BTreeMap;
+
+/// Longest cam speed accepted [rev/min].
+pub const MAX_RPM: f64 = 100_000.0;
+/// Most cam lobes accepted.
+pub const MAX_LOBES: u32 = 64;
+/// Heaviest load accepted [kg].
+pub const MAX_LOAD_KG: f64 = 1_000.0;
+/// Highest frame rate accepted [1/s].
+pub const MAX_FPS: f64 = 100_000.0;
+
+/// The metadata of an upload, as sent.
+#[derive(Debug, Clone, Default, Deserialize, Serialize, utoipa::ToSchema)]
+#[serde(deny_unknown_fields)]
+pub struct ExperimentMetadata {
+    /// Run name; defaults to the file name without its extension.
+    #[serde(default)]
+    pub name: Option<String>,
+    #[serde(default)]
+    pub notes: Option<String>,
+    /// Free-form labels, e.g. `{"group": "3"}`.
+    #[serde(default)]
+    pub tags: BTreeMap<String, String>,
+    /// `free` (released and left to decay) or `forced` (cam-driven); default from `rpm`.
+    #[serde(default)]
+    pub test: Option<TestKind>,
+    /// Cam shaft speed [rev/min]; makes the test `forced`.
+    #[serde(default)]
+    pub rpm: Option<f64>,
+    /// Cam lobes per revolution, default 1.
+    #[serde(default)]
+    pub lobes: Option<u32>,
+    /// Load on the bench [kg] (the paper's 1, 2 and 3 kg).
+    #[serde(default)]
+    pub load_kg: Option<f64>,
+    /// The bench's parameters as the students measured them.
+    #[serde(default)]
+    pub params: Option<ParamsInput>,
+    /// Frame rate [1/s]; overrides the file's time column.
+    #[serde(default)]
+    pub fps: Option<f64>,
+    /// Length unit of columns without a unit in their header: `m` (default), `cm`, `mm`.
+    #[serde(default)]
+    pub units: Option<LengthUnit>,
+    /// Which Tracker track is the sprung and which the unsprung mass.
+    #[serde(default)]
+    pub tracks: Option<TrackSelection>,
+    /// Store a new run even when the same bytes were uploaded before.
+    #[serde(default)]
+    pub copy: bool,
+    /// File name of a raw upload (multipart uploads carry their own).
+    #[serde(default)]
+    pub filename: Option<String>,
+}
+
+/// A validated upload's metadata.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ExperimentSpec {
+    pub meta: RunMeta,
+    pub test: TestKind,
+    pub rpm: Option<f64>,
+    pub lobes: u32,
+    pub load_kg: Option<f64>,
+    pub params: Option<Params>,
+    pub fps: Option<f64>,
+    pub units: LengthUnit,
+    pub tracks: TrackSelection,
+    pub copy: bool,
+}
+
+/// What is stored as the experiment's metadata document.
+#[derive(Debug, Serialize)]
+struct StoredMetadata<'a> {
+    test: TestKind,
+    rpm: Option<f64>,
+    lobes: u32,
+    excitation_frequency_hz: Option<f64>,
+    load_kg: Option<f64>,
+    fps: Option<f64>,
+    units: LengthUnit,
+    tracks: &'a TrackSelection,
+}
+
+impl ExperimentMetadata {
+    /// Validates every field; `default_name` names the run when `name` is absent.
+    ///
+    /// # Errors
+    /// Every invalid field, with its JSON pointer.
+    pub fn validate(self, default_name: &str) -> Result<ExperimentSpec, ValidationError> {
+        let mut check = Checker::new();
+        let meta = RunMeta::checked(self.name, default_name, self.tags, self.notes, &mut check);
+        if let Some(p) = &self.params {
+            p.check_into("/params", &mut check);
+        }
+        if let Some(rpm) = self.rpm {
+            check.within("/rpm", rpm, f64::MIN_POSITIVE, MAX_RPM);
+            if self.test == Some(TestKind::Free) {
+                check.push(
+                    "/rpm",
+                    "a free test has no cam speed: leave rpm out or set test to forced",
+                );
+            }
+        }
+        let lobes = self.lobes.unwrap_or(1);
+        if !(1..=MAX_LOBES).contains(&lobes) {
+            check.push("/lobes", format!("must be 1 to {MAX_LOBES}, got {lobes}"));
+        }
+        if let Some(load) = self.load_kg {
+            check.within("/load_kg", load, 0.0, MAX_LOAD_KG);
+        }
+        if let Some(fps) = self.fps {
+            check.within("/fps", fps, f64::MIN_POSITIVE, MAX_FPS);
+        }
+        let tracks = self.tracks.unwrap_or_default();
+        for (field, name) in [("sprung", &tracks.sprung), ("unsprung", &tracks.unsprung)] {
+            if name
+                .as_ref()
+                .is_some_and(|n| n.trim().is_empty() || n.chars().count() > MAX_NAME_CHARS)
+            {
+                check.push(
+                    format!("/tracks/{field}"),
+                    format!("must be 1 to {MAX_NAME_CHARS} characters"),
+                );
+            }
+        }
+        if let (Some(s), Some(u)) = (&tracks.sprung, &tracks.unsprung)
+            && crate::ingest::same_track_name(s, u)
+        {
+            check.push(
+                "/tracks/unsprung",
+                "must name a different track than sprung",
+            );
+        }
+        let params = self.params.and_then(|p| p.validate("/params").ok());
+        let test = self.test.unwrap_or(if self.rpm.is_some() {
+            TestKind::Forced
+        } else {
+            TestKind::Free
+        });
+        check.finish(ExperimentSpec {
+            meta,
+            test,
+            rpm: self.rpm,
+            lobes,
+            load_kg: self.load_kg,
+            params,
+            fps: self.fps,
+            units: self.units.unwrap_or_default(),
+            tracks,
+            copy: self.copy,
+        })
+    }
+}
+
+impl ExperimentSpec {
+    /// Excitation frequency of a cam test, `rpm/60·lobes` [Hz].
+    #[must_use]
+    pub fn excitation_frequency_hz(&self) -> Option<f64> {
+        self.rpm.map(|rpm| rpm / 60.0 * f64::from(self.lobes))
+    }
+
+    /// How the parser reads the file under `limits`.
+    #[must_use]
+    pub fn parse_options(&self, limits: Limits) -> ParseOptions {
+        ParseOptions {
+            limits,
+            default_length_unit: self.units,
+            fps: self.fps,
+            tracks: self.tracks.clone(),
+        }
+    }
+
+    /// What the analysis knows about the test (the cam's road amplitude is not known).
+    #[must_use]
+    pub fn analysis_context(&self) -> AnalysisContext {
+        AnalysisContext {
+            test: self.test,
+            excitation_frequency_hz: self.excitation_frequency_hz(),
+            road_amplitude_m: None,
+            params: self.params,
+        }
+    }
+
+    /// The metadata document stored with the run.
+    #[must_use]
+    pub fn stored_metadata(&self) -> Value {
+        serde_json::to_value(StoredMetadata {
+            test: self.test,
+            rpm: self.rpm,
+            lobes: self.lobes,
+            excitation_frequency_hz: self.excitation_frequency_hz(),
+            load_kg: self.load_kg,
+            fps: self.fps,
+            units: self.units,
+            tracks: &self.tracks,
+        })
+        .unwrap_or(Value::Null)
+    }
+}
+
+/// Fields whose text is a number (`lobes` an integer) when given as a form field or query
+/// parameter.
+const NUMBER_FIELDS: [&str; 4] = ["rpm", "lobes", "load_kg", "fps"];
+/// Fields of `params` that may be given flat (`m_s=1.6`).
+const PARAM_FIELDS: [&str; 6] = ["m_s", "m_u", "k_s", "c_s", "k_t", "c_t"];
+/// Fields given as JSON text in a form field (`tracks={"sprung": "body"}`).
+const JSON_FIELDS: [&str; 3] = ["params", "tracks", "tags"];
+
+fn scalar(text: &str) -> Value {
+    text.trim()
+        .parse::<f64>()
+        .ok()
+        .and_then(|x| serde_json::Number::from_f64(x).map(Value::Number))
+        .map_or_else(
+            || Value::String(text.to_string()),
+            |n| {
+                // Integers stay integers so that `lobes=2` reads as a u32.
+                match text.trim().parse::<u64>() {
+                    Ok(i) => Value::from(i),
+                    Err(_) => n,
+                }
+            },
+        )
+}
+
+fn object<'a>(map: &'a mut Map<String, Value>, key: &str) -> &'a mut Map<String, Value> {
+    let entry = map
+        .entry(key.to_string())
+        .or_insert_with(|| Value::Object(Map::new()));
+    if !entry.is_object() {
+        *entry = Value::Object(Map::new());
+    }
+    match entry {
+        Value::Object(m) => m,
+        _ => unreachable!("made an object above"),
+    }
+}
+
+/// Reads the metadata from name/value pairs: a `metadata` pair holding the JSON document,
+/// and plain fields of the same names (which win over the document). Plain fields may
+/// also be flat: `tag=KEY:VALUE` (repeatable), `sprung=NAME`, `unsprung=NAME`, `m_s=1.6`.
+///
+/// # Errors
+/// `invalid_json` for a malformed JSON document or field; `invalid_parameters` with a
+/// pointer for a wrong type or an unknown field.
+pub fn metadata_from_fields(fields: &[(String, String)]) -> Result<ExperimentMetadata, ApiError> {
+    let mut doc = Map::new();
+    if let Some((_, text)) = fields.iter().rev().find(|(k, _)| k == "metadata") {
+        match crate::wire::parse_json::<Value>(text.as_bytes())? {
+            Value::Object(m) => doc = m,
+            _ => {
+                return Err(ApiError::from(ValidationError::single(
+                    "",
+                    "metadata must be a JSON object",
+                )));
+            }
+        }
+    }
+    for (key, value) in fields {
+        let key = key.as_str();
+        match key {
+            "metadata" => {}
+            "tag" => {
+                let (k, v) = value.split_once(':').ok_or_else(|| {
+                    ApiError::bad_parameter("tag", "tag must be KEY:VALUE, e.g. group:3")
+                })?;
+                object(&mut doc, "tags").insert(k.to_string(), Value::String(v.to_string()));
+            }
+            "sprung" | "unsprung" => {
+                object(&mut doc, "tracks").insert(key.to_string(), Value::String(value.clone()));
+            }
+            "copy" => {
+                let copy = match value.trim() {
+                    "true" | "1" | "on" | "yes" => true,
+                    "false" | "0" | "off" | "no" | "" => false,
+                    _ => {
+                        return Err(ApiError::bad_parameter(
+                            "copy",
+                            "copy must be true or false",
+                        ));
+                    }
+                };
+                doc.insert(key.to_string(), Value::Bool(copy));
+            }
+            k if PARAM_FIELDS.contains(&k) => {
+                object(&mut doc, "params").insert(key.to_string(), scalar(value));
+            }
+            k if NUMBER_FIELDS.contains(&k) => {
+                if !value.trim().is_empty() {
+                    doc.insert(key.to_string(), scalar(value));
+                }
+            }
+            k if JSON_FIELDS.contains(&k) => {
+                if !value.trim().is_empty() {
+                    doc.insert(key.to_string(), crate::wire::parse_json(value.as_bytes())?);
+                }
+            }
+            _ => {
+                // Text fields; an empty form field means "not given".
+                if !value.is_empty() {
+                    doc.insert(key.to_string(), Value::String(value.clone()));
+                }
+            }
+        }
+    }
+    let bytes = Value::Object(doc).to_string();
+    Ok(crate::wire::parse_json(bytes.as_bytes())?)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn pairs(list: &[(&str, &str)]) -> Vec<(String, String)> {
+        list.iter()
+            .map(|(k, v)| ((*k).to_string(), (*v).to_string()))
+            .collect()
+    }
+
+    #[test]
+    fn flat_fields_and_a_json_document_give_the_same_metadata() {
+        let flat = metadata_from_fields(&pairs(&[
+            ("name", "run 1"),
+            ("rpm", "90"),
+            ("lobes", "2"),
+            ("tag", "group:3"),
+            ("sprung", "body"),
+            ("m_s", "1.6"),
+            ("m_u", "0.6"),
+            ("k_s", "200"),
+            ("c_s", "8"),
+            ("k_t", "10000"),
+        ]))
+        .unwrap();
+        let json = metadata_from_fields(&pairs(&[(
+            "metadata",
+            r#"{"name": "run 1", "rpm": 90, "lobes": 2, "tags": {"group": "3"},
+                "tracks": {"sprung": "body"},
+                "params": {"m_s": 1.6, "m_u": 0.6, "k_s": 200, "c_s": 8, "k_t": 10000}}"#,
+        )]))
+        .unwrap();
+        let (a, b) = (flat.validate("x").unwrap(), json.validate("x").unwrap());
+        assert_eq!(a, b);
+        assert_eq!(a.test, TestKind::Forced);
+        assert_eq!(a.excitation_frequency_hz(), Some(3.0));
+    }
+
+    #[test]
+    fn a_word_where_a_number_belongs_points_at_the_field() {
+        let err = metadata_from_fields(&pairs(&[("rpm", "fast")])).unwrap_err();
+        assert_eq!(err.code, "invalid_parameters");
+        assert_eq!(err.extra["pointer"], "/rpm");
+    }
+
+    #[test]
+    fn an_unknown_field_is_rejected() {
+        let err = metadata_from_fields(&pairs(&[("colour", "red")])).unwrap_err();
+        assert_eq!(err.code, "invalid_parameters");
+    }
+
+    #[test]
+    fn a_free_test_with_a_cam_speed_is_a_contradiction() {
+        let m = ExperimentMetadata {
+            test: Some(TestKind::Free),
+            rpm: Some(60.0),
+            ..ExperimentMetadata::default()
+        };
+        assert_eq!(m.validate("x").unwrap_err().pointer(), "/rpm");
+    }
+
+    #[test]
+    fn every_bad_field_is_reported_with_its_pointer() {
+        let m = metadata_from_fields(&pairs(&[
+            ("fps", "-60"),
+            ("lobes", "0"),
+            ("load_kg", "-1"),
+            ("k_s", "-5"),
+            ("m_s", "1"),
+            ("m_u", "1"),
+            ("c_s", "1"),
+            ("k_t", "1"),
+            ("sprung", "A"),
+            ("unsprung", "a"),
+        ]))
+        .unwrap();
+        let err = m.validate("x").unwrap_err();
+        let pointers: Vec<&str> = err.errors.iter().map(|e| e.pointer.as_str()).collect();
+        assert_eq!(
+            pointers,
+            [
+                "/params/k_s",
+                "/lobes",
+                "/load_kg",
+                "/fps",
+                "/tracks/unsprung"
+            ]
+        );
+    }
+
+    #[test]
+    fn the_default_test_is_free_with_the_file_name_as_run_name() {
+        let spec = ExperimentMetadata::default().validate("sample").unwrap();
+        assert_eq!(
+            (spec.test, spec.meta.name.as_str()),
+            (TestKind::Free, "sample")
+        );
+        assert_eq!(spec.units, LengthUnit::M);
+    }
+}

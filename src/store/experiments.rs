@@ -1,0 +1,155 @@
+//! Queries on experiments: storing an upload whole (run, channels, tags, original bytes,
+//! metadata, diagnostics, analysis) in one transaction, finding a previous upload of the
+//! same bytes, and reading the original back.
+
+use super::runs::{insert_channels, insert_tags};
+use super::{NOW, Store, StoreError, new_id};
+use std::collections::BTreeMap;
+
+/// The bytes a client uploaded, as it named and typed them.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Original {
+    pub filename: String,
+    pub media_type: String,
+    /// Lower-case hex SHA-256 of `bytes`.
+    pub sha256: String,
+    pub bytes: Vec<u8>,
+}
+
+/// An experiment to store: everything its run needs, already parsed and analysed.
+#[derive(Debug, Clone)]
+pub struct NewExperiment {
+    pub name: String,
+    pub tags: BTreeMap<String, String>,
+    pub notes: Option<String>,
+    /// The bench parameters the students measured, when given (JSON).
+    pub params_json: Option<String>,
+    pub metadata_json: String,
+    pub diagnostics_json: String,
+    pub analysis_json: String,
+    /// Times [s], strictly increasing.
+    pub t: Vec<f64>,
+    /// Sprung-mass heights [m].
+    pub z_s: Vec<f64>,
+    /// Unsprung-mass heights [m], when the file has that track.
+    pub z_u: Option<Vec<f64>>,
+    /// Frame rate of the time base [Hz], when the times give one.
+    pub sample_rate_hz: Option<f64>,
+    pub original: Original,
+}
+
+/// What storing an upload did.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum Stored {
+    /// A new run.
+    Created { run_id: String },
+    /// The same bytes were stored before and no copy was asked for: nothing was written.
+    Duplicate { run_id: String },
+}
+
+/// The newest experiment run with a given SHA-256.
+const BY_SHA256: &str = "select r.id from experiments e join runs r on r.seq = e.run_seq \
+    where e.sha256 = ? order by r.seq desc limit 1";
+
+impl Store {
+    /// The newest experiment whose original has this SHA-256.
+    ///
+    /// # Errors
+    /// Database errors.
+    pub async fn find_experiment_by_sha256(
+        &self,
+        sha256: &str,
+    ) -> Result<Option<String>, StoreError> {
+        Ok(sqlx::query_scalar(BY_SHA256)
+            .bind(sha256)
+            .fetch_optional(&self.read)
+            .await?)
+    }
+
+    /// Stores an experiment in one transaction, unless `allow_duplicate` is false and the
+    /// same bytes are already stored (checked inside the transaction, so two identical
+    /// uploads at once still give one run).
+    ///
+    /// # Errors
+    /// Database errors; nothing is stored then.
+    pub async fn insert_experiment(
+        &self,
+        new: &NewExperiment,
+        allow_duplicate: bool,
+    ) -> Result<Stored, StoreError> {
+        let mut tx = self.write.begin().await?;
+        if !allow_duplicate {
+            let existing: Option<String> = sqlx::query_scalar(BY_SHA256)
+                .bind(&new.original.sha256)
+                .fetch_optional(&mut *tx)
+                .await?;
+            if let Some(run_id) = existing {
+                return Ok(Stored::Duplicate { run_id });
+            }
+        }
+        let run_id = new_id();
+        let duration_s = match (new.t.first(), new.t.last()) {
+            (Some(first), Some(last)) => last - first,
+            _ => 0.0,
+        };
+        let run_seq: i64 = sqlx::query_scalar(&format!(
+            "insert into runs (id, kind, name, status, created_at, finished_at, params, \
+             duration_s, sample_rate_hz, n_samples, notes, analysis) \
+             values (?, 'experiment', ?, 'succeeded', {NOW}, {NOW}, ?, ?, ?, ?, ?, ?) returning seq"
+        ))
+        .bind(&run_id)
+        .bind(&new.name)
+        .bind(&new.params_json)
+        .bind(duration_s)
+        .bind(new.sample_rate_hz)
+        .bind(new.t.len() as i64)
+        .bind(&new.notes)
+        .bind(&new.analysis_json)
+        .fetch_one(&mut *tx)
+        .await?;
+        insert_tags(&mut tx, run_seq, &new.tags).await?;
+        let mut channels: Vec<(&str, &[f64])> = vec![("t", &new.t), ("z_s", &new.z_s)];
+        if let Some(z_u) = &new.z_u {
+            channels.push(("z_u", z_u));
+        }
+        insert_channels(&mut tx, run_seq, &channels).await?;
+        let original = &new.original;
+        sqlx::query(
+            "insert into experiments (run_seq, sha256, filename, media_type, size_bytes, \
+             original, metadata, diagnostics) values (?, ?, ?, ?, ?, ?, ?, ?)",
+        )
+        .bind(run_seq)
+        .bind(&original.sha256)
+        .bind(&original.filename)
+        .bind(&original.media_type)
+        .bind(original.bytes.len() as i64)
+        .bind(&original.bytes)
+        .bind(&new.metadata_json)
+        .bind(&new.diagnostics_json)
+        .execute(&mut *tx)
+        .await?;
+        tx.commit().await?;
+        Ok(Stored::Created { run_id })
+    }
+
+    /// The original upload of an experiment.
+    ///
+    /// # Errors
+    /// [`StoreError::NotFound`] when the run does not exist or is not an experiment.
+    pub async fn get_original(&self, run_id: &str) -> Result<Original, StoreError> {
+        let (filename, media_type, sha256, bytes): (String, String, String, Vec<u8>) =
+            sqlx::query_as(
+                "select e.filename, e.media_type, e.sha256, e.original from experiments e \
+                 join runs r on r.seq = e.run_seq where r.id = ?",
+            )
+            .bind(run_id)
+            .fetch_one(&self.read)
+            .await?;
+        Ok(Original {
+            filename,
+            media_type,
+            sha256,
+            bytes,
+        })
+    }
+}
