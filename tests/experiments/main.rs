@@ -1,0 +1,7 @@
+//! Black-box tests of the experiments API against the real server on 127.0.0.1:0 with a
+//! fresh SQLite file per test (one test binary).
+
+mod helpers;
+mod rejections;
+mod simulated;
+mod uploads;
