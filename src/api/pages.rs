@@ -26,6 +26,16 @@ const ASSETS: &[Asset] = &[
         body: include_bytes!("../../static/docs.html"),
     },
     Asset {
+        path: "/upload",
+        media_type: "text/html; charset=utf-8",
+        body: include_bytes!("../../static/upload.html"),
+    },
+    Asset {
+        path: "/static/upload.js",
+        media_type: "text/javascript; charset=utf-8",
+        body: include_bytes!("../../static/upload.js"),
+    },
+    Asset {
         path: "/static/app.css",
         media_type: "text/css; charset=utf-8",
         body: include_bytes!("../../static/app.css"),

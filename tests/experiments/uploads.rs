@@ -309,3 +309,22 @@ async fn the_spectrum_route_peaks_at_the_damped_frequency_and_refuses_missing_ch
         (422, Some("channel"))
     );
 }
+
+#[tokio::test]
+async fn the_upload_page_is_served_offline_and_never_writes_html_from_data() {
+    let app = spawn_app().await;
+    for (path, media_type) in [
+        ("/upload", "text/html; charset=utf-8"),
+        ("/static/upload.js", "text/javascript; charset=utf-8"),
+    ] {
+        let (status, headers, body) = app.get_bytes(path).await;
+        assert_eq!(status, 200, "{path}");
+        assert_eq!(headers["content-type"], media_type);
+        let text = String::from_utf8(body).unwrap();
+        assert!(
+            !text.contains("http://") && !text.contains("https://"),
+            "{path} loads from elsewhere"
+        );
+        assert!(!text.contains("innerHTML"), "{path}");
+    }
+}
