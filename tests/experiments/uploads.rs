@@ -328,3 +328,21 @@ async fn the_upload_page_is_served_offline_and_never_writes_html_from_data() {
         assert!(!text.contains("innerHTML"), "{path}");
     }
 }
+
+#[tokio::test]
+async fn the_openapi_document_covers_the_experiment_routes() {
+    let app = spawn_app().await;
+    let doc = app.get("/api/v1/openapi.json").await;
+    assert_eq!(doc.status, 200);
+    for (path, method) in [
+        ("/api/v1/experiments", "post"),
+        ("/api/v1/experiments/preview", "post"),
+        ("/api/v1/runs/{id}/spectrum", "get"),
+        ("/api/v1/runs/{id}/original", "get"),
+    ] {
+        assert!(
+            doc.body["paths"][path][method].is_object(),
+            "{method} {path}"
+        );
+    }
+}
