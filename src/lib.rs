@@ -1,8 +1,10 @@
 //! quartercar: the results server of a 1:10 quarter-car suspension teaching bench.
 //!
-//! The pure core (`model`, `wire`) has no I/O and no async; the shell (`store`, `sim`,
+//! The pure core (`model`, `ingest`, `analysis`, `wire`) has no I/O and no async; the shell (`store`, `sim`,
 //! `api`, `app`) does the I/O around it. Imports point from the shell to the core only.
 
+/// Signal analysis of displacement channels: spectra, free decay, forced response.
+pub mod analysis;
 /// The HTTP API and pages.
 pub mod api;
 /// Building and running the server.
@@ -15,6 +17,8 @@ pub mod cli;
 pub mod compare;
 /// Columnar JSON and CSV renderings of samples.
 pub mod export;
+/// The Tracker parser: uploaded bytes to the bench's time series, with diagnostics.
+pub mod ingest;
 /// The linear 2-DOF model: parameters, excitations, exact engine, modes, responses.
 pub mod model;
 /// SVG and PNG plots.

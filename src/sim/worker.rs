@@ -1,10 +1,11 @@
 //! One worker: claim a job, simulate it on a blocking thread, store the result.
 
 use super::Inner;
+use crate::analysis::{AnalysisContext, analyse_run, analysed_record};
 use crate::model::channels::SimulatedSeries;
 use crate::model::linear::{Cancelled, simulate};
 use crate::model::modal::modal_table;
-use crate::model::spec::SimulationRequest;
+use crate::model::spec::{SimSpec, SimulationRequest};
 use crate::store::jobs::ClaimedJob;
 use std::ops::ControlFlow;
 use std::panic::AssertUnwindSafe;
@@ -82,11 +83,43 @@ fn compute(request: &str, progress: &AtomicU64, cancel: &AtomicBool) -> Result<O
             )));
         }
     }
-    let analysis = serde_json::json!({ "modal": modal_table(&sim.spec.params) });
+    let analysis = run_analysis(&sim.spec, &series)
+        .map_err(|e| Failure::Failed(format!("cannot record the analysis: {e}")))?;
     Ok(Output {
         series,
         analysis_json: analysis.to_string(),
     })
+}
+
+/// `{"modal": …, "z_s": …, "z_u": …, "record": …}`: the modes of the parameters and the
+/// displacement analysis of both masses, read as [`AnalysisContext::for_excitation`] says,
+/// on the part of the record [`analysed_record`] picks.
+fn run_analysis(spec: &SimSpec, series: &SimulatedSeries) -> serde_json::Result<serde_json::Value> {
+    let modal = modal_table(&spec.params);
+    let ctx = AnalysisContext::for_excitation(&spec.excitation, &spec.params);
+    let fastest_hz = modal
+        .wheel_hop
+        .f_natural_hz
+        .max(ctx.excitation_frequency_hz.unwrap_or(0.0));
+    let record = analysed_record(series.len(), spec.sample_rate_hz, fastest_hz);
+    let pick = |v: &[f64]| -> Vec<f64> {
+        v[..record.samples]
+            .iter()
+            .step_by(record.stride)
+            .copied()
+            .collect()
+    };
+    let t: Vec<f64> = (0..record.samples)
+        .step_by(record.stride)
+        .map(|k| k as f64 / spec.sample_rate_hz)
+        .collect();
+    let (z_s, z_u) = (pick(&series.z_s), pick(&series.z_u));
+    let mut doc = serde_json::to_value(analyse_run(&t, &z_s, Some(&z_u), &ctx))?;
+    if let serde_json::Value::Object(map) = &mut doc {
+        map.insert("modal".into(), serde_json::to_value(&modal)?);
+        map.insert("record".into(), serde_json::to_value(record)?);
+    }
+    Ok(doc)
 }
 
 fn panic_message(panic: &(dyn std::any::Any + Send)) -> String {
