@@ -21,6 +21,28 @@ fn main() {
     runtime.block_on(run());
 }
 
+/// Median time [s] of uploading (parse, analyse, store) a 200 000-row, 4-column Tracker
+/// export as a raw body, each time a new copy.
+async fn upload_200k(client: &reqwest::Client, base: &str) -> f64 {
+    let file = quartercar::bench::tracker_export(200_000);
+    let mut times = Vec::new();
+    for _ in 0..5 {
+        let start = Instant::now();
+        let r = client
+            .post(format!("{base}/api/v1/experiments?copy=true&name=bench"))
+            .header("content-type", "text/plain")
+            .body(file.clone())
+            .send()
+            .await
+            .expect("upload");
+        assert!(r.status().is_success(), "upload answered {}", r.status());
+        let _ = r.bytes().await;
+        times.push(start.elapsed().as_secs_f64());
+    }
+    times.sort_by(f64::total_cmp);
+    times[times.len() / 2]
+}
+
 async fn run() {
     let dir = tempfile::tempdir().expect("temp dir");
     let db = dir.path().join("bench.db");
@@ -71,10 +93,14 @@ async fn run() {
     }
     let seconds = start.elapsed().as_secs_f64();
     let runs = CLIENTS * RUNS_PER_CLIENT;
+    let upload = upload_200k(&client, &base).await;
     println!(
         "{}",
-        json!({"cases": [{"name": "http_simulate_and_fetch_10k", "clients": CLIENTS, "runs": runs,
-            "seconds": seconds, "runs_per_s": runs as f64 / seconds}]})
+        json!({"cases": [
+            {"name": "http_simulate_and_fetch_10k", "clients": CLIENTS, "runs": runs,
+             "seconds": seconds, "runs_per_s": runs as f64 / seconds},
+            {"name": "http_upload_200k_rows", "rows": 200_000, "seconds": upload}
+        ]})
     );
     let _ = stop.send(());
     let _ = server.await;

@@ -115,3 +115,51 @@ pub fn run_engine_cases(threads: usize, budget: Duration) -> Vec<CaseResult> {
     ));
     out
 }
+
+/// A Tracker 6.x Tab export (formatted, CRLF) of `rows` frames at 60 fps, columns t x y vy:
+/// a free decay restarted every 3 s.
+#[must_use]
+pub fn tracker_export(rows: usize) -> Vec<u8> {
+    use std::fmt::Write as _;
+    let mut s = String::with_capacity(rows * 32);
+    s.push_str("\tmass A\t\t\t\r\nt\tx\ty\tvy\t\r\n");
+    for n in 0..rows {
+        let t = n as f64 / 60.0;
+        let phase = std::f64::consts::TAU * 1.665 * t;
+        let y = 0.37 + 0.18 * (-2.1 * (t % 3.0)).exp() * phase.cos();
+        let _ = write!(
+            s,
+            "{t:.3}\t{:.4}\t{y:.4}\t{:.4}\r\n",
+            0.1,
+            -0.5 * phase.sin()
+        );
+    }
+    s.into_bytes()
+}
+
+/// Ingest and analysis cases: parsing a 200 000-row, 4-column Tracker export, and the
+/// displacement analysis of a 10 000-sample free decay (10 s at 1 kHz).
+#[must_use]
+pub fn run_ingest_cases(budget: Duration) -> Vec<CaseResult> {
+    use crate::analysis::{AnalysisContext, analyse_displacement};
+    use crate::ingest::{ParseOptions, parse_tracker};
+    let rows = 200_000;
+    let file = tracker_export(rows);
+    let options = ParseOptions::default();
+    let parse = median_time(budget, || {
+        std::hint::black_box(parse_tracker(std::hint::black_box(&file), &options).ok());
+    });
+    let t: Vec<f64> = (0..10_000).map(|k| f64::from(k) / 1000.0).collect();
+    let z: Vec<f64> = t
+        .iter()
+        .map(|t| 0.37 + 0.18 * (-2.14 * t).exp() * (std::f64::consts::TAU * 1.665 * t).cos())
+        .collect();
+    let ctx = AnalysisContext::free();
+    let analyse = median_time(budget, || {
+        std::hint::black_box(analyse_displacement(&t, &z, &ctx).ok());
+    });
+    vec![
+        result("ingest_parse_200k", rows as u64, parse),
+        result("analysis_free_10k", t.len() as u64, analyse),
+    ]
+}

@@ -193,7 +193,8 @@ fn bench(json: bool, threads: Option<usize>, seconds: f64) -> anyhow::Result<()>
     let threads =
         threads.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, usize::from));
     let budget = Duration::from_secs_f64(seconds.clamp(0.01, 600.0));
-    let cases = crate::bench::run_engine_cases(threads, budget);
+    let mut cases = crate::bench::run_engine_cases(threads, budget);
+    cases.extend(crate::bench::run_ingest_cases(budget));
     if json {
         println!("{}", serde_json::json!({ "cases": cases }));
     } else {

@@ -14,6 +14,8 @@
 //! lowers the SSR even with a damping of 10¹² (stalled). Standard errors are the square
 //! roots of the diagonal of σ²·(JᵀJ)⁻¹, σ² = SSR/(n − 5), at the solution.
 //! A is reported positive (a sign flip moves φ by 180°) and φ in (−180°, 180°].
+//! A record longer than [`MAX_FIT_POINTS`] is thinned by an even stride first
+//! (`samples_used` says how many points were fitted).
 
 use std::f64::consts::{PI, TAU};
 
@@ -143,6 +145,9 @@ fn linear_start(tau: &[f64], z: &[f64], f: f64, zeta: f64) -> Option<Params> {
 /// Fits the model to samples (t, z) with time origin `origin` (s), starting from natural
 /// frequency `f_start` (Hz) and damping ratio `zeta_start`. `None` with fewer than ten
 /// samples or an unusable start.
+/// Most points the fit reads (see [`fit_damped_sine`]).
+pub const MAX_FIT_POINTS: usize = 4000;
+
 pub(crate) fn fit_damped_sine(
     t: &[f64],
     z: &[f64],
@@ -152,7 +157,13 @@ pub(crate) fn fit_damped_sine(
     if t.len() < 10 || !(f_start.is_finite() && f_start > 0.0) {
         return None;
     }
-    let tau: Vec<f64> = t.iter().map(|t| t - origin).collect();
+    // Long records are thinned to at most MAX_FIT_POINTS by an even stride: a few
+    // thousand points pin five parameters, and each iteration costs one exp and one
+    // sin_cos per point.
+    let stride = t.len().div_ceil(MAX_FIT_POINTS).max(1);
+    let z: Vec<f64> = z.iter().step_by(stride).copied().collect();
+    let z = z.as_slice();
+    let tau: Vec<f64> = t.iter().step_by(stride).map(|t| t - origin).collect();
     let mut p = linear_start(&tau, z, f_start, zeta_start.clamp(1e-4, 0.95))?;
     if !admissible(&p) {
         return None;

@@ -54,9 +54,10 @@ pub struct AnalysedRecord {
     pub of: usize,
 }
 
-/// Thins a record of `n` samples at `sample_rate_hz` to at most [`MAX_ANALYSED_SAMPLES`]:
-/// first by a stride that keeps [`MIN_SAMPLES_PER_PERIOD`] per period of `fastest_hz` (the
-/// wheel hop or the excitation), then, if that is not enough, by reading only the start.
+/// Thins a record of `n` samples at `sample_rate_hz` by the largest stride that keeps
+/// [`MIN_SAMPLES_PER_PERIOD`] per period of `fastest_hz` (the wheel hop or the excitation):
+/// finer sampling adds cost but no information to the analysis. If more than
+/// [`MAX_ANALYSED_SAMPLES`] remain, only the start of the record is read.
 #[must_use]
 pub fn analysed_record(n: usize, sample_rate_hz: f64, fastest_hz: f64) -> AnalysedRecord {
     let allowed = if fastest_hz > 0.0 {
@@ -66,7 +67,7 @@ pub fn analysed_record(n: usize, sample_rate_hz: f64, fastest_hz: f64) -> Analys
     } else {
         1
     };
-    let stride = n.div_ceil(MAX_ANALYSED_SAMPLES).clamp(1, allowed);
+    let stride = allowed;
     AnalysedRecord {
         stride,
         samples: n.min(MAX_ANALYSED_SAMPLES * stride),
@@ -142,17 +143,19 @@ mod tests {
 
     #[test]
     fn long_records_are_thinned_but_keep_twenty_samples_per_fastest_period() {
+        // 1000 / (20·20.7) = 2.4: every second sample of a 1 kHz record.
         let short = analysed_record(10_001, 1000.0, 20.7);
-        assert_eq!((short.stride, short.samples), (1, 10_001));
-        // 2 000 000 samples at 1 kHz: a stride of 20 would be needed, 2 is allowed
-        // (1000 / (20·20.7) = 2.4), so the first 200 000 samples are read.
+        assert_eq!((short.stride, short.samples), (2, 10_001));
+        // 2 000 000 samples at 1 kHz: with stride 2, the first 200 000 samples are read.
         let long = analysed_record(2_000_000, 1000.0, 20.7);
         assert_eq!(
             (long.stride, long.samples, long.of),
             (2, 200_000, 2_000_000)
         );
         let fast = analysed_record(1_000_001, 100_000.0, 20.7);
-        assert_eq!((fast.stride, fast.samples), (11, 1_000_001));
+        assert_eq!((fast.stride, fast.samples), (241, 1_000_001));
+        let video = analysed_record(601, 60.0, 20.7);
+        assert_eq!((video.stride, video.samples), (1, 601));
     }
 
     #[test]

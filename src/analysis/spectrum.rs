@@ -122,7 +122,7 @@ pub fn unpadded_fft_peak(z: &[f64], sample_rate_hz: f64) -> Option<UnpaddedPeak>
         .iter()
         .enumerate()
         .skip(1)
-        .map(|(k, c)| (k, c.norm()))
+        .map(|(k, c)| (k, c.norm_sqr().sqrt()))
         .max_by(|a, b| a.1.total_cmp(&b.1))?;
     Some(UnpaddedPeak {
         bin,
@@ -132,10 +132,17 @@ pub fn unpadded_fft_peak(z: &[f64], sample_rate_hz: f64) -> Option<UnpaddedPeak>
     })
 }
 
+thread_local! {
+    /// FFT plans by size, kept per thread: planning a 2¹⁷-point transform computes its
+    /// twiddle factors, which costs more than the transform itself. A pure cache: the
+    /// results do not depend on it.
+    static PLANNER: std::cell::RefCell<RealFftPlanner<f64>> =
+        std::cell::RefCell::new(RealFftPlanner::new());
+}
+
 /// rfft of `values` zero-padded to `n_fft`.
 fn forward_fft(n_fft: usize, values: impl Iterator<Item = f64>) -> Vec<Complex<f64>> {
-    let mut planner = RealFftPlanner::<f64>::new();
-    let r2c = planner.plan_fft_forward(n_fft);
+    let r2c = PLANNER.with(|p| p.borrow_mut().plan_fft_forward(n_fft));
     let mut input = r2c.make_input_vec();
     for (slot, v) in input.iter_mut().zip(values) {
         *slot = v;
@@ -186,7 +193,7 @@ impl PaddedSpectrum {
                 } else {
                     2.0
                 };
-                one_sided * c.norm() / window_sum
+                one_sided * c.norm_sqr().sqrt() / window_sum
             })
             .collect();
         let sample_rate_hz = 1.0 / dt;

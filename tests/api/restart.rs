@@ -14,6 +14,14 @@ struct Server {
     base: String,
 }
 
+/// A failing test must not leave its server running.
+impl Drop for Server {
+    fn drop(&mut self) {
+        let _ = self.child.kill();
+        let _ = self.child.wait();
+    }
+}
+
 fn start(db: &Path, workers: usize) -> Server {
     let mut child = Command::new(env!("CARGO_BIN_EXE_quartercar"))
         .args(["serve", "--bind", "127.0.0.1:0", "--database"])
