@@ -3,6 +3,7 @@
 //! Handlers only validate, enqueue and read; the worker pool runs jobs and the store owns
 //! every query. All errors are problem documents (see [`error`]).
 
+pub mod compare;
 pub mod error;
 pub mod experiment_meta;
 pub mod experiments;
@@ -12,6 +13,7 @@ pub mod jobs;
 pub mod modal;
 pub mod openapi;
 pub mod pages;
+pub mod plots;
 pub mod runs;
 pub mod samples;
 pub mod simulations;
@@ -80,6 +82,11 @@ fn api_routes(config: &ApiConfig) -> OpenApiRouter<AppState> {
         .routes(routes!(experiments::get_original))
         .routes(routes!(jobs::get_job, jobs::cancel_job))
         .routes(routes!(modal::compute_modal))
+        .routes(routes!(compare::get_compare, compare::post_compare))
+        .routes(routes!(plots::run_plot_svg))
+        .routes(routes!(plots::run_plot_png))
+        .routes(routes!(plots::compare_plot_svg))
+        .routes(routes!(plots::compare_plot_png))
         .merge(uploads)
 }
 

@@ -20,6 +20,8 @@ use utoipa::OpenApi;
         (name = "experiments", description = "Upload Tracker exports as experiment runs"),
         (name = "jobs", description = "Job status and cancellation"),
         (name = "model", description = "Synchronous model computations"),
+        (name = "compare", description = "Runs side by side against a reference"),
+        (name = "plots", description = "SVG and PNG plots of runs and comparisons"),
         (name = "service", description = "Health")
     )
 )]

@@ -74,6 +74,29 @@ impl Channel {
         }
     }
 
+    /// What the channel measures, in words, for axis labels.
+    #[must_use]
+    pub fn quantity(self) -> &'static str {
+        match self {
+            Self::T => "time",
+            Self::ZR => "road displacement",
+            Self::ZU => "unsprung displacement",
+            Self::ZS => "sprung displacement",
+            Self::VU => "unsprung velocity",
+            Self::VS => "sprung velocity",
+            Self::AU => "unsprung acceleration",
+            Self::AS => "sprung acceleration",
+            Self::Travel => "suspension travel",
+            Self::TireForce => "dynamic tire force",
+        }
+    }
+
+    /// An axis label: quantity, symbol and unit, e.g. `sprung displacement z_s [m]`.
+    #[must_use]
+    pub fn axis_label(self) -> String {
+        format!("{} {} [{}]", self.quantity(), self.name(), self.unit())
+    }
+
     /// SI unit of the channel.
     #[must_use]
     pub fn unit(self) -> &'static str {

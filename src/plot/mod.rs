@@ -6,6 +6,7 @@
 //! with a distinct dash pattern per series as a second cue. All user text is escaped.
 //! Output is deterministic: the same figure gives the same bytes.
 
+pub mod figures;
 pub mod png;
 pub mod svg;
 pub mod ticks;

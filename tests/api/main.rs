@@ -2,6 +2,7 @@
 //! fresh SQLite file. One binary, so it links once.
 
 mod cli;
+mod compare;
 mod helpers;
 mod jobs;
 mod modal;
