@@ -212,9 +212,11 @@ form.addEventListener("submit", async (e) => {
     box.textContent = "";
     box.append(el("span", run.duplicate ? "This file was already stored: " : "Stored as run "));
     const link = el("a", run.name);
-    link.href = `/api/v1/runs/${encodeURIComponent(run.id)}`;
+    link.href = `/run?id=${encodeURIComponent(run.id)}`;
     box.append(link);
     box.hidden = false;
+    // Land on the new run's page.
+    location.href = link.href;
   } finally {
     storeButton.disabled = false;
   }

@@ -111,6 +111,8 @@ pub struct RunComparison {
     /// reference, where both analyses have them.
     pub differences: BTreeMap<&'static str, Difference>,
     pub series: DisplaySeries,
+    /// Run minus reference on the common grid, decimated; absent for the reference.
+    pub residual: Option<DisplaySeries>,
 }
 
 /// Spectra of every aligned run on one frequency axis.
@@ -355,9 +357,23 @@ fn compute(
         .iter()
         .zip(&comparison.runs)
         .zip(&comparison.values)
-        .map(|((l, compared), values)| {
+        .enumerate()
+        .map(|(i, ((l, compared), values))| {
             let keep = min_max_indices(values, points);
+            let residual = (i != reference).then(|| {
+                let r: Vec<f64> = values
+                    .iter()
+                    .zip(&comparison.values[reference])
+                    .map(|(a, b)| a - b)
+                    .collect();
+                let keep = min_max_indices(&r, points);
+                DisplaySeries {
+                    t: keep.iter().map(|&k| t[k]).collect(),
+                    y: keep.iter().map(|&k| r[k]).collect(),
+                }
+            });
             RunComparison {
+                residual,
                 name: l.name.clone(),
                 kind: l.kind.clone(),
                 compared: compared.clone(),

@@ -48,6 +48,10 @@ pub struct ListQuery {
     pub limit: Option<i64>,
     /// Opaque cursor from the previous page's `next_cursor`.
     pub cursor: Option<String>,
+    /// `NAME:MIN:MAX` on a parameter (m_s, m_u, k_s, c_s, k_t, c_t); repeatable, bounds optional.
+    pub param: Option<String>,
+    /// `newest` (default) or `oldest` first.
+    pub order: Option<String>,
 }
 
 fn parse_list_query(raw: Option<&str>) -> ApiResult<RunFilter> {
@@ -83,6 +87,19 @@ fn parse_list_query(raw: Option<&str>) -> ApiResult<RunFilter> {
                         ApiError::bad_parameter("limit", format!("limit must be 1 to {MAX_LIMIT}"))
                     })?;
             }
+            "param" => filter.param_ranges.push(parse_param_range(&value)?),
+            "order" => {
+                filter.oldest_first = match value.as_str() {
+                    "newest" => false,
+                    "oldest" => true,
+                    _ => {
+                        return Err(ApiError::bad_parameter(
+                            "order",
+                            "order must be `newest` or `oldest`",
+                        ));
+                    }
+                };
+            }
             "cursor" => {
                 filter.before_seq = Some(decode_cursor(&value).ok_or_else(|| {
                     ApiError::bad_parameter("cursor", "cursor is not one this server issued")
@@ -97,6 +114,43 @@ fn parse_list_query(raw: Option<&str>) -> ApiResult<RunFilter> {
         }
     }
     Ok(filter)
+}
+
+/// Parameters a range filter may name.
+const RANGE_PARAMETERS: [&str; 6] = ["m_s", "m_u", "k_s", "c_s", "k_t", "c_t"];
+
+/// `NAME:MIN:MAX`, either bound may be empty: `k_s:100:300`, `c_s::10`.
+fn parse_param_range(value: &str) -> ApiResult<(&'static str, Option<f64>, Option<f64>)> {
+    let bad = || {
+        ApiError::bad_parameter(
+            "param",
+            format!(
+                "param must be NAME:MIN:MAX with NAME one of {} and finite bounds, e.g. k_s:100:300",
+                RANGE_PARAMETERS.join(", ")
+            ),
+        )
+    };
+    let mut parts = value.split(':');
+    let (Some(name), Some(lo), Some(hi), None) =
+        (parts.next(), parts.next(), parts.next(), parts.next())
+    else {
+        return Err(bad());
+    };
+    let name = RANGE_PARAMETERS
+        .iter()
+        .find(|p| **p == name)
+        .ok_or_else(bad)?;
+    let bound = |text: &str| -> ApiResult<Option<f64>> {
+        if text.is_empty() {
+            return Ok(None);
+        }
+        text.parse::<f64>()
+            .ok()
+            .filter(|v| v.is_finite())
+            .map(Some)
+            .ok_or_else(bad)
+    };
+    Ok((name, bound(lo)?, bound(hi)?))
 }
 
 fn encode_cursor(seq: i64) -> String {
@@ -203,6 +257,25 @@ mod tests {
         let f = parse_list_query(Some("tag=group:3&tag=load_kg:2&limit=10")).unwrap();
         assert_eq!(f.tags.len(), 2);
         assert_eq!(f.limit, 10);
+    }
+
+    #[test]
+    fn parameter_ranges_take_open_bounds_and_refuse_unknown_names() {
+        let f = parse_list_query(Some("param=k_s:100:300&param=c_s::10&order=oldest")).unwrap();
+        assert_eq!(
+            f.param_ranges,
+            vec![("k_s", Some(100.0), Some(300.0)), ("c_s", None, Some(10.0))]
+        );
+        assert!(f.oldest_first);
+        for bad in [
+            "param=mass:1:2",
+            "param=k_s:1",
+            "param=k_s:a:2",
+            "param=k_s:1:inf",
+            "order=random",
+        ] {
+            assert!(parse_list_query(Some(bad)).is_err(), "{bad}");
+        }
     }
 
     #[test]

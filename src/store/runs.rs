@@ -77,6 +77,10 @@ pub struct RunFilter {
     pub tags: Vec<(String, String)>,
     /// Only runs older than this `seq` (the cursor).
     pub before_seq: Option<i64>,
+    /// Each `(parameter, min, max)`: the run's parameter lies within the bounds given.
+    pub param_ranges: Vec<(&'static str, Option<f64>, Option<f64>)>,
+    /// Oldest first instead of newest first (then `before_seq` means "after").
+    pub oldest_first: bool,
     pub limit: i64,
 }
 
@@ -226,11 +230,32 @@ impl Store {
                 .push_bind(value.clone())
                 .push(")");
         }
-        if let Some(before) = filter.before_seq {
-            q.push(" and r.seq < ").push_bind(before);
+        for (name, lo, hi) in &filter.param_ranges {
+            // `name` is one of the fixed parameter names, never client text.
+            let path = format!("'$.{name}'");
+            if let Some(lo) = lo {
+                q.push(format!(" and json_extract(r.params, {path}) >= "))
+                    .push_bind(*lo);
+            }
+            if let Some(hi) = hi {
+                q.push(format!(" and json_extract(r.params, {path}) <= "))
+                    .push_bind(*hi);
+            }
         }
-        q.push(" order by r.seq desc limit ")
-            .push_bind(filter.limit);
+        if let Some(cursor) = filter.before_seq {
+            q.push(if filter.oldest_first {
+                " and r.seq > "
+            } else {
+                " and r.seq < "
+            })
+            .push_bind(cursor);
+        }
+        q.push(if filter.oldest_first {
+            " order by r.seq asc limit "
+        } else {
+            " order by r.seq desc limit "
+        })
+        .push_bind(filter.limit);
         Ok(q.build_query_as().fetch_all(&self.read).await?)
     }
 

@@ -1,0 +1,50 @@
+// Interactive plots with the vendored uPlot (global `uPlot`): drag to zoom, double-click to
+// reset, the cursor shows values. Colours are the Okabe–Ito palette used by the server's
+// SVG plots, which stays distinguishable for colour-blind readers.
+
+export const PALETTE = ["#0072B2", "#D55E00", "#009E73", "#CC79A7", "#E69F00", "#56B4E9", "#000000"];
+const DASHES = [[], [6, 3], [2, 2], [8, 3, 2, 3], [4, 4], [1, 3], [10, 4]];
+
+function width(container) {
+  return Math.max(280, Math.min(container.clientWidth || 800, 1100));
+}
+
+/// A line chart of `series` ({label, y, colour?}) over shared `x` into `container`;
+/// `colour` is a palette index, so a run keeps its colour from chart to chart.
+export function lineChart(container, { title, xLabel, yLabel, x, series, height = 320 }) {
+  container.replaceChildren();
+  const opts = {
+    title,
+    width: width(container),
+    height,
+    scales: { x: { time: false } },
+    axes: [{ label: xLabel }, { label: yLabel, size: 70 }],
+    series: [{ label: xLabel }].concat(
+      series.map((s, i) => ({
+        label: s.label,
+        stroke: PALETTE[(s.colour ?? i) % PALETTE.length],
+        dash: DASHES[(s.colour ?? i) % DASHES.length],
+        width: 1.6,
+        value: (u, v) => (v === null || v === undefined ? "–" : Number(v.toPrecision(5)).toString()),
+      })),
+    ),
+    cursor: { drag: { x: true, y: true } },
+  };
+  const chart = new uPlot(opts, [x].concat(series.map((s) => s.y)), container);
+  window.addEventListener("resize", () => chart.setSize({ width: width(container), height }));
+  return chart;
+}
+
+/// Several series with their own x into one chart: joins them on the union of x values.
+export function joinSeries(list) {
+  const xs = Array.from(new Set(list.flatMap((s) => s.x))).sort((a, b) => a - b);
+  const index = new Map(xs.map((x, i) => [x, i]));
+  const ys = list.map((s) => {
+    const y = new Array(xs.length).fill(null);
+    s.x.forEach((x, k) => {
+      y[index.get(x)] = s.y[k];
+    });
+    return y;
+  });
+  return { x: xs, ys };
+}

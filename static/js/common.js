@@ -1,0 +1,72 @@
+// Shared helpers of the pages: requests, problem display, formatting, the navigation bar.
+// User text is only ever set through textContent, never parsed as HTML.
+
+export async function api(path, options = {}) {
+  const response = await fetch(path, options);
+  const type = response.headers.get("content-type") || "";
+  const body = type.includes("json") ? await response.json() : await response.text();
+  if (!response.ok) {
+    const error = new Error((body && body.detail) || `HTTP ${response.status}`);
+    error.problem = typeof body === "object" ? body : null;
+    error.status = response.status;
+    throw error;
+  }
+  return body;
+}
+
+export function postJson(path, value) {
+  return api(path, {
+    method: "POST",
+    headers: { "content-type": "application/json" },
+    body: JSON.stringify(value),
+  });
+}
+
+export function el(tag, attrs = {}, ...children) {
+  const node = document.createElement(tag);
+  for (const [k, v] of Object.entries(attrs)) {
+    if (v === undefined || v === null || v === false) continue;
+    if (k === "text") node.textContent = v;
+    else if (k.startsWith("on")) node.addEventListener(k.slice(2), v);
+    else node.setAttribute(k, v === true ? "" : v);
+  }
+  for (const c of children) if (c !== null && c !== undefined) node.append(c instanceof Node ? c : String(c));
+  return node;
+}
+
+/// A number with `digits` significant digits, or an en dash when absent.
+export function num(value, digits = 4) {
+  if (value === null || value === undefined || !Number.isFinite(value)) return "–";
+  if (value === 0) return "0";
+  const magnitude = Math.abs(value);
+  if (magnitude >= 1e5 || magnitude < 1e-3) return value.toExponential(digits - 1);
+  return Number(value.toPrecision(digits)).toString();
+}
+
+export function showError(target, error) {
+  target.replaceChildren();
+  target.hidden = false;
+  target.append(el("strong", { text: error.problem ? `${error.problem.title}: ` : "Error: " }));
+  target.append(el("span", { text: error.message }));
+  if (error.problem && error.problem.pointer) target.append(el("code", { text: ` ${error.problem.pointer}` }));
+  if (error.problem && error.problem.parameter) target.append(el("code", { text: ` ${error.problem.parameter}` }));
+}
+
+export function link(href, text) {
+  return el("a", { href, text });
+}
+
+/// Key/value rows of an object into a two-column table body.
+export function kvTable(object, units = {}) {
+  const table = el("table", { class: "kv" });
+  for (const [k, v] of Object.entries(object || {})) {
+    if (v === null || v === undefined || typeof v === "object") continue;
+    const value = typeof v === "number" ? num(v, 6) : String(v);
+    table.append(el("tr", {}, el("th", {}, el("code", { text: k })), el("td", { text: units[k] ? `${value} ${units[k]}` : value })));
+  }
+  return table;
+}
+
+export function query() {
+  return new URLSearchParams(location.search);
+}

@@ -1,0 +1,138 @@
+// The simulate page: parameters with presets, an excitation form per kind, the modal table
+// and |z_s/z_r| updated as the parameters change, and submission of the simulation.
+
+import { lineChart } from "./charts.js";
+import { api, el, num, postJson, showError } from "./common.js";
+
+const form = document.getElementById("form");
+const errorBox = document.getElementById("error");
+const statusText = document.getElementById("status");
+const fields = document.getElementById("excitation-fields");
+const TABLE1 = { m_s: 1.6, m_u: 0.6, k_s: 200, c_s: 8, k_t: 10000, c_t: 0 };
+
+// Fields of each excitation kind: [name, label, default].
+const KINDS = {
+  release: [["from_height_m", "from height [m]", 0.55], ["rest_height_m", "rest height [m]", 0.37]],
+  harmonic: [["amplitude_m", "amplitude [m]", 0.01], ["frequency_hz", "frequency [Hz]", 2.9], ["phase_deg", "phase [°]", 0]],
+  cam: [["rpm", "speed [rpm]", 90], ["lift_m", "lift, peak to peak [m]", 0.02], ["lobes", "lobes", 2]],
+  step: [["amplitude_m", "height [m]", 0.02], ["t0_s", "at [s]", 0]],
+  chirp: [["amplitude_m", "amplitude [m]", 0.01], ["f_start_hz", "from [Hz]", 0.5], ["f_end_hz", "to [Hz]", 10]],
+  bump: [["height_m", "height [m]", 0.02], ["length_m", "length [m]", 0.3], ["speed_m_s", "speed [m/s]", 1], ["t0_s", "at [s]", 0.5]],
+  road: [["speed_m_s", "speed [m/s]", 2], ["seed", "seed", 1], ["length_scale", "length scale", 0.1]],
+  none: [],
+};
+
+function renderKind() {
+  const kind = document.getElementById("kind").value;
+  fields.replaceChildren();
+  for (const [name, label, value] of KINDS[kind]) {
+    fields.append(el("label", {}, `${label} `, el("input", { name: `x_${name}`, type: "number", step: "any", value }), el("span", { class: "field-error", "data-for": `/excitation/${name}` })));
+  }
+  if (kind === "road") {
+    const select = el("select", { name: "x_class" }, ..."ABCDEFGH".split("").map((c) => el("option", { text: c })));
+    select.value = "C";
+    fields.append(el("label", {}, "ISO 8608 class ", select));
+  }
+  if (kind === "release") {
+    const lift = el("select", { name: "x_lift" }, el("option", { value: "bench", text: "bench (both masses)" }), el("option", { value: "body", text: "body (wheel in balance)" }));
+    fields.append(el("label", {}, "lift ", lift));
+  }
+}
+
+function params() {
+  const data = new FormData(form);
+  return Object.fromEntries(["m_s", "m_u", "k_s", "c_s", "k_t", "c_t"].map((k) => [k, Number(data.get(k))]));
+}
+
+function request() {
+  const data = new FormData(form);
+  const kind = document.getElementById("kind").value;
+  const excitation = { kind };
+  for (const [key, value] of data.entries()) {
+    if (!key.startsWith("x_")) continue;
+    const name = key.slice(2);
+    excitation[name] = name === "class" || name === "lift" ? value : Number(value);
+  }
+  return {
+    name: data.get("name") || undefined,
+    params: params(),
+    excitation,
+    duration_s: Number(data.get("duration_s")),
+    sample_rate_hz: Number(data.get("sample_rate_hz")),
+  };
+}
+
+function clearFieldErrors() {
+  for (const span of document.querySelectorAll(".field-error")) span.textContent = "";
+}
+
+function showFieldErrors(problem) {
+  for (const e of (problem && problem.errors) || []) {
+    const span = document.querySelector(`.field-error[data-for="${CSS.escape(e.pointer)}"]`) || document.querySelector(`.field-error[data-for="/excitation"]`);
+    if (span) span.textContent = ` ${e.pointer}: ${e.detail}`;
+  }
+}
+
+let modalTimer = null;
+async function updateModal() {
+  try {
+    const m = await postJson("/api/v1/modal", { params: params() });
+    const table = document.getElementById("modal");
+    table.replaceChildren(el("tr", {}, ...["mode", "f undamped [Hz]", "f natural [Hz]", "f damped [Hz]", "ζ"].map((h) => el("th", { text: h }))));
+    for (const [name, mode] of [["body", m.modal.body], ["wheel hop", m.modal.wheel_hop]]) {
+      table.append(el("tr", { "data-mode": name }, el("td", { text: name }), el("td", { class: "f-undamped", text: num(mode.f_undamped_hz, 5) }),
+        el("td", { text: num(mode.f_natural_hz, 5) }), el("td", { text: num(mode.f_damped_hz, 5) }), el("td", { text: num(mode.damping_ratio, 4) })));
+    }
+    const r = m.frequency_response;
+    table.append(el("tr", {}, el("td", { text: "peak |z_s/z_r|" }), el("td", { text: `${num(r.z_s_peak.mag, 4)} at ${num(r.z_s_peak.f_hz, 4)} Hz`, colspan: "4" })));
+    lineChart(document.getElementById("transmissibility-chart"), {
+      title: "transmissibility",
+      xLabel: "frequency f [Hz]",
+      yLabel: "|z/z_r| [–]",
+      x: r.f_hz,
+      series: [{ label: "|z_s/z_r|", y: r.z_s.mag }, { label: "|z_u/z_r|", y: r.z_u.mag }],
+      height: 260,
+    });
+  } catch (e) {
+    showFieldErrors(e.problem);
+  }
+}
+
+function scheduleModal() {
+  clearTimeout(modalTimer);
+  modalTimer = setTimeout(updateModal, 200);
+}
+
+function preset(values) {
+  for (const [k, v] of Object.entries(values)) form.elements[k].value = v;
+  scheduleModal();
+}
+
+form.addEventListener("input", (event) => {
+  if (["m_s", "m_u", "k_s", "c_s", "k_t", "c_t"].includes(event.target.name)) scheduleModal();
+});
+document.getElementById("kind").addEventListener("change", renderKind);
+document.getElementById("preset-table1").addEventListener("click", () => preset(TABLE1));
+document.getElementById("preset-400").addEventListener("click", () => preset({ ...TABLE1, k_s: 400 }));
+form.addEventListener("submit", async (event) => {
+  event.preventDefault();
+  errorBox.hidden = true;
+  clearFieldErrors();
+  statusText.textContent = "simulating…";
+  try {
+    let run = await postJson("/api/v1/simulations?wait=30", request());
+    while (run.status === "queued" || run.status === "running") {
+      await new Promise((resolve) => setTimeout(resolve, 500));
+      run = await api(`/api/v1/runs/${encodeURIComponent(run.id)}`);
+    }
+    statusText.textContent = run.status;
+    location.href = `/run?id=${encodeURIComponent(run.id)}`;
+  } catch (e) {
+    statusText.textContent = "";
+    showFieldErrors(e.problem);
+    showError(errorBox, e);
+  }
+});
+
+preset(TABLE1);
+renderKind();

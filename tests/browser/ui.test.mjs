@@ -1,0 +1,190 @@
+// End-to-end tests of the pages in headless Chromium (Debian's `chromium`), against the
+// real server binary on 127.0.0.1 with a fresh SQLite file. A student's path: upload a
+// Tracker file through the form, simulate the Table 1 bench from the simulate page,
+// compare the two, and export. Screenshots go to artifacts/screenshots/.
+//
+// Run: `cargo build && npm ci --prefix tests/browser && npm test --prefix tests/browser`.
+// Chromium is taken from $CHROMIUM or /usr/bin/chromium; without it the tests fail with a
+// message saying so (they never pass silently).
+
+import { test, before, after } from "node:test";
+import assert from "node:assert/strict";
+import { spawn } from "node:child_process";
+import { createInterface } from "node:readline";
+import { existsSync, mkdirSync, mkdtempSync, rmSync } from "node:fs";
+import { tmpdir } from "node:os";
+import { dirname, join } from "node:path";
+import { fileURLToPath } from "node:url";
+import { chromium } from "playwright-core";
+
+const root = join(dirname(fileURLToPath(import.meta.url)), "..", "..");
+const binary = process.env.QUARTERCAR_BIN || join(root, "target", "debug", "quartercar");
+const browserPath = process.env.CHROMIUM || "/usr/bin/chromium";
+const sample = join(root, "tests", "fixtures", "tracker", "sample_tracker_tab.txt");
+const shots = join(root, "artifacts", "screenshots");
+
+let server;
+let base;
+let browser;
+let workdir;
+const problems = [];
+
+function startServer() {
+  return new Promise((resolve, reject) => {
+    const db = join(workdir, "browser.db");
+    server = spawn(binary, ["serve", "--bind", "127.0.0.1:0", "--database", db, "--workers", "2"], {
+      stdio: ["ignore", "pipe", "inherit"],
+      env: { ...process.env, RUST_LOG: "warn" },
+    });
+    server.on("error", reject);
+    const lines = createInterface({ input: server.stdout });
+    lines.once("line", (line) => {
+      const match = /^listening on (http:\/\/\S+)$/.exec(line.trim());
+      if (match) resolve(match[1]);
+      else reject(new Error(`unexpected first line from the server: ${line}`));
+    });
+  });
+}
+
+async function open(path, name) {
+  const page = await browser.newPage({ viewport: { width: 1200, height: 900 } });
+  page.on("console", (message) => {
+    if (message.type() === "error") problems.push(`${name}: console error: ${message.text()}`);
+  });
+  page.on("pageerror", (error) => problems.push(`${name}: page error: ${error.message}`));
+  page.on("requestfailed", (request) => problems.push(`${name}: request failed: ${request.url()}`));
+  await page.goto(`${base}${path}`);
+  return page;
+}
+
+async function shot(page, name) {
+  await page.screenshot({ path: join(shots, `${name}.png`), fullPage: true });
+}
+
+async function canvases(page) {
+  return page.locator("canvas").count();
+}
+
+function numberIn(text) {
+  const match = /-?\d+(\.\d+)?(e-?\d+)?/.exec(text);
+  return match ? Number(match[0]) : NaN;
+}
+
+const state = {};
+
+before(async () => {
+  assert.ok(existsSync(binary), `the server binary ${binary} is missing: run \`cargo build\` first`);
+  assert.ok(existsSync(browserPath), `Chromium was not found at ${browserPath}: install Debian's chromium package (or set CHROMIUM)`);
+  mkdirSync(shots, { recursive: true });
+  workdir = mkdtempSync(join(tmpdir(), "quartercar-browser-"));
+  base = await startServer();
+  browser = await chromium.launch({
+    executablePath: browserPath,
+    headless: true,
+    args: ["--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run", "--disable-background-networking", "--disable-component-update", "--disable-sync"],
+  });
+});
+
+after(async () => {
+  if (browser) await browser.close();
+  if (server) server.kill("SIGTERM");
+  if (workdir) rmSync(workdir, { recursive: true, force: true });
+});
+
+test("a Tracker file uploaded through the form lands on its run with its analysis", async () => {
+  const page = await open("/upload", "upload");
+  await page.setInputFiles("#file", sample);
+  await page.locator("#preview").waitFor({ state: "visible" });
+  const summary = await page.locator("#summary").innerText();
+  assert.match(summary, /tab/i, `the preview names the delimiter: ${summary}`);
+  await page.fill("#name", "bench A free vibration");
+  await shot(page, "upload-preview");
+  await Promise.all([page.waitForURL(/\/run\?id=/), page.click("#store-button")]);
+  state.trackId = new URL(page.url()).searchParams.get("id");
+  const row = page.locator("#analysis tr", { hasText: "natural frequency f_n" });
+  await row.waitFor();
+  const f = numberIn(await row.locator("td").first().innerText());
+  assert.ok(Math.abs(f - 1.6997) / 1.6997 < 0.005, `f_n shown ${f} Hz, truth 1.6997 Hz`);
+  await page.waitForFunction(() => document.querySelectorAll("canvas").length >= 2);
+  assert.ok((await canvases(page)) >= 2, "time and spectrum plots are drawn");
+  await shot(page, "run-experiment");
+  await page.close();
+});
+
+test("the simulate page runs the Table 1 bench and shows its modes", async () => {
+  const page = await open("/simulate", "simulate");
+  await page.click("#preset-table1");
+  const body = page.locator('#modal tr[data-mode="body"] .f-undamped');
+  await body.waitFor();
+  await page.waitForFunction(() => document.querySelector('#modal tr[data-mode="body"] .f-undamped').textContent.startsWith("1.76"));
+  assert.equal(numberIn(await body.innerText()), 1.7617);
+  await page.click("#preset-400");
+  await page.waitForFunction(() => document.querySelector('#modal tr[data-mode="body"] .f-undamped').textContent.startsWith("2.46"));
+  await page.click("#preset-table1");
+  await page.waitForFunction(() => document.querySelector('#modal tr[data-mode="body"] .f-undamped').textContent.startsWith("1.76"));
+  await page.fill('input[name="name"]', "Table 1 release");
+  await page.fill('input[name="duration_s"]', "3");
+  await shot(page, "simulate");
+  await Promise.all([page.waitForURL(/\/run\?id=/, { timeout: 30000 }), page.click("#submit")]);
+  state.simId = new URL(page.url()).searchParams.get("id");
+  const row = page.locator("#analysis tr", { hasText: "natural frequency f_n" });
+  await row.waitFor();
+  const f = numberIn(await row.locator("td").first().innerText());
+  assert.ok(Math.abs(f - 1.7652) / 1.7652 < 0.001, `simulated f_n ${f} Hz vs the body mode 1.7652 Hz`);
+  await shot(page, "run-simulation");
+  await page.close();
+});
+
+test("the runs list selects both runs and the compare page shows metrics and plots", async () => {
+  assert.ok(state.trackId && state.simId, "the earlier tests stored both runs");
+  const page = await open("/", "runs");
+  await page.locator(`tr[data-id="${state.trackId}"]`).waitFor();
+  await page.locator(`tr[data-id="${state.trackId}"] input[type=checkbox]`).check();
+  await page.locator(`tr[data-id="${state.simId}"] input[type=checkbox]`).check();
+  await shot(page, "runs");
+  await Promise.all([page.waitForURL(/\/compare\?/), page.click("#compare")]);
+  const simRow = page.locator(`#metrics tr[data-run="${state.simId}"]`);
+  await simRow.waitFor();
+  const rmse = numberIn(await simRow.locator(".rmse").innerText());
+  assert.ok(Number.isFinite(rmse) && rmse > 0 && rmse < 0.1, `RMSE shown: ${rmse}`);
+  await page.waitForFunction(() => document.querySelectorAll("canvas").length >= 3);
+  assert.ok((await canvases(page)) >= 3, "overlay, residual and spectrum plots are drawn");
+  await shot(page, "compare");
+  // The address alone reproduces the comparison.
+  const shared = await open(new URL(page.url()).pathname + new URL(page.url()).search, "compare-shared");
+  await shared.locator(`#metrics tr[data-run="${state.simId}"] .rmse`).waitFor();
+  assert.equal(numberIn(await shared.locator(`#metrics tr[data-run="${state.simId}"] .rmse`).innerText()), rmse);
+  const svg = await shared.evaluate(async (href) => (await fetch(href)).text(), new URL(await shared.locator('#share a:text("SVG")').first().getAttribute("href"), base).href);
+  assert.ok(svg.startsWith("<svg") && svg.includes("(reference)"), "the SVG export of the comparison works");
+  await shared.close();
+  await page.close();
+});
+
+test("pages work on a narrow screen and load less than 300 KB", async () => {
+  const page = await browser.newPage({ viewport: { width: 390, height: 800 } });
+  let bytes = 0;
+  page.on("response", async (response) => {
+    const length = Number(response.headers()["content-length"] || 0);
+    bytes += length || (await response.body().catch(() => Buffer.alloc(0))).length;
+  });
+  await page.goto(`${base}/run?id=${encodeURIComponent(state.simId)}`);
+  await page.waitForFunction(() => document.querySelectorAll("canvas").length >= 2);
+  const overflow = await page.evaluate(() => document.documentElement.scrollWidth - window.innerWidth);
+  assert.ok(overflow <= 1, `the page scrolls sideways by ${overflow} px on a phone`);
+  await shot(page, "run-narrow");
+  await page.close();
+  const first = await browser.newPage();
+  let firstBytes = 0;
+  first.on("response", async (response) => {
+    firstBytes += (await response.body().catch(() => Buffer.alloc(0))).length;
+  });
+  await first.goto(`${base}/compare?runs=${state.trackId},${state.simId}`);
+  await first.waitForFunction(() => document.querySelectorAll("canvas").length >= 3);
+  assert.ok(firstBytes < 300 * 1024, `the compare page's first load transferred ${firstBytes} bytes`);
+  assert.ok(bytes > 0);
+  await first.close();
+});
+
+test("no page logged an error", () => {
+  assert.deepEqual(problems, []);
+});
