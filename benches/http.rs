@@ -43,6 +43,100 @@ async fn upload_200k(client: &reqwest::Client, base: &str) -> f64 {
     times[times.len() / 2]
 }
 
+/// Median wall time [s] of `GET path` over 11 requests (body read in full).
+async fn median_get(client: &reqwest::Client, url: &str) -> f64 {
+    let mut times = Vec::new();
+    for _ in 0..11 {
+        let start = Instant::now();
+        let r = client.get(url).send().await.expect("get");
+        assert!(r.status().is_success(), "{url} answered {}", r.status());
+        let _ = r.bytes().await;
+        times.push(start.elapsed().as_secs_f64());
+    }
+    times.sort_by(f64::total_cmp);
+    times[times.len() / 2]
+}
+
+/// Compare JSON, SVG and PNG of two 100 001-sample runs (10 s at 10 kHz).
+async fn compare_100k(client: &reqwest::Client, base: &str) -> [f64; 3] {
+    let mut ids = Vec::new();
+    for k_s in [200, 400] {
+        let request = json!({
+            "params": {"m_s": 1.6, "m_u": 0.6, "k_s": k_s, "c_s": 8, "k_t": 10000},
+            "excitation": {"kind": "release", "from_height_m": 0.55, "rest_height_m": 0.37},
+            "duration_s": 10, "sample_rate_hz": 10000
+        });
+        let run: serde_json::Value = client
+            .post(format!("{base}/api/v1/simulations?wait=30"))
+            .json(&request)
+            .send()
+            .await
+            .expect("post")
+            .json()
+            .await
+            .expect("run");
+        ids.push(run["id"].as_str().expect("id").to_string());
+    }
+    let q = format!("runs={},{}", ids[0], ids[1]);
+    [
+        median_get(client, &format!("{base}/api/v1/compare?{q}")).await,
+        median_get(client, &format!("{base}/api/v1/compare/plot.svg?{q}")).await,
+        median_get(client, &format!("{base}/api/v1/compare/plot.png?{q}")).await,
+    ]
+}
+
+/// `GET /api/v1/runs` (first page and a filtered one) on a database of 10 000 runs.
+async fn list_10k() -> f64 {
+    use quartercar::store::Store;
+    use quartercar::store::runs::NewSimulation;
+    let dir = tempfile::tempdir().expect("temp dir");
+    let db = dir.path().join("list.db");
+    let db = db.to_str().expect("utf-8 path");
+    let store = Store::open(db).await.expect("store");
+    let request = json!({
+        "params": {"m_s": 1.6, "m_u": 0.6, "k_s": 200, "c_s": 8, "k_t": 10000},
+        "excitation": {"kind": "none"}, "duration_s": 1, "sample_rate_hz": 100
+    });
+    for i in 0..10_000 {
+        let new = NewSimulation {
+            name: format!("run {i}"),
+            tags: [("group".to_string(), (i % 20).to_string())].into(),
+            notes: None,
+            params_json: request["params"].to_string(),
+            excitation_json: request["excitation"].to_string(),
+            initial_json: None,
+            duration_s: 1.0,
+            sample_rate_hz: 100.0,
+            n_samples: 101,
+            offset_m: None,
+            spec_json: request.to_string(),
+        };
+        store
+            .insert_simulation(&quartercar::store::new_id(), &new, usize::MAX)
+            .await
+            .expect("insert");
+    }
+    store.close().await;
+    let mut config = ServeConfig::for_database(db);
+    config.workers = 0;
+    let app = App::build(&config).await.expect("app starts");
+    let base = format!("http://{}", app.addr);
+    let (stop, stopped) = tokio::sync::oneshot::channel::<()>();
+    let server = tokio::spawn(app.run(async {
+        let _ = stopped.await;
+    }));
+    let client = reqwest::Client::new();
+    let first = median_get(&client, &format!("{base}/api/v1/runs?limit=50")).await;
+    let filtered = median_get(
+        &client,
+        &format!("{base}/api/v1/runs?limit=50&tag=group:7&name=run%2099"),
+    )
+    .await;
+    let _ = stop.send(());
+    let _ = server.await;
+    first.max(filtered)
+}
+
 async fn run() {
     let dir = tempfile::tempdir().expect("temp dir");
     let db = dir.path().join("bench.db");
@@ -94,12 +188,17 @@ async fn run() {
     let seconds = start.elapsed().as_secs_f64();
     let runs = CLIENTS * RUNS_PER_CLIENT;
     let upload = upload_200k(&client, &base).await;
+    let compare = compare_100k(&client, &base).await;
     println!(
         "{}",
         json!({"cases": [
             {"name": "http_simulate_and_fetch_10k", "clients": CLIENTS, "runs": runs,
              "seconds": seconds, "runs_per_s": runs as f64 / seconds},
-            {"name": "http_upload_200k_rows", "rows": 200_000, "seconds": upload}
+            {"name": "http_upload_200k_rows", "rows": 200_000, "seconds": upload},
+            {"name": "http_compare_2x100k", "seconds": compare[0]},
+            {"name": "http_compare_plot_svg_2x100k", "seconds": compare[1]},
+            {"name": "http_compare_plot_png_2x100k", "seconds": compare[2]},
+            {"name": "http_runs_list_of_10k", "seconds": list_10k().await}
         ]})
     );
     let _ = stop.send(());
