@@ -6,7 +6,9 @@
 use crate::analysis::fit_request::FitRequest;
 use crate::analysis::identify::{compare_models, fit_or_reuse};
 use crate::api::modal::ModalRequest;
-use crate::app::{App, ServeConfig, shutdown_signal};
+use crate::app::{
+    App, DEFAULT_MAX_UPLOAD_BYTES, DEFAULT_MAX_UPLOAD_ROWS, ServeConfig, shutdown_signal,
+};
 use crate::export::{Column, columns_csv, columns_json};
 use crate::model::channels::Channel;
 use crate::model::nonlinear::simulate_model;
@@ -130,6 +132,12 @@ pub struct ServeArgs {
     /// Largest JSON request body, in bytes.
     #[arg(long, env = "QUARTERCAR_MAX_BODY_BYTES", default_value_t = 32 << 20)]
     pub max_body_bytes: usize,
+    /// Largest uploaded Tracker file, in bytes (larger uploads get 413).
+    #[arg(long, env = "QUARTERCAR_MAX_UPLOAD_BYTES", default_value_t = DEFAULT_MAX_UPLOAD_BYTES)]
+    pub max_upload_bytes: usize,
+    /// Most data rows in an uploaded Tracker file (more get 413).
+    #[arg(long, env = "QUARTERCAR_MAX_UPLOAD_ROWS", default_value_t = DEFAULT_MAX_UPLOAD_ROWS)]
+    pub max_upload_rows: usize,
 }
 
 impl ServeArgs {
@@ -143,6 +151,8 @@ impl ServeArgs {
         c.queue_capacity = self.queue_capacity;
         c.max_samples = self.max_samples;
         c.max_body_bytes = self.max_body_bytes;
+        c.max_upload_bytes = self.max_upload_bytes;
+        c.max_upload_rows = self.max_upload_rows;
         c
     }
 }
@@ -368,7 +378,8 @@ fn bench(json: bool, threads: Option<usize>, seconds: f64) -> anyhow::Result<()>
     let threads =
         threads.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, usize::from));
     let budget = Duration::from_secs_f64(seconds.clamp(0.01, 600.0));
-    let cases = crate::bench::run_engine_cases(threads, budget);
+    let mut cases = crate::bench::run_engine_cases(threads, budget);
+    cases.extend(crate::bench::run_ingest_cases(budget));
     if json {
         println!("{}", serde_json::json!({ "cases": cases }));
     } else {

@@ -28,6 +28,7 @@ pub mod oscillator;
 pub mod params;
 pub mod response;
 pub mod road;
+pub mod series;
 pub mod similitude;
 pub mod spec;
 pub mod sweep;

@@ -4,10 +4,11 @@
 //! result goes to the job row; a fit also stores the simulated run of its fitted model).
 
 use super::Inner;
+use crate::analysis::{AnalysisContext, analyse_run, analysed_record};
 use crate::model::channels::SimulatedSeries;
 use crate::model::modal::modal_table;
 use crate::model::nonlinear::{NonlinearError, simulate_model};
-use crate::model::spec::SimulationRequest;
+use crate::model::spec::{SimSpec, SimulationRequest};
 use crate::store::jobs::{ClaimedJob, StudyRun};
 use std::ops::ControlFlow;
 use std::panic::AssertUnwindSafe;
@@ -112,7 +113,8 @@ fn compute(
                 .validate(usize::MAX)
                 .map_err(|e| Failure::Failed(format!("stored request invalid: {e}")))?;
             let series = simulate_checked(&sim, &mut |f| control.report(f))?;
-            let analysis = serde_json::json!({ "modal": modal_table(&sim.spec.params) });
+            let analysis = run_analysis(&sim.spec, &series)
+                .map_err(|e| Failure::Failed(format!("cannot record the analysis: {e}")))?;
             Ok(Output::Simulation {
                 series: Box::new(series),
                 analysis_json: analysis.to_string(),
@@ -150,6 +152,40 @@ fn stored_channels(series: &SimulatedSeries) -> Vec<(&'static str, &[f64])> {
         .iter()
         .filter_map(|c| series.stored(*c).map(|v| (c.name(), v)))
         .collect()
+}
+
+/// `{"modal": …, "z_s": …, "z_u": …, "record": …}`: the modes of the parameters and the
+/// displacement analysis of both masses, read as [`AnalysisContext::for_excitation`] says,
+/// on the part of the record [`analysed_record`] picks.
+pub(super) fn run_analysis(
+    spec: &SimSpec,
+    series: &SimulatedSeries,
+) -> serde_json::Result<serde_json::Value> {
+    let modal = modal_table(&spec.params);
+    let ctx = AnalysisContext::for_excitation(&spec.excitation, &spec.params);
+    let fastest_hz = modal
+        .wheel_hop
+        .f_natural_hz
+        .max(ctx.excitation_frequency_hz.unwrap_or(0.0));
+    let record = analysed_record(series.len(), spec.sample_rate_hz, fastest_hz);
+    let pick = |v: &[f64]| -> Vec<f64> {
+        v[..record.samples]
+            .iter()
+            .step_by(record.stride)
+            .copied()
+            .collect()
+    };
+    let t: Vec<f64> = (0..record.samples)
+        .step_by(record.stride)
+        .map(|k| k as f64 / spec.sample_rate_hz)
+        .collect();
+    let (z_s, z_u) = (pick(&series.z_s), pick(&series.z_u));
+    let mut doc = serde_json::to_value(analyse_run(&t, &z_s, Some(&z_u), &ctx))?;
+    if let serde_json::Value::Object(map) = &mut doc {
+        map.insert("modal".into(), serde_json::to_value(&modal)?);
+        map.insert("record".into(), serde_json::to_value(record)?);
+    }
+    Ok(doc)
 }
 
 fn panic_message(panic: &(dyn std::any::Any + Send)) -> String {

@@ -4,6 +4,7 @@
 //! writes the samples, the analysis and `succeeded` together, and only while the job is
 //! still `running` in this attempt, so a result is stored exactly once.
 
+use super::runs::{insert_channels, insert_run_row};
 use super::{NOW, Store, StoreError};
 
 /// A job as clients see it.
@@ -145,7 +146,7 @@ impl Store {
         let run_seq = job
             .run_seq
             .ok_or_else(|| StoreError::Corrupt(format!("simulation job {} has no run", job.id)))?;
-        super::runs::insert_channel_rows(&mut tx, run_seq, channels).await?;
+        insert_channels(&mut tx, run_seq, channels).await?;
         sqlx::query(&format!(
             "update runs set status = 'succeeded', finished_at = {NOW}, analysis = ?, \
              n_samples = ? where seq = ?"
@@ -216,8 +217,7 @@ impl Store {
             return Ok(false);
         }
         for run in runs {
-            let run_seq =
-                super::runs::insert_run_row(&mut tx, &run.run_id, &run.new, "succeeded").await?;
+            let run_seq = insert_run_row(&mut tx, &run.run_id, &run.new, "succeeded").await?;
             sqlx::query(&format!(
                 "update runs set finished_at = {NOW}, analysis = ? where seq = ?"
             ))
@@ -225,7 +225,7 @@ impl Store {
             .bind(run_seq)
             .execute(&mut *tx)
             .await?;
-            super::runs::insert_channel_rows(&mut tx, run_seq, &run.channels).await?;
+            insert_channels(&mut tx, run_seq, &run.channels).await?;
         }
         tx.commit().await?;
         Ok(true)
