@@ -21,7 +21,7 @@ async fn a_viscous_release_track_gives_k_s_and_c_s_within_2_percent_and_a_fitted
     // At 0.7 mm noise over 5 s the standard error of c_s is ~0.85 %, so the 2 % target is
     // ~2.3 σ: a few noise draws in a hundred miss it (seed 11 is one, at −2.6 σ).
     let (t, z) = release_track(0.0, 0.7e-3, 1);
-    let experiment = app.insert_experiment(&t, &z, None).await;
+    let experiment = app.upload_track(&t, &z).await;
     let (status, body) = app
         .post_json("/api/v1/fits?wait=30", &fit_body(&experiment))
         .await;
@@ -66,7 +66,7 @@ async fn a_viscous_release_track_gives_k_s_and_c_s_within_2_percent_and_a_fitted
 async fn a_track_with_friction_gets_f_c_s_within_10_percent_and_the_verdict_friction() {
     let app = spawn_app().await;
     let (t, z) = release_track(0.4, 0.7e-3, 12);
-    let experiment = app.insert_experiment(&t, &z, None).await;
+    let experiment = app.upload_track(&t, &z).await;
     let mut body = fit_body(&experiment);
     body["free"] = json!(["k_s", "c_s", "f_c_s", "offset", "t0", "z0"]);
     body["model"]["f_c_s"] = json!(0.2);
@@ -89,7 +89,7 @@ async fn a_track_with_friction_gets_f_c_s_within_10_percent_and_the_verdict_fric
 async fn bad_fit_requests_are_422_with_pointers_and_store_nothing() {
     let app = spawn_app().await;
     let (t, z) = release_track(0.0, 0.7e-3, 13);
-    let experiment = app.insert_experiment(&t, &z, None).await;
+    let experiment = app.upload_track(&t, &z).await;
     let (s, b) = app.post_json("/api/v1/fits", &fit_body("nope")).await;
     assert_invalid(s, &b, "/experiment");
     let mut body = fit_body(&experiment);

@@ -99,38 +99,25 @@ impl TestApp {
         .expect("db")
     }
 
-    /// Inserts an experiment run with channels `t`, `z_s` (and `z_u`) straight into the
-    /// database, as the experiments upload will. (Merge note: once `POST /api/v1/experiments`
-    /// is on this branch, this can upload a Tracker file instead.)
-    pub async fn insert_experiment(&self, t: &[f64], z_s: &[f64], z_u: Option<&[f64]>) -> String {
-        let pool = self.db().await;
-        let id = quartercar::store::new_id();
-        let seq: i64 = sqlx::query_scalar(
-            "insert into runs (id, kind, name, status, created_at, n_samples) \
-             values (?, 'experiment', 'bench release', 'succeeded', '2026-01-01T00:00:00Z', ?) \
-             returning seq",
-        )
-        .bind(&id)
-        .bind(t.len() as i64)
-        .fetch_one(&pool)
-        .await
-        .expect("insert run");
-        let mut channels = vec![("t", t), ("z_s", z_s)];
-        if let Some(z_u) = z_u {
-            channels.push(("z_u", z_u));
+    /// Uploads a Tracker table (mass A: `t`, `x`, `y`) of the sprung-mass track as an
+    /// experiment, the way a student does, and returns the run id.
+    pub async fn upload_track(&self, t: &[f64], z_s: &[f64]) -> String {
+        let mut text = String::from("\tmass A\t\t\nt\tx\ty\t\n");
+        for (t, z) in t.iter().zip(z_s) {
+            text.push_str(&format!("{t:.3}\t0.1\t{z:.6}\n"));
         }
-        for (name, values) in channels {
-            let blob: Vec<u8> = values.iter().flat_map(|v| v.to_le_bytes()).collect();
-            sqlx::query("insert into run_channels (run_seq, name, data) values (?, ?, ?)")
-                .bind(seq)
-                .bind(name)
-                .bind(blob)
-                .execute(&pool)
-                .await
-                .expect("insert channel");
-        }
-        pool.close().await;
-        id
+        let r = self
+            .client
+            .post(self.url("/api/v1/experiments"))
+            .header("content-type", "text/plain")
+            .body(text)
+            .send()
+            .await
+            .expect("upload");
+        let status = r.status().as_u16();
+        let body: Value = r.json().await.unwrap_or(Value::Null);
+        assert!(status == 201 || status == 200, "upload: {status} {body}");
+        body["id"].as_str().expect("run id").to_string()
     }
 }
 
