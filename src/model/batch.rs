@@ -129,50 +129,15 @@ impl Block {
     #[inline(always)]
     fn run(&self, q0: [f64; STATES], z_r: &[f64], step_s: f64) -> [RunSummary; LANES] {
         let mut x: [Lane; STATES] = q0.map(|v| [v; LANES]);
-        let mut sum_zs = [0.0; LANES];
-        let mut max_zs = [0.0; LANES];
-        let mut sum_tr = [0.0; LANES];
-        let mut max_tr = [0.0; LANES];
-        let mut sum_as = [0.0; LANES];
-        let mut sum_wk = [0.0; LANES];
-        let mut sum_tire = [0.0; LANES];
-        let mut lifted = [0.0; LANES];
-        let mut wk_state = [[[0.0; LANES]; 2]; 4];
+        let mut acc = Accumulators::default();
         let p = &self.phi;
         let (g0, g1) = (&self.gamma0, &self.gamma1);
         let fs = 1.0 / step_s;
-        let sections = self.wk.sections;
-        let mut accumulate = |x: &[Lane; STATES], u: f64, u_dot: f64| {
-            for l in 0..LANES {
-                let zs = x[2][l];
-                let tr = zs - x[0][l];
-                let a_s =
-                    self.k_over_m[l] * (x[0][l] - zs) + self.c_over_m[l] * (x[1][l] - x[3][l]);
-                sum_zs[l] += zs * zs;
-                sum_tr[l] += tr * tr;
-                sum_as[l] += a_s * a_s;
-                let (azs, atr) = (zs.abs(), tr.abs());
-                max_zs[l] = if azs > max_zs[l] { azs } else { max_zs[l] };
-                max_tr[l] = if atr > max_tr[l] { atr } else { max_tr[l] };
-                let tire = self.k_t[l] * (u - x[0][l]) + self.c_t[l] * (u_dot - x[1][l]);
-                sum_tire[l] += tire * tire;
-                lifted[l] += if tire < self.neg_weight[l] { 1.0 } else { 0.0 };
-                // W_k cascade, transposed direct form II.
-                let mut v = a_s;
-                for (sec, st) in sections.iter().zip(wk_state.iter_mut()) {
-                    let y = sec.b[0] * v + st[0][l];
-                    st[0][l] = sec.b[1] * v - sec.a[0] * y + st[1][l];
-                    st[1][l] = sec.b[2] * v - sec.a[1] * y;
-                    v = y;
-                }
-                sum_wk[l] += v * v;
-            }
-        };
         let mut slope = 0.0;
         for w in z_r.windows(2) {
             let (u0, u1) = (w[0], w[1]);
             slope = (u1 - u0) * fs;
-            accumulate(&x, u0, slope);
+            acc.add(self, &x, u0, slope);
             let mut y = [[0.0; LANES]; STATES];
             for (i, yi) in y.iter_mut().enumerate() {
                 for l in 0..LANES {
@@ -184,18 +149,78 @@ impl Block {
             x = y;
         }
         // The last sample keeps the slope of the last step, as the stored channels do.
-        accumulate(&x, z_r.last().copied().unwrap_or(0.0), slope);
+        acc.add(self, &x, z_r.last().copied().unwrap_or(0.0), slope);
         let n = z_r.len().max(1) as f64;
         std::array::from_fn(|l| RunSummary {
-            z_s_rms: (sum_zs[l] / n).sqrt(),
-            z_s_max_abs: max_zs[l],
-            travel_rms: (sum_tr[l] / n).sqrt(),
-            travel_max_abs: max_tr[l],
-            a_s_rms: (sum_as[l] / n).sqrt(),
-            a_s_wk_rms: (sum_wk[l] / n).sqrt(),
-            tire_load_rms_ratio: (sum_tire[l] / n).sqrt() / -self.neg_weight[l],
-            lift_off_fraction: lifted[l] / n,
+            z_s_rms: (acc.sum_zs[l] / n).sqrt(),
+            z_s_max_abs: acc.max_zs[l],
+            travel_rms: (acc.sum_tr[l] / n).sqrt(),
+            travel_max_abs: acc.max_tr[l],
+            a_s_rms: (acc.sum_as[l] / n).sqrt(),
+            a_s_wk_rms: (acc.sum_wk[l] / n).sqrt(),
+            tire_load_rms_ratio: (acc.sum_tire[l] / n).sqrt() / -self.neg_weight[l],
+            lift_off_fraction: acc.lifted[l] / n,
         })
+    }
+}
+
+/// Running sums and maxima of a block's metrics, per lane.
+#[derive(Default)]
+struct Accumulators {
+    sum_zs: Lane,
+    max_zs: Lane,
+    sum_tr: Lane,
+    max_tr: Lane,
+    sum_as: Lane,
+    sum_wk: Lane,
+    sum_tire: Lane,
+    lifted: Lane,
+    /// W_k cascade state: section, delay, lane.
+    wk_state: [[Lane; 2]; 4],
+}
+
+impl Accumulators {
+    /// Adds one sample of every lane. A method (not a closure) so that it can be forced
+    /// inline into the wide-vector entry points; each stage is one loop over lanes so that
+    /// every loop vectorises.
+    #[inline(always)]
+    fn add(&mut self, block: &Block, x: &[Lane; STATES], u: f64, u_dot: f64) {
+        let mut v: Lane = [0.0; LANES];
+        for l in 0..LANES {
+            let zs = x[2][l];
+            let tr = zs - x[0][l];
+            let a_s = block.k_over_m[l] * (x[0][l] - zs) + block.c_over_m[l] * (x[1][l] - x[3][l]);
+            self.sum_zs[l] += zs * zs;
+            self.sum_tr[l] += tr * tr;
+            self.sum_as[l] += a_s * a_s;
+            let (azs, atr) = (zs.abs(), tr.abs());
+            self.max_zs[l] = if azs > self.max_zs[l] {
+                azs
+            } else {
+                self.max_zs[l]
+            };
+            self.max_tr[l] = if atr > self.max_tr[l] {
+                atr
+            } else {
+                self.max_tr[l]
+            };
+            let tire = block.k_t[l] * (u - x[0][l]) + block.c_t[l] * (u_dot - x[1][l]);
+            self.sum_tire[l] += tire * tire;
+            self.lifted[l] += if tire < block.neg_weight[l] { 1.0 } else { 0.0 };
+            v[l] = a_s;
+        }
+        // W_k cascade, transposed direct form II, section by section.
+        for (sec, st) in block.wk.sections.iter().zip(self.wk_state.iter_mut()) {
+            for l in 0..LANES {
+                let y = sec.b[0] * v[l] + st[0][l];
+                st[0][l] = sec.b[1] * v[l] - sec.a[0] * y + st[1][l];
+                st[1][l] = sec.b[2] * v[l] - sec.a[1] * y;
+                v[l] = y;
+            }
+        }
+        for l in 0..LANES {
+            self.sum_wk[l] += v[l] * v[l];
+        }
     }
 }
 
