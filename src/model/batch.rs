@@ -218,8 +218,8 @@ impl Accumulators {
                 v[l] = y;
             }
         }
-        for l in 0..LANES {
-            self.sum_wk[l] += v[l] * v[l];
+        for (sum, y) in self.sum_wk.iter_mut().zip(v) {
+            *sum += y * y;
         }
     }
 }
