@@ -1,56 +1,12 @@
-//! Starting the real application for a test, request helpers, and a synthetic experiment.
+//! What the issue-5 tests add to the shared test app (`tests/api/helpers.rs`): text
+//! responses, job counts, track uploads, and a synthetic release track.
 
-use quartercar::app::{App, ServeConfig};
 use serde_json::Value;
-use std::path::PathBuf;
-use tempfile::TempDir;
-use tokio::sync::oneshot;
 
-pub struct TestApp {
-    pub base: String,
-    pub client: reqwest::Client,
-    pub db_path: PathBuf,
-    _shutdown: oneshot::Sender<()>,
-    _dir: TempDir,
-}
+pub use crate::shared::{TestApp, spawn_app};
 
-/// Starts the app on a free loopback port with a fresh database and two workers.
-pub async fn spawn_app() -> TestApp {
-    let dir = tempfile::tempdir().expect("temp dir");
-    let db_path = dir.path().join("quartercar.db");
-    let mut config = ServeConfig::for_database(db_path.to_str().unwrap());
-    config.workers = 2;
-    let app = App::build(&config).await.expect("app starts");
-    let base = format!("http://{}", app.addr);
-    let (tx, rx) = oneshot::channel::<()>();
-    tokio::spawn(app.run(async {
-        let _ = rx.await;
-    }));
-    TestApp {
-        base,
-        client: reqwest::Client::new(),
-        db_path,
-        _shutdown: tx,
-        _dir: dir,
-    }
-}
-
+/// Requests only these tests need, on the shared test app.
 impl TestApp {
-    pub fn url(&self, path: &str) -> String {
-        format!("{}{path}", self.base)
-    }
-
-    pub async fn get_json(&self, path: &str) -> (u16, Value) {
-        let r = self
-            .client
-            .get(self.url(path))
-            .send()
-            .await
-            .expect("request");
-        let status = r.status().as_u16();
-        (status, r.json().await.unwrap_or(Value::Null))
-    }
-
     pub async fn get_text(&self, path: &str) -> (u16, String, String) {
         let r = self
             .client
@@ -66,18 +22,6 @@ impl TestApp {
             .unwrap_or("")
             .to_string();
         (status, ct, r.text().await.unwrap_or_default())
-    }
-
-    pub async fn post_json(&self, path: &str, body: &Value) -> (u16, Value) {
-        let r = self
-            .client
-            .post(self.url(path))
-            .json(body)
-            .send()
-            .await
-            .expect("request");
-        let status = r.status().as_u16();
-        (status, r.json().await.unwrap_or(Value::Null))
     }
 
     /// Number of jobs of every kind in the database.

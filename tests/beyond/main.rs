@@ -5,4 +5,8 @@ mod design;
 mod fits;
 mod helpers;
 mod nonlinear;
+/// The test app shared with the API tests (this binary uses part of it).
+#[path = "../api/helpers.rs"]
+#[allow(dead_code)]
+mod shared;
 mod sweeps;
