@@ -23,7 +23,7 @@
 //! the lift-off law. With every term off the equations are exactly the linear model's,
 //! and [`simulate`] is only used when some term is on (the worker runs the exact FOH
 //! engine otherwise). Integration is Dormand–Prince 5(4) ([`super::dopri`]) with the
-//! default tolerances (rtol 1e-9, atol 1e-9 in m and m/s). The road is the same
+//! default tolerances (rtol 1e-8, atol 1e-8 in m and m/s). The road is the same
 //! first-order hold on the samples as in the linear engine; samples where its slope
 //! changes are segment boundaries the integrator lands on exactly.
 
