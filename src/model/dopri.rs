@@ -30,8 +30,9 @@ pub struct Tolerances {
 impl Default for Tolerances {
     /// rtol 1e-8, atol 1e-8 (m and m/s): below the 1e-7 m at which a nonlinear run must
     /// agree with the exact linear engine (its test holds), and far below a video track's
-    /// ~1e-4 m noise; rtol 1e-9 halved the speed of friction fits for nothing measurable. A smaller atol buys nothing measurable and makes a body stuck by friction
-    /// (velocity ~1e-5 m/s under the stiff tanh law) take very small steps.
+    /// ~1e-4 m noise; rtol 1e-9 halved the speed of friction fits for nothing measurable.
+    /// A smaller atol makes a body stuck by friction (velocity ~1e-5 m/s under the stiff
+    /// tanh law) take very small steps.
     fn default() -> Self {
         Self {
             rtol: 1e-8,
