@@ -73,6 +73,20 @@ pub enum CancelOutcome {
 const JOB_COLUMNS: &str = "j.seq, j.id, j.kind, r.id as run_id, j.status, j.progress, \
     j.attempts, j.cancel_requested, j.error, j.created_at, j.started_at, j.finished_at, j.result";
 
+/// Refuses a new job, inside its write transaction, when `capacity` jobs are waiting.
+pub(super) async fn ensure_room(
+    tx: &mut sqlx::SqliteConnection,
+    capacity: usize,
+) -> Result<(), StoreError> {
+    let waiting: i64 = sqlx::query_scalar("select count(*) from jobs where status = 'queued'")
+        .fetch_one(&mut *tx)
+        .await?;
+    if waiting as usize >= capacity {
+        return Err(StoreError::QueueFull { capacity });
+    }
+    Ok(())
+}
+
 impl Store {
     /// Claims the oldest queued job, marking it and its run `running`.
     ///
@@ -172,12 +186,7 @@ impl Store {
         capacity: usize,
     ) -> Result<String, StoreError> {
         let mut tx = self.write.begin().await?;
-        let waiting: i64 = sqlx::query_scalar("select count(*) from jobs where status = 'queued'")
-            .fetch_one(&mut *tx)
-            .await?;
-        if waiting as usize >= capacity {
-            return Err(StoreError::QueueFull { capacity });
-        }
+        ensure_room(&mut tx, capacity).await?;
         let id = super::new_id();
         sqlx::query(&format!(
             "insert into jobs (id, kind, status, spec, created_at) values (?, ?, 'queued', ?, {NOW})"

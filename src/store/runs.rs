@@ -1,5 +1,6 @@
 //! Queries on runs, their tags and their sample channels.
 
+use super::jobs::ensure_room;
 use super::{NOW, Store, StoreError, blob, new_id};
 use sqlx::{QueryBuilder, Row, Sqlite, SqliteConnection};
 use std::collections::BTreeMap;
@@ -178,12 +179,7 @@ impl Store {
         capacity: usize,
     ) -> Result<Queued, StoreError> {
         let mut tx = self.write.begin().await?;
-        let waiting: i64 = sqlx::query_scalar("select count(*) from jobs where status = 'queued'")
-            .fetch_one(&mut *tx)
-            .await?;
-        if waiting as usize >= capacity {
-            return Err(StoreError::QueueFull { capacity });
-        }
+        ensure_room(&mut tx, capacity).await?;
         let run_seq = insert_run_row(&mut tx, run_id, new, "queued").await?;
         let job_id = new_id();
         sqlx::query(&format!(
