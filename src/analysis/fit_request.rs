@@ -225,29 +225,8 @@ impl FitRequest {
             free,
             bounds,
         };
-        clamp_starts_into_bounds(&mut spec);
+        spec.clamp_starts_into_bounds(&[]);
         check.finish(spec)
-    }
-}
-
-/// Moves start values that lie outside their bounds to the nearest bound's inside.
-fn clamp_starts_into_bounds(spec: &mut FitSpec) {
-    for (p, (lo, hi)) in spec.bounds.clone() {
-        let inside = |v: f64| v.clamp(lo + 1e-6 * (hi - lo), hi - 1e-6 * (hi - lo));
-        match p {
-            FitParam::MS => spec.params.m_s = inside(spec.params.m_s),
-            FitParam::MU => spec.params.m_u = inside(spec.params.m_u),
-            FitParam::KS => spec.params.k_s = inside(spec.params.k_s),
-            FitParam::CS => spec.params.c_s = inside(spec.params.c_s),
-            FitParam::KT => spec.params.k_t = inside(spec.params.k_t),
-            FitParam::CT => spec.params.c_t = inside(spec.params.c_t),
-            FitParam::FCS => spec.terms.f_c_s = inside(spec.terms.f_c_s),
-            FitParam::FCU => spec.terms.f_c_u = inside(spec.terms.f_c_u),
-            FitParam::Offset => spec.offset_m = inside(spec.offset_m),
-            FitParam::OffsetU => spec.offset_u_m = inside(spec.offset_u_m),
-            FitParam::T0 => spec.t0_s = inside(spec.t0_s),
-            FitParam::Z0 => spec.z0_m = inside(spec.z0_m),
-        }
     }
 }
 

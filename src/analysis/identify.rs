@@ -193,6 +193,66 @@ pub struct FittedModel {
     pub z0_m: f64,
 }
 
+impl FittedModel {
+    /// The field that parameter `p` sets.
+    pub fn slot(&mut self, p: FitParam) -> &mut f64 {
+        match p {
+            FitParam::MS => &mut self.params.m_s,
+            FitParam::MU => &mut self.params.m_u,
+            FitParam::KS => &mut self.params.k_s,
+            FitParam::CS => &mut self.params.c_s,
+            FitParam::KT => &mut self.params.k_t,
+            FitParam::CT => &mut self.params.c_t,
+            FitParam::FCS => &mut self.terms.f_c_s,
+            FitParam::FCU => &mut self.terms.f_c_u,
+            FitParam::Offset => &mut self.offset_m,
+            FitParam::OffsetU => &mut self.offset_u_m,
+            FitParam::T0 => &mut self.t0_s,
+            FitParam::Z0 => &mut self.z0_m,
+        }
+    }
+}
+
+impl FitSpec {
+    /// The start values, as a model.
+    #[must_use]
+    pub fn start(&self) -> FittedModel {
+        FittedModel {
+            params: self.params,
+            terms: self.terms,
+            offset_m: self.offset_m,
+            offset_u_m: self.offset_u_m,
+            t0_s: self.t0_s,
+            z0_m: self.z0_m,
+        }
+    }
+
+    /// Takes the start values from a model.
+    pub fn set_start(&mut self, m: &FittedModel) {
+        self.params = m.params;
+        self.terms = m.terms;
+        self.offset_m = m.offset_m;
+        self.offset_u_m = m.offset_u_m;
+        self.t0_s = m.t0_s;
+        self.z0_m = m.z0_m;
+    }
+
+    /// Moves start values outside their bounds just inside them (by 1e-6 of the range),
+    /// except for the parameters in `keep`.
+    pub fn clamp_starts_into_bounds(&mut self, keep: &[FitParam]) {
+        let mut m = self.start();
+        for (p, (lo, hi)) in &self.bounds {
+            if keep.contains(p) {
+                continue;
+            }
+            let margin = 1e-6 * (hi - lo);
+            let v = m.slot(*p);
+            *v = v.clamp(lo + margin, hi - margin);
+        }
+        self.set_start(&m);
+    }
+}
+
 /// Why a fit could not run.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum FitError {
@@ -250,31 +310,9 @@ struct Model<'a> {
 
 impl Model<'_> {
     fn apply(&self, theta: &[f64]) -> FittedModel {
-        let s = self.spec;
-        let mut m = FittedModel {
-            params: s.params,
-            terms: s.terms,
-            offset_m: s.offset_m,
-            offset_u_m: s.offset_u_m,
-            t0_s: s.t0_s,
-            z0_m: s.z0_m,
-        };
-        for (p, v) in s.free.iter().zip(theta) {
-            let v = *v;
-            match p {
-                FitParam::MS => m.params.m_s = v,
-                FitParam::MU => m.params.m_u = v,
-                FitParam::KS => m.params.k_s = v,
-                FitParam::CS => m.params.c_s = v,
-                FitParam::KT => m.params.k_t = v,
-                FitParam::CT => m.params.c_t = v,
-                FitParam::FCS => m.terms.f_c_s = v,
-                FitParam::FCU => m.terms.f_c_u = v,
-                FitParam::Offset => m.offset_m = v,
-                FitParam::OffsetU => m.offset_u_m = v,
-                FitParam::T0 => m.t0_s = v,
-                FitParam::Z0 => m.z0_m = v,
-            }
+        let mut m = self.spec.start();
+        for (p, v) in self.spec.free.iter().zip(theta) {
+            *m.slot(*p) = *v;
         }
         m
     }
@@ -551,20 +589,8 @@ fn rms(r: &[f64]) -> f64 {
 }
 
 fn value_of(m: &FittedModel, p: FitParam) -> f64 {
-    match p {
-        FitParam::MS => m.params.m_s,
-        FitParam::MU => m.params.m_u,
-        FitParam::KS => m.params.k_s,
-        FitParam::CS => m.params.c_s,
-        FitParam::KT => m.params.k_t,
-        FitParam::CT => m.params.c_t,
-        FitParam::FCS => m.terms.f_c_s,
-        FitParam::FCU => m.terms.f_c_u,
-        FitParam::Offset => m.offset_m,
-        FitParam::OffsetU => m.offset_u_m,
-        FitParam::T0 => m.t0_s,
-        FitParam::Z0 => m.z0_m,
-    }
+    let mut m = *m;
+    *m.slot(p)
 }
 
 type Uncertainties = (Vec<Option<f64>>, Vec<Vec<Option<f64>>>);
@@ -686,27 +712,11 @@ pub fn model_choice_specs(spec: &FitSpec) -> (FitSpec, FitSpec) {
 #[must_use]
 pub fn started_from(spec: &FitSpec, m: &FittedModel) -> FitSpec {
     let mut out = spec.clone();
-    out.params = m.params;
-    out.offset_m = m.offset_m;
-    out.offset_u_m = m.offset_u_m;
-    out.t0_s = m.t0_s;
-    out.z0_m = m.z0_m;
-    for (p, (lo, hi)) in &spec.bounds {
-        let inside = |v: f64| v.clamp(lo + 1e-6 * (hi - lo), hi - 1e-6 * (hi - lo));
-        match p {
-            FitParam::MS => out.params.m_s = inside(out.params.m_s),
-            FitParam::MU => out.params.m_u = inside(out.params.m_u),
-            FitParam::KS => out.params.k_s = inside(out.params.k_s),
-            FitParam::CS => out.params.c_s = inside(out.params.c_s),
-            FitParam::KT => out.params.k_t = inside(out.params.k_t),
-            FitParam::CT => out.params.c_t = inside(out.params.c_t),
-            FitParam::Offset => out.offset_m = inside(out.offset_m),
-            FitParam::OffsetU => out.offset_u_m = inside(out.offset_u_m),
-            FitParam::T0 => out.t0_s = inside(out.t0_s),
-            FitParam::Z0 => out.z0_m = inside(out.z0_m),
-            FitParam::FCS | FitParam::FCU => {}
-        }
-    }
+    out.set_start(&FittedModel {
+        terms: spec.terms,
+        ..*m
+    });
+    out.clamp_starts_into_bounds(&[FitParam::FCS, FitParam::FCU]);
     out
 }
 
