@@ -40,3 +40,16 @@ fn linear_sweep_1000(bencher: divan::Bencher) {
 fn discretise_one_parameter_set() -> Discrete {
     Discrete::new(divan::black_box(&Params::TABLE1), 1e-3)
 }
+
+/// The harmonic run of `linear_single` at 1 kHz with 0.3 N of body friction and tire
+/// lift-off, through the adaptive integrator.
+#[divan::bench]
+fn nonlinear_single_10k(bencher: divan::Bencher) {
+    let spec = harmonic_spec(1000.0);
+    let terms = quartercar::bench::nonlinear_terms();
+    bencher.counter(ItemsCount::new(spec.n_samples)).bench(|| {
+        quartercar::model::nonlinear::simulate(divan::black_box(&spec), &terms, &mut |_| {
+            std::ops::ControlFlow::Continue(())
+        })
+    });
+}

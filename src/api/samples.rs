@@ -4,6 +4,7 @@ use super::error::{ApiError, ApiResult};
 use crate::export::{Column, columns_csv, columns_json};
 use crate::model::channels::{Channel, SimulatedSeries};
 use crate::model::excitation::{Excitation, Grid};
+use crate::model::nonlinear::integrated_road_velocity;
 use crate::model::params::ParamsInput;
 use crate::model::series::{MeasuredSeries, RunSeries};
 use crate::store::Store;
@@ -78,6 +79,10 @@ pub async fn load_series(
     }
     let n = usize::try_from(run.n_samples.unwrap_or(0)).unwrap_or(0);
     let sample_rate_hz = run.sample_rate_hz.unwrap_or(1.0);
+    let input = stored_params(run).ok_or_else(ApiError::internal)?;
+    let params = input.validate("").map_err(|_| ApiError::internal())?;
+    let terms = input.terms();
+    let mut road_velocity = Vec::new();
     if needed.contains(&Channel::ZR.name()) {
         // The road is not stored: it is regenerated from the excitation.
         let excitation = run
@@ -91,11 +96,12 @@ pub async fn load_series(
             sample_rate_hz,
         };
         stored.insert(Channel::ZR.name().to_string(), excitation.sample(&grid));
+        road_velocity = integrated_road_velocity(&excitation, &grid, &terms);
     }
-    let input = stored_params(run).ok_or_else(ApiError::internal)?;
-    let params = input.validate("").map_err(|_| ApiError::internal())?;
     Ok(RunSeries::Simulated(
-        SimulatedSeries::from_stored(stored, n, params, sample_rate_hz).with_terms(input.terms()),
+        SimulatedSeries::from_stored(stored, n, params, sample_rate_hz)
+            .with_terms(terms)
+            .with_road_velocity(road_velocity),
     ))
 }
 

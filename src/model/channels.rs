@@ -13,13 +13,14 @@
 //!   models lift-off).
 //!
 //! Runs with nonlinear terms ([`Terms`]) compute the accelerations, the tire force and
-//! `contact` with the same force law the integrator used ([`nonlinear::evaluate`]); with
+//! `contact` with the same force law the integrator used ([`ForceLaw`]); with
 //! every term off it is the linear model's.
 //!
-//! `ż_r` at sample k is the slope of the held input over the step that starts there (the
-//! slope of the last step at the last sample), which is what the engine integrated.
+//! `ż_r` is the road velocity the engine integrated: for the held input, the slope over
+//! the step that starts at sample k (the last step's at the last sample); for a smooth
+//! road the adaptive integrator evaluated ([`super::smooth_road`]), its exact velocity.
 
-use super::nonlinear::{self, Terms};
+use super::nonlinear::{ForceLaw, Terms};
 use super::params::Params;
 use serde::{Deserialize, Serialize};
 use std::borrow::Cow;
@@ -186,6 +187,9 @@ pub struct SimulatedSeries {
     pub v_u: Vec<f64>,
     pub z_s: Vec<f64>,
     pub v_s: Vec<f64>,
+    /// Road velocity the engine integrated, when it is not the slope of the held `z_r`
+    /// (the smooth roads of the adaptive integrator); empty otherwise [m/s].
+    pub z_r_dot: Vec<f64>,
     pub params: Params,
     /// The nonlinear terms the run was simulated with ([`Terms::NONE`] for linear runs).
     pub terms: Terms,
@@ -208,6 +212,7 @@ impl SimulatedSeries {
             v_u: vec![0.0; n],
             z_s: vec![0.0; n],
             v_s: vec![0.0; n],
+            z_r_dot: Vec::new(),
             params,
             terms: Terms::NONE,
             sample_rate_hz,
@@ -231,6 +236,7 @@ impl SimulatedSeries {
             v_u: take(Channel::VU),
             z_s: take(Channel::ZS),
             v_s: take(Channel::VS),
+            z_r_dot: Vec::new(),
             params,
             terms: Terms::NONE,
             sample_rate_hz,
@@ -242,6 +248,13 @@ impl SimulatedSeries {
     #[must_use]
     pub fn with_terms(self, terms: Terms) -> Self {
         Self { terms, ..self }
+    }
+
+    /// The same series with the road velocity its engine integrated (see
+    /// [`SimulatedSeries::z_r_dot`]).
+    #[must_use]
+    pub fn with_road_velocity(self, z_r_dot: Vec<f64>) -> Self {
+        Self { z_r_dot, ..self }
     }
 
     #[must_use]
@@ -270,6 +283,9 @@ impl SimulatedSeries {
     fn road_velocity(&self) -> Vec<f64> {
         let n = self.len();
         let fs = self.sample_rate_hz;
+        if self.z_r_dot.len() == n {
+            return self.z_r_dot.clone();
+        }
         if self.z_r.len() != n {
             // Not loaded: only channels that do not depend on the road are being read.
             return vec![0.0; n];
@@ -304,10 +320,11 @@ impl SimulatedSeries {
                     }
                 };
                 let zr_dot = |k: usize| zr_dot.get(k).copied().unwrap_or(0.0);
+                let law = ForceLaw::new(&p, &self.terms);
                 (0..n)
                     .map(|k| {
                         let q = [self.z_u[k], self.v_u[k], self.z_s[k], self.v_s[k]];
-                        let e = nonlinear::evaluate(&p, &self.terms, &q, z_r(k), zr_dot(k));
+                        let e = law.evaluate(&q, z_r(k), zr_dot(k));
                         match channel {
                             Channel::AS => e.a_s,
                             Channel::AU => e.a_u,
@@ -346,6 +363,7 @@ mod tests {
             v_u: vec![0.3; n],
             z_s: vec![0.4; n],
             v_s: vec![0.5; n],
+            z_r_dot: Vec::new(),
             params: Params {
                 c_t: 1.0,
                 ..Params::TABLE1

@@ -120,6 +120,33 @@ impl SampleCursor {
     }
 }
 
+/// A system `y' = f(u(t), y)` whose time dependence enters through an input `u(t)` that
+/// does not depend on the state (the road, here). Each step evaluates the inputs of all its
+/// stages before the stages themselves, so that work overlaps the stages' dependency chain.
+pub trait System<const N: usize> {
+    /// What the derivative needs from the time.
+    type Input: Copy;
+    /// The input at `t`.
+    fn input(&self, t: f64) -> Self::Input;
+    /// The derivative at state `y` under input `u`.
+    fn derivative(&self, u: Self::Input, y: &[f64; N]) -> [f64; N];
+}
+
+/// A plain right-hand side `f(t, y)`: the input is the time itself.
+impl<const N: usize, F: Fn(f64, &[f64; N]) -> [f64; N]> System<N> for F {
+    type Input = f64;
+
+    #[inline(always)]
+    fn input(&self, t: f64) -> f64 {
+        t
+    }
+
+    #[inline(always)]
+    fn derivative(&self, t: f64, y: &[f64; N]) -> [f64; N] {
+        self(t, y)
+    }
+}
+
 /// The integrator's state between segments: time, state, and the step to try next.
 #[derive(Debug, Clone)]
 pub struct Dopri5<const N: usize> {
@@ -159,11 +186,11 @@ impl<const N: usize> Dopri5<N> {
         }
     }
 
-    /// Integrates `y' = f(t, y)` from the current time to `t_end`, landing exactly on it,
+    /// Integrates `system` from the current time to `t_end`, landing exactly on it,
     /// and calls `emit(j, y(t_j))` for every sample of `cursor` with `t < t_j ≤ t_end`
-    /// (dense output inside steps, the step's end when it falls on a sample). `f` must be
-    /// smooth enough on `(t, t_end)`; discontinuities belong at segment ends. With
-    /// `continuous`, `f` equals the previous segment's right-hand side at the current
+    /// (dense output inside steps, the step's end when it falls on a sample). The system
+    /// must be smooth enough on `(t, t_end)`; discontinuities belong at segment ends. With
+    /// `continuous`, it equals the previous segment's right-hand side at the current
     /// point (only its derivatives jump), so the last stage is reused as the first.
     ///
     /// # Errors
@@ -171,7 +198,7 @@ impl<const N: usize> Dopri5<N> {
     /// finite, or `emit` breaks.
     pub fn advance_to(
         &mut self,
-        f: &impl Fn(f64, &[f64; N]) -> [f64; N],
+        system: &impl System<N>,
         t_end: f64,
         cursor: &mut SampleCursor,
         continuous: bool,
@@ -181,7 +208,7 @@ impl<const N: usize> Dopri5<N> {
             Some(k) if continuous => k,
             _ => {
                 self.stats.evaluations += 1;
-                f(self.t, &self.y)
+                system.derivative(system.input(self.t), &self.y)
             }
         };
         let mut last_rejected = false;
@@ -198,18 +225,32 @@ impl<const N: usize> Dopri5<N> {
                 return Err(DopriError::StepUnderflow { t_s: self.t });
             }
             let (t, y) = (self.t, &self.y);
-            let k2 = f(t + C2 * h, &combine(y, h, &[(A21, &k1)]));
-            let k3 = f(t + C3 * h, &combine(y, h, &[(A31, &k1), (A32, &k2)]));
-            let k4 = f(
-                t + C4 * h,
-                &combine(y, h, &[(A41, &k1), (A42, &k2), (A43, &k3)]),
-            );
+            let t_new = if lands { t_end } else { t + h };
+            let at_end = system.input(t + h);
+            let u = [
+                system.input(t + C2 * h),
+                system.input(t + C3 * h),
+                system.input(t + C4 * h),
+                system.input(t + C5 * h),
+                at_end,
+                // The sixth stage and the new point share their time unless a landing step
+                // rounded it to the segment end.
+                if t_new == t + h {
+                    at_end
+                } else {
+                    system.input(t_new)
+                },
+            ];
+            let f = |u, y: &[f64; N]| system.derivative(u, y);
+            let k2 = f(u[0], &combine(y, h, &[(A21, &k1)]));
+            let k3 = f(u[1], &combine(y, h, &[(A31, &k1), (A32, &k2)]));
+            let k4 = f(u[2], &combine(y, h, &[(A41, &k1), (A42, &k2), (A43, &k3)]));
             let k5 = f(
-                t + C5 * h,
+                u[3],
                 &combine(y, h, &[(A51, &k1), (A52, &k2), (A53, &k3), (A54, &k4)]),
             );
             let k6 = f(
-                t + h,
+                u[4],
                 &combine(
                     y,
                     h,
@@ -221,8 +262,7 @@ impl<const N: usize> Dopri5<N> {
                 h,
                 &[(A71, &k1), (A73, &k3), (A74, &k4), (A75, &k5), (A76, &k6)],
             );
-            let t_new = if lands { t_end } else { t + h };
-            let k7 = f(t_new, &y_new);
+            let k7 = f(u[5], &y_new);
             self.stats.evaluations += 6;
             let mut sum = 0.0;
             for i in 0..N {
@@ -242,7 +282,7 @@ impl<const N: usize> Dopri5<N> {
                 last_rejected = true;
                 continue;
             }
-            let factor = (0.9 * err.powf(-0.2)).clamp(0.2, 5.0);
+            let factor = step_factor(err);
             if err <= 1.0 {
                 self.stats.accepted += 1;
                 while cursor.next < cursor.n {
@@ -285,6 +325,33 @@ impl<const N: usize> Dopri5<N> {
     }
 }
 
+/// The elementary controller's step change `0.9·err^(−1/5)`, limited to ×0.2…×5.
+///
+/// The fifth root is taken by three Newton steps on `y⁻⁵ = err` from a guess read off the
+/// exponent bits (7 % off at worst), good to 1e-5 relative: `powf` cost as much as a stage,
+/// and the controller needs no more precision than this.
+#[inline]
+fn step_factor(err: f64) -> f64 {
+    // 0.9·err^(−1/5) is 5 at err = (0.9/5)⁵ and 0.2 at err = (0.9/0.2)⁵.
+    const GROW_LIMIT_ERR: f64 = 1.889_568e-4;
+    const SHRINK_LIMIT_ERR: f64 = 1_845.281_25;
+    if err <= GROW_LIMIT_ERR {
+        return 5.0;
+    }
+    if err >= SHRINK_LIMIT_ERR {
+        return 0.2;
+    }
+    // bits(x^(−1/5)) ≈ 1.2·bits(1.0) − bits(x)/5 (the exponent field is a log₂).
+    const ONE_BITS: f64 = 4_607_182_418_800_017_408.0;
+    let guess_bits = 1.2 * ONE_BITS - err.to_bits() as f64 / 5.0;
+    let mut y = f64::from_bits(guess_bits as u64);
+    for _ in 0..3 {
+        let y2 = y * y;
+        y = y * (6.0 - err * y2 * y2 * y) / 5.0;
+    }
+    0.9 * y
+}
+
 /// Hairer's continuous extension of one DOPRI5 step at `theta = (t − t0)/h ∈ (0, 1)`.
 #[inline]
 fn dense<const N: usize>(
@@ -325,6 +392,17 @@ mod tests {
         })
         .unwrap();
         (out, d.stats)
+    }
+
+    #[test]
+    fn step_factor_is_the_controllers_fifth_root_within_its_limits() {
+        let mut err: f64 = 1e-6;
+        while err < 1e5 {
+            let exact = (0.9 * err.powf(-0.2)).clamp(0.2, 5.0);
+            let got = step_factor(err);
+            assert!((got / exact - 1.0).abs() < 1e-5, "{err}: {got} vs {exact}");
+            err *= 1.013;
+        }
     }
 
     #[test]

@@ -467,7 +467,7 @@ impl Excitation {
             Self::Chirp(c) => {
                 let span = grid.duration_s().max(f64::MIN_POSITIVE);
                 (0..n)
-                    .map(|k| c.amplitude_m * chirp_phase(c, time(k), span).sin())
+                    .map(|k| c.amplitude_m * c.phase(time(k), span).0.sin())
                     .collect()
             }
             Self::Bump(b) => (0..n)
@@ -491,16 +491,31 @@ impl Excitation {
 #[serde(deny_unknown_fields)]
 struct Empty {}
 
-fn chirp_phase(c: &Chirp, t: f64, span: f64) -> f64 {
-    let (f0, f1) = (c.f_start_hz, c.f_end_hz);
-    match c.sweep {
-        Sweep::Linear => 2.0 * PI * (f0 * t + (f1 - f0) * t * t / (2.0 * span)),
-        Sweep::Log => {
-            let ratio_ln = (f1 / f0).ln();
-            if ratio_ln.abs() < 1e-12 {
-                2.0 * PI * f0 * t
-            } else {
-                2.0 * PI * f0 * span / ratio_ln * ((t / span * ratio_ln).exp() - 1.0)
+impl Chirp {
+    /// Phase [rad] and its rate, the angular frequency [rad/s], at `t` [s] of a sweep
+    /// lasting `span` [s].
+    #[must_use]
+    pub fn phase(&self, t: f64, span: f64) -> (f64, f64) {
+        let (f0, f1) = (self.f_start_hz, self.f_end_hz);
+        match self.sweep {
+            Sweep::Linear => {
+                let rate = (f1 - f0) / span;
+                (
+                    2.0 * PI * t * (f0 + rate * t / 2.0),
+                    2.0 * PI * (f0 + rate * t),
+                )
+            }
+            Sweep::Log => {
+                let ratio_ln = (f1 / f0).ln();
+                if ratio_ln.abs() < 1e-12 {
+                    (2.0 * PI * f0 * t, 2.0 * PI * f0)
+                } else {
+                    let growth = (t / span * ratio_ln).exp();
+                    (
+                        2.0 * PI * f0 * span / ratio_ln * (growth - 1.0),
+                        2.0 * PI * f0 * growth,
+                    )
+                }
             }
         }
     }
@@ -664,8 +679,7 @@ mod tests {
         };
         let span = 10.0;
         let dt = 1e-6;
-        let f_end =
-            (chirp_phase(&c, span, span) - chirp_phase(&c, span - dt, span)) / dt / 2.0 / PI;
+        let f_end = (c.phase(span, span).0 - c.phase(span - dt, span).0) / dt / 2.0 / PI;
         assert!((f_end - 8.0).abs() < 1e-3, "{f_end}");
     }
 

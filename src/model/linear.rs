@@ -101,6 +101,7 @@ pub fn simulate(
         v_u,
         z_s,
         v_s,
+        z_r_dot: Vec::new(),
         params: spec.params,
         terms: super::nonlinear::Terms::NONE,
         sample_rate_hz: spec.sample_rate_hz,

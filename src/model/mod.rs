@@ -30,8 +30,10 @@ pub mod response;
 pub mod road;
 pub mod series;
 pub mod similitude;
+pub mod smooth_road;
 pub mod spec;
 pub mod sweep;
+pub mod trig;
 pub mod validation;
 
 /// Number of state variables: `[z_u, v_u, z_s, v_s]`.

@@ -28,8 +28,10 @@
 //! changes are segment boundaries the integrator lands on exactly.
 
 use super::channels::SimulatedSeries;
-use super::dopri::{Dopri5, DopriError, SampleCursor, Tolerances};
+use super::dopri::{Dopri5, DopriError, SampleCursor, System, Tolerances};
+use super::excitation::{Excitation, Grid};
 use super::params::{Params, STANDARD_GRAVITY, STIFFNESS_RANGE_N_M};
+use super::smooth_road::SmoothRoad;
 use super::spec::SimSpec;
 use super::validation::Checker;
 use super::{STATES, V_S, V_U, Z_S, Z_U};
@@ -146,31 +148,51 @@ fn bump_force(stop: Option<&BumpStop>, travel: f64) -> f64 {
     }
 }
 
-/// The model's right-hand side at state `q` with road `z_r`, `ż_r`.
-#[inline]
-#[must_use]
-pub fn evaluate(
-    p: &Params,
-    terms: &Terms,
-    q: &[f64; STATES],
-    z_r: f64,
-    z_r_dot: f64,
-) -> Evaluation {
-    let travel = q[Z_S] - q[Z_U];
-    let suspension =
-        p.k_s * travel + p.c_s * (q[V_S] - q[V_U]) + bump_force(terms.bump_stop.as_ref(), travel);
-    let linear_tire = p.k_t * (z_r - q[Z_U]) + p.c_t * (z_r_dot - q[V_U]);
-    let weight = (p.m_s + p.m_u) * STANDARD_GRAVITY;
-    let (tire_force, contact) = if terms.lift_off && linear_tire <= -weight {
-        (-weight, false)
-    } else {
-        (linear_tire, true)
-    };
-    Evaluation {
-        a_u: (suspension + tire_force + coulomb(terms.f_c_u, q[V_U])) / p.m_u,
-        a_s: (coulomb(terms.f_c_s, q[V_S]) - suspension) / p.m_s,
-        tire_force,
-        contact,
+/// The model's force law for one parameter set and set of terms, with what every
+/// evaluation needs worked out once (reciprocal masses, the static load).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ForceLaw {
+    p: Params,
+    terms: Terms,
+    inv_m_u: f64,
+    inv_m_s: f64,
+    /// Static load on the tire (m_s + m_u)·g [N].
+    weight: f64,
+}
+
+impl ForceLaw {
+    #[must_use]
+    pub fn new(p: &Params, terms: &Terms) -> Self {
+        Self {
+            p: *p,
+            terms: *terms,
+            inv_m_u: 1.0 / p.m_u,
+            inv_m_s: 1.0 / p.m_s,
+            weight: (p.m_s + p.m_u) * STANDARD_GRAVITY,
+        }
+    }
+
+    /// The right-hand side at state `q` with road `z_r`, `ż_r`.
+    #[inline]
+    #[must_use]
+    pub fn evaluate(&self, q: &[f64; STATES], z_r: f64, z_r_dot: f64) -> Evaluation {
+        let (p, terms) = (&self.p, &self.terms);
+        let travel = q[Z_S] - q[Z_U];
+        let suspension = p.k_s * travel
+            + p.c_s * (q[V_S] - q[V_U])
+            + bump_force(terms.bump_stop.as_ref(), travel);
+        let linear_tire = p.k_t * (z_r - q[Z_U]) + p.c_t * (z_r_dot - q[V_U]);
+        let (tire_force, contact) = if terms.lift_off && linear_tire <= -self.weight {
+            (-self.weight, false)
+        } else {
+            (linear_tire, true)
+        };
+        Evaluation {
+            a_u: (suspension + tire_force + coulomb(terms.f_c_u, q[V_U])) * self.inv_m_u,
+            a_s: (coulomb(terms.f_c_s, q[V_S]) - suspension) * self.inv_m_s,
+            tire_force,
+            contact,
+        }
     }
 }
 
@@ -223,6 +245,38 @@ pub fn simulate_model(
     }
 }
 
+/// The bench as the integrator sees it: the force law under a road `(z_r, ż_r)(t)`.
+struct Bench<R> {
+    law: ForceLaw,
+    road: R,
+}
+
+impl<R: Fn(f64) -> (f64, f64)> System<STATES> for Bench<R> {
+    type Input = (f64, f64);
+
+    #[inline(always)]
+    fn input(&self, t: f64) -> (f64, f64) {
+        (self.road)(t)
+    }
+
+    #[inline(always)]
+    fn derivative(&self, (z_r, z_r_dot): (f64, f64), q: &[f64; STATES]) -> [f64; STATES] {
+        let e = self.law.evaluate(q, z_r, z_r_dot);
+        [q[V_U], e.a_u, q[V_S], e.a_s]
+    }
+}
+
+/// The road velocity [m/s] on `grid` that the engine chosen for `terms` integrates, when
+/// it is not the slope of the held samples: the smooth roads of the adaptive integrator.
+/// Empty otherwise. (For [`SimulatedSeries::z_r_dot`] of a run rebuilt from storage.)
+#[must_use]
+pub fn integrated_road_velocity(excitation: &Excitation, grid: &Grid, terms: &Terms) -> Vec<f64> {
+    if terms.is_linear() {
+        return Vec::new();
+    }
+    SmoothRoad::of(excitation, grid).map_or_else(Vec::new, |road| road.velocity_samples(grid))
+}
+
 /// Simulates `spec` with `terms` by adaptive integration on the spec's grid. `control` is
 /// called with the fraction done every few thousand samples and may stop the run.
 ///
@@ -236,14 +290,15 @@ pub fn simulate(
 ) -> Result<SimulatedSeries, NonlinearError> {
     let n = spec.n_samples;
     let fs = spec.sample_rate_hz;
-    let z_r = spec.excitation.sample(&spec.grid());
-    let p = spec.params;
+    let grid = spec.grid();
+    let z_r = spec.excitation.sample(&grid);
+    let smooth = SmoothRoad::of(&spec.excitation, &grid);
+    let law = ForceLaw::new(&spec.params, terms);
     let mut states: [Vec<f64>; STATES] = std::array::from_fn(|i| {
         let mut v = Vec::with_capacity(n);
         v.push(spec.initial[i]);
         v
     });
-    let slope = |k: usize| (z_r[k + 1] - z_r[k]) * fs;
     let h0 = (1.0 / fs).min(1e-3);
     let max_steps = 2_000u64.saturating_mul(n as u64).saturating_add(100_000);
     let mut solver = Dopri5::new(0.0, spec.initial, h0, Tolerances::default(), max_steps);
@@ -262,29 +317,43 @@ pub fn simulate(
             ControlFlow::Continue(())
         }
     };
-    let mut start = 0;
-    while start + 1 < n {
-        // The segment runs to the next sample where the held road's slope changes.
-        let s = slope(start);
-        let mut end = start + 1;
-        while end + 1 < n && slope(end) == s {
-            end += 1;
-        }
-        let (t0, z0) = (start as f64 / fs, z_r[start]);
-        let rhs = |t: f64, q: &[f64; STATES]| {
-            let e = evaluate(&p, terms, q, z0 + s * (t - t0), s);
-            [q[V_U], e.a_u, q[V_S], e.a_s]
+    let failed = |e| match e {
+        DopriError::Stopped => NonlinearError::Cancelled,
+        other => NonlinearError::Integrator(other),
+    };
+    let t_end = n.saturating_sub(1) as f64 / fs;
+    if let Some(road) = &smooth {
+        // One smooth segment: steps span as many samples as the tolerances allow.
+        let system = Bench {
+            law,
+            road: |t| road.at(t),
         };
-        // The road enters through z_r (continuous under the hold) and, with tire damping,
-        // through ż_r, which jumps at segment ends.
-        let continuous = p.c_t == 0.0;
         solver
-            .advance_to(&rhs, end as f64 / fs, &mut cursor, continuous, &mut emit)
-            .map_err(|e| match e {
-                DopriError::Stopped => NonlinearError::Cancelled,
-                other => NonlinearError::Integrator(other),
-            })?;
-        start = end;
+            .advance_to(&system, t_end, &mut cursor, false, &mut emit)
+            .map_err(failed)?;
+    } else {
+        let slope = |k: usize| (z_r[k + 1] - z_r[k]) * fs;
+        let mut start = 0;
+        while start + 1 < n {
+            // The segment runs to the next sample where the held road's slope changes.
+            let s = slope(start);
+            let mut end = start + 1;
+            while end + 1 < n && slope(end) == s {
+                end += 1;
+            }
+            let (t0, z0) = (start as f64 / fs, z_r[start]);
+            let system = Bench {
+                law,
+                road: |t| (z0 + s * (t - t0), s),
+            };
+            // The road enters through z_r (continuous under the hold) and, with tire
+            // damping, through ż_r, which jumps at segment ends.
+            let continuous = spec.params.c_t == 0.0;
+            solver
+                .advance_to(&system, end as f64 / fs, &mut cursor, continuous, &mut emit)
+                .map_err(failed)?;
+            start = end;
+        }
     }
     let _ = control(1.0);
     let [z_u, v_u, z_s, v_s] = states;
@@ -294,7 +363,8 @@ pub fn simulate(
         v_u,
         z_s,
         v_s,
-        params: p,
+        z_r_dot: smooth.map_or_else(Vec::new, |road| road.velocity_samples(&grid)),
+        params: spec.params,
         terms: *terms,
         sample_rate_hz: fs,
         n_samples: n,
@@ -304,8 +374,9 @@ pub fn simulate(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::model::excitation::{Excitation, Harmonic, Release};
+    use crate::model::excitation::{Chirp, Excitation, Harmonic, Release, Road, Sweep};
     use crate::model::linear::simulate_all;
+    use crate::model::road::RoadClass;
     use crate::model::spec::sample_count;
 
     fn spec(
@@ -338,6 +409,7 @@ mod tests {
 
     #[test]
     fn with_every_term_off_it_reproduces_the_exact_linear_engine_to_1e_7_m() {
+        // Free response: no road at all.
         let release = spec(
             Params::TABLE1,
             Excitation::None,
@@ -347,22 +419,78 @@ mod tests {
         );
         let d = worst_difference(&run(&release, &Terms::NONE), &simulate_all(&release));
         assert!(d < 1e-7, "free response differs by {d} m");
-        let forced = spec(
+        // A held road (ISO 8608 class C on the bench): both engines see the same
+        // first-order hold of the samples, so they must agree on the same grid.
+        let rough = spec(
             Params {
                 c_t: 2.0,
                 ..Params::TABLE1
             },
+            Excitation::Road(Road {
+                class: RoadClass::C,
+                speed_m_s: 1.0,
+                seed: 3,
+                length_scale: 0.1,
+            }),
+            [0.0; 4],
+            500.0,
+            4.0,
+        );
+        let d = worst_difference(&run(&rough, &Terms::NONE), &simulate_all(&rough));
+        assert!(d < 1e-7, "held-road response differs by {d} m");
+    }
+
+    #[test]
+    fn a_smooth_road_is_integrated_as_the_continuous_function_to_1e_7_m() {
+        // The adaptive engine evaluates the harmonic and chirp roads between samples; the
+        // exact linear engine holds samples first-order, which is within 2e-10 m of the
+        // continuous road at 50 kHz. Compare on the 1 kHz grid (every 50th fine sample).
+        let params = Params {
+            c_t: 2.0,
+            ..Params::TABLE1
+        };
+        let roads = [
             Excitation::Harmonic(Harmonic {
                 amplitude_m: 0.01,
                 frequency_hz: 3.9,
-                phase_deg: 0.0,
+                phase_deg: 20.0,
             }),
-            [0.0; 4],
-            1000.0,
-            3.0,
-        );
-        let d = worst_difference(&run(&forced, &Terms::NONE), &simulate_all(&forced));
-        assert!(d < 1e-7, "forced response differs by {d} m");
+            Excitation::Chirp(Chirp {
+                amplitude_m: 0.005,
+                f_start_hz: 0.5,
+                f_end_hz: 25.0,
+                sweep: Sweep::Log,
+            }),
+        ];
+        for road in roads {
+            let coarse = run(
+                &spec(params, road.clone(), [0.0; 4], 1000.0, 3.0),
+                &Terms::NONE,
+            );
+            let fine = simulate_all(&spec(params, road.clone(), [0.0; 4], 50_000.0, 3.0));
+            let worst = (0..coarse.len())
+                .map(|k| {
+                    let j = 50 * k;
+                    (coarse.z_s[k] - fine.z_s[j])
+                        .abs()
+                        .max((coarse.z_u[k] - fine.z_u[j]).abs())
+                })
+                .fold(0.0, f64::max);
+            assert!(worst < 1e-7, "{road:?}: differs by {worst} m");
+            // The derived channels use the road velocity that was integrated.
+            let exact = SmoothRoad::of(&road, &coarse_grid(&coarse)).unwrap();
+            assert_eq!(
+                coarse.z_r_dot,
+                exact.velocity_samples(&coarse_grid(&coarse))
+            );
+        }
+    }
+
+    fn coarse_grid(series: &SimulatedSeries) -> Grid {
+        Grid {
+            n_samples: series.len(),
+            sample_rate_hz: series.sample_rate_hz,
+        }
     }
 
     /// Peaks of `x` (strict local maxima above `floor`).

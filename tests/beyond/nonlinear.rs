@@ -56,6 +56,56 @@ async fn the_papers_0_18_m_release_with_lift_off_serves_a_contact_channel_with_f
 }
 
 #[tokio::test]
+async fn a_nonlinear_harmonic_run_serves_the_tire_force_of_the_continuous_road() {
+    // The adaptive engine integrates the harmonic road as a function of time, so the
+    // served tire force must use its exact velocity A·ω·cos(ω·t), not the held slope
+    // (which differs by up to A·ω²/(2·fs) = 2.2e-3 m/s here, 4.4e-3 N with c_t = 2).
+    let app = spawn_app().await;
+    let (a, f) = (0.01, 4.5);
+    let body = json!({
+        "params": {"m_s": 1.6, "m_u": 0.6, "k_s": 200, "c_s": 8, "k_t": 10000, "c_t": 2,
+                   "f_c_s": 0.3},
+        "excitation": {"kind": "harmonic", "amplitude_m": a, "frequency_hz": f},
+        "duration_s": 2, "sample_rate_hz": 1000
+    });
+    let (status, run) = app.post_json("/api/v1/simulations?wait=30", &body).await;
+    assert_eq!(status, 201, "{run}");
+    assert_eq!(run["status"], "succeeded", "{run}");
+    let id = run["id"].as_str().unwrap();
+    let (status, samples) = app
+        .get_json(&format!(
+            "/api/v1/runs/{id}/samples?channels=t,z_r,z_u,v_u,tire_force"
+        ))
+        .await;
+    assert_eq!(status, 200);
+    let column = |name: &str| -> Vec<f64> {
+        samples[name]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|v| v.as_f64().unwrap())
+            .collect()
+    };
+    let (t, z_r, z_u, v_u, force) = (
+        column("t"),
+        column("z_r"),
+        column("z_u"),
+        column("v_u"),
+        column("tire_force"),
+    );
+    assert_eq!(force.len(), 2001);
+    let omega = 2.0 * std::f64::consts::PI * f;
+    let worst = (0..t.len())
+        .map(|k| {
+            let z_r_dot = a * omega * (omega * t[k]).cos();
+            let expected = 10_000.0 * (z_r[k] - z_u[k]) + 2.0 * (z_r_dot - v_u[k]);
+            (force[k] - expected).abs()
+        })
+        .fold(0.0, f64::max);
+    assert!(worst < 1e-9, "tire force off by {worst} N");
+}
+
+#[tokio::test]
 async fn invalid_nonlinear_parameters_are_422_with_pointers() {
     let app = spawn_app().await;
     let body = json!({
