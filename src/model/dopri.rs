@@ -160,14 +160,20 @@ pub struct Dopri5<const N: usize> {
     k_last: Option<[f64; N]>,
 }
 
+/// `y + h·Σ c·k` over `terms`, whose last stage is the one just computed: everything but
+/// its product is summed first, so the stage waits on one multiply-add, not the whole sum.
 #[inline(always)]
 fn combine<const N: usize>(y: &[f64; N], h: f64, terms: &[(f64, &[f64; N])]) -> [f64; N] {
+    let Some(((c_last, k_last), earlier)) = terms.split_last() else {
+        return *y;
+    };
+    let h_last = h * c_last;
     std::array::from_fn(|i| {
         let mut s = 0.0;
-        for (c, k) in terms {
+        for (c, k) in earlier {
             s += c * k[i];
         }
-        y[i] + h * s
+        (y[i] + h * s) + h_last * k_last[i]
     })
 }
 
@@ -262,14 +268,18 @@ impl<const N: usize> Dopri5<N> {
                 h,
                 &[(A71, &k1), (A73, &k3), (A74, &k4), (A75, &k5), (A76, &k6)],
             );
+            // The error scales depend on y_new only: their reciprocals are ready before k7.
+            let inv_scale: [f64; N] = std::array::from_fn(|i| {
+                1.0 / (self.tol.atol + self.tol.rtol * y[i].abs().max(y_new[i].abs()))
+            });
             let k7 = f(u[5], &y_new);
             self.stats.evaluations += 6;
             let mut sum = 0.0;
             for i in 0..N {
                 let err = h
                     * (E1 * k1[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] + E7 * k7[i]);
-                let scale = self.tol.atol + self.tol.rtol * y[i].abs().max(y_new[i].abs());
-                sum += (err / scale) * (err / scale);
+                let scaled = err * inv_scale[i];
+                sum += scaled * scaled;
             }
             let err = (sum / N as f64).sqrt();
             if !err.is_finite() {
@@ -327,9 +337,10 @@ impl<const N: usize> Dopri5<N> {
 
 /// The elementary controller's step change `0.9·err^(−1/5)`, limited to ×0.2…×5.
 ///
-/// The fifth root is taken by three Newton steps on `y⁻⁵ = err` from a guess read off the
-/// exponent bits (7 % off at worst), good to 1e-5 relative: `powf` cost as much as a stage,
-/// and the controller needs no more precision than this.
+/// The fifth root is taken by two Newton steps on `y⁻⁵ = err` from a guess read off the
+/// exponent bits (7 % off at worst), good to 1e-3 relative: `powf` cost as much as a stage
+/// and sits on the path from one step to the next, and a controller whose safety factor
+/// is 0.9 needs no more precision than this.
 #[inline]
 fn step_factor(err: f64) -> f64 {
     // 0.9·err^(−1/5) is 5 at err = (0.9/5)⁵ and 0.2 at err = (0.9/0.2)⁵.
@@ -343,11 +354,11 @@ fn step_factor(err: f64) -> f64 {
     }
     // bits(x^(−1/5)) ≈ 1.2·bits(1.0) − bits(x)/5 (the exponent field is a log₂).
     const ONE_BITS: f64 = 4_607_182_418_800_017_408.0;
-    let guess_bits = 1.2 * ONE_BITS - err.to_bits() as f64 / 5.0;
+    let guess_bits = 1.2 * ONE_BITS - err.to_bits() as f64 * 0.2;
     let mut y = f64::from_bits(guess_bits as u64);
-    for _ in 0..3 {
+    for _ in 0..2 {
         let y2 = y * y;
-        y = y * (6.0 - err * y2 * y2 * y) / 5.0;
+        y *= (6.0 - err * y2 * y2 * y) * 0.2;
     }
     0.9 * y
 }
@@ -400,7 +411,7 @@ mod tests {
         while err < 1e5 {
             let exact = (0.9 * err.powf(-0.2)).clamp(0.2, 5.0);
             let got = step_factor(err);
-            assert!((got / exact - 1.0).abs() < 1e-5, "{err}: {got} vs {exact}");
+            assert!((got / exact - 1.0).abs() < 1e-3, "{err}: {got} vs {exact}");
             err *= 1.013;
         }
     }

@@ -23,9 +23,16 @@
 //! the lift-off law. With every term off the equations are exactly the linear model's,
 //! and [`simulate`] is only used when some term is on (the worker runs the exact FOH
 //! engine otherwise). Integration is Dormand–Prince 5(4) ([`super::dopri`]) with the
-//! default tolerances (rtol 1e-8, atol 1e-8 in m and m/s). The road is the same
-//! first-order hold on the samples as in the linear engine; samples where its slope
-//! changes are segment boundaries the integrator lands on exactly.
+//! default tolerances (rtol 1e-8, atol 1e-8 in m and m/s).
+//!
+//! The road: the harmonic, cam and chirp drives are evaluated as the continuous functions
+//! they are ([`SmoothRoad`]), so steps span as many samples as the tolerances allow and
+//! the samples come from the integrator's dense output. Every other excitation enters as
+//! the same first-order hold on the samples as in the linear engine; samples where its
+//! slope changes are segment boundaries the integrator lands on exactly. (For a smooth
+//! road the two differ by the hold's interpolation error, `A·ω²/(8·fs²)`: 4e-7 m for
+//! 1 cm at 2.9 Hz sampled at 1 kHz.) The derived channels of a run read the road velocity
+//! it was integrated with ([`integrated_road_velocity`]).
 
 use super::channels::SimulatedSeries;
 use super::dopri::{Dopri5, DopriError, SampleCursor, System, Tolerances};
@@ -133,8 +140,21 @@ pub fn coulomb(f_c: f64, v: f64) -> f64 {
     if f_c == 0.0 {
         0.0
     } else {
-        -f_c * (v / FRICTION_V_EPS_M_S).tanh()
+        -f_c * tanh(v * (1.0 / FRICTION_V_EPS_M_S))
     }
+}
+
+/// `tanh x` from a single `exp`, within 3e-16 of the library's: the friction law only
+/// needs it to absolute precision, and this is its hot path.
+#[inline]
+fn tanh(x: f64) -> f64 {
+    let a = x.abs();
+    // e^(−40) is below half an ulp of 1: tanh rounds to ±1 from here on.
+    if a >= 20.0 {
+        return 1f64.copysign(x);
+    }
+    let e = (-2.0 * a).exp();
+    ((1.0 - e) / (1.0 + e)).copysign(x)
 }
 
 /// Force of the bump stops at suspension travel `travel` (positive extension), with the
@@ -245,18 +265,44 @@ pub fn simulate_model(
     }
 }
 
-/// The bench as the integrator sees it: the force law under a road `(z_r, ż_r)(t)`.
+/// The road over one integration segment: `(z_r, ż_r)` at `t` [m, m/s].
+trait SegmentRoad {
+    fn at(&self, t: f64) -> (f64, f64);
+}
+
+impl SegmentRoad for SmoothRoad {
+    #[inline(always)]
+    fn at(&self, t: f64) -> (f64, f64) {
+        SmoothRoad::at(self, t)
+    }
+}
+
+/// The first-order hold between two samples where its slope changes.
+struct HeldSegment {
+    t0: f64,
+    z0: f64,
+    slope: f64,
+}
+
+impl SegmentRoad for HeldSegment {
+    #[inline(always)]
+    fn at(&self, t: f64) -> (f64, f64) {
+        (self.z0 + self.slope * (t - self.t0), self.slope)
+    }
+}
+
+/// The bench as the integrator sees it: the force law under a road.
 struct Bench<R> {
     law: ForceLaw,
     road: R,
 }
 
-impl<R: Fn(f64) -> (f64, f64)> System<STATES> for Bench<R> {
+impl<R: SegmentRoad> System<STATES> for Bench<R> {
     type Input = (f64, f64);
 
     #[inline(always)]
     fn input(&self, t: f64) -> (f64, f64) {
-        (self.road)(t)
+        self.road.at(t)
     }
 
     #[inline(always)]
@@ -324,10 +370,7 @@ pub fn simulate(
     let t_end = n.saturating_sub(1) as f64 / fs;
     if let Some(road) = &smooth {
         // One smooth segment: steps span as many samples as the tolerances allow.
-        let system = Bench {
-            law,
-            road: |t| road.at(t),
-        };
+        let system = Bench { law, road: *road };
         solver
             .advance_to(&system, t_end, &mut cursor, false, &mut emit)
             .map_err(failed)?;
@@ -344,7 +387,7 @@ pub fn simulate(
             let (t0, z0) = (start as f64 / fs, z_r[start]);
             let system = Bench {
                 law,
-                road: |t| (z0 + s * (t - t0), s),
+                road: HeldSegment { t0, z0, slope: s },
             };
             // The road enters through z_r (continuous under the hold) and, with tire
             // damping, through ż_r, which jumps at segment ends.
@@ -405,6 +448,17 @@ mod tests {
             .iter()
             .flat_map(|(x, y)| x.iter().zip(y.iter()).map(|(p, q)| (p - q).abs()))
             .fold(0.0, f64::max)
+    }
+
+    #[test]
+    fn the_friction_law_tanh_agrees_with_the_library_one() {
+        let worst = (-300_000..=300_000)
+            .map(|i| f64::from(i) * 1e-4)
+            .map(|x| (tanh(x) - x.tanh()).abs())
+            .fold(0.0, f64::max);
+        assert!(worst < 3e-16, "{worst}");
+        assert_eq!(tanh(-1e300), -1.0);
+        assert!(tanh(f64::NAN).is_nan());
     }
 
     #[test]

@@ -60,7 +60,7 @@ impl SmoothRoad {
     }
 
     /// `(z_r, ż_r)` at `t` [m, m/s].
-    #[inline]
+    #[inline(always)]
     #[must_use]
     pub fn at(&self, t: f64) -> (f64, f64) {
         match self {

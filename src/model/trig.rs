@@ -3,7 +3,8 @@
 //!
 //! The argument is reduced to `r = x − k·π/2` with `|r| ≤ π/4` (Cody–Waite: π/2 split into
 //! three parts, the first two with short mantissas so `k·part` is exact for `|k| < 2²⁰`),
-//! then `sin r` and `cos r` are their Taylor polynomials through `r¹⁵` and `r¹⁶`, whose
+//! then `sin r` and `cos r` are their Taylor polynomials through `r¹⁵` and `r¹⁶` (summed in
+//! Estrin's order, for a short dependency chain), whose
 //! truncation error on `|r| ≤ π/4` is below 5e-17, and the quadrant `k mod 4` picks signs
 //! and order. Results are within a few 1e-16 of the correctly rounded values. Arguments
 //! beyond [`REDUCTION_LIMIT_RAD`], and non-finite ones, go to the standard library.
@@ -11,21 +12,21 @@
 /// Largest |x| reduced here [rad]; `k` stays below 2²⁰ so the reduction is exact.
 pub const REDUCTION_LIMIT_RAD: f64 = 1.0e6;
 
-/// π/2 in three parts: the first two have 33 significant bits, the third is the rest.
-const FRAC_PI_2_HI: f64 = 1.570_796_326_734_125_614_17;
-const FRAC_PI_2_MID: f64 = 6.077_100_506_303_965_976_6e-11;
-const FRAC_PI_2_LO: f64 = 2.022_266_248_795_950_631_54e-21;
+/// π/2 in three parts (their sum is within 1e-37 of it): the first two have 33
+/// significant bits, the third is the rest.
+const FRAC_PI_2_HI: f64 = f64::from_bits(0x3FF9_21FB_5440_0000);
+const FRAC_PI_2_MID: f64 = f64::from_bits(0x3DD0_B461_1A60_0000);
+const FRAC_PI_2_LO: f64 = f64::from_bits(0x3BA3_198A_2E03_7073);
 
 /// 1.5·2⁵²: adding and subtracting it rounds a double below 2⁵¹ to the nearest integer,
 /// which then sits in the low mantissa bits of the sum.
 const ROUNDING_SHIFT: f64 = 6_755_399_441_055_744.0;
 
 /// `(sin x, cos x)`.
-#[inline]
+#[inline(always)]
 #[must_use]
 pub fn sin_cos(x: f64) -> (f64, f64) {
-    // `!(a <= b)` is also true for NaN.
-    if !(x.abs() <= REDUCTION_LIMIT_RAD) {
+    if x.is_nan() || x.abs() > REDUCTION_LIMIT_RAD {
         return x.sin_cos();
     }
     let shifted = x * std::f64::consts::FRAC_2_PI + ROUNDING_SHIFT;
@@ -33,8 +34,10 @@ pub fn sin_cos(x: f64) -> (f64, f64) {
     let quadrant = shifted.to_bits() & 3;
     let r = ((x - k * FRAC_PI_2_HI) - k * FRAC_PI_2_MID) - k * FRAC_PI_2_LO;
     let r2 = r * r;
-    let sin = r + r * r2 * taylor(r2, &SIN_TERMS);
-    let cos = 1.0 + r2 * taylor(r2, &COS_TERMS);
+    let r4 = r2 * r2;
+    let r8 = r4 * r4;
+    let sin = r + r * r2 * sin_series(r2, r4, r8);
+    let cos = 1.0 + r2 * cos_series(r2, r4, r8);
     match quadrant {
         0 => (sin, cos),
         1 => (cos, -sin),
@@ -43,33 +46,27 @@ pub fn sin_cos(x: f64) -> (f64, f64) {
     }
 }
 
-/// Coefficients of `(sin r − r)/r³` in powers of r²: −1/3!, 1/5!, …, −1/15!.
-const SIN_TERMS: [f64; 7] = [
-    -1.0 / 6.0,
-    1.0 / 120.0,
-    -1.0 / 5_040.0,
-    1.0 / 362_880.0,
-    -1.0 / 39_916_800.0,
-    1.0 / 6_227_020_800.0,
-    -1.0 / 1_307_674_368_000.0,
-];
-
-/// Coefficients of `(cos r − 1)/r²` in powers of r²: −1/2!, 1/4!, …, 1/16!.
-const COS_TERMS: [f64; 8] = [
-    -0.5,
-    1.0 / 24.0,
-    -1.0 / 720.0,
-    1.0 / 40_320.0,
-    -1.0 / 3_628_800.0,
-    1.0 / 479_001_600.0,
-    -1.0 / 87_178_291_200.0,
-    1.0 / 20_922_789_888_000.0,
-];
-
-/// `Σ terms[i]·u^i` by Horner's rule.
+/// `(sin r − r)/r³` as a polynomial in `u = r²` (`u2 = u²`, `u4 = u⁴`): the Taylor terms
+/// −1/3!, 1/5!, …, −1/15!, summed in Estrin's order, a shallower dependency chain than
+/// Horner's rule.
 #[inline(always)]
-fn taylor<const N: usize>(u: f64, terms: &[f64; N]) -> f64 {
-    terms.iter().rev().fold(0.0, |acc, c| acc * u + c)
+fn sin_series(u: f64, u2: f64, u4: f64) -> f64 {
+    let p01 = -1.0 / 6.0 + u * (1.0 / 120.0);
+    let p23 = -1.0 / 5_040.0 + u * (1.0 / 362_880.0);
+    let p45 = -1.0 / 39_916_800.0 + u * (1.0 / 6_227_020_800.0);
+    let p6 = -1.0 / 1_307_674_368_000.0;
+    (p01 + u2 * p23) + u4 * (p45 + u2 * p6)
+}
+
+/// `(cos r − 1)/r²` as a polynomial in `u = r²`: the Taylor terms −1/2!, 1/4!, …, 1/16!,
+/// in Estrin's order.
+#[inline(always)]
+fn cos_series(u: f64, u2: f64, u4: f64) -> f64 {
+    let p01 = -0.5 + u * (1.0 / 24.0);
+    let p23 = -1.0 / 720.0 + u * (1.0 / 40_320.0);
+    let p45 = -1.0 / 3_628_800.0 + u * (1.0 / 479_001_600.0);
+    let p67 = -1.0 / 87_178_291_200.0 + u * (1.0 / 20_922_789_888_000.0);
+    (p01 + u2 * p23) + u4 * (p45 + u2 * p67)
 }
 
 #[cfg(test)]
