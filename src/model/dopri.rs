@@ -337,10 +337,10 @@ impl<const N: usize> Dopri5<N> {
 
 /// The elementary controller's step change `0.9·err^(−1/5)`, limited to ×0.2…×5.
 ///
-/// The fifth root is taken by two Newton steps on `y⁻⁵ = err` from a guess read off the
-/// exponent bits (7 % off at worst), good to 1e-3 relative: `powf` cost as much as a stage
-/// and sits on the path from one step to the next, and a controller whose safety factor
-/// is 0.9 needs no more precision than this.
+/// The fifth root is taken by three Newton steps on `y⁻⁵ = err` from a guess read off the
+/// exponent bits (7 % off at worst), good to 1e-5 relative: `powf` cost as much as a stage
+/// and sits on the path from one step to the next. (Two steps, good to 1e-3, made the
+/// friction fit benchmark a third slower.)
 #[inline]
 fn step_factor(err: f64) -> f64 {
     // 0.9·err^(−1/5) is 5 at err = (0.9/5)⁵ and 0.2 at err = (0.9/0.2)⁵.
@@ -356,7 +356,7 @@ fn step_factor(err: f64) -> f64 {
     const ONE_BITS: f64 = 4_607_182_418_800_017_408.0;
     let guess_bits = 1.2 * ONE_BITS - err.to_bits() as f64 * 0.2;
     let mut y = f64::from_bits(guess_bits as u64);
-    for _ in 0..2 {
+    for _ in 0..3 {
         let y2 = y * y;
         y *= (6.0 - err * y2 * y2 * y) * 0.2;
     }
@@ -411,7 +411,7 @@ mod tests {
         while err < 1e5 {
             let exact = (0.9 * err.powf(-0.2)).clamp(0.2, 5.0);
             let got = step_factor(err);
-            assert!((got / exact - 1.0).abs() < 1e-3, "{err}: {got} vs {exact}");
+            assert!((got / exact - 1.0).abs() < 1e-5, "{err}: {got} vs {exact}");
             err *= 1.013;
         }
     }
