@@ -10,6 +10,7 @@ use crate::app::{
     App, DEFAULT_MAX_UPLOAD_BYTES, DEFAULT_MAX_UPLOAD_ROWS, ServeConfig, shutdown_signal,
 };
 use crate::export::{Column, columns_csv, columns_json};
+use crate::ingest::{LengthUnit, ParseOptions, TrackSelection, parse_tracker};
 use crate::model::channels::Channel;
 use crate::model::nonlinear::simulate_model;
 use crate::model::params::ParamsInput;
@@ -77,14 +78,27 @@ pub enum Command {
         threads: Option<usize>,
     },
     /// Fit the model to a track without a server: SPEC is the body of POST /api/v1/fits
-    /// (its `experiment` is ignored), TRACK a CSV with a header naming `t`, `z_s` and
-    /// optionally `z_u` (e.g. a run's samples CSV).
+    /// (its `experiment` is ignored), TRACK a Tracker export (any variant the upload
+    /// reads), or a CSV whose header names `t`, `z_s` and optionally `z_u` (a run's
+    /// samples CSV).
     Fit {
         /// The fit, JSON.
         spec: PathBuf,
-        /// The track, CSV.
+        /// The track: a Tracker export, or a samples CSV.
         #[arg(long)]
         track: PathBuf,
+        /// Tracker export: the frame rate, when its times are not to be trusted [1/s].
+        #[arg(long)]
+        fps: Option<f64>,
+        /// Tracker export: the length unit of columns whose header names none.
+        #[arg(long, value_enum, default_value_t = TrackUnit::M)]
+        units: TrackUnit,
+        /// Tracker export: the sprung mass's track (default: decided from the names).
+        #[arg(long)]
+        sprung: Option<String>,
+        /// Tracker export: the unsprung mass's track.
+        #[arg(long)]
+        unsprung: Option<String>,
         /// Print the full result as JSON instead of the summary.
         #[arg(long)]
         json: bool,
@@ -104,6 +118,24 @@ pub enum Command {
         #[arg(long, default_value_t = 1.0)]
         seconds: f64,
     },
+}
+
+/// Length unit of a Tracker export's unlabelled columns.
+#[derive(Debug, Clone, Copy, ValueEnum)]
+pub enum TrackUnit {
+    M,
+    Cm,
+    Mm,
+}
+
+impl From<TrackUnit> for LengthUnit {
+    fn from(unit: TrackUnit) -> Self {
+        match unit {
+            TrackUnit::M => Self::M,
+            TrackUnit::Cm => Self::Cm,
+            TrackUnit::Mm => Self::Mm,
+        }
+    }
 }
 
 #[derive(Debug, Clone, Copy, ValueEnum)]
@@ -277,10 +309,45 @@ fn sweep_file(
     write_output(out, &text)
 }
 
-/// Reads a CSV track: a header row naming the columns, then numbers.
-fn read_track(path: &PathBuf) -> anyhow::Result<std::collections::BTreeMap<String, Vec<f64>>> {
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| anyhow::anyhow!("cannot read {}: {e}", path.display()))?;
+/// Reads the track of a fit: a samples CSV when its first line is a header naming `t`
+/// and `z_s`, a Tracker export otherwise (parsed as the upload parses it).
+fn read_track(
+    path: &PathBuf,
+    options: &ParseOptions,
+) -> anyhow::Result<std::collections::BTreeMap<String, Vec<f64>>> {
+    let bytes =
+        std::fs::read(path).map_err(|e| anyhow::anyhow!("cannot read {}: {e}", path.display()))?;
+    let first_line = bytes
+        .split(|b| *b == b'\n')
+        .map(|l| String::from_utf8_lossy(l).trim().to_string())
+        .find(|l| !l.is_empty())
+        .unwrap_or_default();
+    let names: Vec<&str> = first_line.split(',').map(str::trim).collect();
+    if names.contains(&"t") && names.contains(&"z_s") {
+        return read_samples_csv(path, &String::from_utf8_lossy(&bytes));
+    }
+    let parsed = parse_tracker(&bytes, options).map_err(|e| {
+        let at = match (e.line(), e.column()) {
+            (Some(l), Some(c)) => format!(" line {l}, column {c}"),
+            (Some(l), None) => format!(" line {l}"),
+            _ => String::new(),
+        };
+        anyhow::anyhow!("{}{at}: {e} ({})", path.display(), e.code())
+    })?;
+    let mut channels = std::collections::BTreeMap::new();
+    channels.insert("t".to_string(), parsed.t);
+    channels.insert("z_s".to_string(), parsed.z_s);
+    if let Some(z_u) = parsed.z_u {
+        channels.insert("z_u".to_string(), z_u);
+    }
+    Ok(channels)
+}
+
+/// Reads a samples CSV: a header row naming the columns, then numbers.
+fn read_samples_csv(
+    path: &PathBuf,
+    text: &str,
+) -> anyhow::Result<std::collections::BTreeMap<String, Vec<f64>>> {
     let mut lines = text
         .lines()
         .enumerate()
@@ -309,11 +376,12 @@ fn read_track(path: &PathBuf) -> anyhow::Result<std::collections::BTreeMap<Strin
 fn fit_file(
     spec: &PathBuf,
     track: &PathBuf,
+    options: &ParseOptions,
     json: bool,
     out: Option<&PathBuf>,
 ) -> anyhow::Result<()> {
     let request: FitRequest = read_json(spec)?;
-    let channels = read_track(track)?;
+    let channels = read_track(track, options)?;
     let track_data =
         track_of(&channels).map_err(|e| anyhow::anyhow!("{}: {e}", track.display()))?;
     let fit_spec = request
@@ -451,9 +519,21 @@ pub async fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Fit {
             spec,
             track,
+            fps,
+            units,
+            sprung,
+            unsprung,
             json,
             out,
-        } => fit_file(&spec, &track, json, out.as_ref()),
+        } => {
+            let options = ParseOptions {
+                fps,
+                default_length_unit: units.into(),
+                tracks: TrackSelection { sprung, unsprung },
+                ..ParseOptions::default()
+            };
+            fit_file(&spec, &track, &options, json, out.as_ref())
+        }
         Command::Bench {
             json,
             threads,

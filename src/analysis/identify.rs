@@ -262,6 +262,13 @@ pub enum FitError {
     BadStart(String),
 }
 
+/// Forward-difference step of the Jacobian, relative to the solver's variable (at least 1
+/// in size). The model is an adaptive integration with a local tolerance of 1e-8, whose
+/// output wobbles at about that level as parameters move; a difference step must move
+/// the output well above it. With 1e-6 the Jacobian was mostly that wobble for weakly
+/// identified parameters (a small friction force), and the solver stalled.
+const JACOBIAN_STEP: f64 = 1e-4;
+
 /// How one parameter is mapped to the unconstrained variable the solver moves.
 #[derive(Debug, Clone, Copy)]
 enum Transform {
@@ -442,7 +449,7 @@ impl LeastSquaresProblem<f64, Dyn, Dyn> for Problem<'_, '_> {
         let base = self.eval(&self.u)?;
         let mut j = DMatrix::zeros(base.len(), self.u.len());
         for c in 0..self.u.len() {
-            let step = 1e-6 * self.u[c].abs().max(1.0);
+            let step = JACOBIAN_STEP * self.u[c].abs().max(1.0);
             let mut u = self.u.clone();
             u[c] += step;
             let r = self.eval(&u)?;
@@ -721,11 +728,14 @@ pub fn started_from(spec: &FitSpec, m: &FittedModel) -> FitSpec {
 }
 
 /// Fits `spec` in two stages when friction is free: first without friction, then with it
-/// from that optimum, from several friction starts (the given one and 1, 3 and 10 % of
-/// the body weight), keeping the lowest residual. The final rest position of a body with
-/// Coulomb friction depends steeply on the parameters (the number of half-cycles before
-/// it sticks), so the residual has several minima; a handful of starts from the viscous
-/// optimum finds the right one where a single start often does not.
+/// from that optimum, from several friction starts (the given one and 0.1, 1, 3 and 10 %
+/// of the body weight), keeping the lowest residual. The final rest position of a body
+/// with Coulomb friction depends steeply on the parameters (the number of half-cycles
+/// before it sticks), so the residual has several minima; a handful of starts from the
+/// viscous optimum finds the right one where a single start often does not. The 0.1 %
+/// start begins close to the viscous optimum's residual, so on a track without friction
+/// the friction model does not end worse than the viscous model it contains. A start
+/// whose fit cannot be simulated is dropped.
 ///
 /// # Errors
 /// As [`fit`].
@@ -752,8 +762,9 @@ fn fit_from_viscous(
     let from = started_from(spec, &first.fitted);
     let weight = spec.params.m_s * STANDARD_GRAVITY;
     let mut best: Option<FitOutcome> = None;
+    let mut failure = None;
     let (mut iterations, mut evaluations) = (first.iterations, first.evaluations);
-    for share in [0.0, 0.01, 0.03, 0.1] {
+    for share in [0.0, 1e-3, 0.01, 0.03, 0.1] {
         let mut start = from.clone();
         for p in &spec.free {
             let value = if share == 0.0 {
@@ -767,14 +778,24 @@ fn fit_from_viscous(
                 _ => {}
             }
         }
-        let out = fit(track, &clamp_friction(start), control)?;
+        // A start that leads nowhere simulable is dropped; the others may still succeed.
+        let out = match fit(track, &clamp_friction(start), control) {
+            Ok(out) => out,
+            Err(FitError::Cancelled) => return Err(FitError::Cancelled),
+            Err(e) => {
+                failure = Some(e);
+                continue;
+            }
+        };
         iterations += out.iterations;
         evaluations += out.evaluations;
         if best.as_ref().is_none_or(|b| out.rss_m2 < b.rss_m2) {
             best = Some(out);
         }
     }
-    let mut out = best.unwrap_or_else(|| first.clone());
+    let Some(mut out) = best else {
+        return Err(failure.unwrap_or(FitError::Cancelled));
+    };
     if let Some(before) = rms_at_start(track, spec) {
         out.rms_before_m = before;
     }
