@@ -345,7 +345,7 @@ fn read_track(
 
 /// Reads a samples CSV: a header row naming the columns, then numbers.
 fn read_samples_csv(
-    path: &PathBuf,
+    path: &std::path::Path,
     text: &str,
 ) -> anyhow::Result<std::collections::BTreeMap<String, Vec<f64>>> {
     let mut lines = text
