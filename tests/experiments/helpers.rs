@@ -1,48 +1,10 @@
-//! Starts the app exactly as `serve` does, on a free port with its own database file.
+//! What the experiments tests add to the shared test app (`tests/api/helpers.rs`): raw
+//! and multipart uploads, answers with their headers, and the fixtures.
 
-use quartercar::app::{App, ServeConfig};
 use reqwest::multipart::{Form, Part};
 use serde_json::Value;
-use tokio::sync::oneshot;
 
-pub struct TestApp {
-    pub base: String,
-    pub client: reqwest::Client,
-    stop: Option<oneshot::Sender<()>>,
-    _dir: tempfile::TempDir,
-}
-
-impl Drop for TestApp {
-    fn drop(&mut self) {
-        if let Some(stop) = self.stop.take() {
-            let _ = stop.send(());
-        }
-    }
-}
-
-pub async fn spawn_app() -> TestApp {
-    spawn_app_with(|_| {}).await
-}
-
-pub async fn spawn_app_with(configure: impl FnOnce(&mut ServeConfig)) -> TestApp {
-    let dir = tempfile::tempdir().expect("a temporary folder");
-    let db = dir.path().join("quartercar.db");
-    let mut config = ServeConfig::for_database(db.to_str().expect("a UTF-8 path"));
-    config.workers = 2;
-    configure(&mut config);
-    let app = App::build(&config).await.expect("the app starts");
-    let base = format!("http://{}", app.addr);
-    let (stop, stopped) = oneshot::channel::<()>();
-    tokio::spawn(app.run(async {
-        let _ = stopped.await;
-    }));
-    TestApp {
-        base,
-        client: reqwest::Client::new(),
-        stop: Some(stop),
-        _dir: dir,
-    }
-}
+pub use crate::shared::{TestApp, spawn_app, spawn_app_with};
 
 /// Bytes of a file in `tests/fixtures/tracker`.
 pub fn fixture(name: &str) -> Vec<u8> {
@@ -72,11 +34,8 @@ async fn answer(response: reqwest::Response) -> Answer {
     }
 }
 
+/// Requests only these tests need, on the shared test app.
 impl TestApp {
-    pub fn url(&self, path: &str) -> String {
-        format!("{}{path}", self.base)
-    }
-
     /// `POST path?query` with a raw body of `content_type`.
     pub async fn post_raw(
         &self,
@@ -137,7 +96,8 @@ impl TestApp {
         .await
     }
 
-    pub async fn get(&self, path: &str) -> Answer {
+    /// `GET path`, with the headers and the body as JSON (or as a string).
+    pub async fn get_answer(&self, path: &str) -> Answer {
         answer(
             self.client
                 .get(self.url(path))
@@ -166,7 +126,7 @@ impl TestApp {
 
     /// Every stored run (first page).
     pub async fn runs(&self) -> Vec<Value> {
-        let a = self.get("/api/v1/runs").await;
+        let a = self.get_answer("/api/v1/runs").await;
         assert_eq!(a.status, 200, "{}", a.body);
         a.body["runs"].as_array().cloned().unwrap_or_default()
     }

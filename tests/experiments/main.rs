@@ -3,5 +3,9 @@
 
 mod helpers;
 mod rejections;
+/// The test app shared with the API tests (this binary uses part of it).
+#[path = "../api/helpers.rs"]
+#[allow(dead_code)]
+mod shared;
 mod simulated;
 mod uploads;

@@ -56,19 +56,19 @@ async fn raw_and_multipart_uploads_of_the_same_bytes_give_the_same_run() {
     assert_eq!(comparable(&raw.body), comparable(&multipart.body));
     for run in [&raw.body, &multipart.body] {
         let id = run["id"].as_str().unwrap();
-        let samples = app.get(&format!("/api/v1/runs/{id}/samples")).await;
+        let samples = app.get_answer(&format!("/api/v1/runs/{id}/samples")).await;
         assert_eq!(samples.status, 200);
         assert_eq!(samples.body["z_s"].as_array().unwrap().len(), 181);
         assert_eq!(samples.body["z_s"][0], 0.55);
     }
     let a = app
-        .get(&format!(
+        .get_answer(&format!(
             "/api/v1/runs/{}/samples",
             raw.body["id"].as_str().unwrap()
         ))
         .await;
     let b = app
-        .get(&format!(
+        .get_answer(&format!(
             "/api/v1/runs/{}/samples",
             multipart.body["id"].as_str().unwrap()
         ))
@@ -222,7 +222,9 @@ async fn the_original_downloads_byte_exact_with_its_name_type_and_sha256() {
 #[tokio::test]
 async fn a_simulation_has_no_original() {
     let app = spawn_app().await;
-    let a = app.get("/api/v1/runs/0123456789abcdef/original").await;
+    let a = app
+        .get_answer("/api/v1/runs/0123456789abcdef/original")
+        .await;
     assert_eq!(
         (a.status, a.body["code"].as_str()),
         (404, Some("not_found"))
@@ -251,7 +253,7 @@ async fn a_two_track_upload_stores_z_u_and_analyses_both_masses() {
     assert!(run.body["analysis"]["z_u"].is_object());
     let id = run.body["id"].as_str().unwrap();
     let samples = app
-        .get(&format!("/api/v1/runs/{id}/samples?channels=z_u,t"))
+        .get_answer(&format!("/api/v1/runs/{id}/samples?channels=z_u,t"))
         .await;
     assert_eq!(samples.status, 200);
     assert!((samples.body["z_u"][0].as_f64().unwrap() - 0.200).abs() < 1e-12);
@@ -278,7 +280,7 @@ async fn experiment_samples_serve_stored_channels_and_refuse_derived_ones() {
     assert_eq!(lines.next(), Some("0.0,0.55"));
     for channel in ["z_u", "a_s", "travel"] {
         let a = app
-            .get(&format!("/api/v1/runs/{id}/samples?channels={channel}"))
+            .get_answer(&format!("/api/v1/runs/{id}/samples?channels={channel}"))
             .await;
         assert_eq!(a.status, 422, "{channel}");
         assert_eq!(a.body["code"], "invalid_parameters");
@@ -293,7 +295,7 @@ async fn the_spectrum_route_peaks_at_the_damped_frequency_and_refuses_missing_ch
         .post_raw("/api/v1/experiments", "", "text/plain", &fixture(TAB))
         .await;
     let id = run.body["id"].as_str().unwrap();
-    let s = app.get(&format!("/api/v1/runs/{id}/spectrum")).await;
+    let s = app.get_answer(&format!("/api/v1/runs/{id}/spectrum")).await;
     assert_eq!(s.status, 200, "{}", s.body);
     assert_eq!(s.body["channel"], "z_s");
     assert_eq!(s.body["window"], "hann");
@@ -302,7 +304,7 @@ async fn the_spectrum_route_peaks_at_the_damped_frequency_and_refuses_missing_ch
     let peak = s.body["peak"]["frequency_hz"].as_f64().unwrap();
     assert!((peak - 1.665).abs() < 0.1, "{peak}");
     let missing = app
-        .get(&format!("/api/v1/runs/{id}/spectrum?channel=z_u"))
+        .get_answer(&format!("/api/v1/runs/{id}/spectrum?channel=z_u"))
         .await;
     assert_eq!(
         (missing.status, missing.body["parameter"].as_str()),
@@ -332,7 +334,7 @@ async fn the_upload_page_is_served_offline_and_never_writes_html_from_data() {
 #[tokio::test]
 async fn the_openapi_document_covers_the_experiment_routes() {
     let app = spawn_app().await;
-    let doc = app.get("/api/v1/openapi.json").await;
+    let doc = app.get_answer("/api/v1/openapi.json").await;
     assert_eq!(doc.status, 200);
     for (path, method) in [
         ("/api/v1/experiments", "post"),
