@@ -69,19 +69,15 @@ impl Channel {
     ];
 
     /// Every channel there is: [`Self::ALL`] and `contact`.
-    pub const EVERY: [Self; 11] = [
-        Self::T,
-        Self::ZR,
-        Self::ZU,
-        Self::ZS,
-        Self::VU,
-        Self::VS,
-        Self::AU,
-        Self::AS,
-        Self::Travel,
-        Self::TireForce,
-        Self::Contact,
-    ];
+    pub const EVERY: [Self; 11] = {
+        let mut every = [Self::Contact; 11];
+        let mut i = 0;
+        while i < Self::ALL.len() {
+            every[i] = Self::ALL[i];
+            i += 1;
+        }
+        every
+    };
 
     /// The channels a run offers: [`Self::ALL`], plus `contact` when it models lift-off.
     #[must_use]
