@@ -326,14 +326,9 @@ fn read_track(
     if names.contains(&"t") && names.contains(&"z_s") {
         return read_samples_csv(path, &String::from_utf8_lossy(&bytes));
     }
-    let parsed = parse_tracker(&bytes, options).map_err(|e| {
-        let at = match (e.line(), e.column()) {
-            (Some(l), Some(c)) => format!(" line {l}, column {c}"),
-            (Some(l), None) => format!(" line {l}"),
-            _ => String::new(),
-        };
-        anyhow::anyhow!("{}{at}: {e} ({})", path.display(), e.code())
-    })?;
+    // The parser's messages already name the line and column at fault.
+    let parsed = parse_tracker(&bytes, options)
+        .map_err(|e| anyhow::anyhow!("{}: {e} ({})", path.display(), e.code()))?;
     let mut channels = std::collections::BTreeMap::new();
     channels.insert("t".to_string(), parsed.t);
     channels.insert("z_s".to_string(), parsed.z_s);

@@ -10,23 +10,29 @@ fn quartercar(args: &[&str]) -> std::process::Output {
         .expect("the binary runs")
 }
 
+/// Runs the binary and asserts that it succeeded, showing its standard error if not.
+fn quartercar_ok(args: &[&str]) -> std::process::Output {
+    let result = quartercar(args);
+    assert!(
+        result.status.success(),
+        "{args:?}: {}",
+        String::from_utf8_lossy(&result.stderr)
+    );
+    result
+}
+
 #[test]
 fn simulate_writes_every_channel_as_csv_matching_the_lsim_value_at_10_s() {
     let dir = tempfile::tempdir().unwrap();
     let spec = dir.path().join("spec.json");
     let out = dir.path().join("run.csv");
     std::fs::write(&spec, harmonic_request().to_string()).unwrap();
-    let result = quartercar(&[
+    quartercar_ok(&[
         "simulate",
         spec.to_str().unwrap(),
         "--out",
         out.to_str().unwrap(),
     ]);
-    assert!(
-        result.status.success(),
-        "{}",
-        String::from_utf8_lossy(&result.stderr)
-    );
     let text = std::fs::read_to_string(&out).unwrap();
     let mut lines = text.lines();
     assert_eq!(
@@ -53,8 +59,7 @@ fn simulate_as_json_is_columnar() {
     let mut request = harmonic_request();
     request["duration_s"] = serde_json::json!(1);
     std::fs::write(&spec, request.to_string()).unwrap();
-    let result = quartercar(&["simulate", spec.to_str().unwrap(), "--format", "json"]);
-    assert!(result.status.success());
+    let result = quartercar_ok(&["simulate", spec.to_str().unwrap(), "--format", "json"]);
     let v: serde_json::Value = serde_json::from_slice(&result.stdout).unwrap();
     assert_eq!(v["z_s"].as_array().unwrap().len(), 1001);
     assert_eq!(v["t"][1000], 1.0);
@@ -77,12 +82,7 @@ fn modal_prints_the_papers_body_frequency_for_bare_parameters() {
     let dir = tempfile::tempdir().unwrap();
     let params = dir.path().join("params.json");
     std::fs::write(&params, table1().to_string()).unwrap();
-    let result = quartercar(&["modal", params.to_str().unwrap()]);
-    assert!(
-        result.status.success(),
-        "{}",
-        String::from_utf8_lossy(&result.stderr)
-    );
+    let result = quartercar_ok(&["modal", params.to_str().unwrap()]);
     let text = String::from_utf8_lossy(&result.stdout);
     let body = text.lines().find(|l| l.starts_with("body")).unwrap();
     assert!(body.contains("1.7617"), "{body}");
@@ -112,17 +112,12 @@ fn sweep_prints_one_row_per_point_with_the_scipy_body_frequencies() {
         "vary": {"k_s": [200, 400], "c_s": [8, 16]}
     });
     std::fs::write(&spec, body.to_string()).unwrap();
-    let result = quartercar(&[
+    quartercar_ok(&[
         "sweep",
         spec.to_str().unwrap(),
         "--out",
         out.to_str().unwrap(),
     ]);
-    assert!(
-        result.status.success(),
-        "{}",
-        String::from_utf8_lossy(&result.stderr)
-    );
     let text = std::fs::read_to_string(&out).unwrap();
     let mut lines = text.lines();
     let header: Vec<&str> = lines.next().unwrap().split(',').collect();
@@ -176,12 +171,7 @@ fn fit_reads_both_shared_tracker_exports_and_recovers_the_samples_model() {
             "{}/tests/fixtures/tracker/{file}",
             env!("CARGO_MANIFEST_DIR")
         );
-        let result = quartercar(&["fit", spec.to_str().unwrap(), "--track", &track, "--json"]);
-        assert!(
-            result.status.success(),
-            "{file}: {}",
-            String::from_utf8_lossy(&result.stderr)
-        );
+        let result = quartercar_ok(&["fit", spec.to_str().unwrap(), "--track", &track, "--json"]);
         let out: serde_json::Value = serde_json::from_slice(&result.stdout).unwrap();
         let value = |name: &str| out["fit"]["estimates"][name]["value"].as_f64().unwrap();
         // The samples were made with k_s = 332 N/m and c_s = 15.3 N·s/m (issue 5: 2 %).
@@ -225,6 +215,6 @@ fn fit_reports_the_line_and_column_of_a_bad_track_and_fails() {
     ]);
     assert!(!result.status.success());
     let stderr = String::from_utf8_lossy(&result.stderr);
-    assert!(stderr.contains("line 4, column 3"), "{stderr}");
+    assert!(stderr.contains("Line 4, column 3"), "{stderr}");
     assert!(stderr.contains("invalid_number"), "{stderr}");
 }
