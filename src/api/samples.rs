@@ -95,8 +95,16 @@ pub async fn load_series(
             n_samples: n,
             sample_rate_hz,
         };
-        stored.insert(Channel::ZR.name().to_string(), excitation.sample(&grid));
-        road_velocity = integrated_road_velocity(&excitation, &grid, &terms);
+        // Sampling a road (an ISO profile over many samples) is CPU work: off the async
+        // threads.
+        let (z_r, velocity) = tokio::task::spawn_blocking(move || {
+            let z_r = excitation.sample(&grid);
+            (z_r, integrated_road_velocity(&excitation, &grid, &terms))
+        })
+        .await
+        .map_err(|_| ApiError::internal())?;
+        stored.insert(Channel::ZR.name().to_string(), z_r);
+        road_velocity = velocity;
     }
     Ok(RunSeries::Simulated(
         SimulatedSeries::from_stored(stored, n, params, sample_rate_hz)
