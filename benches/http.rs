@@ -87,32 +87,25 @@ async fn compare_100k(client: &reqwest::Client, base: &str) -> [f64; 3] {
 
 /// `GET /api/v1/runs` (first page and a filtered one) on a database of 10 000 runs.
 async fn list_10k() -> f64 {
-    use quartercar::store::Store;
-    use quartercar::store::runs::NewSimulation;
+    use quartercar::jobs::JobSpec;
+    use quartercar::model::spec::SimulationRequest;
+    use quartercar::store::{JobId, Store};
     let dir = tempfile::tempdir().expect("temp dir");
     let db = dir.path().join("list.db");
     let db = db.to_str().expect("utf-8 path");
     let store = Store::open(db).await.expect("store");
-    let request = json!({
-        "params": {"m_s": 1.6, "m_u": 0.6, "k_s": 200, "c_s": 8, "k_t": 10000},
-        "excitation": {"kind": "none"}, "duration_s": 1, "sample_rate_hz": 100
-    });
+    let spec = JobSpec::Simulation.encode().expect("spec");
     for i in 0..10_000 {
-        let new = NewSimulation {
-            name: format!("run {i}"),
-            tags: [("group".to_string(), (i % 20).to_string())].into(),
-            notes: None,
-            params_json: request["params"].to_string(),
-            excitation_json: request["excitation"].to_string(),
-            initial_json: None,
-            duration_s: 1.0,
-            sample_rate_hz: 100.0,
-            n_samples: 101,
-            offset_m: None,
-            spec_json: request.to_string(),
-        };
+        let request: SimulationRequest = serde_json::from_value(json!({
+            "name": format!("run {i}"),
+            "tags": {"group": (i % 20).to_string()},
+            "params": {"m_s": 1.6, "m_u": 0.6, "k_s": 200, "c_s": 8, "k_t": 10000},
+            "excitation": {"kind": "none"}, "duration_s": 1, "sample_rate_hz": 100
+        }))
+        .expect("request");
+        let sim = request.validate(usize::MAX).expect("valid");
         store
-            .insert_simulation(&quartercar::store::new_id(), &new, usize::MAX)
+            .insert_simulation(&JobId::new(), &sim, &spec, usize::MAX)
             .await
             .expect("insert");
     }

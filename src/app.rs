@@ -6,7 +6,9 @@
 //! stops the workers.
 
 use crate::api::{ApiConfig, AppState, router};
-use crate::sim::{PoolConfig, SimPool, Workers};
+use crate::ingest::Limits;
+use crate::jobs::{Jobs, PoolConfig, Workers};
+use crate::service::{Service, ServiceLimits};
 use crate::store::Store;
 use std::net::SocketAddr;
 use std::sync::Arc;
@@ -63,6 +65,7 @@ pub struct App {
     pub addr: SocketAddr,
     listener: TcpListener,
     state: AppState,
+    store: Store,
     workers: Workers,
     drain: Duration,
 }
@@ -105,29 +108,35 @@ impl App {
             bind: config.bind.clone(),
             source,
         })?;
-        let (pool, workers) = SimPool::start(
+        let (jobs, workers) = Jobs::start(
             store.clone(),
             PoolConfig {
                 workers: config.workers,
                 queue_capacity: config.queue_capacity,
                 max_attempts: config.max_attempts,
+                max_samples: config.max_samples,
             },
         );
+        let limits = ServiceLimits {
+            max_samples: config.max_samples,
+            upload: Limits {
+                max_bytes: config.max_upload_bytes,
+                max_rows: config.max_upload_rows,
+                ..Limits::default()
+            },
+        };
         let state = AppState {
-            store,
-            pool,
+            service: Service::new(store.clone(), jobs, limits),
             config: Arc::new(ApiConfig {
-                max_samples: config.max_samples,
                 max_body_bytes: config.max_body_bytes,
                 max_upload_bytes: config.max_upload_bytes,
-                max_upload_rows: config.max_upload_rows,
-                workers: config.workers,
             }),
         };
         Ok(Self {
             addr,
             listener,
             state,
+            store,
             workers,
             drain: config.drain,
         })
@@ -141,7 +150,7 @@ impl App {
         self,
         shutdown: impl std::future::Future<Output = ()> + Send + 'static,
     ) -> std::io::Result<()> {
-        let store = self.state.store.clone();
+        let store = self.store;
         let app = router(self.state);
         let served = axum::serve(self.listener, app)
             .with_graceful_shutdown(shutdown)

@@ -1,7 +1,10 @@
 //! quartercar: the results server of a 1:10 quarter-car suspension teaching bench.
 //!
-//! The pure core (`model`, `ingest`, `analysis`, `wire`) has no I/O and no async; the shell (`store`, `sim`,
-//! `api`, `app`) does the I/O around it. Imports point from the shell to the core only.
+//! The pure core (`model`, `analysis`, `ingest`, `compare`, `plot`) has no I/O, no async
+//! and no wire types. The shell around it: `wire` (request and response bodies), `store`
+//! (the database), `jobs` (the durable queue and its workers), `service` (the use cases),
+//! `api` and `cli` (the two front ends), `app` (assembly). Imports point one way:
+//! `api`/`cli` → `service` → `jobs` → `store` → core, with `wire` beside them over the core.
 
 /// Pure analysis: spectra, free decay, forced response, parameter identification.
 pub mod analysis;
@@ -19,15 +22,17 @@ pub mod compare;
 pub mod export;
 /// The Tracker parser: uploaded bytes to the bench's time series, with diagnostics.
 pub mod ingest;
+/// Durable jobs (simulations, fits, sweeps) and the workers that run them.
+pub mod jobs;
 /// The linear 2-DOF model: parameters, excitations, exact engine, modes, responses.
 pub mod model;
 /// SVG and PNG plots.
 pub mod plot;
-/// The worker pool that runs simulation jobs.
-pub mod sim;
+/// The use cases, called by the API and the command line.
+pub mod service;
 /// SQLite storage: migrations, runs, samples, jobs.
 pub mod store;
 /// Logging set-up.
 pub mod telemetry;
-/// JSON request bodies with error locations.
+/// Request and response bodies, and their conversion into domain values.
 pub mod wire;

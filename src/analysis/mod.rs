@@ -27,6 +27,7 @@
 
 pub mod damped_sine_fit;
 pub mod error;
+pub mod experiment;
 pub mod fit_request;
 pub mod forced;
 pub mod free;
@@ -42,6 +43,7 @@ pub mod spectrum;
 mod stats;
 pub mod summary;
 pub mod timebase;
+pub mod track_fit;
 
 use crate::model::params::Params;
 use serde::Serialize;

@@ -5,10 +5,11 @@
 //! (JSON pointer of the field at fault), the query `parameter`, or the `line`/`column`.
 //! Server faults are logged with their cause and answered with a generic 500.
 
-use crate::ingest::IngestError;
+use crate::ingest::{IngestError, IngestErrorKind};
 use crate::model::validation::ValidationError;
+use crate::service::ServiceError;
 use crate::store::StoreError;
-use crate::wire::JsonError;
+use crate::wire::{JsonError, WireError};
 use axum::http::{HeaderValue, StatusCode, header};
 use axum::response::{IntoResponse, Response};
 use serde_json::{Map, Value, json};
@@ -125,10 +126,12 @@ impl From<IngestError> for ApiError {
     /// The parser's own code and status (415 not text, 413 over a limit, 422 otherwise),
     /// with `line` and `column` (1-based, in the decoded text) where they apply.
     fn from(e: IngestError) -> Self {
-        let (status, title) = match e.http_status() {
-            415 => (StatusCode::UNSUPPORTED_MEDIA_TYPE, "Not a text file"),
-            413 => (StatusCode::PAYLOAD_TOO_LARGE, "Upload over a limit"),
-            _ => (StatusCode::UNPROCESSABLE_ENTITY, "Unreadable Tracker file"),
+        let (status, title) = match e.kind() {
+            IngestErrorKind::NotText => (StatusCode::UNSUPPORTED_MEDIA_TYPE, "Not a text file"),
+            IngestErrorKind::OverLimit => (StatusCode::PAYLOAD_TOO_LARGE, "Upload over a limit"),
+            IngestErrorKind::Unreadable => {
+                (StatusCode::UNPROCESSABLE_ENTITY, "Unreadable Tracker file")
+            }
         };
         let mut err = Self::new(status, e.code(), title, e.to_string());
         if let Some(line) = e.line() {
@@ -197,6 +200,66 @@ impl From<StoreError> for ApiError {
             }
             other => {
                 tracing::error!(error = %other, "storage failure");
+                Self::internal()
+            }
+        }
+    }
+}
+
+impl From<WireError> for ApiError {
+    fn from(e: WireError) -> Self {
+        match e {
+            WireError::Json(e) => e.into(),
+            WireError::Invalid(e) => e.into(),
+            WireError::Parameter { parameter, detail } => Self::bad_parameter(parameter, detail),
+        }
+    }
+}
+
+impl From<ServiceError> for ApiError {
+    fn from(e: ServiceError) -> Self {
+        let detail = e.to_string();
+        let conflict = |code, title| Self::new(StatusCode::CONFLICT, code, title, detail.clone());
+        match e {
+            ServiceError::NotFound { what, id } => {
+                let err = Self::not_found(what);
+                match id {
+                    Some(id) => err.with("run", id),
+                    None => err,
+                }
+            }
+            ServiceError::Invalid(e) => e.into(),
+            ServiceError::BadParameter {
+                parameter,
+                detail,
+                run,
+            } => {
+                let err = Self::bad_parameter(parameter, detail);
+                match run {
+                    Some(run) => err.with("run", run),
+                    None => err,
+                }
+            }
+            ServiceError::NotReady { .. } => conflict("not_ready", "No samples yet"),
+            ServiceError::NoTable { .. } => conflict("not_ready", "No table yet"),
+            ServiceError::JobFinished { .. } => conflict("job_finished", "Job already finished"),
+            ServiceError::NoOverlap(detail) => Self::new(
+                StatusCode::UNPROCESSABLE_ENTITY,
+                "no_overlap",
+                "Runs do not overlap",
+                detail,
+            ),
+            ServiceError::NoSpectrum { code, .. } => Self::new(
+                StatusCode::UNPROCESSABLE_ENTITY,
+                "no_spectrum",
+                "No spectrum",
+                detail,
+            )
+            .with("analysis_code", code),
+            ServiceError::Ingest(e) => e.into(),
+            ServiceError::Store(e) => e.into(),
+            ServiceError::Internal(reason) => {
+                tracing::error!(%reason, "internal failure");
                 Self::internal()
             }
         }

@@ -10,93 +10,23 @@
 
 use super::AppState;
 use super::error::{ApiError, ApiResult};
-use super::experiment_meta::{ExperimentMetadata, ExperimentSpec, metadata_from_fields};
 use super::extract::{AppPath, read_body};
-use super::runs::not_found;
-use super::views::RunView;
-use crate::analysis::analyse_run;
-use crate::ingest::{ColumnInfo, IngestError, Limits, ParsedTrack, parse_tracker};
-use crate::store::experiments::{NewExperiment, Original, Stored};
+use super::located;
+use crate::service::experiments::Upload;
+use crate::store::RunId;
+use crate::wire::experiment::{
+    ExperimentMetadata, ExperimentResponse, PreviewResponse, metadata_from_fields,
+};
+use crate::wire::views::{OriginalView, RunView};
 use axum::Json;
-use axum::body::Bytes;
 use axum::extract::{FromRequest, Multipart, RawQuery, Request, State};
 use axum::http::{HeaderValue, StatusCode, header};
 use axum::response::{IntoResponse, Response};
-use serde::Serialize;
-use serde_json::Value;
-use sha2::{Digest, Sha256};
 
-/// Rows of each column shown by the preview.
-pub const PREVIEW_ROWS: usize = 20;
 /// Longest file name kept [characters].
 pub const MAX_FILENAME_CHARS: usize = 255;
 /// Room for the metadata and the multipart framing above the file-size limit [bytes].
 pub const UPLOAD_OVERHEAD_BYTES: usize = 256 * 1024;
-
-/// A stored (or found) experiment.
-#[derive(Debug, Serialize, utoipa::ToSchema)]
-pub struct ExperimentResponse {
-    #[serde(flatten)]
-    pub run: RunView,
-    /// Whether the same bytes were stored before and this is that run.
-    pub duplicate: bool,
-}
-
-/// One column of the file as the preview shows it.
-#[derive(Debug, Serialize, utoipa::ToSchema)]
-pub struct PreviewColumn {
-    pub track: String,
-    pub name: String,
-    /// SI unit after conversion, or the header's unit.
-    pub unit: Option<String>,
-    /// The first rows (`null` where the cell was empty).
-    pub head: Vec<Option<f64>>,
-}
-
-/// What an upload would store.
-#[derive(Debug, Serialize, utoipa::ToSchema)]
-pub struct PreviewResponse {
-    pub name: String,
-    pub tags: std::collections::BTreeMap<String, String>,
-    pub notes: Option<String>,
-    #[schema(value_type = Object)]
-    pub metadata: Value,
-    #[schema(value_type = Option<Object>)]
-    pub params: Option<Value>,
-    pub filename: String,
-    pub media_type: String,
-    pub size_bytes: usize,
-    pub sha256: String,
-    /// The run already holding these bytes, if any.
-    pub duplicate_of: Option<String>,
-    /// Channels the run would have: `t`, `z_s` and, with a wheel track, `z_u`.
-    pub channels: Vec<&'static str>,
-    pub n_samples: usize,
-    /// The first rows of `t`, `z_s` and `z_u` [s, m].
-    #[schema(value_type = Object)]
-    pub head: Value,
-    /// Every column of every track, with its first rows.
-    pub columns: Vec<PreviewColumn>,
-    #[schema(value_type = Object)]
-    pub diagnostics: Value,
-    #[schema(value_type = Object)]
-    pub analysis: Value,
-}
-
-/// An upload as received: the file and what the client said about it.
-struct Upload {
-    bytes: Bytes,
-    filename: String,
-    media_type: String,
-    spec: ExperimentSpec,
-}
-
-/// An upload parsed, hashed and analysed.
-struct Prepared {
-    sha256: String,
-    parsed: ParsedTrack,
-    analysis: Value,
-}
 
 fn essence(content_type: &str) -> String {
     content_type
@@ -208,76 +138,11 @@ async fn read_upload(state: &AppState, raw_query: Option<&str>, req: Request) ->
     };
     let spec = metadata.validate(default_name)?;
     Ok(Upload {
-        bytes,
+        bytes: bytes.to_vec(),
         filename,
         media_type: media_type.chars().take(MAX_FILENAME_CHARS).collect(),
         spec,
     })
-}
-
-/// Parses, hashes and analyses on a blocking thread.
-async fn prepare(upload: &Upload, limits: Limits) -> ApiResult<Prepared> {
-    let bytes = upload.bytes.clone();
-    let options = upload.spec.parse_options(limits);
-    let ctx = upload.spec.analysis_context();
-    let prepared = tokio::task::spawn_blocking(move || -> Result<Prepared, IngestError> {
-        let parsed = parse_tracker(&bytes, &options)?;
-        let analysis = analyse_run(&parsed.t, &parsed.z_s, parsed.z_u.as_deref(), &ctx);
-        Ok(Prepared {
-            sha256: hex(&Sha256::digest(&bytes)),
-            analysis: serde_json::to_value(analysis).unwrap_or(Value::Null),
-            parsed,
-        })
-    })
-    .await
-    .map_err(|e| {
-        tracing::error!(error = %e, "the upload's parser thread failed");
-        ApiError::internal()
-    })?;
-    Ok(prepared?)
-}
-
-fn hex(bytes: &[u8]) -> String {
-    use std::fmt::Write as _;
-    bytes.iter().fold(String::with_capacity(64), |mut s, b| {
-        let _ = write!(s, "{b:02x}");
-        s
-    })
-}
-
-fn limits(state: &AppState) -> Limits {
-    Limits {
-        max_bytes: state.config.max_upload_bytes,
-        max_rows: state.config.max_upload_rows,
-        ..Limits::default()
-    }
-}
-
-/// Mean frame rate of the stored times [Hz]: (n − 1) / (t_last − t_first), which is the
-/// rate the parser rebuilt Tracker's 1 ms-rounded times at, or the given `fps`.
-fn sample_rate_hz(t: &[f64]) -> Option<f64> {
-    let span = t.last()? - t.first()?;
-    Some((t.len() - 1) as f64 / span).filter(|f| f.is_finite() && *f > 0.0)
-}
-
-fn to_json<T: Serialize>(value: &T) -> ApiResult<String> {
-    serde_json::to_string(value).map_err(|e| {
-        tracing::error!(error = %e, "cannot serialise an upload document");
-        ApiError::internal()
-    })
-}
-
-async fn respond(state: &AppState, stored: Stored) -> ApiResult<Response> {
-    let (status, run_id, duplicate) = match stored {
-        Stored::Created { run_id } => (StatusCode::CREATED, run_id, false),
-        Stored::Duplicate { run_id } => (StatusCode::OK, run_id, true),
-    };
-    let run = RunView::from_row(state.store.get_run(&run_id).await?)?;
-    let mut response = (status, Json(ExperimentResponse { run, duplicate })).into_response();
-    if let Ok(location) = HeaderValue::from_str(&format!("/api/v1/runs/{run_id}")) {
-        response.headers_mut().insert(header::LOCATION, location);
-    }
-    Ok(response)
 }
 
 /// Uploads a Tracker export and stores it as an experiment run.
@@ -302,50 +167,19 @@ pub async fn create_experiment(
     req: Request,
 ) -> ApiResult<Response> {
     let upload = read_upload(&state, raw.as_deref(), req).await?;
-    let prepared = prepare(&upload, limits(&state)).await?;
-    let Prepared {
-        sha256,
-        parsed,
-        analysis,
-    } = prepared;
-    let spec = &upload.spec;
-    let new = NewExperiment {
-        name: spec.meta.name.clone(),
-        tags: spec.meta.tags.clone(),
-        notes: spec.meta.notes.clone(),
-        params_json: spec
-            .params
-            .map(|p| to_json(&crate::model::params::ParamsInput::from(p)))
-            .transpose()?,
-        metadata_json: to_json(&spec.stored_metadata())?,
-        diagnostics_json: to_json(&parsed.diagnostics)?,
-        analysis_json: to_json(&analysis)?,
-        sample_rate_hz: sample_rate_hz(&parsed.t),
-        t: parsed.t,
-        z_s: parsed.z_s,
-        z_u: parsed.z_u,
-        original: Original {
-            filename: upload.filename.clone(),
-            media_type: upload.media_type.clone(),
-            sha256,
-            bytes: upload.bytes.to_vec(),
-        },
+    let (run, duplicate) = state.service.upload(&state.actor(), upload).await?;
+    let location = format!("/api/v1/runs/{}", run.id);
+    let body = ExperimentResponse {
+        run: RunView::from(&run),
+        duplicate,
     };
-    let stored = state.store.insert_experiment(&new, spec.copy).await?;
-    respond(&state, stored).await
-}
-
-fn head_of(values: &[f64]) -> &[f64] {
-    &values[..values.len().min(PREVIEW_ROWS)]
-}
-
-fn preview_column(c: &ColumnInfo) -> PreviewColumn {
-    PreviewColumn {
-        track: c.track.clone(),
-        name: c.name.clone(),
-        unit: c.unit.clone(),
-        head: c.values.iter().take(PREVIEW_ROWS).copied().collect(),
-    }
+    // A duplicate answers 200 with the run stored before.
+    let status = if duplicate {
+        StatusCode::OK
+    } else {
+        StatusCode::CREATED
+    };
+    Ok(located(status, &location, body))
 }
 
 /// Parses and analyses an upload without storing anything.
@@ -362,43 +196,21 @@ pub async fn preview_experiment(
     req: Request,
 ) -> ApiResult<Json<PreviewResponse>> {
     let upload = read_upload(&state, raw.as_deref(), req).await?;
-    let prepared = prepare(&upload, limits(&state)).await?;
-    let duplicate_of = state
-        .store
-        .find_experiment_by_sha256(&prepared.sha256)
-        .await?;
-    let parsed = &prepared.parsed;
-    let spec = &upload.spec;
-    let mut head = serde_json::Map::new();
-    head.insert("t".into(), serde_json::json!(head_of(&parsed.t)));
-    head.insert("z_s".into(), serde_json::json!(head_of(&parsed.z_s)));
-    let mut channels = vec!["t", "z_s"];
-    if let Some(z_u) = &parsed.z_u {
-        head.insert("z_u".into(), serde_json::json!(head_of(z_u)));
-        channels.push("z_u");
-    }
-    Ok(Json(PreviewResponse {
-        name: spec.meta.name.clone(),
-        tags: spec.meta.tags.clone(),
-        notes: spec.meta.notes.clone(),
-        metadata: spec.stored_metadata(),
-        params: spec
-            .params
-            .map(|p| serde_json::to_value(crate::model::params::ParamsInput::from(p)))
-            .transpose()
-            .map_err(|_| ApiError::internal())?,
+    let preview = state.service.preview(&state.actor(), upload).await?;
+    let upload = &preview.upload;
+    let file = OriginalView {
         filename: upload.filename.clone(),
         media_type: upload.media_type.clone(),
-        size_bytes: upload.bytes.len(),
-        sha256: prepared.sha256.clone(),
-        duplicate_of,
-        channels,
-        n_samples: parsed.t.len(),
-        head: Value::Object(head),
-        columns: parsed.columns.iter().map(preview_column).collect(),
-        diagnostics: serde_json::to_value(&parsed.diagnostics).map_err(|_| ApiError::internal())?,
-        analysis: prepared.analysis,
-    }))
+        size_bytes: upload.bytes.len() as i64,
+        sha256: preview.prepared.sha256.clone(),
+    };
+    Ok(Json(PreviewResponse::new(
+        &upload.spec,
+        &file,
+        &preview.prepared.parsed,
+        preview.prepared.analysis.clone(),
+        preview.duplicate_of.clone(),
+    )))
 }
 
 /// `filename="ascii"; filename*=UTF-8''percent-encoded` (RFC 6266).
@@ -436,10 +248,9 @@ pub async fn get_original(
     AppPath(id): AppPath,
 ) -> ApiResult<Response> {
     let original = state
-        .store
-        .get_original(&id)
-        .await
-        .map_err(not_found("experiment"))?;
+        .service
+        .original(&state.actor(), &RunId::from_client(&id))
+        .await?;
     let media_type = HeaderValue::from_str(&original.media_type)
         .unwrap_or_else(|_| HeaderValue::from_static("application/octet-stream"));
     let mut response = (StatusCode::OK, original.bytes).into_response();

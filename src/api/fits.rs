@@ -2,14 +2,12 @@
 //! experiment's track, run as a job.
 
 use super::AppState;
-use super::error::{ApiError, ApiResult};
+use super::error::ApiResult;
 use super::extract::{AppJson, AppPath, AppQuery};
-use super::simulations::{WaitQuery, parse_wait};
-use super::studies::{self, StudyView};
+use super::simulations::{WaitQuery, created_or_accepted, parse_wait};
 use crate::analysis::fit_request::FitRequest;
-use crate::model::validation::ValidationError;
-use crate::sim::fit_job::{FitJob, TRACK_CHANNELS, track_of};
-use crate::store::StoreError;
+use crate::store::{JobId, JobKind};
+use crate::wire::views::StudyView;
 use axum::Json;
 use axum::extract::State;
 use axum::response::Response;
@@ -32,31 +30,10 @@ pub async fn create_fit(
     AppJson(request): AppJson<FitRequest>,
 ) -> ApiResult<Response> {
     let wait = parse_wait(q.wait)?;
-    let bad_experiment =
-        |message: String| ApiError::from(ValidationError::single("/experiment", message));
-    let run = match state.store.get_run(&request.experiment).await {
-        Ok(run) => run,
-        Err(StoreError::NotFound) => {
-            return Err(bad_experiment("no run with that id".into()));
-        }
-        Err(e) => return Err(e.into()),
-    };
-    if run.kind != "experiment" {
-        return Err(bad_experiment(format!(
-            "run {} is a {}, not an experiment",
-            run.id, run.kind
-        )));
-    }
-    let channels = state.store.get_channels(run.seq, &TRACK_CHANNELS).await?;
-    let track = track_of(&channels).map_err(bad_experiment)?;
-    request.validate(&track)?;
-    let job = FitJob {
-        request,
-        experiment_seq: run.seq,
-        experiment_name: run.name,
-    };
-    let spec_json = serde_json::to_string(&job).map_err(|_| ApiError::internal())?;
-    studies::submit(&state, "fit", &spec_json, wait).await
+    let done = state.service.fit(&state.actor(), request, wait).await?;
+    let view = StudyView::from(&done.value);
+    let location = view.links.get("self").cloned().unwrap_or_default();
+    Ok(created_or_accepted(done.finished, &location, view))
 }
 
 /// A fit's status, progress and result.
@@ -67,7 +44,9 @@ pub async fn get_fit(
     State(state): State<AppState>,
     AppPath(id): AppPath,
 ) -> ApiResult<Json<StudyView>> {
-    Ok(Json(StudyView::from_row(
-        studies::get(&state, "fit", &id).await?,
-    )?))
+    let job = state
+        .service
+        .study(&state.actor(), JobKind::Fit, &JobId::from_client(&id))
+        .await?;
+    Ok(Json(StudyView::from(&job)))
 }

@@ -19,11 +19,11 @@ pub struct Health {
 #[utoipa::path(get, path = "/healthz", tag = "service",
     responses((status = 200, body = Health), (status = 503, description = "database unavailable")))]
 pub async fn health(State(state): State<AppState>) -> ApiResult<Json<Health>> {
-    state.store.ping().await?;
+    let queued_jobs = state.service.queue_length().await?;
     Ok(Json(Health {
         status: "ok",
         version: env!("CARGO_PKG_VERSION"),
-        workers: state.config.workers,
-        queued_jobs: state.store.queued_jobs().await?,
+        workers: state.service.workers(),
+        queued_jobs,
     }))
 }

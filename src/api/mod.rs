@@ -1,36 +1,31 @@
 //! The HTTP API (JSON under `/api/v1`), its OpenAPI document and the pages.
 //!
-//! Handlers only validate, enqueue and read; the worker pool runs jobs and the store owns
-//! every query. All errors are problem documents (see [`error`]).
+//! Each handler extracts its request (bodies through [`crate::wire`]), calls one use case
+//! of [`crate::service`] and renders the answer. All errors are problem documents (see
+//! [`error`]).
 
 pub mod compare;
-pub mod design;
 pub mod error;
-pub mod experiment_meta;
 pub mod experiments;
 pub mod extract;
 pub mod fits;
 pub mod health;
 pub mod jobs;
-pub mod modal;
+pub mod model;
 pub mod openapi;
 pub mod pages;
 pub mod plots;
 pub mod runs;
 pub mod samples;
-pub mod scale;
 pub mod simulations;
 pub mod spectrum;
-pub mod studies;
 pub mod sweeps;
-pub mod views;
 
-use crate::sim::SimPool;
-use crate::store::Store;
+use crate::service::{Actor, Service};
 use axum::Router;
 use axum::extract::DefaultBodyLimit;
 use axum::http::{Request, StatusCode};
-use axum::response::IntoResponse;
+use axum::response::{IntoResponse, Response};
 use error::ApiError;
 use std::sync::Arc;
 use std::time::Duration;
@@ -41,27 +36,39 @@ use tower_http::trace::TraceLayer;
 use utoipa_axum::router::OpenApiRouter;
 use utoipa_axum::routes;
 
-/// Limits and settings the handlers read.
+/// Limits of the HTTP layer itself.
 #[derive(Debug, Clone)]
 pub struct ApiConfig {
-    /// Most samples one simulated run may have.
-    pub max_samples: usize,
     /// Largest JSON request body [bytes].
     pub max_body_bytes: usize,
     /// Largest uploaded Tracker file [bytes].
     pub max_upload_bytes: usize,
-    /// Most data rows in an uploaded Tracker file.
-    pub max_upload_rows: usize,
-    /// Number of workers (reported by `/healthz`).
-    pub workers: usize,
 }
 
 /// What every handler can reach.
 #[derive(Clone)]
 pub struct AppState {
-    pub store: Store,
-    pub pool: SimPool,
+    pub service: Service,
     pub config: Arc<ApiConfig>,
+}
+
+impl AppState {
+    /// Who a request acts as. Personal mode: the database's local owner.
+    #[must_use]
+    pub fn actor(&self) -> Actor {
+        Actor::LocalOwner
+    }
+}
+
+/// A JSON answer with `status` and the `Location` of the resource it describes.
+pub fn located(status: StatusCode, location: &str, body: impl serde::Serialize) -> Response {
+    let mut response = (status, axum::Json(body)).into_response();
+    if let Ok(location) = axum::http::HeaderValue::from_str(location) {
+        response
+            .headers_mut()
+            .insert(axum::http::header::LOCATION, location);
+    }
+    response
 }
 
 /// Longest a request may take: above the 60 s of `?wait=`.
@@ -86,13 +93,13 @@ fn api_routes(config: &ApiConfig) -> OpenApiRouter<AppState> {
         .routes(routes!(spectrum::get_spectrum))
         .routes(routes!(experiments::get_original))
         .routes(routes!(jobs::get_job, jobs::cancel_job))
-        .routes(routes!(modal::compute_modal))
+        .routes(routes!(model::compute_modal))
         .routes(routes!(fits::create_fit))
         .routes(routes!(fits::get_fit))
         .routes(routes!(sweeps::create_sweep))
         .routes(routes!(sweeps::get_sweep))
-        .routes(routes!(design::create_design))
-        .routes(routes!(scale::scale))
+        .routes(routes!(model::create_design))
+        .routes(routes!(model::scale))
         .routes(routes!(compare::get_compare, compare::post_compare))
         .routes(routes!(plots::run_plot_svg))
         .routes(routes!(plots::run_plot_png))

@@ -3,26 +3,19 @@
 use super::AppState;
 use super::error::{ApiError, ApiResult};
 use super::extract::{AppPath, AppQuery};
-use super::samples::{SampleFormat, load_series, parse_channels, render};
-use super::views::{RunView, run_channels};
-use crate::store::runs::RunFilter;
+use super::samples::{SampleFormat, render};
+use crate::service::runs::pick_channels;
+use crate::store::{RunFilter, RunId, RunKind};
+use crate::wire::views::{RunPage, RunView};
 use axum::Json;
 use axum::extract::{RawQuery, State};
 use axum::http::StatusCode;
 use axum::response::{IntoResponse, Response};
-use serde::{Deserialize, Serialize};
+use serde::Deserialize;
 
 /// Default and largest page size of the runs list.
 pub const DEFAULT_LIMIT: i64 = 50;
 pub const MAX_LIMIT: i64 = 500;
-
-/// One page of runs, newest first.
-#[derive(Debug, Serialize, utoipa::ToSchema)]
-pub struct RunPage {
-    pub runs: Vec<RunView>,
-    /// Pass as `cursor` for the next page; absent on the last page.
-    pub next_cursor: Option<String>,
-}
 
 #[derive(Debug, Deserialize, utoipa::IntoParams)]
 #[into_params(parameter_in = Query)]
@@ -63,13 +56,9 @@ fn parse_list_query(raw: Option<&str>) -> ApiResult<RunFilter> {
         let value = value.into_owned();
         match key.as_ref() {
             "kind" => {
-                if value != "simulation" && value != "experiment" {
-                    return Err(ApiError::bad_parameter(
-                        "kind",
-                        "kind must be `simulation` or `experiment`",
-                    ));
-                }
-                filter.kind = Some(value);
+                filter.kind = Some(RunKind::parse(&value).ok_or_else(|| {
+                    ApiError::bad_parameter("kind", "kind must be `simulation` or `experiment`")
+                })?);
             }
             "name" => filter.name = Some(value).filter(|v| !v.is_empty()),
             "tag" => {
@@ -171,15 +160,14 @@ pub async fn list_runs(
     RawQuery(raw): RawQuery,
 ) -> ApiResult<Json<RunPage>> {
     let filter = parse_list_query(raw.as_deref())?;
-    let rows = state.store.list_runs(&filter).await?;
-    let next_cursor = (rows.len() as i64 == filter.limit)
-        .then(|| rows.last().map(|r| encode_cursor(r.seq)))
+    let runs = state.service.runs(&state.actor(), &filter).await?;
+    let next_cursor = (runs.len() as i64 == filter.limit)
+        .then(|| runs.last().map(|r| encode_cursor(r.seq())))
         .flatten();
-    let runs = rows
-        .into_iter()
-        .map(RunView::from_row)
-        .collect::<Result<Vec<_>, _>>()?;
-    Ok(Json(RunPage { runs, next_cursor }))
+    Ok(Json(RunPage {
+        runs: runs.iter().map(RunView::from).collect(),
+        next_cursor,
+    }))
 }
 
 /// One run with its parameters, channels and analysis.
@@ -190,8 +178,11 @@ pub async fn get_run(
     State(state): State<AppState>,
     AppPath(id): AppPath,
 ) -> ApiResult<Json<RunView>> {
-    let row = state.store.get_run(&id).await.map_err(not_found("run"))?;
-    Ok(Json(RunView::from_row(row)?))
+    let run = state
+        .service
+        .run(&state.actor(), &RunId::from_client(&id))
+        .await?;
+    Ok(Json(RunView::from(&run)))
 }
 
 /// Deletes a run with its samples and job.
@@ -203,10 +194,9 @@ pub async fn delete_run(
     AppPath(id): AppPath,
 ) -> ApiResult<StatusCode> {
     state
-        .store
-        .delete_run(&id)
-        .await
-        .map_err(not_found("run"))?;
+        .service
+        .delete_run(&state.actor(), &RunId::from_client(&id))
+        .await?;
     Ok(StatusCode::NO_CONTENT)
 }
 
@@ -221,9 +211,12 @@ pub async fn get_samples(
     AppPath(id): AppPath,
     AppQuery(q): AppQuery<SamplesQuery>,
 ) -> ApiResult<Response> {
-    let run = state.store.get_run(&id).await.map_err(not_found("run"))?;
-    let channels = parse_channels(q.channels.as_deref(), &run_channels(&run))?;
-    let series = load_series(&state.store, &run, &channels).await?;
+    let run = state
+        .service
+        .run(&state.actor(), &RunId::from_client(&id))
+        .await?;
+    let channels = pick_channels(&run, q.channels.as_deref())?;
+    let series = state.service.series(&run, &channels).await?;
     let format = q.format.unwrap_or(SampleFormat::Json);
     Ok(
         tokio::task::spawn_blocking(move || render(&run, &series, &channels, format))
@@ -231,14 +224,6 @@ pub async fn get_samples(
             .map_err(|_| ApiError::internal())?
             .into_response(),
     )
-}
-
-/// Maps `NotFound` to a 404 naming `what`.
-pub fn not_found(what: &'static str) -> impl Fn(crate::store::StoreError) -> ApiError {
-    move |e| match e {
-        crate::store::StoreError::NotFound => ApiError::not_found(what),
-        other => other.into(),
-    }
 }
 
 #[cfg(test)]

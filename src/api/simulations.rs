@@ -1,14 +1,13 @@
 //! `POST /api/v1/simulations`: validate, commit the job, optionally wait for it.
 
-use super::AppState;
 use super::error::{ApiError, ApiResult};
 use super::extract::{AppJson, AppQuery};
-use super::views::RunView;
+use super::{AppState, located};
 use crate::model::spec::SimulationRequest;
-use axum::Json;
+use crate::wire::views::RunView;
 use axum::extract::State;
-use axum::http::{HeaderValue, StatusCode, header};
-use axum::response::{IntoResponse, Response};
+use axum::http::StatusCode;
+use axum::response::Response;
 use serde::Deserialize;
 use std::time::Duration;
 
@@ -26,10 +25,12 @@ pub struct WaitQuery {
 ///
 /// # Errors
 /// `invalid_parameters` outside 0–60 s.
-pub fn parse_wait(wait: Option<f64>) -> ApiResult<Option<f64>> {
+pub fn parse_wait(wait: Option<f64>) -> ApiResult<Option<Duration>> {
     match wait {
         None => Ok(None),
-        Some(w) if w.is_finite() && (0.0..=MAX_WAIT_S).contains(&w) => Ok((w > 0.0).then_some(w)),
+        Some(w) if w.is_finite() && (0.0..=MAX_WAIT_S).contains(&w) => {
+            Ok((w > 0.0).then(|| Duration::from_secs_f64(w)))
+        }
         Some(_) => Err(ApiError::bad_parameter(
             "wait",
             format!("wait must be 0 to {MAX_WAIT_S} seconds"),
@@ -52,22 +53,27 @@ pub async fn create_simulation(
     AppJson(request): AppJson<SimulationRequest>,
 ) -> ApiResult<Response> {
     let wait = parse_wait(q.wait)?;
-    let sim = request.validate(state.config.max_samples)?;
-    let mut submitted = state.pool.submit(&sim, wait.is_some()).await?;
-    let finished = match wait {
-        Some(w) => submitted.wait(Duration::from_secs_f64(w)).await,
-        None => false,
-    };
-    let queued = &submitted.queued;
-    let run = RunView::from_row(state.store.get_run(&queued.run_id).await?)?;
+    let sim = request.validate(state.service.limits().max_samples)?;
+    let done = state.service.simulate(&state.actor(), sim, wait).await?;
+    let location = format!("/api/v1/runs/{}", done.value.id);
+    Ok(created_or_accepted(
+        done.finished,
+        &location,
+        RunView::from(&done.value),
+    ))
+}
+
+/// 201 when the job finished within the wait, 202 otherwise, with the resource's
+/// `Location`.
+pub fn created_or_accepted(
+    finished: bool,
+    location: &str,
+    body: impl serde::Serialize,
+) -> Response {
     let status = if finished {
         StatusCode::CREATED
     } else {
         StatusCode::ACCEPTED
     };
-    let mut response = (status, Json(run)).into_response();
-    if let Ok(location) = HeaderValue::from_str(&format!("/api/v1/runs/{}", queued.run_id)) {
-        response.headers_mut().insert(header::LOCATION, location);
-    }
-    Ok(response)
+    located(status, location, body)
 }

@@ -6,19 +6,13 @@
 //! with the dominant peak interpolated between bins.
 
 use super::AppState;
-use super::error::{ApiError, ApiResult};
+use super::error::ApiResult;
 use super::extract::{AppPath, AppQuery};
-use super::runs::not_found;
-use super::samples::load_series;
-use super::views::run_channels;
-use crate::analysis::{DEFAULT_MAX_SPECTRUM_POINTS, Spectrum, amplitude_spectrum};
-use crate::model::channels::Channel;
+use crate::analysis::{DEFAULT_MAX_SPECTRUM_POINTS, Spectrum};
+use crate::store::RunId;
 use axum::Json;
 use axum::extract::State;
 use serde::{Deserialize, Serialize};
-
-/// Most points a client may ask for.
-pub const MAX_SPECTRUM_POINTS: usize = 65_536;
 
 #[derive(Debug, Deserialize, utoipa::IntoParams)]
 #[into_params(parameter_in = Query)]
@@ -52,49 +46,15 @@ pub async fn get_spectrum(
     AppPath(id): AppPath,
     AppQuery(q): AppQuery<SpectrumQuery>,
 ) -> ApiResult<Json<SpectrumView>> {
-    let run = state.store.get_run(&id).await.map_err(not_found("run"))?;
-    let available = run_channels(&run);
-    let name = q.channel.as_deref().unwrap_or("z_s");
-    let channel = Channel::parse(name)
-        .filter(|c| *c != Channel::T && available.contains(c))
-        .ok_or_else(|| {
-            let known: Vec<&str> = available
-                .iter()
-                .filter(|c| **c != Channel::T)
-                .map(|c| c.name())
-                .collect();
-            ApiError::bad_parameter(
-                "channel",
-                format!(
-                    "this run has no channel `{name}`; it has: {}",
-                    known.join(", ")
-                ),
-            )
-        })?;
-    let points = q.points.unwrap_or(DEFAULT_MAX_SPECTRUM_POINTS);
-    if !(2..=MAX_SPECTRUM_POINTS).contains(&points) {
-        return Err(ApiError::bad_parameter(
-            "points",
-            format!("points must be 2 to {MAX_SPECTRUM_POINTS}"),
-        ));
-    }
-    let series = load_series(&state.store, &run, &[Channel::T, channel]).await?;
-    let spectrum = tokio::task::spawn_blocking(move || {
-        let t = series.channel(Channel::T).unwrap_or_default();
-        let z = series.channel(channel).unwrap_or_default();
-        amplitude_spectrum(&t, &z, points)
-    })
-    .await
-    .map_err(|_| ApiError::internal())?
-    .map_err(|e| {
-        ApiError::new(
-            axum::http::StatusCode::UNPROCESSABLE_ENTITY,
-            "no_spectrum",
-            "No spectrum",
-            format!("channel {}: {e}", channel.name()),
+    let (channel, spectrum) = state
+        .service
+        .spectrum(
+            &state.actor(),
+            &RunId::from_client(&id),
+            q.channel.as_deref(),
+            q.points.unwrap_or(DEFAULT_MAX_SPECTRUM_POINTS),
         )
-        .with("analysis_code", e.code())
-    })?;
+        .await?;
     Ok(Json(SpectrumView {
         channel: channel.name(),
         unit: channel.unit(),

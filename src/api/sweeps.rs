@@ -1,19 +1,20 @@
 //! `POST /api/v1/sweeps` and `GET /api/v1/sweeps/{id}` (JSON or CSV, one row per point).
 
 use super::AppState;
-use super::error::{ApiError, ApiResult};
+use super::error::ApiResult;
 use super::extract::{AppJson, AppPath, AppQuery};
 use super::samples::{SampleFormat, download_name};
-use super::simulations::{WaitQuery, parse_wait};
-use super::studies::{self, StudyView};
+use super::simulations::{WaitQuery, created_or_accepted, parse_wait};
 use crate::export::columns_csv;
 use crate::model::sweep::SweepRequest;
+use crate::service::studies::sweep_table;
+use crate::store::{JobId, JobKind};
+use crate::wire::views::StudyView;
 use axum::Json;
 use axum::extract::State;
-use axum::http::{HeaderValue, StatusCode, header};
+use axum::http::{HeaderValue, header};
 use axum::response::{IntoResponse, Response};
 use serde::Deserialize;
-use serde_json::Value;
 
 /// Queues a parameter sweep.
 ///
@@ -31,9 +32,10 @@ pub async fn create_sweep(
     AppJson(request): AppJson<SweepRequest>,
 ) -> ApiResult<Response> {
     let wait = parse_wait(q.wait)?;
-    let spec_json = serde_json::to_string(&request).map_err(|_| ApiError::internal())?;
-    request.validate(state.config.max_samples)?;
-    studies::submit(&state, "sweep", &spec_json, wait).await
+    let done = state.service.sweep(&state.actor(), request, wait).await?;
+    let view = StudyView::from(&done.value);
+    let location = view.links.get("self").cloned().unwrap_or_default();
+    Ok(created_or_accepted(done.finished, &location, view))
 }
 
 #[derive(Debug, Deserialize, utoipa::IntoParams)]
@@ -54,22 +56,14 @@ pub async fn get_sweep(
     AppPath(id): AppPath,
     AppQuery(q): AppQuery<SweepQuery>,
 ) -> ApiResult<Response> {
-    let view = StudyView::from_row(studies::get(&state, "sweep", &id).await?)?;
+    let job = state
+        .service
+        .study(&state.actor(), JobKind::Sweep, &JobId::from_client(&id))
+        .await?;
     if q.format != Some(SampleFormat::Csv) {
-        return Ok(Json(view).into_response());
+        return Ok(Json(StudyView::from(&job)).into_response());
     }
-    let Some(result) = view.result.as_ref() else {
-        return Err(ApiError::new(
-            StatusCode::CONFLICT,
-            "not_ready",
-            "No table yet",
-            format!(
-                "the sweep is {}; its table exists once it has succeeded",
-                view.status
-            ),
-        ));
-    };
-    let table = table_of(result).ok_or_else(ApiError::internal)?;
+    let table = sweep_table(&job)?;
     let columns: Vec<(&str, &[f64])> = table
         .iter()
         .map(|(n, v)| (n.as_str(), v.as_slice()))
@@ -84,7 +78,7 @@ pub async fn get_sweep(
         .into_response();
     let disposition = format!(
         "attachment; filename=\"{}\"",
-        download_name("sweep", &view.id, "csv")
+        download_name("sweep", job.id.as_str(), "csv")
     );
     if let Ok(v) = HeaderValue::from_str(&disposition) {
         response
@@ -92,24 +86,4 @@ pub async fn get_sweep(
             .insert(header::CONTENT_DISPOSITION, v);
     }
     Ok(response)
-}
-
-/// The stored table's columns in `columns` order (nulls, never stored, read as NaN and
-/// written back empty).
-fn table_of(result: &Value) -> Option<Vec<(String, Vec<f64>)>> {
-    let names = result.get("columns")?.as_array()?;
-    let table = result.get("table")?;
-    names
-        .iter()
-        .map(|n| {
-            let name = n.as_str()?;
-            let values = table
-                .get(name)?
-                .as_array()?
-                .iter()
-                .map(|v| v.as_f64().unwrap_or(f64::NAN))
-                .collect();
-            Some((name.to_string(), values))
-        })
-        .collect()
 }

@@ -1,11 +1,23 @@
 //! Rejections of an upload.
 //!
-//! Every variant has a stable machine code ([`IngestError::code`]), a suggested HTTP
-//! status ([`IngestError::http_status`]) and, where it applies, the 1-based line and
+//! Every variant has a stable machine code ([`IngestError::code`]), a [`IngestErrorKind`]
+//! that says what the uploader must change (the API maps it to a status) and, where it
+//! applies, the 1-based line and
 //! the 1-based field index ("column") in the decoded text. The `Display` text is meant
 //! for the student and says what to change before uploading again.
 
 use thiserror::Error;
+
+/// The three kinds of refusal, by what the uploader has to change.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum IngestErrorKind {
+    /// Binary, compressed or undecodable content: not a text export at all.
+    NotText,
+    /// Over a size, row or column limit.
+    OverLimit,
+    /// Text that is not a readable Tracker export (with the line and column at fault).
+    Unreadable,
+}
 
 /// Why an upload could not be read as a Tracker export.
 #[derive(Debug, Clone, PartialEq, Error)]
@@ -183,13 +195,16 @@ impl IngestError {
         }
     }
 
-    /// Suggested HTTP status: 415 for content that is not text, 413 for exceeded
-    /// limits, 422 for everything else.
-    pub fn http_status(&self) -> u16 {
+    /// What kind of refusal this is: content that is not text, an exceeded limit, or a
+    /// text the parser cannot read as a Tracker export.
+    #[must_use]
+    pub fn kind(&self) -> IngestErrorKind {
         match self {
-            Self::BinaryContent { .. } | Self::InvalidEncoding { .. } => 415,
-            Self::TooLarge { .. } | Self::TooManyRows { .. } | Self::TooManyColumns { .. } => 413,
-            _ => 422,
+            Self::BinaryContent { .. } | Self::InvalidEncoding { .. } => IngestErrorKind::NotText,
+            Self::TooLarge { .. } | Self::TooManyRows { .. } | Self::TooManyColumns { .. } => {
+                IngestErrorKind::OverLimit
+            }
+            _ => IngestErrorKind::Unreadable,
         }
     }
 
@@ -232,23 +247,26 @@ mod tests {
     use super::*;
 
     #[test]
-    fn statuses_follow_the_error_family() {
+    fn kinds_follow_the_error_family() {
+        let kind = |e: IngestError| e.kind();
         assert_eq!(
-            IngestError::BinaryContent {
+            kind(IngestError::BinaryContent {
                 kind: "a PNG image"
-            }
-            .http_status(),
-            415
+            }),
+            IngestErrorKind::NotText
         );
-        assert_eq!(IngestError::TooLarge { size: 2, max: 1 }.http_status(), 413);
         assert_eq!(
-            IngestError::TooManyRows { line: 3, max: 1 }.http_status(),
-            413
+            kind(IngestError::TooLarge { size: 2, max: 1 }),
+            IngestErrorKind::OverLimit
         );
-        assert_eq!(IngestError::EmptyFile.http_status(), 422);
         assert_eq!(
-            IngestError::InvalidOptions { reason: "x" }.http_status(),
-            422
+            kind(IngestError::TooManyRows { line: 3, max: 1 }),
+            IngestErrorKind::OverLimit
+        );
+        assert_eq!(kind(IngestError::EmptyFile), IngestErrorKind::Unreadable);
+        assert_eq!(
+            kind(IngestError::InvalidOptions { reason: "x" }),
+            IngestErrorKind::Unreadable
         );
     }
 

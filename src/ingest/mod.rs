@@ -30,6 +30,7 @@ mod layout;
 mod lines;
 mod number;
 mod options;
+mod samples_csv;
 mod table;
 mod time;
 mod tracks;
@@ -42,10 +43,11 @@ pub use delimiter::Delimiter;
 pub use diagnostics::{
     ColumnUnit, Diagnostics, DroppedRows, Precision, TimeRecompute, TrackColumns, Variant,
 };
-pub use error::IngestError;
+pub use error::{IngestError, IngestErrorKind};
 pub use lines::LineEnding;
 pub use number::DecimalSeparator;
 pub use options::{LengthUnit, Limits, MAX_ABS_VALUE, MIN_ROWS, ParseOptions, TrackSelection};
+pub use samples_csv::{TrackSamples, parse_samples_csv, read_track};
 pub use tracks::same_track_name;
 pub use units::{Conversion, Quantity, UnitSource};
 

@@ -131,6 +131,16 @@ pub fn design(base: &Params, f_hz: f64, zeta: f64) -> Result<Design, DesignError
     Err(DesignError::NoSolution)
 }
 
+/// A bench without its suspension (`k_s`, `c_s` unused) and the body mode wanted.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DesignTarget {
+    pub base: Params,
+    /// Natural frequency of the body mode [Hz].
+    pub f_hz: f64,
+    /// Damping ratio of the body mode.
+    pub zeta: f64,
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -214,6 +214,18 @@ pub fn groups(p: &Params, terms: &Terms) -> Groups {
     }
 }
 
+/// A parameter set and metrics to map between bench and full car.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Scaling {
+    pub params: Params,
+    pub terms: super::nonlinear::Terms,
+    pub direction: Direction,
+    /// The factors toward `direction`.
+    pub factors: Factors,
+    /// Metrics named by their unit suffix.
+    pub metrics: std::collections::BTreeMap<String, f64>,
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

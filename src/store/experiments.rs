@@ -2,8 +2,12 @@
 //! metadata, diagnostics, analysis) in one transaction, finding a previous upload of the
 //! same bytes, and reading the original back.
 
+use super::ids::RunId;
+use super::kinds::{RunKind, RunStatus};
 use super::runs::{insert_channels, insert_tags};
-use super::{NOW, Store, StoreError, new_id};
+use super::{NOW, Store, StoreError};
+use crate::model::params::ParamsInput;
+use serde_json::Value;
 use std::collections::BTreeMap;
 
 /// The bytes a client uploaded, as it named and typed them.
@@ -23,10 +27,14 @@ pub struct NewExperiment {
     pub tags: BTreeMap<String, String>,
     pub notes: Option<String>,
     /// The bench parameters the students measured, when given (JSON).
-    pub params_json: Option<String>,
-    pub metadata_json: String,
-    pub diagnostics_json: String,
-    pub analysis_json: String,
+    /// The bench's parameters as the uploader gave them.
+    pub params: Option<ParamsInput>,
+    /// The upload's metadata as validated.
+    pub metadata: Value,
+    /// How the parser read the file.
+    pub diagnostics: Value,
+    /// The analysis of the track.
+    pub analysis: Value,
     /// Times [s], strictly increasing.
     pub t: Vec<f64>,
     /// Sprung-mass heights [m].
@@ -42,9 +50,9 @@ pub struct NewExperiment {
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub enum Stored {
     /// A new run.
-    Created { run_id: String },
+    Created { run_id: RunId },
     /// The same bytes were stored before and no copy was asked for: nothing was written.
-    Duplicate { run_id: String },
+    Duplicate { run_id: RunId },
 }
 
 /// The newest experiment run with a given SHA-256.
@@ -59,7 +67,7 @@ impl Store {
     pub async fn find_experiment_by_sha256(
         &self,
         sha256: &str,
-    ) -> Result<Option<String>, StoreError> {
+    ) -> Result<Option<RunId>, StoreError> {
         Ok(sqlx::query_scalar(BY_SHA256)
             .bind(sha256)
             .fetch_optional(&self.read)
@@ -79,7 +87,7 @@ impl Store {
     ) -> Result<Stored, StoreError> {
         let mut tx = self.write.begin().await?;
         if !allow_duplicate {
-            let existing: Option<String> = sqlx::query_scalar(BY_SHA256)
+            let existing: Option<RunId> = sqlx::query_scalar(BY_SHA256)
                 .bind(&new.original.sha256)
                 .fetch_optional(&mut *tx)
                 .await?;
@@ -87,7 +95,8 @@ impl Store {
                 return Ok(Stored::Duplicate { run_id });
             }
         }
-        let run_id = new_id();
+        let run_id = RunId::new();
+        let json = |v: &Value| v.to_string();
         let duration_s = match (new.t.first(), new.t.last()) {
             (Some(first), Some(last)) => last - first,
             _ => 0.0,
@@ -95,16 +104,24 @@ impl Store {
         let run_seq: i64 = sqlx::query_scalar(&format!(
             "insert into runs (id, kind, name, status, created_at, finished_at, params, \
              duration_s, sample_rate_hz, n_samples, notes, analysis) \
-             values (?, 'experiment', ?, 'succeeded', {NOW}, {NOW}, ?, ?, ?, ?, ?, ?) returning seq"
+             values (?, ?, ?, ?, {NOW}, {NOW}, ?, ?, ?, ?, ?, ?) returning seq"
         ))
         .bind(&run_id)
+        .bind(RunKind::Experiment)
         .bind(&new.name)
-        .bind(&new.params_json)
+        .bind(RunStatus::Succeeded)
+        .bind(
+            new.params
+                .as_ref()
+                .map(serde_json::to_string)
+                .transpose()
+                .map_err(|e| StoreError::Corrupt(e.to_string()))?,
+        )
         .bind(duration_s)
         .bind(new.sample_rate_hz)
         .bind(new.t.len() as i64)
         .bind(&new.notes)
-        .bind(&new.analysis_json)
+        .bind(json(&new.analysis))
         .fetch_one(&mut *tx)
         .await?;
         insert_tags(&mut tx, run_seq, &new.tags).await?;
@@ -124,8 +141,8 @@ impl Store {
         .bind(&original.media_type)
         .bind(original.bytes.len() as i64)
         .bind(&original.bytes)
-        .bind(&new.metadata_json)
-        .bind(&new.diagnostics_json)
+        .bind(json(&new.metadata))
+        .bind(json(&new.diagnostics))
         .execute(&mut *tx)
         .await?;
         tx.commit().await?;
@@ -136,7 +153,7 @@ impl Store {
     ///
     /// # Errors
     /// [`StoreError::NotFound`] when the run does not exist or is not an experiment.
-    pub async fn get_original(&self, run_id: &str) -> Result<Original, StoreError> {
+    pub async fn get_original(&self, run_id: &RunId) -> Result<Original, StoreError> {
         let (filename, media_type, sha256, bytes): (String, String, String, Vec<u8>) =
             sqlx::query_as(
                 "select e.filename, e.media_type, e.sha256, e.original from experiments e \

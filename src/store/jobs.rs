@@ -2,21 +2,24 @@
 //!
 //! A run's `status` mirrors its job's and both change in the same transaction. Completion
 //! writes the samples, the analysis and `succeeded` together, and only while the job is
-//! still `running` in this attempt, so a result is stored exactly once.
+//! still `running` in this attempt, so a result is stored exactly once. The queue knows a
+//! job's spec only as the JSON text its submitter wrote (the `jobs` module's `JobSpec`).
 
-use super::runs::{insert_channels, insert_run_row};
+use super::ids::{JobId, RunId};
+use super::kinds::{JobKind, JobStatus, RunStatus};
+use super::runs::{insert_channels, insert_simulation_row};
 use super::{NOW, Store, StoreError};
+use crate::model::spec::Simulation;
+use serde_json::Value;
 
 /// A job as clients see it.
-#[derive(Debug, Clone, sqlx::FromRow)]
-pub struct JobRow {
-    pub seq: i64,
-    pub id: String,
-    /// `simulation`, `fit` or `sweep`.
-    pub kind: String,
+#[derive(Debug, Clone, PartialEq)]
+pub struct StoredJob {
+    pub id: JobId,
+    pub kind: JobKind,
     /// The run a simulation job computes; `None` for fits and sweeps.
-    pub run_id: Option<String>,
-    pub status: String,
+    pub run_id: Option<RunId>,
+    pub status: JobStatus,
     pub progress: f64,
     pub attempts: i64,
     pub cancel_requested: bool,
@@ -24,39 +27,73 @@ pub struct JobRow {
     pub created_at: String,
     pub started_at: Option<String>,
     pub finished_at: Option<String>,
-    /// The JSON outcome of a fit or sweep.
-    pub result: Option<String>,
+    /// The outcome of a fit or sweep.
+    pub result: Option<Value>,
+}
+
+#[derive(Debug, sqlx::FromRow)]
+struct JobRow {
+    id: JobId,
+    kind: JobKind,
+    run_id: Option<RunId>,
+    status: JobStatus,
+    progress: f64,
+    attempts: i64,
+    cancel_requested: bool,
+    error: Option<String>,
+    created_at: String,
+    started_at: Option<String>,
+    finished_at: Option<String>,
+    result: Option<String>,
+}
+
+impl JobRow {
+    fn decode(self) -> Result<StoredJob, StoreError> {
+        let result = self
+            .result
+            .as_deref()
+            .map(serde_json::from_str)
+            .transpose()
+            .map_err(|e| StoreError::Corrupt(format!("result of job {}: {e}", self.id)))?;
+        Ok(StoredJob {
+            id: self.id,
+            kind: self.kind,
+            run_id: self.run_id,
+            status: self.status,
+            progress: self.progress,
+            attempts: self.attempts,
+            cancel_requested: self.cancel_requested,
+            error: self.error,
+            created_at: self.created_at,
+            started_at: self.started_at,
+            finished_at: self.finished_at,
+            result,
+        })
+    }
 }
 
 /// A job a worker has claimed.
 #[derive(Debug, Clone, sqlx::FromRow)]
 pub struct ClaimedJob {
-    pub seq: i64,
-    pub id: String,
-    pub kind: String,
-    pub run_seq: Option<i64>,
+    pub(crate) seq: i64,
+    pub id: JobId,
+    pub kind: JobKind,
+    pub(crate) run_seq: Option<i64>,
     #[sqlx(default)]
-    pub run_id: Option<String>,
+    pub run_id: Option<RunId>,
     pub attempts: i64,
+    /// The spec as its submitter wrote it.
     pub spec: String,
-}
-
-impl ClaimedJob {
-    /// The key waiters of this job register under: its run's id, or its own for a study.
-    #[must_use]
-    pub fn waiter_key(&self) -> &str {
-        self.run_id.as_deref().unwrap_or(&self.id)
-    }
 }
 
 /// A run produced by a study (a fitted model's run, a sweep point's trace), stored when
 /// the study completes.
 #[derive(Debug, Clone)]
 pub struct StudyRun<'a> {
-    pub run_id: String,
-    pub new: super::runs::NewSimulation,
+    pub run_id: RunId,
+    pub simulation: Simulation,
     pub channels: Vec<(&'a str, &'a [f64])>,
-    pub analysis_json: String,
+    pub analysis: Value,
 }
 
 /// What a cancel request did.
@@ -70,7 +107,7 @@ pub enum CancelOutcome {
     AlreadyFinished,
 }
 
-const JOB_COLUMNS: &str = "j.seq, j.id, j.kind, r.id as run_id, j.status, j.progress, \
+const JOB_COLUMNS: &str = "j.id, j.kind, r.id as run_id, j.status, j.progress, \
     j.attempts, j.cancel_requested, j.error, j.created_at, j.started_at, j.finished_at, j.result";
 
 /// Refuses a new job, inside its write transaction, when `capacity` jobs are waiting.
@@ -120,13 +157,13 @@ impl Store {
     ///
     /// # Errors
     /// Database errors.
-    pub async fn set_progress(&self, job_seq: i64, progress: f64) -> Result<bool, StoreError> {
+    pub async fn set_progress(&self, job: &ClaimedJob, progress: f64) -> Result<bool, StoreError> {
         let cancel: Option<bool> = sqlx::query_scalar(
             "update jobs set progress = ? where seq = ? and status = 'running' \
              returning cancel_requested",
         )
         .bind(progress.clamp(0.0, 1.0))
-        .bind(job_seq)
+        .bind(job.seq)
         .fetch_optional(&self.write)
         .await?;
         // A job that is gone (its run deleted) or no longer running should stop too.
@@ -138,12 +175,12 @@ impl Store {
     ///
     /// # Errors
     /// Database errors.
-    pub async fn complete_job(
+    pub async fn complete_simulation(
         &self,
         job: &ClaimedJob,
         channels: &[(&str, &[f64])],
-        analysis_json: &str,
-        n_samples: i64,
+        analysis: &Value,
+        n_samples: usize,
     ) -> Result<bool, StoreError> {
         let mut tx = self.write.begin().await?;
         let done = sqlx::query(&format!(
@@ -165,8 +202,8 @@ impl Store {
             "update runs set status = 'succeeded', finished_at = {NOW}, analysis = ?, \
              n_samples = ? where seq = ?"
         ))
-        .bind(analysis_json)
-        .bind(n_samples)
+        .bind(analysis.to_string())
+        .bind(n_samples as i64)
         .bind(run_seq)
         .execute(&mut *tx)
         .await?;
@@ -174,30 +211,30 @@ impl Store {
         Ok(true)
     }
 
-    /// Queues a fit or sweep (`kind`) with its validated request, unless `capacity` jobs
-    /// are already waiting. Returns the job's public id.
+    /// Queues a fit or sweep (`kind`) with its spec, unless `capacity` jobs are already
+    /// waiting. Returns the job's public id.
     ///
     /// # Errors
     /// [`StoreError::QueueFull`] at capacity; database errors.
     pub async fn insert_study(
         &self,
-        kind: &str,
+        id: &JobId,
+        kind: JobKind,
         spec_json: &str,
         capacity: usize,
-    ) -> Result<String, StoreError> {
+    ) -> Result<(), StoreError> {
         let mut tx = self.write.begin().await?;
         ensure_room(&mut tx, capacity).await?;
-        let id = super::new_id();
         sqlx::query(&format!(
             "insert into jobs (id, kind, status, spec, created_at) values (?, ?, 'queued', ?, {NOW})"
         ))
-        .bind(&id)
+        .bind(id)
         .bind(kind)
         .bind(spec_json)
         .execute(&mut *tx)
         .await?;
         tx.commit().await?;
-        Ok(id)
+        Ok(())
     }
 
     /// Stores a study's result and the runs it produced, and marks it `succeeded`,
@@ -226,11 +263,13 @@ impl Store {
             return Ok(false);
         }
         for run in runs {
-            let run_seq = insert_run_row(&mut tx, &run.run_id, &run.new, "succeeded").await?;
+            let run_seq =
+                insert_simulation_row(&mut tx, &run.run_id, &run.simulation, RunStatus::Succeeded)
+                    .await?;
             sqlx::query(&format!(
                 "update runs set finished_at = {NOW}, analysis = ? where seq = ?"
             ))
-            .bind(&run.analysis_json)
+            .bind(run.analysis.to_string())
             .bind(run_seq)
             .execute(&mut *tx)
             .await?;
@@ -240,14 +279,14 @@ impl Store {
         Ok(true)
     }
 
-    /// Ends a running job with `status` (`failed` or `cancelled`) and a reason.
+    /// Ends a running job with `status` (failed or cancelled) and a reason.
     ///
     /// # Errors
     /// Database errors.
     pub async fn finish_job_unsuccessfully(
         &self,
         job: &ClaimedJob,
-        status: &str,
+        status: JobStatus,
         reason: &str,
     ) -> Result<(), StoreError> {
         let mut tx = self.write.begin().await?;
@@ -278,15 +317,15 @@ impl Store {
     ///
     /// # Errors
     /// [`StoreError::NotFound`] for an unknown job.
-    pub async fn cancel_job(&self, job_id: &str) -> Result<CancelOutcome, StoreError> {
+    pub async fn cancel_job(&self, job_id: &JobId) -> Result<CancelOutcome, StoreError> {
         let mut tx = self.write.begin().await?;
-        let (seq, run_seq, status): (i64, Option<i64>, String) =
+        let (seq, run_seq, status): (i64, Option<i64>, JobStatus) =
             sqlx::query_as("select seq, run_seq, status from jobs where id = ?")
                 .bind(job_id)
                 .fetch_one(&mut *tx)
                 .await?;
-        let outcome = match status.as_str() {
-            "queued" => {
+        let outcome = match status {
+            JobStatus::Queued => {
                 sqlx::query(&format!(
                     "update jobs set status = 'cancelled', error = 'cancelled by request', \
                      finished_at = {NOW} where seq = ?"
@@ -303,7 +342,7 @@ impl Store {
                 .await?;
                 CancelOutcome::Cancelled
             }
-            "running" => {
+            JobStatus::Running => {
                 sqlx::query("update jobs set cancel_requested = 1 where seq = ?")
                     .bind(seq)
                     .execute(&mut *tx)
@@ -356,13 +395,14 @@ impl Store {
     ///
     /// # Errors
     /// [`StoreError::NotFound`] when there is none.
-    pub async fn get_job(&self, id: &str) -> Result<JobRow, StoreError> {
-        Ok(sqlx::query_as(&format!(
+    pub async fn get_job(&self, id: &JobId) -> Result<StoredJob, StoreError> {
+        let row: JobRow = sqlx::query_as(&format!(
             "select {JOB_COLUMNS} from jobs j left join runs r on r.seq = j.run_seq where j.id = ?"
         ))
         .bind(id)
         .fetch_one(&self.read)
-        .await?)
+        .await?;
+        row.decode()
     }
 
     /// Number of queued jobs.

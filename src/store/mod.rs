@@ -1,14 +1,30 @@
 //! SQLite storage through sqlx: connection set-up, migrations, and the queries of runs,
-//! samples and jobs. Handlers and workers call these functions; no SQL lives elsewhere.
+//! samples and jobs. The use cases and the job runner call these functions; no SQL lives
+//! elsewhere, and what they exchange are decoded values ([`StoredRun`], [`StoredJob`],
+//! typed ids and kinds), never row text.
 //!
 //! Writes go through a pool of exactly one connection, so write transactions never race
 //! each other for the lock ("database is locked" cannot happen inside one process), and
 //! reads use a separate pool that WAL mode lets run beside the writer.
 
-pub mod blob;
-pub mod experiments;
-pub mod jobs;
-pub mod runs;
+mod blob;
+mod experiments;
+mod ids;
+mod jobs;
+mod kinds;
+mod run;
+mod runs;
+mod series;
+
+pub use experiments::{NewExperiment, Original, Stored};
+pub use ids::{JobId, RunId};
+pub use jobs::{CancelOutcome, ClaimedJob, StoredJob, StudyRun};
+pub use kinds::{JobKind, JobStatus, RunKind, RunStatus};
+pub use run::{
+    ChannelFacts, ExperimentSource, JobRef, OriginalInfo, RunSource, SimulationSource,
+    StoredAnalysis, StoredRun,
+};
+pub use runs::RunFilter;
 
 use sqlx::sqlite::{
     SqliteConnectOptions, SqliteJournalMode, SqlitePool, SqlitePoolOptions, SqliteSynchronous,
@@ -136,11 +152,5 @@ impl Store {
     }
 }
 
-/// A new opaque identifier (128 random bits, hex).
-#[must_use]
-pub fn new_id() -> String {
-    uuid::Uuid::new_v4().simple().to_string()
-}
-
 /// The current time as RFC 3339 UTC with milliseconds, as SQLite writes it.
-pub const NOW: &str = "strftime('%Y-%m-%dT%H:%M:%fZ', 'now')";
+const NOW: &str = "strftime('%Y-%m-%dT%H:%M:%fZ', 'now')";

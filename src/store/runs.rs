@@ -1,107 +1,55 @@
 //! Queries on runs, their tags and their sample channels.
 
+use super::ids::{JobId, RunId};
 use super::jobs::ensure_room;
-use super::{NOW, Store, StoreError, blob, new_id};
+use super::kinds::{RunKind, RunStatus};
+use super::run::{RUN_COLUMNS, RUN_SOURCES, RunRow, StoredRun};
+use super::{NOW, Store, StoreError, blob};
+use crate::model::params::ParamsInput;
+use crate::model::spec::Simulation;
 use sqlx::{QueryBuilder, Row, Sqlite, SqliteConnection};
 use std::collections::BTreeMap;
 
-/// A stored run, as read back (JSON documents still as text).
-#[derive(Debug, Clone, sqlx::FromRow)]
-pub struct RunRow {
-    pub seq: i64,
-    pub id: String,
-    pub kind: String,
-    pub name: String,
-    pub status: String,
-    pub error: Option<String>,
-    pub created_at: String,
-    pub finished_at: Option<String>,
-    pub params: Option<String>,
-    pub excitation: Option<String>,
-    pub initial: Option<String>,
-    pub duration_s: Option<f64>,
-    pub sample_rate_hz: Option<f64>,
-    pub n_samples: Option<i64>,
-    pub offset_m: Option<f64>,
-    pub notes: Option<String>,
-    pub analysis: Option<String>,
-    pub job_id: Option<String>,
-    pub job_status: Option<String>,
-    pub job_progress: Option<f64>,
-    /// Names of the stored channels, comma-separated.
-    pub stored_channels: Option<String>,
-    /// Experiments only: the upload's metadata (JSON).
-    pub experiment: Option<String>,
-    /// Experiments only: how the parser read the file (JSON).
-    pub diagnostics: Option<String>,
-    pub original_filename: Option<String>,
-    pub original_media_type: Option<String>,
-    pub original_size_bytes: Option<i64>,
-    pub original_sha256: Option<String>,
-    /// The tags as a JSON object, as SQLite's `json_group_object` writes it.
-    #[sqlx(json)]
-    pub tags: BTreeMap<String, String>,
-}
-
-/// A simulation to queue: the run's row and the job that will compute it.
-#[derive(Debug, Clone)]
-pub struct NewSimulation {
-    pub name: String,
-    pub tags: BTreeMap<String, String>,
-    pub notes: Option<String>,
-    pub params_json: String,
-    pub excitation_json: String,
-    pub initial_json: Option<String>,
-    pub duration_s: f64,
-    pub sample_rate_hz: f64,
-    pub n_samples: i64,
-    pub offset_m: Option<f64>,
-    /// The request the worker runs.
-    pub spec_json: String,
-}
-
-/// Identifiers of a newly queued run and its job.
-#[derive(Debug, Clone)]
-pub struct Queued {
-    pub run_seq: i64,
-    pub run_id: String,
-    pub job_id: String,
+fn encode<T: serde::Serialize>(value: &T) -> Result<String, StoreError> {
+    serde_json::to_string(value).map_err(|e| StoreError::Corrupt(e.to_string()))
 }
 
 /// Inserts a simulation run's row and tags with `status` inside a write transaction;
-/// returns its `seq`.
-pub(crate) async fn insert_run_row(
+/// returns its `seq`. The row holds the whole simulation: parameters, excitation, initial
+/// state and grid.
+pub(super) async fn insert_simulation_row(
     tx: &mut SqliteConnection,
-    run_id: &str,
-    new: &NewSimulation,
-    status: &str,
+    run_id: &RunId,
+    sim: &Simulation,
+    status: RunStatus,
 ) -> Result<i64, StoreError> {
+    let spec = &sim.spec;
     let run_seq: i64 = sqlx::query_scalar(&format!(
         "insert into runs (id, kind, name, status, created_at, params, excitation, initial, \
-         duration_s, sample_rate_hz, n_samples, offset_m, notes) \
-         values (?, 'simulation', ?, ?, {NOW}, ?, ?, ?, ?, ?, ?, ?, ?) returning seq"
+         duration_s, sample_rate_hz, n_samples, notes) \
+         values (?, ?, ?, ?, {NOW}, ?, ?, ?, ?, ?, ?, ?) returning seq"
     ))
     .bind(run_id)
-    .bind(&new.name)
+    .bind(RunKind::Simulation)
+    .bind(&sim.meta.name)
     .bind(status)
-    .bind(&new.params_json)
-    .bind(&new.excitation_json)
-    .bind(&new.initial_json)
-    .bind(new.duration_s)
-    .bind(new.sample_rate_hz)
-    .bind(new.n_samples)
-    .bind(new.offset_m)
-    .bind(&new.notes)
+    .bind(encode(&ParamsInput::from_parts(spec.params, sim.terms))?)
+    .bind(encode(&spec.excitation)?)
+    .bind(sim.initial_input.as_ref().map(encode).transpose()?)
+    .bind(spec.duration_s)
+    .bind(spec.sample_rate_hz)
+    .bind(spec.n_samples as i64)
+    .bind(&sim.meta.notes)
     .fetch_one(&mut *tx)
     .await?;
-    insert_tags(tx, run_seq, &new.tags).await?;
+    insert_tags(tx, run_seq, &sim.meta.tags).await?;
     Ok(run_seq)
 }
 
 /// Filters of `GET /api/v1/runs`.
 #[derive(Debug, Clone, Default)]
 pub struct RunFilter {
-    pub kind: Option<String>,
+    pub kind: Option<RunKind>,
     /// Case-insensitive substring of the name.
     pub name: Option<String>,
     /// Every `(key, value)` must match.
@@ -114,20 +62,6 @@ pub struct RunFilter {
     pub oldest_first: bool,
     pub limit: i64,
 }
-
-const RUN_COLUMNS: &str = "r.seq, r.id, r.kind, r.name, r.status, r.error, r.created_at, \
-    r.finished_at, r.params, r.excitation, r.initial, r.duration_s, r.sample_rate_hz, \
-    r.n_samples, r.offset_m, r.notes, r.analysis, j.id as job_id, j.status as job_status, \
-    j.progress as job_progress, \
-    (select group_concat(c.name) from run_channels c where c.run_seq = r.seq) as stored_channels, \
-    e.metadata as experiment, e.diagnostics, e.filename as original_filename, \
-    e.media_type as original_media_type, e.size_bytes as original_size_bytes, \
-    e.sha256 as original_sha256, \
-    (select coalesce(json_group_object(t.key, t.value), '{}') from run_tags t where t.run_seq = r.seq) as tags";
-
-/// The runs with their job (simulations) or experiment row (uploads).
-const RUN_SOURCES: &str = "runs r left join jobs j on j.run_seq = r.seq \
-    left join experiments e on e.run_seq = r.seq";
 
 /// Inserts a run's tags inside a write transaction.
 pub(super) async fn insert_tags(
@@ -167,61 +101,59 @@ pub(super) async fn insert_channels(
 }
 
 impl Store {
-    /// Inserts a run and its queued job in one transaction, unless `capacity` jobs are
-    /// already waiting.
+    /// Inserts a run and its queued job `job_id` (whose spec is `job_spec`) in one
+    /// transaction, unless `capacity` jobs are already waiting. Returns the run's id.
     ///
     /// # Errors
     /// [`StoreError::QueueFull`] at capacity; database errors.
     pub async fn insert_simulation(
         &self,
-        run_id: &str,
-        new: &NewSimulation,
+        job_id: &JobId,
+        sim: &Simulation,
+        job_spec: &str,
         capacity: usize,
-    ) -> Result<Queued, StoreError> {
+    ) -> Result<RunId, StoreError> {
         let mut tx = self.write.begin().await?;
         ensure_room(&mut tx, capacity).await?;
-        let run_seq = insert_run_row(&mut tx, run_id, new, "queued").await?;
-        let job_id = new_id();
+        let run_id = RunId::new();
+        let run_seq = insert_simulation_row(&mut tx, &run_id, sim, RunStatus::Queued).await?;
         sqlx::query(&format!(
-            "insert into jobs (id, run_seq, status, spec, created_at) values (?, ?, 'queued', ?, {NOW})"
+            "insert into jobs (id, kind, run_seq, status, spec, created_at) \
+             values (?, 'simulation', ?, 'queued', ?, {NOW})"
         ))
-        .bind(&job_id)
+        .bind(job_id)
         .bind(run_seq)
-        .bind(&new.spec_json)
+        .bind(job_spec)
         .execute(&mut *tx)
         .await?;
         tx.commit().await?;
-        Ok(Queued {
-            run_seq,
-            run_id: run_id.to_string(),
-            job_id,
-        })
+        Ok(run_id)
     }
 
     /// One run by its public id.
     ///
     /// # Errors
     /// [`StoreError::NotFound`] when there is none.
-    pub async fn get_run(&self, id: &str) -> Result<RunRow, StoreError> {
-        let run: RunRow = sqlx::query_as(&format!(
+    pub async fn get_run(&self, id: &RunId) -> Result<StoredRun, StoreError> {
+        let row: RunRow = sqlx::query_as(&format!(
             "select {RUN_COLUMNS} from {RUN_SOURCES} where r.id = ?"
         ))
         .bind(id)
         .fetch_one(&self.read)
         .await?;
-        Ok(run)
+        row.decode()
     }
 
     /// Runs matching `filter`, newest first.
     ///
     /// # Errors
     /// Database errors.
-    pub async fn list_runs(&self, filter: &RunFilter) -> Result<Vec<RunRow>, StoreError> {
+    pub async fn list_runs(&self, filter: &RunFilter) -> Result<Vec<StoredRun>, StoreError> {
         let mut q = QueryBuilder::<Sqlite>::new(format!(
             "select {RUN_COLUMNS} from {RUN_SOURCES} where 1 = 1"
         ));
         if let Some(kind) = &filter.kind {
-            q.push(" and r.kind = ").push_bind(kind.clone());
+            q.push(" and r.kind = ").push_bind(*kind);
         }
         if let Some(name) = &filter.name {
             let escaped = name
@@ -265,14 +197,15 @@ impl Store {
             " order by r.seq desc limit "
         })
         .push_bind(filter.limit);
-        Ok(q.build_query_as().fetch_all(&self.read).await?)
+        let rows: Vec<RunRow> = q.build_query_as().fetch_all(&self.read).await?;
+        rows.into_iter().map(RunRow::decode).collect()
     }
 
     /// Deletes a run with its samples, tags and job.
     ///
     /// # Errors
     /// [`StoreError::NotFound`] when there is none.
-    pub async fn delete_run(&self, id: &str) -> Result<(), StoreError> {
+    pub async fn delete_run(&self, id: &RunId) -> Result<(), StoreError> {
         let done = sqlx::query("delete from runs where id = ?")
             .bind(id)
             .execute(&self.write)
@@ -287,7 +220,7 @@ impl Store {
     ///
     /// # Errors
     /// [`StoreError::Corrupt`] when a blob is not a whole number of f64 values.
-    pub async fn get_channels(
+    pub(super) async fn get_channels(
         &self,
         run_seq: i64,
         names: &[&str],

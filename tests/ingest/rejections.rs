@@ -3,7 +3,7 @@
 
 use super::common::{file, fixture, reject, reject_with, tab_rows};
 use quartercar::ingest::{
-    IngestError, Limits, MIN_ROWS, ParseOptions, TrackSelection, parse_tracker,
+    IngestError, IngestErrorKind, Limits, MIN_ROWS, ParseOptions, TrackSelection, parse_tracker,
 };
 
 /// Tab export header (two lines) followed by `rows`; data row `k` is on line `k + 3`.
@@ -17,8 +17,17 @@ fn with_row(index: usize, row: &str) -> Vec<u8> {
     export(&rows)
 }
 
+/// The status the API answers for each kind of refusal.
+fn status(kind: IngestErrorKind) -> u16 {
+    match kind {
+        IngestErrorKind::NotText => 415,
+        IngestErrorKind::OverLimit => 413,
+        IngestErrorKind::Unreadable => 422,
+    }
+}
+
 fn where_(e: &IngestError) -> (&'static str, u16, Option<usize>, Option<usize>) {
-    (e.code(), e.http_status(), e.line(), e.column())
+    (e.code(), status(e.kind()), e.line(), e.column())
 }
 
 #[test]

@@ -1,20 +1,24 @@
 //! What an uploader says about a Tracker file: the metadata of `POST /api/v1/experiments`,
 //! read from a JSON `metadata` part, plain form fields or query parameters, and validated
-//! with JSON pointers like a simulation request.
+//! into an [`ExperimentSpec`] with JSON pointers like a simulation request.
 //!
 //! Every field is optional. Units: `rpm` in rev/min, `load_kg` in kg, `fps` in frames per
 //! second, `params` in SI (kg, N/m, N·s/m). `units` is the length unit of columns whose
 //! header carries none (default `m`). The test is `forced` when `test` says so or `rpm` is
 //! given, otherwise `free`; a forced test's excitation frequency is `rpm/60·lobes` Hz.
 
-use super::error::ApiError;
-use crate::analysis::{AnalysisContext, TestKind};
-use crate::ingest::{LengthUnit, Limits, ParseOptions, TrackSelection};
-use crate::model::params::{Params, ParamsInput};
+use super::views::{OriginalView, RunView};
+use super::{WireError, parse_json};
+use crate::analysis::TestKind;
+use crate::analysis::experiment::ExperimentSpec;
+use crate::ingest::ParsedTrack;
+use crate::ingest::{LengthUnit, TrackSelection};
+use crate::model::params::ParamsInput;
 use crate::model::spec::{MAX_NAME_CHARS, RunMeta};
 use crate::model::validation::{Checker, ValidationError};
+use crate::store::RunId;
 use serde::{Deserialize, Serialize};
-use serde_json::{Map, Value};
+use serde_json::{Map, Value, json};
 use std::collections::BTreeMap;
 
 /// Longest cam speed accepted [rev/min].
@@ -68,34 +72,6 @@ pub struct ExperimentMetadata {
     /// File name of a raw upload (multipart uploads carry their own).
     #[serde(default)]
     pub filename: Option<String>,
-}
-
-/// A validated upload's metadata.
-#[derive(Debug, Clone, PartialEq)]
-pub struct ExperimentSpec {
-    pub meta: RunMeta,
-    pub test: TestKind,
-    pub rpm: Option<f64>,
-    pub lobes: u32,
-    pub load_kg: Option<f64>,
-    pub params: Option<Params>,
-    pub fps: Option<f64>,
-    pub units: LengthUnit,
-    pub tracks: TrackSelection,
-    pub copy: bool,
-}
-
-/// What is stored as the experiment's metadata document.
-#[derive(Debug, Serialize)]
-struct StoredMetadata<'a> {
-    test: TestKind,
-    rpm: Option<f64>,
-    lobes: u32,
-    excitation_frequency_hz: Option<f64>,
-    load_kg: Option<f64>,
-    fps: Option<f64>,
-    units: LengthUnit,
-    tracks: &'a TrackSelection,
 }
 
 impl ExperimentMetadata {
@@ -169,49 +145,110 @@ impl ExperimentMetadata {
     }
 }
 
-impl ExperimentSpec {
-    /// Excitation frequency of a cam test, `rpm/60·lobes` [Hz].
-    #[must_use]
-    pub fn excitation_frequency_hz(&self) -> Option<f64> {
-        self.rpm.map(|rpm| rpm / 60.0 * f64::from(self.lobes))
-    }
+/// A stored (or found) experiment.
+#[derive(Debug, Serialize, utoipa::ToSchema)]
+pub struct ExperimentResponse {
+    #[serde(flatten)]
+    pub run: RunView,
+    /// Whether the same bytes were stored before and this is that run.
+    pub duplicate: bool,
+}
 
-    /// How the parser reads the file under `limits`.
+/// One column of the file as the preview shows it.
+#[derive(Debug, Serialize, utoipa::ToSchema)]
+pub struct PreviewColumn {
+    pub track: String,
+    pub name: String,
+    /// SI unit after conversion, or the header's unit.
+    pub unit: Option<String>,
+    /// The first rows (`null` where the cell was empty).
+    pub head: Vec<Option<f64>>,
+}
+
+/// What an upload would store.
+#[derive(Debug, Serialize, utoipa::ToSchema)]
+pub struct PreviewResponse {
+    pub name: String,
+    pub tags: std::collections::BTreeMap<String, String>,
+    pub notes: Option<String>,
+    #[schema(value_type = Object)]
+    pub metadata: Value,
+    #[schema(value_type = Option<Object>)]
+    pub params: Option<Value>,
+    pub filename: String,
+    pub media_type: String,
+    pub size_bytes: usize,
+    pub sha256: String,
+    /// The run already holding these bytes, if any.
+    pub duplicate_of: Option<RunId>,
+    /// Channels the run would have: `t`, `z_s` and, with a wheel track, `z_u`.
+    pub channels: Vec<&'static str>,
+    pub n_samples: usize,
+    /// The first rows of `t`, `z_s` and `z_u` [s, m].
+    #[schema(value_type = Object)]
+    pub head: Value,
+    /// Every column of every track, with its first rows.
+    pub columns: Vec<PreviewColumn>,
+    #[schema(value_type = Object)]
+    pub diagnostics: Value,
+    #[schema(value_type = Object)]
+    pub analysis: Value,
+}
+
+/// Rows of each column shown by the preview.
+pub const PREVIEW_ROWS: usize = 20;
+
+fn head_of(values: &[f64]) -> &[f64] {
+    &values[..values.len().min(PREVIEW_ROWS)]
+}
+
+impl PreviewResponse {
+    /// What storing `parsed` (read from the file described) under `spec` would give.
     #[must_use]
-    pub fn parse_options(&self, limits: Limits) -> ParseOptions {
-        ParseOptions {
-            limits,
-            default_length_unit: self.units,
-            fps: self.fps,
-            tracks: self.tracks.clone(),
+    pub fn new(
+        spec: &ExperimentSpec,
+        file: &OriginalView,
+        parsed: &ParsedTrack,
+        analysis: Value,
+        duplicate_of: Option<RunId>,
+    ) -> Self {
+        let mut head = Map::new();
+        head.insert("t".into(), json!(head_of(&parsed.t)));
+        head.insert("z_s".into(), json!(head_of(&parsed.z_s)));
+        let mut channels = vec!["t", "z_s"];
+        if let Some(z_u) = &parsed.z_u {
+            head.insert("z_u".into(), json!(head_of(z_u)));
+            channels.push("z_u");
         }
-    }
-
-    /// What the analysis knows about the test (the cam's road amplitude is not known).
-    #[must_use]
-    pub fn analysis_context(&self) -> AnalysisContext {
-        AnalysisContext {
-            test: self.test,
-            excitation_frequency_hz: self.excitation_frequency_hz(),
-            road_amplitude_m: None,
-            params: self.params,
+        Self {
+            name: spec.meta.name.clone(),
+            tags: spec.meta.tags.clone(),
+            notes: spec.meta.notes.clone(),
+            metadata: serde_json::to_value(spec.stored_metadata()).unwrap_or(Value::Null),
+            params: spec
+                .params
+                .and_then(|p| serde_json::to_value(ParamsInput::from(p)).ok()),
+            filename: file.filename.clone(),
+            media_type: file.media_type.clone(),
+            size_bytes: usize::try_from(file.size_bytes).unwrap_or(0),
+            sha256: file.sha256.clone(),
+            duplicate_of,
+            channels,
+            n_samples: parsed.t.len(),
+            head: Value::Object(head),
+            columns: parsed
+                .columns
+                .iter()
+                .map(|c| PreviewColumn {
+                    track: c.track.clone(),
+                    name: c.name.clone(),
+                    unit: c.unit.clone(),
+                    head: c.values.iter().take(PREVIEW_ROWS).copied().collect(),
+                })
+                .collect(),
+            diagnostics: serde_json::to_value(&parsed.diagnostics).unwrap_or(Value::Null),
+            analysis,
         }
-    }
-
-    /// The metadata document stored with the run.
-    #[must_use]
-    pub fn stored_metadata(&self) -> Value {
-        serde_json::to_value(StoredMetadata {
-            test: self.test,
-            rpm: self.rpm,
-            lobes: self.lobes,
-            excitation_frequency_hz: self.excitation_frequency_hz(),
-            load_kg: self.load_kg,
-            fps: self.fps,
-            units: self.units,
-            tracks: &self.tracks,
-        })
-        .unwrap_or(Value::Null)
     }
 }
 
@@ -260,16 +297,13 @@ fn object<'a>(map: &'a mut Map<String, Value>, key: &str) -> &'a mut Map<String,
 /// # Errors
 /// `invalid_json` for a malformed JSON document or field; `invalid_parameters` with a
 /// pointer for a wrong type or an unknown field.
-pub fn metadata_from_fields(fields: &[(String, String)]) -> Result<ExperimentMetadata, ApiError> {
+pub fn metadata_from_fields(fields: &[(String, String)]) -> Result<ExperimentMetadata, WireError> {
     let mut doc = Map::new();
     if let Some((_, text)) = fields.iter().rev().find(|(k, _)| k == "metadata") {
-        match crate::wire::parse_json::<Value>(text.as_bytes())? {
+        match parse_json::<Value>(text.as_bytes())? {
             Value::Object(m) => doc = m,
             _ => {
-                return Err(ApiError::from(ValidationError::single(
-                    "",
-                    "metadata must be a JSON object",
-                )));
+                return Err(ValidationError::single("", "metadata must be a JSON object").into());
             }
         }
     }
@@ -279,7 +313,7 @@ pub fn metadata_from_fields(fields: &[(String, String)]) -> Result<ExperimentMet
             "metadata" => {}
             "tag" => {
                 let (k, v) = value.split_once(':').ok_or_else(|| {
-                    ApiError::bad_parameter("tag", "tag must be KEY:VALUE, e.g. group:3")
+                    WireError::parameter("tag", "tag must be KEY:VALUE, e.g. group:3")
                 })?;
                 object(&mut doc, "tags").insert(k.to_string(), Value::String(v.to_string()));
             }
@@ -291,10 +325,7 @@ pub fn metadata_from_fields(fields: &[(String, String)]) -> Result<ExperimentMet
                     "true" | "1" | "on" | "yes" => true,
                     "false" | "0" | "off" | "no" | "" => false,
                     _ => {
-                        return Err(ApiError::bad_parameter(
-                            "copy",
-                            "copy must be true or false",
-                        ));
+                        return Err(WireError::parameter("copy", "copy must be true or false"));
                     }
                 };
                 doc.insert(key.to_string(), Value::Bool(copy));
@@ -309,7 +340,7 @@ pub fn metadata_from_fields(fields: &[(String, String)]) -> Result<ExperimentMet
             }
             k if JSON_FIELDS.contains(&k) => {
                 if !value.trim().is_empty() {
-                    doc.insert(key.to_string(), crate::wire::parse_json(value.as_bytes())?);
+                    doc.insert(key.to_string(), parse_json(value.as_bytes())?);
                 }
             }
             _ => {
@@ -321,7 +352,7 @@ pub fn metadata_from_fields(fields: &[(String, String)]) -> Result<ExperimentMet
         }
     }
     let bytes = Value::Object(doc).to_string();
-    Ok(crate::wire::parse_json(bytes.as_bytes())?)
+    Ok(parse_json(bytes.as_bytes())?)
 }
 
 #[cfg(test)]
@@ -365,14 +396,19 @@ mod tests {
     #[test]
     fn a_word_where_a_number_belongs_points_at_the_field() {
         let err = metadata_from_fields(&pairs(&[("rpm", "fast")])).unwrap_err();
-        assert_eq!(err.code, "invalid_parameters");
-        assert_eq!(err.extra["pointer"], "/rpm");
+        assert!(
+            matches!(&err, WireError::Json(crate::wire::JsonError::Data { pointer, .. }) if pointer == "/rpm"),
+            "{err:?}"
+        );
     }
 
     #[test]
     fn an_unknown_field_is_rejected() {
         let err = metadata_from_fields(&pairs(&[("colour", "red")])).unwrap_err();
-        assert_eq!(err.code, "invalid_parameters");
+        assert!(
+            matches!(&err, WireError::Json(crate::wire::JsonError::Data { message, .. }) if message.contains("colour")),
+            "{err:?}"
+        );
     }
 
     #[test]

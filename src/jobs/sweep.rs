@@ -1,12 +1,30 @@
 //! Sweep jobs: the grid runs on all cores of a worker's blocking thread; the table is
 //! stored as the job's result, and the traces of selected points as runs.
 
-use super::worker::{Control, Failure, Output, ProducedRun, simulate_checked};
+use super::runner::{Control, Failure, Output, ProducedRun};
+use super::simulation::simulate_checked;
 use crate::export::columns_json;
 use crate::model::modal::modal_table;
-use crate::model::sweep::{SweepRequest, SweepTable, run_sweep};
+use crate::model::sweep::{SweepRequest, SweepSpec, SweepTable, run_sweep};
+use crate::store::RunId;
 use serde_json::json;
 use std::ops::ControlFlow;
+
+/// A sweep ready to compute: the request (whose `vary` names the result's columns) and
+/// its validated grid.
+pub(super) struct SweepInput {
+    request: SweepRequest,
+    sweep: SweepSpec,
+}
+
+/// Validates the stored request with the server's sample limit.
+pub(super) fn load(request: SweepRequest, max_samples: usize) -> Result<SweepInput, Failure> {
+    let sweep = request
+        .clone()
+        .validate(max_samples)
+        .map_err(|e| Failure::Failed(format!("the sweep does not apply: {e}")))?;
+    Ok(SweepInput { request, sweep })
+}
 
 /// The stored result: `{"points", "vary", "metrics", "factors", "traces", "table"}` where
 /// `table` is columnar (`{"k_s": [...], "body_f_hz": [...]}`), one value per point.
@@ -14,7 +32,7 @@ fn result_json(
     points: usize,
     request: &SweepRequest,
     table: &SweepTable,
-    traces: &[(usize, String)],
+    traces: &[(usize, RunId)],
     factors: Option<&crate::model::similitude::Factors>,
 ) -> String {
     let columns: Vec<(&str, &[f64])> = table
@@ -38,16 +56,11 @@ fn result_json(
     )
 }
 
-pub(super) fn compute(spec: &str, control: &Control<'_>) -> Result<Output, Failure> {
-    let request: SweepRequest = serde_json::from_str(spec)
-        .map_err(|e| Failure::Failed(format!("stored sweep unreadable: {e}")))?;
-    let sweep = request
-        .clone()
-        .validate(usize::MAX)
-        .map_err(|e| Failure::Failed(format!("stored sweep invalid: {e}")))?;
+pub(super) fn compute(input: &SweepInput, control: &Control<'_>) -> Result<Output, Failure> {
+    let (request, sweep) = (&input.request, &input.sweep);
     let threads = std::thread::available_parallelism().map_or(2, usize::from);
     let table =
-        run_sweep(&sweep, threads, &mut |f| control.report(0.95 * f)).ok_or(Failure::Cancelled)?;
+        run_sweep(sweep, threads, &mut |f| control.report(0.95 * f)).ok_or(Failure::Cancelled)?;
     let mut runs = Vec::new();
     let mut traces = Vec::new();
     for &point in &sweep.traces {
@@ -60,20 +73,19 @@ pub(super) fn compute(spec: &str, control: &Control<'_>) -> Result<Output, Failu
             .tags
             .insert("sweep_point".into(), point.to_string());
         let series = simulate_checked(&sim, &mut |_| ControlFlow::Continue(()))?;
-        let new = super::new_simulation(&sim).map_err(|e| Failure::Failed(e.to_string()))?;
-        let run_id = crate::store::new_id();
+        let run_id = RunId::new();
         traces.push((point, run_id.clone()));
         runs.push(ProducedRun {
             run_id,
-            new,
+            analysis: json!({ "modal": modal_table(&sim.spec.params) }),
+            simulation: sim,
             series,
-            analysis_json: json!({ "modal": modal_table(&sim.spec.params) }).to_string(),
         });
     }
     Ok(Output::Study {
         result_json: result_json(
             sweep.points,
-            &request,
+            request,
             &table,
             &traces,
             sweep.factors.as_ref(),

@@ -1,0 +1,178 @@
+//! The `quartercar` command line: `serve`, `simulate`, `modal`, `sweep`, `fit`, `bench`,
+//! `health`, one file per command.
+//!
+//! Every command but `serve` and `health` runs the core in-process (no server) through the
+//! same use cases and readers the API uses, with progress bars on standard error for
+//! lab scripts that prefer a terminal.
+
+mod bench;
+mod fit;
+mod health;
+mod modal;
+mod output;
+mod serve;
+mod simulate;
+mod sweep;
+
+pub use output::OutputFormat;
+pub use serve::ServeArgs;
+
+use crate::ingest::{LengthUnit, ParseOptions, TrackSelection};
+use clap::{Parser, Subcommand, ValueEnum};
+use std::path::PathBuf;
+
+#[derive(Debug, Parser)]
+#[command(
+    name = "quartercar",
+    version,
+    about = "Quarter-car bench results server and simulator"
+)]
+pub struct Cli {
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Run the server.
+    Serve(ServeArgs),
+    /// Simulate a spec file (the body of POST /api/v1/simulations) without a server.
+    Simulate {
+        /// The spec, JSON.
+        spec: PathBuf,
+        /// Output format.
+        #[arg(long, value_enum, default_value_t = OutputFormat::Csv)]
+        format: OutputFormat,
+        /// Write here instead of standard output.
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
+    /// Print the modal table and frequency response of a parameter file.
+    Modal {
+        /// `{"m_s": …}` or the body of POST /api/v1/modal.
+        params: PathBuf,
+    },
+    /// Check a running server's /healthz (exit status 0 when healthy), for container
+    /// health checks on images without curl.
+    Health {
+        /// The health URL.
+        #[arg(long, default_value = "http://127.0.0.1:8080/healthz")]
+        url: String,
+    },
+    /// Run a sweep spec file (the body of POST /api/v1/sweeps) without a server; prints
+    /// the table, one row per grid point.
+    Sweep {
+        /// The spec, JSON.
+        spec: PathBuf,
+        /// Output format of the table.
+        #[arg(long, value_enum, default_value_t = OutputFormat::Csv)]
+        format: OutputFormat,
+        /// Write here instead of standard output.
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Threads (default: all cores).
+        #[arg(long)]
+        threads: Option<usize>,
+    },
+    /// Fit the model to a track without a server: SPEC is the body of POST /api/v1/fits
+    /// (its `experiment` is ignored), TRACK a Tracker export (any variant the upload
+    /// reads), or a CSV whose header names `t`, `z_s` and optionally `z_u` (a run's
+    /// samples CSV).
+    Fit {
+        /// The fit, JSON.
+        spec: PathBuf,
+        /// The track: a Tracker export, or a samples CSV.
+        #[arg(long)]
+        track: PathBuf,
+        /// Tracker export: the frame rate, when its times are not to be trusted [1/s].
+        #[arg(long)]
+        fps: Option<f64>,
+        /// Tracker export: the length unit of columns whose header names none.
+        #[arg(long, value_enum, default_value_t = TrackUnit::M)]
+        units: TrackUnit,
+        /// Tracker export: the sprung mass's track (default: decided from the names).
+        #[arg(long)]
+        sprung: Option<String>,
+        /// Tracker export: the unsprung mass's track.
+        #[arg(long)]
+        unsprung: Option<String>,
+        /// Print the full result as JSON instead of the summary.
+        #[arg(long)]
+        json: bool,
+        /// Also write the full result as JSON here.
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
+    /// Run the engine benchmarks.
+    Bench {
+        /// Print `{"cases": [...]}` as JSON.
+        #[arg(long)]
+        json: bool,
+        /// Threads for the sweep case (default: all cores).
+        #[arg(long)]
+        threads: Option<usize>,
+        /// Time budget per case [s].
+        #[arg(long, default_value_t = 1.0)]
+        seconds: f64,
+    },
+}
+
+/// Length unit of a Tracker export's unlabelled columns.
+#[derive(Debug, Clone, Copy, ValueEnum)]
+pub enum TrackUnit {
+    M,
+    Cm,
+    Mm,
+}
+
+impl From<TrackUnit> for LengthUnit {
+    fn from(unit: TrackUnit) -> Self {
+        match unit {
+            TrackUnit::M => Self::M,
+            TrackUnit::Cm => Self::Cm,
+            TrackUnit::Mm => Self::Mm,
+        }
+    }
+}
+
+/// Runs the parsed command.
+///
+/// # Errors
+/// Whatever stopped the command, with context for the user.
+pub async fn run(cli: Cli) -> anyhow::Result<()> {
+    match cli.command {
+        Command::Serve(args) => serve::run(&args).await,
+        Command::Simulate { spec, format, out } => simulate::run(&spec, format, out.as_ref()),
+        Command::Modal { params } => modal::run(&params),
+        Command::Health { url } => health::run(&url).await,
+        Command::Sweep {
+            spec,
+            format,
+            out,
+            threads,
+        } => sweep::run(&spec, format, out.as_ref(), threads),
+        Command::Fit {
+            spec,
+            track,
+            fps,
+            units,
+            sprung,
+            unsprung,
+            json,
+            out,
+        } => {
+            let options = ParseOptions {
+                fps,
+                default_length_unit: units.into(),
+                tracks: TrackSelection { sprung, unsprung },
+                ..ParseOptions::default()
+            };
+            fit::run(&spec, &track, &options, json, out.as_ref())
+        }
+        Command::Bench {
+            json,
+            threads,
+            seconds,
+        } => bench::run(json, threads, seconds),
+    }
+}

@@ -1,0 +1,61 @@
+//! `quartercar serve`: the server, configured by flags or `QUARTERCAR_*` variables.
+
+use crate::app::{
+    App, DEFAULT_MAX_UPLOAD_BYTES, DEFAULT_MAX_UPLOAD_ROWS, ServeConfig, shutdown_signal,
+};
+use crate::model::spec::DEFAULT_MAX_SAMPLES;
+use std::io::Write;
+
+#[derive(Debug, clap::Args)]
+pub struct ServeArgs {
+    /// Address to listen on (port 0 picks a free port).
+    #[arg(long, env = "QUARTERCAR_BIND", default_value = "127.0.0.1:8080")]
+    pub bind: String,
+    /// SQLite file path or sqlite:// URL; the file and its folder are created.
+    #[arg(long, env = "QUARTERCAR_DATABASE", default_value = "./quartercar.db")]
+    pub database: String,
+    /// Simulation workers (default: number of cores; 0 queues jobs without running them).
+    #[arg(long, env = "QUARTERCAR_WORKERS")]
+    pub workers: Option<usize>,
+    /// Most jobs waiting before submissions are refused with 429.
+    #[arg(long, env = "QUARTERCAR_QUEUE_CAPACITY", default_value_t = 10_000)]
+    pub queue_capacity: usize,
+    /// Most samples per simulated run.
+    #[arg(long, env = "QUARTERCAR_MAX_SAMPLES", default_value_t = DEFAULT_MAX_SAMPLES)]
+    pub max_samples: usize,
+    /// Largest JSON request body, in bytes.
+    #[arg(long, env = "QUARTERCAR_MAX_BODY_BYTES", default_value_t = 32 << 20)]
+    pub max_body_bytes: usize,
+    /// Largest uploaded Tracker file, in bytes (larger uploads get 413).
+    #[arg(long, env = "QUARTERCAR_MAX_UPLOAD_BYTES", default_value_t = DEFAULT_MAX_UPLOAD_BYTES)]
+    pub max_upload_bytes: usize,
+    /// Most data rows in an uploaded Tracker file (more get 413).
+    #[arg(long, env = "QUARTERCAR_MAX_UPLOAD_ROWS", default_value_t = DEFAULT_MAX_UPLOAD_ROWS)]
+    pub max_upload_rows: usize,
+}
+
+impl ServeArgs {
+    #[must_use]
+    pub fn config(&self) -> ServeConfig {
+        let mut c = ServeConfig::for_database(&self.database);
+        c.bind.clone_from(&self.bind);
+        if let Some(w) = self.workers {
+            c.workers = w;
+        }
+        c.queue_capacity = self.queue_capacity;
+        c.max_samples = self.max_samples;
+        c.max_body_bytes = self.max_body_bytes;
+        c.max_upload_bytes = self.max_upload_bytes;
+        c.max_upload_rows = self.max_upload_rows;
+        c
+    }
+}
+
+/// Builds the server, says where it listens, and serves until Ctrl-C or SIGTERM.
+pub(super) async fn run(args: &ServeArgs) -> anyhow::Result<()> {
+    let app = App::build(&args.config()).await?;
+    println!("listening on http://{}", app.addr);
+    std::io::stdout().flush()?;
+    app.run(shutdown_signal()).await?;
+    Ok(())
+}

@@ -1,0 +1,190 @@
+//! Durable jobs: simulations, fits and sweeps queued in the database, a fixed number of
+//! workers, CPU work on blocking threads, waiters for `?wait=`, cancellation and a graceful
+//! stop.
+//!
+//! The database row is the truth: [`Jobs::submit`] commits the job before it returns, a
+//! worker claims it with an atomic update, and a job a dead process left `running` is
+//! queued again on the next start. The in-process wake-up and waiter map only make things
+//! faster; nothing depends on them for correctness.
+//!
+//! One file per kind ([`simulation`], [`fit`], [`sweep`]) loads what its job needs and
+//! computes it; [`runner`] claims jobs and stores their outcomes.
+
+pub mod fit;
+mod runner;
+pub mod simulation;
+mod spec;
+pub mod sweep;
+
+pub use spec::{FitJob, JobSpec, Submission};
+
+use crate::model::spec::DEFAULT_MAX_SAMPLES;
+use crate::store::{JobId, RunId, Store, StoreError};
+use std::collections::HashMap;
+use std::sync::{Arc, Mutex};
+use std::time::Duration;
+use tokio::sync::{Notify, oneshot, watch};
+use tokio::task::JoinHandle;
+
+/// Worker-pool settings.
+#[derive(Debug, Clone, Copy)]
+pub struct PoolConfig {
+    /// Number of workers (0 accepts jobs without running them).
+    pub workers: usize,
+    /// Most queued jobs; the next submission answers `queue_full`.
+    pub queue_capacity: usize,
+    /// Attempts before a job that keeps dying is failed.
+    pub max_attempts: i64,
+    /// Most samples one simulated run may have (a sweep's points and a fit's run too).
+    pub max_samples: usize,
+}
+
+impl Default for PoolConfig {
+    fn default() -> Self {
+        Self {
+            workers: std::thread::available_parallelism().map_or(2, usize::from),
+            queue_capacity: 10_000,
+            max_attempts: 3,
+            max_samples: DEFAULT_MAX_SAMPLES,
+        }
+    }
+}
+
+pub(crate) struct Inner {
+    pub(crate) store: Store,
+    pub(crate) wake: Notify,
+    waiters: Mutex<HashMap<JobId, Vec<oneshot::Sender<()>>>>,
+    pub(crate) config: PoolConfig,
+}
+
+impl Inner {
+    /// Wakes everyone waiting for `job`.
+    pub(crate) fn finished(&self, job: &JobId) {
+        let senders = self
+            .waiters
+            .lock()
+            .map(|mut w| w.remove(job))
+            .unwrap_or_default();
+        for tx in senders.into_iter().flatten() {
+            let _ = tx.send(());
+        }
+    }
+}
+
+/// Handle to the job queue and its workers, cheap to clone.
+#[derive(Clone)]
+pub struct Jobs {
+    inner: Arc<Inner>,
+}
+
+/// The running workers, to be stopped at shutdown.
+pub struct Workers {
+    stop: watch::Sender<bool>,
+    handles: Vec<JoinHandle<()>>,
+}
+
+impl Workers {
+    /// Stops claiming new jobs and waits up to `deadline` for running ones to finish.
+    /// Jobs still running after it stay `running` in the database and are queued again
+    /// on the next start.
+    pub async fn stop(self, deadline: Duration) {
+        let _ = self.stop.send(true);
+        let all = async {
+            for h in self.handles {
+                let _ = h.await;
+            }
+        };
+        if tokio::time::timeout(deadline, all).await.is_err() {
+            tracing::warn!("workers still busy after the shutdown deadline; their jobs will rerun");
+        }
+    }
+}
+
+/// A submitted job and, when asked for, the signal of its completion.
+pub struct Submitted {
+    pub job_id: JobId,
+    /// The run a simulation computes.
+    pub run_id: Option<RunId>,
+    done: Option<oneshot::Receiver<()>>,
+}
+
+impl Submitted {
+    /// Waits up to `timeout` for the job to reach a final status; returns whether it
+    /// did. Without a registered signal it returns `false` at once.
+    pub async fn wait(&mut self, timeout: Duration) -> bool {
+        match self.done.as_mut() {
+            Some(rx) => matches!(tokio::time::timeout(timeout, rx).await, Ok(Ok(()))),
+            None => false,
+        }
+    }
+}
+
+impl Jobs {
+    /// Starts `config.workers` workers on `store`.
+    #[must_use]
+    pub fn start(store: Store, config: PoolConfig) -> (Self, Workers) {
+        let inner = Arc::new(Inner {
+            store,
+            wake: Notify::new(),
+            waiters: Mutex::new(HashMap::new()),
+            config,
+        });
+        let (stop, stop_rx) = watch::channel(false);
+        let handles = (0..config.workers)
+            .map(|n| tokio::spawn(runner::work(inner.clone(), stop_rx.clone(), n)))
+            .collect();
+        (Self { inner }, Workers { stop, handles })
+    }
+
+    #[must_use]
+    pub fn config(&self) -> &PoolConfig {
+        &self.inner.config
+    }
+
+    /// Commits a job (with its run, for a simulation) and wakes a worker. With `wait`, a
+    /// completion signal is registered before the job exists, so none can be missed.
+    ///
+    /// # Errors
+    /// [`StoreError::QueueFull`] when the queue is at capacity; database errors.
+    pub async fn submit(
+        &self,
+        submission: Submission,
+        wait: bool,
+    ) -> Result<Submitted, StoreError> {
+        let job_id = JobId::new();
+        let done = wait.then(|| {
+            let (tx, rx) = oneshot::channel();
+            if let Ok(mut w) = self.inner.waiters.lock() {
+                w.entry(job_id.clone()).or_default().push(tx);
+            }
+            rx
+        });
+        let capacity = self.inner.config.queue_capacity;
+        let spec = JobSpec::of(&submission);
+        let text = spec.encode()?;
+        let store = &self.inner.store;
+        let queued = match &submission {
+            Submission::Simulation(sim) => store
+                .insert_simulation(&job_id, sim, &text, capacity)
+                .await
+                .map(Some),
+            Submission::Fit(_) | Submission::Sweep(_) => store
+                .insert_study(&job_id, spec.kind(), &text, capacity)
+                .await
+                .map(|()| None),
+        };
+        let run_id = match queued {
+            Ok(run_id) => run_id,
+            Err(e) => {
+                self.inner.finished(&job_id);
+                return Err(e);
+            }
+        };
+        self.inner.wake.notify_one();
+        Ok(Submitted {
+            job_id,
+            run_id,
+            done,
+        })
+    }
+}

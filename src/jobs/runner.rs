@@ -1,0 +1,251 @@
+//! One worker: claim a job, load what it needs, compute it on a blocking thread, store
+//! the outcome.
+//!
+//! Simulations store their samples and analysis on their run; fits and sweeps store their
+//! result on the job row together with the runs they produced (a fit's fitted run, a
+//! sweep's traces), in one transaction.
+
+use super::spec::JobSpec;
+use super::{Inner, fit, simulation, sweep};
+use crate::model::channels::SimulatedSeries;
+use crate::model::spec::Simulation;
+use crate::store::{ClaimedJob, JobStatus, RunId, StoreError, StudyRun};
+use serde_json::Value;
+use std::ops::ControlFlow;
+use std::panic::AssertUnwindSafe;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
+use std::time::Duration;
+use tokio::sync::watch;
+use tracing::Instrument;
+
+/// How often a running job's progress is written and its cancel flag read.
+const PROGRESS_INTERVAL: Duration = Duration::from_millis(250);
+/// How often an idle worker looks for jobs queued by another process.
+const IDLE_POLL: Duration = Duration::from_secs(1);
+
+/// What a finished computation produced.
+pub(super) enum Output {
+    /// A simulation's samples and analysis, stored on its run.
+    Simulation {
+        series: Box<SimulatedSeries>,
+        analysis: Value,
+    },
+    /// A fit's or sweep's result (JSON text), with the runs it produced.
+    Study {
+        result_json: String,
+        runs: Vec<ProducedRun>,
+    },
+}
+
+/// A run a study produced: the simulation it is and its samples.
+pub(super) struct ProducedRun {
+    pub run_id: RunId,
+    pub simulation: Simulation,
+    pub series: SimulatedSeries,
+    pub analysis: Value,
+}
+
+/// Why a job did not succeed.
+pub(super) enum Failure {
+    Cancelled,
+    Failed(String),
+}
+
+/// Progress reporting and cancellation as seen by a computation.
+pub(super) struct Control<'a> {
+    progress: &'a AtomicU64,
+    cancel: &'a AtomicBool,
+}
+
+impl Control<'_> {
+    /// Records `fraction` (0–1) and says whether to go on.
+    pub(super) fn report(&self, fraction: f64) -> ControlFlow<()> {
+        self.progress.store(fraction.to_bits(), Ordering::Relaxed);
+        if self.cancel.load(Ordering::Relaxed) {
+            ControlFlow::Break(())
+        } else {
+            ControlFlow::Continue(())
+        }
+    }
+}
+
+/// A job with what it needs loaded, ready to compute off the async threads.
+pub(super) enum Loaded {
+    Simulation(Box<Simulation>),
+    Fit(Box<fit::FitInput>),
+    Sweep(Box<sweep::SweepInput>),
+}
+
+impl Loaded {
+    fn compute(self, control: &Control<'_>) -> Result<Output, Failure> {
+        match self {
+            Self::Simulation(sim) => simulation::compute(&sim, control),
+            Self::Fit(input) => fit::compute(&input, control),
+            Self::Sweep(input) => sweep::compute(&input, control),
+        }
+    }
+}
+
+/// The worker loop: runs until `stop` turns true.
+pub(crate) async fn work(inner: Arc<Inner>, mut stop: watch::Receiver<bool>, n: usize) {
+    tracing::debug!(worker = n, "worker started");
+    while !*stop.borrow() {
+        match inner.store.claim_next_job().await {
+            Ok(Some(job)) => {
+                let span = tracing::info_span!("job", job_id = %job.id, attempt = job.attempts);
+                run_job(&inner, job).instrument(span).await;
+            }
+            Ok(None) => {
+                tokio::select! {
+                    () = inner.wake.notified() => {}
+                    () = tokio::time::sleep(IDLE_POLL) => {}
+                    _ = stop.changed() => {}
+                }
+            }
+            Err(e) => {
+                tracing::error!(error = %e, "cannot claim a job");
+                tokio::time::sleep(IDLE_POLL).await;
+            }
+        }
+    }
+    tracing::debug!(worker = n, "worker stopped");
+}
+
+/// Reads the job's spec and what it needs from the store. `Ok(Err(_))` is a failure of
+/// the job itself (an unreadable spec, a deleted experiment); `Err(_)` a storage fault, for
+/// which the job is left to run again.
+async fn load(inner: &Inner, job: &ClaimedJob) -> Result<Result<Loaded, Failure>, StoreError> {
+    let spec = match JobSpec::decode(&job.spec) {
+        Ok(spec) => spec,
+        Err(reason) => return Ok(Err(Failure::Failed(reason))),
+    };
+    let limit = inner.config.max_samples;
+    Ok(match spec {
+        JobSpec::Simulation => simulation::load(&inner.store, job)
+            .await?
+            .map(|s| Loaded::Simulation(Box::new(s))),
+        JobSpec::Fit(f) => fit::load(&inner.store, *f)
+            .await?
+            .map(|i| Loaded::Fit(Box::new(i))),
+        JobSpec::Sweep(s) => sweep::load(*s, limit).map(|i| Loaded::Sweep(Box::new(i))),
+    })
+}
+
+fn panic_message(panic: &(dyn std::any::Any + Send)) -> String {
+    panic
+        .downcast_ref::<&str>()
+        .map(|s| (*s).to_string())
+        .or_else(|| panic.downcast_ref::<String>().cloned())
+        .unwrap_or_else(|| "unknown panic".to_string())
+}
+
+/// The channels of a simulated series that are kept in storage.
+fn stored_channels(series: &SimulatedSeries) -> Vec<(&'static str, &[f64])> {
+    SimulatedSeries::STORED
+        .iter()
+        .filter_map(|c| series.stored(*c).map(|v| (c.name(), v)))
+        .collect()
+}
+
+async fn compute(inner: &Inner, job: &ClaimedJob, loaded: Loaded) -> Result<Output, Failure> {
+    let progress = Arc::new(AtomicU64::new(0f64.to_bits()));
+    let cancel = Arc::new(AtomicBool::new(false));
+    let mut task = {
+        let (progress, cancel) = (progress.clone(), cancel.clone());
+        tokio::task::spawn_blocking(move || {
+            std::panic::catch_unwind(AssertUnwindSafe(|| {
+                loaded.compute(&Control {
+                    progress: &progress,
+                    cancel: &cancel,
+                })
+            }))
+        })
+    };
+    let mut tick = tokio::time::interval(PROGRESS_INTERVAL);
+    tick.tick().await;
+    let joined = loop {
+        tokio::select! {
+            joined = &mut task => break joined,
+            _ = tick.tick() => {
+                let fraction = f64::from_bits(progress.load(Ordering::Relaxed));
+                match inner.store.set_progress(job, fraction).await {
+                    Ok(true) => cancel.store(true, Ordering::Relaxed),
+                    Ok(false) => {}
+                    Err(e) => tracing::warn!(error = %e, "cannot record progress"),
+                }
+            }
+        }
+    };
+    match joined {
+        Ok(Ok(result)) => result,
+        Ok(Err(panic)) => Err(Failure::Failed(format!(
+            "internal error while computing: {}",
+            panic_message(panic.as_ref())
+        ))),
+        Err(e) => Err(Failure::Failed(format!("internal error: {e}"))),
+    }
+}
+
+async fn store_outcome(
+    inner: &Inner,
+    job: &ClaimedJob,
+    outcome: Result<Output, Failure>,
+) -> Result<JobStatus, StoreError> {
+    let store = &inner.store;
+    match outcome {
+        Ok(Output::Simulation { series, analysis }) => {
+            store
+                .complete_simulation(job, &stored_channels(&series), &analysis, series.len())
+                .await?;
+            Ok(JobStatus::Succeeded)
+        }
+        Ok(Output::Study { result_json, runs }) => {
+            let runs: Vec<StudyRun<'_>> = runs
+                .iter()
+                .map(|r| StudyRun {
+                    run_id: r.run_id.clone(),
+                    simulation: r.simulation.clone(),
+                    channels: stored_channels(&r.series),
+                    analysis: r.analysis.clone(),
+                })
+                .collect();
+            store.complete_study(job, &result_json, &runs).await?;
+            Ok(JobStatus::Succeeded)
+        }
+        Err(Failure::Cancelled) => {
+            store
+                .finish_job_unsuccessfully(job, JobStatus::Cancelled, "cancelled by request")
+                .await?;
+            Ok(JobStatus::Cancelled)
+        }
+        Err(Failure::Failed(reason)) => {
+            tracing::warn!(%reason, "job failed");
+            store
+                .finish_job_unsuccessfully(job, JobStatus::Failed, &reason)
+                .await?;
+            Ok(JobStatus::Failed)
+        }
+    }
+}
+
+async fn run_job(inner: &Inner, job: ClaimedJob) {
+    let started = std::time::Instant::now();
+    let outcome = match load(inner, &job).await {
+        Ok(Ok(loaded)) => compute(inner, &job, loaded).await,
+        Ok(Err(failure)) => Err(failure),
+        Err(e) => {
+            tracing::error!(error = %e, "cannot load the job's inputs; it will rerun");
+            return;
+        }
+    };
+    match store_outcome(inner, &job, outcome).await {
+        Ok(status) => tracing::info!(
+            status = status.name(),
+            elapsed_ms = started.elapsed().as_millis() as u64,
+            "job done"
+        ),
+        Err(e) => tracing::error!(error = %e, "cannot store the job's outcome; it will rerun"),
+    }
+    inner.finished(&job.id);
+}

@@ -1,0 +1,106 @@
+//! Simulation jobs: the run row holds the simulation; the engine computes its samples and
+//! the analysis of both masses is stored with them.
+
+use super::runner::{Control, Failure, Output};
+use crate::analysis::{AnalysisContext, analyse_run, analysed_record};
+use crate::model::channels::SimulatedSeries;
+use crate::model::modal::modal_table;
+use crate::model::nonlinear::{NonlinearError, simulate_model};
+use crate::model::spec::{SimSpec, Simulation};
+use crate::store::{ClaimedJob, RunSource, Store, StoreError};
+use serde_json::Value;
+use std::ops::ControlFlow;
+
+/// The simulation of the job's run.
+///
+/// # Errors
+/// Storage faults (the job runs again later).
+pub(super) async fn load(
+    store: &Store,
+    job: &ClaimedJob,
+) -> Result<Result<Simulation, Failure>, StoreError> {
+    let Some(run_id) = &job.run_id else {
+        return Ok(Err(Failure::Failed("the simulation job has no run".into())));
+    };
+    let run = match store.get_run(run_id).await {
+        Ok(run) => run,
+        // Deleted while queued: nothing to compute.
+        Err(StoreError::NotFound) => return Ok(Err(Failure::Cancelled)),
+        Err(e) => return Err(e),
+    };
+    Ok(match run.source {
+        RunSource::Simulation(source) => Ok(Simulation {
+            meta: run.meta,
+            spec: source.spec,
+            initial_input: source.initial_input,
+            terms: source.terms,
+        }),
+        RunSource::Experiment(_) => Err(Failure::Failed(
+            "the job's run is an experiment, not a simulation".into(),
+        )),
+    })
+}
+
+pub(super) fn compute(sim: &Simulation, control: &Control<'_>) -> Result<Output, Failure> {
+    let series = simulate_checked(sim, &mut |f| control.report(f))?;
+    let analysis = run_analysis(&sim.spec, &series)
+        .map_err(|e| Failure::Failed(format!("cannot record the analysis: {e}")))?;
+    Ok(Output::Simulation {
+        series: Box::new(series),
+        analysis,
+    })
+}
+
+/// Simulates with the right engine and refuses non-finite samples.
+pub(super) fn simulate_checked(
+    sim: &Simulation,
+    control: &mut dyn FnMut(f64) -> ControlFlow<()>,
+) -> Result<SimulatedSeries, Failure> {
+    let series = simulate_model(&sim.spec, &sim.terms, control).map_err(|e| match e {
+        NonlinearError::Cancelled => Failure::Cancelled,
+        NonlinearError::Integrator(e) => Failure::Failed(e.to_string()),
+    })?;
+    for channel in SimulatedSeries::STORED {
+        if series
+            .stored(channel)
+            .is_some_and(|v| v.iter().any(|x| !x.is_finite()))
+        {
+            return Err(Failure::Failed(format!(
+                "the simulation produced non-finite {} values: the parameters are beyond double precision",
+                channel.name()
+            )));
+        }
+    }
+    Ok(series)
+}
+
+/// `{"modal": …, "z_s": …, "z_u": …, "record": …}`: the modes of the parameters and the
+/// displacement analysis of both masses, read as [`AnalysisContext::for_excitation`] says,
+/// on the part of the record [`analysed_record`] picks.
+pub(super) fn run_analysis(spec: &SimSpec, series: &SimulatedSeries) -> serde_json::Result<Value> {
+    let modal = modal_table(&spec.params);
+    let ctx = AnalysisContext::for_excitation(&spec.excitation, &spec.params);
+    let fastest_hz = modal
+        .wheel_hop
+        .f_natural_hz
+        .max(ctx.excitation_frequency_hz.unwrap_or(0.0));
+    let record = analysed_record(series.len(), spec.sample_rate_hz, fastest_hz);
+    let pick = |v: &[f64]| -> Vec<f64> {
+        v[..record.samples]
+            .iter()
+            .step_by(record.stride)
+            .copied()
+            .collect()
+    };
+    let t: Vec<f64> = (0..record.samples)
+        .step_by(record.stride)
+        .map(|k| k as f64 / spec.sample_rate_hz)
+        .collect();
+    let (z_s, z_u) = (pick(&series.z_s), pick(&series.z_u));
+    let mut doc = serde_json::to_value(analyse_run(&t, &z_s, Some(&z_u), &ctx))?;
+    if let Value::Object(map) = &mut doc {
+        map.insert("modal".into(), serde_json::to_value(&modal)?);
+        map.insert("record".into(), serde_json::to_value(record)?);
+    }
+    Ok(doc)
+}

@@ -1,0 +1,140 @@
+//! Storing a Tracker upload as an experiment run, or previewing what would be stored.
+//!
+//! Parsing, hashing and analysis run on a blocking thread; the run, its channels, tags,
+//! original bytes, metadata, diagnostics and analysis are stored in one transaction. The
+//! same bytes uploaded again answer the existing run (a duplicate) unless a copy is asked
+//! for.
+
+use super::{Actor, Service, ServiceError, blocking};
+use crate::analysis::analyse_run;
+use crate::analysis::experiment::ExperimentSpec;
+use crate::ingest::{ParsedTrack, parse_tracker};
+use crate::store::{NewExperiment, Original, RunId, Stored, StoredRun};
+use serde_json::Value;
+use sha2::{Digest, Sha256};
+
+/// An upload as received: the file, its name and media type as the client gave them, and
+/// what the uploader said about it.
+#[derive(Debug, Clone)]
+pub struct Upload {
+    pub bytes: Vec<u8>,
+    pub filename: String,
+    pub media_type: String,
+    pub spec: ExperimentSpec,
+}
+
+/// An upload parsed, hashed and analysed.
+#[derive(Debug, Clone)]
+pub struct Prepared {
+    /// Lower-case hex SHA-256 of the bytes.
+    pub sha256: String,
+    pub parsed: ParsedTrack,
+    pub analysis: Value,
+}
+
+/// What an upload would store.
+#[derive(Debug, Clone)]
+pub struct Preview {
+    pub upload: Upload,
+    pub prepared: Prepared,
+    /// The run already holding these bytes, if any.
+    pub duplicate_of: Option<RunId>,
+}
+
+fn hex(bytes: &[u8]) -> String {
+    use std::fmt::Write as _;
+    bytes.iter().fold(String::with_capacity(64), |mut s, b| {
+        let _ = write!(s, "{b:02x}");
+        s
+    })
+}
+
+/// Mean frame rate of the stored times [Hz]: (n − 1) / (t_last − t_first), which is the
+/// rate the parser rebuilt Tracker's 1 ms-rounded times at, or the given `fps`.
+fn sample_rate_hz(t: &[f64]) -> Option<f64> {
+    let span = t.last()? - t.first()?;
+    Some((t.len() - 1) as f64 / span).filter(|f| f.is_finite() && *f > 0.0)
+}
+
+fn document<T: serde::Serialize>(value: &T) -> Result<Value, ServiceError> {
+    serde_json::to_value(value).map_err(|e| ServiceError::Internal(e.to_string()))
+}
+
+impl Service {
+    /// Parses, hashes and analyses an upload off the async threads.
+    async fn prepare(&self, upload: Upload) -> Result<(Upload, Prepared), ServiceError> {
+        let options = upload.spec.parse_options(self.limits.upload);
+        let ctx = upload.spec.analysis_context();
+        blocking(move || {
+            let parsed = parse_tracker(&upload.bytes, &options)?;
+            let analysis = analyse_run(&parsed.t, &parsed.z_s, parsed.z_u.as_deref(), &ctx);
+            let prepared = Prepared {
+                sha256: hex(&Sha256::digest(&upload.bytes)),
+                analysis: document(&analysis)?,
+                parsed,
+            };
+            Ok((upload, prepared))
+        })
+        .await?
+    }
+
+    /// Stores an upload; returns the run and whether it is the earlier run of the same
+    /// bytes.
+    ///
+    /// # Errors
+    /// The parser's refusal (with line and column); storage errors.
+    pub async fn upload(
+        &self,
+        _actor: &Actor,
+        upload: Upload,
+    ) -> Result<(StoredRun, bool), ServiceError> {
+        let (upload, prepared) = self.prepare(upload).await?;
+        let Prepared {
+            sha256,
+            parsed,
+            analysis,
+        } = prepared;
+        let spec = &upload.spec;
+        let new = NewExperiment {
+            name: spec.meta.name.clone(),
+            tags: spec.meta.tags.clone(),
+            notes: spec.meta.notes.clone(),
+            params: spec.params.map(crate::model::params::ParamsInput::from),
+            metadata: document(&spec.stored_metadata())?,
+            diagnostics: document(&parsed.diagnostics)?,
+            analysis,
+            sample_rate_hz: sample_rate_hz(&parsed.t),
+            t: parsed.t,
+            z_s: parsed.z_s,
+            z_u: parsed.z_u,
+            original: Original {
+                filename: upload.filename,
+                media_type: upload.media_type,
+                sha256,
+                bytes: upload.bytes,
+            },
+        };
+        let (run_id, duplicate) = match self.store.insert_experiment(&new, spec.copy).await? {
+            Stored::Created { run_id } => (run_id, false),
+            Stored::Duplicate { run_id } => (run_id, true),
+        };
+        Ok((self.store.get_run(&run_id).await?, duplicate))
+    }
+
+    /// Parses and analyses an upload without storing anything.
+    ///
+    /// # Errors
+    /// The parser's refusal; storage errors.
+    pub async fn preview(&self, _actor: &Actor, upload: Upload) -> Result<Preview, ServiceError> {
+        let (upload, prepared) = self.prepare(upload).await?;
+        let duplicate_of = self
+            .store
+            .find_experiment_by_sha256(&prepared.sha256)
+            .await?;
+        Ok(Preview {
+            upload,
+            prepared,
+            duplicate_of,
+        })
+    }
+}

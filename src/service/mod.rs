@@ -1,0 +1,96 @@
+//! The use cases: what a lab script, a page or the command line can ask of the server,
+//! each a function of domain values and the acting [`Actor`], returning domain results or
+//! a [`ServiceError`]. HTTP handlers and the CLI call these and nothing below them.
+//!
+//! CPU work (parsing an upload, a comparison, a plot) runs here on blocking threads; jobs
+//! are handed to [`crate::jobs`]; every query goes through [`crate::store`].
+
+pub mod compare;
+mod error;
+pub mod experiments;
+pub mod model;
+pub mod plots;
+pub mod runs;
+pub mod simulations;
+pub mod spectrum;
+pub mod studies;
+
+pub use error::ServiceError;
+
+use crate::ingest::Limits;
+use crate::jobs::Jobs;
+use crate::store::Store;
+use std::sync::Arc;
+
+/// Who is acting. In personal mode every request acts as the local owner of the
+/// database, who may do everything.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum Actor {
+    LocalOwner,
+}
+
+/// Limits the use cases enforce.
+#[derive(Debug, Clone)]
+pub struct ServiceLimits {
+    /// Most samples one simulated run may have.
+    pub max_samples: usize,
+    /// Largest uploaded Tracker file [bytes] and most data rows in it.
+    pub upload: Limits,
+}
+
+/// The use cases over one store and job queue, cheap to clone.
+#[derive(Clone)]
+pub struct Service {
+    store: Store,
+    jobs: Jobs,
+    limits: Arc<ServiceLimits>,
+}
+
+/// A result and whether it waited to a finished job (`?wait=`).
+pub struct Waited<T> {
+    pub value: T,
+    pub finished: bool,
+}
+
+impl Service {
+    #[must_use]
+    pub fn new(store: Store, jobs: Jobs, limits: ServiceLimits) -> Self {
+        Self {
+            store,
+            jobs,
+            limits: Arc::new(limits),
+        }
+    }
+
+    #[must_use]
+    pub fn limits(&self) -> &ServiceLimits {
+        &self.limits
+    }
+
+    /// Checks that the database answers; returns the number of queued jobs.
+    ///
+    /// # Errors
+    /// When the database does not answer.
+    pub async fn queue_length(&self) -> Result<i64, ServiceError> {
+        self.store.ping().await?;
+        Ok(self.store.queued_jobs().await?)
+    }
+
+    /// Number of workers of this process.
+    #[must_use]
+    pub fn workers(&self) -> usize {
+        self.jobs.config().workers
+    }
+}
+
+/// Runs CPU work on a blocking thread.
+///
+/// # Errors
+/// [`ServiceError::Internal`] when the thread panicked.
+pub(crate) async fn blocking<T: Send + 'static>(
+    work: impl FnOnce() -> T + Send + 'static,
+) -> Result<T, ServiceError> {
+    tokio::task::spawn_blocking(work)
+        .await
+        .map_err(|e| ServiceError::Internal(format!("a worker thread failed: {e}")))
+}

@@ -1,0 +1,167 @@
+//! Fits, sweeps and jobs: queueing a study (optionally waiting for it), reading it back,
+//! following and cancelling any job.
+
+use super::{Actor, Service, ServiceError, Waited};
+use crate::analysis::fit_request::FitRequest;
+use crate::analysis::track_fit::track_of;
+use crate::jobs::FitJob;
+use crate::jobs::Submission;
+use crate::model::sweep::SweepRequest;
+use crate::model::validation::ValidationError;
+use crate::store::{CancelOutcome, JobId, JobKind, RunId, RunKind, StoredJob};
+use std::time::Duration;
+
+impl Service {
+    async fn submit_study(
+        &self,
+        submission: Submission,
+        wait: Option<Duration>,
+    ) -> Result<Waited<StoredJob>, ServiceError> {
+        let mut submitted = self.jobs.submit(submission, wait.is_some()).await?;
+        let finished = match wait {
+            Some(w) => submitted.wait(w).await,
+            None => false,
+        };
+        Ok(Waited {
+            value: self.store.get_job(&submitted.job_id).await?,
+            finished,
+        })
+    }
+
+    /// Queues a fit of the request's model to its experiment's track, after checking the
+    /// request against that track.
+    ///
+    /// # Errors
+    /// `invalid_parameters` at `/experiment` for an unknown or unusable experiment, or at
+    /// the fields at fault; `queue_full`; storage errors.
+    pub async fn fit(
+        &self,
+        actor: &Actor,
+        request: FitRequest,
+        wait: Option<Duration>,
+    ) -> Result<Waited<StoredJob>, ServiceError> {
+        let bad_experiment = |message: String| ValidationError::single("/experiment", message);
+        let id = RunId::from_client(&request.experiment);
+        let run = match self.run(actor, &id).await {
+            Ok(run) => run,
+            Err(ServiceError::NotFound { .. }) => {
+                return Err(bad_experiment("no run with that id".into()).into());
+            }
+            Err(e) => return Err(e),
+        };
+        if run.kind() != RunKind::Experiment {
+            return Err(bad_experiment(format!(
+                "run {} is a {}, not an experiment",
+                run.id,
+                run.kind().name()
+            ))
+            .into());
+        }
+        let series = self.store.load_track(&run).await?;
+        let track = track_of(&series).map_err(bad_experiment)?;
+        request.validate(&track)?;
+        let job = FitJob {
+            request,
+            experiment_name: run.meta.name,
+            experiment_tags: run.meta.tags,
+        };
+        self.submit_study(Submission::Fit(Box::new(job)), wait)
+            .await
+    }
+
+    /// Queues a sweep, after validating it under the server's sample limit.
+    ///
+    /// # Errors
+    /// `invalid_parameters` at the fields at fault; `queue_full`; storage errors.
+    pub async fn sweep(
+        &self,
+        _actor: &Actor,
+        request: SweepRequest,
+        wait: Option<Duration>,
+    ) -> Result<Waited<StoredJob>, ServiceError> {
+        request.clone().validate(self.limits.max_samples)?;
+        self.submit_study(Submission::Sweep(Box::new(request)), wait)
+            .await
+    }
+
+    /// A job of any kind.
+    ///
+    /// # Errors
+    /// `not_found`; storage errors.
+    pub async fn job(&self, _actor: &Actor, id: &JobId) -> Result<StoredJob, ServiceError> {
+        self.store
+            .get_job(id)
+            .await
+            .map_err(ServiceError::not_found("job"))
+    }
+
+    /// A fit or sweep by its id; `not_found` for a job of another kind.
+    ///
+    /// # Errors
+    /// `not_found`; storage errors.
+    pub async fn study(
+        &self,
+        actor: &Actor,
+        kind: JobKind,
+        id: &JobId,
+    ) -> Result<StoredJob, ServiceError> {
+        match self.job(actor, id).await {
+            Ok(job) if job.kind == kind => Ok(job),
+            Ok(_) | Err(ServiceError::NotFound { .. }) => Err(ServiceError::NotFound {
+                what: kind.name(),
+                id: None,
+            }),
+            Err(e) => Err(e),
+        }
+    }
+
+    /// Cancels a job: at once when queued (`true`), at its next progress check when
+    /// running (`false`). Returns the job after the request.
+    ///
+    /// # Errors
+    /// `not_found`; `job_finished` for a job that has already finished.
+    pub async fn cancel_job(
+        &self,
+        actor: &Actor,
+        id: &JobId,
+    ) -> Result<(StoredJob, bool), ServiceError> {
+        let outcome = self
+            .store
+            .cancel_job(id)
+            .await
+            .map_err(ServiceError::not_found("job"))?;
+        let job = self.job(actor, id).await?;
+        match outcome {
+            CancelOutcome::Cancelled => Ok((job, true)),
+            CancelOutcome::Requested => Ok((job, false)),
+            CancelOutcome::AlreadyFinished => Err(ServiceError::JobFinished { status: job.status }),
+        }
+    }
+}
+
+/// The table of a succeeded sweep's result, column by column in the result's order.
+///
+/// # Errors
+/// `no_table` before the sweep succeeded.
+pub fn sweep_table(job: &StoredJob) -> Result<Vec<(String, Vec<f64>)>, ServiceError> {
+    let no_table = || ServiceError::NoTable { status: job.status };
+    let result = job.result.as_ref().ok_or_else(no_table)?;
+    let table = || -> Option<Vec<(String, Vec<f64>)>> {
+        let names = result.get("columns")?.as_array()?;
+        let table = result.get("table")?;
+        names
+            .iter()
+            .map(|n| {
+                let name = n.as_str()?;
+                let values = table
+                    .get(name)?
+                    .as_array()?
+                    .iter()
+                    .map(|v| v.as_f64().unwrap_or(f64::NAN))
+                    .collect();
+                Some((name.to_string(), values))
+            })
+            .collect()
+    };
+    table().ok_or_else(|| ServiceError::Internal("a stored sweep result has no table".into()))
+}

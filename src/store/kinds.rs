@@ -1,0 +1,134 @@
+//! The closed vocabularies of stored rows: what a run is, what a job computes, and where
+//! either stands. Each is stored as its lower-case name (the `check` constraints of the
+//! migrations list the same names) and served under that name.
+
+use serde::{Deserialize, Serialize};
+
+/// What a run holds.
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize, sqlx::Type, utoipa::ToSchema,
+)]
+#[serde(rename_all = "snake_case")]
+#[sqlx(rename_all = "snake_case")]
+pub enum RunKind {
+    /// Computed by the engine from a parameter set and an excitation.
+    Simulation,
+    /// Measured: a Tracker upload.
+    Experiment,
+}
+
+impl RunKind {
+    /// The stored and served name.
+    #[must_use]
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Simulation => "simulation",
+            Self::Experiment => "experiment",
+        }
+    }
+
+    /// The kind of that name.
+    #[must_use]
+    pub fn parse(name: &str) -> Option<Self> {
+        [Self::Simulation, Self::Experiment]
+            .into_iter()
+            .find(|k| k.name() == name)
+    }
+}
+
+/// What a job computes.
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize, sqlx::Type, utoipa::ToSchema,
+)]
+#[serde(rename_all = "snake_case")]
+#[sqlx(rename_all = "snake_case")]
+pub enum JobKind {
+    /// The samples of one simulation run.
+    Simulation,
+    /// A parameter identification against an experiment.
+    Fit,
+    /// A parameter sweep.
+    Sweep,
+}
+
+impl JobKind {
+    /// The stored and served name.
+    #[must_use]
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Simulation => "simulation",
+            Self::Fit => "fit",
+            Self::Sweep => "sweep",
+        }
+    }
+
+    /// The collection of `/api/v1` a study of this kind lives in; `None` for simulations,
+    /// which live in their run.
+    #[must_use]
+    pub fn collection(self) -> Option<&'static str> {
+        match self {
+            Self::Simulation => None,
+            Self::Fit => Some("fits"),
+            Self::Sweep => Some("sweeps"),
+        }
+    }
+}
+
+/// Where a job stands. A simulation run's status is its job's; an experiment is
+/// `succeeded` from the moment it is stored.
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize, sqlx::Type, utoipa::ToSchema,
+)]
+#[serde(rename_all = "snake_case")]
+#[sqlx(rename_all = "snake_case")]
+pub enum JobStatus {
+    Queued,
+    Running,
+    Succeeded,
+    Failed,
+    Cancelled,
+}
+
+/// A run's status: the status of the job that computes it.
+pub type RunStatus = JobStatus;
+
+impl JobStatus {
+    /// The stored and served name.
+    #[must_use]
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Queued => "queued",
+            Self::Running => "running",
+            Self::Succeeded => "succeeded",
+            Self::Failed => "failed",
+            Self::Cancelled => "cancelled",
+        }
+    }
+
+    /// Whether the job will not change any more.
+    #[must_use]
+    pub fn is_final(self) -> bool {
+        matches!(self, Self::Succeeded | Self::Failed | Self::Cancelled)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn names_round_trip_through_serde() {
+        for status in [
+            JobStatus::Queued,
+            JobStatus::Running,
+            JobStatus::Succeeded,
+            JobStatus::Failed,
+            JobStatus::Cancelled,
+        ] {
+            let json = serde_json::to_string(&status).unwrap();
+            assert_eq!(json, format!("\"{}\"", status.name()));
+        }
+        assert_eq!(RunKind::parse("experiment"), Some(RunKind::Experiment));
+        assert_eq!(RunKind::parse("fit"), None);
+    }
+}

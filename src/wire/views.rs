@@ -1,0 +1,270 @@
+//! What the API returns for stored runs and jobs: decoded rows turned into the documents
+//! clients read, with links to related resources.
+
+use crate::model::channels::Channel;
+use crate::store::{
+    JobKind, JobStatus, RunId, RunKind, RunSource, RunStatus, StoredJob, StoredRun,
+};
+use serde::Serialize;
+use serde_json::Value;
+use std::collections::BTreeMap;
+
+/// One channel of a run.
+#[derive(Debug, Serialize, utoipa::ToSchema)]
+pub struct ChannelView {
+    pub name: &'static str,
+    /// SI unit.
+    pub unit: &'static str,
+    /// Add to the values for absolute heights (e.g. the rest height of a release) [m].
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub offset_m: Option<f64>,
+}
+
+/// The original file of an experiment.
+#[derive(Debug, Serialize, utoipa::ToSchema)]
+pub struct OriginalView {
+    pub filename: String,
+    pub media_type: String,
+    pub size_bytes: i64,
+    /// Lower-case hex SHA-256 of the bytes.
+    pub sha256: String,
+}
+
+/// What an experiment's uploader said, and the file they sent.
+#[derive(Debug, Serialize, utoipa::ToSchema)]
+pub struct ExperimentView {
+    /// `test`, `rpm`, `lobes`, `load_kg`, `units`, `fps`, `tracks` as validated.
+    #[schema(value_type = Object)]
+    pub metadata: Value,
+    pub original: OriginalView,
+}
+
+/// The job that computes a run.
+#[derive(Debug, Serialize, utoipa::ToSchema)]
+pub struct JobRefView {
+    pub id: String,
+    pub status: JobStatus,
+    pub progress: f64,
+}
+
+/// A run as returned by `GET /api/v1/runs/{id}`.
+#[derive(Debug, Serialize, utoipa::ToSchema)]
+pub struct RunView {
+    /// Opaque identifier.
+    pub id: RunId,
+    pub kind: RunKind,
+    pub name: String,
+    pub status: RunStatus,
+    pub error: Option<String>,
+    /// RFC 3339 UTC.
+    pub created_at: String,
+    pub finished_at: Option<String>,
+    #[schema(value_type = Option<Object>)]
+    pub params: Option<Value>,
+    #[schema(value_type = Option<Object>)]
+    pub excitation: Option<Value>,
+    #[schema(value_type = Option<Object>)]
+    pub initial: Option<Value>,
+    pub duration_s: Option<f64>,
+    pub sample_rate_hz: Option<f64>,
+    pub n_samples: Option<usize>,
+    pub channels: Vec<ChannelView>,
+    pub tags: BTreeMap<String, String>,
+    pub notes: Option<String>,
+    /// Computed results: `z_s` and `z_u` (displacement analyses, or `{"error": …}`), and
+    /// `modal` for a simulation.
+    #[schema(value_type = Option<Object>)]
+    pub analysis: Option<Value>,
+    /// Experiments only: the upload's metadata and its original file.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub experiment: Option<ExperimentView>,
+    /// Experiments only: how the Tracker file was read.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    #[schema(value_type = Option<Object>)]
+    pub diagnostics: Option<Value>,
+    pub job: Option<JobRefView>,
+    /// Related resources.
+    pub links: BTreeMap<&'static str, String>,
+}
+
+fn json<T: Serialize>(value: &T) -> Option<Value> {
+    serde_json::to_value(value).ok()
+}
+
+impl From<&StoredRun> for RunView {
+    fn from(run: &StoredRun) -> Self {
+        let base = format!("/api/v1/runs/{}", run.id);
+        let mut links = BTreeMap::from([("self", base.clone())]);
+        links.insert("samples", format!("{base}/samples"));
+        links.insert("spectrum", format!("{base}/spectrum"));
+        let offset_m = run.offset_m();
+        let channels = run
+            .channels()
+            .into_iter()
+            .map(|c| ChannelView {
+                name: c.name(),
+                unit: c.unit(),
+                offset_m: offset_m.filter(|_| matches!(c, Channel::ZS | Channel::ZU)),
+            })
+            .collect();
+        let (mut excitation, mut initial, mut experiment, mut diagnostics) =
+            (None, None, None, None);
+        let (duration_s, sample_rate_hz) = match &run.source {
+            RunSource::Simulation(s) => {
+                excitation = json(&s.spec.excitation);
+                initial = s.initial_input.as_ref().and_then(json);
+                (Some(s.spec.duration_s), Some(s.spec.sample_rate_hz))
+            }
+            RunSource::Experiment(e) => {
+                links.insert("original", format!("{base}/original"));
+                experiment = Some(ExperimentView {
+                    metadata: e.metadata.clone(),
+                    original: OriginalView {
+                        filename: e.original.filename.clone(),
+                        media_type: e.original.media_type.clone(),
+                        size_bytes: e.original.size_bytes,
+                        sha256: e.original.sha256.clone(),
+                    },
+                });
+                diagnostics = Some(e.diagnostics.clone());
+                (Some(e.duration_s), e.sample_rate_hz)
+            }
+        };
+        let job = run.job.as_ref().map(|j| {
+            links.insert("job", format!("/api/v1/jobs/{}", j.id));
+            JobRefView {
+                id: j.id.to_string(),
+                status: j.status,
+                progress: j.progress,
+            }
+        });
+        Self {
+            id: run.id.clone(),
+            kind: run.kind(),
+            name: run.meta.name.clone(),
+            status: run.status,
+            error: run.error.clone(),
+            created_at: run.created_at.clone(),
+            finished_at: run.finished_at.clone(),
+            params: run.params().as_ref().and_then(json),
+            excitation,
+            initial,
+            duration_s,
+            sample_rate_hz,
+            n_samples: Some(run.n_samples()),
+            channels,
+            tags: run.meta.tags.clone(),
+            notes: run.meta.notes.clone(),
+            analysis: run.analysis.as_ref().map(|a| a.document().clone()),
+            experiment,
+            diagnostics,
+            job,
+            links,
+        }
+    }
+}
+
+/// One page of runs, newest first.
+#[derive(Debug, Serialize, utoipa::ToSchema)]
+pub struct RunPage {
+    pub runs: Vec<RunView>,
+    /// Pass as `cursor` for the next page; absent on the last page.
+    pub next_cursor: Option<String>,
+}
+
+/// A job as returned by `GET /api/v1/jobs/{id}`.
+#[derive(Debug, Serialize, utoipa::ToSchema)]
+pub struct JobView {
+    pub id: String,
+    pub kind: JobKind,
+    /// The run a simulation job computes (absent for fits and sweeps).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub run_id: Option<RunId>,
+    pub status: JobStatus,
+    /// Fraction done, 0–1.
+    pub progress: f64,
+    pub attempts: i64,
+    pub cancel_requested: bool,
+    pub error: Option<String>,
+    pub created_at: String,
+    pub started_at: Option<String>,
+    pub finished_at: Option<String>,
+    pub links: BTreeMap<&'static str, String>,
+}
+
+impl From<&StoredJob> for JobView {
+    fn from(j: &StoredJob) -> Self {
+        let mut links = BTreeMap::from([("self", format!("/api/v1/jobs/{}", j.id))]);
+        if let Some(run) = &j.run_id {
+            links.insert("run", format!("/api/v1/runs/{run}"));
+        }
+        if let Some(collection) = j.kind.collection() {
+            links.insert(j.kind.name(), format!("/api/v1/{collection}/{}", j.id));
+        }
+        Self {
+            id: j.id.to_string(),
+            kind: j.kind,
+            run_id: j.run_id.clone(),
+            status: j.status,
+            progress: j.progress,
+            attempts: j.attempts,
+            cancel_requested: j.cancel_requested,
+            error: j.error.clone(),
+            created_at: j.created_at.clone(),
+            started_at: j.started_at.clone(),
+            finished_at: j.finished_at.clone(),
+            links,
+        }
+    }
+}
+
+/// A fit or sweep: its job's status and progress and, once succeeded, its result.
+#[derive(Debug, Serialize, utoipa::ToSchema)]
+pub struct StudyView {
+    pub id: String,
+    pub kind: JobKind,
+    pub status: JobStatus,
+    /// Fraction done, 0–1.
+    pub progress: f64,
+    pub error: Option<String>,
+    pub created_at: String,
+    pub started_at: Option<String>,
+    pub finished_at: Option<String>,
+    /// The outcome, once succeeded.
+    #[schema(value_type = Option<Object>)]
+    pub result: Option<Value>,
+    pub links: BTreeMap<&'static str, String>,
+}
+
+impl From<&StoredJob> for StudyView {
+    fn from(j: &StoredJob) -> Self {
+        let collection = j.kind.collection().unwrap_or("jobs");
+        let mut links = BTreeMap::from([
+            ("self", format!("/api/v1/{collection}/{}", j.id)),
+            ("job", format!("/api/v1/jobs/{}", j.id)),
+        ]);
+        if let Some(run) = j
+            .result
+            .as_ref()
+            .and_then(|r| r.get("fitted_run"))
+            .and_then(Value::as_str)
+        {
+            links.insert("fitted_run", format!("/api/v1/runs/{run}"));
+        }
+        if j.kind == JobKind::Sweep {
+            links.insert("csv", format!("/api/v1/sweeps/{}?format=csv", j.id));
+        }
+        Self {
+            id: j.id.to_string(),
+            kind: j.kind,
+            status: j.status,
+            progress: j.progress,
+            error: j.error.clone(),
+            created_at: j.created_at.clone(),
+            started_at: j.started_at.clone(),
+            finished_at: j.finished_at.clone(),
+            result: j.result.clone(),
+            links,
+        }
+    }
+}
