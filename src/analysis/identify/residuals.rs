@@ -1,0 +1,118 @@
+//! The model as the fit sees it: a parameter vector in, residuals out.
+//!
+//! A candidate model is simulated (exact linear engine, or the nonlinear integrator when
+//! a term is on) from its release of `z0` above equilibrium, or under the spec's road
+//! excitation from rest, on a grid of [`simulation_rate_hz`] (1 kHz, or 4× the track's
+//! rate). It is read at `t_i − t0` by cubic Hermite interpolation on positions and
+//! velocities and shifted by the marker's `offset`; a residual is `ẑ − z` [m], the sprung
+//! track first, then the unsprung one when the track has it.
+
+use super::parameter::FittedModel;
+use super::spec::{FitSpec, Track};
+use super::transform::Transform;
+use crate::model::STATES;
+use crate::model::channels::SimulatedSeries;
+use crate::model::excitation::{Excitation, Release};
+use crate::model::nonlinear::simulate_model;
+use crate::model::spec::{SimSpec, sample_count};
+use std::ops::ControlFlow;
+
+/// Residual sum of squares and the fitted model of a parameter vector.
+pub(super) struct Model<'a> {
+    pub(super) track: Track<'a>,
+    pub(super) spec: &'a FitSpec,
+    pub(super) transforms: Vec<Transform>,
+    pub(super) rate_hz: f64,
+}
+
+impl Model<'_> {
+    pub(super) fn apply(&self, theta: &[f64]) -> FittedModel {
+        let mut m = self.spec.start();
+        for (p, v) in self.spec.free.iter().zip(theta) {
+            *m.slot(*p) = *v;
+        }
+        m
+    }
+
+    /// Residuals `ẑ − z` [m] of the model `m`, or `None` when it cannot be simulated.
+    pub(super) fn residuals(&self, m: &FittedModel) -> Option<Vec<f64>> {
+        let series = simulate_fitted(self.spec, m, self.track.t, self.rate_hz)?;
+        let read = |states: (&[f64], &[f64]), tau: f64| hermite(states, self.rate_hz, tau);
+        let mut out = Vec::with_capacity(self.track.t.len() * 2);
+        for (t, z) in self.track.t.iter().zip(self.track.z_s) {
+            out.push(m.offset_m + read((&series.z_s, &series.v_s), t - m.t0_s) - z);
+        }
+        if let Some(z_u) = self.track.z_u {
+            for (t, z) in self.track.t.iter().zip(z_u) {
+                out.push(m.offset_u_m + read((&series.z_u, &series.v_u), t - m.t0_s) - z);
+            }
+        }
+        out.iter().all(|r| r.is_finite()).then_some(out)
+    }
+}
+
+/// Simulates a fitted model from its release (or its excitation) up to the end of `t`.
+fn simulate_fitted(
+    spec: &FitSpec,
+    m: &FittedModel,
+    t: &[f64],
+    rate_hz: f64,
+) -> Option<SimulatedSeries> {
+    let last = *t.last()?;
+    let duration_s = (last - m.t0_s).max(1.0 / rate_hz);
+    let n_samples = sample_count(duration_s, rate_hz)? + 1;
+    let (excitation, initial) = match &spec.excitation {
+        Some(e) => (e.clone(), [0.0; STATES]),
+        None => {
+            let e = Excitation::Release(Release {
+                from_height_m: None,
+                rest_height_m: None,
+                displacement_m: Some(m.z0_m),
+                lift: spec.lift,
+            });
+            let q0 = e.initial_state(&m.params)?;
+            (e, q0)
+        }
+    };
+    let sim = SimSpec {
+        params: m.params,
+        excitation,
+        initial,
+        duration_s,
+        sample_rate_hz: rate_hz,
+        n_samples,
+    };
+    simulate_model(&sim, &m.terms, &mut |_| ControlFlow::Continue(())).ok()
+}
+
+/// Cubic Hermite interpolation of a sampled position with its velocity at time `tau` [s]
+/// (held at the first sample before 0 and at the last after the end).
+fn hermite((z, v): (&[f64], &[f64]), rate_hz: f64, tau: f64) -> f64 {
+    let x = tau * rate_hz;
+    if x <= 0.0 {
+        return z[0];
+    }
+    let k = x.floor() as usize;
+    if k + 1 >= z.len() {
+        return z[z.len() - 1];
+    }
+    let s = x - k as f64;
+    let h = 1.0 / rate_hz;
+    let (s2, s3) = (s * s, s * s * s);
+    (2.0 * s3 - 3.0 * s2 + 1.0) * z[k]
+        + (s3 - 2.0 * s2 + s) * h * v[k]
+        + (-2.0 * s3 + 3.0 * s2) * z[k + 1]
+        + (s3 - s2) * h * v[k + 1]
+}
+
+/// Sample rate of the simulation behind a fit: 1 kHz, or 4× the track's rate [Hz].
+pub(super) fn simulation_rate_hz(t: &[f64]) -> f64 {
+    let span = t[t.len() - 1] - t[0];
+    let track_rate = (t.len() - 1) as f64 / span;
+    (4.0 * track_rate).max(1000.0)
+}
+
+/// Root mean square of `r` [m].
+pub(super) fn rms(r: &[f64]) -> f64 {
+    (r.iter().map(|x| x * x).sum::<f64>() / r.len() as f64).sqrt()
+}
