@@ -7,15 +7,16 @@
 use crate::analysis::fit_request::FitRequest;
 use crate::analysis::identify::{Track, fit_staged};
 use crate::model::batch::simulate_batch;
+use crate::model::engine;
 use crate::model::excitation::{Excitation, Harmonic};
 use crate::model::excitation::{Lift, Release};
 use crate::model::linear::simulate_all;
-use crate::model::nonlinear::{Terms, simulate_model};
 use crate::model::params::Params;
 use crate::model::params::ParamsInput;
 use crate::model::spec::SimulationRequest;
 use crate::model::spec::{SimSpec, sample_count};
 use crate::model::sweep::{Spacing, SweepRequest, Vary, run_sweep};
+use crate::model::terms::Terms;
 use serde::Serialize;
 use std::ops::ControlFlow;
 use std::time::{Duration, Instant};
@@ -206,7 +207,7 @@ pub fn release_track(f_c_s: f64) -> (Vec<f64>, Vec<f64>) {
         f_c_s,
         ..Terms::NONE
     };
-    let z = simulate_model(&spec, &terms, &mut |_| ControlFlow::Continue(()))
+    let z = engine::simulate(&spec, &terms, &mut |_| ControlFlow::Continue(()))
         .map(|s| s.z_s)
         .unwrap_or_default();
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
@@ -241,7 +242,7 @@ fn issue5_cases(threads: usize, budget: Duration) -> Vec<CaseResult> {
     let terms = nonlinear_terms();
     let time = median_time(budget, || {
         std::hint::black_box(
-            simulate_model(&spec, &terms, &mut |_| ControlFlow::Continue(())).ok(),
+            engine::simulate(&spec, &terms, &mut |_| ControlFlow::Continue(())).ok(),
         );
     });
     out.push(result("nonlinear_single_10k", spec.n_samples as u64, time));

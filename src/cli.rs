@@ -12,7 +12,7 @@ use crate::app::{
 use crate::export::{Column, columns_csv, columns_json};
 use crate::ingest::{LengthUnit, ParseOptions, TrackSelection, parse_tracker};
 use crate::model::channels::Channel;
-use crate::model::nonlinear::simulate_model;
+use crate::model::engine;
 use crate::model::params::ParamsInput;
 use crate::model::spec::{DEFAULT_MAX_SAMPLES, SimulationRequest};
 use crate::model::sweep::{SweepRequest, run_sweep};
@@ -218,7 +218,7 @@ fn simulate_file(
     let sim = request
         .validate(DEFAULT_MAX_SAMPLES)
         .map_err(|e| anyhow::anyhow!("{}: {e}", spec.display()))?;
-    let series = simulate_model(&sim.spec, &sim.terms, &mut |_| ControlFlow::Continue(()))
+    let series = engine::simulate(&sim.spec, &sim.terms, &mut |_| ControlFlow::Continue(()))
         .map_err(|e| anyhow::anyhow!("{}: {e}", spec.display()))?;
     let owned: Vec<(Channel, std::borrow::Cow<'_, [f64]>)> = Channel::of_run(&sim.terms)
         .iter()

@@ -9,7 +9,8 @@
 //! - `offset_u`: mean unsprung height over the last 20 % [m], when `z_u` is fitted.
 
 use super::identify::{FitParam, FitSpec, Track};
-use crate::model::excitation::{Excitation, Grid, Lift};
+use crate::model::excitation::{Excitation, Lift};
+use crate::model::grid::Grid;
 use crate::model::params::ParamsInput;
 use crate::model::spec::sample_count;
 use crate::model::validation::{Checker, ValidationError};

@@ -3,7 +3,8 @@
 use super::error::{ApiError, ApiResult};
 use crate::export::{Column, columns_csv, columns_json};
 use crate::model::channels::{Channel, SimulatedSeries};
-use crate::model::excitation::{Excitation, Grid};
+use crate::model::excitation::Excitation;
+use crate::model::grid::Grid;
 use crate::model::nonlinear::integrated_road_velocity;
 use crate::model::params::ParamsInput;
 use crate::model::series::{MeasuredSeries, RunSeries};

@@ -350,7 +350,7 @@ mod tests {
         let rate = 500.0;
         let n = sample_count(4.0, rate).unwrap();
         let q0 = [0.001, 0.0, 0.002, 0.0];
-        let grid = crate::model::excitation::Grid {
+        let grid = crate::model::grid::Grid {
             n_samples: n,
             sample_rate_hz: rate,
         };

@@ -20,8 +20,9 @@
 //! the step that starts at sample k (the last step's at the last sample); for a smooth
 //! road the adaptive integrator evaluated ([`super::smooth_road`]), its exact velocity.
 
-use super::nonlinear::{ForceLaw, Terms};
+use super::force::ForceLaw;
 use super::params::Params;
+use super::terms::Terms;
 use serde::{Deserialize, Serialize};
 use std::borrow::Cow;
 

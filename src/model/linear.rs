@@ -103,7 +103,7 @@ pub fn simulate(
         v_s,
         z_r_dot: Vec::new(),
         params: spec.params,
-        terms: super::nonlinear::Terms::NONE,
+        terms: super::terms::Terms::NONE,
         sample_rate_hz: spec.sample_rate_hz,
         n_samples: n,
     })

@@ -1,6 +1,7 @@
 //! Linear quarter-car parameters, SI units, validated on construction.
 
-use super::nonlinear::{BumpStop, Terms};
+use super::limits::{MASS_RANGE_KG, MAX_DAMPING_N_S_M, STIFFNESS_RANGE_N_M};
+use super::terms::{BumpStop, Terms};
 use super::validation::{Checker, ValidationError};
 use serde::{Deserialize, Serialize};
 
@@ -201,13 +202,6 @@ impl Params {
         (self.m_s + self.m_u) * STANDARD_GRAVITY
     }
 }
-
-/// Accepted masses [kg]: from a 1 mg model to a 1 000 t vehicle.
-pub const MASS_RANGE_KG: (f64, f64) = (1e-6, 1e6);
-/// Accepted stiffnesses [N/m].
-pub const STIFFNESS_RANGE_N_M: (f64, f64) = (1e-3, 1e12);
-/// Largest accepted damping [N·s/m].
-pub const MAX_DAMPING_N_S_M: f64 = 1e9;
 
 /// Standard gravity g [m/s²].
 pub const STANDARD_GRAVITY: f64 = 9.80665;

@@ -12,7 +12,7 @@
 //! Phases come from `ChaCha8Rng::seed_from_u64(seed)` through this module's own arithmetic,
 //! so a seed gives the same road on every platform and crate version.
 
-use super::excitation::{Grid, Road};
+use super::grid::Grid;
 use super::oscillator::add_sine;
 use rand_chacha::ChaCha8Rng;
 use rand_core::{RngCore, SeedableRng};
@@ -47,6 +47,25 @@ impl RoadClass {
     pub fn g_d_n0(self) -> f64 {
         16e-6 * 4f64.powi(self as i32)
     }
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, utoipa::ToSchema)]
+#[serde(deny_unknown_fields)]
+pub struct Road {
+    /// ISO 8608 class, `A` (very good) to `H` (very poor).
+    pub class: RoadClass,
+    /// Travel speed over the (scaled) road [m/s].
+    pub speed_m_s: f64,
+    /// Seed of the random phases; the same seed gives the same road.
+    pub seed: u64,
+    /// Geometric scale of the road: 1 for a full-size road, 0.1 for the 1:10 bench
+    /// (lengths and heights scaled alike). Default 1.
+    #[serde(default = "unit_scale")]
+    pub length_scale: f64,
+}
+
+fn unit_scale() -> f64 {
+    1.0
 }
 
 /// One sinusoidal component of a road, in spatial terms at full scale.

@@ -23,8 +23,8 @@
 //! groups behaves like it, scaled.
 
 use super::modal::modal_table;
-use super::nonlinear::{BumpStop, Terms};
 use super::params::Params;
+use super::terms::{BumpStop, Terms};
 use super::validation::Checker;
 use serde::{Deserialize, Serialize};
 

@@ -9,7 +9,8 @@
 //!
 //! Units: metres, seconds, radians.
 
-use super::excitation::{Chirp, Excitation, Grid};
+use super::excitation::{Chirp, Excitation};
+use super::grid::Grid;
 use super::oscillator::add_sine;
 use super::trig::sin_cos;
 use std::f64::consts::PI;

@@ -4,9 +4,10 @@
 //! both ends included (10 s at 1 kHz is 10 001 samples).
 
 use super::STATES;
-use super::excitation::{Excitation, Grid, Initial};
-use super::nonlinear::Terms;
+use super::excitation::{Excitation, Initial};
+use super::grid::Grid;
 use super::params::{Params, ParamsInput};
+use super::terms::Terms;
 use super::validation::{Checker, ValidationError};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;

@@ -21,10 +21,11 @@
 use super::batch::{RunSummary, simulate_batch_weighted};
 use super::iso2631::WkFilter;
 use super::modal::modal_table;
-use super::nonlinear::{Terms, simulate};
+use super::nonlinear::simulate;
 use super::params::{Params, ParamsInput};
 use super::similitude::{Factors, ScaleInput};
 use super::spec::{Simulation, SimulationRequest};
+use super::terms::Terms;
 use super::validation::{Checker, ValidationError};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;

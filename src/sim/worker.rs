@@ -6,8 +6,9 @@
 use super::Inner;
 use crate::analysis::{AnalysisContext, analyse_run, analysed_record};
 use crate::model::channels::SimulatedSeries;
+use crate::model::engine;
 use crate::model::modal::modal_table;
-use crate::model::nonlinear::{NonlinearError, simulate_model};
+use crate::model::nonlinear::NonlinearError;
 use crate::model::spec::{SimSpec, SimulationRequest};
 use crate::store::jobs::{ClaimedJob, StudyRun};
 use std::ops::ControlFlow;
@@ -128,7 +129,7 @@ pub(super) fn simulate_checked(
     sim: &crate::model::spec::Simulation,
     control: &mut dyn FnMut(f64) -> ControlFlow<()>,
 ) -> Result<SimulatedSeries, Failure> {
-    let series = simulate_model(&sim.spec, &sim.terms, control).map_err(|e| match e {
+    let series = engine::simulate(&sim.spec, &sim.terms, control).map_err(|e| match e {
         NonlinearError::Cancelled => Failure::Cancelled,
         NonlinearError::Integrator(e) => Failure::Failed(e.to_string()),
     })?;

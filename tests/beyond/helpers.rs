@@ -82,10 +82,11 @@ pub fn assert_invalid(status: u16, body: &Value, pointer: &str) {
 /// A release track of the Table 1 bench at 60 fps for 5 s: held at 0.42 m until 0.2 s,
 /// released 0.05 m above its 0.37 m rest height, with Gaussian noise of `noise_m`.
 pub fn release_track(f_c_s: f64, noise_m: f64, seed: u64) -> (Vec<f64>, Vec<f64>) {
+    use quartercar::model::engine;
     use quartercar::model::excitation::{Excitation, Lift, Release};
-    use quartercar::model::nonlinear::{Terms, simulate_model};
     use quartercar::model::params::Params;
     use quartercar::model::spec::SimSpec;
+    use quartercar::model::terms::Terms;
     use rand_chacha::ChaCha8Rng;
     use rand_core::{RngCore, SeedableRng};
     let rate = 960.0;
@@ -108,7 +109,8 @@ pub fn release_track(f_c_s: f64, noise_m: f64, seed: u64) -> (Vec<f64>, Vec<f64>
         f_c_s,
         ..Terms::NONE
     };
-    let run = simulate_model(&spec, &terms, &mut |_| std::ops::ControlFlow::Continue(())).unwrap();
+    let run =
+        engine::simulate(&spec, &terms, &mut |_| std::ops::ControlFlow::Continue(())).unwrap();
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let mut uniform = || (rng.next_u64() >> 11) as f64 / (1u64 << 53) as f64;
     let t: Vec<f64> = (0..=300).map(|k| f64::from(k) / 60.0).collect();

@@ -185,8 +185,8 @@ pub fn model_choice(viscous: &FitOutcome, coulomb: &FitOutcome) -> ModelChoice {
 mod tests {
     use super::*;
     use crate::analysis::identify::test_support::{go, start, synthetic};
-    use crate::model::nonlinear::Terms;
     use crate::model::params::Params;
+    use crate::model::terms::Terms;
 
     use FitParam::{CS, KS, Offset, T0, Z0};
 

@@ -30,11 +30,11 @@
 //! (very strong evidence on the Kass–Raftery scale) and its f_c_s exceeds twice its
 //! standard error.
 //!
-//! The parts: the parameter vocabulary ([`parameter`]), the request and the answer
-//! ([`spec`]), the parameter transforms ([`transform`]), the model under fit
-//! ([`residuals`]), the Levenberg–Marquardt adapter ([`solver`]), the uncertainties
-//! ([`uncertainty`]), the staged friction fit ([`staged`]) and the model choice
-//! ([`choice`]).
+//! The parts: the parameter vocabulary (`parameter`), the request and the answer
+//! (`spec`), the parameter transforms (`transform`), the model under fit
+//! (`residuals`), the Levenberg–Marquardt adapter (`solver`), the uncertainties
+//! (`uncertainty`), the staged friction fit (`staged`) and the model choice
+//! (`choice`).
 
 mod choice;
 mod parameter;

@@ -6,8 +6,8 @@
 //! above equilibrium [m]. The wire names (`k_s`, `f_c_s`, `t0`, …) are those of the request
 //! and of the reported estimates.
 
-use crate::model::nonlinear::Terms;
 use crate::model::params::Params;
+use crate::model::terms::Terms;
 use serde::{Deserialize, Serialize};
 
 /// A parameter the fit may adjust.

@@ -12,8 +12,8 @@ use super::spec::{FitSpec, Track};
 use super::transform::Transform;
 use crate::model::STATES;
 use crate::model::channels::SimulatedSeries;
+use crate::model::engine;
 use crate::model::excitation::{Excitation, Release};
-use crate::model::nonlinear::simulate_model;
 use crate::model::spec::{SimSpec, sample_count};
 use std::ops::ControlFlow;
 
@@ -82,7 +82,7 @@ fn simulate_fitted(
         sample_rate_hz: rate_hz,
         n_samples,
     };
-    simulate_model(&sim, &m.terms, &mut |_| ControlFlow::Continue(())).ok()
+    engine::simulate(&sim, &m.terms, &mut |_| ControlFlow::Continue(())).ok()
 }
 
 /// Cubic Hermite interpolation of a sampled position with its velocity at time `tau` [s]

@@ -8,8 +8,8 @@
 
 use super::parameter::{FitParam, FittedModel};
 use crate::model::excitation::{Excitation, Lift};
-use crate::model::nonlinear::Terms;
 use crate::model::params::Params;
+use crate::model::terms::Terms;
 use serde::Serialize;
 use std::collections::BTreeMap;
 

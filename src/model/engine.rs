@@ -1,0 +1,30 @@
+//! The choice of engine for a run: the exact linear engine ([`super::linear`], the
+//! first-order-hold discretisation) when every nonlinear term is off, the adaptive
+//! integrator of the nonlinear model ([`super::nonlinear`]) otherwise.
+//!
+//! Both take the same [`SimSpec`] (SI units, states `[z_u, v_u, z_s, v_s]` as deviations
+//! from static equilibrium) and give the same [`SimulatedSeries`]; the progress callback
+//! receives the fraction of the run done, in [0, 1], and may stop it.
+
+use super::channels::SimulatedSeries;
+use super::nonlinear::NonlinearError;
+use super::spec::SimSpec;
+use super::terms::Terms;
+use std::ops::ControlFlow;
+
+/// Simulates `spec` with the right engine: the exact linear one when every term is off,
+/// the adaptive integrator otherwise.
+///
+/// # Errors
+/// As [`super::nonlinear::simulate`]; a linear run can only be cancelled.
+pub fn simulate(
+    spec: &SimSpec,
+    terms: &Terms,
+    control: &mut dyn FnMut(f64) -> ControlFlow<()>,
+) -> Result<SimulatedSeries, NonlinearError> {
+    if terms.is_linear() {
+        super::linear::simulate(spec, control).map_err(|_| NonlinearError::Cancelled)
+    } else {
+        super::nonlinear::simulate(spec, terms, control)
+    }
+}
