@@ -1,0 +1,211 @@
+//! Running a sweep: linear points in batches on the SIMD engine, nonlinear points each on
+//! the adaptive integrator, spread over threads, into a table of named columns with one
+//! value per point.
+//!
+//! Columns are the varied parameters (in their SI units) and then the metrics, each also as
+//! `NAME_full` at full scale when the sweep is scaled. `control` receives the fraction of
+//! points done, in [0, 1], and may stop the sweep.
+
+use super::points::get;
+use super::spec::SweepSpec;
+use crate::model::batch::{RunSummary, simulate_batch_weighted};
+use crate::model::iso2631::WkFilter;
+use crate::model::modal::{ModalTable, modal_table};
+use crate::model::nonlinear::simulate;
+use crate::model::params::{Params, ParamsInput};
+use crate::model::terms::Terms;
+use std::ops::ControlFlow;
+
+/// Points per batch between progress reports.
+const CHUNK: usize = 2048;
+
+/// A sweep's table: named columns, one value per point.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SweepTable {
+    pub columns: Vec<(String, Vec<f64>)>,
+}
+
+/// Runs the sweep on `threads` threads. `control` is called with the fraction done
+/// between chunks of points and may stop it (then `None`).
+#[must_use]
+pub fn run_sweep(
+    spec: &SweepSpec,
+    threads: usize,
+    control: &mut dyn FnMut(f64) -> ControlFlow<()>,
+) -> Option<SweepTable> {
+    let inputs: Vec<ParamsInput> = (0..spec.points).map(|i| spec.point(i)).collect();
+    let params: Vec<Params> = inputs
+        .iter()
+        .map(|p| p.validate("").unwrap_or(spec.base.spec.params))
+        .collect();
+    let need_sim = spec.metrics.iter().any(|m| m.needs_simulation());
+    let need_modal = spec.metrics.iter().any(|m| m.is_modal());
+    let wk = spec.weighting();
+    let mut summaries: Vec<Option<RunSummary>> = vec![None; spec.points];
+    if need_sim {
+        let sim = &spec.base.spec;
+        let linear = inputs.iter().all(|p| p.terms().is_linear());
+        let z_r = linear.then(|| sim.excitation.sample(&sim.grid()));
+        for start in (0..spec.points).step_by(CHUNK) {
+            if control(start as f64 / spec.points as f64).is_break() {
+                return None;
+            }
+            let end = (start + CHUNK).min(spec.points);
+            let part: Vec<Option<RunSummary>> = match &z_r {
+                Some(z_r) => simulate_batch_weighted(
+                    &params[start..end],
+                    sim.step_s(),
+                    sim.initial,
+                    z_r,
+                    threads,
+                    &wk,
+                )
+                .into_iter()
+                .map(Some)
+                .collect(),
+                None => {
+                    nonlinear_points(spec, &params[start..end], &inputs[start..end], &wk, threads)
+                }
+            };
+            summaries[start..end].copy_from_slice(&part);
+        }
+    }
+    let modal: Vec<Option<_>> = if need_modal {
+        modal_tables(&params, threads)
+    } else {
+        vec![None; params.len()]
+    };
+    let mut columns: Vec<(String, Vec<f64>)> = spec
+        .axes
+        .iter()
+        .map(|(name, _)| (name.clone(), inputs.iter().map(|p| get(p, name)).collect()))
+        .collect();
+    for m in &spec.metrics {
+        let values: Vec<f64> = summaries
+            .iter()
+            .zip(&modal)
+            .map(|(s, t)| m.of(s.as_ref(), t.as_ref()))
+            .collect();
+        if let Some(f) = spec.factors
+            && let Some(factor) = f.metric(m.name())
+        {
+            let full = values.iter().map(|v| v * factor).collect();
+            columns.push((m.name().to_string(), values));
+            columns.push((format!("{}_full", m.name()), full));
+        } else {
+            columns.push((m.name().to_string(), values));
+        }
+    }
+    let _ = control(1.0);
+    Some(SweepTable { columns })
+}
+
+/// The modal tables of `params`, spread over `threads` threads.
+fn modal_tables(params: &[Params], threads: usize) -> Vec<Option<ModalTable>> {
+    let per = params.len().div_ceil(threads.max(1)).max(1);
+    std::thread::scope(|scope| {
+        let handles: Vec<_> = params
+            .chunks(per)
+            .map(|chunk| {
+                scope.spawn(move || {
+                    chunk
+                        .iter()
+                        .map(|p| Some(modal_table(p)))
+                        .collect::<Vec<_>>()
+                })
+            })
+            .collect();
+        handles
+            .into_iter()
+            .flat_map(|h| h.join().unwrap_or_else(|p| std::panic::resume_unwind(p)))
+            .collect()
+    })
+}
+
+/// Summaries of nonlinear points, spread over `threads` threads (`None` where the
+/// integrator gave up).
+fn nonlinear_points(
+    spec: &SweepSpec,
+    params: &[Params],
+    inputs: &[ParamsInput],
+    wk: &WkFilter,
+    threads: usize,
+) -> Vec<Option<RunSummary>> {
+    let per = params.len().div_ceil(threads.max(1)).max(1);
+    std::thread::scope(|scope| {
+        let handles: Vec<_> = params
+            .chunks(per)
+            .zip(inputs.chunks(per))
+            .map(|(ps, is)| {
+                scope.spawn(move || {
+                    ps.iter()
+                        .zip(is)
+                        .map(|(p, i)| {
+                            let mut sim = spec.base.spec.clone();
+                            sim.params = *p;
+                            let terms: Terms = i.terms();
+                            simulate(&sim, &terms, &mut |_| ControlFlow::Continue(()))
+                                .ok()
+                                .map(|series| RunSummary::of_series(&series, wk))
+                        })
+                        .collect::<Vec<_>>()
+                })
+            })
+            .collect();
+        handles
+            .into_iter()
+            .flat_map(|h| h.join().unwrap_or_else(|p| std::panic::resume_unwind(p)))
+            .collect()
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::similitude::{ScaleInput, TimeScaling};
+    use crate::model::sweep::test_support::request;
+    use serde_json::json;
+
+    fn go(_: f64) -> ControlFlow<()> {
+        ControlFlow::Continue(())
+    }
+
+    #[test]
+    fn every_point_equals_its_own_single_run_and_its_modal_table() {
+        let spec = request(json!({"k_s": [150, 300], "c_s": [3, 12]}))
+            .validate(1 << 20)
+            .unwrap();
+        let table = run_sweep(&spec, 2, &mut go).unwrap();
+        let col = |n: &str| &table.columns.iter().find(|(c, _)| c == n).unwrap().1;
+        for i in 0..spec.points {
+            let sim = spec.point_simulation(i);
+            let series = crate::model::linear::simulate_all(&sim.spec);
+            let reference = RunSummary::of_series(&series, &spec.weighting());
+            let close = |a: f64, b: f64| (a - b).abs() <= 1e-9 * b.abs();
+            assert!(close(col("a_s_rms_m_s2")[i], reference.a_s_rms));
+            assert!(close(col("a_s_wk_rms_m_s2")[i], reference.a_s_wk_rms));
+            assert!(close(col("travel_max_m")[i], reference.travel_max_abs));
+            let modal = modal_table(&sim.spec.params);
+            assert_eq!(col("body_f_hz")[i], modal.body.f_natural_hz);
+        }
+    }
+
+    #[test]
+    fn nonlinear_points_use_the_integrator_and_scaled_sweeps_add_full_scale_columns() {
+        let mut r = request(json!({"f_c_s": [0.0, 0.5]}));
+        r.base.params.lift_off = true;
+        r.scale = Some(ScaleInput {
+            length_scale: 10.0,
+            time_scaling: TimeScaling::Froude,
+            mass_scale: None,
+        });
+        let spec = r.validate(1 << 20).unwrap();
+        let table = run_sweep(&spec, 2, &mut go).unwrap();
+        let col = |n: &str| &table.columns.iter().find(|(c, _)| c == n).unwrap().1;
+        // Friction lowers the body's RMS travel.
+        assert!(col("travel_rms_m")[1] < col("travel_rms_m")[0]);
+        let f = spec.factors.unwrap();
+        assert!((col("body_f_hz_full")[0] - col("body_f_hz")[0] * f.frequency).abs() < 1e-12);
+        assert!((col("travel_max_m_full")[0] - 10.0 * col("travel_max_m")[0]).abs() < 1e-12);
+    }
+}

@@ -1,0 +1,202 @@
+//! Validation of a sweep request into a [`SweepSpec`]: the base simulation, each axis with
+//! its values (every value checked as the parameter it sets), the grid-size caps and the
+//! trace indices.
+//!
+//! Errors carry JSON pointers relative to the request body (`/base/…`, `/vary/k_s/1`);
+//! a grid above [`MAX_POINTS`] points or [`MAX_WORK`] point-samples is refused at `/vary`.
+
+use super::metric::Metric;
+use super::points::set;
+use super::request::{Spacing, SweepRequest, Vary};
+use crate::model::similitude::Factors;
+use crate::model::spec::Simulation;
+use crate::model::validation::{Checker, ValidationError};
+
+/// Most grid points of one sweep.
+pub const MAX_POINTS: usize = 100_000;
+/// Most point-samples (points × samples per run) of one sweep.
+pub const MAX_WORK: f64 = 2e9;
+/// Most points whose traces a sweep may store as runs.
+pub const MAX_TRACES: usize = 20;
+
+/// Parameters a sweep may vary.
+pub const VARIABLE: [&str; 8] = ["m_s", "m_u", "k_s", "c_s", "k_t", "c_t", "f_c_s", "f_c_u"];
+
+/// A validated sweep.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SweepSpec {
+    pub base: Simulation,
+    /// Varied parameters and their values, in enumeration order.
+    pub axes: Vec<(String, Vec<f64>)>,
+    pub metrics: Vec<Metric>,
+    pub factors: Option<Factors>,
+    pub traces: Vec<usize>,
+    pub points: usize,
+}
+
+fn values_of(vary: &Vary, pointer: &str, check: &mut Checker) -> Vec<f64> {
+    match vary {
+        Vary::List(v) => {
+            if v.is_empty() || v.len() > MAX_POINTS {
+                check.push(pointer, format!("list 1 to {MAX_POINTS} values"));
+            }
+            v.clone()
+        }
+        Vary::Range {
+            from,
+            to,
+            steps,
+            scale,
+        } => {
+            if *steps < 1 || *steps > MAX_POINTS {
+                check.push(
+                    format!("{pointer}/steps"),
+                    format!("must be 1 to {MAX_POINTS}"),
+                );
+                return Vec::new();
+            }
+            check.finite(&format!("{pointer}/from"), *from);
+            check.finite(&format!("{pointer}/to"), *to);
+            if *scale == Spacing::Log && !(*from > 0.0 && *to > 0.0) {
+                check.push(pointer.to_string(), "a log range needs from > 0 and to > 0");
+                return Vec::new();
+            }
+            let n = *steps;
+            (0..n)
+                .map(|i| {
+                    // Both ends exactly as given.
+                    if i == 0 {
+                        return *from;
+                    }
+                    if i == n - 1 {
+                        return *to;
+                    }
+                    let s = i as f64 / (n - 1) as f64;
+                    match scale {
+                        Spacing::Linear => from + (to - from) * s,
+                        Spacing::Log => (from.ln() + (to.ln() - from.ln()) * s).exp(),
+                    }
+                })
+                .collect()
+        }
+    }
+}
+
+impl SweepRequest {
+    /// Validates the base, every axis value (each checked as the parameter it sets), the
+    /// grid size and the trace indices.
+    ///
+    /// # Errors
+    /// Every invalid field, pointers relative to the body; a grid above the caps at `/vary`.
+    pub fn validate(self, max_samples: usize) -> Result<SweepSpec, ValidationError> {
+        let mut check = Checker::new();
+        let base_input = self.base.params;
+        let base = match self.base.validate(max_samples) {
+            Ok(b) => Some(b),
+            Err(e) => {
+                for f in e.errors {
+                    check.push(format!("/base{}", f.pointer), f.message);
+                }
+                None
+            }
+        };
+        if self.vary.is_empty() {
+            check.push("/vary", "vary at least one parameter");
+        }
+        let mut axes = Vec::new();
+        for (name, vary) in &self.vary {
+            let pointer = format!("/vary/{}", name.replace('~', "~0").replace('/', "~1"));
+            if !VARIABLE.contains(&name.as_str()) {
+                check.push(
+                    pointer,
+                    format!("parameters that can vary: {}", VARIABLE.join(", ")),
+                );
+                continue;
+            }
+            let values = values_of(vary, &pointer, &mut check);
+            for (i, v) in values.iter().enumerate() {
+                let mut p = base_input;
+                set(&mut p, name, *v);
+                let mut one = Checker::new();
+                p.check_into("", &mut one);
+                if let Err(e) = one.finish(())
+                    && let Some(f) = e
+                        .errors
+                        .into_iter()
+                        .find(|f| f.pointer == format!("/{name}"))
+                {
+                    check.push(format!("{pointer}/{i}"), f.message);
+                }
+            }
+            axes.push((name.clone(), values));
+        }
+        let points = axes
+            .iter()
+            .try_fold(1usize, |acc, (_, v)| acc.checked_mul(v.len().max(1)))
+            .unwrap_or(usize::MAX);
+        if points > MAX_POINTS {
+            check.push(
+                "/vary",
+                format!("the grid has {points} points; at most {MAX_POINTS} are allowed"),
+            );
+        } else if let Some(b) = &base
+            && points as f64 * b.spec.n_samples as f64 > MAX_WORK
+        {
+            check.push(
+                "/vary",
+                format!(
+                    "{points} points × {} samples is above the {MAX_WORK:e} point-samples allowed: shorten the run or the grid",
+                    b.spec.n_samples
+                ),
+            );
+        }
+        if let Some(scale) = &self.scale {
+            scale.check_into("/scale", &mut check);
+        }
+        if self.store_traces.len() > MAX_TRACES {
+            check.push("/store_traces", format!("at most {MAX_TRACES} traces"));
+        }
+        for (i, t) in self.store_traces.iter().enumerate() {
+            if *t >= points {
+                check.push(
+                    format!("/store_traces/{i}"),
+                    format!("the grid has {points} points"),
+                );
+            }
+        }
+        let metrics = self.metrics.unwrap_or_else(|| Metric::ALL.to_vec());
+        if metrics.is_empty() {
+            check.push("/metrics", "ask for at least one metric");
+        }
+        let Some(base) = base else {
+            return Err(check.finish(()).unwrap_err());
+        };
+        check.finish(SweepSpec {
+            base,
+            axes,
+            metrics,
+            factors: self.scale.map(|s| s.factors()),
+            traces: self.store_traces,
+            points,
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::model::sweep::test_support::request;
+    use serde_json::json;
+
+    #[test]
+    fn grids_above_the_cap_and_bad_values_are_refused_with_pointers() {
+        let err = request(json!({"k_s": {"from": 100, "to": 1000, "steps": 1000}, "c_s": {"from": 1, "to": 10, "steps": 1000}}))
+            .validate(1 << 20)
+            .unwrap_err();
+        assert_eq!(err.pointer(), "/vary");
+        let err = request(json!({"k_s": [100, -5], "banana": [1]}))
+            .validate(1 << 20)
+            .unwrap_err();
+        let pointers: Vec<_> = err.errors.iter().map(|e| e.pointer.as_str()).collect();
+        assert_eq!(pointers, ["/vary/banana", "/vary/k_s/1"]);
+    }
+}
