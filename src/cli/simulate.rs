@@ -4,7 +4,7 @@
 use super::output::{OutputFormat, columns, read_json, write_output};
 use crate::export::Column;
 use crate::model::channels::Channel;
-use crate::model::nonlinear::simulate_model;
+use crate::model::engine;
 use crate::model::spec::{DEFAULT_MAX_SAMPLES, SimulationRequest};
 use std::ops::ControlFlow;
 use std::path::PathBuf;
@@ -18,7 +18,7 @@ pub(super) fn run(
     let sim = request
         .validate(DEFAULT_MAX_SAMPLES)
         .map_err(|e| anyhow::anyhow!("{}: {e}", spec.display()))?;
-    let series = simulate_model(&sim.spec, &sim.terms, &mut |_| ControlFlow::Continue(()))
+    let series = engine::simulate(&sim.spec, &sim.terms, &mut |_| ControlFlow::Continue(()))
         .map_err(|e| anyhow::anyhow!("{}: {e}", spec.display()))?;
     let owned: Vec<(Channel, std::borrow::Cow<'_, [f64]>)> = Channel::of_run(&sim.terms)
         .iter()

@@ -23,8 +23,8 @@
 //! groups behaves like it, scaled.
 
 use super::modal::modal_table;
-use super::nonlinear::{BumpStop, Terms};
 use super::params::Params;
+use super::terms::{BumpStop, Terms};
 use super::validation::Checker;
 use serde::{Deserialize, Serialize};
 
@@ -218,7 +218,7 @@ pub fn groups(p: &Params, terms: &Terms) -> Groups {
 #[derive(Debug, Clone, PartialEq)]
 pub struct Scaling {
     pub params: Params,
-    pub terms: super::nonlinear::Terms,
+    pub terms: super::terms::Terms,
     pub direction: Direction,
     /// The factors toward `direction`.
     pub factors: Factors,
