@@ -88,8 +88,8 @@ async fn compare_100k(client: &reqwest::Client, base: &str) -> [f64; 3] {
 /// `GET /api/v1/runs` (first page and a filtered one) on a database of 10 000 runs.
 async fn list_10k() -> f64 {
     use quartercar::jobs::JobSpec;
-    use quartercar::model::spec::SimulationRequest;
     use quartercar::store::{JobId, Store};
+    use quartercar::wire::simulation::SimulationRequest;
     let dir = tempfile::tempdir().expect("temp dir");
     let db = dir.path().join("list.db");
     let db = db.to_str().expect("utf-8 path");

@@ -4,19 +4,20 @@
 //! (for a sweep, samples of all runs together). Nothing here asserts a speed: benchmarks
 //! measure, tests check correctness.
 
-use crate::analysis::fit_request::FitRequest;
 use crate::analysis::identify::{Track, fit_staged};
 use crate::model::batch::simulate_batch;
 use crate::model::engine;
 use crate::model::excitation::{Excitation, Harmonic};
 use crate::model::excitation::{Lift, Release};
 use crate::model::linear::simulate_all;
+use crate::model::params::ParamSet;
 use crate::model::params::Params;
-use crate::model::params::ParamsInput;
-use crate::model::spec::SimulationRequest;
 use crate::model::spec::{SimSpec, sample_count};
-use crate::model::sweep::{Spacing, SweepRequest, Vary, run_sweep};
+use crate::model::sweep::{Spacing, Vary, run_sweep};
 use crate::model::terms::Terms;
+use crate::wire::fit::FitRequest;
+use crate::wire::simulation::SimulationRequest;
+use crate::wire::sweep::SweepRequest;
 use serde::Serialize;
 use std::ops::ControlFlow;
 use std::time::{Duration, Instant};
@@ -143,7 +144,7 @@ pub fn nonlinear_terms() -> Terms {
 pub fn sweep_10000_request() -> SweepRequest {
     let base = SimulationRequest {
         name: None,
-        params: ParamsInput::from(Params::TABLE1),
+        params: ParamSet::from(Params::TABLE1),
         excitation: serde_json::json!({"kind": "harmonic", "amplitude_m": 0.01, "frequency_hz": 2.9}),
         initial: None,
         duration_s: 10.0,

@@ -28,7 +28,6 @@
 pub mod damped_sine_fit;
 pub mod error;
 pub mod experiment;
-pub mod fit_request;
 pub mod forced;
 pub mod free;
 pub mod free_decay;

@@ -170,9 +170,8 @@ mod tests {
 
     #[test]
     fn a_cam_is_forced_at_rpm_over_60_times_lobes_with_half_the_lift() {
-        let cam: Excitation = Excitation::from_json(
+        let cam: Excitation = serde_json::from_value::<Excitation>(
             serde_json::json!({"kind": "cam", "rpm": 90, "lift_m": 0.02, "lobes": 2}),
-            "",
         )
         .unwrap();
         let ctx = AnalysisContext::for_excitation(&cam, &Params::TABLE1);

@@ -3,7 +3,7 @@
 use super::error::{ApiError, ApiResult};
 use super::extract::{AppJson, AppQuery};
 use super::{AppState, located};
-use crate::model::spec::SimulationRequest;
+use crate::wire::simulation::SimulationRequest;
 use crate::wire::views::RunView;
 use axum::extract::State;
 use axum::http::StatusCode;

@@ -3,10 +3,10 @@
 //! read by the same reader as uploads; prints the estimates or the whole result as JSON.
 
 use super::output::{read_json, write_output};
-use crate::analysis::fit_request::FitRequest;
 use crate::analysis::track_fit::{identify, track_of};
 use crate::ingest::{ParseOptions, read_track};
 use crate::model::series::MeasuredSeries;
+use crate::wire::fit::FitRequest;
 use std::ops::ControlFlow;
 use std::path::PathBuf;
 

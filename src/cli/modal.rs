@@ -2,7 +2,7 @@
 //! `POST /api/v1/modal`) and the peak of its frequency response.
 
 use super::output::read_json;
-use crate::model::params::ParamsInput;
+use crate::model::params::ParamSet;
 use crate::service::model::modal;
 use crate::wire::model::ModalRequest;
 use std::path::PathBuf;
@@ -10,7 +10,7 @@ use std::path::PathBuf;
 pub(super) fn run(path: &PathBuf) -> anyhow::Result<()> {
     let request: ModalRequest = match read_json(path) {
         Ok(r) => r,
-        Err(first) => match read_json::<ParamsInput>(path) {
+        Err(first) => match read_json::<ParamSet>(path) {
             Ok(params) => ModalRequest {
                 params,
                 f_min_hz: None,

@@ -5,7 +5,8 @@ use super::output::{OutputFormat, columns, read_json, write_output};
 use crate::export::Column;
 use crate::model::channels::Channel;
 use crate::model::engine;
-use crate::model::spec::{DEFAULT_MAX_SAMPLES, SimulationRequest};
+use crate::model::spec::DEFAULT_MAX_SAMPLES;
+use crate::wire::simulation::SimulationRequest;
 use std::ops::ControlFlow;
 use std::path::PathBuf;
 

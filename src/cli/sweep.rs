@@ -4,7 +4,8 @@
 use super::output::{OutputFormat, columns, progress_bar, read_json, write_output};
 use crate::export::Column;
 use crate::model::spec::DEFAULT_MAX_SAMPLES;
-use crate::model::sweep::{SweepRequest, run_sweep};
+use crate::model::sweep::run_sweep;
+use crate::wire::sweep::SweepRequest;
 use std::ops::ControlFlow;
 use std::path::PathBuf;
 

@@ -6,10 +6,10 @@
 //! its request (which names the experiment run) and a sweep its request; both are turned
 //! into domain values by the same conversion the API uses when the job runs.
 
-use crate::analysis::fit_request::FitRequest;
 use crate::model::spec::Simulation;
-use crate::model::sweep::SweepRequest;
 use crate::store::{JobKind, StoreError};
+use crate::wire::fit::FitRequest;
+use crate::wire::sweep::SweepRequest;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 

@@ -5,8 +5,9 @@ use super::runner::{Control, Failure, Output, ProducedRun};
 use super::simulation::simulate_checked;
 use crate::export::columns_json;
 use crate::model::modal::modal_table;
-use crate::model::sweep::{SweepRequest, SweepSpec, SweepTable, run_sweep};
+use crate::model::sweep::{SweepSpec, SweepTable, run_sweep};
 use crate::store::RunId;
+use crate::wire::sweep::SweepRequest;
 use serde_json::json;
 use std::ops::ControlFlow;
 

@@ -7,7 +7,7 @@ use serde::{Deserialize, Serialize};
 
 /// The six physical parameters of the linear 2-DOF model. Field names are the wire names.
 ///
-/// Construct through [`Params::new`] (or [`ParamsInput::validate`]) so that every value is
+/// Construct through [`Params::new`] (or [`ParamSet::validate`]) so that every value is
 /// finite, masses and stiffnesses are positive and dampings are non-negative.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, utoipa::ToSchema)]
 pub struct Params {
@@ -30,7 +30,7 @@ pub struct Params {
 /// when written back).
 #[derive(Debug, Clone, Copy, PartialEq, Deserialize, Serialize, utoipa::ToSchema)]
 #[serde(deny_unknown_fields)]
-pub struct ParamsInput {
+pub struct ParamSet {
     /// Sprung mass m_s [kg], > 0.
     pub m_s: f64,
     /// Unsprung mass m_u [kg], > 0.
@@ -63,7 +63,7 @@ fn is_zero(v: &f64) -> bool {
     *v == 0.0
 }
 
-impl ParamsInput {
+impl ParamSet {
     /// Checks every field, reporting pointers under `prefix` (e.g. `/params`).
     ///
     /// # Errors
@@ -139,7 +139,7 @@ impl ParamsInput {
     }
 }
 
-impl From<Params> for ParamsInput {
+impl From<Params> for ParamSet {
     fn from(p: Params) -> Self {
         Self::from_parts(p, Terms::NONE)
     }
@@ -169,7 +169,7 @@ impl Params {
         k_t: f64,
         c_t: f64,
     ) -> Result<Self, ValidationError> {
-        ParamsInput::from(Params {
+        ParamSet::from(Params {
             m_s,
             m_u,
             k_s,
@@ -219,13 +219,13 @@ mod tests {
 
     #[test]
     fn reports_every_bad_field() {
-        let input = ParamsInput {
+        let input = ParamSet {
             m_s: 0.0,
             m_u: f64::NAN,
             k_s: 1.0,
             c_s: -1.0,
             k_t: f64::INFINITY,
-            ..ParamsInput::from(Params::TABLE1)
+            ..ParamSet::from(Params::TABLE1)
         };
         let err = input.validate("/params").unwrap_err();
         let pointers: Vec<&str> = err.errors.iter().map(|e| e.pointer.as_str()).collect();

@@ -50,16 +50,14 @@ pub enum Direction {
     ToModel,
 }
 
-/// A scale as requested: length scale, time scaling and an optional mass scale.
-#[derive(Debug, Clone, Copy, PartialEq, Deserialize, Serialize, utoipa::ToSchema)]
-#[serde(deny_unknown_fields)]
-pub struct ScaleInput {
+/// A scale between the bench and a full car: length scale, time scaling and an optional
+/// mass scale.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Scale {
     /// λ_L = full-car length / bench length, e.g. 10 [-].
     pub length_scale: f64,
-    #[serde(default)]
     pub time_scaling: TimeScaling,
     /// λ_M = full-car mass / bench mass [-]; λ_L³ when absent.
-    #[serde(default)]
     pub mass_scale: Option<f64>,
 }
 
@@ -76,7 +74,7 @@ pub struct Factors {
     pub acceleration: f64,
 }
 
-impl ScaleInput {
+impl Scale {
     /// Checks the scale under `prefix`.
     pub fn check_into(&self, prefix: &str, check: &mut Checker) {
         check.within(
@@ -231,7 +229,7 @@ mod tests {
     use super::*;
 
     fn froude() -> Factors {
-        ScaleInput {
+        Scale {
             length_scale: 10.0,
             time_scaling: TimeScaling::Froude,
             mass_scale: Some(250.0),
@@ -258,7 +256,7 @@ mod tests {
         };
         for f in [
             froude(),
-            ScaleInput {
+            Scale {
                 length_scale: 10.0,
                 time_scaling: TimeScaling::Frequency,
                 mass_scale: None,

@@ -99,7 +99,7 @@ impl Service {
             name: spec.meta.name.clone(),
             tags: spec.meta.tags.clone(),
             notes: spec.meta.notes.clone(),
-            params: spec.params.map(crate::model::params::ParamsInput::from),
+            params: spec.params.map(crate::model::params::ParamSet::from),
             metadata: document(&spec.stored_metadata())?,
             diagnostics: document(&parsed.diagnostics)?,
             analysis,

@@ -4,7 +4,7 @@
 use super::ServiceError;
 use crate::model::design::{Design, DesignError, DesignTarget, design};
 use crate::model::modal::modal_table;
-use crate::model::params::{Params, ParamsInput};
+use crate::model::params::{ParamSet, Params};
 use crate::model::response::{FrequencyGrid, frequency_response};
 use crate::model::similitude::{Scaling, groups};
 use crate::model::validation::ValidationError;
@@ -39,7 +39,7 @@ pub fn design_suspension(target: &DesignTarget) -> Result<Design, ServiceError> 
 pub fn scale(s: &Scaling) -> Result<ScaleResponse, ServiceError> {
     let (mapped, mapped_terms) = s.factors.params(&s.params, &s.terms);
     // The mapped set must itself be valid (a huge scale can leave the accepted ranges).
-    let out = ParamsInput::from_parts(mapped, mapped_terms);
+    let out = ParamSet::from_parts(mapped, mapped_terms);
     out.validate("/scale")?;
     let metrics = s
         .metrics

@@ -2,13 +2,13 @@
 //! following and cancelling any job.
 
 use super::{Actor, Service, ServiceError, Waited};
-use crate::analysis::fit_request::FitRequest;
 use crate::analysis::track_fit::track_of;
 use crate::jobs::FitJob;
 use crate::jobs::Submission;
-use crate::model::sweep::SweepRequest;
 use crate::model::validation::ValidationError;
 use crate::store::{CancelOutcome, JobId, JobKind, RunId, RunKind, StoredJob};
+use crate::wire::fit::FitRequest;
+use crate::wire::sweep::SweepRequest;
 use std::time::Duration;
 
 impl Service {

@@ -6,7 +6,7 @@ use super::ids::RunId;
 use super::kinds::{RunKind, RunStatus};
 use super::runs::{insert_channels, insert_tags};
 use super::{NOW, Store, StoreError};
-use crate::model::params::ParamsInput;
+use crate::model::params::ParamSet;
 use serde_json::Value;
 use std::collections::BTreeMap;
 
@@ -28,7 +28,7 @@ pub struct NewExperiment {
     pub notes: Option<String>,
     /// The bench parameters the students measured, when given (JSON).
     /// The bench's parameters as the uploader gave them.
-    pub params: Option<ParamsInput>,
+    pub params: Option<ParamSet>,
     /// The upload's metadata as validated.
     pub metadata: Value,
     /// How the parser read the file.

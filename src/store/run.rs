@@ -12,7 +12,7 @@ use super::kinds::{JobStatus, RunKind, RunStatus};
 use crate::analysis::TestKind;
 use crate::model::channels::Channel;
 use crate::model::excitation::{Excitation, Initial};
-use crate::model::params::ParamsInput;
+use crate::model::params::ParamSet;
 use crate::model::series::MeasuredSeries;
 use crate::model::spec::{RunMeta, SimSpec};
 use crate::model::terms::Terms;
@@ -60,7 +60,7 @@ pub struct SimulationSource {
 #[derive(Debug, Clone, PartialEq)]
 pub struct ExperimentSource {
     /// The bench's parameters as the students gave them.
-    pub params: Option<ParamsInput>,
+    pub params: Option<ParamSet>,
     /// From the first to the last sample [s].
     pub duration_s: f64,
     /// Mean frame rate [Hz].
@@ -244,9 +244,9 @@ impl StoredRun {
     /// The parameter set of the run, as given: a simulation's, or the bench's that an
     /// experiment's uploader stated.
     #[must_use]
-    pub fn params(&self) -> Option<ParamsInput> {
+    pub fn params(&self) -> Option<ParamSet> {
         match &self.source {
-            RunSource::Simulation(s) => Some(ParamsInput::from_parts(s.spec.params, s.terms)),
+            RunSource::Simulation(s) => Some(ParamSet::from_parts(s.spec.params, s.terms)),
             RunSource::Experiment(e) => e.params,
         }
     }
@@ -329,14 +329,13 @@ impl RunRow {
     /// Decodes the row, checking every stored document.
     pub(super) fn decode(self) -> Result<StoredRun, StoreError> {
         let id = self.id;
-        let params: Option<ParamsInput> = document(self.params.as_deref(), "params", &id)?;
+        let params: Option<ParamSet> = document(self.params.as_deref(), "params", &id)?;
         let source = match self.kind {
             RunKind::Simulation => {
                 let params = params.ok_or_else(|| corrupt("params", &id))?;
-                let excitation: Value = document(self.excitation.as_deref(), "excitation", &id)?
-                    .ok_or_else(|| corrupt("excitation", &id))?;
-                let excitation = Excitation::from_json(excitation, "")
-                    .map_err(|_| corrupt("excitation", &id))?;
+                let excitation: Excitation =
+                    document(self.excitation.as_deref(), "excitation", &id)?
+                        .ok_or_else(|| corrupt("excitation", &id))?;
                 let initial_input: Option<Initial> =
                     document(self.initial.as_deref(), "initial", &id)?;
                 let linear = params.validate("").map_err(|_| corrupt("params", &id))?;

@@ -5,7 +5,7 @@ use super::jobs::ensure_room;
 use super::kinds::{RunKind, RunStatus};
 use super::run::{RUN_COLUMNS, RUN_SOURCES, RunRow, StoredRun};
 use super::{NOW, Store, StoreError, blob};
-use crate::model::params::ParamsInput;
+use crate::model::params::ParamSet;
 use crate::model::spec::Simulation;
 use sqlx::{QueryBuilder, Row, Sqlite, SqliteConnection};
 use std::collections::BTreeMap;
@@ -33,7 +33,7 @@ pub(super) async fn insert_simulation_row(
     .bind(RunKind::Simulation)
     .bind(&sim.meta.name)
     .bind(status)
-    .bind(encode(&ParamsInput::from_parts(spec.params, sim.terms))?)
+    .bind(encode(&ParamSet::from_parts(spec.params, sim.terms))?)
     .bind(encode(&spec.excitation)?)
     .bind(sim.initial_input.as_ref().map(encode).transpose()?)
     .bind(spec.duration_s)

@@ -13,7 +13,7 @@ use crate::analysis::TestKind;
 use crate::analysis::experiment::ExperimentSpec;
 use crate::ingest::ParsedTrack;
 use crate::ingest::{LengthUnit, TrackSelection};
-use crate::model::params::ParamsInput;
+use crate::model::params::ParamSet;
 use crate::model::spec::{MAX_NAME_CHARS, RunMeta};
 use crate::model::validation::{Checker, ValidationError};
 use crate::store::RunId;
@@ -56,7 +56,7 @@ pub struct ExperimentMetadata {
     pub load_kg: Option<f64>,
     /// The bench's parameters as the students measured them.
     #[serde(default)]
-    pub params: Option<ParamsInput>,
+    pub params: Option<ParamSet>,
     /// Frame rate [1/s]; overrides the file's time column.
     #[serde(default)]
     pub fps: Option<f64>,
@@ -227,7 +227,7 @@ impl PreviewResponse {
             metadata: serde_json::to_value(spec.stored_metadata()).unwrap_or(Value::Null),
             params: spec
                 .params
-                .and_then(|p| serde_json::to_value(ParamsInput::from(p)).ok()),
+                .and_then(|p| serde_json::to_value(ParamSet::from(p)).ok()),
             filename: file.filename.clone(),
             media_type: file.media_type.clone(),
             size_bytes: usize::try_from(file.size_bytes).unwrap_or(0),

@@ -8,9 +8,13 @@
 //! the documents clients read.
 
 pub mod compare;
+pub mod excitation;
 pub mod experiment;
+pub mod fit;
 mod json;
 pub mod model;
+pub mod simulation;
+pub mod sweep;
 pub mod views;
 
 pub use json::{JsonError, parse_json, pointer_of};

@@ -5,9 +5,9 @@
 
 use crate::model::design::DesignTarget;
 use crate::model::modal::ModalTable;
-use crate::model::params::{Params, ParamsInput};
+use crate::model::params::{ParamSet, Params};
 use crate::model::response::{FrequencyGrid, FrequencyResponse};
-use crate::model::similitude::{Direction, Factors, Groups, ScaleInput, Scaling};
+use crate::model::similitude::{Direction, Factors, Groups, Scale, Scaling, TimeScaling};
 use crate::model::validation::{Checker, ValidationError};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
@@ -19,7 +19,7 @@ pub const MAX_TARGET_ZETA: f64 = 0.95;
 #[derive(Debug, Clone, Deserialize, utoipa::ToSchema)]
 #[serde(deny_unknown_fields)]
 pub struct ModalRequest {
-    pub params: ParamsInput,
+    pub params: ParamSet,
     /// Lowest frequency of the response [Hz] (default 0.1).
     pub f_min_hz: Option<f64>,
     /// Highest frequency of the response [Hz] (default 50).
@@ -82,7 +82,7 @@ impl TryFrom<&DesignRequest> for DesignTarget {
 
     fn try_from(r: &DesignRequest) -> Result<Self, ValidationError> {
         let mut check = Checker::new();
-        let base = ParamsInput::from(Params {
+        let base = ParamSet::from(Params {
             m_s: r.m_s,
             m_u: r.m_u,
             k_s: 1.0,
@@ -110,11 +110,36 @@ impl TryFrom<&DesignRequest> for DesignTarget {
     }
 }
 
+/// A scale as requested: length scale, time scaling and an optional mass scale.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize, Serialize, utoipa::ToSchema)]
+#[serde(deny_unknown_fields)]
+pub struct ScaleInput {
+    /// λ_L = full-car length / bench length, e.g. 10 [-].
+    pub length_scale: f64,
+    /// `froude` (default: time scales with √λ_L) or `frequency` (bench and car share
+    /// frequencies).
+    #[serde(default)]
+    pub time_scaling: TimeScaling,
+    /// λ_M = full-car mass / bench mass [-]; λ_L³ when absent.
+    #[serde(default)]
+    pub mass_scale: Option<f64>,
+}
+
+impl From<ScaleInput> for Scale {
+    fn from(s: ScaleInput) -> Self {
+        Self {
+            length_scale: s.length_scale,
+            time_scaling: s.time_scaling,
+            mass_scale: s.mass_scale,
+        }
+    }
+}
+
 /// Body of `POST /api/v1/scale`.
 #[derive(Debug, Clone, Deserialize, utoipa::ToSchema)]
 #[serde(deny_unknown_fields)]
 pub struct ScaleRequest {
-    pub params: ParamsInput,
+    pub params: ParamSet,
     /// `to_car` (default) or `to_bench`.
     #[serde(default)]
     pub direction: Direction,
@@ -128,7 +153,7 @@ pub struct ScaleRequest {
 /// Answer of `POST /api/v1/scale`.
 #[derive(Debug, Serialize, utoipa::ToSchema)]
 pub struct ScaleResponse {
-    pub params: ParamsInput,
+    pub params: ParamSet,
     pub direction: Direction,
     pub factors: Factors,
     pub groups_before: Groups,
@@ -142,8 +167,9 @@ impl TryFrom<&ScaleRequest> for Scaling {
     fn try_from(r: &ScaleRequest) -> Result<Self, ValidationError> {
         let mut check = Checker::new();
         r.params.check_into("/params", &mut check);
-        r.scale.check_into("/scale", &mut check);
-        let factors = r.scale.factors().toward(r.direction);
+        let scale = Scale::from(r.scale);
+        scale.check_into("/scale", &mut check);
+        let factors = scale.factors().toward(r.direction);
         for (name, value) in &r.metrics {
             let pointer = format!("/metrics/{}", name.replace('~', "~0").replace('/', "~1"));
             check.finite(&pointer, *value);

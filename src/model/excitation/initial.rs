@@ -90,17 +90,15 @@ mod tests {
 
     #[test]
     fn release_heights_give_the_paper_displacement_for_both_lifts() {
-        let bench = Excitation::from_json(
+        let bench = serde_json::from_value::<Excitation>(
             json!({"kind": "release", "from_height_m": 0.55, "rest_height_m": 0.37}),
-            "",
         )
         .unwrap();
         let q = bench.initial_state(&Params::TABLE1).unwrap();
         assert!((q[Z_S] - 0.18).abs() < 1e-12 && (q[Z_U] - 0.18).abs() < 1e-12);
         assert_eq!(bench.offset_m(), Some(0.37));
-        let body = Excitation::from_json(
+        let body = serde_json::from_value::<Excitation>(
             json!({"kind": "release", "displacement_m": 0.18, "lift": "body"}),
-            "",
         )
         .unwrap();
         let q = body.initial_state(&Params::TABLE1).unwrap();

@@ -32,7 +32,7 @@ pub enum Sweep {
 }
 
 /// An excitation, tagged by `kind` on the wire.
-#[derive(Debug, Clone, PartialEq, Serialize, utoipa::ToSchema)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, utoipa::ToSchema)]
 #[serde(tag = "kind", rename_all = "snake_case")]
 pub enum Excitation {
     /// No road input: the free response from `initial`.

@@ -6,10 +6,9 @@
 //!
 //! The parts: the kinds and their fields (`kinds`), their validation against the run's
 //! grid (`validate`), sampling `z_r` on the grid (`sample`), the initial states and the
-//! release readings (`initial`), and reading an excitation from JSON (`json`).
+//! release readings (`initial`).
 
 mod initial;
-mod json;
 mod kinds;
 mod sample;
 mod validate;

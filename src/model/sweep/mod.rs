@@ -18,19 +18,19 @@
 //! With a `scale`, W_k is applied at full-car-equivalent frequencies (corners × λ_T in
 //! bench time) and every metric is also reported at full scale as `NAME_full`.
 //!
-//! The parts: the request as it arrives (`request`, serde only), its validation into a
-//! [`SweepSpec`] (`spec`), the grid points (`points`), the metrics (`metric`) and running
-//! the sweep into a [`SweepTable`] (`run`).
+//! The parts: how one parameter is varied (`axis`), the checked sweep [`SweepSpec`]
+//! (`spec`), the grid points (`points`), the metrics (`metric`) and running the sweep into
+//! a [`SweepTable`] (`run`). The request body that names all this is `wire::sweep`'s.
 
+mod axis;
 mod metric;
 mod points;
-mod request;
 mod run;
 mod spec;
 #[cfg(test)]
 mod test_support;
 
+pub use axis::{Spacing, Vary};
 pub use metric::Metric;
-pub use request::{Spacing, SweepRequest, Vary};
 pub use run::{SweepTable, run_sweep};
 pub use spec::{MAX_POINTS, MAX_TRACES, MAX_WORK, SweepSpec, VARIABLE};

@@ -6,10 +6,10 @@
 
 use super::spec::SweepSpec;
 use crate::model::iso2631::WkFilter;
-use crate::model::params::ParamsInput;
+use crate::model::params::ParamSet;
 use crate::model::spec::Simulation;
 
-pub(super) fn set(p: &mut ParamsInput, name: &str, v: f64) {
+pub(super) fn set(p: &mut ParamSet, name: &str, v: f64) {
     match name {
         "m_s" => p.m_s = v,
         "m_u" => p.m_u = v,
@@ -22,7 +22,7 @@ pub(super) fn set(p: &mut ParamsInput, name: &str, v: f64) {
     }
 }
 
-pub(super) fn get(p: &ParamsInput, name: &str) -> f64 {
+pub(super) fn get(p: &ParamSet, name: &str) -> f64 {
     match name {
         "m_s" => p.m_s,
         "m_u" => p.m_u,
@@ -38,8 +38,8 @@ pub(super) fn get(p: &ParamsInput, name: &str) -> f64 {
 impl SweepSpec {
     /// The parameter input of grid point `index`.
     #[must_use]
-    pub fn point(&self, index: usize) -> ParamsInput {
-        let mut p = ParamsInput::from_parts(self.base.spec.params, self.base.terms);
+    pub fn point(&self, index: usize) -> ParamSet {
+        let mut p = ParamSet::from_parts(self.base.spec.params, self.base.terms);
         let mut rest = index;
         for (name, values) in self.axes.iter().rev() {
             set(&mut p, name, values[rest % values.len()]);
@@ -73,16 +73,14 @@ impl SweepSpec {
 
 #[cfg(test)]
 mod tests {
-    use crate::model::sweep::test_support::request;
+    use crate::model::sweep::test_support;
     use serde_json::json;
 
     #[test]
     fn a_log_range_includes_both_ends_and_the_grid_is_row_major() {
-        let spec = request(
+        let spec = test_support::spec(
             json!({"k_s": {"from": 100, "to": 1000, "steps": 3, "scale": "log"}, "c_s": [4, 8]}),
-        )
-        .validate(1 << 20)
-        .unwrap();
+        );
         assert_eq!(spec.points, 6);
         // Names in order: c_s then k_s; k_s changes fastest.
         let ks: Vec<f64> = (0..6).map(|i| spec.point(i).k_s).collect();

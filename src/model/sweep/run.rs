@@ -12,7 +12,7 @@ use crate::model::batch::{RunSummary, simulate_batch_weighted};
 use crate::model::iso2631::WkFilter;
 use crate::model::modal::{ModalTable, modal_table};
 use crate::model::nonlinear::simulate;
-use crate::model::params::{Params, ParamsInput};
+use crate::model::params::{ParamSet, Params};
 use crate::model::terms::Terms;
 use std::ops::ControlFlow;
 
@@ -33,7 +33,7 @@ pub fn run_sweep(
     threads: usize,
     control: &mut dyn FnMut(f64) -> ControlFlow<()>,
 ) -> Option<SweepTable> {
-    let inputs: Vec<ParamsInput> = (0..spec.points).map(|i| spec.point(i)).collect();
+    let inputs: Vec<ParamSet> = (0..spec.points).map(|i| spec.point(i)).collect();
     let params: Vec<Params> = inputs
         .iter()
         .map(|p| p.validate("").unwrap_or(spec.base.spec.params))
@@ -127,7 +127,7 @@ fn modal_tables(params: &[Params], threads: usize) -> Vec<Option<ModalTable>> {
 fn nonlinear_points(
     spec: &SweepSpec,
     params: &[Params],
-    inputs: &[ParamsInput],
+    inputs: &[ParamSet],
     wk: &WkFilter,
     threads: usize,
 ) -> Vec<Option<RunSummary>> {
@@ -162,8 +162,8 @@ fn nonlinear_points(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::model::similitude::{ScaleInput, TimeScaling};
-    use crate::model::sweep::test_support::request;
+    use crate::model::similitude::{Scale, TimeScaling};
+    use crate::model::sweep::test_support::{spec_with, table1};
     use serde_json::json;
 
     fn go(_: f64) -> ControlFlow<()> {
@@ -172,9 +172,8 @@ mod tests {
 
     #[test]
     fn every_point_equals_its_own_single_run_and_its_modal_table() {
-        let spec = request(json!({"k_s": [150, 300], "c_s": [3, 12]}))
-            .validate(1 << 20)
-            .unwrap();
+        let spec =
+            crate::model::sweep::test_support::spec(json!({"k_s": [150, 300], "c_s": [3, 12]}));
         let table = run_sweep(&spec, 2, &mut go).unwrap();
         let col = |n: &str| &table.columns.iter().find(|(c, _)| c == n).unwrap().1;
         for i in 0..spec.points {
@@ -192,14 +191,14 @@ mod tests {
 
     #[test]
     fn nonlinear_points_use_the_integrator_and_scaled_sweeps_add_full_scale_columns() {
-        let mut r = request(json!({"f_c_s": [0.0, 0.5]}));
-        r.base.params.lift_off = true;
-        r.scale = Some(ScaleInput {
+        let mut params = table1();
+        params.lift_off = true;
+        let scale = Scale {
             length_scale: 10.0,
             time_scaling: TimeScaling::Froude,
             mass_scale: None,
-        });
-        let spec = r.validate(1 << 20).unwrap();
+        };
+        let spec = spec_with(json!({"f_c_s": [0.0, 0.5]}), params, Some(scale.factors()));
         let table = run_sweep(&spec, 2, &mut go).unwrap();
         let col = |n: &str| &table.columns.iter().find(|(c, _)| c == n).unwrap().1;
         // Friction lowers the body's RMS travel.

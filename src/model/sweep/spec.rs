@@ -1,16 +1,17 @@
-//! Validation of a sweep request into a [`SweepSpec`]: the base simulation, each axis with
-//! its values (every value checked as the parameter it sets), the grid-size caps and the
-//! trace indices.
+//! A checked sweep, [`SweepSpec`]: the base simulation, each axis with its values (every
+//! value checked as the parameter it sets), the grid-size caps and the trace indices.
 //!
 //! Errors carry JSON pointers relative to the request body (`/base/…`, `/vary/k_s/1`);
 //! a grid above [`MAX_POINTS`] points or [`MAX_WORK`] point-samples is refused at `/vary`.
 
+use super::axis::{Spacing, Vary};
 use super::metric::Metric;
 use super::points::set;
-use super::request::{Spacing, SweepRequest, Vary};
+use crate::model::params::ParamSet;
 use crate::model::similitude::Factors;
 use crate::model::spec::Simulation;
-use crate::model::validation::{Checker, ValidationError};
+use crate::model::validation::Checker;
+use std::collections::BTreeMap;
 
 /// Most grid points of one sweep.
 pub const MAX_POINTS: usize = 100_000;
@@ -82,29 +83,25 @@ fn values_of(vary: &Vary, pointer: &str, check: &mut Checker) -> Vec<f64> {
     }
 }
 
-impl SweepRequest {
-    /// Validates the base, every axis value (each checked as the parameter it sets), the
-    /// grid size and the trace indices.
-    ///
-    /// # Errors
-    /// Every invalid field, pointers relative to the body; a grid above the caps at `/vary`.
-    pub fn validate(self, max_samples: usize) -> Result<SweepSpec, ValidationError> {
-        let mut check = Checker::new();
-        let base_input = self.base.params;
-        let base = match self.base.validate(max_samples) {
-            Ok(b) => Some(b),
-            Err(e) => {
-                for f in e.errors {
-                    check.push(format!("/base{}", f.pointer), f.message);
-                }
-                None
-            }
-        };
-        if self.vary.is_empty() {
+impl SweepSpec {
+    /// The sweep of `base` (whose parameters as given are `base_params`; `None` when the
+    /// base itself was invalid) over `vary`: every axis value is checked as the parameter
+    /// it sets, then the grid-size caps and the trace indices. Errors go to `check` with
+    /// pointers relative to a sweep body (`/vary/k_s/1`, `/store_traces/0`, `/metrics`).
+    pub fn check(
+        base: Option<Simulation>,
+        base_params: &ParamSet,
+        vary: &BTreeMap<String, Vary>,
+        metrics: Option<Vec<Metric>>,
+        factors: Option<Factors>,
+        store_traces: Vec<usize>,
+        check: &mut Checker,
+    ) -> Option<Self> {
+        if vary.is_empty() {
             check.push("/vary", "vary at least one parameter");
         }
         let mut axes = Vec::new();
-        for (name, vary) in &self.vary {
+        for (name, vary) in vary {
             let pointer = format!("/vary/{}", name.replace('~', "~0").replace('/', "~1"));
             if !VARIABLE.contains(&name.as_str()) {
                 check.push(
@@ -113,9 +110,9 @@ impl SweepRequest {
                 );
                 continue;
             }
-            let values = values_of(vary, &pointer, &mut check);
+            let values = values_of(vary, &pointer, check);
             for (i, v) in values.iter().enumerate() {
-                let mut p = base_input;
+                let mut p = *base_params;
                 set(&mut p, name, *v);
                 let mut one = Checker::new();
                 p.check_into("", &mut one);
@@ -150,13 +147,10 @@ impl SweepRequest {
                 ),
             );
         }
-        if let Some(scale) = &self.scale {
-            scale.check_into("/scale", &mut check);
-        }
-        if self.store_traces.len() > MAX_TRACES {
+        if store_traces.len() > MAX_TRACES {
             check.push("/store_traces", format!("at most {MAX_TRACES} traces"));
         }
-        for (i, t) in self.store_traces.iter().enumerate() {
+        for (i, t) in store_traces.iter().enumerate() {
             if *t >= points {
                 check.push(
                     format!("/store_traces/{i}"),
@@ -164,19 +158,16 @@ impl SweepRequest {
                 );
             }
         }
-        let metrics = self.metrics.unwrap_or_else(|| Metric::ALL.to_vec());
+        let metrics = metrics.unwrap_or_else(|| Metric::ALL.to_vec());
         if metrics.is_empty() {
             check.push("/metrics", "ask for at least one metric");
         }
-        let Some(base) = base else {
-            return Err(check.finish(()).unwrap_err());
-        };
-        check.finish(SweepSpec {
-            base,
+        Some(Self {
+            base: base?,
             axes,
             metrics,
-            factors: self.scale.map(|s| s.factors()),
-            traces: self.store_traces,
+            factors,
+            traces: store_traces,
             points,
         })
     }
@@ -184,19 +175,13 @@ impl SweepRequest {
 
 #[cfg(test)]
 mod tests {
-    use crate::model::sweep::test_support::request;
+    use crate::model::sweep::test_support::spec;
     use serde_json::json;
 
     #[test]
-    fn grids_above_the_cap_and_bad_values_are_refused_with_pointers() {
-        let err = request(json!({"k_s": {"from": 100, "to": 1000, "steps": 1000}, "c_s": {"from": 1, "to": 10, "steps": 1000}}))
-            .validate(1 << 20)
-            .unwrap_err();
-        assert_eq!(err.pointer(), "/vary");
-        let err = request(json!({"k_s": [100, -5], "banana": [1]}))
-            .validate(1 << 20)
-            .unwrap_err();
-        let pointers: Vec<_> = err.errors.iter().map(|e| e.pointer.as_str()).collect();
-        assert_eq!(pointers, ["/vary/banana", "/vary/k_s/1"]);
+    fn the_grid_size_is_the_product_of_the_axes() {
+        let s = spec(json!({"k_s": [100, 200, 300], "c_s": {"from": 1, "to": 10, "steps": 4}}));
+        assert_eq!(s.points, 12);
+        assert_eq!(s.axes[0].0, "c_s");
     }
 }

@@ -1,17 +1,68 @@
-//! The base request shared by the unit tests of sweeps: Table 1 under a 1 cm, 2.9 Hz
+//! The base sweep shared by the unit tests of sweeps: Table 1 under a 1 cm, 2.9 Hz
 //! harmonic road for 2 s at 500 Hz, varied as given.
 
-use super::request::SweepRequest;
-use serde_json::json;
+use super::{SweepSpec, Vary};
+use crate::model::excitation::{Excitation, Harmonic};
+use crate::model::params::{ParamSet, Params};
+use crate::model::spec::{RunMeta, SimSpec, Simulation};
+use crate::model::validation::Checker;
+use std::collections::BTreeMap;
 
-pub(super) fn request(vary: serde_json::Value) -> SweepRequest {
-    serde_json::from_value(json!({
-        "base": {
-            "params": {"m_s": 1.6, "m_u": 0.6, "k_s": 200, "c_s": 8, "k_t": 10000},
-            "excitation": {"kind": "harmonic", "amplitude_m": 0.01, "frequency_hz": 2.9},
-            "duration_s": 2, "sample_rate_hz": 500
+pub(super) fn table1() -> ParamSet {
+    ParamSet::from(Params {
+        m_s: 1.6,
+        m_u: 0.6,
+        k_s: 200.0,
+        c_s: 8.0,
+        k_t: 10_000.0,
+        c_t: 0.0,
+    })
+}
+
+/// The sweep of the base over `vary` (a JSON object of axes), with `params` as the base's
+/// parameter set and `factors` as its scale.
+pub(super) fn spec_with(
+    vary: serde_json::Value,
+    params: ParamSet,
+    factors: Option<crate::model::similitude::Factors>,
+) -> SweepSpec {
+    let vary: BTreeMap<String, Vary> = serde_json::from_value(vary).unwrap();
+    let base = Simulation {
+        meta: RunMeta {
+            name: "harmonic".into(),
+            tags: BTreeMap::new(),
+            notes: None,
         },
-        "vary": vary
-    }))
-    .unwrap()
+        spec: SimSpec {
+            params: params.validate("").unwrap(),
+            excitation: serde_json::from_value::<Harmonic>(
+                serde_json::json!({"amplitude_m": 0.01, "frequency_hz": 2.9}),
+            )
+            .map(Excitation::Harmonic)
+            .unwrap(),
+            initial: [0.0; 4],
+            duration_s: 2.0,
+            sample_rate_hz: 500.0,
+            n_samples: 1001,
+        },
+        initial_input: None,
+        terms: params.terms(),
+    };
+    let mut check = Checker::new();
+    let spec = SweepSpec::check(
+        Some(base),
+        &params,
+        &vary,
+        None,
+        factors,
+        Vec::new(),
+        &mut check,
+    );
+    check.finish(()).unwrap();
+    spec.unwrap()
+}
+
+/// The sweep of the linear Table 1 base over `vary`.
+pub(super) fn spec(vary: serde_json::Value) -> SweepSpec {
+    spec_with(vary, table1(), None)
 }

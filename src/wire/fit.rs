@@ -8,10 +8,11 @@
 //!   `z0` from the first [s] (`t[0]` with an excitation);
 //! - `offset_u`: mean unsprung height over the last 20 % [m], when `z_u` is fitted.
 
-use super::identify::{FitParam, FitSpec, Track};
+use super::excitation::excitation_from_json;
+use crate::analysis::identify::{FitParam, FitSpec, Track};
 use crate::model::excitation::{Excitation, Lift};
 use crate::model::grid::Grid;
-use crate::model::params::ParamsInput;
+use crate::model::params::ParamSet;
 use crate::model::spec::sample_count;
 use crate::model::validation::{Checker, ValidationError};
 use serde::{Deserialize, Serialize};
@@ -46,7 +47,7 @@ pub struct FitRequest {
     pub channels: Vec<String>,
     /// Start values of the model parameters (also the values of those not free), with the
     /// nonlinear options (`f_c_s`, `f_c_u`, `lift_off`, `bump_stop`).
-    pub model: ParamsInput,
+    pub model: ParamSet,
     /// Parameters to fit: `m_s m_u k_s c_s k_t c_t f_c_s f_c_u offset offset_u t0 z0`.
     pub free: Vec<FitParam>,
     /// Optional `[lo, hi]` per free parameter.
@@ -169,7 +170,7 @@ impl FitRequest {
         let span = track.t[track.t.len() - 1] - track.t[0];
         let excitation = match &self.excitation {
             None => None,
-            Some(e) => match Excitation::from_json(e.clone(), "/excitation") {
+            Some(e) => match excitation_from_json(e.clone(), "/excitation") {
                 Ok(e) => {
                     let grid = Grid {
                         n_samples: sample_count(span.max(1e-3), 1000.0).unwrap_or(2),
