@@ -1,8 +1,16 @@
 //! The pages and their assets, embedded in the binary so it serves them offline from any
 //! working directory.
+//!
+//! Every page is one layout, `static/layout.html` (the head, the navigation bar, the main
+//! element), around the page's own body, `static/pages/NAME.html`, with its script
+//! `static/js/NAME.js`. The pages are assembled once, when the router is built. None holds
+//! an inline script, an inline style or an event-handler attribute, so a strict
+//! Content-Security-Policy (`default-src 'self'`) fits all of them; a second language is a
+//! second assembly of the same files with another message catalogue, chosen per request.
 
 use super::AppState;
 use axum::Router;
+use axum::body::Bytes;
 use axum::http::{HeaderValue, StatusCode, header};
 use axum::response::{IntoResponse, Response};
 use axum::routing::get;
@@ -12,6 +20,18 @@ struct Asset {
     path: &'static str,
     media_type: &'static str,
     body: &'static [u8],
+}
+
+/// A page: its URL path, the navigation link it belongs to, its title, its script and
+/// its body.
+struct Page {
+    path: &'static str,
+    section: &'static str,
+    title: &'static str,
+    script: &'static str,
+    body: &'static str,
+    /// Whether the page draws charts, so its head loads uPlot.
+    charts: bool,
 }
 
 /// Media types of the assets.
@@ -32,18 +52,46 @@ macro_rules! asset {
     };
 }
 
+/// Declares a page by its URL path, navigation section, name (of its body and script)
+/// and title.
+macro_rules! page {
+    ($path:literal, $section:literal, $name:literal, $title:literal, charts: $charts:literal) => {
+        Page {
+            path: $path,
+            section: $section,
+            title: $title,
+            script: concat!("/static/js/", $name, ".js"),
+            body: include_str!(concat!("../../static/pages/", $name, ".html")),
+            charts: $charts,
+        }
+    };
+}
+
+const PAGES: &[Page] = &[
+    page!("/", "/", "runs", "Runs", charts: false),
+    page!("/run", "/", "run", "Run", charts: true),
+    page!("/compare", "/", "compare", "Compare runs", charts: true),
+    page!("/simulate", "/simulate", "simulate", "Simulate the bench", charts: true),
+    page!("/upload", "/upload", "upload", "Upload a Tracker export", charts: false),
+    page!("/docs", "/docs", "docs", "API reference", charts: false),
+    page!("/docs/problems", "/docs", "docs", "API reference", charts: false),
+];
+
+/// The navigation bar: address and label of each link.
+const NAV: &[(&str, &str)] = &[
+    ("/", "Runs"),
+    ("/simulate", "Simulate"),
+    ("/upload", "Upload"),
+    ("/docs", "API"),
+];
+
+const LAYOUT: &str = include_str!("../../static/layout.html");
+/// What a page with charts adds to its head.
+const CHARTS_HEAD: &str = include_str!("../../static/charts.html");
+
 const ASSETS: &[Asset] = &[
-    asset!("/", "index.html", HTML),
-    asset!("/run", "run.html", HTML),
-    asset!("/compare", "compare.html", HTML),
-    asset!("/simulate", "simulate.html", HTML),
-    asset!("/upload", "upload.html", HTML),
-    asset!("/docs", "docs.html", HTML),
-    asset!("/docs/problems", "docs.html", HTML),
     asset!("/favicon.ico", "favicon.svg", SVG),
     asset!("/static/app.css", "app.css", CSS),
-    asset!("/static/docs.js", "docs.js", JS),
-    asset!("/static/upload.js", "upload.js", JS),
     asset!("/static/js/common.js", "js/common.js", JS),
     asset!("/static/js/charts.js", "js/charts.js", JS),
     asset!("/static/js/analysis.js", "js/analysis.js", JS),
@@ -51,6 +99,8 @@ const ASSETS: &[Asset] = &[
     asset!("/static/js/run.js", "js/run.js", JS),
     asset!("/static/js/compare.js", "js/compare.js", JS),
     asset!("/static/js/simulate.js", "js/simulate.js", JS),
+    asset!("/static/js/upload.js", "js/upload.js", JS),
+    asset!("/static/js/docs.js", "js/docs.js", JS),
     asset!(
         "/static/vendor/uplot/uPlot.iife.min.js",
         "vendor/uplot/uPlot.iife.min.js",
@@ -64,26 +114,72 @@ const ASSETS: &[Asset] = &[
     asset!("/static/vendor/uplot/LICENSE", "vendor/uplot/LICENSE", TEXT),
 ];
 
-fn serve(asset: &'static Asset) -> Response {
+/// The page's HTML: the layout filled in, the body last so that nothing in it is taken
+/// for a placeholder.
+fn render(page: &Page) -> String {
+    let nav: String = NAV
+        .iter()
+        .map(|(href, label)| {
+            let current = if *href == page.section {
+                r#" aria-current="page""#
+            } else {
+                ""
+            };
+            format!(r#"<a href="{href}"{current}>{label}</a>"#)
+        })
+        .collect();
+    LAYOUT
+        .replace("{{title}}", page.title)
+        .replace("{{charts}}", if page.charts { CHARTS_HEAD } else { "" })
+        .replace("{{script}}", page.script)
+        .replace("{{nav}}", &nav)
+        .replace("{{body}}", page.body)
+}
+
+fn serve(media_type: &'static str, body: impl Into<Bytes>) -> Response {
     (
         StatusCode::OK,
         [
-            (
-                header::CONTENT_TYPE,
-                HeaderValue::from_static(asset.media_type),
-            ),
+            (header::CONTENT_TYPE, HeaderValue::from_static(media_type)),
             (header::CACHE_CONTROL, HeaderValue::from_static("no-cache")),
         ],
-        asset.body,
+        body.into(),
     )
         .into_response()
 }
 
-/// Routes for every embedded asset; `/` is the runs list.
+/// Routes for every page and embedded asset; `/` is the runs list.
 pub fn router() -> Router<AppState> {
     let mut router = Router::new();
+    for page in PAGES {
+        let html = Bytes::from(render(page));
+        router = router.route(page.path, get(move || async move { serve(HTML, html) }));
+    }
     for asset in ASSETS {
-        router = router.route(asset.path, get(move || async move { serve(asset) }));
+        router = router.route(
+            asset.path,
+            get(move || async move { serve(asset.media_type, asset.body) }),
+        );
     }
     router
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_page_is_filled_in_and_its_script_is_served() {
+        for page in PAGES {
+            let html = render(page);
+            assert!(!html.contains("{{"), "{} keeps a placeholder", page.path);
+            assert_eq!(html.matches("<head>").count(), 1, "{}", page.path);
+            assert!(
+                ASSETS.iter().any(|a| a.path == page.script),
+                "{} loads {}, which is not served",
+                page.path,
+                page.script
+            );
+        }
+    }
 }

@@ -1,6 +1,6 @@
-// The rows of an analysis table, shared by the run and compare pages.
+// The rows of an analysis table, shared by the run page and the upload preview.
 
-import { el, num } from "./common.js";
+import { num } from "./common.js";
 
 /// [label, value, unit] rows of one channel's analysis.
 export function analysisRows(a) {
@@ -40,11 +40,4 @@ export function analysisRows(a) {
   if (a.summary.overshoot) rows.push(["overshoot", num(a.summary.overshoot.fraction, 3), ""]);
   if (a.summary.settling_time_s !== null && a.summary.settling_time_s !== undefined) rows.push(["settling time (2 %)", num(a.summary.settling_time_s), "s"]);
   return rows;
-}
-
-export function fillTable(table, rows) {
-  table.replaceChildren();
-  for (const [label, value, unit] of rows) {
-    table.append(el("tr", {}, el("th", { text: label }), el("td", { text: value }), el("td", { class: "unit", text: unit })));
-  }
 }

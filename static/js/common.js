@@ -67,6 +67,14 @@ export function kvTable(object, units = {}) {
   return table;
 }
 
+/// [label, value, unit] rows into a table.
+export function fillTable(table, rows) {
+  table.replaceChildren();
+  for (const [label, value, unit] of rows) {
+    table.append(el("tr", {}, el("th", { text: label }), el("td", { text: value }), el("td", { class: "unit", text: unit ?? "" })));
+  }
+}
+
 export function query() {
   return new URLSearchParams(location.search);
 }

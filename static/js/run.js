@@ -1,9 +1,9 @@
 // The run page: parameters, excitation, metadata, diagnostics, the analysis table,
 // interactive time and spectrum plots, and downloads.
 
-import { fillTable, analysisRows } from "./analysis.js";
+import { analysisRows } from "./analysis.js";
 import { lineChart } from "./charts.js";
-import { api, el, kvTable, link, query, showError } from "./common.js";
+import { api, el, fillTable, kvTable, link, query, showError } from "./common.js";
 
 const id = query().get("id");
 const errorBox = document.getElementById("error");

@@ -46,8 +46,24 @@ function startServer() {
   });
 }
 
-async function open(path, name) {
-  const page = await browser.newPage({ viewport: { width: 1200, height: 900 } });
+// The policy the pages are written for: nothing inline, nothing from elsewhere. Every page
+// the tests open is served with it, so a violation is a console error like any other.
+const POLICY = "default-src 'self'";
+
+async function withPolicy(page) {
+  await page.route(
+    (url) => url.origin === base,
+    async (route) => {
+      if (route.request().resourceType() !== "document") return route.continue();
+      const response = await route.fetch();
+      return route.fulfill({ response, headers: { ...response.headers(), "content-security-policy": POLICY } });
+    },
+  );
+}
+
+async function open(path, name, viewport = { width: 1200, height: 900 }) {
+  const page = await browser.newPage({ viewport });
+  await withPolicy(page);
   page.on("console", (message) => {
     if (message.type() === "error") problems.push(`${name}: console error: ${message.text()}`);
   });
@@ -89,6 +105,32 @@ after(async () => {
   if (browser) await browser.close();
   if (server) server.kill("SIGTERM");
   if (workdir) rmSync(workdir, { recursive: true, force: true });
+});
+
+const PAGES = ["/", "/run", "/compare", "/simulate", "/upload", "/docs", "/docs/problems"];
+
+test("every page has the one shared head, its script under /static/js/ and nothing inline", async () => {
+  const heads = new Set();
+  const scripts = new Set();
+  for (const path of PAGES) {
+    const html = await (await fetch(`${base}${path}`)).text();
+    const head = /<head>([\s\S]*)<\/head>/.exec(html)[1];
+    const srcs = Array.from(html.matchAll(/<script\b([^>]*)>/g), (m) => /\bsrc="([^"]+)"/.exec(m[1])?.[1]);
+    assert.ok(srcs.every(Boolean), `${path} has an inline script`);
+    const own = srcs.filter((src) => !src.startsWith("/static/vendor/"));
+    assert.equal(own.length, 1, `${path} loads one page script: ${own}`);
+    assert.match(own[0], /^\/static\/js\/[a-z-]+\.js$/, `${path} loads its script from /static/js/`);
+    scripts.add(own[0]);
+    assert.doesNotMatch(html, /<style|\sstyle=|\son[a-z]+=/i, `${path} has an inline style or event handler`);
+    // Apart from its title, its script and whether it loads the chart library, a head is the layout's.
+    heads.add(head.replace(/<title>.*<\/title>/, "").replace(own[0], "").replace(/<[^>]*\/static\/vendor\/uplot\/[^>]*>(<\/script>)?\n/g, ""));
+  }
+  assert.equal(heads.size, 1, `the pages have ${heads.size} different heads`);
+  for (const src of scripts) {
+    const code = await (await fetch(`${base}${src}`)).text();
+    assert.doesNotMatch(code, /function (el|fmt|num)\(/, `${src} defines its own copy of a helper of common.js`);
+    assert.match(code, /from "\.\/common\.js"/, `${src} is built on common.js`);
+  }
 });
 
 test("a Tracker file uploaded through the form lands on its run with its analysis", async () => {

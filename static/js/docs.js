@@ -1,13 +1,8 @@
 // Renders the OpenAPI document as a plain reference page (no network beyond this server).
 
-const METHODS = ["get", "post", "put", "patch", "delete"];
+import { api, el } from "./common.js";
 
-function el(tag, attrs = {}, ...children) {
-  const node = document.createElement(tag);
-  for (const [k, v] of Object.entries(attrs)) node.setAttribute(k, v);
-  for (const c of children) node.append(c instanceof Node ? c : document.createTextNode(String(c)));
-  return node;
-}
+const METHODS = ["get", "post", "put", "patch", "delete"];
 
 function refName(ref) {
   return ref.split("/").pop();
@@ -33,7 +28,7 @@ function schemaText(schema, components, depth = 0) {
 }
 
 async function main() {
-  const doc = await (await fetch("/api/v1/openapi.json")).json();
+  const doc = await api("/api/v1/openapi.json");
   const components = (doc.components && doc.components.schemas) || {};
   document.getElementById("summary").textContent = doc.info.description || "";
   const toc = document.getElementById("toc");
