@@ -11,7 +11,8 @@ import { test, before, after } from "node:test";
 import assert from "node:assert/strict";
 import { spawn } from "node:child_process";
 import { createInterface } from "node:readline";
-import { existsSync, mkdirSync, mkdtempSync, rmSync } from "node:fs";
+import { existsSync, mkdirSync, mkdtempSync, readFileSync, rmSync } from "node:fs";
+import { createRequire } from "node:module";
 import { tmpdir } from "node:os";
 import { dirname, join } from "node:path";
 import { fileURLToPath } from "node:url";
@@ -84,6 +85,34 @@ async function canvases(page) {
 function numberIn(text) {
   const match = /-?\d+(\.\d+)?(e-?\d+)?/.exec(text);
   return match ? Number(match[0]) : NaN;
+}
+
+// axe-core, injected into a page once its data has loaded. A page fails on text that is
+// hard to read and on controls or images without a name; other findings are reported.
+const axeSource = readFileSync(createRequire(import.meta.url).resolve("axe-core/axe.min.js"), "utf8");
+const FAILING_RULES = new Set([
+  "color-contrast",
+  "label",
+  "label-title-only",
+  "form-field-multiple-labels",
+  "select-name",
+  "aria-input-field-name",
+  "button-name",
+  "input-button-name",
+  "image-alt",
+  "input-image-alt",
+  "role-img-alt",
+  "svg-img-alt",
+]);
+
+async function accessibility(t, page, name) {
+  await page.evaluate(axeSource);
+  const violations = await page.evaluate(async () => (await window.axe.run(document, { resultTypes: ["violations"] })).violations
+    .map((v) => ({ id: v.id, help: v.help, targets: v.nodes.map((n) => `${n.target.join(" ")}: ${(n.failureSummary || "").split("\n").slice(1, 2).join("").trim()}`) })));
+  for (const v of violations.filter((v) => !FAILING_RULES.has(v.id))) {
+    t.diagnostic(`${name}: ${v.id} (${v.help}) on ${v.targets.length} element(s): ${v.targets.slice(0, 3).join("; ")}`);
+  }
+  return violations.filter((v) => FAILING_RULES.has(v.id)).map((v) => `${name}: ${v.id} (${v.help}):\n    ${v.targets.join("\n    ")}`);
 }
 
 const state = {};
@@ -200,6 +229,31 @@ test("the runs list selects both runs and the compare page shows metrics and plo
   assert.ok(svg.startsWith("<svg") && svg.includes("(reference)"), "the SVG export of the comparison works");
   await shared.close();
   await page.close();
+});
+
+test("every page passes the accessibility check once its data has loaded", async (t) => {
+  assert.ok(state.trackId && state.simId, "the earlier tests stored both runs");
+  const ready = {
+    "/": (page) => page.locator("#runs tbody tr").first().waitFor(),
+    [`/run?id=${state.simId}`]: (page) => page.waitForFunction(() => document.querySelectorAll("canvas").length >= 2),
+    [`/run?id=${state.trackId}`]: (page) => page.waitForFunction(() => document.querySelectorAll("canvas").length >= 2),
+    [`/compare?runs=${state.trackId},${state.simId}`]: (page) => page.waitForFunction(() => document.querySelectorAll("canvas").length >= 3),
+    "/simulate": (page) => page.waitForFunction(() => document.querySelector("#modal tr[data-mode]") && document.querySelector("canvas")),
+    "/upload": async (page) => {
+      await page.setInputFiles("#file", sample);
+      await page.locator("#preview").waitFor({ state: "visible" });
+    },
+    "/docs": (page) => page.locator(".route").first().waitFor(),
+    "/docs/problems": (page) => page.locator(".route").first().waitFor(),
+  };
+  const failures = [];
+  for (const [path, loaded] of Object.entries(ready)) {
+    const page = await open(path, `accessibility ${path}`);
+    await loaded(page);
+    failures.push(...(await accessibility(t, page, path)));
+    await page.close();
+  }
+  assert.equal(failures.length, 0, `accessibility violations:\n${failures.join("\n")}`);
 });
 
 test("pages work on a narrow screen and load less than 300 KB", async () => {
