@@ -31,29 +31,44 @@ function difference(d, digits = 4) {
   return `${num(d.abs, digits)}${rel}`;
 }
 
-function metricsTable(result) {
-  const table = document.getElementById("metrics");
-  table.replaceChildren(el("tr", {},
-    ...["run", "kind", "alignment", "lag [s]", "offset [m]", `RMSE [${result.unit}]`, "NRMSE", "R²", `max |error| [${result.unit}]`, "Δf [Hz]", "Δζ", "Δamplitude [m]", "Δphase [°]"].map((h) => el("th", { text: h }))));
+// One table of a row per run: a header row, then the run's name and its cells.
+function perRunTable(table, result, headers, cells) {
+  table.replaceChildren(el("tr", {}, ...["run"].concat(headers).map((h) => el("th", { scope: "col", text: h }))));
   for (const r of result.runs) {
-    const m = r.metrics || {};
-    const d = r.differences || {};
-    table.append(el("tr", { "data-run": r.id },
-      el("td", {}, link(`/run?id=${encodeURIComponent(r.id)}`, r.id === result.reference ? `${r.name} (reference)` : r.name)),
-      el("td", { text: r.kind }),
-      el("td", { text: r.alignment }),
-      el("td", { text: num(r.lag_s) }),
-      el("td", { text: num(r.offset_m) }),
-      el("td", { class: "rmse", text: num(m.rmse) }),
-      el("td", { text: num(m.nrmse, 3) }),
-      el("td", { class: "r2", text: num(m.r2, 5) }),
-      el("td", { text: num(m.max_abs_error) }),
-      el("td", { text: difference(d.frequency_hz) }),
-      el("td", { text: difference(d.damping_ratio, 3) }),
-      el("td", { text: difference(d.amplitude_m) }),
-      el("td", { text: difference(d.phase_deg) }),
-    ));
+    const name = r.id === result.reference ? `${r.name} (reference)` : r.name;
+    table.append(el("tr", { "data-run": r.id }, el("th", { scope: "row" }, link(`/run?id=${encodeURIComponent(r.id)}`, name)), ...cells(r)));
   }
+}
+
+// The agreement metrics and the differences of the analysed values, as two tables that
+// each fit the page.
+function metricsTables(result) {
+  perRunTable(document.getElementById("metrics"), result,
+    ["alignment", "lag [s]", "offset [m]", `RMSE [${result.unit}]`, "NRMSE", "R²", `max |error| [${result.unit}]`],
+    (r) => {
+      const m = r.metrics || {};
+      return [
+        el("td", { text: r.alignment }),
+        el("td", { text: num(r.lag_s) }),
+        el("td", { text: num(r.offset_m) }),
+        el("td", { class: "rmse", text: num(m.rmse) }),
+        el("td", { text: num(m.nrmse, 3) }),
+        el("td", { class: "r2", text: num(m.r2, 5) }),
+        el("td", { text: num(m.max_abs_error) }),
+      ];
+    });
+  perRunTable(document.getElementById("differences"), result,
+    ["kind", "Δf [Hz]", "Δζ", "Δamplitude [m]", "Δphase [°]"],
+    (r) => {
+      const d = r.differences || {};
+      return [
+        el("td", { text: r.kind }),
+        el("td", { class: "d-frequency", text: difference(d.frequency_hz) }),
+        el("td", { text: difference(d.damping_ratio, 3) }),
+        el("td", { text: difference(d.amplitude_m) }),
+        el("td", { text: difference(d.phase_deg) }),
+      ];
+    });
 }
 
 function charts(result) {
@@ -97,7 +112,7 @@ async function run() {
   inputs.reference.replaceChildren(...result.runs.map((r) => el("option", { value: r.id, text: r.name })));
   inputs.reference.value = result.reference;
   if (!ids.includes(inputs.reference.value)) inputs.reference.value = ids[0];
-  metricsTable(result);
+  metricsTables(result);
   charts(result);
   document.getElementById("method").textContent =
     `Grid: ${result.grid.n} points from ${num(result.grid.start_s)} s every ${num(result.grid.step_s)} s; ${result.grid.method}.`;

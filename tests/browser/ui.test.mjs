@@ -220,6 +220,12 @@ test("the runs list selects both runs and the compare page shows metrics and plo
   assert.ok(Number.isFinite(rmse) && rmse > 0 && rmse < 0.1, `RMSE shown: ${rmse}`);
   await page.waitForFunction(() => document.querySelectorAll("canvas").length >= 3);
   assert.ok((await canvases(page)) >= 3, "overlay, residual and spectrum plots are drawn");
+  // Every column of the metrics, the differences too, is in sight on a 1280 px screen.
+  await page.setViewportSize({ width: 1280, height: 900 });
+  const widths = await page.$$eval("table.metrics", (tables) => tables.map((t) => [t.id, t.scrollWidth, t.parentElement.clientWidth]));
+  for (const [id, table, column] of widths) assert.ok(table <= column, `#${id} is ${table} px wide in a ${column} px column`);
+  assert.ok(widths.some(([id]) => id === "differences"), "the differences (Δf, Δζ, …) are shown");
+  assert.match(await page.locator(`tr[data-run="${state.simId}"] .d-frequency`).innerText(), /\d/);
   await shot(page, "compare");
   // The address alone reproduces the comparison.
   const shared = await open(new URL(page.url()).pathname + new URL(page.url()).search, "compare-shared");
