@@ -43,13 +43,29 @@ export function num(value, digits = 4) {
   return Number(value.toPrecision(digits)).toString();
 }
 
-export function showError(target, error) {
-  target.replaceChildren();
-  target.hidden = false;
-  target.append(el("strong", { text: error.problem ? `${error.problem.title}: ` : "Error: " }));
-  target.append(el("span", { text: error.message }));
-  if (error.problem && error.problem.pointer) target.append(el("code", { text: ` ${error.problem.pointer}` }));
-  if (error.problem && error.problem.parameter) target.append(el("code", { text: ` ${error.problem.parameter}` }));
+/// Text with `inline code` between backticks, as text nodes and <code> elements: the text
+/// is never parsed as HTML. An unpaired backtick stays as it is.
+export function richText(text) {
+  const parts = String(text ?? "").split("`");
+  if (parts.length % 2 === 0) parts.splice(-2, 2, `${parts.at(-2)}\`${parts.at(-1)}`);
+  const fragment = document.createDocumentFragment();
+  parts.forEach((part, i) => {
+    if (part) fragment.append(i % 2 ? el("code", { text: part }) : part);
+  });
+  return fragment;
+}
+
+/// Shows an error in its box (role="alert", tabindex="-1"), scrolled into view and focused
+/// so that it is seen where the user acted: a problem document's title and detail, the
+/// field or parameter at fault, and a link to the description of its code.
+export function showError(box, error) {
+  const problem = error.problem || {};
+  box.replaceChildren(el("strong", { text: `${problem.title || "Error"}: ` }), richText(error.message));
+  for (const name of [problem.pointer, problem.parameter]) if (name) box.append(" ", el("code", { text: name }));
+  if (problem.code && problem.type) box.append(" (", link(problem.type, `about ${problem.code}`), ")");
+  box.hidden = false;
+  box.scrollIntoView({ block: "nearest" });
+  box.focus({ preventScroll: true });
 }
 
 export function link(href, text) {

@@ -16,7 +16,6 @@ const PARAM_FIELDS = ["m_s", "m_u", "k_s", "c_s", "k_t"];
 function clearErrors() {
   for (const node of document.querySelectorAll(".field-error")) node.textContent = "";
   $("problem").hidden = true;
-  $("file-lines").hidden = true;
   $("stored").hidden = true;
 }
 
@@ -38,46 +37,44 @@ function body() {
 
 function fieldError(pointer, message) {
   const target = document.querySelector(`.field-error[data-for="${CSS.escape(pointer)}"]`);
-  if (!target) return false;
-  target.textContent = target.textContent ? `${target.textContent}; ${message}` : message;
-  return true;
+  if (target) target.textContent = target.textContent ? `${target.textContent}; ${message}` : message;
 }
 
-async function showLines(line, column) {
-  const text = await file.text();
-  const lines = text.split(/\r\n|\n|\r/);
-  const pre = $("lines");
-  pre.replaceChildren();
-  const first = Math.max(1, line - 3);
-  const last = Math.min(lines.length, line + 3);
-  for (let n = first; n <= last; n++) {
+// The lines of the file around the one at fault, that one marked.
+async function excerpt(line, column) {
+  const lines = (await file.text()).split(/\r\n|\n|\r/);
+  if (lines.at(-1) === "") lines.pop();
+  const pre = el("pre", { class: "lines" });
+  for (let n = Math.max(1, line - 3); n <= Math.min(lines.length, line + 3); n++) {
     pre.append(el("span", { class: n === line ? "bad" : undefined, text: `${String(n).padStart(5)}  ${lines[n - 1] ?? ""}\n` }));
   }
   if (column) pre.append(el("span", { text: `line ${line}, column ${column}\n` }));
-  $("file-lines").hidden = false;
+  return pre;
 }
 
+// A problem goes next to each field it names and, in any case, into the box under the
+// buttons, with the file's lines around the fault.
 async function showProblem(error) {
   const problem = error.problem || {};
-  const placed = [];
-  for (const e of problem.errors ?? []) placed.push(fieldError(e.pointer, e.detail));
-  if (problem.pointer && !(problem.errors ?? []).length) placed.push(fieldError(problem.pointer, problem.detail));
-  if (problem.parameter) {
-    const pointer = problem.parameter === "file" ? "file" : `/${problem.parameter}`;
-    placed.push(fieldError(pointer, problem.detail));
-  }
-  if (problem.line) await showLines(problem.line, problem.column);
-  if (!placed.some(Boolean)) showError($("problem"), error);
+  for (const e of problem.errors ?? []) fieldError(e.pointer, e.detail);
+  if (problem.pointer && !(problem.errors ?? []).length) fieldError(problem.pointer, problem.detail);
+  if (problem.parameter) fieldError(problem.parameter === "file" ? "file" : `/${problem.parameter}`, problem.detail);
+  const box = $("problem");
+  showError(box, error);
+  if (problem.line) box.append(el("p", { text: "The file around the problem:" }), await excerpt(problem.line, problem.column));
 }
 
-async function send(url) {
+async function send(url, doing) {
   clearErrors();
+  $("status").textContent = doing;
   try {
     return await api(url, { method: "POST", body: body() });
   } catch (error) {
     $("preview").hidden = true;
     await showProblem(error);
     return null;
+  } finally {
+    $("status").textContent = "";
   }
 }
 
@@ -125,7 +122,7 @@ async function preview() {
   if (!file) return;
   previewButton.disabled = true;
   try {
-    const p = await send("/api/v1/experiments/preview");
+    const p = await send("/api/v1/experiments/preview", "reading the file…");
     if (p) showPreview(p);
   } finally {
     previewButton.disabled = false;
@@ -160,7 +157,7 @@ form.addEventListener("submit", async (e) => {
   if (!file) return;
   storeButton.disabled = true;
   try {
-    const run = await send("/api/v1/experiments");
+    const run = await send("/api/v1/experiments", "storing…");
     if (!run) return;
     const href = `/run?id=${encodeURIComponent(run.id)}`;
     $("stored").replaceChildren(run.duplicate ? "This file was already stored: " : "Stored as run ", link(href, run.name));

@@ -11,7 +11,7 @@ import { test, before, after } from "node:test";
 import assert from "node:assert/strict";
 import { spawn } from "node:child_process";
 import { createInterface } from "node:readline";
-import { existsSync, mkdirSync, mkdtempSync, readFileSync, rmSync } from "node:fs";
+import { existsSync, mkdirSync, mkdtempSync, readFileSync, rmSync, writeFileSync } from "node:fs";
 import { createRequire } from "node:module";
 import { tmpdir } from "node:os";
 import { dirname, join } from "node:path";
@@ -62,11 +62,13 @@ async function withPolicy(page) {
   );
 }
 
-async function open(path, name, viewport = { width: 1200, height: 900 }) {
+// A page of the server, watched for errors; `expected` matches the console errors the test
+// provokes (a request answered with a problem is logged by the browser).
+async function open(path, name, { viewport = { width: 1200, height: 900 }, expected = null } = {}) {
   const page = await browser.newPage({ viewport });
   await withPolicy(page);
   page.on("console", (message) => {
-    if (message.type() === "error") problems.push(`${name}: console error: ${message.text()}`);
+    if (message.type() === "error" && !expected?.test(message.text())) problems.push(`${name}: console error: ${message.text()}`);
   });
   page.on("pageerror", (error) => problems.push(`${name}: page error: ${error.message}`));
   page.on("requestfailed", (request) => problems.push(`${name}: request failed: ${request.url()}`));
@@ -179,6 +181,33 @@ test("a Tracker file uploaded through the form lands on its run with its analysi
   await page.waitForFunction(() => document.querySelectorAll("canvas").length >= 2);
   assert.ok((await canvases(page)) >= 2, "time and spectrum plots are drawn");
   await shot(page, "run-experiment");
+  await page.close();
+});
+
+test("a bad file's problem shows where the user is looking, focused, as an alert", async () => {
+  const bad = join(workdir, "bad_track.txt");
+  writeFileSync(bad, "t\ty\n0\t0.5\n0.1\tabc\n0.2\t0.4\n");
+  const page = await open("/upload", "upload-bad-file", { expected: /status of 422/ });
+  const box = page.locator("#problem");
+  const seen = async (what) => {
+    await box.waitFor({ state: "visible" });
+    assert.equal(await box.getAttribute("role"), "alert", `${what}: the box is an alert`);
+    assert.equal(await page.evaluate(() => document.activeElement?.id), "problem", `${what}: the box has the focus`);
+    const place = await box.boundingBox();
+    const height = page.viewportSize().height;
+    assert.ok(place.y >= 0 && place.y < height, `${what}: the box starts at ${place.y} px, outside the ${height} px window`);
+    const text = await box.innerText();
+    assert.match(text, /line 3, column 2/i, `${what}: the box says where: ${text}`);
+    assert.equal(await box.locator("code", { hasText: "abc" }).count(), 1, "the cell at fault is shown as code, without backticks");
+    assert.equal(await box.locator("pre .bad").innerText(), "    3  0.1\tabc\n", "the line at fault is shown");
+  };
+  await page.setInputFiles("#file", bad);
+  await seen("after choosing the file");
+  await page.evaluate(() => window.scrollTo(0, 0));
+  await page.click("#preview-button");
+  await page.waitForFunction(() => !document.querySelector("#preview-button").disabled);
+  await seen("after Preview");
+  await shot(page, "upload-bad-file");
   await page.close();
 });
 
