@@ -10,14 +10,16 @@ function width(container) {
 }
 
 /// A line chart of `series` ({label, y, colour?}) over shared `x` into `container`;
-/// `colour` is a palette index, so a run keeps its colour from chart to chart.
-export function lineChart(container, { title, xLabel, yLabel, x, series, height = 320 }) {
+/// `colour` is a palette index, so a run keeps its colour from chart to chart. `logX`
+/// spaces the x axis logarithmically (positive x only).
+export function lineChart(container, { title, xLabel, yLabel, x, series, height = 320, logX = false }) {
   container.replaceChildren();
   const opts = {
     title,
     width: width(container),
     height,
-    scales: { x: { time: false } },
+    // A log axis spans the data, not the decades around it.
+    scales: { x: logX ? { time: false, distr: 3, log: 10, range: (u, min, max) => [min, max] } : { time: false } },
     axes: [{ label: xLabel }, { label: yLabel, size: 70 }],
     series: [{ label: xLabel }].concat(
       series.map((s, i) => ({

@@ -68,6 +68,45 @@ export function showError(box, error) {
   box.focus({ preventScroll: true });
 }
 
+/// `key:value` pairs separated by commas as the API's `tags` object. A pair without a key
+/// throws an error carrying a problem document for the field `/tags`, like the server's.
+export function parseTags(text) {
+  const tags = {};
+  for (const pair of String(text ?? "").split(",").map((p) => p.trim()).filter(Boolean)) {
+    const colon = pair.indexOf(":");
+    if (colon < 1) {
+      const detail = `\`${pair}\` is not key:value (e.g. group:3)`;
+      throw Object.assign(new Error(detail), { problem: { title: "Invalid tags", detail, pointer: "/tags" } });
+    }
+    tags[pair.slice(0, colon).trim()] = pair.slice(colon + 1).trim();
+  }
+  return tags;
+}
+
+/// The `.field-error` of a JSON pointer: the one for the pointer itself or for its nearest
+/// parent (`/tags` for `/tags/group`).
+function fieldErrorFor(pointer) {
+  let candidates = Array.from(document.querySelectorAll(".field-error[data-for]"));
+  candidates = candidates.filter((node) => pointer === node.dataset.for || pointer.startsWith(`${node.dataset.for}/`));
+  return candidates.sort((a, b) => b.dataset.for.length - a.dataset.for.length)[0];
+}
+
+/// Writes a problem's messages next to the fields it names: every entry of `errors`, else
+/// its `pointer`; a query `parameter` NAME is the field `/NAME`.
+export function showFieldErrors(problem) {
+  const named = (problem?.errors ?? []).map((e) => [e.pointer, e.detail]);
+  if (!named.length && problem?.pointer) named.push([problem.pointer, problem.detail]);
+  if (problem?.parameter) named.push([`/${problem.parameter}`, problem.detail]);
+  for (const [pointer, detail] of named) {
+    const node = fieldErrorFor(pointer);
+    if (node) node.append(node.textContent ? "; " : "", richText(detail));
+  }
+}
+
+export function clearFieldErrors() {
+  for (const node of document.querySelectorAll(".field-error")) node.textContent = "";
+}
+
 export function link(href, text) {
   return el("a", { href, text });
 }

@@ -2,7 +2,7 @@
 // and |z_s/z_r| updated as the parameters change, and submission of the simulation.
 
 import { lineChart } from "./charts.js";
-import { api, el, num, postJson, showError } from "./common.js";
+import { api, clearFieldErrors, el, num, parseTags, postJson, showError, showFieldErrors } from "./common.js";
 
 const form = document.getElementById("form");
 const errorBox = document.getElementById("error");
@@ -59,24 +59,25 @@ function request() {
     excitation,
     duration_s: Number(data.get("duration_s")),
     sample_rate_hz: Number(data.get("sample_rate_hz")),
+    tags: parseTags(data.get("tags")),
   };
 }
 
-function clearFieldErrors() {
-  for (const span of document.querySelectorAll(".field-error")) span.textContent = "";
-}
-
-function showFieldErrors(problem) {
-  for (const e of (problem && problem.errors) || []) {
-    const span = document.querySelector(`.field-error[data-for="${CSS.escape(e.pointer)}"]`) || document.querySelector(`.field-error[data-for="/excitation"]`);
-    if (span) span.textContent = ` ${e.pointer}: ${e.detail}`;
-  }
+// Where the transmissibility axis ends: past the wheel-hop mode, whatever the parameters.
+// The squares of the two undamped natural frequencies add up to the trace of M⁻¹K,
+// k_s/m_s + (k_s + k_t)/m_u, so its square root over 2π lies between the wheel-hop
+// frequency and √2 times it; 1.5 times that ends the axis at 1.5 to 2.1 times the
+// wheel-hop frequency (31 Hz for the Table 1 bench, whose wheel hops at 20.75 Hz).
+function responseTop(p) {
+  return (1.5 * Math.sqrt(p.k_s / p.m_s + (p.k_s + p.k_t) / p.m_u)) / (2 * Math.PI);
 }
 
 let modalTimer = null;
 async function updateModal() {
+  clearFieldErrors();
   try {
-    const m = await postJson("/api/v1/modal", { params: params() });
+    const p = params();
+    const m = await postJson("/api/v1/modal", { params: p, f_min_hz: 0.1, f_max_hz: responseTop(p), points: 400 });
     const table = document.getElementById("modal");
     table.replaceChildren(el("tr", {}, ...["mode", "f undamped [Hz]", "f natural [Hz]", "f damped [Hz]", "ζ"].map((h) => el("th", { text: h }))));
     for (const [name, mode] of [["body", m.modal.body], ["wheel hop", m.modal.wheel_hop]]) {
@@ -92,6 +93,7 @@ async function updateModal() {
       x: r.f_hz,
       series: [{ label: "|z_s/z_r|", y: r.z_s.mag }, { label: "|z_u/z_r|", y: r.z_u.mag }],
       height: 260,
+      logX: true,
     });
   } catch (e) {
     showFieldErrors(e.problem);

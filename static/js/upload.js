@@ -2,7 +2,7 @@
 // metadata, store. Every text from the file or the server goes in as text, never as HTML.
 
 import { analysisRows } from "./analysis.js";
-import { api, el, fillTable, link, num, showError } from "./common.js";
+import { api, clearFieldErrors, el, fillTable, link, num, parseTags, showError, showFieldErrors } from "./common.js";
 
 const $ = (id) => document.getElementById(id);
 const form = $("form");
@@ -14,7 +14,7 @@ const TEXT_FIELDS = ["name", "notes", "test", "rpm", "lobes", "load_kg", "units"
 const PARAM_FIELDS = ["m_s", "m_u", "k_s", "c_s", "k_t"];
 
 function clearErrors() {
-  for (const node of document.querySelectorAll(".field-error")) node.textContent = "";
+  clearFieldErrors();
   $("problem").hidden = true;
   $("stored").hidden = true;
 }
@@ -29,15 +29,8 @@ function body() {
   if (PARAM_FIELDS.some((name) => $(name).value.trim() !== "")) {
     for (const name of PARAM_FIELDS) data.append(name, $(name).value.trim());
   }
-  for (const tag of $("tags").value.split(",").map((t) => t.trim()).filter(Boolean)) {
-    data.append("tag", tag);
-  }
+  for (const [key, value] of Object.entries(parseTags($("tags").value))) data.append("tag", `${key}:${value}`);
   return data;
-}
-
-function fieldError(pointer, message) {
-  const target = document.querySelector(`.field-error[data-for="${CSS.escape(pointer)}"]`);
-  if (target) target.textContent = target.textContent ? `${target.textContent}; ${message}` : message;
 }
 
 // The lines of the file around the one at fault, that one marked.
@@ -56,9 +49,7 @@ async function excerpt(line, column) {
 // buttons, with the file's lines around the fault.
 async function showProblem(error) {
   const problem = error.problem || {};
-  for (const e of problem.errors ?? []) fieldError(e.pointer, e.detail);
-  if (problem.pointer && !(problem.errors ?? []).length) fieldError(problem.pointer, problem.detail);
-  if (problem.parameter) fieldError(problem.parameter === "file" ? "file" : `/${problem.parameter}`, problem.detail);
+  showFieldErrors(problem);
   const box = $("problem");
   showError(box, error);
   if (problem.line) box.append(el("p", { text: "The file around the problem:" }), await excerpt(problem.line, problem.column));

@@ -235,6 +235,35 @@ test("the simulate page runs the Table 1 bench and shows its modes", async () =>
   await page.close();
 });
 
+test("the simulate page draws the transmissibility past the wheel hop and tags its run", async () => {
+  const page = await open("/simulate", "simulate-tags");
+  await page.locator('#modal tr[data-mode="wheel hop"]').waitFor();
+  const [answer] = await Promise.all([page.waitForResponse((r) => r.url().endsWith("/api/v1/modal")), page.click("#preset-table1")]);
+  const { modal, frequency_response: response } = await answer.json();
+  const hop = modal.wheel_hop.f_undamped_hz;
+  const top = response.f_hz.at(-1);
+  assert.ok(top >= 1.5 * hop && top <= 2.5 * hop, `the axis ends at ${top} Hz, the wheel hops at ${hop} Hz`);
+  const peak = response.f_hz[response.z_u.mag.indexOf(Math.max(...response.z_u.mag))];
+  assert.ok(Math.abs(peak - hop) / hop < 0.05, `the wheel-hop peak of |z_u/z_r| is drawn (${peak} Hz)`);
+  await page.waitForFunction(() => document.querySelector("#transmissibility-chart canvas"));
+
+  await page.fill('input[name="tags"]', "group3");
+  await page.click("#submit");
+  await page.waitForFunction(() => document.querySelector('.field-error[data-for="/tags"]').textContent !== "");
+  assert.match(await page.locator('.field-error[data-for="/tags"]').innerText(), /group3.*key:value/);
+  assert.ok(page.url().endsWith("/simulate"), "nothing was submitted");
+
+  await page.fill('input[name="name"]', "Table 1 release, tagged");
+  await page.fill('input[name="tags"]', "group:3, bench: b");
+  await shot(page, "simulate-tags");
+  await Promise.all([page.waitForURL(/\/run\?id=/, { timeout: 30000 }), page.click("#submit")]);
+  state.taggedId = new URL(page.url()).searchParams.get("id");
+  const run = await (await fetch(`${base}/api/v1/runs/${state.taggedId}`)).json();
+  assert.deepEqual(run.tags, { group: "3", bench: "b" });
+  await page.locator("#meta code", { hasText: "bench" }).waitFor();
+  await page.close();
+});
+
 test("the runs list selects both runs and the compare page shows metrics and plots", async () => {
   assert.ok(state.trackId && state.simId, "the earlier tests stored both runs");
   const page = await open("/", "runs");
