@@ -1,9 +1,13 @@
 // The runs list: filters (name, kind, tag, a parameter range, order), client-side sorting
-// of the loaded rows, cursor pagination, and selection for comparison.
+// of the loaded rows, cursor pagination, and selection for comparison. The filters live in
+// the address, in the API's own query parameters (`?kind=simulation&param=k_s:100:300`),
+// so reloading, going back and sharing the link keep them.
 
-import { api, el, link, num, query, showError } from "./common.js";
+import { api, el, link, num, showError } from "./common.js";
 
 const body = document.querySelector("#runs tbody");
+const table = document.getElementById("runs");
+const emptyText = document.getElementById("empty");
 const errorBox = document.getElementById("error");
 const moreButton = document.getElementById("more");
 const compareButton = document.getElementById("compare");
@@ -12,21 +16,42 @@ let rows = [];
 let cursor = null;
 const selected = new Set();
 
+const field = (id) => document.getElementById(id);
+
+// The filters as the API's query: what the address holds.
 function filterQuery() {
   const q = new URLSearchParams();
-  const name = document.getElementById("f-name").value.trim();
-  const kind = document.getElementById("f-kind").value;
-  const tag = document.getElementById("f-tag").value.trim();
-  const param = document.getElementById("f-param").value;
-  const min = document.getElementById("f-min").value;
-  const max = document.getElementById("f-max").value;
+  const name = field("f-name").value.trim();
+  const kind = field("f-kind").value;
+  const tag = field("f-tag").value.trim();
+  const param = field("f-param").value;
+  const min = field("f-min").value;
+  const max = field("f-max").value;
   if (name) q.set("name", name);
   if (kind) q.set("kind", kind);
-  if (tag) q.append("tag", tag);
-  if (param && (min !== "" || max !== "")) q.append("param", `${param}:${min}:${max}`);
-  q.set("order", document.getElementById("f-order").value);
-  q.set("limit", "50");
+  if (tag) q.set("tag", tag);
+  if (param && (min !== "" || max !== "")) q.set("param", `${param}:${min}:${max}`);
+  if (field("f-order").value !== "newest") q.set("order", field("f-order").value);
   return q;
+}
+
+// The filters from the address.
+function showFilters(q) {
+  field("f-name").value = q.get("name") || "";
+  field("f-kind").value = q.get("kind") || "";
+  field("f-tag").value = q.get("tag") || "";
+  field("f-order").value = q.get("order") || "newest";
+  const [param = "", min = "", max = ""] = (q.get("param") || "").split(":");
+  field("f-param").value = param;
+  field("f-min").value = min;
+  field("f-max").value = max;
+}
+
+// Whether any filter narrows the list (the order does not).
+function filtering() {
+  const q = filterQuery();
+  q.delete("order");
+  return q.size > 0;
 }
 
 function analysed(run, key) {
@@ -42,7 +67,19 @@ function sortValue(run, key) {
   return run[key];
 }
 
+function showEmpty() {
+  table.hidden = rows.length === 0;
+  emptyText.hidden = rows.length > 0;
+  if (rows.length) return;
+  if (filtering()) {
+    emptyText.replaceChildren("No runs match these filters. ", link("/", "Show all runs"), ".");
+  } else {
+    emptyText.replaceChildren("No runs yet: ", link("/simulate", "simulate the bench"), " or ", link("/upload", "upload a Tracker export"), ".");
+  }
+}
+
 function render() {
+  showEmpty();
   body.replaceChildren();
   for (const run of rows) {
     const box = el("input", { type: "checkbox", "aria-label": `select ${run.name}`, checked: selected.has(run.id) || undefined });
@@ -76,6 +113,7 @@ function updateSelection() {
 async function load(reset) {
   errorBox.hidden = true;
   const q = filterQuery();
+  q.set("limit", "50");
   if (!reset && cursor) q.set("cursor", cursor);
   try {
     const page = await api(`/api/v1/runs?${q}`);
@@ -88,8 +126,24 @@ async function load(reset) {
   }
 }
 
+// A search is a new entry in the history when it changes the filters.
+function search() {
+  const q = filterQuery();
+  const address = q.size ? `/?${q}` : "/";
+  if (address !== `${location.pathname}${location.search}`) history.pushState(null, "", address);
+  load(true);
+}
+
 document.getElementById("filters").addEventListener("submit", (event) => {
   event.preventDefault();
+  search();
+});
+document.getElementById("clear").addEventListener("click", () => {
+  showFilters(new URLSearchParams());
+  search();
+});
+window.addEventListener("popstate", () => {
+  showFilters(new URLSearchParams(location.search));
   load(true);
 });
 moreButton.addEventListener("click", () => load(false));
@@ -112,6 +166,5 @@ for (const th of document.querySelectorAll("th[data-sort]")) {
     render();
   });
 }
-const initial = query();
-if (initial.get("name")) document.getElementById("f-name").value = initial.get("name");
+showFilters(new URLSearchParams(location.search));
 load(true);

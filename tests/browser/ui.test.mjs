@@ -164,6 +164,32 @@ test("every page has the one shared head, its script under /static/js/ and nothi
   }
 });
 
+// Before anything is stored: the runs list says so, and tells no runs yet from no match.
+test("the runs list tells 'no runs yet' from 'no runs match', keeps its filters in the address, in a tidy grid", async () => {
+  const page = await open("/", "runs-empty");
+  const empty = page.locator("#empty");
+  await empty.waitFor({ state: "visible" });
+  assert.match(await empty.innerText(), /no runs yet/i);
+  assert.equal(await page.locator('#empty a[href="/simulate"]').count(), 1, "it points to the simulate page");
+  // The filters: at most two rows of controls, in equal columns.
+  const boxes = await page.$$eval("#filters input, #filters select", (nodes) => nodes.map((n) => n.getBoundingClientRect()).map((r) => [Math.round(r.top), Math.round(r.left), Math.round(r.width)]));
+  const tops = new Set(boxes.map(([top]) => top));
+  const widths = new Set(boxes.map(([, , width]) => width));
+  assert.ok(tops.size <= 2, `the filter controls sit in ${tops.size} rows`);
+  assert.equal(widths.size, 1, `the filter controls have ${widths.size} widths`);
+  await page.fill("#f-name", "no such run");
+  await page.selectOption("#f-kind", "experiment");
+  await page.click('#filters button[type="submit"]');
+  await page.waitForURL(/name=no\+such\+run/);
+  await page.waitForFunction(() => /match/.test(document.querySelector("#empty").textContent));
+  await shot(page, "runs-empty");
+  await page.reload();
+  await page.waitForFunction(() => /match/.test(document.querySelector("#empty").textContent));
+  assert.equal(await page.inputValue("#f-name"), "no such run", "the name filter survives a reload");
+  assert.equal(await page.inputValue("#f-kind"), "experiment", "the kind filter survives a reload");
+  await page.close();
+});
+
 test("a Tracker file uploaded through the form lands on its run with its analysis", async () => {
   const page = await open("/upload", "upload");
   await page.setInputFiles("#file", sample);
@@ -268,6 +294,17 @@ test("the runs list selects both runs and the compare page shows metrics and plo
   assert.ok(state.trackId && state.simId, "the earlier tests stored both runs");
   const page = await open("/", "runs");
   await page.locator(`tr[data-id="${state.trackId}"]`).waitFor();
+  // A filter goes into the address; reload keeps it, back undoes it.
+  await page.selectOption("#f-kind", "simulation");
+  await page.click('#filters button[type="submit"]');
+  await page.waitForURL(/\?kind=simulation$/);
+  await page.reload();
+  await page.locator(`tr[data-id="${state.simId}"]`).waitFor();
+  assert.equal(await page.locator(`tr[data-id="${state.trackId}"]`).count(), 0, "the experiment is filtered out after a reload");
+  assert.equal(await page.inputValue("#f-kind"), "simulation");
+  await page.goBack();
+  await page.locator(`tr[data-id="${state.trackId}"]`).waitFor();
+  assert.equal(await page.inputValue("#f-kind"), "", "back shows every kind again");
   await page.locator(`tr[data-id="${state.trackId}"] input[type=checkbox]`).check();
   await page.locator(`tr[data-id="${state.simId}"] input[type=checkbox]`).check();
   await shot(page, "runs");
