@@ -2,13 +2,22 @@
 
 import { num } from "./common.js";
 
+// A length [m] of a signal whose peak-to-peak range is `range` [m], printed as 0 when it
+// is zero within the run's precision: below 1 nm (far finer than any track, and well above
+// the round-off left in a simulated equilibrium, such as a rest value of 3.6e-12 m) or below
+// a millionth of the range.
+function length(value, range, digits) {
+  const zero = Math.max(1e-9, 1e-6 * Math.abs(range || 0));
+  return num(Math.abs(value) < zero ? 0 : value, digits);
+}
+
 /// [label, value, unit] rows of one channel's analysis.
 export function analysisRows(a) {
   if (!a) return [];
   if (a.error) return [["analysis", a.error.message, ""]];
   const rows = [
     ["test", a.test, ""],
-    ["rest value", num(a.rest_value_m, 5), "m"],
+    ["rest value", length(a.rest_value_m, a.summary.peak_to_peak_m, 5), "m"],
     ["analysed segment", `${num(a.segment.start_s)} – ${num(a.segment.end_s)}`, "s"],
     ["spectral peak", a.spectrum.peak ? num(a.spectrum.peak.frequency_hz, 5) : "–", "Hz"],
     ["peak to peak", num(a.summary.peak_to_peak_m), "m"],

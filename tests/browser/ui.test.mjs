@@ -290,6 +290,25 @@ test("the simulate page draws the transmissibility past the wheel hop and tags i
   await page.close();
 });
 
+test("a simulated run at rest prints its rest value as 0, not round-off", async () => {
+  const spec = {
+    name: "Table 1 release, 10 s",
+    params: { m_s: 1.6, m_u: 0.6, k_s: 200, c_s: 8, k_t: 10000 },
+    excitation: { kind: "release", from_height_m: 0.55, rest_height_m: 0.37 },
+    duration_s: 10,
+    sample_rate_hz: 60,
+  };
+  const response = await fetch(`${base}/api/v1/simulations?wait=30`, { method: "POST", headers: { "content-type": "application/json" }, body: JSON.stringify(spec) });
+  const run = await response.json();
+  assert.equal(response.status, 201, JSON.stringify(run));
+  assert.ok(Math.abs(run.analysis.z_s.rest_value_m) < 1e-9, `the stored rest value is round-off: ${run.analysis.z_s.rest_value_m}`);
+  const page = await open(`/run?id=${run.id}`, "run-at-rest");
+  const rest = page.locator("#analysis tr", { hasText: "rest value" }).locator("td").first();
+  await rest.waitFor();
+  assert.equal(await rest.innerText(), "0");
+  await page.close();
+});
+
 test("the runs list selects both runs and the compare page shows metrics and plots", async () => {
   assert.ok(state.trackId && state.simId, "the earlier tests stored both runs");
   const page = await open("/", "runs");
