@@ -16,12 +16,14 @@ use utoipa::OpenApi;
     ),
     tags(
         (name = "simulations", description = "Queue simulations of the 2-DOF model"),
-        (name = "runs", description = "Stored runs and their samples"),
         (name = "experiments", description = "Upload Tracker exports as experiment runs"),
-        (name = "jobs", description = "Job status and cancellation"),
-        (name = "model", description = "Synchronous model computations"),
+        (name = "runs", description = "Stored runs, their samples, analysis and spectra"),
         (name = "compare", description = "Runs side by side against a reference"),
         (name = "plots", description = "SVG and PNG plots of runs and comparisons"),
+        (name = "fits", description = "Identify the model's parameters from a track"),
+        (name = "sweeps", description = "Simulate over a grid of parameters"),
+        (name = "model", description = "Synchronous model computations: modes, design, scaling"),
+        (name = "jobs", description = "Job status and cancellation"),
         (name = "service", description = "Health")
     )
 )]

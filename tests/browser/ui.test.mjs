@@ -376,6 +376,36 @@ test("every page passes the accessibility check once its data has loaded", async
   assert.equal(failures.length, 0, `accessibility violations:\n${failures.join("\n")}`);
 });
 
+test("the API reference: said once, code as code, in the order of a lab, with curl examples and the upload's parts", async () => {
+  const page = await open("/docs", "docs");
+  await page.locator(".route").first().waitFor();
+  const text = await page.locator("main").innerText();
+  assert.equal(text.split("deviations from static equilibrium").length, 2, "the introduction is said once");
+  assert.ok(!text.includes("`"), "no backtick is left raw");
+  assert.equal(await page.locator('[data-operation="list_runs"] td code', { hasText: /^experiment$/ }).count(), 1, "inline code of a description is rendered as code");
+  const order = await page.$$eval("article.route", (articles) => articles.map((a) => a.dataset.operation));
+  const lab = ["compute_modal", "create_simulation", "preview_experiment", "create_experiment", "list_runs", "get_run", "get_samples", "get_spectrum", "get_compare", "compare_plot_svg", "run_plot_png", "create_fit", "get_fit", "create_sweep", "get_sweep", "create_design", "scale", "get_job", "cancel_job", "health"];
+  const at = lab.map((id) => order.indexOf(id));
+  assert.ok(at.every((i) => i >= 0), `every main operation is listed: ${order}`);
+  assert.deepEqual(at, [...at].sort((a, b) => a - b), `the routes follow a lab session: ${order}`);
+  for (const id of lab) {
+    const example = await page.locator(`[data-operation="${id}"] pre.example`).innerText();
+    assert.ok(example.startsWith("curl ") && example.includes(base), `${id} has a curl example against this server: ${example}`);
+  }
+  const parts = await page.$$eval('[data-operation="create_experiment"] table', (tables) => {
+    const list = tables.find((t) => t.rows[0].cells[0].textContent === "part");
+    return list ? Array.from(list.rows).slice(1).map((r) => r.cells[0].textContent) : [];
+  });
+  assert.deepEqual(parts, ["file", "metadata"], "POST /experiments describes its multipart parts");
+  assert.ok(await page.locator('[data-operation="create_experiment"] td code', { hasText: /^tags$/ }).count(), "the fields of the metadata part are listed");
+  await shot(page, "docs");
+  await page.close();
+  const problems = await open("/docs/problems", "docs-problems");
+  await problems.locator(".route").first().waitFor();
+  await problems.waitForFunction(() => Math.abs(document.getElementById("problems").getBoundingClientRect().top) < 2);
+  await problems.close();
+});
+
 test("pages work on a narrow screen and load less than 300 KB", async () => {
   const page = await browser.newPage({ viewport: { width: 390, height: 800 } });
   let bytes = 0;
