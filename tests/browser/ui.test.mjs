@@ -419,6 +419,14 @@ test("pages work on a narrow screen and load less than 300 KB", async () => {
   assert.ok(overflow <= 1, `the page scrolls sideways by ${overflow} px on a phone`);
   await shot(page, "run-narrow");
   await page.close();
+  // Wide tables scroll in their own box; the other pages fit a phone too.
+  for (const [path, ready] of [["/", "#runs tbody tr"], ["/simulate", "#modal tr[data-mode]"], ["/upload", "#file"], [`/compare?runs=${state.trackId},${state.simId}`, "#differences tr[data-run]"], ["/docs", ".route"]]) {
+    const narrow = await open(path, `narrow ${path}`, { viewport: { width: 390, height: 800 } });
+    await narrow.locator(ready).first().waitFor();
+    const sideways = await narrow.evaluate(() => document.documentElement.scrollWidth - window.innerWidth);
+    assert.ok(sideways <= 1, `${path} scrolls sideways by ${sideways} px on a phone`);
+    await narrow.close();
+  }
   const first = await browser.newPage();
   let firstBytes = 0;
   first.on("response", async (response) => {
