@@ -1,4 +1,4 @@
-// Shared helpers of the pages: requests, problem display, formatting, the navigation bar.
+// Shared helpers of the pages: requests, problem display, field errors, tags, formatting, tables.
 // User text is only ever set through textContent, never parsed as HTML.
 
 export async function api(path, options = {}) {
