@@ -1,4 +1,4 @@
-// Shared helpers of the pages: requests, problem display, formatting, the navigation bar.
+// Shared helpers of the pages: requests, problem display, field errors, tags, formatting, tables.
 // User text is only ever set through textContent, never parsed as HTML.
 
 export async function api(path, options = {}) {
@@ -43,13 +43,68 @@ export function num(value, digits = 4) {
   return Number(value.toPrecision(digits)).toString();
 }
 
-export function showError(target, error) {
-  target.replaceChildren();
-  target.hidden = false;
-  target.append(el("strong", { text: error.problem ? `${error.problem.title}: ` : "Error: " }));
-  target.append(el("span", { text: error.message }));
-  if (error.problem && error.problem.pointer) target.append(el("code", { text: ` ${error.problem.pointer}` }));
-  if (error.problem && error.problem.parameter) target.append(el("code", { text: ` ${error.problem.parameter}` }));
+/// Text with `inline code` between backticks, as text nodes and <code> elements: the text
+/// is never parsed as HTML. An unpaired backtick stays as it is.
+export function richText(text) {
+  const parts = String(text ?? "").split("`");
+  if (parts.length % 2 === 0) parts.splice(-2, 2, `${parts.at(-2)}\`${parts.at(-1)}`);
+  const fragment = document.createDocumentFragment();
+  parts.forEach((part, i) => {
+    if (part) fragment.append(i % 2 ? el("code", { text: part }) : part);
+  });
+  return fragment;
+}
+
+/// Shows an error in its box (role="alert", tabindex="-1"), scrolled into view and focused
+/// so that it is seen where the user acted: a problem document's title and detail, the
+/// field or parameter at fault, and a link to the description of its code.
+export function showError(box, error) {
+  const problem = error.problem || {};
+  box.replaceChildren(el("strong", { text: `${problem.title || "Error"}: ` }), richText(error.message));
+  for (const name of [problem.pointer, problem.parameter]) if (name) box.append(" ", el("code", { text: name }));
+  if (problem.code && problem.type) box.append(" (", link(problem.type, `about ${problem.code}`), ")");
+  box.hidden = false;
+  box.scrollIntoView({ block: "nearest" });
+  box.focus({ preventScroll: true });
+}
+
+/// `key:value` pairs separated by commas as the API's `tags` object. A pair without a key
+/// throws an error carrying a problem document for the field `/tags`, like the server's.
+export function parseTags(text) {
+  const tags = {};
+  for (const pair of String(text ?? "").split(",").map((p) => p.trim()).filter(Boolean)) {
+    const colon = pair.indexOf(":");
+    if (colon < 1) {
+      const detail = `\`${pair}\` is not key:value (e.g. group:3)`;
+      throw Object.assign(new Error(detail), { problem: { title: "Invalid tags", detail, pointer: "/tags" } });
+    }
+    tags[pair.slice(0, colon).trim()] = pair.slice(colon + 1).trim();
+  }
+  return tags;
+}
+
+/// The `.field-error` of a JSON pointer: the one for the pointer itself or for its nearest
+/// parent (`/tags` for `/tags/group`).
+function fieldErrorFor(pointer) {
+  let candidates = Array.from(document.querySelectorAll(".field-error[data-for]"));
+  candidates = candidates.filter((node) => pointer === node.dataset.for || pointer.startsWith(`${node.dataset.for}/`));
+  return candidates.sort((a, b) => b.dataset.for.length - a.dataset.for.length)[0];
+}
+
+/// Writes a problem's messages next to the fields it names: every entry of `errors`, else
+/// its `pointer`; a query `parameter` NAME is the field `/NAME`.
+export function showFieldErrors(problem) {
+  const named = (problem?.errors ?? []).map((e) => [e.pointer, e.detail]);
+  if (!named.length && problem?.pointer) named.push([problem.pointer, problem.detail]);
+  if (problem?.parameter) named.push([`/${problem.parameter}`, problem.detail]);
+  for (const [pointer, detail] of named) {
+    const node = fieldErrorFor(pointer);
+    if (node) node.append(node.textContent ? "; " : "", richText(detail));
+  }
+}
+
+export function clearFieldErrors() {
+  for (const node of document.querySelectorAll(".field-error")) node.textContent = "";
 }
 
 export function link(href, text) {
@@ -65,6 +120,14 @@ export function kvTable(object, units = {}) {
     table.append(el("tr", {}, el("th", {}, el("code", { text: k })), el("td", { text: units[k] ? `${value} ${units[k]}` : value })));
   }
   return table;
+}
+
+/// [label, value, unit] rows into a table.
+export function fillTable(table, rows) {
+  table.replaceChildren();
+  for (const [label, value, unit] of rows) {
+    table.append(el("tr", {}, el("th", { text: label }), el("td", { text: value }), el("td", { class: "unit", text: unit ?? "" })));
+  }
 }
 
 export function query() {

@@ -11,7 +11,8 @@ import { test, before, after } from "node:test";
 import assert from "node:assert/strict";
 import { spawn } from "node:child_process";
 import { createInterface } from "node:readline";
-import { existsSync, mkdirSync, mkdtempSync, rmSync } from "node:fs";
+import { existsSync, mkdirSync, mkdtempSync, readFileSync, rmSync, writeFileSync } from "node:fs";
+import { createRequire } from "node:module";
 import { tmpdir } from "node:os";
 import { dirname, join } from "node:path";
 import { fileURLToPath } from "node:url";
@@ -46,10 +47,28 @@ function startServer() {
   });
 }
 
-async function open(path, name) {
-  const page = await browser.newPage({ viewport: { width: 1200, height: 900 } });
+// The policy the pages are written for: nothing inline, nothing from elsewhere. Every page
+// the tests open is served with it, so a violation is a console error like any other.
+const POLICY = "default-src 'self'";
+
+async function withPolicy(page) {
+  await page.route(
+    (url) => url.origin === base,
+    async (route) => {
+      if (route.request().resourceType() !== "document") return route.continue();
+      const response = await route.fetch();
+      return route.fulfill({ response, headers: { ...response.headers(), "content-security-policy": POLICY } });
+    },
+  );
+}
+
+// A page of the server, watched for errors; `expected` matches the console errors the test
+// provokes (a request answered with a problem is logged by the browser).
+async function open(path, name, { viewport = { width: 1200, height: 900 }, expected = null } = {}) {
+  const page = await browser.newPage({ viewport });
+  await withPolicy(page);
   page.on("console", (message) => {
-    if (message.type() === "error") problems.push(`${name}: console error: ${message.text()}`);
+    if (message.type() === "error" && !expected?.test(message.text())) problems.push(`${name}: console error: ${message.text()}`);
   });
   page.on("pageerror", (error) => problems.push(`${name}: page error: ${error.message}`));
   page.on("requestfailed", (request) => problems.push(`${name}: request failed: ${request.url()}`));
@@ -68,6 +87,34 @@ async function canvases(page) {
 function numberIn(text) {
   const match = /-?\d+(\.\d+)?(e-?\d+)?/.exec(text);
   return match ? Number(match[0]) : NaN;
+}
+
+// axe-core, injected into a page once its data has loaded. A page fails on text that is
+// hard to read and on controls or images without a name; other findings are reported.
+const axeSource = readFileSync(createRequire(import.meta.url).resolve("axe-core/axe.min.js"), "utf8");
+const FAILING_RULES = new Set([
+  "color-contrast",
+  "label",
+  "label-title-only",
+  "form-field-multiple-labels",
+  "select-name",
+  "aria-input-field-name",
+  "button-name",
+  "input-button-name",
+  "image-alt",
+  "input-image-alt",
+  "role-img-alt",
+  "svg-img-alt",
+]);
+
+async function accessibility(t, page, name) {
+  await page.evaluate(axeSource);
+  const violations = await page.evaluate(async () => (await window.axe.run(document, { resultTypes: ["violations"] })).violations
+    .map((v) => ({ id: v.id, help: v.help, targets: v.nodes.map((n) => `${n.target.join(" ")}: ${(n.failureSummary || "").split("\n").slice(1, 2).join("").trim()}`) })));
+  for (const v of violations.filter((v) => !FAILING_RULES.has(v.id))) {
+    t.diagnostic(`${name}: ${v.id} (${v.help}) on ${v.targets.length} element(s): ${v.targets.slice(0, 3).join("; ")}`);
+  }
+  return violations.filter((v) => FAILING_RULES.has(v.id)).map((v) => `${name}: ${v.id} (${v.help}):\n    ${v.targets.join("\n    ")}`);
 }
 
 const state = {};
@@ -91,6 +138,58 @@ after(async () => {
   if (workdir) rmSync(workdir, { recursive: true, force: true });
 });
 
+const PAGES = ["/", "/run", "/compare", "/simulate", "/upload", "/docs", "/docs/problems"];
+
+test("every page has the one shared head, its script under /static/js/ and nothing inline", async () => {
+  const heads = new Set();
+  const scripts = new Set();
+  for (const path of PAGES) {
+    const html = await (await fetch(`${base}${path}`)).text();
+    const head = /<head>([\s\S]*)<\/head>/.exec(html)[1];
+    const srcs = Array.from(html.matchAll(/<script\b([^>]*)>/g), (m) => /\bsrc="([^"]+)"/.exec(m[1])?.[1]);
+    assert.ok(srcs.every(Boolean), `${path} has an inline script`);
+    const own = srcs.filter((src) => !src.startsWith("/static/vendor/"));
+    assert.equal(own.length, 1, `${path} loads one page script: ${own}`);
+    assert.match(own[0], /^\/static\/js\/[a-z-]+\.js$/, `${path} loads its script from /static/js/`);
+    scripts.add(own[0]);
+    assert.doesNotMatch(html, /<style|\sstyle=|\son[a-z]+=/i, `${path} has an inline style or event handler`);
+    // Apart from its title, its script and whether it loads the chart library, a head is the layout's.
+    heads.add(head.replace(/<title>.*<\/title>/, "").replace(own[0], "").replace(/<[^>]*\/static\/vendor\/uplot\/[^>]*>(<\/script>)?\n/g, ""));
+  }
+  assert.equal(heads.size, 1, `the pages have ${heads.size} different heads`);
+  for (const src of scripts) {
+    const code = await (await fetch(`${base}${src}`)).text();
+    assert.doesNotMatch(code, /function (el|fmt|num)\(/, `${src} defines its own copy of a helper of common.js`);
+    assert.match(code, /from "\.\/common\.js"/, `${src} is built on common.js`);
+  }
+});
+
+// Before anything is stored: the runs list says so, and tells no runs yet from no match.
+test("the runs list tells 'no runs yet' from 'no runs match', keeps its filters in the address, in a tidy grid", async () => {
+  const page = await open("/", "runs-empty");
+  const empty = page.locator("#empty");
+  await empty.waitFor({ state: "visible" });
+  assert.match(await empty.innerText(), /no runs yet/i);
+  assert.equal(await page.locator('#empty a[href="/simulate"]').count(), 1, "it points to the simulate page");
+  // The filters: at most two rows of controls, in equal columns.
+  const boxes = await page.$$eval("#filters input, #filters select", (nodes) => nodes.map((n) => n.getBoundingClientRect()).map((r) => [Math.round(r.top), Math.round(r.left), Math.round(r.width)]));
+  const tops = new Set(boxes.map(([top]) => top));
+  const widths = new Set(boxes.map(([, , width]) => width));
+  assert.ok(tops.size <= 2, `the filter controls sit in ${tops.size} rows`);
+  assert.equal(widths.size, 1, `the filter controls have ${widths.size} widths`);
+  await page.fill("#f-name", "no such run");
+  await page.selectOption("#f-kind", "experiment");
+  await page.click('#filters button[type="submit"]');
+  await page.waitForURL(/name=no\+such\+run/);
+  await page.waitForFunction(() => /match/.test(document.querySelector("#empty").textContent));
+  await shot(page, "runs-empty");
+  await page.reload();
+  await page.waitForFunction(() => /match/.test(document.querySelector("#empty").textContent));
+  assert.equal(await page.inputValue("#f-name"), "no such run", "the name filter survives a reload");
+  assert.equal(await page.inputValue("#f-kind"), "experiment", "the kind filter survives a reload");
+  await page.close();
+});
+
 test("a Tracker file uploaded through the form lands on its run with its analysis", async () => {
   const page = await open("/upload", "upload");
   await page.setInputFiles("#file", sample);
@@ -108,6 +207,33 @@ test("a Tracker file uploaded through the form lands on its run with its analysi
   await page.waitForFunction(() => document.querySelectorAll("canvas").length >= 2);
   assert.ok((await canvases(page)) >= 2, "time and spectrum plots are drawn");
   await shot(page, "run-experiment");
+  await page.close();
+});
+
+test("a bad file's problem shows where the user is looking, focused, as an alert", async () => {
+  const bad = join(workdir, "bad_track.txt");
+  writeFileSync(bad, "t\ty\n0\t0.5\n0.1\tabc\n0.2\t0.4\n");
+  const page = await open("/upload", "upload-bad-file", { expected: /status of 422/ });
+  const box = page.locator("#problem");
+  const seen = async (what) => {
+    await box.waitFor({ state: "visible" });
+    assert.equal(await box.getAttribute("role"), "alert", `${what}: the box is an alert`);
+    assert.equal(await page.evaluate(() => document.activeElement?.id), "problem", `${what}: the box has the focus`);
+    const place = await box.boundingBox();
+    const height = page.viewportSize().height;
+    assert.ok(place.y >= 0 && place.y < height, `${what}: the box starts at ${place.y} px, outside the ${height} px window`);
+    const text = await box.innerText();
+    assert.match(text, /line 3, column 2/i, `${what}: the box says where: ${text}`);
+    assert.equal(await box.locator("code", { hasText: "abc" }).count(), 1, "the cell at fault is shown as code, without backticks");
+    assert.equal(await box.locator("pre .bad").innerText(), "    3  0.1\tabc\n", "the line at fault is shown");
+  };
+  await page.setInputFiles("#file", bad);
+  await seen("after choosing the file");
+  await page.evaluate(() => window.scrollTo(0, 0));
+  await page.click("#preview-button");
+  await page.waitForFunction(() => !document.querySelector("#preview-button").disabled);
+  await seen("after Preview");
+  await shot(page, "upload-bad-file");
   await page.close();
 });
 
@@ -135,10 +261,69 @@ test("the simulate page runs the Table 1 bench and shows its modes", async () =>
   await page.close();
 });
 
+test("the simulate page draws the transmissibility past the wheel hop and tags its run", async () => {
+  const page = await open("/simulate", "simulate-tags");
+  await page.locator('#modal tr[data-mode="wheel hop"]').waitFor();
+  const [answer] = await Promise.all([page.waitForResponse((r) => r.url().endsWith("/api/v1/modal")), page.click("#preset-table1")]);
+  const { modal, frequency_response: response } = await answer.json();
+  const hop = modal.wheel_hop.f_undamped_hz;
+  const top = response.f_hz.at(-1);
+  assert.ok(top >= 1.5 * hop && top <= 2.5 * hop, `the axis ends at ${top} Hz, the wheel hops at ${hop} Hz`);
+  const peak = response.f_hz[response.z_u.mag.indexOf(Math.max(...response.z_u.mag))];
+  assert.ok(Math.abs(peak - hop) / hop < 0.05, `the wheel-hop peak of |z_u/z_r| is drawn (${peak} Hz)`);
+  await page.waitForFunction(() => document.querySelector("#transmissibility-chart canvas"));
+
+  await page.fill('input[name="tags"]', "group3");
+  await page.click("#submit");
+  await page.waitForFunction(() => document.querySelector('.field-error[data-for="/tags"]').textContent !== "");
+  assert.match(await page.locator('.field-error[data-for="/tags"]').innerText(), /group3.*key:value/);
+  assert.ok(page.url().endsWith("/simulate"), "nothing was submitted");
+
+  await page.fill('input[name="name"]', "Table 1 release, tagged");
+  await page.fill('input[name="tags"]', "group:3, bench: b");
+  await shot(page, "simulate-tags");
+  await Promise.all([page.waitForURL(/\/run\?id=/, { timeout: 30000 }), page.click("#submit")]);
+  state.taggedId = new URL(page.url()).searchParams.get("id");
+  const run = await (await fetch(`${base}/api/v1/runs/${state.taggedId}`)).json();
+  assert.deepEqual(run.tags, { group: "3", bench: "b" });
+  await page.locator("#meta code", { hasText: "bench" }).waitFor();
+  await page.close();
+});
+
+test("a simulated run at rest prints its rest value as 0, not round-off", async () => {
+  const spec = {
+    name: "Table 1 release, 10 s",
+    params: { m_s: 1.6, m_u: 0.6, k_s: 200, c_s: 8, k_t: 10000 },
+    excitation: { kind: "release", from_height_m: 0.55, rest_height_m: 0.37 },
+    duration_s: 10,
+    sample_rate_hz: 60,
+  };
+  const response = await fetch(`${base}/api/v1/simulations?wait=30`, { method: "POST", headers: { "content-type": "application/json" }, body: JSON.stringify(spec) });
+  const run = await response.json();
+  assert.equal(response.status, 201, JSON.stringify(run));
+  assert.ok(Math.abs(run.analysis.z_s.rest_value_m) < 1e-9, `the stored rest value is round-off: ${run.analysis.z_s.rest_value_m}`);
+  const page = await open(`/run?id=${run.id}`, "run-at-rest");
+  const rest = page.locator("#analysis tr", { hasText: "rest value" }).locator("td").first();
+  await rest.waitFor();
+  assert.equal(await rest.innerText(), "0");
+  await page.close();
+});
+
 test("the runs list selects both runs and the compare page shows metrics and plots", async () => {
   assert.ok(state.trackId && state.simId, "the earlier tests stored both runs");
   const page = await open("/", "runs");
   await page.locator(`tr[data-id="${state.trackId}"]`).waitFor();
+  // A filter goes into the address; reload keeps it, back undoes it.
+  await page.selectOption("#f-kind", "simulation");
+  await page.click('#filters button[type="submit"]');
+  await page.waitForURL(/\?kind=simulation$/);
+  await page.reload();
+  await page.locator(`tr[data-id="${state.simId}"]`).waitFor();
+  assert.equal(await page.locator(`tr[data-id="${state.trackId}"]`).count(), 0, "the experiment is filtered out after a reload");
+  assert.equal(await page.inputValue("#f-kind"), "simulation");
+  await page.goBack();
+  await page.locator(`tr[data-id="${state.trackId}"]`).waitFor();
+  assert.equal(await page.inputValue("#f-kind"), "", "back shows every kind again");
   await page.locator(`tr[data-id="${state.trackId}"] input[type=checkbox]`).check();
   await page.locator(`tr[data-id="${state.simId}"] input[type=checkbox]`).check();
   await shot(page, "runs");
@@ -149,6 +334,12 @@ test("the runs list selects both runs and the compare page shows metrics and plo
   assert.ok(Number.isFinite(rmse) && rmse > 0 && rmse < 0.1, `RMSE shown: ${rmse}`);
   await page.waitForFunction(() => document.querySelectorAll("canvas").length >= 3);
   assert.ok((await canvases(page)) >= 3, "overlay, residual and spectrum plots are drawn");
+  // Every column of the metrics, the differences too, is in sight on a 1280 px screen.
+  await page.setViewportSize({ width: 1280, height: 900 });
+  const widths = await page.$$eval("table.metrics", (tables) => tables.map((t) => [t.id, t.scrollWidth, t.parentElement.clientWidth]));
+  for (const [id, table, column] of widths) assert.ok(table <= column, `#${id} is ${table} px wide in a ${column} px column`);
+  assert.ok(widths.some(([id]) => id === "differences"), "the differences (Δf, Δζ, …) are shown");
+  assert.match(await page.locator(`tr[data-run="${state.simId}"] .d-frequency`).innerText(), /\d/);
   await shot(page, "compare");
   // The address alone reproduces the comparison.
   const shared = await open(new URL(page.url()).pathname + new URL(page.url()).search, "compare-shared");
@@ -158,6 +349,61 @@ test("the runs list selects both runs and the compare page shows metrics and plo
   assert.ok(svg.startsWith("<svg") && svg.includes("(reference)"), "the SVG export of the comparison works");
   await shared.close();
   await page.close();
+});
+
+test("every page passes the accessibility check once its data has loaded", async (t) => {
+  assert.ok(state.trackId && state.simId, "the earlier tests stored both runs");
+  const ready = {
+    "/": (page) => page.locator("#runs tbody tr").first().waitFor(),
+    [`/run?id=${state.simId}`]: (page) => page.waitForFunction(() => document.querySelectorAll("canvas").length >= 2),
+    [`/run?id=${state.trackId}`]: (page) => page.waitForFunction(() => document.querySelectorAll("canvas").length >= 2),
+    [`/compare?runs=${state.trackId},${state.simId}`]: (page) => page.waitForFunction(() => document.querySelectorAll("canvas").length >= 3),
+    "/simulate": (page) => page.waitForFunction(() => document.querySelector("#modal tr[data-mode]") && document.querySelector("canvas")),
+    "/upload": async (page) => {
+      await page.setInputFiles("#file", sample);
+      await page.locator("#preview").waitFor({ state: "visible" });
+    },
+    "/docs": (page) => page.locator(".route").first().waitFor(),
+    "/docs/problems": (page) => page.locator(".route").first().waitFor(),
+  };
+  const failures = [];
+  for (const [path, loaded] of Object.entries(ready)) {
+    const page = await open(path, `accessibility ${path}`);
+    await loaded(page);
+    failures.push(...(await accessibility(t, page, path)));
+    await page.close();
+  }
+  assert.equal(failures.length, 0, `accessibility violations:\n${failures.join("\n")}`);
+});
+
+test("the API reference: said once, code as code, in the order of a lab, with curl examples and the upload's parts", async () => {
+  const page = await open("/docs", "docs");
+  await page.locator(".route").first().waitFor();
+  const text = await page.locator("main").innerText();
+  assert.equal(text.split("deviations from static equilibrium").length, 2, "the introduction is said once");
+  assert.ok(!text.includes("`"), "no backtick is left raw");
+  assert.equal(await page.locator('[data-operation="list_runs"] td code', { hasText: /^experiment$/ }).count(), 1, "inline code of a description is rendered as code");
+  const order = await page.$$eval("article.route", (articles) => articles.map((a) => a.dataset.operation));
+  const lab = ["compute_modal", "create_simulation", "preview_experiment", "create_experiment", "list_runs", "get_run", "get_samples", "get_spectrum", "get_compare", "compare_plot_svg", "run_plot_png", "create_fit", "get_fit", "create_sweep", "get_sweep", "create_design", "scale", "get_job", "cancel_job", "health"];
+  const at = lab.map((id) => order.indexOf(id));
+  assert.ok(at.every((i) => i >= 0), `every main operation is listed: ${order}`);
+  assert.deepEqual(at, [...at].sort((a, b) => a - b), `the routes follow a lab session: ${order}`);
+  for (const id of lab) {
+    const example = await page.locator(`[data-operation="${id}"] pre.example`).innerText();
+    assert.ok(example.startsWith("curl ") && example.includes(base), `${id} has a curl example against this server: ${example}`);
+  }
+  const parts = await page.$$eval('[data-operation="create_experiment"] table', (tables) => {
+    const list = tables.find((t) => t.rows[0].cells[0].textContent === "part");
+    return list ? Array.from(list.rows).slice(1).map((r) => r.cells[0].textContent) : [];
+  });
+  assert.deepEqual(parts, ["file", "metadata"], "POST /experiments describes its multipart parts");
+  assert.ok(await page.locator('[data-operation="create_experiment"] td code', { hasText: /^tags$/ }).count(), "the fields of the metadata part are listed");
+  await shot(page, "docs");
+  await page.close();
+  const problems = await open("/docs/problems", "docs-problems");
+  await problems.locator(".route").first().waitFor();
+  await problems.waitForFunction(() => Math.abs(document.getElementById("problems").getBoundingClientRect().top) < 2);
+  await problems.close();
 });
 
 test("pages work on a narrow screen and load less than 300 KB", async () => {
@@ -173,6 +419,14 @@ test("pages work on a narrow screen and load less than 300 KB", async () => {
   assert.ok(overflow <= 1, `the page scrolls sideways by ${overflow} px on a phone`);
   await shot(page, "run-narrow");
   await page.close();
+  // Wide tables scroll in their own box; the other pages fit a phone too.
+  for (const [path, ready] of [["/", "#runs tbody tr"], ["/simulate", "#modal tr[data-mode]"], ["/upload", "#file"], [`/compare?runs=${state.trackId},${state.simId}`, "#differences tr[data-run]"], ["/docs", ".route"]]) {
+    const narrow = await open(path, `narrow ${path}`, { viewport: { width: 390, height: 800 } });
+    await narrow.locator(ready).first().waitFor();
+    const sideways = await narrow.evaluate(() => document.documentElement.scrollWidth - window.innerWidth);
+    assert.ok(sideways <= 1, `${path} scrolls sideways by ${sideways} px on a phone`);
+    await narrow.close();
+  }
   const first = await browser.newPage();
   let firstBytes = 0;
   first.on("response", async (response) => {

@@ -1,0 +1,161 @@
+// The upload form: choose or drop a Tracker file, preview what the server reads, set the
+// metadata, store. Every text from the file or the server goes in as text, never as HTML.
+
+import { analysisRows } from "./analysis.js";
+import { api, clearFieldErrors, el, fillTable, link, num, parseTags, showError, showFieldErrors } from "./common.js";
+
+const $ = (id) => document.getElementById(id);
+const form = $("form");
+const previewButton = $("preview-button");
+const storeButton = $("store-button");
+let file = null;
+
+const TEXT_FIELDS = ["name", "notes", "test", "rpm", "lobes", "load_kg", "units", "fps", "sprung", "unsprung"];
+const PARAM_FIELDS = ["m_s", "m_u", "k_s", "c_s", "k_t"];
+
+function clearErrors() {
+  clearFieldErrors();
+  $("problem").hidden = true;
+  $("stored").hidden = true;
+}
+
+function body() {
+  const data = new FormData();
+  data.append("file", file, file.name);
+  for (const name of TEXT_FIELDS) {
+    const value = $(name).value.trim();
+    if (value !== "") data.append(name, value);
+  }
+  if (PARAM_FIELDS.some((name) => $(name).value.trim() !== "")) {
+    for (const name of PARAM_FIELDS) data.append(name, $(name).value.trim());
+  }
+  for (const [key, value] of Object.entries(parseTags($("tags").value))) data.append("tag", `${key}:${value}`);
+  return data;
+}
+
+// The lines of the file around the one at fault, that one marked.
+async function excerpt(line, column) {
+  const lines = (await file.text()).split(/\r\n|\n|\r/);
+  if (lines.at(-1) === "") lines.pop();
+  const pre = el("pre", { class: "lines" });
+  for (let n = Math.max(1, line - 3); n <= Math.min(lines.length, line + 3); n++) {
+    pre.append(el("span", { class: n === line ? "bad" : undefined, text: `${String(n).padStart(5)}  ${lines[n - 1] ?? ""}\n` }));
+  }
+  if (column) pre.append(el("span", { text: `line ${line}, column ${column}\n` }));
+  return pre;
+}
+
+// A problem goes next to each field it names and, in any case, into the box under the
+// buttons, with the file's lines around the fault.
+async function showProblem(error) {
+  const problem = error.problem || {};
+  showFieldErrors(problem);
+  const box = $("problem");
+  showError(box, error);
+  if (problem.line) box.append(el("p", { text: "The file around the problem:" }), await excerpt(problem.line, problem.column));
+}
+
+async function send(url, doing) {
+  clearErrors();
+  $("status").textContent = doing;
+  try {
+    return await api(url, { method: "POST", body: body() });
+  } catch (error) {
+    $("preview").hidden = true;
+    await showProblem(error);
+    return null;
+  } finally {
+    $("status").textContent = "";
+  }
+}
+
+function fillTracks(tracks) {
+  for (const id of ["sprung", "unsprung"]) {
+    const select = $(id);
+    const chosen = select.value;
+    select.replaceChildren(new Option("automatic", ""), ...tracks.map((t) => new Option(t.name, t.name)));
+    select.value = tracks.some((t) => t.name === chosen) ? chosen : "";
+  }
+}
+
+function showPreview(p) {
+  const d = p.diagnostics;
+  $("summary").textContent = `${p.n_samples} samples of ${p.channels.join(", ")} from ${p.filename} (${p.size_bytes} bytes)` +
+    (p.duplicate_of ? ` — this exact file is already stored as run ${p.duplicate_of}` : "");
+  fillTable($("diagnostics"), [
+    ["Tracker variant", d.variant],
+    ["delimiter / decimal", `${JSON.stringify(d.delimiter)} / ${d.decimal_separator}`],
+    ["precision, encoding, line ends", `${d.precision}, ${d.encoding}, ${d.line_ending}`],
+    ["tracks", d.tracks.map((t) => `${t.name} (${t.columns.join(" ")})`).join("; ")],
+    ["sprung / unsprung track", `${d.sprung_track} / ${d.unsprung_track ?? "—"}`],
+    ["rows read / kept", `${d.rows_read} / ${d.rows_kept}`],
+    ["frame interval", `${num(d.frame_interval_s, 5)}${d.frame_interval_uniform ? " (uniform)" : " (not uniform)"}`, "s"],
+  ]);
+  $("warnings").replaceChildren(...d.warnings.map((w) => el("li", { text: w })));
+  fillTracks(d.tracks);
+
+  const head = el("tr", {}, el("th", { text: "t [s]" }), ...p.columns.map((c) => el("th", { text: `${c.track}: ${c.name}${c.unit ? ` [${c.unit}]` : ""}` })));
+  const rows = p.head.t.map((t, i) => el("tr", {}, el("td", { text: num(t, 6) }), ...p.columns.map((c) => el("td", { text: num(c.head[i], 5) }))));
+  $("rows").replaceChildren(head, ...rows);
+  const analysis = $("analysis");
+  analysis.replaceChildren();
+  for (const channel of ["z_s", "z_u"]) {
+    if (!p.analysis[channel]) continue;
+    const table = el("table", { class: "analysis" });
+    fillTable(table, analysisRows(p.analysis[channel]));
+    analysis.append(el("h4", { text: channel }), table);
+  }
+  if (!$("name").value) $("name").placeholder = p.name;
+  $("preview").hidden = false;
+}
+
+async function preview() {
+  if (!file) return;
+  previewButton.disabled = true;
+  try {
+    const p = await send("/api/v1/experiments/preview", "reading the file…");
+    if (p) showPreview(p);
+  } finally {
+    previewButton.disabled = false;
+  }
+}
+
+function choose(chosen) {
+  file = chosen ?? null;
+  previewButton.disabled = storeButton.disabled = !file;
+  if (file) preview();
+}
+
+$("file").addEventListener("change", (e) => choose(e.target.files[0]));
+const drop = $("drop");
+drop.addEventListener("dragover", (e) => {
+  e.preventDefault();
+  drop.classList.add("over");
+});
+drop.addEventListener("dragleave", () => drop.classList.remove("over"));
+drop.addEventListener("drop", (e) => {
+  e.preventDefault();
+  drop.classList.remove("over");
+  choose(e.dataTransfer.files[0]);
+});
+previewButton.addEventListener("click", preview);
+for (const id of ["units", "fps", "sprung", "unsprung", "test", "rpm", "lobes"]) {
+  $(id).addEventListener("change", preview);
+}
+
+form.addEventListener("submit", async (e) => {
+  e.preventDefault();
+  if (!file) return;
+  storeButton.disabled = true;
+  try {
+    const run = await send("/api/v1/experiments", "storing…");
+    if (!run) return;
+    const href = `/run?id=${encodeURIComponent(run.id)}`;
+    $("stored").replaceChildren(run.duplicate ? "This file was already stored: " : "Stored as run ", link(href, run.name));
+    $("stored").hidden = false;
+    // Land on the new run's page.
+    location.href = href;
+  } finally {
+    storeButton.disabled = false;
+  }
+});
