@@ -1,7 +1,7 @@
 //! The bodies of the synchronous model calculations: `POST /api/v1/modal` (modes and
 //! frequency response), `/design` (k_s and c_s for a target body mode) and `/scale`
-//! (bench ↔ full car). Each request converts into the domain values of
-//! [`crate::service::model`] with pointers relative to its body.
+//! (bench ↔ full car). Each request converts into the domain values the calculations
+//! take, with pointers relative to its body.
 
 use crate::model::design::DesignTarget;
 use crate::model::modal::ModalTable;
