@@ -9,14 +9,7 @@ use crate::model::validation::Checker;
 use std::collections::BTreeMap;
 
 pub(super) fn table1() -> ParamSet {
-    ParamSet::from(Params {
-        m_s: 1.6,
-        m_u: 0.6,
-        k_s: 200.0,
-        c_s: 8.0,
-        k_t: 10_000.0,
-        c_t: 0.0,
-    })
+    ParamSet::from(Params::TABLE1)
 }
 
 /// The sweep of the base over `vary` (a JSON object of axes), with `params` as the base's
