@@ -11,7 +11,7 @@ use serde_json::Value;
 pub const MARKING_NOISE_M: f64 = 0.0007;
 
 pub fn reference() -> Value {
-    serde_json::from_str(include_str!("../fixtures/reference.json")).expect("reference.json")
+    serde_json::from_str(include_str!("../../fixtures/reference.json")).expect("reference.json")
 }
 
 /// Numbers of `reference.json` at a path of object keys.

@@ -1,5 +1,5 @@
 //! The Tracker parser against one fixture per variant, the shared samples and every
-//! rejection (one test binary).
+//! rejection.
 
 mod common;
 mod rejections;

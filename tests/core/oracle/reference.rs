@@ -5,7 +5,7 @@ use serde_json::Value;
 use std::sync::LazyLock;
 
 pub static REFERENCE: LazyLock<Value> = LazyLock::new(|| {
-    let text = include_str!("../fixtures/reference.json");
+    let text = include_str!("../../fixtures/reference.json");
     serde_json::from_str(text).expect("reference.json is valid JSON")
 });
 

@@ -1,7 +1,7 @@
 //! Eigenvalues, modes, time responses and transmissibility against scipy, with the
 //! tolerances stated in `reference.json`.
 
-use crate::reference::{CASES, assert_abs, assert_rel, case, num, nums, params};
+use super::reference::{CASES, assert_abs, assert_rel, case, num, nums, params};
 use quartercar::model::channels::SimulatedSeries;
 use quartercar::model::excitation::{Excitation, Harmonic, Lift, Release};
 use quartercar::model::linear::simulate_all;

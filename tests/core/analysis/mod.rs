@@ -1,4 +1,4 @@
-//! Accuracy and robustness tests of the displacement analysis (one test binary).
+//! Accuracy and robustness of the displacement analysis.
 
 mod common;
 mod forced;

@@ -8,7 +8,7 @@ use super::common::rel;
 
 /// Columns t and y of the Tab/'.' export: two header rows, then `t\tx\ty`.
 fn sample() -> (Vec<f64>, Vec<f64>) {
-    include_str!("../fixtures/tracker/sample_tracker_tab.txt")
+    include_str!("../../fixtures/tracker/sample_tracker_tab.txt")
         .lines()
         .skip(2)
         .map(|line| {

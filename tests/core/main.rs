@@ -1,0 +1,3 @@
+mod analysis;
+mod ingest;
+mod oracle;
