@@ -1,6 +1,9 @@
-//! Starting the real application for a test, and small request helpers.
+//! The test app of the server's black-box tests: the real application on 127.0.0.1:0 with
+//! a fresh SQLite file per test, requests and their answers, fixtures, synthetic tracks
+//! and the assertions every module shares.
 
 use quartercar::app::{App, ServeConfig};
+use reqwest::multipart::{Form, Part};
 use serde_json::{Value, json};
 use std::path::PathBuf;
 use tempfile::TempDir;
@@ -44,9 +47,44 @@ pub async fn spawn_app_with(adjust: impl FnOnce(&mut ServeConfig)) -> TestApp {
     }
 }
 
+/// A status, the headers and the body: JSON when it parses (problem documents included),
+/// otherwise the text as a JSON string.
+pub struct Answer {
+    pub status: u16,
+    pub headers: reqwest::header::HeaderMap,
+    pub body: Value,
+}
+
+async fn answer(response: reqwest::Response) -> Answer {
+    let status = response.status().as_u16();
+    let headers = response.headers().clone();
+    let text = response.text().await.expect("a body");
+    let body = serde_json::from_str(&text).unwrap_or(Value::String(text));
+    Answer {
+        status,
+        headers,
+        body,
+    }
+}
+
+/// The status and the JSON body of an answer (`Null` when the body is not JSON).
+async fn status_and_json(response: reqwest::Response) -> (u16, Value) {
+    let status = response.status().as_u16();
+    (status, response.json().await.unwrap_or(Value::Null))
+}
+
 impl TestApp {
     pub fn url(&self, path: &str) -> String {
         format!("{}{path}", self.base)
+    }
+
+    /// The URL of `path` with `query` (which may be empty).
+    fn url_with(&self, path: &str, query: &str) -> String {
+        if query.is_empty() {
+            self.url(path)
+        } else {
+            format!("{}?{query}", self.url(path))
+        }
     }
 
     pub async fn get(&self, path: &str) -> reqwest::Response {
@@ -58,9 +96,23 @@ impl TestApp {
     }
 
     pub async fn get_json(&self, path: &str) -> (u16, Value) {
-        let r = self.get(path).await;
-        let status = r.status().as_u16();
-        (status, r.json().await.unwrap_or(Value::Null))
+        status_and_json(self.get(path).await).await
+    }
+
+    /// `GET path`, with the headers and the body as JSON (or as a string).
+    pub async fn get_answer(&self, path: &str) -> Answer {
+        answer(self.get(path).await).await
+    }
+
+    pub async fn get_bytes(&self, path: &str) -> (u16, reqwest::header::HeaderMap, Vec<u8>) {
+        let response = self.get(path).await;
+        let status = response.status().as_u16();
+        let headers = response.headers().clone();
+        (
+            status,
+            headers,
+            response.bytes().await.expect("a body").to_vec(),
+        )
     }
 
     pub async fn post_json(&self, path: &str, body: &Value) -> (u16, Value) {
@@ -71,8 +123,73 @@ impl TestApp {
             .send()
             .await
             .expect("request");
-        let status = r.status().as_u16();
-        (status, r.json().await.unwrap_or(Value::Null))
+        status_and_json(r).await
+    }
+
+    /// `POST path` with `body` sent as `content_type`, whatever it holds.
+    pub async fn post_body(
+        &self,
+        path: &str,
+        content_type: &str,
+        body: &[u8],
+    ) -> reqwest::Response {
+        self.client
+            .post(self.url(path))
+            .header("content-type", content_type)
+            .body(body.to_vec())
+            .send()
+            .await
+            .expect("request")
+    }
+
+    /// `POST path?query` with a raw body of `content_type`.
+    pub async fn post_raw(
+        &self,
+        path: &str,
+        query: &str,
+        content_type: &str,
+        bytes: &[u8],
+    ) -> Answer {
+        answer(
+            self.client
+                .post(self.url_with(path, query))
+                .header("content-type", content_type)
+                .body(bytes.to_vec())
+                .send()
+                .await
+                .expect("the server answers"),
+        )
+        .await
+    }
+
+    /// `POST path?query` as multipart: part `file` named `filename`, then `fields`.
+    pub async fn post_multipart(
+        &self,
+        path: &str,
+        query: &str,
+        filename: &str,
+        bytes: &[u8],
+        fields: &[(&str, &str)],
+    ) -> Answer {
+        let mut form = Form::new().part(
+            "file",
+            Part::bytes(bytes.to_vec())
+                .file_name(filename.to_string())
+                .mime_str("text/plain")
+                .expect("a media type"),
+        );
+        for (name, value) in fields {
+            form = form.text((*name).to_string(), (*value).to_string());
+        }
+        answer(
+            self.client
+                .post(self.url_with(path, query))
+                .multipart(form)
+                .send()
+                .await
+                .expect("the server answers"),
+        )
+        .await
     }
 
     pub async fn delete(&self, path: &str) -> (u16, Value) {
@@ -82,8 +199,7 @@ impl TestApp {
             .send()
             .await
             .expect("request");
-        let status = r.status().as_u16();
-        (status, r.json().await.unwrap_or(Value::Null))
+        status_and_json(r).await
     }
 
     /// Polls a run until it reaches a final status.
@@ -101,10 +217,45 @@ impl TestApp {
         panic!("run {id} did not finish");
     }
 
-    /// Number of stored runs, through the API.
-    pub async fn run_count(&self) -> usize {
-        let (_, page) = self.get_json("/api/v1/runs?limit=500").await;
-        page["runs"].as_array().map_or(0, Vec::len)
+    /// Every stored run, through the API.
+    pub async fn runs(&self) -> Vec<Value> {
+        let a = self.get_answer("/api/v1/runs?limit=500").await;
+        assert_eq!(a.status, 200, "{}", a.body);
+        a.body["runs"].as_array().cloned().unwrap_or_default()
+    }
+
+    /// Number of jobs of every kind in the database.
+    pub async fn job_count(&self) -> i64 {
+        let pool = sqlx::SqlitePool::connect_with(
+            quartercar::store::connect_options(self.db_path.to_str().unwrap()).unwrap(),
+        )
+        .await
+        .expect("db");
+        let n = sqlx::query_scalar("select count(*) from jobs")
+            .fetch_one(&pool)
+            .await
+            .expect("count");
+        pool.close().await;
+        n
+    }
+
+    /// Uploads a Tracker table (mass A: `t`, `x`, `y`) of the sprung-mass track as an
+    /// experiment, the way a student does, and returns the run id.
+    pub async fn upload_track(&self, t: &[f64], z_s: &[f64]) -> String {
+        let mut text = String::from("\tmass A\t\t\nt\tx\ty\t\n");
+        for (t, z) in t.iter().zip(z_s) {
+            text.push_str(&format!("{t:.3}\t0.1\t{z:.6}\n"));
+        }
+        let a = self
+            .post_raw("/api/v1/experiments", "", "text/plain", text.as_bytes())
+            .await;
+        assert!(
+            a.status == 201 || a.status == 200,
+            "upload: {} {}",
+            a.status,
+            a.body
+        );
+        a.body["id"].as_str().expect("run id").to_string()
     }
 
     /// Stops the server and waits for it to finish draining. The returned folder holds the
@@ -118,6 +269,15 @@ impl TestApp {
         }
         self._dir
     }
+}
+
+/// Bytes of a file in `tests/fixtures/tracker`.
+pub fn fixture(name: &str) -> Vec<u8> {
+    let path = format!(
+        "{}/tests/fixtures/tracker/{name}",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    std::fs::read(&path).unwrap_or_else(|e| panic!("{path}: {e}"))
 }
 
 /// The paper's Table 1 bench.
@@ -137,6 +297,11 @@ pub fn harmonic_request() -> Value {
     })
 }
 
+/// Relative error.
+pub fn rel(value: f64, truth: f64) -> f64 {
+    (value / truth - 1.0).abs()
+}
+
 /// Asserts a problem document: status, media type, code, and pointer when given.
 pub async fn assert_problem(response: reqwest::Response, status: u16, code: &str) -> Value {
     assert_eq!(response.status().as_u16(), status, "status");
@@ -153,4 +318,66 @@ pub async fn assert_problem(response: reqwest::Response, status: u16, code: &str
     assert!(body["type"].as_str().unwrap().ends_with(code));
     assert!(!body["detail"].as_str().unwrap_or("").is_empty());
     body
+}
+
+/// Asserts a 422 problem document whose `pointer` (or one of its `errors`) is `pointer`.
+pub fn assert_invalid(status: u16, body: &Value, pointer: &str) {
+    assert_eq!(status, 422, "{body}");
+    assert_eq!(body["code"], "invalid_parameters", "{body}");
+    let pointers: Vec<&str> = body["errors"]
+        .as_array()
+        .map(|e| e.iter().filter_map(|x| x["pointer"].as_str()).collect())
+        .unwrap_or_default();
+    assert!(
+        body["pointer"] == pointer || pointers.contains(&pointer),
+        "expected {pointer} in {body}"
+    );
+}
+
+/// A release track of the Table 1 bench at 60 fps for 5 s: held at 0.42 m until 0.2 s,
+/// released 0.05 m above its 0.37 m rest height, with Gaussian noise of `noise_m`.
+pub fn release_track(f_c_s: f64, noise_m: f64, seed: u64) -> (Vec<f64>, Vec<f64>) {
+    use quartercar::model::engine;
+    use quartercar::model::excitation::{Excitation, Lift, Release};
+    use quartercar::model::params::Params;
+    use quartercar::model::spec::SimSpec;
+    use quartercar::model::terms::Terms;
+    use rand_chacha::ChaCha8Rng;
+    use rand_core::{RngCore, SeedableRng};
+    let rate = 960.0;
+    let excitation = Excitation::Release(Release {
+        from_height_m: None,
+        rest_height_m: None,
+        displacement_m: Some(0.05),
+        lift: Lift::Bench,
+    });
+    let initial = excitation.initial_state(&Params::TABLE1).unwrap();
+    let spec = SimSpec {
+        params: Params::TABLE1,
+        excitation,
+        initial,
+        duration_s: 4.8,
+        sample_rate_hz: rate,
+        n_samples: 4609,
+    };
+    let terms = Terms {
+        f_c_s,
+        ..Terms::NONE
+    };
+    let run =
+        engine::simulate(&spec, &terms, &mut |_| std::ops::ControlFlow::Continue(())).unwrap();
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let mut uniform = || (rng.next_u64() >> 11) as f64 / (1u64 << 53) as f64;
+    let t: Vec<f64> = (0..=300).map(|k| f64::from(k) / 60.0).collect();
+    let z = t
+        .iter()
+        .map(|t| {
+            // 60 fps frames fall on every 16th sample of the 960 Hz run.
+            let k = ((t - 0.2) * rate).round().max(0.0) as usize;
+            let (a, b) = (uniform().max(1e-300), uniform());
+            let noise = noise_m * (-2.0 * a.ln()).sqrt() * (2.0 * std::f64::consts::PI * b).cos();
+            0.37 + run.z_s[k.min(run.z_s.len() - 1)] + noise
+        })
+        .collect();
+    (t, z)
 }

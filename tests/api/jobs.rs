@@ -29,7 +29,7 @@ async fn a_full_queue_answers_429_with_retry_after_and_stores_nothing_more() {
         .unwrap();
     assert!(retry_after >= 1);
     assert_problem(r, 429, "queue_full").await;
-    assert_eq!(app.run_count().await, 2);
+    assert_eq!(app.runs().await.len(), 2);
     app.stop().await;
 }
 

@@ -4,21 +4,6 @@
 use crate::helpers::{assert_problem, harmonic_request, spawn_app, spawn_app_with};
 use serde_json::{Value, json};
 
-async fn post_raw(
-    app: &crate::helpers::TestApp,
-    path: &str,
-    body: &str,
-    content_type: &str,
-) -> reqwest::Response {
-    app.client
-        .post(app.url(path))
-        .header("content-type", content_type)
-        .body(body.to_string())
-        .send()
-        .await
-        .unwrap()
-}
-
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 async fn malformed_json_is_400_with_line_and_column() {
     let app = spawn_app().await;
@@ -28,12 +13,14 @@ async fn malformed_json_is_400_with_line_and_column() {
         "{\"duration_s\": 1e400}",
         "not json",
     ] {
-        let r = post_raw(&app, "/api/v1/simulations", body, "application/json").await;
+        let r = app
+            .post_body("/api/v1/simulations", "application/json", body.as_bytes())
+            .await;
         let problem = assert_problem(r, 400, "invalid_json").await;
         assert!(problem["line"].as_u64().unwrap() >= 1, "{body}");
         assert!(problem["column"].is_u64(), "{body}");
     }
-    assert_eq!(app.run_count().await, 0);
+    assert_eq!(app.runs().await.len(), 0);
     app.stop().await;
 }
 
@@ -128,7 +115,7 @@ async fn invalid_fields_are_422_with_their_json_pointer() {
     expect_invalid(&app, |r| r["tags"] = json!({"a:b": "c"}), "/tags/a:b").await;
     expect_invalid(&app, |r| r["initial"] = json!({"z_s": 100}), "/initial/z_s").await;
     assert_eq!(
-        app.run_count().await,
+        app.runs().await.len(),
         0,
         "nothing is stored for a bad request"
     );
@@ -176,7 +163,7 @@ async fn bad_query_parameters_name_the_parameter() {
         "invalid_parameters",
     )
     .await;
-    assert_eq!(app.run_count().await, 1);
+    assert_eq!(app.runs().await.len(), 1);
     app.stop().await;
 }
 
@@ -185,14 +172,16 @@ async fn wrong_media_type_too_large_bodies_and_unknown_routes_are_problems() {
     let app = spawn_app_with(|c| c.max_body_bytes = 4096).await;
     let body = harmonic_request().to_string();
     assert_problem(
-        post_raw(&app, "/api/v1/simulations", &body, "text/plain").await,
+        app.post_body("/api/v1/simulations", "text/plain", body.as_bytes())
+            .await,
         415,
         "unsupported_media_type",
     )
     .await;
     let big = json!({"excitation": {"kind": "profile", "t_s": vec![0.0; 2000], "z_r_m": vec![0.0; 2000]}}).to_string();
     assert_problem(
-        post_raw(&app, "/api/v1/simulations", &big, "application/json").await,
+        app.post_body("/api/v1/simulations", "application/json", big.as_bytes())
+            .await,
         413,
         "payload_too_large",
     )
@@ -217,6 +206,6 @@ async fn wrong_media_type_too_large_bodies_and_unknown_routes_are_problems() {
         .await
         .unwrap();
     assert_problem(r, 405, "method_not_allowed").await;
-    assert_eq!(app.run_count().await, 0);
+    assert_eq!(app.runs().await.len(), 0);
     app.stop().await;
 }

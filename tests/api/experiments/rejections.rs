@@ -1,7 +1,7 @@
 //! Every rejection of an upload: its status, its stable `code`, the line and column where
 //! they apply, and that nothing was stored (the runs list stays empty).
 
-use super::helpers::{TestApp, fixture, spawn_app, spawn_app_with};
+use crate::helpers::{TestApp, fixture, spawn_app, spawn_app_with};
 use serde_json::Value;
 
 /// `count` formatted Tab rows at 60 fps.

@@ -1,6 +1,6 @@
 //! Simulated runs carry the same displacement analysis as experiments.
 
-use super::helpers::{rel, spawn_app};
+use crate::helpers::{rel, spawn_app};
 use serde_json::json;
 
 #[tokio::test]

@@ -1,7 +1,7 @@
 //! Uploads that succeed: both paths, the shared samples' numbers, preview, duplicates,
 //! originals, samples and spectra of experiments.
 
-use super::helpers::{fixture, rel, spawn_app};
+use crate::helpers::{fixture, rel, spawn_app};
 use serde_json::Value;
 use sha2::{Digest, Sha256};
 

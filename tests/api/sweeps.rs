@@ -69,11 +69,13 @@ async fn a_sweep_reports_one_row_per_point_in_json_and_csv_and_stores_selected_t
     assert_eq!(run["params"]["c_s"], 8.0);
     // CSV: a header and one row per point, the same numbers.
     let id = created["id"].as_str().unwrap();
-    let (status, ct, csv) = app
-        .get_text(&format!("/api/v1/sweeps/{id}?format=csv"))
+    let (status, headers, csv) = app
+        .get_bytes(&format!("/api/v1/sweeps/{id}?format=csv"))
         .await;
     assert_eq!(status, 200);
+    let ct = headers["content-type"].to_str().unwrap();
     assert!(ct.starts_with("text/csv"), "{ct}");
+    let csv = String::from_utf8(csv).unwrap();
     let lines: Vec<&str> = csv.lines().collect();
     assert_eq!(lines.len(), 13);
     let header: Vec<&str> = lines[0].split(',').collect();
