@@ -14,8 +14,8 @@ fn release(rate: f64) -> Value {
 }
 
 async fn simulate(app: &TestApp, request: &Value) -> String {
-    let (status, run) = app.post_json("/api/v1/simulations?wait=20", request).await;
-    assert_eq!(status, 201, "{run}");
+    let run = app.submit_and_follow("/api/v1/simulations", request).await;
+    assert_eq!(run["status"], "succeeded", "{run}");
     run["id"].as_str().unwrap().to_string()
 }
 

@@ -22,10 +22,16 @@ async fn a_viscous_release_track_gives_k_s_and_c_s_within_2_percent_and_a_fitted
     // ~2.3 σ: a few noise draws in a hundred miss it (seed 11 is one, at −2.6 σ).
     let (t, z) = release_track(0.0, 0.7e-3, 1);
     let experiment = app.upload_track(&t, &z).await;
-    let (status, body) = app
-        .post_json("/api/v1/fits?wait=30", &fit_body(&experiment))
+    // However long the fit takes here, a waited-for answer is either 201 with the finished
+    // fit or 202; the test then follows the fit to its end.
+    let (status, waited) = app
+        .post_json("/api/v1/fits?wait=60", &fit_body(&experiment))
         .await;
-    assert_eq!(status, 201, "{body}");
+    let body = app.follow(waited["links"]["self"].as_str().unwrap()).await;
+    match status {
+        201 => assert_eq!(waited, body, "a 201 answer is the finished fit"),
+        _ => assert_eq!(status, 202, "{waited}"),
+    }
     assert_eq!(body["status"], "succeeded", "{body}");
     let fit = &body["result"]["fit"];
     assert!((value(fit, "k_s") / 200.0 - 1.0).abs() < 0.02, "{fit}");
@@ -70,8 +76,8 @@ async fn a_track_with_friction_gets_f_c_s_within_10_percent_and_the_verdict_fric
     let mut body = fit_body(&experiment);
     body["free"] = json!(["k_s", "c_s", "f_c_s", "offset", "t0", "z0"]);
     body["model"]["f_c_s"] = json!(0.2);
-    let (status, body) = app.post_json("/api/v1/fits?wait=60", &body).await;
-    assert_eq!(status, 201, "{body}");
+    let body = app.submit_and_follow("/api/v1/fits", &body).await;
+    assert_eq!(body["status"], "succeeded", "{body}");
     let fit = &body["result"]["fit"];
     assert!((value(fit, "f_c_s") / 0.4 - 1.0).abs() < 0.1, "{fit}");
     assert!((value(fit, "k_s") / 200.0 - 1.0).abs() < 0.02, "{fit}");
@@ -109,7 +115,8 @@ async fn bad_fit_requests_are_422_with_pointers_and_store_nothing() {
     // A simulation is not an experiment.
     let sim = json!({"params": {"m_s": 1.6, "m_u": 0.6, "k_s": 200, "c_s": 8, "k_t": 10000},
         "excitation": {"kind": "none"}, "duration_s": 1, "sample_rate_hz": 100});
-    let (_, run) = app.post_json("/api/v1/simulations?wait=10", &sim).await;
+    let run = app.submit_and_follow("/api/v1/simulations", &sim).await;
+    assert_eq!(run["status"], "succeeded", "{run}");
     let jobs_before = app.job_count().await;
     let (s, b) = app
         .post_json("/api/v1/fits", &fit_body(run["id"].as_str().unwrap()))

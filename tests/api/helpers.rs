@@ -6,6 +6,7 @@ use quartercar::app::{App, ServeConfig};
 use reqwest::multipart::{Form, Part};
 use serde_json::{Value, json};
 use std::path::PathBuf;
+use std::time::{Duration, Instant};
 use tempfile::TempDir;
 use tokio::sync::oneshot;
 use tokio::task::JoinHandle;
@@ -202,19 +203,21 @@ impl TestApp {
         status_and_json(r).await
     }
 
-    /// Polls a run until it reaches a final status.
-    pub async fn wait_run(&self, id: &str) -> Value {
-        for _ in 0..400 {
-            let (_, run) = self.get_json(&format!("/api/v1/runs/{id}")).await;
-            if matches!(
-                run["status"].as_str(),
-                Some("succeeded" | "failed" | "cancelled")
-            ) {
-                return run;
-            }
-            tokio::time::sleep(std::time::Duration::from_millis(25)).await;
-        }
-        panic!("run {id} did not finish");
+    /// Follows the run, fit, sweep or job at `path` until its status is final (see
+    /// [`follow_url`]).
+    pub async fn follow(&self, path: &str) -> Value {
+        follow_url(&self.client, &self.url(path)).await
+    }
+
+    /// Submits `body` to `path` without waiting, which is always answered 202, and follows
+    /// the accepted resource (its `self` link) to its end: returns its final document.
+    pub async fn submit_and_follow(&self, path: &str, body: &Value) -> Value {
+        let (status, accepted) = self.post_json(path, body).await;
+        assert_eq!(status, 202, "POST {path}: {accepted}");
+        let link = accepted["links"]["self"]
+            .as_str()
+            .unwrap_or_else(|| panic!("POST {path}: no self link in {accepted}"));
+        self.follow(link).await
     }
 
     /// Every stored run, through the API.
@@ -269,6 +272,48 @@ impl TestApp {
         }
         self._dir
     }
+}
+
+/// How long a test follows a job before it gives up: far beyond what any job of the suite
+/// needs, so a slow or busy machine makes a test slower, never red.
+pub const PATIENCE: Duration = Duration::from_secs(600);
+
+/// Time between two looks at something a test waits for.
+pub const POLL_EVERY: Duration = Duration::from_millis(100);
+
+/// Asks `probe` every [`POLL_EVERY`] until it gives a value, and returns that value.
+/// Panics, naming `what` it waited for, once [`PATIENCE`] has passed without one.
+pub async fn poll_until<T>(what: &str, mut probe: impl AsyncFnMut() -> Option<T>) -> T {
+    let deadline = Instant::now() + PATIENCE;
+    loop {
+        if let Some(value) = probe().await {
+            return value;
+        }
+        assert!(
+            Instant::now() < deadline,
+            "gave up waiting {PATIENCE:?} for {what}"
+        );
+        tokio::time::sleep(POLL_EVERY).await;
+    }
+}
+
+/// Whether a run, fit, sweep or job document has a final status.
+pub fn is_final(doc: &Value) -> bool {
+    matches!(
+        doc["status"].as_str(),
+        Some("succeeded" | "failed" | "cancelled")
+    )
+}
+
+/// Follows the run, fit, sweep or job at `url` until its status is final, and returns
+/// its last document. Every look must be answered 200.
+pub async fn follow_url(client: &reqwest::Client, url: &str) -> Value {
+    poll_until(&format!("{url} to finish"), async || {
+        let (status, doc) = status_and_json(client.get(url).send().await.expect("request")).await;
+        assert_eq!(status, 200, "GET {url}: {doc}");
+        is_final(&doc).then_some(doc)
+    })
+    .await
 }
 
 /// Bytes of a file in `tests/fixtures/tracker`.

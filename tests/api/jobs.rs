@@ -75,17 +75,16 @@ async fn a_running_job_stops_when_cancelled() {
     }
     let mut cancelled = 0;
     for run in &runs {
-        let done = app.wait_run(run["id"].as_str().unwrap()).await;
+        let done = app.follow(run["links"]["self"].as_str().unwrap()).await;
         if done["status"] == "cancelled" {
             cancelled += 1;
         }
     }
     assert!(cancelled >= 2, "{cancelled} of 3 cancelled");
     // The pool is still alive afterwards.
-    let (status, run) = app
-        .post_json("/api/v1/simulations?wait=20", &harmonic_request())
+    let run = app
+        .submit_and_follow("/api/v1/simulations", &harmonic_request())
         .await;
-    assert_eq!(status, 201);
-    assert_eq!(run["status"], "succeeded");
+    assert_eq!(run["status"], "succeeded", "{run}");
     app.stop().await;
 }

@@ -12,8 +12,7 @@ async fn the_papers_0_18_m_release_with_lift_off_serves_a_contact_channel_with_f
         "excitation": {"kind": "release", "from_height_m": 0.55, "rest_height_m": 0.37},
         "duration_s": 3, "sample_rate_hz": 1000
     });
-    let (status, run) = app.post_json("/api/v1/simulations?wait=30", &body).await;
-    assert_eq!(status, 201, "{run}");
+    let run = app.submit_and_follow("/api/v1/simulations", &body).await;
     assert_eq!(run["status"], "succeeded", "{run}");
     let names: Vec<&str> = run["channels"]
         .as_array()
@@ -50,7 +49,8 @@ async fn the_papers_0_18_m_release_with_lift_off_serves_a_contact_channel_with_f
         "params": {"m_s": 1.6, "m_u": 0.6, "k_s": 200, "c_s": 8, "k_t": 10000},
         "excitation": {"kind": "none"}, "duration_s": 1, "sample_rate_hz": 100
     });
-    let (_, run) = app.post_json("/api/v1/simulations?wait=10", &linear).await;
+    let run = app.submit_and_follow("/api/v1/simulations", &linear).await;
+    assert_eq!(run["status"], "succeeded", "{run}");
     assert!(!run["channels"].to_string().contains("contact"));
     assert!(run["params"].get("lift_off").is_none());
 }
@@ -68,8 +68,7 @@ async fn a_nonlinear_harmonic_run_serves_the_tire_force_of_the_continuous_road()
         "excitation": {"kind": "harmonic", "amplitude_m": a, "frequency_hz": f},
         "duration_s": 2, "sample_rate_hz": 1000
     });
-    let (status, run) = app.post_json("/api/v1/simulations?wait=30", &body).await;
-    assert_eq!(status, 201, "{run}");
+    let run = app.submit_and_follow("/api/v1/simulations", &body).await;
     assert_eq!(run["status"], "succeeded", "{run}");
     let id = run["id"].as_str().unwrap();
     let (status, samples) = app

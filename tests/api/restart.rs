@@ -1,13 +1,12 @@
 //! Durability: jobs accepted before the process is killed (SIGKILL) finish after a restart,
 //! each exactly once. These tests run the real binary as a child process.
 
-use crate::helpers::harmonic_request;
+use crate::helpers::{follow_url, harmonic_request, is_final, poll_until};
 use serde_json::Value;
 use sqlx::Row;
 use std::io::{BufRead, BufReader};
 use std::path::Path;
 use std::process::{Child, Command, Stdio};
-use std::time::Duration;
 
 struct Server {
     child: Child,
@@ -70,23 +69,8 @@ async fn submit(client: &reqwest::Client, base: &str, request: &Value) -> String
 
 async fn wait_all_succeeded(client: &reqwest::Client, base: &str, ids: &[String]) {
     for id in ids {
-        let mut status = String::new();
-        for _ in 0..1200 {
-            let run: Value = client
-                .get(format!("{base}/api/v1/runs/{id}"))
-                .send()
-                .await
-                .unwrap()
-                .json()
-                .await
-                .unwrap();
-            status = run["status"].as_str().unwrap().to_string();
-            if status != "queued" && status != "running" {
-                break;
-            }
-            tokio::time::sleep(Duration::from_millis(50)).await;
-        }
-        assert_eq!(status, "succeeded", "run {id}");
+        let run = follow_url(client, &format!("{base}/api/v1/runs/{id}")).await;
+        assert_eq!(run["status"], "succeeded", "run {id}");
     }
 }
 
@@ -151,21 +135,28 @@ async fn a_job_killed_while_running_reruns_and_stores_one_result() {
     for _ in 0..4 {
         ids.push(submit(&client, &server.base, &request).await);
     }
-    // Kill as soon as the first job is seen running.
-    for _ in 0..400 {
-        let run: Value = client
-            .get(format!("{}/api/v1/runs/{}", server.base, ids[0]))
+    // Kill as soon as a job is seen running (the single worker takes them one by one).
+    let runs = format!("{}/api/v1/runs?limit=500", server.base);
+    poll_until("a job to be running", async || {
+        let page: Value = client
+            .get(&runs)
             .send()
             .await
             .unwrap()
             .json()
             .await
             .unwrap();
-        if run["status"] == "running" {
-            break;
-        }
-        tokio::time::sleep(Duration::from_millis(5)).await;
-    }
+        let listed = page["runs"].as_array().unwrap();
+        assert!(
+            !listed.iter().all(is_final),
+            "every job ended before one was seen running: {page}"
+        );
+        listed
+            .iter()
+            .any(|r| r["status"] == "running")
+            .then_some(())
+    })
+    .await;
     server.child.kill().unwrap();
     server.child.wait().unwrap();
     let mut server = start(&db, 2);
@@ -205,15 +196,11 @@ async fn sigterm_drains_and_exits_cleanly_after_finishing_the_running_job() {
         .status()
         .unwrap();
     assert!(status.success());
-    let mut exited = None;
-    for _ in 0..200 {
-        if let Some(code) = server.child.try_wait().unwrap() {
-            exited = Some(code);
-            break;
-        }
-        tokio::time::sleep(Duration::from_millis(50)).await;
-    }
-    let code = exited.expect("the server stops within 10 s of SIGTERM");
+    let child = &mut server.child;
+    let code = poll_until("the server to stop after SIGTERM", async || {
+        child.try_wait().unwrap()
+    })
+    .await;
     assert!(code.success(), "exit status {code}");
     // The accepted job is either finished or still queued for the next start, never lost.
     let mut server = start(&db, 1);

@@ -10,9 +10,11 @@ fn reference() -> Value {
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 async fn waiting_submission_returns_201_with_the_finished_run_and_its_modal_table() {
     let app = spawn_app().await;
+    // A run of milliseconds and the longest wait allowed: the answer is the finished run
+    // on any machine that is not stalled for a minute.
     let r = app
         .client
-        .post(app.url("/api/v1/simulations?wait=10"))
+        .post(app.url("/api/v1/simulations?wait=60"))
         .json(&harmonic_request())
         .send()
         .await
@@ -68,7 +70,7 @@ async fn submission_without_wait_is_accepted_and_its_job_finishes() {
         Some("queued" | "running" | "succeeded")
     ));
     let job_link = run["links"]["job"].as_str().unwrap().to_string();
-    let done = app.wait_run(run["id"].as_str().unwrap()).await;
+    let done = app.follow(run["links"]["self"].as_str().unwrap()).await;
     assert_eq!(done["status"], "succeeded");
     let (status, job) = app.get_json(&job_link).await;
     assert_eq!(status, 200);
@@ -88,8 +90,8 @@ async fn the_papers_release_served_as_json_matches_lsim_sample_by_sample() {
         "excitation": {"kind": "release", "from_height_m": 0.55, "rest_height_m": 0.37},
         "duration_s": 10, "sample_rate_hz": 60
     });
-    let (status, run) = app.post_json("/api/v1/simulations?wait=10", &request).await;
-    assert_eq!(status, 201, "{run}");
+    let run = app.submit_and_follow("/api/v1/simulations", &request).await;
+    assert_eq!(run["status"], "succeeded", "{run}");
     let z_s_channel = run["channels"]
         .as_array()
         .unwrap()
@@ -120,9 +122,10 @@ async fn the_papers_release_served_as_json_matches_lsim_sample_by_sample() {
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 async fn csv_samples_are_a_download_with_a_header_row() {
     let app = spawn_app().await;
-    let (_, run) = app
-        .post_json("/api/v1/simulations?wait=10", &harmonic_request())
+    let run = app
+        .submit_and_follow("/api/v1/simulations", &harmonic_request())
         .await;
+    assert_eq!(run["status"], "succeeded", "{run}");
     let id = run["id"].as_str().unwrap();
     let r = app
         .get(&format!(
@@ -210,9 +213,10 @@ async fn runs_are_listed_newest_first_filtered_and_paginated() {
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 async fn a_deleted_run_is_gone_with_its_samples_and_job() {
     let app = spawn_app().await;
-    let (_, run) = app
-        .post_json("/api/v1/simulations?wait=10", &harmonic_request())
+    let run = app
+        .submit_and_follow("/api/v1/simulations", &harmonic_request())
         .await;
+    assert_eq!(run["status"], "succeeded", "{run}");
     let id = run["id"].as_str().unwrap();
     let job = run["links"]["job"].as_str().unwrap();
     let r = app
@@ -259,8 +263,8 @@ async fn every_excitation_kind_simulates_to_finite_samples() {
         if request["initial"].is_null() {
             request.as_object_mut().unwrap().remove("initial");
         }
-        let (status, run) = app.post_json("/api/v1/simulations?wait=10", &request).await;
-        assert_eq!(status, 201, "{excitation}: {run}");
+        let run = app.submit_and_follow("/api/v1/simulations", &request).await;
+        assert_eq!(run["status"], "succeeded", "{excitation}: {run}");
         assert_eq!(run["name"], excitation["kind"]);
         let id = run["id"].as_str().unwrap();
         let (status, samples) = app.get_json(&format!("/api/v1/runs/{id}/samples")).await;

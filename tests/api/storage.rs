@@ -9,11 +9,17 @@ const MAX_BYTES_PER_VALUE: f64 = 8.5;
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 async fn a_hundred_runs_cost_at_most_8_5_bytes_per_stored_value() {
     let app = spawn_app().await;
+    let mut runs = Vec::new();
     for i in 0..100 {
         let mut request = harmonic_request();
         request["name"] = serde_json::json!(format!("run {i}"));
-        let (status, _) = app.post_json("/api/v1/simulations?wait=30", &request).await;
-        assert_eq!(status, 201);
+        let (status, run) = app.post_json("/api/v1/simulations", &request).await;
+        assert_eq!(status, 202, "{run}");
+        runs.push(run["links"]["self"].as_str().unwrap().to_string());
+    }
+    for link in &runs {
+        let run = app.follow(link).await;
+        assert_eq!(run["status"], "succeeded", "{run}");
     }
     let db = app.db_path.clone();
     let _dir = app.stop().await;

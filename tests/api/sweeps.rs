@@ -23,8 +23,8 @@ async fn a_sweep_reports_one_row_per_point_in_json_and_csv_and_stores_selected_t
     }));
     body["store_traces"] = json!([5]);
     body["scale"] = json!({"length_scale": 10, "time_scaling": "froude"});
-    let (status, created) = app.post_json("/api/v1/sweeps?wait=30", &body).await;
-    assert_eq!(status, 201, "{created}");
+    let created = app.submit_and_follow("/api/v1/sweeps", &body).await;
+    assert_eq!(created["status"], "succeeded", "{created}");
     let result = &created["result"];
     assert_eq!(result["points"], 12);
     let table = &result["table"];
@@ -82,6 +82,31 @@ async fn a_sweep_reports_one_row_per_point_in_json_and_csv_and_stores_selected_t
     assert_eq!(&header[..3], ["c_s", "k_s", "body_f_hz"]);
     let first: Vec<f64> = lines[1].split(',').map(|v| v.parse().unwrap()).collect();
     assert_eq!(first[2], f[0].as_f64().unwrap());
+}
+
+#[tokio::test]
+async fn a_tiny_sweep_waited_for_is_answered_201_with_its_result_at_its_location() {
+    let app = spawn_app().await;
+    // One point of 0.1 s and the longest wait allowed: finished long before the wait ends.
+    let mut body = sweep(json!({"k_s": [200]}));
+    body["base"]["duration_s"] = json!(0.1);
+    body["base"]["sample_rate_hz"] = json!(100);
+    let r = app
+        .client
+        .post(app.url("/api/v1/sweeps?wait=60"))
+        .json(&body)
+        .send()
+        .await
+        .unwrap();
+    assert_eq!(r.status().as_u16(), 201);
+    let location = r.headers()["location"].to_str().unwrap().to_string();
+    let created: Value = r.json().await.unwrap();
+    assert_eq!(created["status"], "succeeded", "{created}");
+    assert_eq!(created["links"]["self"], location.as_str());
+    assert_eq!(created["result"]["points"], 1, "{created}");
+    let (status, again) = app.get_json(&location).await;
+    assert_eq!(status, 200);
+    assert_eq!(again, created);
 }
 
 #[tokio::test]

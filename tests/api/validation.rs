@@ -144,9 +144,10 @@ async fn bad_query_parameters_name_the_parameter() {
         let problem = assert_problem(app.get(path).await, 422, "invalid_parameters").await;
         assert_eq!(problem["parameter"], parameter, "{path}");
     }
-    let (_, run) = app
-        .post_json("/api/v1/simulations?wait=10", &harmonic_request())
+    let run = app
+        .submit_and_follow("/api/v1/simulations", &harmonic_request())
         .await;
+    assert_eq!(run["status"], "succeeded", "{run}");
     let id = run["id"].as_str().unwrap();
     let problem = assert_problem(
         app.get(&format!("/api/v1/runs/{id}/samples?channels=t,y"))

@@ -7,19 +7,17 @@ use serde_json::json;
 async fn a_simulated_release_fits_its_body_mode_to_0_1_percent() {
     let app = spawn_app().await;
     for rate in [60, 1000] {
-        let response = app
-            .client
-            .post(app.url("/api/v1/simulations?wait=30"))
-            .json(&json!({
-                "params": {"m_s": 1.6, "m_u": 0.6, "k_s": 200, "c_s": 8, "k_t": 10000},
-                "excitation": {"kind": "release", "from_height_m": 0.55, "rest_height_m": 0.37},
-                "duration_s": 10, "sample_rate_hz": rate
-            }))
-            .send()
-            .await
-            .unwrap();
-        assert_eq!(response.status().as_u16(), 201);
-        let run: serde_json::Value = response.json().await.unwrap();
+        let run = app
+            .submit_and_follow(
+                "/api/v1/simulations",
+                &json!({
+                    "params": {"m_s": 1.6, "m_u": 0.6, "k_s": 200, "c_s": 8, "k_t": 10000},
+                    "excitation": {"kind": "release", "from_height_m": 0.55, "rest_height_m": 0.37},
+                    "duration_s": 10, "sample_rate_hz": rate
+                }),
+            )
+            .await;
+        assert_eq!(run["status"], "succeeded", "{rate} Hz: {run}");
         let analysis = &run["analysis"];
         let body = &analysis["modal"]["body"];
         let fit = &analysis["z_s"]["free"]["damped_sine_fit"];
@@ -54,20 +52,17 @@ async fn a_simulated_release_fits_its_body_mode_to_0_1_percent() {
 #[tokio::test]
 async fn a_simulated_cam_is_analysed_as_forced_at_its_shaft_frequency() {
     let app = spawn_app().await;
-    let run: serde_json::Value = app
-        .client
-        .post(app.url("/api/v1/simulations?wait=30"))
-        .json(&json!({
-            "params": {"m_s": 1.6, "m_u": 0.6, "k_s": 200, "c_s": 8, "k_t": 10000},
-            "excitation": {"kind": "cam", "rpm": 90, "lift_m": 0.01, "lobes": 2},
-            "duration_s": 10, "sample_rate_hz": 200
-        }))
-        .send()
-        .await
-        .unwrap()
-        .json()
-        .await
-        .unwrap();
+    let run = app
+        .submit_and_follow(
+            "/api/v1/simulations",
+            &json!({
+                "params": {"m_s": 1.6, "m_u": 0.6, "k_s": 200, "c_s": 8, "k_t": 10000},
+                "excitation": {"kind": "cam", "rpm": 90, "lift_m": 0.01, "lobes": 2},
+                "duration_s": 10, "sample_rate_hz": 200
+            }),
+        )
+        .await;
+    assert_eq!(run["status"], "succeeded", "{run}");
     let z_s = &run["analysis"]["z_s"];
     assert_eq!(z_s["test"], "forced", "{z_s}");
     assert!(z_s["forced"].is_object(), "{z_s}");
