@@ -7,6 +7,7 @@ mod helpers;
 mod jobs;
 mod modal;
 mod nonlinear;
+mod openapi;
 mod restart;
 mod service;
 mod simulations;
