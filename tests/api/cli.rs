@@ -174,7 +174,7 @@ fn fit_reads_both_shared_tracker_exports_and_recovers_the_samples_model() {
         let result = quartercar_ok(&["fit", spec.to_str().unwrap(), "--track", &track, "--json"]);
         let out: serde_json::Value = serde_json::from_slice(&result.stdout).unwrap();
         let value = |name: &str| out["fit"]["estimates"][name]["value"].as_f64().unwrap();
-        // The samples were made with k_s = 332 N/m and c_s = 15.3 N·s/m (issue 5: 2 %).
+        // The samples were made with k_s = 332 N/m and c_s = 15.3 N·s/m (within 2 %).
         assert!((value("k_s") / 332.0 - 1.0).abs() < 0.02, "{file}: {out}");
         assert!((value("c_s") / 15.3 - 1.0).abs() < 0.02, "{file}: {out}");
         assert!((value("offset") - 0.370).abs() < 1e-3, "{file}: {out}");

@@ -3,7 +3,7 @@
 use crate::helpers::{harmonic_request, spawn_app};
 use sqlx::Row;
 
-/// The budget per stored sample value, including SQLite's page overhead [bytes].
+/// The budget per stored sample value, including SQLite's page overhead [bytes].
 const MAX_BYTES_PER_VALUE: f64 = 8.5;
 
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]

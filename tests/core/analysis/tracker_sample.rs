@@ -1,4 +1,5 @@
-//! The shared synthetic Tracker export (FORMAT.md §9): f_n 1.6997 Hz, ζ 0.2008,
+//! The synthetic Tracker sample export (`tests/fixtures/tracker/sample_tracker_tab.txt`),
+//! against the model it was generated with: f_n 1.6997 Hz, ζ 0.2008,
 //! f_d 1.6651 Hz, δ 1.288, rest 0.370 m, first trough near 0.300 s.
 
 use quartercar::analysis::segment::SegmentBasis;

@@ -1,6 +1,7 @@
-//! The two synthetic exports of /work/shared/tracker, checked against the ground truth
-//! documented with them (FORMAT.md §9): 181 rows at 60 fps, first y exactly 0.550 m,
-//! identical y in both files, trough near 0.300 s at about 0.274 m, rest near 0.370 m.
+//! The two synthetic sample exports in `tests/fixtures/tracker/` (`sample_tracker_tab.txt`
+//! and `sample_tracker_comma_decimal.csv`), checked against the ground truth they were
+//! generated with: 181 rows at 60 fps, first y exactly 0.550 m, identical y in both files,
+//! trough near 0.300 s at about 0.274 m, rest near 0.370 m.
 
 use super::common::{close, column, fixture, parse, parse_with};
 use quartercar::ingest::{
