@@ -25,7 +25,10 @@ use utoipa::OpenApi;
         (name = "model", description = "Synchronous model computations: modes, design, scaling"),
         (name = "jobs", description = "Job status and cancellation"),
         (name = "service", description = "Health")
-    )
+    ),
+    // Enumerations that only appear in query parameters: the routes refer to them, so the
+    // document must define them.
+    components(schemas(crate::service::plots::Domain, crate::api::samples::SampleFormat))
 )]
 struct ApiDoc;
 

@@ -18,11 +18,8 @@ const SHOWN_DIFFERENCES: usize = 25;
 /// Schemas the document references under `#/components/schemas/` without defining them:
 /// a known gap, kept true in both directions. A new dangling reference fails the test, and
 /// so does a name here that has become defined (then remove it), so the list only shrinks.
-///
-/// Both are enums of query parameters (`domain` of the four plot routes, `format` of the
-/// samples and sweep routes): the parameters refer to them by name, but no operation puts
-/// them in `components.schemas`.
-const KNOWN_DANGLING: &[&str] = &["Domain", "SampleFormat"];
+/// It is empty: every referenced schema is defined.
+const KNOWN_DANGLING: &[&str] = &[];
 
 fn snapshot_path() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join(SNAPSHOT)

@@ -61,12 +61,12 @@ async fn docs_page_and_its_script_are_served_without_a_network() {
             .starts_with("text/html")
     );
     let html = r.text().await.unwrap();
-    assert!(html.contains("/static/docs.js") && html.contains("id=\"queue_full\""));
+    assert!(html.contains("/static/js/docs.js") && html.contains("id=\"queue_full\""));
     assert!(
         !html.contains("https://"),
         "the page must not load anything from the internet"
     );
-    let r = app.get("/static/docs.js").await;
+    let r = app.get("/static/js/docs.js").await;
     assert_eq!(r.status().as_u16(), 200);
     assert!(r.text().await.unwrap().contains("/api/v1/openapi.json"));
     assert_eq!(app.get("/docs/problems").await.status().as_u16(), 200);

@@ -317,7 +317,7 @@ async fn the_upload_page_is_served_offline_and_never_writes_html_from_data() {
     let app = spawn_app().await;
     for (path, media_type) in [
         ("/upload", "text/html; charset=utf-8"),
-        ("/static/upload.js", "text/javascript; charset=utf-8"),
+        ("/static/js/upload.js", "text/javascript; charset=utf-8"),
     ] {
         let (status, headers, body) = app.get_bytes(path).await;
         assert_eq!(status, 200, "{path}");
