@@ -5,6 +5,7 @@ mod experiments;
 mod fits;
 mod helpers;
 mod jobs;
+mod migration;
 mod modal;
 mod nonlinear;
 mod openapi;
