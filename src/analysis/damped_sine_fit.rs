@@ -11,7 +11,13 @@
 //! The iteration stops when a Gauss–Newton step changes no parameter by more than 10⁻¹⁰
 //! of its size (φ: 10⁻¹⁰ rad; offset: 10⁻¹⁰·(|A| + |offset|)), when an accepted step
 //! lowers the SSR by less than 10⁻¹² of it, after 200 iterations, or when no step
-//! lowers the SSR even with a damping of 10¹² (stalled). Standard errors are the square
+//! lowers the SSR even with a damping of 10¹². That last case is a convergence at the
+//! noise floor when the undamped Gauss–Newton step at the current point promises a
+//! reduction δᵀJᵀr of at most (10⁻³)²·σ² (σ² = SSR/(n − 5)): δᵀJᵀr/σ² is the squared
+//! length of the step in standard errors, so what is left to do moves no parameter by a
+//! thousandth of its uncertainty (and lowers the SSR by a relative 10⁻⁶/(n − 5) at most):
+//! the fit has converged, and the trial steps failed only because a reduction that small
+//! drowns in the rounding of the SSR. Otherwise the fit stalled (not converged). Standard errors are the square
 //! roots of the diagonal of σ²·(JᵀJ)⁻¹, σ² = SSR/(n − 5), at the solution.
 //! A is reported positive (a sign flip moves φ by 180°) and φ in (−180°, 180°].
 //! A record longer than [`MAX_FIT_POINTS`] is thinned by an even stride first
@@ -28,6 +34,9 @@ use super::lsq::fit_linear;
 type Params = SVector<f64, 5>;
 const MAX_ITERATIONS: usize = 200;
 const MAX_DAMPING: f64 = 1e12;
+/// Length, in standard errors, of the remaining Gauss–Newton step below which a fit that
+/// cannot lower its SSR any more has converged (see [`Termination::NoiseFloor`]).
+pub const NOISE_FLOOR_STEP: f64 = 1e-3;
 
 /// Why the iteration stopped.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
@@ -37,9 +46,12 @@ pub enum Termination {
     SmallStep,
     /// The SSR stopped decreasing (converged).
     SmallImprovement,
+    /// No step lowered the SSR, and the Gauss–Newton step would move the parameters by
+    /// less than [`NOISE_FLOOR_STEP`] of their standard errors (converged).
+    NoiseFloor,
     /// The iteration limit was reached.
     IterationLimit,
-    /// No step lowered the SSR.
+    /// No step lowered the SSR although the Gauss–Newton step promised a real reduction.
     Stalled,
 }
 
@@ -71,7 +83,8 @@ pub struct DampedSineFit {
     pub residual_rms_m: f64,
     /// Accepted or final iterations.
     pub iterations: usize,
-    /// `true` for [`Termination::SmallStep`] and [`Termination::SmallImprovement`].
+    /// `true` for [`Termination::SmallStep`], [`Termination::SmallImprovement`] and
+    /// [`Termination::NoiseFloor`].
     pub converged: bool,
     pub termination: Termination,
 }
@@ -126,6 +139,20 @@ fn negligible(step: &Params, p: &Params) -> bool {
         && step[2].abs() <= TOL * p[2].abs()
         && step[3].abs() <= TOL
         && step[4].abs() <= TOL * (p[2].abs() + p[4].abs())
+}
+
+/// Whether the fit sits at its noise floor: the Gauss–Newton step δ = (JᵀJ)⁻¹Jᵀr at the
+/// current point would lower the SSR by δᵀJᵀr ≤ [`NOISE_FLOOR_STEP`]²·σ², σ² = SSR/(n − 5).
+/// Since the covariance is σ²·(JᵀJ)⁻¹, δᵀJᵀr/σ² = δᵀ·Cov⁻¹·δ is the squared length of the
+/// step measured in standard errors: the remaining step is then below a thousandth of the
+/// parameters' uncertainty: statistically nothing is left to gain.
+fn at_noise_floor(jtj: &SMatrix<f64, 5, 5>, jtr: &Params, ssr: f64, n: usize) -> bool {
+    let Some(step) = jtj.cholesky().map(|c| c.solve(jtr)) else {
+        return false;
+    };
+    let variance = ssr / (n - 5) as f64;
+    let predicted = step.dot(jtr);
+    predicted.is_finite() && predicted <= NOISE_FLOOR_STEP * NOISE_FLOOR_STEP * variance
 }
 
 /// (A, φ, offset) that best fit (t', z) for fixed f_n and ζ.
@@ -203,7 +230,11 @@ pub(crate) fn fit_damped_sine(
             }
             damping *= 10.0;
             if damping > MAX_DAMPING {
-                break 'outer Termination::Stalled;
+                break 'outer if at_noise_floor(&jtj, &jtr, current, tau.len()) {
+                    Termination::NoiseFloor
+                } else {
+                    Termination::Stalled
+                };
             }
         }
     };
@@ -236,7 +267,7 @@ pub(crate) fn fit_damped_sine(
         iterations,
         converged: matches!(
             termination,
-            Termination::SmallStep | Termination::SmallImprovement
+            Termination::SmallStep | Termination::SmallImprovement | Termination::NoiseFloor
         ),
         termination,
     })

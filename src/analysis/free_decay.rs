@@ -19,6 +19,16 @@
 //! ln a_k under additive noise), so δ = −slope, and ζ = δ/√(4π² + δ²). The damped period
 //! T_d is the least-squares slope of the peak times against k (a release peak is left out
 //! of it when a hold hides the exact instant), f_d = 1/T_d and f_n = f_d/√(1 − ζ²).
+//!
+//! **Standard errors.** A peak height a_k is read with the marking noise σ of the track,
+//! so ln a_k has the standard error σ/a_k, and the weighted slope has
+//! se_noise(δ) = σ/√(Σ a_k²(k − k̄)²) (k̄ the a²-weighted mean of k). The scatter of the
+//! peaks about the fitted line gives a second figure, se_scatter(δ) = √(s²/Σ a_k²(k − k̄)²)
+//! with s² = Σ a_k²r_k²/(n − 2), which also holds what the noise does not explain (a second
+//! mode, friction); it needs three peaks. The reported se(δ) is the larger of the two, and
+//! se(ζ) = se(δ)·dζ/dδ = se(δ)·4π²/(4π² + δ²)^{3/2}. The period's standard error comes
+//! from the scatter of the peak times about their line (three times at least), and
+//! se(f_d) = se(T_d)/T_d².
 
 use std::f64::consts::TAU;
 
@@ -38,8 +48,12 @@ pub struct LogDecrement {
     pub logarithmic_decrement_se: Option<f64>,
     /// ζ = δ/√(4π² + δ²).
     pub damping_ratio: f64,
+    /// Standard error of ζ (module doc).
+    pub damping_ratio_se: Option<f64>,
     /// 1/T_d from the peak spacing (Hz).
     pub damped_frequency_hz: Option<f64>,
+    /// Standard error of f_d, from the scatter of the peak times (Hz).
+    pub damped_frequency_se_hz: Option<f64>,
     /// f_d/√(1 − ζ²) (Hz).
     pub natural_frequency_hz: Option<f64>,
     /// Number of peaks in the fit.
@@ -61,6 +75,8 @@ pub(crate) struct DecayPeaks {
     /// Whether `times_s[0]` is a true peak time (not a release hidden by a hold).
     pub first_time_exact: bool,
     pub noise_floor_m: f64,
+    /// Standard error of one peak height: the marking noise σ (m).
+    pub height_se_m: f64,
 }
 
 /// Collects the reliable peaks after `release` (see the module doc).
@@ -104,6 +120,7 @@ pub(crate) fn decay_peaks(tb: &Timebase, release: &Release, rest: f64, noise: f6
         amplitudes_m,
         first_time_exact: !includes_release || release.basis != SegmentBasis::ReleaseAfterHold,
         noise_floor_m,
+        height_se_m: noise,
     }
 }
 
@@ -115,6 +132,28 @@ pub(crate) fn exponential_fit(amplitudes_m: &[f64]) -> Option<LineFit> {
     fit_line(&k, &ln_a, Some(&weights))
 }
 
+/// se(δ): the larger of the noise figure σ/√(Σ a_k²(k − k̄)²) and the scatter figure
+/// `scatter_se` of the weighted line fit (module doc); `None` when neither is known.
+fn decrement_se(amplitudes_m: &[f64], height_se_m: f64, scatter_se: Option<f64>) -> Option<f64> {
+    let weights = amplitudes_m.iter().map(|a| a * a);
+    let sum_w: f64 = weights.clone().sum();
+    let mean_k = weights
+        .clone()
+        .enumerate()
+        .map(|(k, w)| w * k as f64)
+        .sum::<f64>()
+        / sum_w;
+    let spread: f64 = weights
+        .enumerate()
+        .map(|(k, w)| w * (k as f64 - mean_k).powi(2))
+        .sum();
+    let noise_se = finite(height_se_m / spread.sqrt()).filter(|se| *se > 0.0);
+    match (noise_se, scatter_se.and_then(finite)) {
+        (Some(a), Some(b)) => Some(a.max(b)),
+        (a, b) => a.or(b),
+    }
+}
+
 /// The log-decrement estimate; `None` without two reliable peaks or without decay.
 pub(crate) fn log_decrement(peaks: &DecayPeaks) -> Option<LogDecrement> {
     let fit = exponential_fit(&peaks.amplitudes_m)?;
@@ -123,15 +162,24 @@ pub(crate) fn log_decrement(peaks: &DecayPeaks) -> Option<LogDecrement> {
         return None;
     }
     let zeta = delta / (TAU * TAU + delta * delta).sqrt();
+    let delta_se = decrement_se(&peaks.amplitudes_m, peaks.height_se_m, fit.slope_se);
     let skip = usize::from(!peaks.first_time_exact && peaks.times_s.len() >= 3);
     let index: Vec<f64> = (skip..peaks.times_s.len()).map(|k| k as f64).collect();
-    let period = fit_line(&index, &peaks.times_s[skip..], None).map(|l| l.slope);
-    let damped_frequency_hz = period.and_then(|p| finite(1.0 / p)).filter(|f| *f > 0.0);
+    let period = fit_line(&index, &peaks.times_s[skip..], None);
+    let damped_frequency_hz = period
+        .and_then(|p| finite(1.0 / p.slope))
+        .filter(|f| *f > 0.0);
+    let damped_frequency_se_hz = period
+        .zip(damped_frequency_hz)
+        .and_then(|(p, f)| p.slope_se.and_then(|se| finite(se * f * f)));
     Some(LogDecrement {
         logarithmic_decrement: delta,
-        logarithmic_decrement_se: fit.slope_se.and_then(finite),
+        logarithmic_decrement_se: delta_se,
         damping_ratio: zeta,
+        damping_ratio_se: delta_se
+            .and_then(|se| finite(se * TAU * TAU / (TAU * TAU + delta * delta).powf(1.5))),
         damped_frequency_hz,
+        damped_frequency_se_hz,
         natural_frequency_hz: damped_frequency_hz.map(|f| f / (1.0 - zeta * zeta).sqrt()),
         peaks_used: peaks.amplitudes_m.len(),
         peak_times_s: peaks.times_s.clone(),

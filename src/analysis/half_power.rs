@@ -19,6 +19,17 @@
 //! f_n. The measured width is read where the padded spectrum crosses peak/√2, linearly
 //! interpolated between padded bins; if either crossing falls outside the spectrum it is
 //! not resolvable either.
+//!
+//! **Standard error.** White marking noise of σ m adds to every bin of the Hann spectrum
+//! (scaled as in [`super::spectrum`]) a component along the signal's phasor of standard
+//! deviation σ_a = σ·√(2Σw²)/Σw = σ·√(3/N) for N samples (Σw = N/2, Σw² = 3N/8). A
+//! crossing at slope s_i (m/Hz, from the two padded bins around it) moves by σ_a/|s_i|, and
+//! an error σ_a in the peak moves the threshold peak/√2, so both crossings, by σ_a/√2:
+//! se(W)² = σ_a²·(1/s_l² + 1/s_r²) + ½σ_a²·(1/|s_l| + 1/|s_r|)². The noise at the
+//! crossings and the peak is taken as independent (they are about one resolution 1/T
+//! apart). se(W) is carried through the width equation by its slope, se(σ_d) = se(W)·dσ_d/dW
+//! (a difference quotient of the bisection), and se(ζ) = se(σ_d)·ω_d²/(ω_d² + σ_d²)^{3/2}.
+//! Only the noise is counted, not a second mode's or friction's distortion of the peak.
 
 use std::f64::consts::{FRAC_1_SQRT_2, TAU};
 
@@ -43,46 +54,88 @@ pub struct SpectralEstimate {
     pub window_bandwidth_hz: f64,
     /// ζ from the bandwidth, when resolvable.
     pub damping_ratio: Option<f64>,
+    /// Standard error of ζ from the marking noise (module doc).
+    pub damping_ratio_se: Option<f64>,
     /// √(ω_d² + σ²)/2π, when the damping is resolvable (Hz).
     pub natural_frequency_hz: Option<f64>,
 }
 
-/// The spectral estimate from the padded Hann spectrum of the decay about its rest value.
-pub(crate) fn spectral_estimate(spectrum: &PaddedSpectrum) -> Option<SpectralEstimate> {
+/// The spectral estimate from the padded Hann spectrum of the decay about its rest value,
+/// with marking noise σ = `noise` (m).
+pub(crate) fn spectral_estimate(spectrum: &PaddedSpectrum, noise: f64) -> Option<SpectralEstimate> {
     let (k, peak) = spectrum.peak()?;
     let length = spectrum.window_length_s();
     let window_width = half_power_width(0.0, length)?;
-    let measured = measured_width_hz(spectrum, k, peak.amplitude_m);
-    let sigma = measured.and_then(|w| solve_sigma(TAU * w, length, window_width));
+    let measured = measured_width(spectrum, k, peak.amplitude_m);
+    let width = measured.map(|m| m.width_hz);
+    let sigma = width.and_then(|w| solve_sigma(TAU * w, length, window_width));
     let omega_d = TAU * peak.frequency_hz;
     let omega_n = sigma.map(|s| omega_d.hypot(s));
+    let sigma_se = measured.zip(sigma).and_then(|(m, s)| {
+        let width_se = m.standard_error_hz(noise * (3.0 / spectrum.n_samples as f64).sqrt());
+        // dσ/dW by a difference quotient over a step well above the bisection's precision.
+        let h = 1e-4 * m.width_hz;
+        let slope = (solve_sigma(TAU * (m.width_hz + h), length, window_width)? - s) / h;
+        super::finite(width_se * slope.abs())
+    });
+    let damping_ratio_se = sigma_se
+        .zip(omega_n)
+        .and_then(|(se, w)| super::finite(se * omega_d * omega_d / (w * w * w)));
     Some(SpectralEstimate {
         damped_frequency_hz: peak.frequency_hz,
         peak_amplitude_m: peak.amplitude_m,
-        half_power_bandwidth_hz: measured,
+        half_power_bandwidth_hz: width,
         window_bandwidth_hz: window_width / TAU,
         damping_ratio: sigma.zip(omega_n).map(|(s, w)| s / w),
+        damping_ratio_se,
         natural_frequency_hz: omega_n.map(|w| w / TAU),
     })
 }
 
+/// The half-power width as read from the padded spectrum, with the slopes (m/Hz) of the
+/// amplitude at its two crossings.
+#[derive(Debug, Clone, Copy)]
+struct MeasuredWidth {
+    width_hz: f64,
+    left_slope: f64,
+    right_slope: f64,
+}
+
+impl MeasuredWidth {
+    /// se(W) for an amplitude noise of `amplitude_se` m per bin (module doc).
+    fn standard_error_hz(&self, amplitude_se: f64) -> f64 {
+        let (l, r) = (1.0 / self.left_slope.abs(), 1.0 / self.right_slope.abs());
+        amplitude_se * (l * l + r * r + 0.5 * (l + r) * (l + r)).sqrt()
+    }
+}
+
 /// Width (Hz) between the crossings of peak/√2 on either side of padded bin `k`.
-fn measured_width_hz(spectrum: &PaddedSpectrum, k: usize, peak_amplitude: f64) -> Option<f64> {
+fn measured_width(
+    spectrum: &PaddedSpectrum,
+    k: usize,
+    peak_amplitude: f64,
+) -> Option<MeasuredWidth> {
     let a = &spectrum.amplitudes;
     let half = peak_amplitude * FRAC_1_SQRT_2;
-    // Fractional bin where the amplitude crosses `half` between bins i and j = i ± 1.
+    // Fractional bin where the amplitude crosses `half` between bins i and j = i ± 1, and
+    // the amplitude's slope there (m per bin, towards higher frequency).
     let crossing = |i: usize, j: usize| {
         let u = (a[i] - half) / (a[i] - a[j]);
-        i as f64 + u * (j as f64 - i as f64)
+        let slope = (a[j] - a[i]) * (j as f64 - i as f64);
+        (i as f64 + u * (j as f64 - i as f64), slope)
     };
-    let right = (k + 1..a.len())
+    let (right, right_slope) = (k + 1..a.len())
         .find(|&j| a[j] < half)
         .map(|j| crossing(j - 1, j))?;
-    let left = (1..k)
+    let (left, left_slope) = (1..k)
         .rev()
         .find(|&j| a[j] < half)
         .map(|j| crossing(j + 1, j))?;
-    Some((right - left) * spectrum.bin_hz)
+    Some(MeasuredWidth {
+        width_hz: (right - left) * spectrum.bin_hz,
+        left_slope: left_slope / spectrum.bin_hz,
+        right_slope: right_slope / spectrum.bin_hz,
+    })
 }
 
 /// S(Δ) of the module doc for decay rate `sigma` (1/s) and window length `length` (s).
