@@ -1,8 +1,14 @@
 //! The field delimiter: recognising it in the column-name row and splitting lines by it.
 //!
 //! Tracker never quotes and writes exactly one delimiter per cell, so fields are split
-//! at every occurrence; runs are never collapsed (with Space, two spaces in a row are an
-//! empty cell).
+//! at every occurrence; with Space, two spaces in a row are an empty cell.
+//!
+//! Older Tracker exports (and hand-tidied files) instead align their columns with runs of
+//! spaces: `t                y` over `3.333333333E-2    4.877942062E-3`. A column-name row
+//! whose names are separated by two spaces or more is read that way
+//! ([`Delimiter::AlignedSpaces`]): every run of spaces is one delimiter, and leading or
+//! trailing spaces separate nothing. An empty cell cannot be written in such a file (it
+//! would only widen a run), so a short row's values belong to its first columns.
 
 use serde::{Serialize, Serializer};
 
@@ -13,16 +19,23 @@ pub enum Delimiter {
     Comma,
     Semicolon,
     Space,
+    /// Columns aligned with runs of spaces: each run is one delimiter.
+    AlignedSpaces,
     Other(String),
 }
 
 impl Delimiter {
     /// Recognises the delimiter from the text that separates the time column's name
-    /// from the next column name. A run of one repeated built-in character counts as
-    /// that character (an empty column name in between); spaces around a built-in
-    /// delimiter are tolerated. Returns `None` for an empty run.
+    /// from the next column name. Two spaces or more are [`Self::AlignedSpaces`]
+    /// (Tracker's Space delimiter never leaves a column name empty); a run of another
+    /// repeated built-in character counts as that character (an empty column name in
+    /// between); spaces around a built-in delimiter are tolerated. Returns `None` for an
+    /// empty run.
     pub fn from_separator(run: &str) -> Option<Self> {
         let first = run.chars().next()?;
+        if run.len() >= 2 && run.bytes().all(|b| b == b' ') {
+            return Some(Self::AlignedSpaces);
+        }
         let builtin = |c: char| match c {
             '\t' => Some(Self::Tab),
             ';' => Some(Self::Semicolon),
@@ -48,28 +61,37 @@ impl Delimiter {
             Self::Tab => "\t",
             Self::Comma => ",",
             Self::Semicolon => ";",
-            Self::Space => " ",
+            Self::Space | Self::AlignedSpaces => " ",
             Self::Other(s) => s,
         }
     }
 
-    /// Name used in diagnostics: `tab`, `comma`, `semicolon`, `space`, or the
-    /// user-defined string itself.
+    /// Whether a field may hold spaces that belong to it (a name like `mass A`): not
+    /// with either space delimiter.
+    pub fn splits_at_spaces(&self) -> bool {
+        matches!(self, Self::Space | Self::AlignedSpaces)
+    }
+
+    /// Name used in diagnostics: `tab`, `comma`, `semicolon`, `space`, `aligned_spaces`,
+    /// or the user-defined string itself.
     pub fn name(&self) -> &str {
         match self {
             Self::Tab => "tab",
             Self::Comma => "comma",
             Self::Semicolon => "semicolon",
             Self::Space => "space",
+            Self::AlignedSpaces => "aligned_spaces",
             Self::Other(s) => s,
         }
     }
 
-    /// The fields of `line`, untrimmed, in order.
+    /// The fields of `line`, untrimmed, in order (for [`Self::AlignedSpaces`], the
+    /// non-empty runs between spaces).
     pub fn fields<'a>(&'a self, line: &'a str) -> Fields<'a> {
         Fields {
             rest: Some(line),
             delimiter: self.as_str(),
+            collapse: *self == Self::AlignedSpaces,
         }
     }
 }
@@ -84,12 +106,25 @@ impl Serialize for Delimiter {
 pub struct Fields<'a> {
     rest: Option<&'a str>,
     delimiter: &'a str,
+    /// Skip the empty fields between repeated delimiters.
+    collapse: bool,
 }
 
 impl<'a> Iterator for Fields<'a> {
     type Item = &'a str;
 
     fn next(&mut self) -> Option<&'a str> {
+        loop {
+            let field = self.split_once()?;
+            if !(self.collapse && field.is_empty()) {
+                return Some(field);
+            }
+        }
+    }
+}
+
+impl<'a> Fields<'a> {
+    fn split_once(&mut self) -> Option<&'a str> {
         let rest = self.rest?;
         let found = match self.delimiter.as_bytes() {
             [single] => rest.bytes().position(|b| b == *single),
@@ -135,6 +170,16 @@ mod tests {
     fn space_delimited_empty_cells_are_not_collapsed() {
         let fields: Vec<_> = Delimiter::Space.fields("0.000  0.550 ").collect();
         assert_eq!(fields, ["0.000", "", "0.550", ""]);
+    }
+
+    #[test]
+    fn runs_of_spaces_in_the_column_row_mean_aligned_columns() {
+        let d = Delimiter::from_separator("                ").unwrap();
+        assert_eq!(d, Delimiter::AlignedSpaces);
+        assert_eq!(d.name(), "aligned_spaces");
+        let fields: Vec<_> = d.fields("  3.333333333E-2    4.877942062E-3 ").collect();
+        assert_eq!(fields, ["3.333333333E-2", "4.877942062E-3"]);
+        assert_eq!(d.fields("   ").count(), 0);
     }
 
     #[test]

@@ -187,7 +187,7 @@ fn read_columns(
     for raw in delimiter.fields(row) {
         let text = raw.trim();
         let is_unit = text.starts_with(['(', '[']);
-        if *delimiter == Delimiter::Space
+        if delimiter.splits_at_spaces()
             && is_unit
             && let Some((_, last)) = cells.last_mut().filter(|(f, _)| *f + 1 == field)
         {
@@ -242,7 +242,7 @@ fn named_tracks(row: &str, delimiter: &Delimiter, columns: &[Column]) -> Vec<Tra
             continue;
         }
         match names.last_mut() {
-            Some((_, name)) if previous_filled && *delimiter == Delimiter::Space => {
+            Some((_, name)) if previous_filled && delimiter.splits_at_spaces() => {
                 name.push(' ');
                 name.push_str(text);
                 shift += 1;

@@ -16,8 +16,9 @@
 //!   line after splitting at the delimiter.
 //! * Accepted layouts: Tracker 6.x File > Export > Data (one or several tracks), the
 //!   data-table copy, Tracker ≤ 6.0.7 exports, and a bare column-name row; any of Tab,
-//!   comma, semicolon, space or a custom delimiter; `.` or `,` decimals; UTF-8 (with or
-//!   without BOM), UTF-16 with BOM, or Windows-1252.
+//!   comma, semicolon, space (one per cell), runs of spaces aligning the columns, or a
+//!   custom delimiter; `.` or `,` decimals; UTF-8 (with or without BOM), UTF-16 with BOM,
+//!   or Windows-1252.
 //! * No non-finite number is ever returned; missing cells are `None` in
 //!   [`ColumnInfo::values`] and rows lacking a needed value are dropped and counted in
 //!   [`Diagnostics::rows_dropped`].
@@ -123,6 +124,13 @@ pub fn parse_tracker(bytes: &[u8], opts: &ParseOptions) -> Result<ParsedTrack, I
         warnings.push(format!(
             "{} rows without the unsprung track's y were dropped for both tracks",
             table.dropped.unsprung_missing
+        ));
+    }
+    if table.short_rows > 0 {
+        warnings.push(format!(
+            "{} rows have fewer values than the {} columns; in a file aligned with spaces an empty cell cannot be seen, so their values were given to the first columns",
+            table.short_rows,
+            1 + layout.columns.len()
         ));
     }
     let owner = owners(&layout);
@@ -272,4 +280,85 @@ fn time_warnings(time: &time::TimeBase, fps: Option<f64>) -> Vec<String> {
         _ => {}
     }
     warnings
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Tracker ≤ 6.0.7, columns aligned with runs of spaces, 9-decimal E notation: 72
+    /// frames at 60 fps of y = d0·e^{−σt}(cos ω_d t + σ/ω_d·sin ω_d t) with f_n = 1.70 Hz,
+    /// ζ = 0.10 and d0 = 5.196257187 mm, CRLF.
+    const ALIGNED: &[u8] = include_bytes!("../../tests/fixtures/tracker/legacy_aligned_spaces.txt");
+
+    fn aligned_release(t: f64) -> f64 {
+        use std::f64::consts::TAU;
+        let (omega, zeta) = (TAU * 1.70, 0.10);
+        let (sigma, omega_d) = (zeta * omega, omega * (1.0f64 - zeta * zeta).sqrt());
+        0.005_196_257_187
+            * (-sigma * t).exp()
+            * ((omega_d * t).cos() + sigma / omega_d * (omega_d * t).sin())
+    }
+
+    #[test]
+    fn reads_an_old_export_aligned_with_runs_of_spaces() {
+        let p = parse_tracker(ALIGNED, &ParseOptions::default()).unwrap();
+        assert_eq!(p.t.len(), 72);
+        for (n, (&t, &z)) in p.t.iter().zip(&p.z_s).enumerate() {
+            let exact = n as f64 / 60.0;
+            // Nine decimals of the mantissa: within 5·10⁻¹⁰ relative.
+            assert!((t - exact).abs() <= 5e-10 * exact, "t[{n}] = {t}");
+            let y = aligned_release(exact);
+            assert!(
+                (z - y).abs() <= 5e-10 * y.abs() + 1e-15,
+                "y[{n}] = {z}, not {y}"
+            );
+        }
+        assert_eq!(p.z_s[2], 4.877942062e-3);
+        let d = &p.diagnostics;
+        assert_eq!(d.variant, Variant::Legacy);
+        assert_eq!(d.delimiter, Delimiter::AlignedSpaces);
+        assert_eq!(d.precision, Precision::Full);
+        assert_eq!(d.decimal_separator, DecimalSeparator::Point);
+        assert_eq!(d.line_ending, LineEnding::Crlf);
+        assert_eq!(d.sprung_track, "mass_A");
+        assert_eq!(d.tracks[0].columns, ["y"]);
+        assert_eq!((d.rows_read, d.rows_kept), (72, 72));
+        assert_eq!(d.rows_dropped, DroppedRows::default());
+        assert!((d.frame_interval_s - 1.0 / 60.0).abs() < 1e-9);
+        assert!(d.frame_interval_uniform && !d.time_rounded_to_ms && !d.time_recomputed);
+        assert!(d.warnings.is_empty(), "{:?}", d.warnings);
+        let json = serde_json::to_value(d).unwrap();
+        assert_eq!(json["delimiter"], "aligned_spaces");
+    }
+
+    #[test]
+    fn an_aligned_file_says_when_a_row_is_short_of_values() {
+        let mut text = String::from("mass_A\nt        y        vy\n");
+        for n in 0..10 {
+            let vy = if n == 0 {
+                String::new()
+            } else {
+                format!("{:.3}", -0.6)
+            };
+            text.push_str(&format!(
+                "{:.6}   {:.3}   {vy}\n",
+                n as f64 / 60.0,
+                0.5 - 0.01 * n as f64
+            ));
+        }
+        text.push_str("   \n");
+        let p = parse_tracker(text.as_bytes(), &ParseOptions::default()).unwrap();
+        assert_eq!(p.z_s.len(), 10);
+        assert_eq!(p.columns[1].values[0], None);
+        assert_eq!(p.diagnostics.blank_lines, 1);
+        assert!(
+            p.diagnostics
+                .warnings
+                .iter()
+                .any(|w| w.starts_with("1 rows have fewer values")),
+            "{:?}",
+            p.diagnostics.warnings
+        );
+    }
 }

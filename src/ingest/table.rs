@@ -32,6 +32,8 @@ pub struct Table {
     pub values: Vec<Vec<Option<f64>>>,
     /// Per layout column: cells that were not numbers and were left empty.
     pub text_cells: Vec<usize>,
+    /// Rows of a column-aligned file with fewer values than columns (read from the left).
+    pub short_rows: usize,
     pub rows_read: usize,
     pub dropped: DroppedRows,
     pub blank_lines: usize,
@@ -83,6 +85,7 @@ pub fn read(
         frames: Vec::new(),
         values: vec![Vec::new(); width - 1],
         text_cells: vec![0; width - 1],
+        short_rows: 0,
         rows_read: 0,
         dropped: DroppedRows::default(),
         blank_lines: 0,
@@ -94,8 +97,11 @@ pub fn read(
     let mut frame_count = 0;
     let (mut scientific_times, mut plain_times) = (0usize, 0usize);
 
+    let aligned = layout.delimiter == Delimiter::AlignedSpaces;
+    let named = 1 + layout.columns.len();
     for (line, text) in lines {
-        if text.trim().is_empty() && !text.contains(layout.delimiter.as_str()) {
+        // A line of delimiters is a row of empty cells, except where spaces only align.
+        if text.trim().is_empty() && (aligned || !text.contains(layout.delimiter.as_str())) {
             table.blank_lines += 1;
             continue;
         }
@@ -107,6 +113,9 @@ pub fn read(
         }
         table.rows_read += 1;
         row.fill(None);
+        if aligned && layout.delimiter.fields(text).count() < named {
+            table.short_rows += 1;
+        }
         for (field, raw) in layout.delimiter.fields(text).enumerate() {
             let token = raw.trim();
             let column = field + 1;
