@@ -20,7 +20,9 @@
 //! 5. peak-to-peak, RMS, overshoot and settling ([`summary`]).
 //!
 //! [`amplitude_spectrum`] serves a spectrum on its own (about the mean of the record), and
-//! [`analyse_run`] analyses the displacement channels of a stored run ([`run`]).
+//! [`analyse_run`] analyses the displacement channels of a stored run ([`run`]). Both read
+//! a measured channel with gaps (NaN where Tracker had no mark) on its longest gap-free
+//! stretch ([`gaps`]); [`analyse_displacement`] itself refuses a non-finite value.
 //!
 //! Parameter identification of the model from a track is [`identify`] (with the request
 //! and its validation in [`fit_request`]).
@@ -32,6 +34,7 @@ pub mod forced;
 pub mod free;
 pub mod free_decay;
 pub mod friction;
+pub mod gaps;
 pub mod half_power;
 pub mod identify;
 mod lsq;
@@ -174,6 +177,9 @@ pub struct DisplacementAnalysis {
     pub summary: Summary,
     pub free: Option<FreeVibration>,
     pub forced: Option<ForcedResponse>,
+    /// Missing samples and the stretch analysed, when the channel had gaps.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub gaps: Option<gaps::Gaps>,
     pub warnings: Vec<Warning>,
 }
 
@@ -254,6 +260,7 @@ pub fn analyse_displacement(
         summary,
         free,
         forced,
+        gaps: None,
         warnings,
     })
 }

@@ -6,7 +6,8 @@
 //! experimental runs are analysed by the same code, so their numbers compare field by
 //! field; [`AnalysisContext::for_excitation`] says how a simulated excitation is read.
 
-use super::{AnalysisContext, DisplacementAnalysis, TestKind, analyse_displacement};
+use super::gaps::find_gaps;
+use super::{AnalysisContext, DisplacementAnalysis, TestKind, Warning, analyse_displacement};
 use crate::model::excitation::Excitation;
 use crate::model::params::Params;
 use serde::Serialize;
@@ -75,8 +76,29 @@ pub fn analysed_record(n: usize, sample_rate_hz: f64, fastest_hz: f64) -> Analys
     }
 }
 
+/// Analyses one channel; a channel with gaps on its longest gap-free stretch.
 fn analyse_channel(t: &[f64], z: &[f64], ctx: &AnalysisContext) -> ChannelAnalysis {
-    match analyse_displacement(t, z, ctx) {
+    let gaps = (t.len() == z.len()).then(|| find_gaps(t, z)).flatten();
+    let range = gaps.as_ref().map_or(0..z.len(), |(_, r)| r.clone());
+    let analysed = analyse_displacement(&t[range.clone()], &z[range], ctx).map(|mut a| {
+        if let Some((g, _)) = gaps {
+            a.warnings.push(Warning::new(
+                "gaps",
+                format!(
+                    "{} samples are missing in {} gaps; the longest stretch without one, \
+                     {:.3} s to {:.3} s ({} samples), was analysed",
+                    g.missing_samples,
+                    g.gaps,
+                    g.stretch_start_s,
+                    g.stretch_end_s,
+                    g.stretch_samples
+                ),
+            ));
+            a.gaps = Some(g);
+        }
+        a
+    });
+    match analysed {
         Ok(a) => ChannelAnalysis::Analysed(Box::new(a)),
         Err(e) => ChannelAnalysis::Failed {
             error: AnalysisFailure {
@@ -87,7 +109,8 @@ fn analyse_channel(t: &[f64], z: &[f64], ctx: &AnalysisContext) -> ChannelAnalys
     }
 }
 
-/// Analyses `z_s` and, when given, `z_u` against the times `t` (s); displacements in m.
+/// Analyses `z_s` and, when given, `z_u` against the times `t` (s); displacements in m,
+/// NaN in a gap (a channel with gaps is read on its longest gap-free stretch).
 #[must_use]
 pub fn analyse_run(
     t: &[f64],
@@ -166,6 +189,33 @@ mod tests {
         let json = serde_json::to_value(&a).unwrap();
         assert_eq!(json["z_s"]["error"]["code"], "constant_signal");
         assert!(json.get("z_u").is_none());
+    }
+
+    #[test]
+    fn a_channel_with_gaps_is_analysed_on_its_longest_stretch_without_one() {
+        use std::f64::consts::TAU;
+        let t: Vec<f64> = (0..300).map(|k| f64::from(k) / 60.0).collect();
+        let decay = |t: f64| 0.2 + 0.02 * (-2.0 * t).exp() * (TAU * 1.7 * t).cos();
+        let mut z: Vec<f64> = t.iter().map(|&t| decay(t)).collect();
+        for k in (0..20).chain(100..104) {
+            z[k] = f64::NAN;
+        }
+        let a = analyse_run(&t, &z, Some(&z), &AnalysisContext::free());
+        let ChannelAnalysis::Analysed(a) = a.z_u.unwrap() else {
+            panic!("z_u not analysed");
+        };
+        let alone = analyse_displacement(&t[104..], &z[104..], &AnalysisContext::free()).unwrap();
+        assert_eq!(a.free, alone.free);
+        assert_eq!(a.n_samples, 196);
+        let gaps = a.gaps.unwrap();
+        assert_eq!(
+            (gaps.gaps, gaps.missing_samples, gaps.stretch_samples),
+            (2, 24, 196)
+        );
+        assert_eq!((gaps.stretch_start_s, gaps.stretch_end_s), (t[104], t[299]));
+        assert!(a.warnings.iter().any(|w| w.code == "gaps"));
+        let json = serde_json::to_value(&*a).unwrap();
+        assert_eq!(json["gaps"]["missing_samples"], 24);
     }
 
     #[test]

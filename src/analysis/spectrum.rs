@@ -32,6 +32,7 @@ use realfft::num_complex::Complex;
 use serde::Serialize;
 
 use super::AnalysisError;
+use super::gaps::find_gaps;
 use super::timebase::{Timing, build_timebase};
 
 /// Largest zero-padded FFT length, unless the record itself is longer.
@@ -92,7 +93,8 @@ pub struct Spectrum {
 }
 
 /// The amplitude spectrum of (t, z) about its mean, with at most `max_points` points
-/// (values below 2 count as 2).
+/// (values below 2 count as 2). A `z` with gaps (NaN) is read on its longest gap-free
+/// stretch (see [`super::gaps`]).
 ///
 /// # Errors
 ///
@@ -102,6 +104,10 @@ pub fn amplitude_spectrum(
     z: &[f64],
     max_points: usize,
 ) -> Result<Spectrum, AnalysisError> {
+    let (t, z) = match find_gaps(t, z) {
+        Some((_, stretch)) if t.len() == z.len() => (&t[stretch.clone()], &z[stretch]),
+        _ => (t, z),
+    };
     let tb = build_timebase(t, z)?;
     let mean = tb.z.iter().sum::<f64>() / tb.z.len() as f64;
     Ok(PaddedSpectrum::new(&tb.z, tb.dt, mean).summary(&tb.z, tb.timing, max_points))

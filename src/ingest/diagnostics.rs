@@ -67,18 +67,22 @@ pub struct DroppedRows {
     pub time_missing: usize,
     /// The sprung track's `y` is empty.
     pub sprung_missing: usize,
-    /// The unsprung track's `y` is empty (the row is dropped for both tracks).
-    pub unsprung_missing: usize,
 }
 
 impl DroppedRows {
     pub fn total(&self) -> usize {
-        self.all_values_missing
-            + self.only_time
-            + self.time_missing
-            + self.sprung_missing
-            + self.unsprung_missing
+        self.all_values_missing + self.only_time + self.time_missing + self.sprung_missing
     }
+}
+
+/// Kept rows where the unsprung track has no `y`: the sprung track keeps them, and the
+/// unsprung channel has a gap (NaN) there.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize)]
+pub struct UnsprungGaps {
+    /// Kept rows without the unsprung `y`.
+    pub rows: usize,
+    /// Runs of consecutive such rows.
+    pub gaps: usize,
 }
 
 /// How the returned times were rebuilt, when they were.
@@ -113,6 +117,8 @@ pub struct Diagnostics {
     /// Rows returned.
     pub rows_kept: usize,
     pub rows_dropped: DroppedRows,
+    /// Where the unsprung track is missing from kept rows (zero without that track).
+    pub unsprung_gaps: UnsprungGaps,
     /// Empty lines, ignored and not counted as rows or frames.
     pub blank_lines: usize,
     /// Median time step per frame in the file's time column (s).

@@ -19,9 +19,11 @@
 //!   comma, semicolon, space (one per cell), runs of spaces aligning the columns, or a
 //!   custom delimiter; `.` or `,` decimals; UTF-8 (with or without BOM), UTF-16 with BOM,
 //!   or Windows-1252.
-//! * No non-finite number is ever returned; missing cells are `None` in
-//!   [`ColumnInfo::values`] and rows lacking a needed value are dropped and counted in
-//!   [`Diagnostics::rows_dropped`].
+//! * Missing cells are `None` in [`ColumnInfo::values`]. Rows without a time or the
+//!   sprung track's `y` are dropped and counted in [`Diagnostics::rows_dropped`]; rows
+//!   where only the unsprung track's `y` is missing are kept, and [`ParsedTrack::z_u`] is
+//!   NaN there (a gap, counted in [`Diagnostics::unsprung_gaps`]). No other non-finite
+//!   number is ever returned.
 
 mod decode;
 mod delimiter;
@@ -42,7 +44,8 @@ use serde::Serialize;
 pub use decode::TextEncoding;
 pub use delimiter::Delimiter;
 pub use diagnostics::{
-    ColumnUnit, Diagnostics, DroppedRows, Precision, TimeRecompute, TrackColumns, Variant,
+    ColumnUnit, Diagnostics, DroppedRows, Precision, TimeRecompute, TrackColumns, UnsprungGaps,
+    Variant,
 };
 pub use error::{IngestError, IngestErrorKind};
 pub use lines::LineEnding;
@@ -71,7 +74,8 @@ pub struct ParsedTrack {
     pub t: Vec<f64>,
     /// Vertical position `y` of the sprung track (m), absolute.
     pub z_s: Vec<f64>,
-    /// Vertical position `y` of the unsprung track (m), when the file has one.
+    /// Vertical position `y` of the unsprung track (m), when the file has one; NaN in the
+    /// rows where that track has no mark.
     pub z_u: Option<Vec<f64>>,
     pub diagnostics: Diagnostics,
     /// Every column of every track, in file order, aligned with `t`.
@@ -120,10 +124,11 @@ pub fn parse_tracker(bytes: &[u8], opts: &ParseOptions) -> Result<ParsedTrack, I
     let mut warnings = std::mem::take(&mut layout.warnings);
     warnings.extend(selection.warnings);
     warnings.extend(time_warnings(&time, opts.fps));
-    if table.dropped.unsprung_missing > 0 {
+    let gaps = table.unsprung_gaps;
+    if gaps.rows > 0 {
         warnings.push(format!(
-            "{} rows without the unsprung track's y were dropped for both tracks",
-            table.dropped.unsprung_missing
+            "the unsprung track has no y in {} rows ({} gaps); the sprung track keeps them, and z_u is missing there",
+            gaps.rows, gaps.gaps
         ));
     }
     if table.short_rows > 0 {
@@ -140,14 +145,15 @@ pub fn parse_tracker(bytes: &[u8], opts: &ParseOptions) -> Result<ParsedTrack, I
             layout.columns[c].name, layout.tracks[owner[c]].name
         ));
     }
-    let complete = |c: usize| {
+    // The sprung y is present in every kept row; the unsprung y may leave gaps (NaN).
+    let channel = |c: usize| -> Vec<f64> {
         table.values[c]
             .iter()
-            .map(|v| v.unwrap_or_default())
+            .map(|v| v.unwrap_or(f64::NAN))
             .collect()
     };
-    let z_s = complete(required.sprung);
-    let z_u = required.unsprung.map(complete);
+    let z_s = channel(required.sprung);
+    let z_u = required.unsprung.map(channel);
 
     let diagnostics = Diagnostics {
         variant: layout.variant,
@@ -173,6 +179,7 @@ pub fn parse_tracker(bytes: &[u8], opts: &ParseOptions) -> Result<ParsedTrack, I
         rows_read: table.rows_read,
         rows_kept: table.t.len(),
         rows_dropped: table.dropped,
+        unsprung_gaps: table.unsprung_gaps,
         blank_lines: layout.blank_lines + table.blank_lines,
         frame_interval_s: time.frame_interval_s,
         frame_interval_max_deviation_s: time.max_deviation_s,
@@ -359,6 +366,43 @@ mod tests {
                 .any(|w| w.starts_with("1 rows have fewer values")),
             "{:?}",
             p.diagnostics.warnings
+        );
+    }
+
+    /// Tracker 6.x, two tracks (`sprung`, `unsprung`), 181 frames at 60 fps; the unsprung
+    /// marker is missing in frames 0–19 (the release), 90–95 and 150–155.
+    const TWO_TRACKS: &[u8] =
+        include_bytes!("../../tests/fixtures/tracker/export_two_tracks_unsprung_gaps.txt");
+
+    fn unmarked(n: usize) -> bool {
+        n < 20 || (90..96).contains(&n) || (150..156).contains(&n)
+    }
+
+    #[test]
+    fn the_sprung_track_keeps_the_rows_where_only_the_unsprung_mark_is_missing() {
+        let p = parse_tracker(TWO_TRACKS, &ParseOptions::default()).unwrap();
+        assert_eq!(p.t.len(), 181);
+        assert!(p.z_s.iter().all(|z| z.is_finite()));
+        assert_eq!(p.z_s[0], 0.55);
+        let z_u = p.z_u.as_ref().unwrap();
+        for (n, z) in z_u.iter().enumerate() {
+            assert_eq!(z.is_nan(), unmarked(n), "frame {n}: {z}");
+        }
+        let d = &p.diagnostics;
+        assert_eq!((d.rows_read, d.rows_kept), (181, 181));
+        assert_eq!(d.rows_dropped.total(), 0);
+        assert_eq!(d.unsprung_gaps, UnsprungGaps { rows: 32, gaps: 3 });
+        assert!(
+            d.warnings
+                .iter()
+                .any(|w| w.contains("no y in 32 rows (3 gaps)")),
+            "{:?}",
+            d.warnings
+        );
+        let json = serde_json::to_value(d).unwrap();
+        assert_eq!(
+            json["unsprung_gaps"],
+            serde_json::json!({"rows": 32, "gaps": 3})
         );
     }
 }

@@ -1,7 +1,8 @@
 //! The samples CSV this server writes (`GET /api/v1/runs/{id}/samples?format=csv`): a
 //! header row naming the channels, then one row of numbers per sample, comma-separated
 //! with a decimal point. Read back so that a run downloaded from the server can be fitted
-//! or compared offline like a Tracker export.
+//! or compared offline like a Tracker export. An empty `z_u` cell is a gap of the
+//! unsprung track (the server writes its NaN so) and reads back as NaN.
 
 use super::error::IngestError;
 use super::options::{Limits, ParseOptions};
@@ -14,7 +15,7 @@ pub struct TrackSamples {
     pub t: Vec<f64>,
     /// Sprung-mass height.
     pub z_s: Vec<f64>,
-    /// Unsprung-mass height, when the file has it.
+    /// Unsprung-mass height, when the file has it; NaN in its gaps.
     pub z_u: Option<Vec<f64>>,
 }
 
@@ -92,7 +93,8 @@ pub fn parse_samples_csv(text: &str, limits: &Limits) -> Result<TrackSamples, In
         out.t.push(t);
         out.z_s.push(cell(z_s_at)?);
         if let (Some(at), Some(z_u)) = (z_u_at, out.z_u.as_mut()) {
-            z_u.push(cell(at)?);
+            let gap = cells.get(at).is_none_or(|c| c.is_empty());
+            z_u.push(if gap { f64::NAN } else { cell(at)? });
         }
     }
     Ok(out)
@@ -128,6 +130,16 @@ mod tests {
         assert_eq!(track.t, [0.0, 0.5, 1.0]);
         assert_eq!(track.z_s, [0.1, 0.05, 0.0]);
         assert_eq!(track.z_u.unwrap(), [0.01, 0.005, 0.0]);
+    }
+
+    #[test]
+    fn an_empty_z_u_cell_is_a_gap() {
+        let track =
+            parse_samples_csv("t,z_s,z_u\n0,0.1,\n0.5,0.05,0.005\n", &Limits::default()).unwrap();
+        let z_u = track.z_u.unwrap();
+        assert!(z_u[0].is_nan() && z_u[1] == 0.005);
+        let e = parse_samples_csv("t,z_s,z_u\n0,,0.1\n", &Limits::default()).unwrap_err();
+        assert_eq!((e.code(), e.column()), ("invalid_number", Some(2)));
     }
 
     #[test]

@@ -5,9 +5,13 @@
 //! may be shorter than the header, the missing cells being empty. Cells that are not
 //! numbers are refused in the time column and the chosen `y` columns; elsewhere they are
 //! counted and left empty (Tracker text columns).
+//!
+//! A row is kept when it has a time and the sprung track's `y`; the unsprung track's `y`
+//! may be missing (its marker hidden or not clicked in that frame), which leaves a gap in
+//! the unsprung channel but loses nothing of the sprung one.
 
 use super::delimiter::Delimiter;
-use super::diagnostics::{DroppedRows, Precision};
+use super::diagnostics::{DroppedRows, Precision, UnsprungGaps};
 use super::error::IngestError;
 use super::layout::Layout;
 use super::lines::Lines;
@@ -36,6 +40,7 @@ pub struct Table {
     pub short_rows: usize,
     pub rows_read: usize,
     pub dropped: DroppedRows,
+    pub unsprung_gaps: UnsprungGaps,
     pub blank_lines: usize,
     pub decimal: DecimalSeparator,
     pub precision: Precision,
@@ -88,6 +93,7 @@ pub fn read(
         short_rows: 0,
         rows_read: 0,
         dropped: DroppedRows::default(),
+        unsprung_gaps: UnsprungGaps::default(),
         blank_lines: 0,
         decimal: DecimalSeparator::Point,
         precision: Precision::Formatted,
@@ -182,6 +188,12 @@ pub fn read(
             *reason += 1;
             continue;
         }
+        if let Some(u) = required.unsprung {
+            let missing = row[u + 1].is_none();
+            let gap_open = table.values[u].last().is_some_and(Option::is_none);
+            table.unsprung_gaps.rows += usize::from(missing);
+            table.unsprung_gaps.gaps += usize::from(missing && !gap_open);
+        }
         table.t.extend(row[0]);
         table.frames.push(frame_count - 1);
         for (values, cell) in table.values.iter_mut().zip(&row[1..]) {
@@ -207,9 +219,6 @@ fn drop_reason<'a>(
         (None, true) => &mut dropped.time_missing,
         (Some(_), false) => &mut dropped.only_time,
         _ if row[required.sprung + 1].is_none() => &mut dropped.sprung_missing,
-        _ if required.unsprung.is_some_and(|u| row[u + 1].is_none()) => {
-            &mut dropped.unsprung_missing
-        }
         _ => return None,
     };
     Some(reason)
@@ -254,14 +263,14 @@ mod tests {
         );
         let no_sprung = [Some(0.0), Some(1.0), None, None];
         assert_eq!(reason(&no_sprung, u), one(|d| &mut d.sprung_missing));
-        let no_unsprung = [Some(0.0), None, Some(1.0), None];
-        assert_eq!(reason(&no_unsprung, u), one(|d| &mut d.unsprung_missing));
     }
 
     #[test]
     fn keeps_rows_with_the_needed_values() {
         let kept = DroppedRows::default();
         assert_eq!(reason(&[Some(0.0), None, Some(1.0), None], None), kept);
+        // Without the unsprung y the row stays, for the sprung track's sake.
+        assert_eq!(reason(&[Some(0.0), None, Some(1.0), None], Some(2)), kept);
         assert_eq!(
             reason(&[Some(0.0), None, Some(1.0), Some(2.0)], Some(2)),
             kept

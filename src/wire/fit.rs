@@ -78,8 +78,16 @@ fn yes() -> bool {
 
 /// Mean of the last fifth of `x`.
 fn settled(x: &[f64]) -> f64 {
-    let tail = &x[x.len() - (x.len() / 5).max(1)..];
-    tail.iter().sum::<f64>() / tail.len() as f64
+    // Gaps (NaN) of an unsprung track are left out: the tail's marked heights, or all of
+    // the track's when the tail has none.
+    let mean = |values: &[f64]| {
+        let marked = values.iter().filter(|v| !v.is_nan());
+        let (sum, count) = marked.fold((0.0, 0usize), |(s, n), v| (s + v, n + 1));
+        (count > 0).then(|| sum / count as f64)
+    };
+    mean(&x[x.len() - (x.len() / 5).max(1)..])
+        .or_else(|| mean(x))
+        .unwrap_or(0.0)
 }
 
 impl FitRequest {
@@ -236,6 +244,14 @@ impl FitRequest {
 mod tests {
     use super::*;
     use serde_json::json;
+
+    #[test]
+    fn the_settled_height_leaves_the_gaps_of_a_track_out() {
+        let mut z = vec![0.2; 10];
+        z[9] = f64::NAN;
+        assert_eq!(settled(&z), 0.2);
+        assert_eq!(settled(&[0.1, f64::NAN]), 0.1);
+    }
 
     fn track() -> (Vec<f64>, Vec<f64>) {
         let t: Vec<f64> = (0..100).map(|k| f64::from(k) / 60.0).collect();

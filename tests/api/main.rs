@@ -14,4 +14,6 @@ mod service;
 mod simulations;
 mod storage;
 mod sweeps;
+mod uploads_gaps;
+mod uploads_support;
 mod validation;

@@ -5,7 +5,8 @@
 //! excitation from rest, on a grid of [`simulation_rate_hz`] (1 kHz, or 4× the track's
 //! rate). It is read at `t_i − t0` by cubic Hermite interpolation on positions and
 //! velocities and shifted by the marker's `offset`; a residual is `ẑ − z` [m], the sprung
-//! track first, then the unsprung one when the track has it.
+//! track first, then the unsprung one when the track has it. A gap of the unsprung track
+//! (NaN where its marker was missing) gives no residual.
 
 use super::parameter::FittedModel;
 use super::spec::{FitSpec, Track};
@@ -43,7 +44,7 @@ impl Model<'_> {
             out.push(m.offset_m + read((&series.z_s, &series.v_s), t - m.t0_s) - z);
         }
         if let Some(z_u) = self.track.z_u {
-            for (t, z) in self.track.t.iter().zip(z_u) {
+            for (t, z) in self.track.t.iter().zip(z_u).filter(|(_, z)| !z.is_nan()) {
                 out.push(m.offset_u_m + read((&series.z_u, &series.v_u), t - m.t0_s) - z);
             }
         }
@@ -115,4 +116,35 @@ pub(super) fn simulation_rate_hz(t: &[f64]) -> f64 {
 /// Root mean square of `r` [m].
 pub(super) fn rms(r: &[f64]) -> f64 {
     (r.iter().map(|x| x * x).sum::<f64>() / r.len() as f64).sqrt()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::test_support::start;
+    use super::*;
+    use crate::model::terms::Terms;
+
+    #[test]
+    fn a_gap_in_the_unsprung_track_gives_no_residual() {
+        let t: Vec<f64> = (0..=120).map(|k| f64::from(k) / 60.0).collect();
+        let z_s = vec![0.37; t.len()];
+        let mut z_u = vec![0.2; t.len()];
+        for z in &mut z_u[..20] {
+            *z = f64::NAN;
+        }
+        let spec = start(&[], Terms::NONE);
+        let model = Model {
+            track: Track {
+                t: &t,
+                z_s: &z_s,
+                z_u: Some(&z_u),
+            },
+            spec: &spec,
+            transforms: Vec::new(),
+            rate_hz: simulation_rate_hz(&t),
+        };
+        let r = model.residuals(&model.apply(&[])).unwrap();
+        assert_eq!(r.len(), 2 * t.len() - 20);
+        assert!(r.iter().all(|v| v.is_finite()));
+    }
 }
