@@ -19,9 +19,12 @@ pub struct ExperimentSpec {
     pub load_kg: Option<f64>,
     pub params: Option<Params>,
     pub fps: Option<f64>,
-    pub units: LengthUnit,
+    /// The length unit of columns without one, when the uploader stated it (else m).
+    pub units: Option<LengthUnit>,
     pub tracks: TrackSelection,
     pub copy: bool,
+    /// Store even when a position column does not fit the bench in the unit assumed.
+    pub force: bool,
 }
 
 /// What is stored as the experiment's metadata document.
@@ -49,7 +52,8 @@ impl ExperimentSpec {
     pub fn parse_options(&self, limits: Limits) -> ParseOptions {
         ParseOptions {
             limits,
-            default_length_unit: self.units,
+            default_length_unit: self.units.unwrap_or_default(),
+            length_unit_stated: self.units.is_some(),
             fps: self.fps,
             tracks: self.tracks.clone(),
         }
@@ -76,7 +80,7 @@ impl ExperimentSpec {
             excitation_frequency_hz: self.excitation_frequency_hz(),
             load_kg: self.load_kg,
             fps: self.fps,
-            units: self.units,
+            units: self.units.unwrap_or_default(),
             tracks: &self.tracks,
         }
     }

@@ -257,6 +257,22 @@ impl From<ServiceError> for ApiError {
             )
             .with("analysis_code", code),
             ServiceError::Ingest(e) => e.into(),
+            ServiceError::ImplausibleUnits(columns) => {
+                let first = &columns[0];
+                Self::new(
+                    StatusCode::UNPROCESSABLE_ENTITY,
+                    "implausible_units",
+                    "Implausible length unit",
+                    detail,
+                )
+                .with("parameter", "units")
+                .with("track", first.track.clone())
+                .with("likely_unit", first.likely_unit.map(|u| u.symbol()))
+                .with(
+                    "implausible",
+                    serde_json::to_value(&columns).unwrap_or_default(),
+                )
+            }
             ServiceError::Store(e) => e.into(),
             ServiceError::Internal(reason) => {
                 tracing::error!(%reason, "internal failure");

@@ -150,6 +150,8 @@ async fn read_upload(state: &AppState, raw_query: Option<&str>, req: Request) ->
     params(
         ("name" = Option<String>, Query, description = "run name (raw uploads; also a form field)"),
         ("copy" = Option<bool>, Query, description = "store a new run even for bytes already stored"),
+        ("units" = Option<String>, Query, description = "length unit of columns without one in their header: m, cm or mm (not stated: m, and a position column that does not fit the bench is refused)"),
+        ("force" = Option<bool>, Query, description = "store even when a position column does not fit the bench in a unit nobody stated"),
         ("filename" = Option<String>, Query, description = "file name of a raw upload"),
     ),
     request_body(content = ExperimentMetadata, description = "multipart/form-data with parts `file` and `metadata` (JSON) or plain fields of the metadata's names; or a text/csv or text/plain body with the metadata as query parameters (`tag=KEY:VALUE`, `sprung`, `unsprung`, `m_s` … flat)",
@@ -160,7 +162,7 @@ async fn read_upload(state: &AppState, raw_query: Option<&str>, req: Request) ->
         (status = 400, description = "malformed metadata JSON or multipart body"),
         (status = 413, description = "over the size, row or column limit"),
         (status = 415, description = "not text (binary or compressed), or a wrong content type"),
-        (status = 422, description = "a bad Tracker file (with `line`/`column`) or bad metadata (with `pointer`)")))]
+        (status = 422, description = "a bad Tracker file (with `line`/`column`), bad metadata (with `pointer`), or `implausible_units` (with `likely_unit`)")))]
 pub async fn create_experiment(
     State(state): State<AppState>,
     RawQuery(raw): RawQuery,

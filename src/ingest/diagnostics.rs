@@ -7,6 +7,7 @@ use super::decode::TextEncoding;
 use super::delimiter::Delimiter;
 use super::lines::LineEnding;
 use super::number::DecimalSeparator;
+use super::plausible::ImplausibleUnit;
 use super::units::Conversion;
 
 /// Which of Tracker's text layouts the file has.
@@ -133,5 +134,7 @@ pub struct Diagnostics {
     pub time_recompute: Option<TimeRecompute>,
     /// Unit found and conversion applied, per column (time first).
     pub units: Vec<ColumnUnit>,
+    /// Used position columns whose values do not fit the bench in the unit assumed.
+    pub implausible_units: Vec<ImplausibleUnit>,
     pub warnings: Vec<String>,
 }

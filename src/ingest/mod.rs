@@ -9,6 +9,8 @@
 //! * Output is SI: time in seconds, positions in metres, velocities in m/s,
 //!   accelerations in m/s². Headers may carry a unit (`y (cm)`, `t[ms]`); columns
 //!   without one are taken to be in [`ParseOptions::default_length_unit`] (time in s).
+//!   When nobody stated that unit, a used `y` column that does not fit the bench in it
+//!   is reported in [`Diagnostics::implausible_units`] (see the `plausible` module).
 //! * `z_s` and `z_u` are Tracker's `y` (vertical, up) of the sprung and the unsprung
 //!   track, as absolute positions in Tracker's world frame: no offset is removed.
 //!   Tracker's `x` is horizontal and is never used for either.
@@ -33,6 +35,7 @@ mod layout;
 mod lines;
 mod number;
 mod options;
+mod plausible;
 mod samples_csv;
 mod table;
 mod time;
@@ -51,6 +54,7 @@ pub use error::{IngestError, IngestErrorKind};
 pub use lines::LineEnding;
 pub use number::DecimalSeparator;
 pub use options::{LengthUnit, Limits, MAX_ABS_VALUE, MIN_ROWS, ParseOptions, TrackSelection};
+pub use plausible::{ImplausibleUnit, MAX_ABS_M, MAX_SPAN_M};
 pub use samples_csv::{TrackSamples, parse_samples_csv, read_track};
 pub use tracks::same_track_name;
 pub use units::{Conversion, Quantity, UnitSource};
@@ -154,6 +158,22 @@ pub fn parse_tracker(bytes: &[u8], opts: &ParseOptions) -> Result<ParsedTrack, I
     };
     let z_s = channel(required.sprung);
     let z_u = required.unsprung.map(channel);
+    let implausible_units: Vec<ImplausibleUnit> = std::iter::once((required.sprung, &z_s))
+        .chain(required.unsprung.zip(z_u.as_ref()))
+        .filter(|&(c, _)| {
+            !opts.length_unit_stated && layout.columns[c].conversion.source == UnitSource::Default
+        })
+        .filter_map(|(c, values)| {
+            let track = &layout.tracks[owner[c]].name;
+            plausible::check(
+                track,
+                &layout.columns[c].name,
+                values,
+                opts.default_length_unit,
+            )
+        })
+        .collect();
+    warnings.extend(implausible_units.iter().map(ImplausibleUnit::message));
 
     let diagnostics = Diagnostics {
         variant: layout.variant,
@@ -180,6 +200,7 @@ pub fn parse_tracker(bytes: &[u8], opts: &ParseOptions) -> Result<ParsedTrack, I
         rows_kept: table.t.len(),
         rows_dropped: table.dropped,
         unsprung_gaps: table.unsprung_gaps,
+        implausible_units,
         blank_lines: layout.blank_lines + table.blank_lines,
         frame_interval_s: time.frame_interval_s,
         frame_interval_max_deviation_s: time.max_deviation_s,

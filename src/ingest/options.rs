@@ -90,6 +90,9 @@ pub struct TrackSelection {
 pub struct ParseOptions {
     pub limits: Limits,
     pub default_length_unit: LengthUnit,
+    /// Whether the uploader chose `default_length_unit` (rather than it being the
+    /// default); a stated unit is never questioned.
+    pub length_unit_stated: bool,
     /// Frame rate in frames per second. When given, the time of each kept row is
     /// `(row index − index of the first kept row) / fps`, so `t` starts at 0.
     pub fps: Option<f64>,

@@ -1,7 +1,7 @@
 //! Why a use case did not do what was asked, in terms of the request (the API maps each
 //! to a status and a stable problem code; the CLI prints it).
 
-use crate::ingest::IngestError;
+use crate::ingest::{ImplausibleUnit, IngestError};
 use crate::model::validation::ValidationError;
 use crate::store::{RunStatus, StoreError};
 
@@ -48,6 +48,14 @@ pub enum ServiceError {
     /// An uploaded file the parser refused.
     #[error(transparent)]
     Ingest(#[from] IngestError),
+    /// A position column that does not fit the bench in the unit assumed, with no unit
+    /// stated and no `force`: nothing was stored.
+    #[error(
+        "{}. State the unit (`units`, e.g. units={}), or send force=true to store the numbers as they are",
+        .0[0].message(),
+        .0[0].likely_unit.map_or("m", |u| u.symbol())
+    )]
+    ImplausibleUnits(Vec<ImplausibleUnit>),
     #[error(transparent)]
     Store(#[from] StoreError),
     /// A fault of the server itself (logged, answered generically).

@@ -3,7 +3,9 @@
 //! Parsing, hashing and analysis run on a blocking thread; the run, its channels, tags,
 //! original bytes, metadata, diagnostics and analysis are stored in one transaction. The
 //! same bytes uploaded again answer the existing run (a duplicate) unless a copy is asked
-//! for.
+//! for. A position column that does not fit the bench in a unit nobody stated
+//! (`ingest`'s `plausible` rule) is refused unless `force` is given; the preview only
+//! warns of it.
 
 use super::{Actor, Service, ServiceError, blocking};
 use crate::analysis::analyse_run;
@@ -95,6 +97,10 @@ impl Service {
             analysis,
         } = prepared;
         let spec = &upload.spec;
+        let implausible = &parsed.diagnostics.implausible_units;
+        if !implausible.is_empty() && !spec.force {
+            return Err(ServiceError::ImplausibleUnits(implausible.clone()));
+        }
         let new = NewExperiment {
             name: spec.meta.name.clone(),
             tags: spec.meta.tags.clone(),

@@ -69,6 +69,10 @@ pub struct ExperimentMetadata {
     /// Store a new run even when the same bytes were uploaded before.
     #[serde(default)]
     pub copy: bool,
+    /// Store even when a position column does not fit the bench in the unit assumed
+    /// (no `units` given and none in the header); otherwise that is `implausible_units`.
+    #[serde(default)]
+    pub force: bool,
     /// File name of a raw upload (multipart uploads carry their own).
     #[serde(default)]
     pub filename: Option<String>,
@@ -138,9 +142,10 @@ impl ExperimentMetadata {
             load_kg: self.load_kg,
             params,
             fps: self.fps,
-            units: self.units.unwrap_or_default(),
+            units: self.units,
             tracks,
             copy: self.copy,
+            force: self.force,
         })
     }
 }
@@ -320,15 +325,18 @@ pub fn metadata_from_fields(fields: &[(String, String)]) -> Result<ExperimentMet
             "sprung" | "unsprung" => {
                 object(&mut doc, "tracks").insert(key.to_string(), Value::String(value.clone()));
             }
-            "copy" => {
-                let copy = match value.trim() {
+            "copy" | "force" => {
+                let (name, detail) = if key == "copy" {
+                    ("copy", "copy must be true or false")
+                } else {
+                    ("force", "force must be true or false")
+                };
+                let flag = match value.trim() {
                     "true" | "1" | "on" | "yes" => true,
                     "false" | "0" | "off" | "no" | "" => false,
-                    _ => {
-                        return Err(WireError::parameter("copy", "copy must be true or false"));
-                    }
+                    _ => return Err(WireError::parameter(name, detail)),
                 };
-                doc.insert(key.to_string(), Value::Bool(copy));
+                doc.insert(key.to_string(), Value::Bool(flag));
             }
             k if PARAM_FIELDS.contains(&k) => {
                 object(&mut doc, "params").insert(key.to_string(), scalar(value));
@@ -457,6 +465,11 @@ mod tests {
             (spec.test, spec.meta.name.as_str()),
             (TestKind::Free, "sample")
         );
-        assert_eq!(spec.units, LengthUnit::M);
+        assert_eq!(spec.units, None);
+        assert_eq!(
+            spec.parse_options(crate::ingest::Limits::default())
+                .default_length_unit,
+            LengthUnit::M
+        );
     }
 }

@@ -16,4 +16,5 @@ mod storage;
 mod sweeps;
 mod uploads_gaps;
 mod uploads_support;
+mod uploads_units;
 mod validation;
