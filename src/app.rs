@@ -80,13 +80,18 @@ pub enum StartError {
         bind: String,
         source: std::io::Error,
     },
+    /// The duplicate keys of uploads stored by an earlier version could not be made.
+    #[error("keying earlier uploads: {0}")]
+    Keys(#[from] crate::service::ServiceError),
 }
 
 impl App {
-    /// Opens the store, recovers jobs, starts the workers and binds.
+    /// Opens the store, recovers jobs, gives earlier uploads their duplicate keys, starts
+    /// the workers and binds.
     ///
     /// # Errors
-    /// When the database cannot be opened or migrated, or the address cannot be bound.
+    /// When the database cannot be opened or migrated, an earlier upload cannot be keyed,
+    /// or the address cannot be bound.
     pub async fn build(config: &ServeConfig) -> Result<Self, StartError> {
         let store = Store::open(&config.database).await?;
         let (requeued, failed) = store.requeue_unfinished_jobs(config.max_attempts).await?;
@@ -132,6 +137,10 @@ impl App {
                 max_upload_bytes: config.max_upload_bytes,
             }),
         };
+        let keyed = state.service.key_earlier_uploads().await?;
+        if keyed > 0 {
+            tracing::info!(keyed, "gave earlier uploads their duplicate keys");
+        }
         Ok(Self {
             addr,
             listener,

@@ -56,7 +56,7 @@ pub use number::DecimalSeparator;
 pub use options::{LengthUnit, Limits, MAX_ABS_VALUE, MIN_ROWS, ParseOptions, TrackSelection};
 pub use plausible::{ImplausibleUnit, MAX_ABS_M, MAX_SPAN_M};
 pub use samples_csv::{TrackSamples, parse_samples_csv, read_track};
-pub use tracks::same_track_name;
+pub use tracks::{canonical_track_name, same_track_name};
 pub use units::{Conversion, Quantity, UnitSource};
 
 /// One parsed column (other than time), for previews.

@@ -28,17 +28,18 @@ const UNSPRUNG_WORDS: &[&str] = &["unsprung", "wheel", "roda", "rueda", "tire", 
 /// Localised base of Tracker's default point-mass names.
 const DEFAULT_BASES: &[&str] = &["mass", "massa", "masa", "masse"];
 
-fn canonical(name: &str) -> String {
+/// The form of a track name that [`same_track_name`] compares.
+pub fn canonical_track_name(name: &str) -> String {
     name.trim().replace('_', " ").to_lowercase()
 }
 
 /// Track names compare equal ignoring case, outer spaces, and `_` versus space.
 pub fn same_track_name(a: &str, b: &str) -> bool {
-    canonical(a) == canonical(b)
+    canonical_track_name(a) == canonical_track_name(b)
 }
 
 fn role_of(name: &str) -> Option<Role> {
-    let name = canonical(name);
+    let name = canonical_track_name(name);
     let words: Vec<&str> = name
         .split(|c: char| !c.is_alphanumeric())
         .filter(|w| !w.is_empty())

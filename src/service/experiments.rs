@@ -2,14 +2,15 @@
 //!
 //! Parsing, hashing and analysis run on a blocking thread; the run, its channels, tags,
 //! original bytes, metadata, diagnostics and analysis are stored in one transaction. The
-//! same bytes uploaded again answer the existing run (a duplicate) unless a copy is asked
-//! for. A position column that does not fit the bench in a unit nobody stated
+//! same bytes uploaded again with the same reading options by the same owner answer the
+//! existing run (a duplicate, see [`crate::analysis::experiment`]) unless a copy is asked
+//! for; anything else is a run of its own. A position column that does not fit the bench in a unit nobody stated
 //! (`ingest`'s `plausible` rule) is refused unless `force` is given; the preview only
 //! warns of it.
 
 use super::{Actor, Service, ServiceError, blocking};
 use crate::analysis::analyse_run;
-use crate::analysis::experiment::ExperimentSpec;
+use crate::analysis::experiment::{ExperimentSpec, ReadingOptions, duplicate_key};
 use crate::ingest::{ParsedTrack, parse_tracker};
 use crate::store::{NewExperiment, Original, RunId, Stored, StoredRun};
 use serde_json::Value;
@@ -39,7 +40,7 @@ pub struct Prepared {
 pub struct Preview {
     pub upload: Upload,
     pub prepared: Prepared,
-    /// The run already holding these bytes, if any.
+    /// The run this upload would duplicate (same bytes, reading options and owner).
     pub duplicate_of: Option<RunId>,
 }
 
@@ -87,7 +88,7 @@ impl Service {
     /// The parser's refusal (with line and column); storage errors.
     pub async fn upload(
         &self,
-        _actor: &Actor,
+        actor: &Actor,
         upload: Upload,
     ) -> Result<(StoredRun, bool), ServiceError> {
         let (upload, prepared) = self.prepare(upload).await?;
@@ -101,6 +102,7 @@ impl Service {
         if !implausible.is_empty() && !spec.force {
             return Err(ServiceError::ImplausibleUnits(implausible.clone()));
         }
+        let duplicate_key = duplicate_key(actor.owner_key(), &sha256, &spec.reading_options());
         let new = NewExperiment {
             name: spec.meta.name.clone(),
             tags: spec.meta.tags.clone(),
@@ -119,6 +121,7 @@ impl Service {
                 sha256,
                 bytes: upload.bytes,
             },
+            duplicate_key,
         };
         let (run_id, duplicate) = match self.store.insert_experiment(&new, spec.copy).await? {
             Stored::Created { run_id } => (run_id, false),
@@ -131,16 +134,35 @@ impl Service {
     ///
     /// # Errors
     /// The parser's refusal; storage errors.
-    pub async fn preview(&self, _actor: &Actor, upload: Upload) -> Result<Preview, ServiceError> {
+    pub async fn preview(&self, actor: &Actor, upload: Upload) -> Result<Preview, ServiceError> {
         let (upload, prepared) = self.prepare(upload).await?;
-        let duplicate_of = self
-            .store
-            .find_experiment_by_sha256(&prepared.sha256)
-            .await?;
+        let key = duplicate_key(
+            actor.owner_key(),
+            &prepared.sha256,
+            &upload.spec.reading_options(),
+        );
+        let duplicate_of = self.store.find_duplicate(&key).await?;
         Ok(Preview {
             upload,
             prepared,
             duplicate_of,
         })
+    }
+
+    /// Gives every experiment stored before duplicate keys existed its key, as the local
+    /// owner's (the only owner such a database had). Returns how many were keyed.
+    ///
+    /// # Errors
+    /// Database errors; a stored metadata document that cannot be read.
+    pub async fn key_earlier_uploads(&self) -> Result<usize, ServiceError> {
+        let owner = Actor::LocalOwner;
+        let unkeyed = self.store.unkeyed_experiments().await?;
+        for e in &unkeyed {
+            let options = ReadingOptions::from_stored(&e.metadata, e.params)
+                .map_err(|err| ServiceError::Internal(format!("run {}: {err}", e.run_seq)))?;
+            let key = duplicate_key(owner.owner_key(), &e.sha256, &options);
+            self.store.set_duplicate_key(e.run_seq, &key).await?;
+        }
+        Ok(unkeyed.len())
     }
 }

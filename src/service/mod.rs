@@ -29,6 +29,17 @@ pub enum Actor {
     LocalOwner,
 }
 
+impl Actor {
+    /// The owner whose uploads this actor's are compared with for duplicates: stable
+    /// across restarts, and distinct for every owner a database may have.
+    #[must_use]
+    pub fn owner_key(&self) -> &str {
+        match self {
+            Self::LocalOwner => "local",
+        }
+    }
+}
+
 /// Limits the use cases enforce.
 #[derive(Debug, Clone)]
 pub struct ServiceLimits {

@@ -1,6 +1,7 @@
 //! Queries on experiments: storing an upload whole (run, channels, tags, original bytes,
-//! metadata, diagnostics, analysis) in one transaction, finding a previous upload of the
-//! same bytes, and reading the original back.
+//! metadata, diagnostics, analysis) in one transaction, finding a previous upload by its
+//! duplicate key (the same bytes read the same way by the same owner), giving the rows
+//! stored before there were such keys theirs, and reading the original back.
 
 use super::ids::RunId;
 use super::kinds::{RunKind, RunStatus};
@@ -44,6 +45,8 @@ pub struct NewExperiment {
     /// Frame rate of the time base [Hz], when the times give one.
     pub sample_rate_hz: Option<f64>,
     pub original: Original,
+    /// Hex SHA-256 of the bytes, reading options and owner: equal keys are duplicates.
+    pub duplicate_key: String,
 }
 
 /// What storing an upload did.
@@ -51,32 +54,85 @@ pub struct NewExperiment {
 pub enum Stored {
     /// A new run.
     Created { run_id: RunId },
-    /// The same bytes were stored before and no copy was asked for: nothing was written.
+    /// A run with the same duplicate key exists and no copy was asked for: nothing was
+    /// written.
     Duplicate { run_id: RunId },
 }
 
-/// The newest experiment run with a given SHA-256.
-const BY_SHA256: &str = "select r.id from experiments e join runs r on r.seq = e.run_seq \
-    where e.sha256 = ? order by r.seq desc limit 1";
+/// An experiment stored before duplicate keys existed, with what its key is made of.
+#[derive(Debug, Clone)]
+pub struct UnkeyedExperiment {
+    pub run_seq: i64,
+    pub sha256: String,
+    /// The metadata document as stored.
+    pub metadata: Value,
+    /// The run's parameters, when the uploader gave them.
+    pub params: Option<ParamSet>,
+}
+
+/// The newest experiment run with a given duplicate key.
+const BY_KEY: &str = "select r.id from experiments e join runs r on r.seq = e.run_seq \
+    where e.duplicate_key = ? order by r.seq desc limit 1";
 
 impl Store {
-    /// The newest experiment whose original has this SHA-256.
+    /// The newest experiment with this duplicate key.
     ///
     /// # Errors
     /// Database errors.
-    pub async fn find_experiment_by_sha256(
-        &self,
-        sha256: &str,
-    ) -> Result<Option<RunId>, StoreError> {
-        Ok(sqlx::query_scalar(BY_SHA256)
-            .bind(sha256)
+    pub async fn find_duplicate(&self, duplicate_key: &str) -> Result<Option<RunId>, StoreError> {
+        Ok(sqlx::query_scalar(BY_KEY)
+            .bind(duplicate_key)
             .fetch_optional(&self.read)
             .await?)
     }
 
-    /// Stores an experiment in one transaction, unless `allow_duplicate` is false and the
-    /// same bytes are already stored (checked inside the transaction, so two identical
-    /// uploads at once still give one run).
+    /// The experiments that have no duplicate key yet (stored before keys existed).
+    ///
+    /// # Errors
+    /// Database errors; [`StoreError::Corrupt`] for a stored document that is not JSON.
+    pub async fn unkeyed_experiments(&self) -> Result<Vec<UnkeyedExperiment>, StoreError> {
+        let rows: Vec<(i64, String, String, Option<String>)> = sqlx::query_as(
+            "select e.run_seq, e.sha256, e.metadata, r.params from experiments e \
+             join runs r on r.seq = e.run_seq where e.duplicate_key is null order by e.run_seq",
+        )
+        .fetch_all(&self.read)
+        .await?;
+        let corrupt = |seq: i64, e: serde_json::Error| {
+            StoreError::Corrupt(format!("experiment of run {seq}: {e}"))
+        };
+        rows.into_iter()
+            .map(|(run_seq, sha256, metadata, params)| {
+                Ok(UnkeyedExperiment {
+                    run_seq,
+                    sha256,
+                    metadata: serde_json::from_str(&metadata).map_err(|e| corrupt(run_seq, e))?,
+                    params: params
+                        .map(|p| serde_json::from_str(&p))
+                        .transpose()
+                        .map_err(|e| corrupt(run_seq, e))?,
+                })
+            })
+            .collect()
+    }
+
+    /// Gives the experiment of run `run_seq` its duplicate key, if it has none yet.
+    ///
+    /// # Errors
+    /// Database errors.
+    pub async fn set_duplicate_key(&self, run_seq: i64, key: &str) -> Result<(), StoreError> {
+        sqlx::query(
+            "update experiments set duplicate_key = ? where run_seq = ? and duplicate_key is null",
+        )
+        .bind(key)
+        .bind(run_seq)
+        .execute(&self.write)
+        .await?;
+        Ok(())
+    }
+
+    /// Stores an experiment in one transaction, unless `allow_duplicate` is false and an
+    /// experiment with the same duplicate key is already stored (checked inside the
+    /// transaction, so two identical uploads at once still give one run).
     ///
     /// # Errors
     /// Database errors; nothing is stored then.
@@ -87,8 +143,8 @@ impl Store {
     ) -> Result<Stored, StoreError> {
         let mut tx = self.write.begin().await?;
         if !allow_duplicate {
-            let existing: Option<RunId> = sqlx::query_scalar(BY_SHA256)
-                .bind(&new.original.sha256)
+            let existing: Option<RunId> = sqlx::query_scalar(BY_KEY)
+                .bind(&new.duplicate_key)
                 .fetch_optional(&mut *tx)
                 .await?;
             if let Some(run_id) = existing {
@@ -133,7 +189,7 @@ impl Store {
         let original = &new.original;
         sqlx::query(
             "insert into experiments (run_seq, sha256, filename, media_type, size_bytes, \
-             original, metadata, diagnostics) values (?, ?, ?, ?, ?, ?, ?, ?)",
+             original, metadata, diagnostics, duplicate_key) values (?, ?, ?, ?, ?, ?, ?, ?, ?)",
         )
         .bind(run_seq)
         .bind(&original.sha256)
@@ -143,6 +199,7 @@ impl Store {
         .bind(&original.bytes)
         .bind(json(&new.metadata))
         .bind(json(&new.diagnostics))
+        .bind(&new.duplicate_key)
         .execute(&mut *tx)
         .await?;
         tx.commit().await?;

@@ -16,7 +16,7 @@ mod run;
 mod runs;
 mod series;
 
-pub use experiments::{NewExperiment, Original, Stored};
+pub use experiments::{NewExperiment, Original, Stored, UnkeyedExperiment};
 pub use ids::{JobId, RunId};
 pub use jobs::{CancelOutcome, ClaimedJob, StoredJob, StudyRun};
 pub use kinds::{JobKind, JobStatus, RunKind, RunStatus};

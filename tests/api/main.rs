@@ -14,6 +14,7 @@ mod service;
 mod simulations;
 mod storage;
 mod sweeps;
+mod uploads_duplicates;
 mod uploads_gaps;
 mod uploads_support;
 mod uploads_units;
