@@ -56,6 +56,19 @@ fn multipart_error(e: &axum::extract::multipart::MultipartError) -> ApiError {
     }
 }
 
+/// The media type an upload is kept and served with: the one the client gave, unless it
+/// gave none or only the generic `application/octet-stream`; then `text/csv` for a `.csv`
+/// file name and `text/plain` otherwise, since the parser has read it as text.
+fn media_type_of(sent: Option<&str>, filename: &str) -> String {
+    match sent.map(str::trim) {
+        Some(t) if !t.is_empty() && essence(t) != "application/octet-stream" => {
+            t.chars().take(MAX_FILENAME_CHARS).collect()
+        }
+        _ if filename.to_ascii_lowercase().ends_with(".csv") => "text/csv".into(),
+        _ => "text/plain".into(),
+    }
+}
+
 /// The last path component, at most [`MAX_FILENAME_CHARS`] characters.
 fn clean_filename(name: &str) -> String {
     let base = name.rsplit(['/', '\\']).next().unwrap_or(name).trim();
@@ -103,15 +116,11 @@ async fn read_upload(state: &AppState, raw_query: Option<&str>, req: Request) ->
             let (bytes, filename, media_type) = file.ok_or_else(|| {
                 ApiError::bad_parameter("file", "the multipart body has no `file` part")
             })?;
-            (
-                bytes,
-                filename,
-                media_type.unwrap_or_else(|| "application/octet-stream".into()),
-            )
+            (bytes, filename, media_type)
         }
         "text/csv" | "text/plain" => {
             let bytes = read_body(req, state).await?;
-            (bytes, None, content_type)
+            (bytes, None, Some(content_type))
         }
         _ => {
             return Err(ApiError::unsupported_media_type(format!(
@@ -120,17 +129,17 @@ async fn read_upload(state: &AppState, raw_query: Option<&str>, req: Request) ->
         }
     };
     let metadata: ExperimentMetadata = metadata_from_fields(&fields)?;
+    let csv = media_type
+        .as_deref()
+        .is_some_and(|t| essence(t) == "text/csv");
     let filename = clean_filename(
         metadata
             .filename
             .as_deref()
             .or(filename.as_deref())
-            .unwrap_or(if essence(&media_type) == "text/csv" {
-                "upload.csv"
-            } else {
-                "upload.txt"
-            }),
+            .unwrap_or(if csv { "upload.csv" } else { "upload.txt" }),
     );
+    let media_type = media_type_of(media_type.as_deref(), &filename);
     let default_name = if stem(&filename).trim().is_empty() {
         "experiment"
     } else {
@@ -140,7 +149,7 @@ async fn read_upload(state: &AppState, raw_query: Option<&str>, req: Request) ->
     Ok(Upload {
         bytes: bytes.to_vec(),
         filename,
-        media_type: media_type.chars().take(MAX_FILENAME_CHARS).collect(),
+        media_type,
         spec,
     })
 }
@@ -253,8 +262,12 @@ pub async fn get_original(
         .service
         .original(&state.actor(), &RunId::from_client(&id))
         .await?;
-    let media_type = HeaderValue::from_str(&original.media_type)
-        .unwrap_or_else(|_| HeaderValue::from_static("application/octet-stream"));
+    // Uploads stored before media types were inferred may say application/octet-stream.
+    let media_type = HeaderValue::from_str(&media_type_of(
+        Some(&original.media_type),
+        &original.filename,
+    ))
+    .unwrap_or_else(|_| HeaderValue::from_static("text/plain"));
     let mut response = (StatusCode::OK, original.bytes).into_response();
     let headers = response.headers_mut();
     headers.insert(header::CONTENT_TYPE, media_type);
@@ -284,6 +297,25 @@ mod tests {
     fn a_windows_path_keeps_only_the_file_name() {
         assert_eq!(clean_filename(r"C:\Users\ana\massa A.txt"), "massa A.txt");
         assert_eq!(stem("massa A.txt"), "massa A");
+    }
+
+    #[test]
+    fn a_missing_or_generic_media_type_is_inferred_from_the_file_name() {
+        assert_eq!(media_type_of(None, "massa A.CSV"), "text/csv");
+        assert_eq!(media_type_of(None, "run.txt"), "text/plain");
+        assert_eq!(media_type_of(Some(""), "run"), "text/plain");
+        assert_eq!(
+            media_type_of(Some("application/octet-stream"), "a.csv"),
+            "text/csv"
+        );
+        assert_eq!(
+            media_type_of(Some("text/csv; charset=utf-8"), "a.txt"),
+            "text/csv; charset=utf-8"
+        );
+        assert_eq!(
+            media_type_of(Some("application/vnd.ms-excel"), "a.csv"),
+            "application/vnd.ms-excel"
+        );
     }
 
     #[test]

@@ -16,6 +16,7 @@ mod storage;
 mod sweeps;
 mod uploads_duplicates;
 mod uploads_gaps;
+mod uploads_original;
 mod uploads_support;
 mod uploads_units;
 mod validation;
