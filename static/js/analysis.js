@@ -28,8 +28,9 @@ export function analysisRows(a) {
     rows.push(["natural frequency f_n", num(f.natural_frequency_hz, 5), "Hz"]);
     rows.push(["damped frequency f_d", num(f.damped_frequency_hz, 5), "Hz"]);
     rows.push(["damping ratio ζ", num(f.damping_ratio, 4), ""]);
-    if (f.log_decrement) rows.push(["log decrement: f_n, ζ", `${num(f.log_decrement.natural_frequency_hz, 5)}, ${num(f.log_decrement.damping_ratio, 4)}`, "Hz, –"]);
-    if (f.spectral) rows.push(["spectral: f_n, ζ", `${num(f.spectral.natural_frequency_hz, 5)}, ${num(f.spectral.damping_ratio, 4)}`, "Hz, –"]);
+    if (f.preferred_method) rows.push(["preferred estimate", f.preferred_method.replaceAll("_", " "), ""]);
+    if (f.log_decrement) rows.push(["log decrement: f_n, ζ ± σ", `${num(f.log_decrement.natural_frequency_hz, 5)}, ${num(f.log_decrement.damping_ratio, 4)} ± ${num(f.log_decrement.damping_ratio_se, 2)}`, "Hz, –"]);
+    if (f.spectral) rows.push(["spectral: f_n, ζ ± σ", `${num(f.spectral.natural_frequency_hz, 5)}, ${num(f.spectral.damping_ratio, 4)} ± ${num(f.spectral.damping_ratio_se, 2)}`, "Hz, –"]);
     if (f.damped_sine_fit) {
       const s = f.damped_sine_fit;
       rows.push(["damped-sine fit: f_n ± σ", `${num(s.natural_frequency_hz, 5)} ± ${num(s.natural_frequency_se_hz, 2)}`, "Hz"]);

@@ -19,6 +19,43 @@ function clearErrors() {
   $("stored").hidden = true;
 }
 
+// A position column that does not fit the bench in the unit assumed: say so, offer the
+// unit that fits, and store only when the user ticks that the numbers are right as read.
+function showUnitsCheck(found) {
+  const box = $("units-check");
+  const force = $("force");
+  if (!found.length) {
+    box.hidden = true;
+    force.checked = false;
+    return;
+  }
+  const first = found[0];
+  $("units-warning").textContent = `The positions of track ${first.track} (column ${first.column}) run from ${num(first.min_m, 4)} to ${num(first.max_m, 4)} m: more than the bench moves, and no unit was stated.`;
+  const use = $("use-likely-unit");
+  use.hidden = !first.likely_unit;
+  if (first.likely_unit) {
+    use.textContent = `Read them as ${first.likely_unit}`;
+    use.onclick = () => {
+      $("units").value = first.likely_unit;
+      preview();
+    };
+  }
+  box.hidden = false;
+}
+
+// The same file read the same way is stored already: link to it, and store a new run
+// only when the user asks for one.
+function showDuplicateCheck(runId) {
+  const box = $("duplicate-check");
+  if (!runId) {
+    box.hidden = true;
+    $("copy").checked = false;
+    return;
+  }
+  $("duplicate-note").replaceChildren("This file, read this way, is already stored: ", link(`/run?id=${encodeURIComponent(runId)}`, `run ${runId}`), ". Storing it again opens that run.");
+  box.hidden = false;
+}
+
 function body() {
   const data = new FormData();
   data.append("file", file, file.name);
@@ -30,6 +67,7 @@ function body() {
     for (const name of PARAM_FIELDS) data.append(name, $(name).value.trim());
   }
   for (const [key, value] of Object.entries(parseTags($("tags").value))) data.append("tag", `${key}:${value}`);
+  for (const flag of ["force", "copy"]) if ($(flag).checked) data.append(flag, "true");
   return data;
 }
 
@@ -80,8 +118,9 @@ function fillTracks(tracks) {
 
 function showPreview(p) {
   const d = p.diagnostics;
-  $("summary").textContent = `${p.n_samples} samples of ${p.channels.join(", ")} from ${p.filename} (${p.size_bytes} bytes)` +
-    (p.duplicate_of ? ` — this exact file is already stored as run ${p.duplicate_of}` : "");
+  $("summary").textContent = `${p.n_samples} samples of ${p.channels.join(", ")} from ${p.filename} (${p.size_bytes} bytes)`;
+  showDuplicateCheck(p.duplicate_of);
+  showUnitsCheck(d.implausible_units);
   fillTable($("diagnostics"), [
     ["Tracker variant", d.variant],
     ["delimiter / decimal", `${JSON.stringify(d.delimiter)} / ${d.decimal_separator}`],
@@ -89,6 +128,7 @@ function showPreview(p) {
     ["tracks", d.tracks.map((t) => `${t.name} (${t.columns.join(" ")})`).join("; ")],
     ["sprung / unsprung track", `${d.sprung_track} / ${d.unsprung_track ?? "—"}`],
     ["rows read / kept", `${d.rows_read} / ${d.rows_kept}`],
+    ...(d.unsprung_track ? [["unsprung marks missing", `${d.unsprung_gaps.rows} rows in ${d.unsprung_gaps.gaps} gaps`]] : []),
     ["frame interval", `${num(d.frame_interval_s, 5)}${d.frame_interval_uniform ? " (uniform)" : " (not uniform)"}`, "s"],
   ]);
   $("warnings").replaceChildren(...d.warnings.map((w) => el("li", { text: w })));
@@ -139,7 +179,7 @@ drop.addEventListener("drop", (e) => {
   choose(e.dataTransfer.files[0]);
 });
 previewButton.addEventListener("click", preview);
-for (const id of ["units", "fps", "sprung", "unsprung", "test", "rpm", "lobes"]) {
+for (const id of ["units", "fps", "sprung", "unsprung", "test", "rpm", "lobes", "load_kg"]) {
   $(id).addEventListener("change", preview);
 }
 
@@ -151,7 +191,14 @@ form.addEventListener("submit", async (e) => {
     const run = await send("/api/v1/experiments", "storing…");
     if (!run) return;
     const href = `/run?id=${encodeURIComponent(run.id)}`;
-    $("stored").replaceChildren(run.duplicate ? "This file was already stored: " : "Stored as run ", link(href, run.name));
+    if (run.duplicate) {
+      // Nothing new was stored: say where it is, and offer a copy.
+      $("stored").replaceChildren("This file, read this way, was already stored as ", link(href, run.name), ".");
+      $("stored").hidden = false;
+      showDuplicateCheck(run.id);
+      return;
+    }
+    $("stored").replaceChildren("Stored as run ", link(href, run.name));
     $("stored").hidden = false;
     // Land on the new run's page.
     location.href = href;
