@@ -17,6 +17,5 @@ mod sweeps;
 mod uploads_duplicates;
 mod uploads_gaps;
 mod uploads_original;
-mod uploads_support;
 mod uploads_units;
 mod validation;

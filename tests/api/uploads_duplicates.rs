@@ -1,15 +1,15 @@
 //! Duplicates are the same bytes read with the same options by the same owner: anything
 //! else is a run of its own, and earlier uploads are keyed when the server starts.
 
-use crate::helpers::{TestApp, spawn_app, spawn_app_with};
-use crate::uploads_support::{Reply, multipart, raw, tracker_fixture};
+use crate::helpers::{Answer, TestApp, fixture, spawn_app, spawn_app_with};
 use serde_json::Value;
 
 const TAB: &str = "sample_tracker_tab.txt";
 
-async fn upload(app: &TestApp, query: &str) -> Reply {
-    let bytes = tracker_fixture(TAB);
-    raw(app, "/api/v1/experiments", query, "text/plain", &bytes).await
+async fn upload(app: &TestApp, query: &str) -> Answer {
+    let bytes = fixture(TAB);
+    app.post_raw("/api/v1/experiments", query, "text/plain", &bytes)
+        .await
 }
 
 #[tokio::test]
@@ -61,7 +61,7 @@ async fn the_same_bytes_read_another_way_are_a_run_of_their_own() {
         assert!(!ids.contains(&run.body["id"]), "{query}");
         ids.push(run.body["id"].clone());
     }
-    assert_eq!(app.run_count().await, 8);
+    assert_eq!(app.runs().await.len(), 8);
 }
 
 #[tokio::test]
@@ -69,33 +69,34 @@ async fn labels_do_not_make_a_new_run_but_a_copy_does_and_the_preview_says_which
     let app = spawn_app().await;
     let first = upload(&app, "name=group+1&tag=group:1").await;
     assert_eq!(first.status, 201);
-    let preview = raw(
-        &app,
-        "/api/v1/experiments/preview",
-        "name=group+2",
-        "text/plain",
-        &tracker_fixture(TAB),
-    )
-    .await;
+    let preview = app
+        .post_raw(
+            "/api/v1/experiments/preview",
+            "name=group+2",
+            "text/plain",
+            &fixture(TAB),
+        )
+        .await;
     assert_eq!(preview.body["duplicate_of"], first.body["id"]);
-    let in_cm = raw(
-        &app,
-        "/api/v1/experiments/preview",
-        "units=cm",
-        "text/plain",
-        &tracker_fixture(TAB),
-    )
-    .await;
+    let in_cm = app
+        .post_raw(
+            "/api/v1/experiments/preview",
+            "units=cm",
+            "text/plain",
+            &fixture(TAB),
+        )
+        .await;
     assert_eq!(in_cm.body["duplicate_of"], Value::Null);
 
-    let again = multipart(
-        &app,
-        "/api/v1/experiments",
-        "",
-        (TAB, Some("text/plain"), &tracker_fixture(TAB)),
-        &[("name", "group 2"), ("tag", "group:2")],
-    )
-    .await;
+    let again = app
+        .post_multipart(
+            "/api/v1/experiments",
+            "",
+            TAB,
+            &fixture(TAB),
+            &[("name", "group 2"), ("tag", "group:2")],
+        )
+        .await;
     assert_eq!(
         (again.status, &again.body["duplicate"]),
         (200, &Value::Bool(true))
@@ -110,35 +111,32 @@ async fn labels_do_not_make_a_new_run_but_a_copy_does_and_the_preview_says_which
     );
     assert_eq!(copy.body["name"], "group 2");
     assert_eq!(copy.body["tags"]["group"], "2");
-    assert_eq!(app.run_count().await, 2);
+    assert_eq!(app.runs().await.len(), 2);
 }
 
 #[tokio::test]
-async fn uploads_stored_before_duplicate_keys_are_keyed_at_start() {
-    let app = spawn_app().await;
-    let first = upload(&app, "units=cm").await;
-    assert_eq!(first.status, 201);
-    let db = app.db_path.clone();
-    let dir = app.stop().await;
-    // As a database written before the keys existed has them.
-    let url = format!("sqlite://{}", db.display());
-    let pool = sqlx::SqlitePool::connect(&url).await.unwrap();
-    sqlx::query("update experiments set duplicate_key = null")
-        .execute(&pool)
-        .await
-        .unwrap();
-    pool.close().await;
-
+async fn an_upload_stored_by_the_first_release_is_keyed_at_start() {
+    // The first release's database holds the run "bench track", an upload of this file
+    // read with the default options.
+    let dir = tempfile::tempdir().expect("temp dir");
+    let db = dir.path().join("class.db");
+    std::fs::copy(
+        concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/tests/fixtures/first_release.db"
+        ),
+        &db,
+    )
+    .expect("copy the fixture");
     let app = spawn_app_with(|c| c.database = db.to_str().unwrap().to_string()).await;
-    let again = upload(&app, "units=cm").await;
+    let again = upload(&app, "").await;
     assert_eq!(
         (again.status, &again.body["duplicate"]),
         (200, &Value::Bool(true)),
         "{}",
         again.body
     );
-    assert_eq!(again.body["id"], first.body["id"]);
-    let other = upload(&app, "").await;
-    assert_eq!(other.status, 201);
-    drop(dir);
+    assert_eq!(again.body["name"], "bench track");
+    let in_cm = upload(&app, "units=cm").await;
+    assert_eq!(in_cm.status, 201, "{}", in_cm.body);
 }

@@ -1,8 +1,7 @@
 //! A two-track upload whose unsprung marker is missing in some frames (the release among
 //! them): the sprung track keeps every row, the unsprung channel has gaps.
 
-use crate::helpers::spawn_app;
-use crate::uploads_support::{fetch, raw, tracker_fixture};
+use crate::helpers::{fixture, spawn_app};
 use serde_json::Value;
 
 const TWO_TRACKS: &str = "export_two_tracks_unsprung_gaps.txt";
@@ -14,7 +13,7 @@ fn unmarked(n: usize) -> bool {
 
 /// The same export with the sprung track alone (its columns t, x, y).
 fn sprung_alone() -> Vec<u8> {
-    let text = String::from_utf8(tracker_fixture(TWO_TRACKS)).unwrap();
+    let text = String::from_utf8(fixture(TWO_TRACKS)).unwrap();
     let mut out = String::from("\tsprung\t\t\r\nt\tx\ty\t\r\n");
     for line in text.split("\r\n").skip(3).filter(|l| !l.is_empty()) {
         let cells: Vec<&str> = line.split('\t').take(3).collect();
@@ -27,14 +26,14 @@ fn sprung_alone() -> Vec<u8> {
 #[tokio::test]
 async fn a_missing_unsprung_mark_leaves_a_gap_in_z_u_and_none_in_z_s() {
     let app = spawn_app().await;
-    let run = raw(
-        &app,
-        "/api/v1/experiments",
-        "",
-        "text/plain",
-        &tracker_fixture(TWO_TRACKS),
-    )
-    .await;
+    let run = app
+        .post_raw(
+            "/api/v1/experiments",
+            "",
+            "text/plain",
+            &fixture(TWO_TRACKS),
+        )
+        .await;
     assert_eq!(run.status, 201, "{}", run.body);
     let id = run.body["id"].as_str().unwrap();
     let diagnostics = &run.body["diagnostics"];
@@ -44,7 +43,7 @@ async fn a_missing_unsprung_mark_leaves_a_gap_in_z_u_and_none_in_z_s() {
         serde_json::json!({"rows": 32, "gaps": 3})
     );
 
-    let samples = fetch(&app, &format!("/api/v1/runs/{id}/samples")).await;
+    let samples = app.get_answer(&format!("/api/v1/runs/{id}/samples")).await;
     assert_eq!(samples.status, 200);
     let z_s = samples.body["z_s"].as_array().unwrap();
     let z_u = samples.body["z_u"].as_array().unwrap();
@@ -55,13 +54,13 @@ async fn a_missing_unsprung_mark_leaves_a_gap_in_z_u_and_none_in_z_s() {
         assert_eq!(z.is_null(), unmarked(n), "frame {n}: {z}");
     }
 
-    let csv = fetch(
-        &app,
-        &format!("/api/v1/runs/{id}/samples?format=csv&channels=t,z_s,z_u"),
-    )
-    .await;
-    assert_eq!(csv.status, 200);
-    let text = String::from_utf8(csv.bytes).unwrap();
+    let (status, _, csv) = app
+        .get_bytes(&format!(
+            "/api/v1/runs/{id}/samples?format=csv&channels=t,z_s,z_u"
+        ))
+        .await;
+    assert_eq!(status, 200);
+    let text = String::from_utf8(csv).unwrap();
     let rows: Vec<&str> = text.lines().collect();
     assert_eq!(rows[0], "t,z_s,z_u");
     assert_eq!(rows[1], "0.0,0.55,");
@@ -81,22 +80,17 @@ async fn a_missing_unsprung_mark_leaves_a_gap_in_z_u_and_none_in_z_s() {
 #[tokio::test]
 async fn the_sprung_analysis_is_that_of_the_sprung_track_uploaded_alone() {
     let app = spawn_app().await;
-    let both = raw(
-        &app,
-        "/api/v1/experiments",
-        "",
-        "text/plain",
-        &tracker_fixture(TWO_TRACKS),
-    )
-    .await;
-    let alone = raw(
-        &app,
-        "/api/v1/experiments",
-        "",
-        "text/plain",
-        &sprung_alone(),
-    )
-    .await;
+    let both = app
+        .post_raw(
+            "/api/v1/experiments",
+            "",
+            "text/plain",
+            &fixture(TWO_TRACKS),
+        )
+        .await;
+    let alone = app
+        .post_raw("/api/v1/experiments", "", "text/plain", &sprung_alone())
+        .await;
     assert_eq!((both.status, alone.status), (201, 201), "{}", alone.body);
     assert!(alone.body["analysis"]["z_u"].is_null());
     assert_eq!(both.body["analysis"]["z_s"], alone.body["analysis"]["z_s"]);
@@ -107,8 +101,8 @@ async fn the_sprung_analysis_is_that_of_the_sprung_track_uploaded_alone() {
         )
     };
     let (a, b) = (
-        fetch(&app, &samples(&both.body["id"])).await,
-        fetch(&app, &samples(&alone.body["id"])).await,
+        app.get_answer(&samples(&both.body["id"])).await,
+        app.get_answer(&samples(&alone.body["id"])).await,
     );
     assert_eq!(a.body, b.body);
 }

@@ -2,7 +2,6 @@
 //! stated or `force` is sent, and kept with its warning when forced.
 
 use crate::helpers::spawn_app;
-use crate::uploads_support::{fetch, raw};
 use serde_json::Value;
 use std::f64::consts::TAU;
 
@@ -26,14 +25,14 @@ fn table_copy_in_cm(header: &str) -> Vec<u8> {
 #[tokio::test]
 async fn the_preview_warns_of_centimetres_read_as_metres_and_names_the_likely_unit() {
     let app = spawn_app().await;
-    let preview = raw(
-        &app,
-        "/api/v1/experiments/preview",
-        "",
-        "text/plain",
-        &table_copy_in_cm("y"),
-    )
-    .await;
+    let preview = app
+        .post_raw(
+            "/api/v1/experiments/preview",
+            "",
+            "text/plain",
+            &table_copy_in_cm("y"),
+        )
+        .await;
     assert_eq!(preview.status, 200, "{}", preview.body);
     let found = &preview.body["diagnostics"]["implausible_units"];
     assert_eq!(found.as_array().unwrap().len(), 1, "{found}");
@@ -48,20 +47,20 @@ async fn the_preview_warns_of_centimetres_read_as_metres_and_names_the_likely_un
             .any(|w| w.as_str().unwrap().contains("looks like cm")),
         "{warnings:?}"
     );
-    assert_eq!(app.run_count().await, 0);
+    assert_eq!(app.runs().await.len(), 0);
 }
 
 #[tokio::test]
 async fn a_script_upload_in_an_unstated_wrong_unit_is_refused_and_nothing_is_stored() {
     let app = spawn_app().await;
-    let refused = raw(
-        &app,
-        "/api/v1/experiments",
-        "name=group+2",
-        "text/plain",
-        &table_copy_in_cm("y"),
-    )
-    .await;
+    let refused = app
+        .post_raw(
+            "/api/v1/experiments",
+            "name=group+2",
+            "text/plain",
+            &table_copy_in_cm("y"),
+        )
+        .await;
     assert_eq!(refused.status, 422, "{}", refused.body);
     assert_eq!(refused.headers["content-type"], "application/problem+json");
     let body = &refused.body;
@@ -74,21 +73,16 @@ async fn a_script_upload_in_an_unstated_wrong_unit_is_refused_and_nothing_is_sto
         detail.contains("`y`") && detail.contains("units=cm"),
         "{detail}"
     );
-    assert_eq!(app.run_count().await, 0);
+    assert_eq!(app.runs().await.len(), 0);
 }
 
 #[tokio::test]
 async fn a_stated_unit_or_force_stores_the_track() {
     let bytes = table_copy_in_cm("y");
     let app = spawn_app().await;
-    let in_cm = raw(
-        &app,
-        "/api/v1/experiments",
-        "units=cm",
-        "text/plain",
-        &bytes,
-    )
-    .await;
+    let in_cm = app
+        .post_raw("/api/v1/experiments", "units=cm", "text/plain", &bytes)
+        .await;
     assert_eq!(in_cm.status, 201, "{}", in_cm.body);
     assert_eq!(
         in_cm.body["diagnostics"]["implausible_units"],
@@ -101,7 +95,9 @@ async fn a_stated_unit_or_force_stores_the_track() {
 
     // Stated as metres, the numbers are taken at their word.
     let app = spawn_app().await;
-    let in_m = raw(&app, "/api/v1/experiments", "units=m", "text/plain", &bytes).await;
+    let in_m = app
+        .post_raw("/api/v1/experiments", "units=m", "text/plain", &bytes)
+        .await;
     assert_eq!(in_m.status, 201, "{}", in_m.body);
     assert_eq!(
         in_m.body["diagnostics"]["implausible_units"],
@@ -110,17 +106,12 @@ async fn a_stated_unit_or_force_stores_the_track() {
 
     // Forced, they are stored as read, and the stored diagnostics keep the warning.
     let app = spawn_app().await;
-    let forced = raw(
-        &app,
-        "/api/v1/experiments",
-        "force=true",
-        "text/plain",
-        &bytes,
-    )
-    .await;
+    let forced = app
+        .post_raw("/api/v1/experiments", "force=true", "text/plain", &bytes)
+        .await;
     assert_eq!(forced.status, 201, "{}", forced.body);
     let id = forced.body["id"].as_str().unwrap();
-    let run = fetch(&app, &format!("/api/v1/runs/{id}")).await;
+    let run = app.get_answer(&format!("/api/v1/runs/{id}")).await;
     assert_eq!(
         run.body["diagnostics"]["implausible_units"][0]["likely_unit"],
         "cm"
@@ -129,21 +120,23 @@ async fn a_stated_unit_or_force_stores_the_track() {
     // A unit in the header is stated too.
     let app = spawn_app().await;
     let headed = table_copy_in_cm("y (cm)");
-    let stored = raw(&app, "/api/v1/experiments", "", "text/plain", &headed).await;
+    let stored = app
+        .post_raw("/api/v1/experiments", "", "text/plain", &headed)
+        .await;
     assert_eq!(stored.status, 201, "{}", stored.body);
 }
 
 #[tokio::test]
 async fn force_must_be_a_boolean() {
     let app = spawn_app().await;
-    let bad = raw(
-        &app,
-        "/api/v1/experiments",
-        "force=perhaps",
-        "text/plain",
-        &table_copy_in_cm("y"),
-    )
-    .await;
+    let bad = app
+        .post_raw(
+            "/api/v1/experiments",
+            "force=perhaps",
+            "text/plain",
+            &table_copy_in_cm("y"),
+        )
+        .await;
     assert_eq!(bad.status, 422, "{}", bad.body);
     assert_eq!(
         (bad.body["code"].as_str(), bad.body["parameter"].as_str()),
