@@ -11,7 +11,7 @@ fn parse_variant<T: DeserializeOwned>(
     value: serde_json::Value,
     pointer: &str,
 ) -> Result<T, ValidationError> {
-    serde_path_to_error::deserialize(value).map_err(|e| {
+    serde_path_to_error::deserialize(super::Objects(value)).map_err(|e| {
         let inner = super::pointer_of(e.path());
         ValidationError::single(format!("{pointer}{inner}"), e.into_inner().to_string())
     })

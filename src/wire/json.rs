@@ -1,8 +1,10 @@
 //! Reading JSON request bodies with precise error locations (pure).
 //!
 //! Syntax errors keep their line and column; data errors (wrong type, unknown field,
-//! missing field) keep the JSON pointer of the field at fault.
+//! missing field, an array where an object belongs) keep the JSON pointer of the field at
+//! fault.
 
+use super::objects::Objects;
 use serde::de::DeserializeOwned;
 
 /// Why a JSON body could not be read.
@@ -38,14 +40,22 @@ pub fn pointer_of(path: &serde_path_to_error::Path) -> String {
     out
 }
 
-/// Deserialises `bytes` into `T`, locating any error.
+/// Deserialises `bytes` into `T`, locating any error. Every struct of `T` must be written
+/// as a JSON object ([`Objects`]), never as an array of its values.
 ///
 /// # Errors
 /// [`JsonError::Syntax`] for malformed input, [`JsonError::Data`] for a wrong shape.
 pub fn parse_json<T: DeserializeOwned>(bytes: &[u8]) -> Result<T, JsonError> {
     let de = &mut serde_json::Deserializer::from_slice(bytes);
-    match serde_path_to_error::deserialize(de) {
-        Ok(v) => Ok(v),
+    match serde_path_to_error::deserialize(Objects(&mut *de)) {
+        Ok(v) => match de.end() {
+            Ok(()) => Ok(v),
+            Err(e) => Err(JsonError::Syntax {
+                message: strip_position(&e.to_string()),
+                line: e.line(),
+                column: e.column(),
+            }),
+        },
         Err(e) => {
             let pointer = pointer_of(e.path());
             let inner = e.into_inner();
@@ -105,6 +115,34 @@ mod tests {
             let err = parse_json::<Outer>(body).unwrap_err();
             assert!(matches!(err, JsonError::Syntax { line: 1, .. }), "{err:?}");
         }
+    }
+
+    #[test]
+    fn a_struct_written_as_an_array_points_at_its_value() {
+        let err = parse_json::<Outer>(br#"{"inner": [1]}"#).unwrap_err();
+        assert!(
+            matches!(err, JsonError::Data { ref pointer, ref message }
+                if pointer == "/inner" && message.contains("a JSON object")),
+            "{err:?}"
+        );
+        let err = parse_json::<Outer>(br#"[{"k_s": 1}]"#).unwrap_err();
+        assert!(matches!(err, JsonError::Data { ref pointer, .. } if pointer.is_empty()));
+    }
+
+    #[test]
+    fn text_after_the_document_is_a_syntax_error() {
+        let err = parse_json::<Outer>(br#"{"inner": {"k_s": 1}} {"#).unwrap_err();
+        assert!(
+            matches!(
+                err,
+                JsonError::Syntax {
+                    line: 1,
+                    column: 23,
+                    ..
+                }
+            ),
+            "{err:?}"
+        );
     }
 
     #[test]

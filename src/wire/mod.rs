@@ -13,11 +13,13 @@ pub mod experiment;
 pub mod fit;
 mod json;
 pub mod model;
+mod objects;
 pub mod simulation;
 pub mod sweep;
 pub mod views;
 
 pub use json::{JsonError, parse_json, pointer_of};
+pub(crate) use objects::Objects;
 
 use crate::model::validation::ValidationError;
 
