@@ -7,7 +7,8 @@ use axum::http::header;
 use axum::http::request::Parts;
 use serde::de::DeserializeOwned;
 
-/// A JSON body read with error pointers (`wire::parse_json`).
+/// A JSON body read with error pointers (`wire::parse_json`), declared as JSON by its
+/// `Content-Type`.
 pub struct AppJson<T>(pub T);
 
 fn body_error(e: &axum::extract::rejection::BytesRejection) -> ApiError {
@@ -28,22 +29,37 @@ pub async fn read_body<S: Send + Sync>(req: Request, state: &S) -> Result<Bytes,
         .map_err(|e| body_error(&e))
 }
 
+/// Whether a `Content-Type` value names JSON: `application/json` or a `+json` type, with
+/// any parameters (`; charset=utf-8`).
+fn is_json(content_type: &str) -> bool {
+    let essence = content_type
+        .split(';')
+        .next()
+        .unwrap_or("")
+        .trim()
+        .to_ascii_lowercase();
+    essence == "application/json"
+        || (essence.starts_with("application/") && essence.ends_with("+json"))
+}
+
 impl<T: DeserializeOwned, S: Send + Sync> FromRequest<S> for AppJson<T> {
     type Rejection = ApiError;
 
+    /// # Errors
+    /// `unsupported_media_type` (415) unless the body is declared JSON, before it is read.
     async fn from_request(req: Request, state: &S) -> Result<Self, Self::Rejection> {
-        if let Some(ct) = req.headers().get(header::CONTENT_TYPE) {
-            let ct = ct.to_str().unwrap_or("");
-            let essence = ct
-                .split(';')
-                .next()
-                .unwrap_or("")
-                .trim()
-                .to_ascii_lowercase();
-            if essence != "application/json" && !essence.ends_with("+json") {
+        match req.headers().get(header::CONTENT_TYPE) {
+            Some(ct) if ct.to_str().is_ok_and(is_json) => {}
+            Some(ct) => {
                 return Err(ApiError::unsupported_media_type(format!(
-                    "send the body as application/json, not {ct}"
+                    "send the body as application/json, not {}",
+                    String::from_utf8_lossy(ct.as_bytes())
                 )));
+            }
+            None => {
+                return Err(ApiError::unsupported_media_type(
+                    "send the body as application/json: the request has no Content-Type",
+                ));
             }
         }
         let bytes = read_body(req, state).await?;
@@ -80,6 +96,31 @@ impl<S: Send + Sync> FromRequestParts<S> for AppPath {
         match axum::extract::Path::<String>::from_request_parts(parts, state).await {
             Ok(p) => Ok(Self(p.0)),
             Err(e) => Err(ApiError::bad_parameter("id", e.body_text())),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::is_json;
+
+    #[test]
+    fn json_media_types_with_parameters_and_suffixes() {
+        for ct in [
+            "application/json",
+            "Application/JSON; charset=utf-8",
+            "application/problem+json",
+        ] {
+            assert!(is_json(ct), "{ct}");
+        }
+        for ct in [
+            "",
+            "text/plain",
+            "text/json",
+            "application/jsonp",
+            "multipart/form-data",
+        ] {
+            assert!(!is_json(ct), "{ct}");
         }
     }
 }
