@@ -6,7 +6,7 @@
 //! Server faults are logged with their cause and answered with a generic 500.
 
 use crate::ingest::{IngestError, IngestErrorKind};
-use crate::model::validation::ValidationError;
+use crate::model::validation::{ValidationError, at_pointer};
 use crate::service::ServiceError;
 use crate::store::StoreError;
 use crate::wire::{JsonError, WireError};
@@ -163,7 +163,7 @@ impl From<JsonError> for ApiError {
                 StatusCode::UNPROCESSABLE_ENTITY,
                 "invalid_parameters",
                 "Invalid parameters",
-                format!("{pointer}: {message}"),
+                at_pointer(&pointer, &message),
             )
             .with("pointer", pointer.clone())
             .with(

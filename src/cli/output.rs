@@ -2,7 +2,7 @@
 //! result, the output formats and progress bars on standard error.
 
 use crate::export::{Column, columns_csv, columns_json};
-use crate::wire::{JsonError, parse_json};
+use crate::wire::parse_json;
 use clap::ValueEnum;
 use std::io::Write;
 use std::path::PathBuf;
@@ -16,10 +16,7 @@ pub enum OutputFormat {
 pub(super) fn read_json<T: serde::de::DeserializeOwned>(path: &PathBuf) -> anyhow::Result<T> {
     let bytes =
         std::fs::read(path).map_err(|e| anyhow::anyhow!("cannot read {}: {e}", path.display()))?;
-    parse_json(&bytes).map_err(|e| match e {
-        JsonError::Syntax { .. } => anyhow::anyhow!("{}: {e}", path.display()),
-        JsonError::Data { .. } => anyhow::anyhow!("{}: invalid field {e}", path.display()),
-    })
+    parse_json(&bytes).map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))
 }
 
 pub(super) fn write_output(out: Option<&PathBuf>, text: &str) -> anyhow::Result<()> {

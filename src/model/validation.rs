@@ -14,6 +14,17 @@ pub struct FieldError {
     pub message: String,
 }
 
+/// `message` prefixed with the pointer it is about: `/params: missing field `m_u``, or the
+/// message alone for the body itself (pointer `""`).
+#[must_use]
+pub fn at_pointer(pointer: &str, message: &str) -> String {
+    if pointer.is_empty() {
+        message.to_string()
+    } else {
+        format!("{pointer}: {message}")
+    }
+}
+
 impl FieldError {
     #[must_use]
     pub fn new(pointer: impl Into<String>, message: impl Into<String>) -> Self {
@@ -35,7 +46,7 @@ impl fmt::Display for ValidationError {
         let parts: Vec<String> = self
             .errors
             .iter()
-            .map(|e| format!("{}: {}", e.pointer, e.message))
+            .map(|e| at_pointer(&e.pointer, &e.message))
             .collect();
         f.write_str(&parts.join("; "))
     }
@@ -123,5 +134,24 @@ impl Checker {
                 errors: self.errors,
             })
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_problem_of_the_whole_body_reads_without_a_pointer() {
+        let e = ValidationError {
+            errors: vec![
+                FieldError::new("", "missing field `sample_rate_hz`"),
+                FieldError::new("/params/k_s", "must be > 0"),
+            ],
+        };
+        assert_eq!(
+            e.to_string(),
+            "missing field `sample_rate_hz`; /params/k_s: must be > 0"
+        );
     }
 }

@@ -5,6 +5,7 @@
 //! fault.
 
 use super::objects::Objects;
+use crate::model::validation::at_pointer;
 use serde::de::DeserializeOwned;
 
 /// Why a JSON body could not be read.
@@ -17,8 +18,9 @@ pub enum JsonError {
         line: usize,
         column: usize,
     },
-    /// Well-formed JSON of the wrong shape.
-    #[error("{pointer}: {message}")]
+    /// Well-formed JSON of the wrong shape, at `pointer` (`""` for the body itself, as
+    /// for a missing field of the top level).
+    #[error("{}", at_pointer(pointer, message))]
     Data { pointer: String, message: String },
 }
 

@@ -1,5 +1,7 @@
 mod cli;
 mod compare;
+mod contract_bodies;
+mod contract_common;
 mod design;
 mod experiments;
 mod fits;

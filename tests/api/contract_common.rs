@@ -1,0 +1,49 @@
+//! What the contract tests share: raw requests, counts of stored rows and problem
+//! pointers.
+
+use crate::helpers::TestApp;
+use serde_json::Value;
+
+/// Posts `body` as it is, with `content_type` when given (none at all otherwise).
+pub async fn post_raw(
+    app: &TestApp,
+    path: &str,
+    content_type: Option<&str>,
+    body: &str,
+) -> reqwest::Response {
+    let mut request = app.client.post(app.url(path)).body(body.to_string());
+    if let Some(ct) = content_type {
+        request = request.header("content-type", ct);
+    }
+    request.send().await.expect("request")
+}
+
+/// Posts `body` as it is, as `application/json`: the status and the answer.
+pub async fn post_text(app: &TestApp, path: &str, body: &str) -> (u16, Value) {
+    let r = post_raw(app, path, Some("application/json"), body).await;
+    let status = r.status().as_u16();
+    (status, r.json().await.unwrap_or(Value::Null))
+}
+
+/// Rows in the `runs` and `jobs` tables of the app's database.
+pub async fn stored(app: &TestApp) -> (i64, i64) {
+    let options = quartercar::store::connect_options(app.db_path.to_str().unwrap()).unwrap();
+    let pool = sqlx::SqlitePool::connect_with(options).await.expect("db");
+    let runs = sqlx::query_scalar("select count(*) from runs")
+        .fetch_one(&pool)
+        .await
+        .expect("count runs");
+    let jobs = sqlx::query_scalar("select count(*) from jobs")
+        .fetch_one(&pool)
+        .await
+        .expect("count jobs");
+    pool.close().await;
+    (runs, jobs)
+}
+
+/// Asserts a 422 `invalid_parameters` whose `pointer` is `pointer`.
+pub fn assert_pointer(status: u16, body: &Value, pointer: &str) {
+    assert_eq!(status, 422, "{body}");
+    assert_eq!(body["code"], "invalid_parameters", "{body}");
+    assert_eq!(body["pointer"], pointer, "{body}");
+}
