@@ -7,9 +7,9 @@ use super::extract::{AppJson, AppPath, AppQuery};
 use super::simulations::{WaitQuery, created_or_accepted, parse_wait};
 use crate::store::{JobId, JobKind};
 use crate::wire::fit::FitRequest;
-use crate::wire::views::StudyView;
+use crate::wire::views::{StudyPage, StudyView};
 use axum::Json;
-use axum::extract::State;
+use axum::extract::{RawQuery, State};
 use axum::response::Response;
 
 /// Queues a fit of the model to an experiment's track.
@@ -34,6 +34,18 @@ pub async fn create_fit(
     let view = StudyView::from(&done.value);
     let location = view.links.get("self").cloned().unwrap_or_default();
     Ok(created_or_accepted(done.finished, &location, view))
+}
+
+/// Lists fits, newest first, each with its result once succeeded.
+#[utoipa::path(get, path = "/fits", tag = "fits", params(super::studies::StudyListQuery),
+    responses((status = 200, body = StudyPage), (status = 422, description = "bad query, with `parameter`")))]
+pub async fn list_fits(
+    State(state): State<AppState>,
+    RawQuery(raw): RawQuery,
+) -> ApiResult<Json<StudyPage>> {
+    Ok(Json(
+        super::studies::list(&state, JobKind::Fit, raw.as_deref()).await?,
+    ))
 }
 
 /// A fit's status, progress and result.

@@ -19,6 +19,7 @@ pub mod runs;
 pub mod samples;
 pub mod simulations;
 pub mod spectrum;
+mod studies;
 pub mod sweeps;
 
 use crate::service::{Actor, Service};
@@ -94,9 +95,9 @@ fn api_routes(config: &ApiConfig) -> OpenApiRouter<AppState> {
         .routes(routes!(experiments::get_original))
         .routes(routes!(jobs::get_job, jobs::cancel_job))
         .routes(routes!(model::compute_modal))
-        .routes(routes!(fits::create_fit))
+        .routes(routes!(fits::create_fit, fits::list_fits))
         .routes(routes!(fits::get_fit))
-        .routes(routes!(sweeps::create_sweep))
+        .routes(routes!(sweeps::create_sweep, sweeps::list_sweeps))
         .routes(routes!(sweeps::get_sweep))
         .routes(routes!(model::create_design))
         .routes(routes!(model::scale))

@@ -142,11 +142,13 @@ fn parse_param_range(value: &str) -> ApiResult<(&'static str, Option<f64>, Optio
     Ok((name, bound(lo)?, bound(hi)?))
 }
 
-fn encode_cursor(seq: i64) -> String {
+/// The opaque cursor of a list's page that ends at `seq`.
+pub(super) fn encode_cursor(seq: i64) -> String {
     format!("s{seq:x}")
 }
 
-fn decode_cursor(cursor: &str) -> Option<i64> {
+/// The `seq` a cursor of [`encode_cursor`] stands for.
+pub(super) fn decode_cursor(cursor: &str) -> Option<i64> {
     i64::from_str_radix(cursor.strip_prefix('s')?, 16)
         .ok()
         .filter(|s| *s > 0)

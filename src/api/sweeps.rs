@@ -9,9 +9,9 @@ use crate::export::columns_csv;
 use crate::service::studies::sweep_table;
 use crate::store::{JobId, JobKind};
 use crate::wire::sweep::SweepRequest;
-use crate::wire::views::StudyView;
+use crate::wire::views::{StudyPage, StudyView};
 use axum::Json;
-use axum::extract::State;
+use axum::extract::{RawQuery, State};
 use axum::http::{HeaderValue, header};
 use axum::response::{IntoResponse, Response};
 use serde::Deserialize;
@@ -36,6 +36,18 @@ pub async fn create_sweep(
     let view = StudyView::from(&done.value);
     let location = view.links.get("self").cloned().unwrap_or_default();
     Ok(created_or_accepted(done.finished, &location, view))
+}
+
+/// Lists sweeps, newest first, without their tables (`GET /api/v1/sweeps/{id}` has them).
+#[utoipa::path(get, path = "/sweeps", tag = "sweeps", params(super::studies::StudyListQuery),
+    responses((status = 200, body = StudyPage), (status = 422, description = "bad query, with `parameter`")))]
+pub async fn list_sweeps(
+    State(state): State<AppState>,
+    RawQuery(raw): RawQuery,
+) -> ApiResult<Json<StudyPage>> {
+    Ok(Json(
+        super::studies::list(&state, JobKind::Sweep, raw.as_deref()).await?,
+    ))
 }
 
 #[derive(Debug, Deserialize, utoipa::IntoParams)]

@@ -6,7 +6,7 @@ use crate::analysis::track_fit::track_of;
 use crate::jobs::FitJob;
 use crate::jobs::Submission;
 use crate::model::validation::ValidationError;
-use crate::store::{CancelOutcome, JobId, JobKind, RunId, RunKind, StoredJob};
+use crate::store::{CancelOutcome, JobId, JobKind, RunId, RunKind, StoredJob, StudyFilter};
 use crate::wire::fit::FitRequest;
 use crate::wire::sweep::SweepRequest;
 use std::time::Duration;
@@ -93,6 +93,20 @@ impl Service {
             .get_job(id)
             .await
             .map_err(ServiceError::not_found("job"))
+    }
+
+    /// The fits or sweeps (`kind`) matching `filter`, newest first (a sweep without its
+    /// table).
+    ///
+    /// # Errors
+    /// Storage errors.
+    pub async fn studies(
+        &self,
+        _actor: &Actor,
+        kind: JobKind,
+        filter: &StudyFilter,
+    ) -> Result<Vec<StoredJob>, ServiceError> {
+        Ok(self.store.list_studies(kind, filter).await?)
     }
 
     /// A fit or sweep by its id; `not_found` for a job of another kind.

@@ -11,10 +11,13 @@ use super::runs::{insert_channels, insert_simulation_row};
 use super::{NOW, Store, StoreError};
 use crate::model::spec::Simulation;
 use serde_json::Value;
+use sqlx::{QueryBuilder, Sqlite};
 
 /// A job as clients see it.
 #[derive(Debug, Clone, PartialEq)]
 pub struct StoredJob {
+    /// Internal order of jobs (newest highest); never served.
+    pub(crate) seq: i64,
     pub id: JobId,
     pub kind: JobKind,
     /// The run a simulation job computes; `None` for fits and sweeps.
@@ -33,6 +36,7 @@ pub struct StoredJob {
 
 #[derive(Debug, sqlx::FromRow)]
 struct JobRow {
+    seq: i64,
     id: JobId,
     kind: JobKind,
     run_id: Option<RunId>,
@@ -47,6 +51,14 @@ struct JobRow {
     result: Option<String>,
 }
 
+impl StoredJob {
+    /// The job's place in the order of jobs (newest highest), for pagination cursors.
+    #[must_use]
+    pub fn seq(&self) -> i64 {
+        self.seq
+    }
+}
+
 impl JobRow {
     fn decode(self) -> Result<StoredJob, StoreError> {
         let result = self
@@ -56,6 +68,7 @@ impl JobRow {
             .transpose()
             .map_err(|e| StoreError::Corrupt(format!("result of job {}: {e}", self.id)))?;
         Ok(StoredJob {
+            seq: self.seq,
             id: self.id,
             kind: self.kind,
             run_id: self.run_id,
@@ -107,8 +120,17 @@ pub enum CancelOutcome {
     AlreadyFinished,
 }
 
-const JOB_COLUMNS: &str = "j.id, j.kind, r.id as run_id, j.status, j.progress, \
-    j.attempts, j.cancel_requested, j.error, j.created_at, j.started_at, j.finished_at, j.result";
+const JOB_COLUMNS: &str = "j.seq, j.id, j.kind, r.id as run_id, j.status, j.progress, \
+    j.attempts, j.cancel_requested, j.error, j.created_at, j.started_at, j.finished_at";
+
+/// Filters of the fits and sweeps lists.
+#[derive(Debug, Clone, Default)]
+pub struct StudyFilter {
+    pub status: Option<JobStatus>,
+    /// Only jobs older than this `seq` (the cursor).
+    pub before_seq: Option<i64>,
+    pub limit: i64,
+}
 
 /// Refuses a new job, inside its write transaction, when `capacity` jobs are waiting.
 pub(super) async fn ensure_room(
@@ -397,12 +419,45 @@ impl Store {
     /// [`StoreError::NotFound`] when there is none.
     pub async fn get_job(&self, id: &JobId) -> Result<StoredJob, StoreError> {
         let row: JobRow = sqlx::query_as(&format!(
-            "select {JOB_COLUMNS} from jobs j left join runs r on r.seq = j.run_seq where j.id = ?"
+            "select {JOB_COLUMNS}, j.result from jobs j left join runs r on r.seq = j.run_seq \
+             where j.id = ?"
         ))
         .bind(id)
         .fetch_one(&self.read)
         .await?;
         row.decode()
+    }
+
+    /// The fits or sweeps (`kind`) matching `filter`, newest first. A fit comes with its
+    /// result; a sweep without (its table can be large: [`Self::get_job`] has it).
+    ///
+    /// # Errors
+    /// Database errors.
+    pub async fn list_studies(
+        &self,
+        kind: JobKind,
+        filter: &StudyFilter,
+    ) -> Result<Vec<StoredJob>, StoreError> {
+        let result = if kind == JobKind::Sweep {
+            "null as result"
+        } else {
+            "j.result"
+        };
+        let mut q = QueryBuilder::<Sqlite>::new(format!(
+            "select {JOB_COLUMNS}, {result} from jobs j left join runs r on r.seq = j.run_seq \
+             where j.kind = "
+        ));
+        q.push_bind(kind);
+        if let Some(status) = filter.status {
+            q.push(" and j.status = ").push_bind(status);
+        }
+        if let Some(cursor) = filter.before_seq {
+            q.push(" and j.seq < ").push_bind(cursor);
+        }
+        q.push(" order by j.seq desc limit ")
+            .push_bind(filter.limit);
+        let rows: Vec<JobRow> = q.build_query_as().fetch_all(&self.read).await?;
+        rows.into_iter().map(JobRow::decode).collect()
     }
 
     /// Number of queued jobs.

@@ -105,6 +105,21 @@ impl JobStatus {
         }
     }
 
+    /// Every status, in the order a job goes through them.
+    pub const ALL: [Self; 5] = [
+        Self::Queued,
+        Self::Running,
+        Self::Succeeded,
+        Self::Failed,
+        Self::Cancelled,
+    ];
+
+    /// The status of that name.
+    #[must_use]
+    pub fn parse(name: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|s| s.name() == name)
+    }
+
     /// Whether the job will not change any more.
     #[must_use]
     pub fn is_final(self) -> bool {
@@ -129,6 +144,8 @@ mod tests {
             assert_eq!(json, format!("\"{}\"", status.name()));
         }
         assert_eq!(RunKind::parse("experiment"), Some(RunKind::Experiment));
+        assert_eq!(JobStatus::parse("cancelled"), Some(JobStatus::Cancelled));
+        assert_eq!(JobStatus::parse("done"), None);
         assert_eq!(RunKind::parse("fit"), None);
     }
 }

@@ -18,7 +18,7 @@ mod series;
 
 pub use experiments::{NewExperiment, Original, Stored};
 pub use ids::{JobId, RunId};
-pub use jobs::{CancelOutcome, ClaimedJob, StoredJob, StudyRun};
+pub use jobs::{CancelOutcome, ClaimedJob, StoredJob, StudyFilter, StudyRun};
 pub use kinds::{JobKind, JobStatus, RunKind, RunStatus};
 pub use run::{
     ChannelFacts, ExperimentSource, JobRef, OriginalInfo, RunSource, SimulationSource,

@@ -268,3 +268,12 @@ impl From<&StoredJob> for StudyView {
         }
     }
 }
+
+/// One page of fits or sweeps, newest first. A sweep's `result` is left out here (its
+/// table can be large); `GET /api/v1/sweeps/{id}` has it.
+#[derive(Debug, Serialize, utoipa::ToSchema)]
+pub struct StudyPage {
+    pub studies: Vec<StudyView>,
+    /// Pass as `cursor` for the next page; absent on the last page.
+    pub next_cursor: Option<String>,
+}

@@ -1,5 +1,5 @@
-//! What the contract tests share: raw requests, counts of stored rows and problem
-//! pointers.
+//! What the contract tests share: raw requests, counts of stored rows, problem pointers,
+//! and tracks uploaded as experiments.
 
 use crate::helpers::TestApp;
 use serde_json::Value;
@@ -46,4 +46,17 @@ pub fn assert_pointer(status: u16, body: &Value, pointer: &str) {
     assert_eq!(status, 422, "{body}");
     assert_eq!(body["code"], "invalid_parameters", "{body}");
     assert_eq!(body["pointer"], pointer, "{body}");
+}
+
+/// Uploads a Tracker table of `z_s` (mass A: `t`, `x`, `y`) and returns the run id.
+pub async fn upload_track(app: &TestApp, t: &[f64], z_s: &[f64]) -> String {
+    let mut text = String::from("\tmass A\t\t\nt\tx\ty\t\n");
+    for (t, z) in t.iter().zip(z_s) {
+        text.push_str(&format!("{t:.4}\t0.1\t{z:.6}\n"));
+    }
+    let r = post_raw(app, "/api/v1/experiments", Some("text/plain"), &text).await;
+    let status = r.status().as_u16();
+    let body: Value = r.json().await.unwrap_or(Value::Null);
+    assert!(status == 201 || status == 200, "upload: {status} {body}");
+    body["id"].as_str().expect("run id").to_string()
 }

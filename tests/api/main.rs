@@ -2,6 +2,7 @@ mod cli;
 mod compare;
 mod contract_bodies;
 mod contract_common;
+mod contract_lists;
 mod design;
 mod experiments;
 mod fits;

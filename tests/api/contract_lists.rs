@@ -1,0 +1,103 @@
+//! Lists a class needs: fits and sweeps, newest first, paginated, by status.
+
+use crate::contract_common::upload_track;
+use crate::helpers::{TestApp, harmonic_request, spawn_app_with, table1};
+use serde_json::json;
+
+/// A free decay of the sprung marker at 60 fps: held until 0.2 s, then 1.7 Hz.
+fn decay_track() -> (Vec<f64>, Vec<f64>) {
+    let t: Vec<f64> = (0..300).map(|k| f64::from(k) / 60.0).collect();
+    let z = t
+        .iter()
+        .map(|t| {
+            let s = (t - 0.2).max(0.0);
+            0.37 + 0.05 * (-2.4 * s).exp() * (2.0 * std::f64::consts::PI * 1.72 * s).cos()
+        })
+        .collect();
+    (t, z)
+}
+
+async fn ids(app: &TestApp, path: &str) -> (Vec<String>, Option<String>) {
+    let (status, page) = app.get_json(path).await;
+    assert_eq!(status, 200, "{path}: {page}");
+    let ids = page["studies"]
+        .as_array()
+        .unwrap_or_else(|| panic!("{path}: {page}"))
+        .iter()
+        .map(|s| s["id"].as_str().unwrap().to_string())
+        .collect();
+    (ids, page["next_cursor"].as_str().map(str::to_string))
+}
+
+#[tokio::test]
+async fn fits_and_sweeps_are_listed_newest_first_by_page_and_status() {
+    let app = spawn_app_with(|c| c.workers = 0).await;
+    let (t, z) = decay_track();
+    let experiment = upload_track(&app, &t, &z).await;
+    let fit = json!({"experiment": experiment, "model": table1(), "free": ["k_s", "c_s"]});
+    let mut fits = Vec::new();
+    for _ in 0..3 {
+        let (status, body) = app.post_json("/api/v1/fits", &fit).await;
+        assert_eq!(status, 202, "{body}");
+        fits.push(body["id"].as_str().unwrap().to_string());
+    }
+    let sweep = json!({"base": harmonic_request(), "vary": {"k_s": [150, 250]}});
+    let (status, body) = app.post_json("/api/v1/sweeps", &sweep).await;
+    assert_eq!(status, 202, "{body}");
+    let sweep_id = body["id"].as_str().unwrap().to_string();
+    let (status, _) = app.delete(&format!("/api/v1/jobs/{}", fits[1])).await;
+    assert_eq!(status, 200);
+
+    let newest_first: Vec<String> = fits.iter().rev().cloned().collect();
+    let (all, next) = ids(&app, "/api/v1/fits").await;
+    assert_eq!((all, next), (newest_first.clone(), None));
+    let (page, next) = ids(&app, "/api/v1/fits?limit=2").await;
+    assert_eq!(page, newest_first[..2]);
+    let next = next.expect("a cursor to the next page");
+    let (rest, last) = ids(&app, &format!("/api/v1/fits?limit=2&cursor={next}")).await;
+    assert_eq!((rest, last), (newest_first[2..].to_vec(), None));
+    let (queued, _) = ids(&app, "/api/v1/fits?status=queued").await;
+    assert_eq!(queued, [fits[2].clone(), fits[0].clone()]);
+    let (cancelled, _) = ids(&app, "/api/v1/fits?status=cancelled").await;
+    assert_eq!(cancelled, [fits[1].clone()]);
+    let (sweeps, _) = ids(&app, "/api/v1/sweeps").await;
+    assert_eq!(sweeps, std::slice::from_ref(&sweep_id));
+
+    let (_, page) = app.get_json("/api/v1/fits?limit=1").await;
+    let item = &page["studies"][0];
+    assert_eq!(item["kind"], "fit");
+    assert_eq!(item["status"], "queued");
+    assert_eq!(item["links"]["self"], format!("/api/v1/fits/{}", fits[2]));
+    let (_, page) = app.get_json("/api/v1/sweeps").await;
+    assert_eq!(
+        page["studies"][0]["links"]["self"],
+        format!("/api/v1/sweeps/{sweep_id}")
+    );
+
+    for (query, parameter) in [
+        ("status=done", "status"),
+        ("limit=0", "limit"),
+        ("cursor=zz", "cursor"),
+        ("colour=red", "colour"),
+    ] {
+        for list in ["fits", "sweeps"] {
+            let (status, problem) = app.get_json(&format!("/api/v1/{list}?{query}")).await;
+            assert_eq!(status, 422, "{list}?{query}: {problem}");
+            assert_eq!(problem["code"], "invalid_parameters");
+            assert_eq!(problem["parameter"], parameter, "{problem}");
+        }
+    }
+    let (_, doc) = app.get_json("/api/v1/openapi.json").await;
+    for list in ["/api/v1/fits", "/api/v1/sweeps"] {
+        let get = &doc["paths"][list]["get"];
+        assert!(get.is_object(), "{list} has no GET in the OpenAPI document");
+        let names: Vec<&str> = get["parameters"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|p| p["name"].as_str().unwrap())
+            .collect();
+        assert_eq!(names, ["status", "limit", "cursor"], "{list}");
+    }
+    app.stop().await;
+}
