@@ -5,10 +5,10 @@
 //! that reads back to the same f64; a non-finite value (never stored, but a derived value
 //! could overflow) is written as `null` in JSON and left empty in CSV.
 //!
-//! CSV text cells (the header) are defused for spreadsheets: a cell starting with `=`,
-//! `+`, `-` or `@` gets a leading `'` so it cannot run as a formula. Numbers are never
-//! touched (`-0.5` is a number, not a formula), and a cell holding the delimiter, a quote
-//! or a line break is quoted.
+//! CSV text cells (headers, names, tags) are defused for spreadsheets: a cell starting
+//! with `=`, `+`, `-`, `@`, a tab or a carriage return gets a leading `'` so it cannot run
+//! as a formula. Numbers are never touched (`-0.5` is a number, not a formula), and a cell
+//! holding the delimiter, a quote or a line break is quoted.
 
 use std::fmt::Write as _;
 
@@ -26,7 +26,7 @@ fn push_number(out: &mut String, buf: &mut ryu::Buffer, v: f64, missing: &str) {
 /// A text cell safe in a spreadsheet: formula triggers defused, special characters quoted.
 #[must_use]
 pub fn csv_text_cell(text: &str) -> String {
-    let defused = if text.starts_with(['=', '+', '-', '@']) {
+    let defused = if text.starts_with(['=', '+', '-', '@', '\t', '\r']) {
         format!("'{text}")
     } else {
         text.to_string()
@@ -36,6 +36,42 @@ pub fn csv_text_cell(text: &str) -> String {
     } else {
         defused
     }
+}
+
+/// The header row of names, defused, with its line break.
+fn header_row<'a>(names: impl Iterator<Item = &'a str>) -> String {
+    let mut row = names.map(csv_text_cell).collect::<Vec<_>>().join(",");
+    row.push('\n');
+    row
+}
+
+/// One cell of a CSV table of records.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Cell<'a> {
+    /// Text, defused and quoted by [`csv_text_cell`].
+    Text(std::borrow::Cow<'a, str>),
+    /// A number in its shortest exact form; empty when absent or not finite.
+    Number(Option<f64>),
+}
+
+/// CSV of records: a header row, then one row of cells per record.
+#[must_use]
+pub fn records_csv<'a>(header: &[&str], rows: impl IntoIterator<Item = Vec<Cell<'a>>>) -> String {
+    let mut out = header_row(header.iter().copied());
+    let mut buf = ryu::Buffer::new();
+    for row in rows {
+        for (i, cell) in row.iter().enumerate() {
+            if i > 0 {
+                out.push(',');
+            }
+            match cell {
+                Cell::Text(text) => out.push_str(&csv_text_cell(text)),
+                Cell::Number(v) => push_number(&mut out, &mut buf, v.unwrap_or(f64::NAN), ""),
+            }
+        }
+        out.push('\n');
+    }
+    out
 }
 
 /// Columnar JSON of the columns, in the given order.
@@ -67,12 +103,7 @@ pub fn columns_json(columns: &[Column<'_>]) -> String {
 pub fn columns_csv(columns: &[Column<'_>]) -> String {
     let n = columns.first().map_or(0, |(_, v)| v.len());
     let mut out = String::with_capacity(64 + n * columns.len() * 22);
-    let header: Vec<String> = columns
-        .iter()
-        .map(|(name, _)| csv_text_cell(name))
-        .collect();
-    out.push_str(&header.join(","));
-    out.push('\n');
+    out.push_str(&header_row(columns.iter().map(|(name, _)| *name)));
     let mut buf = ryu::Buffer::new();
     for k in 0..n {
         for (i, (_, values)) in columns.iter().enumerate() {
@@ -110,6 +141,25 @@ mod tests {
             text,
             "\"'=HYPERLINK(\"\"x\"\")\",'@sum,z_s\n-0.5,-0.5,-0.5\n"
         );
+    }
+
+    #[test]
+    fn text_cells_starting_with_a_tab_or_carriage_return_are_defused_too() {
+        assert_eq!(csv_text_cell("\tcmd"), "'\tcmd");
+        assert_eq!(csv_text_cell("\rcmd"), "\"'\rcmd\"");
+        assert_eq!(csv_text_cell("plain text"), "plain text");
+    }
+
+    #[test]
+    fn records_mix_defused_text_and_exact_numbers() {
+        let text = records_csv(
+            &["name", "k_s"],
+            [
+                vec![Cell::Text("+1".into()), Cell::Number(Some(-200.0))],
+                vec![Cell::Text("a,b".into()), Cell::Number(None)],
+            ],
+        );
+        assert_eq!(text, "name,k_s\n'+1,-200.0\n\"a,b\",\n");
     }
 
     #[test]

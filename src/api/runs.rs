@@ -6,16 +6,18 @@ use super::extract::{AppPath, AppQuery};
 use super::samples::{SampleFormat, render};
 use crate::service::runs::pick_channels;
 use crate::store::{RunFilter, RunId, RunKind};
-use crate::wire::views::{RunPage, RunView};
+use crate::wire::views::{RunPage, RunView, runs_csv};
 use axum::Json;
 use axum::extract::{RawQuery, State};
-use axum::http::StatusCode;
+use axum::http::{HeaderValue, StatusCode, header};
 use axum::response::{IntoResponse, Response};
 use serde::Deserialize;
 
 /// Default and largest page size of the runs list.
 pub const DEFAULT_LIMIT: i64 = 50;
 pub const MAX_LIMIT: i64 = 500;
+/// Default and largest number of rows of the runs list as CSV.
+pub const CSV_LIMIT: i64 = 10_000;
 
 #[derive(Debug, Deserialize, utoipa::IntoParams)]
 #[into_params(parameter_in = Query)]
@@ -45,13 +47,22 @@ pub struct ListQuery {
     pub param: Option<String>,
     /// `newest` (default) or `oldest` first.
     pub order: Option<String>,
+    /// `json` (default) or `csv`: a download of the same runs, up to 10 000 rows (the
+    /// default `limit` then), with the next page's address in a `Link` header.
+    pub format: Option<String>,
 }
 
-fn parse_list_query(raw: Option<&str>) -> ApiResult<RunFilter> {
-    let mut filter = RunFilter {
-        limit: DEFAULT_LIMIT,
-        ..RunFilter::default()
-    };
+/// The runs list as asked for: which runs, and in which format.
+#[derive(Debug)]
+struct ListRequest {
+    filter: RunFilter,
+    format: SampleFormat,
+}
+
+fn parse_list_query(raw: Option<&str>) -> ApiResult<ListRequest> {
+    let mut filter = RunFilter::default();
+    let mut format = SampleFormat::Json;
+    let mut limit = None;
     for (key, value) in form_urlencoded::parse(raw.unwrap_or("").as_bytes()) {
         let value = value.into_owned();
         match key.as_ref() {
@@ -67,14 +78,18 @@ fn parse_list_query(raw: Option<&str>) -> ApiResult<RunFilter> {
                 })?;
                 filter.tags.push((k.to_string(), v.to_string()));
             }
-            "limit" => {
-                filter.limit = value
-                    .parse::<i64>()
-                    .ok()
-                    .filter(|l| (1..=MAX_LIMIT).contains(l))
-                    .ok_or_else(|| {
-                        ApiError::bad_parameter("limit", format!("limit must be 1 to {MAX_LIMIT}"))
-                    })?;
+            "limit" => limit = Some(value),
+            "format" => {
+                format = match value.as_str() {
+                    "json" => SampleFormat::Json,
+                    "csv" => SampleFormat::Csv,
+                    _ => {
+                        return Err(ApiError::bad_parameter(
+                            "format",
+                            "format must be `json` or `csv`",
+                        ));
+                    }
+                };
             }
             "param" => filter.param_ranges.push(parse_param_range(&value)?),
             "order" => {
@@ -102,7 +117,19 @@ fn parse_list_query(raw: Option<&str>) -> ApiResult<RunFilter> {
             }
         }
     }
-    Ok(filter)
+    let (default, max) = match format {
+        SampleFormat::Json => (DEFAULT_LIMIT, MAX_LIMIT),
+        SampleFormat::Csv => (CSV_LIMIT, CSV_LIMIT),
+    };
+    filter.limit = match limit {
+        None => default,
+        Some(text) => text
+            .parse::<i64>()
+            .ok()
+            .filter(|l| (1..=max).contains(l))
+            .ok_or_else(|| ApiError::bad_parameter("limit", format!("limit must be 1 to {max}")))?,
+    };
+    Ok(ListRequest { filter, format })
 }
 
 /// Parameters a range filter may name.
@@ -154,22 +181,60 @@ pub(super) fn decode_cursor(cursor: &str) -> Option<i64> {
         .filter(|s| *s > 0)
 }
 
-/// Lists runs, newest first.
+/// Lists runs, newest first, as JSON or as a CSV download.
 #[utoipa::path(get, path = "/runs", tag = "runs", params(ListQuery),
-    responses((status = 200, body = RunPage), (status = 422, description = "bad query")))]
+    responses((status = 200, body = RunPage, description = "JSON, or CSV with `format=csv`: \
+        id, name, kind, status, created_at, the six parameters, tags (`key=value;…`), and the \
+        analysed `f_hz` and `zeta` of `z_s`"),
+        (status = 422, description = "bad query")))]
 pub async fn list_runs(
     State(state): State<AppState>,
     RawQuery(raw): RawQuery,
-) -> ApiResult<Json<RunPage>> {
-    let filter = parse_list_query(raw.as_deref())?;
+) -> ApiResult<Response> {
+    let ListRequest { filter, format } = parse_list_query(raw.as_deref())?;
     let runs = state.service.runs(&state.actor(), &filter).await?;
     let next_cursor = (runs.len() as i64 == filter.limit)
         .then(|| runs.last().map(|r| encode_cursor(r.seq())))
         .flatten();
-    Ok(Json(RunPage {
-        runs: runs.iter().map(RunView::from).collect(),
-        next_cursor,
-    }))
+    if format == SampleFormat::Json {
+        return Ok(Json(RunPage {
+            runs: runs.iter().map(RunView::from).collect(),
+            next_cursor,
+        })
+        .into_response());
+    }
+    let csv = tokio::task::spawn_blocking(move || runs_csv(&runs))
+        .await
+        .map_err(|_| ApiError::internal())?;
+    let mut response = (
+        [
+            (
+                header::CONTENT_TYPE,
+                HeaderValue::from_static("text/csv; charset=utf-8"),
+            ),
+            (
+                header::CONTENT_DISPOSITION,
+                HeaderValue::from_static("attachment; filename=\"runs.csv\""),
+            ),
+        ],
+        csv,
+    )
+        .into_response();
+    if let Some(cursor) = next_cursor {
+        let mut next: Vec<(String, String)> =
+            form_urlencoded::parse(raw.unwrap_or_default().as_bytes())
+                .filter(|(k, _)| k != "cursor")
+                .map(|(k, v)| (k.into_owned(), v.into_owned()))
+                .collect();
+        next.push(("cursor".into(), cursor));
+        let query = form_urlencoded::Serializer::new(String::new())
+            .extend_pairs(next)
+            .finish();
+        if let Ok(link) = HeaderValue::from_str(&format!("</api/v1/runs?{query}>; rel=\"next\"")) {
+            response.headers_mut().insert(header::LINK, link);
+        }
+    }
+    Ok(response)
 }
 
 /// One run with its parameters, channels and analysis.
@@ -241,14 +306,18 @@ mod tests {
 
     #[test]
     fn repeated_tags_all_apply() {
-        let f = parse_list_query(Some("tag=group:3&tag=load_kg:2&limit=10")).unwrap();
+        let f = parse_list_query(Some("tag=group:3&tag=load_kg:2&limit=10"))
+            .unwrap()
+            .filter;
         assert_eq!(f.tags.len(), 2);
         assert_eq!(f.limit, 10);
     }
 
     #[test]
     fn parameter_ranges_take_open_bounds_and_refuse_unknown_names() {
-        let f = parse_list_query(Some("param=k_s:100:300&param=c_s::10&order=oldest")).unwrap();
+        let f = parse_list_query(Some("param=k_s:100:300&param=c_s::10&order=oldest"))
+            .unwrap()
+            .filter;
         assert_eq!(
             f.param_ranges,
             vec![("k_s", Some(100.0), Some(300.0)), ("c_s", None, Some(10.0))]
@@ -263,6 +332,20 @@ mod tests {
         ] {
             assert!(parse_list_query(Some(bad)).is_err(), "{bad}");
         }
+    }
+
+    #[test]
+    fn a_csv_list_has_its_own_page_size() {
+        let r = parse_list_query(Some("limit=5000&format=csv")).unwrap();
+        assert_eq!((r.filter.limit, r.format), (5000, SampleFormat::Csv));
+        assert_eq!(
+            parse_list_query(Some("format=csv")).unwrap().filter.limit,
+            CSV_LIMIT
+        );
+        let e = parse_list_query(Some("limit=5000")).unwrap_err();
+        assert_eq!(e.extra["parameter"], "limit");
+        let e = parse_list_query(Some("format=xml")).unwrap_err();
+        assert_eq!(e.extra["parameter"], "format");
     }
 
     #[test]

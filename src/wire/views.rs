@@ -1,7 +1,9 @@
 //! What the API returns for stored runs and jobs: decoded rows turned into the documents
 //! clients read, with links to related resources.
 
+use crate::export::{Cell, records_csv};
 use crate::model::channels::Channel;
+use crate::model::params::ParamSet;
 use crate::store::{
     JobKind, JobStatus, RunId, RunKind, RunSource, RunStatus, StoredJob, StoredRun,
 };
@@ -170,6 +172,60 @@ pub struct RunPage {
     pub runs: Vec<RunView>,
     /// Pass as `cursor` for the next page; absent on the last page.
     pub next_cursor: Option<String>,
+}
+
+/// The columns of the runs list as CSV: what the list page shows, with the six
+/// parameters, the tags as `key=value;…`, and the analysed frequency [Hz] and damping
+/// ratio of `z_s`.
+pub const RUNS_CSV_COLUMNS: [&str; 14] = [
+    "id",
+    "name",
+    "kind",
+    "status",
+    "created_at",
+    "m_s",
+    "m_u",
+    "k_s",
+    "c_s",
+    "k_t",
+    "c_t",
+    "tags",
+    "f_hz",
+    "zeta",
+];
+
+/// The runs as CSV, one row per run in the given order, every text cell defused for
+/// spreadsheets.
+#[must_use]
+pub fn runs_csv(runs: &[StoredRun]) -> String {
+    let rows = runs.iter().map(|run| {
+        let params = run.params();
+        let param = |f: fn(&ParamSet) -> f64| Cell::Number(params.as_ref().map(f));
+        let z_s = run.analysis.as_ref().and_then(|a| a.channel(Channel::ZS));
+        let tags: Vec<String> = run
+            .meta
+            .tags
+            .iter()
+            .map(|(k, v)| format!("{k}={v}"))
+            .collect();
+        vec![
+            Cell::Text(run.id.as_str().into()),
+            Cell::Text(run.meta.name.as_str().into()),
+            Cell::Text(run.kind().name().into()),
+            Cell::Text(run.status.name().into()),
+            Cell::Text(run.created_at.as_str().into()),
+            param(|p| p.m_s),
+            param(|p| p.m_u),
+            param(|p| p.k_s),
+            param(|p| p.c_s),
+            param(|p| p.k_t),
+            param(|p| p.c_t),
+            Cell::Text(tags.join(";").into()),
+            Cell::Number(z_s.and_then(|f| f.frequency_hz)),
+            Cell::Number(z_s.and_then(|f| f.damping_ratio)),
+        ]
+    });
+    records_csv(&RUNS_CSV_COLUMNS, rows)
 }
 
 /// A job as returned by `GET /api/v1/jobs/{id}`.

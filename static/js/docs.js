@@ -14,8 +14,8 @@ const SECTIONS = [
   ["Runs and samples", "Every run, simulated or measured, with its parameters, channels and samples.", ["list_runs", "get_run", "get_samples", "get_original", "delete_run"]],
   ["Analysis and spectra", "Each run is analysed when it is stored (`analysis` of `GET /api/v1/runs/{id}`); its spectra are served on their own.", ["get_spectrum"]],
   ["Compare and plot", "Runs aligned to a reference, with metrics, and figures of runs and comparisons.", ["get_compare", "post_compare", "compare_plot_svg", "compare_plot_png", "run_plot_svg", "run_plot_png"]],
-  ["Fits", "Parameters identified from a track.", ["create_fit", "get_fit"]],
-  ["Sweeps", "One simulation over a grid of parameters.", ["create_sweep", "get_sweep"]],
+  ["Fits", "Parameters identified from a track.", ["create_fit", "list_fits", "get_fit"]],
+  ["Sweeps", "One simulation over a grid of parameters.", ["create_sweep", "list_sweeps", "get_sweep"]],
   ["Design and scaling", "Suspension parameters for a target, and the step between bench and car.", ["create_design", "scale"]],
   ["Jobs", "Simulations, fits and sweeps run as jobs.", ["get_job", "cancel_job"]],
   ["Health", "", ["health"]],
@@ -37,7 +37,8 @@ const EXAMPLES = {
   -F 'metadata={"name": "run 1", "test": "free", "tags": {"group": "3"}}' ORIGIN/api/v1/experiments
 curl -s -H 'content-type: text/plain' --data-binary @track.txt \\
   'ORIGIN/api/v1/experiments?name=run+1&tag=group:3&units=cm'`,
-  list_runs: "curl -s 'ORIGIN/api/v1/runs?kind=simulation&tag=group:3&param=k_s:100:300&limit=20'",
+  list_runs: `curl -s 'ORIGIN/api/v1/runs?kind=simulation&tag=group:3&param=k_s:100:300&limit=20'
+curl -sOJ 'ORIGIN/api/v1/runs?tag=group:3&format=csv'`,
   get_run: "curl -s ORIGIN/api/v1/runs/RUN_ID",
   get_samples: `curl -s 'ORIGIN/api/v1/runs/RUN_ID/samples?channels=t,z_s'
 curl -sOJ 'ORIGIN/api/v1/runs/RUN_ID/samples?channels=t,z_s&format=csv'`,
@@ -54,10 +55,12 @@ curl -sOJ 'ORIGIN/api/v1/runs/RUN_ID/samples?channels=t,z_s&format=csv'`,
   create_fit: `curl -s -X POST 'ORIGIN/api/v1/fits?wait=30' -H 'content-type: application/json' \\
   -d '{"experiment": "RUN_ID", "model": {"m_s": 2.5, "m_u": 0.6, "k_s": 250, "c_s": 10, "k_t": 1660},
        "lift": "body", "free": ["k_s", "c_s", "offset", "t0"]}'`,
+  list_fits: "curl -s 'ORIGIN/api/v1/fits?status=succeeded&limit=20'",
   get_fit: "curl -s ORIGIN/api/v1/fits/FIT_ID",
   create_sweep: `curl -s -X POST 'ORIGIN/api/v1/sweeps?wait=30' -H 'content-type: application/json' \\
   -d '{"base": {${BENCH}, ${RELEASE}, "duration_s": 10, "sample_rate_hz": 60},
        "vary": {"k_s": {"from": 100, "to": 400, "steps": 7}, "c_s": [4, 8, 16]}}'`,
+  list_sweeps: "curl -s 'ORIGIN/api/v1/sweeps?limit=20'",
   get_sweep: "curl -s 'ORIGIN/api/v1/sweeps/SWEEP_ID?format=csv'",
   create_design: `curl -s -X POST ORIGIN/api/v1/design -H 'content-type: application/json' \\
   -d '{"m_s": 1.6, "m_u": 0.6, "k_t": 10000, "target_f_hz": 1.5, "target_zeta": 0.3}'`,

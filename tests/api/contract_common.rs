@@ -1,5 +1,5 @@
-//! What the contract tests share: raw requests, counts of stored rows, problem pointers,
-//! and tracks uploaded as experiments.
+//! What the contract tests share: raw requests, counts of stored rows, and a synthetic
+//! release track uploaded as an experiment.
 
 use crate::helpers::TestApp;
 use serde_json::Value;
@@ -46,6 +46,21 @@ pub fn assert_pointer(status: u16, body: &Value, pointer: &str) {
     assert_eq!(status, 422, "{body}");
     assert_eq!(body["code"], "invalid_parameters", "{body}");
     assert_eq!(body["pointer"], pointer, "{body}");
+}
+
+/// Polls `path` (a run, fit or sweep) until its status is final.
+pub async fn follow(app: &TestApp, path: &str) -> Value {
+    for _ in 0..2400 {
+        let (_, doc) = app.get_json(path).await;
+        if matches!(
+            doc["status"].as_str(),
+            Some("succeeded" | "failed" | "cancelled")
+        ) {
+            return doc;
+        }
+        tokio::time::sleep(std::time::Duration::from_millis(50)).await;
+    }
+    panic!("{path} did not finish");
 }
 
 /// Uploads a Tracker table of `z_s` (mass A: `t`, `x`, `y`) and returns the run id.

@@ -1,7 +1,8 @@
-//! Lists a class needs: fits and sweeps, newest first, paginated, by status.
+//! Lists a class needs: fits and sweeps (newest first, paginated, by status) and the runs
+//! list as a spreadsheet-safe CSV.
 
-use crate::contract_common::upload_track;
-use crate::helpers::{TestApp, harmonic_request, spawn_app_with, table1};
+use crate::contract_common::{follow, post_raw, upload_track};
+use crate::helpers::{TestApp, harmonic_request, spawn_app, spawn_app_with, table1};
 use serde_json::json;
 
 /// A free decay of the sprung marker at 60 fps: held until 0.2 s, then 1.7 Hz.
@@ -99,5 +100,128 @@ async fn fits_and_sweeps_are_listed_newest_first_by_page_and_status() {
             .collect();
         assert_eq!(names, ["status", "limit", "cursor"], "{list}");
     }
+    app.stop().await;
+}
+
+/// One CSV line split into cells (quoted cells may hold commas and doubled quotes).
+fn cells(line: &str) -> Vec<String> {
+    let mut out = Vec::new();
+    let mut cell = String::new();
+    let mut quoted = false;
+    let mut chars = line.chars().peekable();
+    while let Some(c) = chars.next() {
+        match (c, quoted) {
+            ('"', true) if chars.peek() == Some(&'"') => {
+                cell.push('"');
+                chars.next();
+            }
+            ('"', _) => quoted = !quoted,
+            (',', false) => out.push(std::mem::take(&mut cell)),
+            _ => cell.push(c),
+        }
+    }
+    out.push(cell);
+    out
+}
+
+#[tokio::test]
+async fn the_runs_list_downloads_as_csv_with_every_text_cell_defused() {
+    let app = spawn_app().await;
+    let mut sim = json!({
+        "name": "=HYPERLINK(\"http://example.invalid\",\"open\")",
+        "params": table1(),
+        "excitation": {"kind": "release", "displacement_m": 0.02},
+        "duration_s": 10, "sample_rate_hz": 200,
+        "tags": {"group": "3", "-x": "@y"}
+    });
+    let (status, run) = app.post_json("/api/v1/simulations", &sim).await;
+    assert_eq!(status, 202, "{run}");
+    let release = follow(
+        &app,
+        &format!("/api/v1/runs/{}", run["id"].as_str().unwrap()),
+    )
+    .await;
+    assert_eq!(release["status"], "succeeded", "{release}");
+    sim["name"] = json!("\tplain");
+    sim["tags"] = json!({});
+    let (_, second) = app.post_json("/api/v1/simulations", &sim).await;
+    follow(
+        &app,
+        &format!("/api/v1/runs/{}", second["id"].as_str().unwrap()),
+    )
+    .await;
+
+    let r = app.get("/api/v1/runs?format=csv&kind=simulation").await;
+    assert_eq!(r.status().as_u16(), 200);
+    let header = |name: &str| {
+        r.headers()
+            .get(name)
+            .and_then(|v| v.to_str().ok())
+            .unwrap_or("")
+            .to_string()
+    };
+    assert!(header("content-type").starts_with("text/csv"));
+    assert_eq!(
+        header("content-disposition"),
+        "attachment; filename=\"runs.csv\""
+    );
+    let text = r.text().await.unwrap();
+    let lines: Vec<&str> = text.lines().collect();
+    assert_eq!(
+        lines[0],
+        "id,name,kind,status,created_at,m_s,m_u,k_s,c_s,k_t,c_t,tags,f_hz,zeta"
+    );
+    assert_eq!(lines.len(), 3, "{text}");
+    // Newest first, as the list.
+    let newest = cells(lines[1]);
+    assert_eq!(newest[0], second["id"].as_str().unwrap());
+    assert_eq!(newest[1], "'\tplain");
+    assert_eq!(newest[11], "");
+    let row = cells(lines[2]);
+    assert_eq!(row[0], release["id"].as_str().unwrap());
+    assert_eq!(row[1], "'=HYPERLINK(\"http://example.invalid\",\"open\")");
+    assert!(
+        lines[2].contains("\"'=HYPERLINK(\"\"http://example.invalid\"\",\"\"open\"\")\""),
+        "{}",
+        lines[2]
+    );
+    assert_eq!(
+        &row[2..5],
+        [
+            "simulation",
+            "succeeded",
+            release["created_at"].as_str().unwrap()
+        ]
+    );
+    assert_eq!(
+        &row[5..11],
+        ["1.6", "0.6", "200.0", "8.0", "10000.0", "0.0"]
+    );
+    assert_eq!(row[11], "'-x=@y;group=3");
+    let analysed = |key: &str| release["analysis"]["z_s"]["free"][key].as_f64().unwrap();
+    assert_eq!(
+        row[12].parse::<f64>().unwrap(),
+        analysed("natural_frequency_hz")
+    );
+    assert_eq!(row[13].parse::<f64>().unwrap(), analysed("damping_ratio"));
+
+    // An experiment without parameters leaves their cells empty; the filters apply.
+    let t: Vec<f64> = (0..120).map(|k| f64::from(k) / 60.0).collect();
+    let z: Vec<f64> = t.iter().map(|t| 0.3 + 0.01 * (9.0 * t).sin()).collect();
+    upload_track(&app, &t, &z).await;
+    let text = app
+        .get("/api/v1/runs?format=csv&kind=experiment")
+        .await
+        .text()
+        .await
+        .unwrap();
+    let row = cells(text.lines().nth(1).unwrap());
+    assert_eq!(row[2], "experiment");
+    assert!(row[5..11].iter().all(String::is_empty), "{row:?}");
+    let r = post_raw(&app, "/api/v1/runs?format=csv", None, "").await;
+    assert_eq!(r.status().as_u16(), 405);
+    let (status, problem) = app.get_json("/api/v1/runs?format=xlsx").await;
+    assert_eq!(status, 422);
+    assert_eq!(problem["parameter"], "format");
     app.stop().await;
 }
