@@ -8,10 +8,10 @@ use crate::ingest::{ParseOptions, read_track};
 use crate::model::series::MeasuredSeries;
 use crate::wire::fit::FitRequest;
 use std::ops::ControlFlow;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 pub(super) fn run(
-    spec: &PathBuf,
+    spec: &Path,
     track: &PathBuf,
     options: &ParseOptions,
     json: bool,

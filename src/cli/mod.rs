@@ -14,6 +14,7 @@ mod serve;
 mod simulate;
 mod sweep;
 
+pub use modal::ModalFormat;
 pub use output::OutputFormat;
 pub use serve::ServeArgs;
 
@@ -51,6 +52,14 @@ pub enum Command {
     Modal {
         /// `{"m_s": …}` or the body of POST /api/v1/modal.
         params: PathBuf,
+        /// `table`: the modes and the response's peak; `csv`: the whole frequency
+        /// response (f_hz, magnitude and phase of z_s/z_r, z_u/z_r, travel/z_r); `json`:
+        /// the answer of POST /api/v1/modal.
+        #[arg(long, value_enum, default_value_t = ModalFormat::Table)]
+        format: ModalFormat,
+        /// Write here instead of standard output.
+        #[arg(long)]
+        out: Option<PathBuf>,
     },
     /// Check a running server's /healthz (exit status 0 when healthy), for container
     /// health checks on images without curl.
@@ -143,7 +152,11 @@ pub async fn run(cli: Cli) -> anyhow::Result<()> {
     match cli.command {
         Command::Serve(args) => serve::run(&args).await,
         Command::Simulate { spec, format, out } => simulate::run(&spec, format, out.as_ref()),
-        Command::Modal { params } => modal::run(&params),
+        Command::Modal {
+            params,
+            format,
+            out,
+        } => modal::run(&params, format, out.as_ref()),
         Command::Health { url } => health::run(&url).await,
         Command::Sweep {
             spec,

@@ -5,7 +5,7 @@ use crate::export::{Column, columns_csv, columns_json};
 use crate::wire::parse_json;
 use clap::ValueEnum;
 use std::io::Write;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 #[derive(Debug, Clone, Copy, ValueEnum)]
 pub enum OutputFormat {
@@ -13,10 +13,21 @@ pub enum OutputFormat {
     Json,
 }
 
-pub(super) fn read_json<T: serde::de::DeserializeOwned>(path: &PathBuf) -> anyhow::Result<T> {
-    let bytes =
-        std::fs::read(path).map_err(|e| anyhow::anyhow!("cannot read {}: {e}", path.display()))?;
-    parse_json(&bytes).map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))
+pub(super) fn read_json<T: serde::de::DeserializeOwned>(path: &Path) -> anyhow::Result<T> {
+    parse_file(path, &read_file(path)?)
+}
+
+/// The bytes of a spec file.
+pub(super) fn read_file(path: &Path) -> anyhow::Result<Vec<u8>> {
+    std::fs::read(path).map_err(|e| anyhow::anyhow!("cannot read {}: {e}", path.display()))
+}
+
+/// The bytes of the spec file `path` as `T`, errors named after the file.
+pub(super) fn parse_file<T: serde::de::DeserializeOwned>(
+    path: &Path,
+    bytes: &[u8],
+) -> anyhow::Result<T> {
+    parse_json(bytes).map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))
 }
 
 pub(super) fn write_output(out: Option<&PathBuf>, text: &str) -> anyhow::Result<()> {

@@ -8,13 +8,9 @@ use crate::model::engine;
 use crate::model::spec::DEFAULT_MAX_SAMPLES;
 use crate::wire::simulation::SimulationRequest;
 use std::ops::ControlFlow;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
-pub(super) fn run(
-    spec: &PathBuf,
-    format: OutputFormat,
-    out: Option<&PathBuf>,
-) -> anyhow::Result<()> {
+pub(super) fn run(spec: &Path, format: OutputFormat, out: Option<&PathBuf>) -> anyhow::Result<()> {
     let request: SimulationRequest = read_json(spec)?;
     let sim = request
         .validate(DEFAULT_MAX_SAMPLES)

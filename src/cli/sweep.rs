@@ -7,10 +7,10 @@ use crate::model::spec::DEFAULT_MAX_SAMPLES;
 use crate::model::sweep::run_sweep;
 use crate::wire::sweep::SweepRequest;
 use std::ops::ControlFlow;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 pub(super) fn run(
-    spec: &PathBuf,
+    spec: &Path,
     format: OutputFormat,
     out: Option<&PathBuf>,
     threads: Option<usize>,

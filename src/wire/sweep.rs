@@ -7,8 +7,8 @@ use super::simulation::SimulationRequest;
 use crate::model::similitude::Scale;
 use crate::model::sweep::{Metric, SweepSpec, Vary};
 use crate::model::validation::{Checker, ValidationError};
+use indexmap::IndexMap;
 use serde::{Deserialize, Serialize};
-use std::collections::BTreeMap;
 
 /// Body of `POST /api/v1/sweeps` and of a `quartercar sweep` spec file.
 #[derive(Debug, Clone, Deserialize, Serialize, utoipa::ToSchema)]
@@ -16,10 +16,12 @@ use std::collections::BTreeMap;
 pub struct SweepRequest {
     /// The simulation every point starts from.
     pub base: SimulationRequest,
-    /// Per parameter (`m_s m_u k_s c_s k_t c_t f_c_s f_c_u`): a list of values or a range.
+    /// Per parameter (`m_s m_u k_s c_s k_t c_t f_c_s f_c_u`): a list of values or a range,
+    /// in the order the grid nests them (the last one changes fastest) and its columns
+    /// follow.
     #[schema(value_type = Object)]
-    pub vary: BTreeMap<String, Vary>,
-    /// Metrics to report (default all).
+    pub vary: IndexMap<String, Vary>,
+    /// Metrics to report (default all), always in the documented order.
     #[serde(default)]
     pub metrics: Option<Vec<Metric>>,
     /// Report at full-car scale too, with W_k at full-car frequencies.
@@ -52,7 +54,7 @@ impl SweepRequest {
         let spec = SweepSpec::check(
             base,
             &base_params,
-            &self.vary,
+            self.vary.iter().map(|(name, vary)| (name.as_str(), vary)),
             self.metrics,
             scale.map(|s| s.factors()),
             self.store_traces,
@@ -99,6 +101,24 @@ mod tests {
             .unwrap_err();
         let pointers: Vec<_> = err.errors.iter().map(|e| e.pointer.as_str()).collect();
         assert_eq!(pointers, ["/vary/banana", "/vary/k_s/1"]);
+    }
+
+    #[test]
+    fn axes_keep_the_order_written_and_metrics_take_the_documented_one() {
+        let body = r#"{"base": {"params": {"m_s": 1.6, "m_u": 0.6, "k_s": 200, "c_s": 8,
+            "k_t": 10000}, "excitation": {"kind": "harmonic", "amplitude_m": 0.01,
+            "frequency_hz": 2.9}, "duration_s": 2, "sample_rate_hz": 500},
+            "vary": {"k_s": [100, 200], "c_s": [4, 8, 12]},
+            "metrics": ["travel_rms_m", "body_f_hz", "travel_rms_m"]}"#;
+        let spec = crate::wire::parse_json::<SweepRequest>(body.as_bytes())
+            .unwrap()
+            .validate(1 << 20)
+            .unwrap();
+        let names: Vec<&str> = spec.axes.iter().map(|(n, _)| n.as_str()).collect();
+        assert_eq!(names, ["k_s", "c_s"]);
+        assert_eq!(spec.metrics, [Metric::BodyFHz, Metric::TravelRmsM]);
+        // The last axis changes fastest.
+        assert_eq!((spec.point(1).k_s, spec.point(1).c_s), (100.0, 8.0));
     }
 
     #[test]

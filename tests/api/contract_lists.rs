@@ -3,7 +3,7 @@
 
 use crate::contract_common::{follow, post_raw, upload_track};
 use crate::helpers::{TestApp, harmonic_request, spawn_app, spawn_app_with, table1};
-use serde_json::json;
+use serde_json::{Value, json};
 
 /// A free decay of the sprung marker at 60 fps: held until 0.2 s, then 1.7 Hz.
 fn decay_track() -> (Vec<f64>, Vec<f64>) {
@@ -223,5 +223,54 @@ async fn the_runs_list_downloads_as_csv_with_every_text_cell_defused() {
     let (status, problem) = app.get_json("/api/v1/runs?format=xlsx").await;
     assert_eq!(status, 422);
     assert_eq!(problem["parameter"], "format");
+    app.stop().await;
+}
+
+#[tokio::test]
+async fn a_sweeps_csv_lists_the_varied_parameters_as_given_then_the_metrics_in_order() {
+    let app = spawn_app().await;
+    let base = harmonic_request().to_string();
+    // Written by hand: the order of `vary` and `metrics` is the point.
+    let body = format!(
+        r#"{{"base": {base}, "vary": {{"k_s": [150, 250], "c_s": [4, 8, 12]}},
+            "metrics": ["travel_rms_m", "body_zeta", "body_f_hz"]}}"#
+    );
+    let r = post_raw(&app, "/api/v1/sweeps", Some("application/json"), &body).await;
+    assert_eq!(r.status().as_u16(), 202);
+    let sweep: Value = r.json().await.unwrap();
+    let path = format!("/api/v1/sweeps/{}", sweep["id"].as_str().unwrap());
+    let done = follow(&app, &path).await;
+    assert_eq!(done["status"], "succeeded", "{done}");
+    assert_eq!(
+        done["result"]["columns"],
+        json!(["k_s", "c_s", "body_f_hz", "body_zeta", "travel_rms_m"])
+    );
+    let text = app
+        .get(&format!("{path}?format=csv"))
+        .await
+        .text()
+        .await
+        .unwrap();
+    let lines: Vec<&str> = text.lines().collect();
+    assert_eq!(lines[0], "k_s,c_s,body_f_hz,body_zeta,travel_rms_m");
+    // The last parameter named changes fastest.
+    let points: Vec<(&str, &str)> = lines[1..]
+        .iter()
+        .map(|l| {
+            let mut c = l.split(',');
+            (c.next().unwrap(), c.next().unwrap())
+        })
+        .collect();
+    assert_eq!(
+        points,
+        [
+            ("150.0", "4.0"),
+            ("150.0", "8.0"),
+            ("150.0", "12.0"),
+            ("250.0", "4.0"),
+            ("250.0", "8.0"),
+            ("250.0", "12.0")
+        ]
+    );
     app.stop().await;
 }

@@ -1,6 +1,7 @@
 mod cli;
 mod compare;
 mod contract_bodies;
+mod contract_cli;
 mod contract_common;
 mod contract_lists;
 mod design;

@@ -3,7 +3,9 @@
 //!
 //! Each varied parameter is a list of values or `{"from", "to", "steps", "scale"}` with
 //! `steps` points spaced linearly or logarithmically, both ends included. Points are
-//! enumerated row-major: the last parameter in `vary` (in name order) changes fastest.
+//! enumerated row-major in the order `vary` names the parameters: the last one changes
+//! fastest. The table's columns are the varied parameters in that order, then the
+//! metrics in the order of [`Metric::ALL`] (whatever order a request lists them in).
 //! Grids above [`MAX_POINTS`] points, or above [`MAX_WORK`] point-samples, are refused.
 //!
 //! Linear points run on the batched SIMD engine ([`super::batch`]); when the base has a

@@ -82,7 +82,7 @@ mod tests {
             json!({"k_s": {"from": 100, "to": 1000, "steps": 3, "scale": "log"}, "c_s": [4, 8]}),
         );
         assert_eq!(spec.points, 6);
-        // Names in order: c_s then k_s; k_s changes fastest.
+        // `json!` orders an object's names: c_s then k_s, so k_s changes fastest.
         let ks: Vec<f64> = (0..6).map(|i| spec.point(i).k_s).collect();
         assert!((ks[1] - 316.227_766_016_837_9).abs() < 1e-9);
         assert_eq!((ks[0], ks[2], ks[3]), (100.0, 1000.0, 100.0));

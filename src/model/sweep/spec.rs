@@ -11,7 +11,6 @@ use crate::model::params::ParamSet;
 use crate::model::similitude::Factors;
 use crate::model::spec::Simulation;
 use crate::model::validation::Checker;
-use std::collections::BTreeMap;
 
 /// Most grid points of one sweep.
 pub const MAX_POINTS: usize = 100_000;
@@ -27,8 +26,10 @@ pub const VARIABLE: [&str; 8] = ["m_s", "m_u", "k_s", "c_s", "k_t", "c_t", "f_c_
 #[derive(Debug, Clone, PartialEq)]
 pub struct SweepSpec {
     pub base: Simulation,
-    /// Varied parameters and their values, in enumeration order.
+    /// Varied parameters and their values, in the order given: the grid's nesting (the
+    /// last changes fastest) and the table's first columns.
     pub axes: Vec<(String, Vec<f64>)>,
+    /// The metrics asked for, in the order of [`Metric::ALL`].
     pub metrics: Vec<Metric>,
     pub factors: Option<Factors>,
     pub traces: Vec<usize>,
@@ -85,25 +86,26 @@ fn values_of(vary: &Vary, pointer: &str, check: &mut Checker) -> Vec<f64> {
 
 impl SweepSpec {
     /// The sweep of `base` (whose parameters as given are `base_params`; `None` when the
-    /// base itself was invalid) over `vary`: every axis value is checked as the parameter
-    /// it sets, then the grid-size caps and the trace indices. Errors go to `check` with
-    /// pointers relative to a sweep body (`/vary/k_s/1`, `/store_traces/0`, `/metrics`).
-    pub fn check(
+    /// base itself was invalid) over `vary` (in the order given): every axis value is
+    /// checked as the parameter it sets, then the grid-size caps and the trace indices.
+    /// Errors go to `check` with pointers relative to a sweep body (`/vary/k_s/1`,
+    /// `/store_traces/0`, `/metrics`).
+    pub fn check<'a>(
         base: Option<Simulation>,
         base_params: &ParamSet,
-        vary: &BTreeMap<String, Vary>,
+        vary: impl ExactSizeIterator<Item = (&'a str, &'a Vary)>,
         metrics: Option<Vec<Metric>>,
         factors: Option<Factors>,
         store_traces: Vec<usize>,
         check: &mut Checker,
     ) -> Option<Self> {
-        if vary.is_empty() {
+        if vary.len() == 0 {
             check.push("/vary", "vary at least one parameter");
         }
         let mut axes = Vec::new();
         for (name, vary) in vary {
             let pointer = format!("/vary/{}", name.replace('~', "~0").replace('/', "~1"));
-            if !VARIABLE.contains(&name.as_str()) {
+            if !VARIABLE.contains(&name) {
                 check.push(
                     pointer,
                     format!("parameters that can vary: {}", VARIABLE.join(", ")),
@@ -125,7 +127,7 @@ impl SweepSpec {
                     check.push(format!("{pointer}/{i}"), f.message);
                 }
             }
-            axes.push((name.clone(), values));
+            axes.push((name.to_string(), values));
         }
         let points = axes
             .iter()
@@ -158,7 +160,13 @@ impl SweepSpec {
                 );
             }
         }
-        let metrics = metrics.unwrap_or_else(|| Metric::ALL.to_vec());
+        let metrics: Vec<Metric> = match metrics {
+            Some(asked) => Metric::ALL
+                .into_iter()
+                .filter(|m| asked.contains(m))
+                .collect(),
+            None => Metric::ALL.to_vec(),
+        };
         if metrics.is_empty() {
             check.push("/metrics", "ask for at least one metric");
         }
@@ -182,6 +190,7 @@ mod tests {
     fn the_grid_size_is_the_product_of_the_axes() {
         let s = spec(json!({"k_s": [100, 200, 300], "c_s": {"from": 1, "to": 10, "steps": 4}}));
         assert_eq!(s.points, 12);
+        // `json!` writes an object's names in order: c_s first here.
         assert_eq!(s.axes[0].0, "c_s");
     }
 }

@@ -45,7 +45,7 @@ pub(super) fn spec_with(
     let spec = SweepSpec::check(
         Some(base),
         &params,
-        &vary,
+        vary.iter().map(|(name, vary)| (name.as_str(), vary)),
         None,
         factors,
         Vec::new(),
