@@ -10,7 +10,7 @@
 
 use super::excitation::excitation_from_json;
 use crate::analysis::identify::{FitParam, FitSpec, Track};
-use crate::model::excitation::{Excitation, Lift};
+use crate::model::excitation::{Excitation, Lift, check_release_lift};
 use crate::model::grid::Grid;
 use crate::model::params::ParamSet;
 use crate::model::spec::sample_count;
@@ -58,7 +58,9 @@ pub struct FitRequest {
     #[serde(default)]
     #[schema(value_type = Option<Object>)]
     pub excitation: Option<serde_json::Value>,
-    /// How the bench was lifted before a release (default `bench`).
+    /// How the bench was lifted before a release: `body` (default, the wheel in balance)
+    /// or `bench` (both masses, which needs `lift_off` in the model once the lift exceeds
+    /// the tire's static deflection).
     #[serde(default)]
     pub lift: Lift,
     #[serde(default)]
@@ -210,6 +212,16 @@ impl FitRequest {
                 .unwrap_or(0);
             track.t[moved.saturating_sub(1)]
         });
+        if excitation.is_none() {
+            check_release_lift(
+                "/lift",
+                self.lift,
+                z0,
+                &params,
+                &self.model.terms(),
+                &mut check,
+            );
+        }
         let offset_u = self
             .start
             .offset_u
@@ -274,6 +286,28 @@ mod tests {
         assert!((spec.z0_m - 0.05).abs() < 0.005);
         // Released at 0.5 s: found within two frames.
         assert!((spec.t0_s - 0.5).abs() <= 2.0 / 60.0, "{}", spec.t0_s);
+    }
+
+    #[test]
+    fn a_bench_lift_that_would_pull_the_tire_needs_lift_off() {
+        let (t, z) = track();
+        let tr = Track {
+            t: &t,
+            z_s: &z,
+            z_u: None,
+        };
+        let mut body = json!({
+            "experiment": "x", "free": ["k_s"], "lift": "bench",
+            "model": {"m_s": 1.6, "m_u": 0.6, "k_s": 200, "c_s": 8, "k_t": 10000}
+        });
+        assert_eq!(
+            request(body.clone()).validate(&tr).unwrap_err().pointer(),
+            "/lift"
+        );
+        body["model"]["lift_off"] = json!(true);
+        assert!(request(body.clone()).validate(&tr).is_ok());
+        body.as_object_mut().unwrap().remove("lift");
+        assert_eq!(request(body).validate(&tr).unwrap().lift, Lift::Body);
     }
 
     #[test]

@@ -98,6 +98,8 @@ impl SimulationRequest {
             Ok(p) => p,
             Err(_) => return Err(check.finish(()).unwrap_err()),
         };
+        let terms = self.params.terms();
+        excitation.check_start_into("/excitation", &params, &terms, &mut check);
         let initial = excitation
             .initial_state(&params)
             .unwrap_or_else(|| self.initial.unwrap_or_default().state());
@@ -113,7 +115,7 @@ impl SimulationRequest {
             meta,
             spec,
             initial_input: self.initial,
-            terms: self.params.terms(),
+            terms,
         })
     }
 }
@@ -121,6 +123,7 @@ impl SimulationRequest {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::model::excitation::Lift;
     use crate::model::spec::DEFAULT_MAX_SAMPLES;
     use serde_json::json;
 
@@ -142,6 +145,30 @@ mod tests {
         .unwrap();
         assert_eq!(sim.spec.n_samples, 10_001);
         assert_eq!(sim.meta.name, "none");
+    }
+
+    #[test]
+    fn a_release_lifts_the_body_unless_told_and_a_pulling_bench_is_refused() {
+        let release = |lift: serde_json::Value, params: serde_json::Value| {
+            let mut excitation = json!({"kind": "release", "displacement_m": 0.18});
+            if !lift.is_null() {
+                excitation["lift"] = lift;
+            }
+            request(json!({"params": params, "excitation": excitation,
+                "duration_s": 1, "sample_rate_hz": 100}))
+            .validate(DEFAULT_MAX_SAMPLES)
+        };
+        let sim = release(json!(null), table1()).unwrap();
+        assert!(
+            matches!(sim.spec.excitation, Excitation::Release(r) if r.lift == Lift::Body),
+            "{:?}",
+            sim.spec.excitation
+        );
+        let err = release(json!("bench"), table1()).unwrap_err();
+        assert_eq!(err.pointer(), "/excitation/lift");
+        let mut lifting = table1();
+        lifting["lift_off"] = json!(true);
+        assert!(release(json!("bench"), lifting).is_ok());
     }
 
     #[test]

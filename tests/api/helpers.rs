@@ -380,7 +380,8 @@ pub fn assert_invalid(status: u16, body: &Value, pointer: &str) {
 }
 
 /// A release track of the Table 1 bench at 60 fps for 5 s: held at 0.42 m until 0.2 s,
-/// released 0.05 m above its 0.37 m rest height, with Gaussian noise of `noise_m`.
+/// released by the body 0.05 m above its 0.37 m rest height, with Gaussian noise of
+/// `noise_m`.
 pub fn release_track(f_c_s: f64, noise_m: f64, seed: u64) -> (Vec<f64>, Vec<f64>) {
     use quartercar::model::engine;
     use quartercar::model::excitation::{Excitation, Lift, Release};
@@ -394,7 +395,7 @@ pub fn release_track(f_c_s: f64, noise_m: f64, seed: u64) -> (Vec<f64>, Vec<f64>
         from_height_m: None,
         rest_height_m: None,
         displacement_m: Some(0.05),
-        lift: Lift::Bench,
+        lift: Lift::Body,
     });
     let initial = excitation.initial_state(&Params::TABLE1).unwrap();
     let spec = SimSpec {

@@ -4,6 +4,7 @@ mod contract_bodies;
 mod contract_cli;
 mod contract_common;
 mod contract_lists;
+mod contract_physics;
 mod design;
 mod experiments;
 mod fits;

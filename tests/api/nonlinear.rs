@@ -9,7 +9,8 @@ async fn the_papers_0_18_m_release_with_lift_off_serves_a_contact_channel_with_f
     let body = json!({
         "params": {"m_s": 1.6, "m_u": 0.6, "k_s": 200, "c_s": 8, "k_t": 10000,
                    "lift_off": true, "f_c_s": 0.3},
-        "excitation": {"kind": "release", "from_height_m": 0.55, "rest_height_m": 0.37},
+        "excitation": {"kind": "release", "from_height_m": 0.55, "rest_height_m": 0.37,
+                       "lift": "bench"},
         "duration_s": 3, "sample_rate_hz": 1000
     });
     let run = app.submit_and_follow("/api/v1/simulations", &body).await;

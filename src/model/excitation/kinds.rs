@@ -12,12 +12,16 @@ use serde::{Deserialize, Serialize};
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, utoipa::ToSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum Lift {
-    /// Both masses raised by the same amount: the paper's "step excitation of 0.55 m to
-    /// 0.37 m", i.e. the ground drops by that amount at t = 0.
+    /// The sprung mass raised by hand with the wheel in static balance under the spring
+    /// force, then let go: what the paper's students do, and the default.
     #[default]
-    Bench,
-    /// The sprung mass raised with the wheel in static balance under the spring force.
     Body,
+    /// Both masses raised by the same amount: the literal reading of the paper's "step
+    /// excitation of 0.55 m to 0.37 m", the ground dropping by that amount at t = 0. The
+    /// tire then starts stretched by the whole lift; a linear tire would pull on the road,
+    /// so beyond its static deflection this needs `lift_off` (see
+    /// [`check_release_lift`](super::check_release_lift)).
+    Bench,
 }
 
 /// Direction of frequency change of a chirp.
@@ -67,7 +71,8 @@ pub struct Release {
     /// Release displacement above equilibrium [m], when heights are not given.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub displacement_m: Option<f64>,
-    /// `bench` (default): both masses raised; `body`: the wheel in static balance.
+    /// `body` (default): the wheel in static balance; `bench`: both masses raised (with
+    /// `lift_off` once the lift exceeds the tire's static deflection).
     #[serde(default)]
     pub lift: Lift,
 }
