@@ -100,7 +100,8 @@ async fn list_10k() -> f64 {
             "name": format!("run {i}"),
             "tags": {"group": (i % 20).to_string()},
             "params": {"m_s": 1.6, "m_u": 0.6, "k_s": 200, "c_s": 8, "k_t": 10000},
-            "excitation": {"kind": "none"}, "duration_s": 1, "sample_rate_hz": 100
+            "excitation": {"kind": "none"}, "initial": {"z_s": 0.01},
+            "duration_s": 1, "sample_rate_hz": 100
         }))
         .expect("request");
         let sim = request.validate(usize::MAX).expect("valid");

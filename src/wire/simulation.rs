@@ -103,6 +103,13 @@ impl SimulationRequest {
         let initial = excitation
             .initial_state(&params)
             .unwrap_or_else(|| self.initial.unwrap_or_default().state());
+        if excitation == Excitation::None && initial.iter().all(|v| *v == 0.0) {
+            check.push(
+                "/initial",
+                "with no road input the bench starts at rest and stays there: give `initial` a \
+                 non-zero z_s, z_u, v_s or v_u (e.g. {\"z_s\": 0.01}), or use a `release`",
+            );
+        }
         let spec = SimSpec {
             params,
             excitation,
@@ -138,13 +145,26 @@ mod tests {
     #[test]
     fn ten_seconds_at_1_khz_is_10001_samples() {
         let sim = request(json!({
-            "params": table1(), "excitation": {"kind": "none"},
+            "params": table1(), "excitation": {"kind": "none"}, "initial": {"z_s": 0.01},
             "duration_s": 10, "sample_rate_hz": 1000
         }))
         .validate(DEFAULT_MAX_SAMPLES)
         .unwrap();
         assert_eq!(sim.spec.n_samples, 10_001);
         assert_eq!(sim.meta.name, "none");
+    }
+
+    #[test]
+    fn a_free_response_from_rest_points_at_initial() {
+        for initial in [json!(null), json!({}), json!({"z_u": 0.0})] {
+            let err = request(json!({
+                "params": table1(), "excitation": {"kind": "none"}, "initial": initial,
+                "duration_s": 1, "sample_rate_hz": 100
+            }))
+            .validate(DEFAULT_MAX_SAMPLES)
+            .unwrap_err();
+            assert_eq!(err.pointer(), "/initial", "{initial}");
+        }
     }
 
     #[test]

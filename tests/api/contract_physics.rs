@@ -1,5 +1,6 @@
-//! The physical defaults: a release lifts the body (the wheel in balance), and a linear
-//! bench release that would have the tire pull on the road is refused.
+//! The physical defaults: a release lifts the body (the wheel in balance), a linear bench
+//! release that would have the tire pull on the road is refused, and a free response
+//! needs a state to start from.
 
 use crate::contract_common::{assert_pointer, follow, stored, upload_track};
 use crate::helpers::{spawn_app, table1};
@@ -209,5 +210,30 @@ async fn a_fit_lifts_the_body_by_default_and_refuses_a_linear_bench_lift() {
     fit["model"]["lift_off"] = json!(true);
     let (status, body) = app.post_json("/api/v1/fits", &fit).await;
     assert_eq!(status, 202, "{body}");
+    app.stop().await;
+}
+
+#[tokio::test]
+async fn a_free_response_from_rest_is_refused_at_initial() {
+    let app = spawn_app().await;
+    let base = json!({"params": table1(), "excitation": {"kind": "none"},
+        "duration_s": 1, "sample_rate_hz": 100});
+    for initial in [None, Some(json!({})), Some(json!({"z_s": 0, "v_u": 0.0}))] {
+        let mut body = base.clone();
+        if let Some(initial) = initial {
+            body["initial"] = initial;
+        }
+        let (status, problem) = app.post_json("/api/v1/simulations", &body).await;
+        assert_pointer(status, &problem, "/initial");
+        assert!(problem["detail"].as_str().unwrap().contains("initial"));
+        let sweep = json!({"base": body, "vary": {"k_s": [100, 200]}});
+        let (status, problem) = app.post_json("/api/v1/sweeps", &sweep).await;
+        assert_pointer(status, &problem, "/base/initial");
+    }
+    assert_eq!(stored(&app).await, (0, 0));
+    let mut body = base.clone();
+    body["initial"] = json!({"v_s": 0.1});
+    let (status, run) = app.post_json("/api/v1/simulations", &body).await;
+    assert_eq!(status, 202, "{run}");
     app.stop().await;
 }

@@ -114,7 +114,8 @@ async fn bad_fit_requests_are_422_with_pointers_and_store_nothing() {
     assert_invalid(s, &b, "/bounds/k_s");
     // A simulation is not an experiment.
     let sim = json!({"params": {"m_s": 1.6, "m_u": 0.6, "k_s": 200, "c_s": 8, "k_t": 10000},
-        "excitation": {"kind": "none"}, "duration_s": 1, "sample_rate_hz": 100});
+        "excitation": {"kind": "none"}, "initial": {"z_s": 0.01},
+        "duration_s": 1, "sample_rate_hz": 100});
     let run = app.submit_and_follow("/api/v1/simulations", &sim).await;
     assert_eq!(run["status"], "succeeded", "{run}");
     let jobs_before = app.job_count().await;

@@ -48,7 +48,8 @@ async fn the_papers_0_18_m_release_with_lift_off_serves_a_contact_channel_with_f
     // A linear run offers no contact channel by default.
     let linear = json!({
         "params": {"m_s": 1.6, "m_u": 0.6, "k_s": 200, "c_s": 8, "k_t": 10000},
-        "excitation": {"kind": "none"}, "duration_s": 1, "sample_rate_hz": 100
+        "excitation": {"kind": "none"}, "initial": {"z_s": 0.01},
+        "duration_s": 1, "sample_rate_hz": 100
     });
     let run = app.submit_and_follow("/api/v1/simulations", &linear).await;
     assert_eq!(run["status"], "succeeded", "{run}");
