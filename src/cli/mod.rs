@@ -1,11 +1,12 @@
 //! The `quartercar` command line: `serve`, `simulate`, `modal`, `sweep`, `fit`, `bench`,
-//! `health`, one file per command.
+//! `health`, `db`, one file per command.
 //!
 //! Every command but `serve` and `health` runs the core in-process (no server) through the
 //! same use cases and readers the API uses, with progress bars on standard error for
 //! lab scripts that prefer a terminal.
 
 mod bench;
+mod db;
 mod fit;
 mod health;
 mod modal;
@@ -112,6 +113,8 @@ pub enum Command {
         #[arg(long)]
         out: Option<PathBuf>,
     },
+    /// Back up or check the database file.
+    Db(db::DbArgs),
     /// Run the engine benchmarks.
     Bench {
         /// Print `{"cases": [...]}` as JSON.
@@ -187,5 +190,6 @@ pub async fn run(cli: Cli) -> anyhow::Result<()> {
             threads,
             seconds,
         } => bench::run(json, threads, seconds),
+        Command::Db(args) => db::run(&args).await,
     }
 }

@@ -12,6 +12,7 @@ mod experiments;
 mod ids;
 mod jobs;
 mod kinds;
+mod maintenance;
 mod run;
 mod runs;
 mod series;
@@ -20,6 +21,7 @@ pub use experiments::{NewExperiment, Original, Stored};
 pub use ids::{JobId, RunId};
 pub use jobs::{CancelOutcome, ClaimedJob, StoredJob, StudyFilter, StudyRun};
 pub use kinds::{JobKind, JobStatus, RunKind, RunStatus};
+pub use maintenance::{backup, check};
 pub use run::{
     ChannelFacts, ExperimentSource, JobRef, OriginalInfo, RunSource, SimulationSource,
     StoredAnalysis, StoredRun,
@@ -62,6 +64,9 @@ pub enum StoreError {
         path: PathBuf,
         source: std::io::Error,
     },
+    /// A backup would overwrite an existing file.
+    #[error("{} exists: a backup never overwrites a file", path.display())]
+    TargetExists { path: PathBuf },
 }
 
 impl From<sqlx::Error> for StoreError {
@@ -92,12 +97,7 @@ pub struct Store {
 /// # Errors
 /// When the URL cannot be parsed.
 pub fn connect_options(database: &str) -> Result<SqliteConnectOptions, StoreError> {
-    let options = if database.starts_with("sqlite:") {
-        SqliteConnectOptions::from_str(database)?
-    } else {
-        SqliteConnectOptions::new().filename(database)
-    };
-    Ok(options
+    Ok(location(database)?
         .create_if_missing(true)
         .journal_mode(SqliteJournalMode::Wal)
         // NORMAL in WAL mode survives a process crash; only power loss may lose the
@@ -105,6 +105,15 @@ pub fn connect_options(database: &str) -> Result<SqliteConnectOptions, StoreErro
         .synchronous(SqliteSynchronous::Normal)
         .busy_timeout(BUSY_TIMEOUT)
         .foreign_keys(true))
+}
+
+/// The database a file path or `sqlite://` URL names, with no pragma set.
+fn location(database: &str) -> Result<SqliteConnectOptions, StoreError> {
+    Ok(if database.starts_with("sqlite:") {
+        SqliteConnectOptions::from_str(database)?
+    } else {
+        SqliteConnectOptions::new().filename(database)
+    })
 }
 
 impl Store {
@@ -136,10 +145,17 @@ impl Store {
         Ok(Self { write, read })
     }
 
-    /// Closes both pools, waiting for connections to return.
+    /// Closes both pools, waiting for connections to return, and folds the write-ahead
+    /// log into the main file (then empty), so that the file alone is the whole database.
     pub async fn close(&self) {
-        self.write.close().await;
         self.read.close().await;
+        if let Err(e) = sqlx::query("pragma wal_checkpoint(truncate)")
+            .execute(&self.write)
+            .await
+        {
+            tracing::warn!(error = %e, "could not fold the write-ahead log into the database");
+        }
+        self.write.close().await;
     }
 
     /// Checks that the database answers a trivial query.

@@ -3,6 +3,7 @@ mod compare;
 mod contract_bodies;
 mod contract_cli;
 mod contract_common;
+mod contract_db;
 mod contract_lists;
 mod contract_physics;
 mod design;
