@@ -1,4 +1,5 @@
-//! The `quartercar` binary: parse the command line and hand over to the library.
+//! The `quartercar` binary: read `.env`, parse the command line and hand over to the
+//! library.
 
 use clap::Parser;
 
@@ -6,10 +7,22 @@ use clap::Parser;
 #[global_allocator]
 static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
 
-#[tokio::main]
-async fn main() -> std::process::ExitCode {
+fn main() -> std::process::ExitCode {
+    // Settings from `.env` in the working directory (see `.env.example`), read while the
+    // process has one thread, before the log filter and the flags: a variable already set
+    // keeps its value, and a flag wins over both.
+    match dotenvy::from_path(".env") {
+        Ok(()) => {}
+        Err(e) if e.not_found() => {}
+        Err(e) => eprintln!("quartercar: .env not read: {e}"),
+    }
     quartercar::telemetry::init();
     let cli = quartercar::cli::Cli::parse();
+    run(cli)
+}
+
+#[tokio::main]
+async fn run(cli: quartercar::cli::Cli) -> std::process::ExitCode {
     match quartercar::cli::run(cli).await {
         Ok(()) => std::process::ExitCode::SUCCESS,
         Err(e) => {

@@ -1,10 +1,10 @@
-//! The command line as a class meets it: `modal` in every format, its messages, and the
-//! column order of `sweep`.
+//! The command line as a class meets it: `modal` in every format, its messages, the
+//! column order of `sweep`, and settings read from `.env`.
 
 use crate::helpers::table1;
 use serde_json::{Value, json};
 use std::path::Path;
-use std::process::{Command, Output};
+use std::process::{Command, Output, Stdio};
 
 fn quartercar(dir: &Path, args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_quartercar"))
@@ -162,4 +162,67 @@ fn sweep_columns_are_the_varied_parameters_as_given_then_the_documented_metrics(
         keys,
         ["k_s", "c_s", "body_f_hz", "travel_rms_m", "z_s_max_m"]
     );
+}
+
+/// Starts `serve` in `dir` and returns the child and the address it printed.
+fn serve(dir: &Path, args: &[&str], env: &[(&str, &str)]) -> (std::process::Child, String) {
+    use std::io::{BufRead, BufReader};
+    let mut command = Command::new(env!("CARGO_BIN_EXE_quartercar"));
+    command
+        .current_dir(dir)
+        .arg("serve")
+        .args(args)
+        .env_remove("QUARTERCAR_BIND")
+        .env_remove("QUARTERCAR_DATABASE")
+        .env_remove("QUARTERCAR_WORKERS")
+        .stdout(Stdio::piped())
+        .stderr(Stdio::null());
+    for (k, v) in env {
+        command.env(k, v);
+    }
+    let mut child = command.spawn().expect("serve starts");
+    let mut line = String::new();
+    BufReader::new(child.stdout.take().unwrap())
+        .read_line(&mut line)
+        .expect("serve prints its address");
+    let addr = line
+        .trim()
+        .strip_prefix("listening on http://")
+        .unwrap_or_else(|| panic!("unexpected first line {line:?}"))
+        .to_string();
+    (child, addr)
+}
+
+#[test]
+fn serve_reads_dot_env_and_the_environment_and_flags_win_over_it() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(
+        dir.path().join(".env"),
+        "# settings of this bench\nQUARTERCAR_BIND=127.0.0.1:0\nQUARTERCAR_DATABASE=from-env-file.db\nQUARTERCAR_WORKERS=1\n",
+    )
+    .unwrap();
+    for (args, env, database) in [
+        (&[][..], &[][..], "from-env-file.db"),
+        (
+            &[],
+            &[("QUARTERCAR_DATABASE", "from-environment.db")][..],
+            "from-environment.db",
+        ),
+        (
+            &["--database", "from-flag.db"][..],
+            &[("QUARTERCAR_DATABASE", "from-environment.db")][..],
+            "from-flag.db",
+        ),
+    ] {
+        let (mut child, addr) = serve(dir.path(), args, env);
+        // Bound where `.env` said: a free loopback port.
+        assert!(
+            addr.starts_with("127.0.0.1:") && !addr.ends_with(":8080"),
+            "{addr}"
+        );
+        let exists = dir.path().join(database).exists();
+        child.kill().unwrap();
+        child.wait().unwrap();
+        assert!(exists, "{database} was not created");
+    }
 }
