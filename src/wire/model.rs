@@ -140,7 +140,7 @@ impl From<ScaleInput> for Scale {
 #[serde(deny_unknown_fields)]
 pub struct ScaleRequest {
     pub params: ParamSet,
-    /// `to_car` (default) or `to_bench`.
+    /// `to_full` (default: bench to car) or `to_model` (car to bench).
     #[serde(default)]
     pub direction: Direction,
     pub scale: ScaleInput,
