@@ -2,7 +2,7 @@
 //! problems that name the missing field at its parent's pointer. Nothing is stored for a
 //! refused body.
 
-use crate::contract_common::{assert_pointer, post_raw, post_text, stored};
+use crate::contract_common::{assert_pointer, post_as, post_text, stored};
 use crate::helpers::{assert_problem, harmonic_request, spawn_app, table1};
 use serde_json::{Value, json};
 
@@ -142,7 +142,7 @@ async fn json_bodies_need_a_json_media_type() {
             Some("text/plain"),
             Some("application/x-www-form-urlencoded"),
         ] {
-            let r = post_raw(&app, route, content_type, &text).await;
+            let r = post_as(&app, route, content_type, &text).await;
             let problem = assert_problem(r, 415, "unsupported_media_type").await;
             assert!(
                 problem["detail"]
@@ -160,7 +160,7 @@ async fn json_bodies_need_a_json_media_type() {
         "application/json; charset=utf-8",
         "application/vnd.lab+json",
     ] {
-        let r = post_raw(&app, "/api/v1/simulations", Some(content_type), &body).await;
+        let r = post_as(&app, "/api/v1/simulations", Some(content_type), &body).await;
         assert_eq!(r.status().as_u16(), 202, "{content_type}");
     }
     app.stop().await;

@@ -1,7 +1,6 @@
 //! The database file as backups see it: whole after a clean stop, copied consistently
 //! while the server serves, and checked for damage.
 
-use crate::contract_common::follow;
 use crate::helpers::{TestApp, harmonic_request, spawn_app, spawn_app_with};
 use std::path::Path;
 use std::process::{Command, Output};
@@ -21,11 +20,9 @@ async fn simulate(app: &TestApp, n: usize) {
     for _ in 0..n {
         let (status, run) = app.post_json("/api/v1/simulations", &request).await;
         assert_eq!(status, 202, "{run}");
-        let done = follow(
-            app,
-            &format!("/api/v1/runs/{}", run["id"].as_str().unwrap()),
-        )
-        .await;
+        let done = app
+            .follow(&format!("/api/v1/runs/{}", run["id"].as_str().unwrap()))
+            .await;
         assert_eq!(done["status"], "succeeded");
     }
 }

@@ -1,7 +1,7 @@
 //! Lists a class needs: fits and sweeps (newest first, paginated, by status) and the runs
 //! list as a spreadsheet-safe CSV.
 
-use crate::contract_common::{follow, post_raw, upload_track};
+use crate::contract_common::post_as;
 use crate::helpers::{TestApp, harmonic_request, spawn_app, spawn_app_with, table1};
 use serde_json::{Value, json};
 
@@ -34,7 +34,7 @@ async fn ids(app: &TestApp, path: &str) -> (Vec<String>, Option<String>) {
 async fn fits_and_sweeps_are_listed_newest_first_by_page_and_status() {
     let app = spawn_app_with(|c| c.workers = 0).await;
     let (t, z) = decay_track();
-    let experiment = upload_track(&app, &t, &z).await;
+    let experiment = app.upload_track(&t, &z).await;
     let fit = json!({"experiment": experiment, "model": table1(), "free": ["k_s", "c_s"]});
     let mut fits = Vec::new();
     for _ in 0..3 {
@@ -136,20 +136,15 @@ async fn the_runs_list_downloads_as_csv_with_every_text_cell_defused() {
     });
     let (status, run) = app.post_json("/api/v1/simulations", &sim).await;
     assert_eq!(status, 202, "{run}");
-    let release = follow(
-        &app,
-        &format!("/api/v1/runs/{}", run["id"].as_str().unwrap()),
-    )
-    .await;
+    let release = app
+        .follow(&format!("/api/v1/runs/{}", run["id"].as_str().unwrap()))
+        .await;
     assert_eq!(release["status"], "succeeded", "{release}");
     sim["name"] = json!("\tplain");
     sim["tags"] = json!({});
     let (_, second) = app.post_json("/api/v1/simulations", &sim).await;
-    follow(
-        &app,
-        &format!("/api/v1/runs/{}", second["id"].as_str().unwrap()),
-    )
-    .await;
+    app.follow(&format!("/api/v1/runs/{}", second["id"].as_str().unwrap()))
+        .await;
 
     let r = app.get("/api/v1/runs?format=csv&kind=simulation").await;
     assert_eq!(r.status().as_u16(), 200);
@@ -208,7 +203,7 @@ async fn the_runs_list_downloads_as_csv_with_every_text_cell_defused() {
     // An experiment without parameters leaves their cells empty; the filters apply.
     let t: Vec<f64> = (0..120).map(|k| f64::from(k) / 60.0).collect();
     let z: Vec<f64> = t.iter().map(|t| 0.3 + 0.01 * (9.0 * t).sin()).collect();
-    upload_track(&app, &t, &z).await;
+    app.upload_track(&t, &z).await;
     let text = app
         .get("/api/v1/runs?format=csv&kind=experiment")
         .await
@@ -218,7 +213,7 @@ async fn the_runs_list_downloads_as_csv_with_every_text_cell_defused() {
     let row = cells(text.lines().nth(1).unwrap());
     assert_eq!(row[2], "experiment");
     assert!(row[5..11].iter().all(String::is_empty), "{row:?}");
-    let r = post_raw(&app, "/api/v1/runs?format=csv", None, "").await;
+    let r = post_as(&app, "/api/v1/runs?format=csv", None, "").await;
     assert_eq!(r.status().as_u16(), 405);
     let (status, problem) = app.get_json("/api/v1/runs?format=xlsx").await;
     assert_eq!(status, 422);
@@ -235,11 +230,11 @@ async fn a_sweeps_csv_lists_the_varied_parameters_as_given_then_the_metrics_in_o
         r#"{{"base": {base}, "vary": {{"k_s": [150, 250], "c_s": [4, 8, 12]}},
             "metrics": ["travel_rms_m", "body_zeta", "body_f_hz"]}}"#
     );
-    let r = post_raw(&app, "/api/v1/sweeps", Some("application/json"), &body).await;
+    let r = post_as(&app, "/api/v1/sweeps", Some("application/json"), &body).await;
     assert_eq!(r.status().as_u16(), 202);
     let sweep: Value = r.json().await.unwrap();
     let path = format!("/api/v1/sweeps/{}", sweep["id"].as_str().unwrap());
-    let done = follow(&app, &path).await;
+    let done = app.follow(&path).await;
     assert_eq!(done["status"], "succeeded", "{done}");
     assert_eq!(
         done["result"]["columns"],

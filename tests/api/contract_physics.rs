@@ -2,8 +2,8 @@
 //! release that would have the tire pull on the road is refused, and a free response
 //! needs a state to start from.
 
-use crate::contract_common::{assert_pointer, follow, stored, upload_track};
-use crate::helpers::{spawn_app, table1};
+use crate::contract_common::{assert_pointer, stored};
+use crate::helpers::{release_track, spawn_app, table1};
 use serde_json::{Value, json};
 
 fn reference() -> Value {
@@ -40,7 +40,7 @@ async fn the_default_release_lifts_the_body_and_matches_scipys_body_lift_release
     assert_eq!(status, 202, "{run}");
     assert_eq!(run["excitation"]["lift"], "body");
     let id = run["id"].as_str().unwrap();
-    let done = follow(&app, &format!("/api/v1/runs/{id}")).await;
+    let done = app.follow(&format!("/api/v1/runs/{id}")).await;
     assert_eq!(done["status"], "succeeded", "{done}");
     let (_, samples) = app
         .get_json(&format!(
@@ -117,11 +117,9 @@ async fn a_sweep_of_the_default_release_reports_a_tire_load_below_the_static_loa
         "metrics": ["tire_load_rms_ratio"]});
     let (status, body) = app.post_json("/api/v1/sweeps", &sweep).await;
     assert_eq!(status, 202, "{body}");
-    let done = follow(
-        &app,
-        &format!("/api/v1/sweeps/{}", body["id"].as_str().unwrap()),
-    )
-    .await;
+    let done = app
+        .follow(&format!("/api/v1/sweeps/{}", body["id"].as_str().unwrap()))
+        .await;
     assert_eq!(done["status"], "succeeded", "{done}");
     for ratio in done["result"]["table"]["tire_load_rms_ratio"]
         .as_array()
@@ -133,50 +131,12 @@ async fn a_sweep_of_the_default_release_reports_a_tire_load_below_the_static_loa
     app.stop().await;
 }
 
-/// The sprung marker of a Table 1 bench released by the body 0.05 m above its 0.37 m rest
-/// height at 0.2 s, at 60 fps for 5 s, from the exact linear engine at 960 Hz.
-fn body_release_track() -> (Vec<f64>, Vec<f64>) {
-    use quartercar::model::engine;
-    use quartercar::model::excitation::{Excitation, Lift, Release};
-    use quartercar::model::params::Params;
-    use quartercar::model::spec::SimSpec;
-    use quartercar::model::terms::Terms;
-    let rate = 960.0;
-    let excitation = Excitation::Release(Release {
-        from_height_m: None,
-        rest_height_m: None,
-        displacement_m: Some(0.05),
-        lift: Lift::Body,
-    });
-    let initial = excitation.initial_state(&Params::TABLE1).unwrap();
-    let spec = SimSpec {
-        params: Params::TABLE1,
-        excitation,
-        initial,
-        duration_s: 4.8,
-        sample_rate_hz: rate,
-        n_samples: 4609,
-    };
-    let run = engine::simulate(&spec, &Terms::NONE, &mut |_| {
-        std::ops::ControlFlow::Continue(())
-    })
-    .unwrap();
-    let t: Vec<f64> = (0..=300).map(|k| f64::from(k) / 60.0).collect();
-    let z = t
-        .iter()
-        .map(|t| {
-            let k = ((t - 0.2) * rate).round().max(0.0) as usize;
-            0.37 + run.z_s[k.min(run.z_s.len() - 1)]
-        })
-        .collect();
-    (t, z)
-}
-
 #[tokio::test]
 async fn a_fit_lifts_the_body_by_default_and_refuses_a_linear_bench_lift() {
     let app = spawn_app().await;
-    let (t, z) = body_release_track();
-    let experiment = upload_track(&app, &t, &z).await;
+    // The shared release track, without noise: released by the body 0.05 m up.
+    let (t, z) = release_track(0.0, 0.0, 1);
+    let experiment = app.upload_track(&t, &z).await;
     let mut fit = json!({
         "experiment": experiment,
         "model": {"m_s": 1.6, "m_u": 0.6, "k_s": 150, "c_s": 5, "k_t": 10000},
@@ -185,11 +145,9 @@ async fn a_fit_lifts_the_body_by_default_and_refuses_a_linear_bench_lift() {
     });
     let (status, body) = app.post_json("/api/v1/fits", &fit).await;
     assert_eq!(status, 202, "{body}");
-    let done = follow(
-        &app,
-        &format!("/api/v1/fits/{}", body["id"].as_str().unwrap()),
-    )
-    .await;
+    let done = app
+        .follow(&format!("/api/v1/fits/{}", body["id"].as_str().unwrap()))
+        .await;
     assert_eq!(done["status"], "succeeded", "{done}");
     let result = &done["result"]["fit"];
     // The track is written to the micrometre and sampled at 60 fps: the body-lift model
