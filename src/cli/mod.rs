@@ -1,11 +1,12 @@
 //! The `quartercar` command line: `serve`, `simulate`, `modal`, `sweep`, `fit`, `bench`,
-//! `health`, one file per command.
+//! `health`, `db`, one file per command.
 //!
 //! Every command but `serve` and `health` runs the core in-process (no server) through the
 //! same use cases and readers the API uses, with progress bars on standard error for
 //! lab scripts that prefer a terminal.
 
 mod bench;
+mod db;
 mod fit;
 mod health;
 mod modal;
@@ -14,6 +15,7 @@ mod serve;
 mod simulate;
 mod sweep;
 
+pub use modal::ModalFormat;
 pub use output::OutputFormat;
 pub use serve::ServeArgs;
 
@@ -51,6 +53,14 @@ pub enum Command {
     Modal {
         /// `{"m_s": …}` or the body of POST /api/v1/modal.
         params: PathBuf,
+        /// `table`: the modes and the response's peak; `csv`: the whole frequency
+        /// response (f_hz, magnitude and phase of z_s/z_r, z_u/z_r, travel/z_r); `json`:
+        /// the answer of POST /api/v1/modal.
+        #[arg(long, value_enum, default_value_t = ModalFormat::Table)]
+        format: ModalFormat,
+        /// Write here instead of standard output.
+        #[arg(long)]
+        out: Option<PathBuf>,
     },
     /// Check a running server's /healthz (exit status 0 when healthy), for container
     /// health checks on images without curl.
@@ -103,6 +113,8 @@ pub enum Command {
         #[arg(long)]
         out: Option<PathBuf>,
     },
+    /// Back up or check the database file.
+    Db(db::DbArgs),
     /// Run the engine benchmarks.
     Bench {
         /// Print `{"cases": [...]}` as JSON.
@@ -143,7 +155,11 @@ pub async fn run(cli: Cli) -> anyhow::Result<()> {
     match cli.command {
         Command::Serve(args) => serve::run(&args).await,
         Command::Simulate { spec, format, out } => simulate::run(&spec, format, out.as_ref()),
-        Command::Modal { params } => modal::run(&params),
+        Command::Modal {
+            params,
+            format,
+            out,
+        } => modal::run(&params, format, out.as_ref()),
         Command::Health { url } => health::run(&url).await,
         Command::Sweep {
             spec,
@@ -174,5 +190,6 @@ pub async fn run(cli: Cli) -> anyhow::Result<()> {
             threads,
             seconds,
         } => bench::run(json, threads, seconds),
+        Command::Db(args) => db::run(&args).await,
     }
 }
