@@ -22,25 +22,24 @@ fn reads_a_multi_track_export_side_by_side() {
         (d.sprung_track.as_str(), d.unsprung_track.as_deref()),
         ("sprung", Some("unsprung"))
     );
-    // Rows 4 (no unsprung y) and 6 (time only) are gone from every output vector.
-    let kept = [0, 1, 2, 3, 5, 7, 8, 9, 10, 11];
+    // Row 6 (time only) is gone; row 4 has no unsprung y, so z_u has a gap there while
+    // the sprung track keeps it.
+    let kept = [0, 1, 2, 3, 4, 5, 7, 8, 9, 10, 11];
     assert_eq!(p.t.len(), kept.len());
     let z_u = p.z_u.as_ref().unwrap();
     for (i, &n) in kept.iter().enumerate() {
         assert!(close(p.z_s[i], sprung_formula(n), 1e-12));
-        assert!(close(z_u[i], 0.200 - 0.001 * n as f64, 1e-12));
+        if n == 4 {
+            assert!(z_u[i].is_nan());
+        } else {
+            assert!(close(z_u[i], 0.200 - 0.001 * n as f64, 1e-12));
+        }
         assert_eq!(p.t[i], n as f64 / 60.0);
     }
     assert_eq!(d.rows_read, 12);
-    assert_eq!(
-        (d.rows_dropped.unsprung_missing, d.rows_dropped.only_time),
-        (1, 1)
-    );
-    assert!(
-        d.warnings
-            .iter()
-            .any(|w| w.contains("dropped for both tracks"))
-    );
+    assert_eq!(d.rows_dropped.only_time, 1);
+    assert_eq!((d.unsprung_gaps.rows, d.unsprung_gaps.gaps), (1, 1));
+    assert!(d.warnings.iter().any(|w| w.contains("no y in 1 rows")));
     assert_eq!(column(&p, "unsprung", "x")[0], Some(0.101));
 }
 
@@ -48,7 +47,11 @@ fn reads_a_multi_track_export_side_by_side() {
 fn never_takes_x_for_the_unsprung_displacement() {
     let p = parse(&fixture("export_multi_comma.csv"));
     let z_u = p.z_u.as_ref().unwrap();
-    assert!(z_u.iter().all(|&z| z < 0.2001 && z > 0.18));
+    assert!(
+        z_u.iter()
+            .filter(|z| !z.is_nan())
+            .all(|&z| z < 0.2001 && z > 0.18)
+    );
     assert!(column(&p, "sprung", "x").iter().all(|x| *x == Some(0.100)));
 }
 
