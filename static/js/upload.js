@@ -52,7 +52,7 @@ function showDuplicateCheck(runId) {
     $("copy").checked = false;
     return;
   }
-  $("duplicate-note").replaceChildren("This file, read this way, is already stored: ", link(`/run?id=${encodeURIComponent(runId)}`, `run ${runId}`), ". Storing it again opens that run.");
+  $("duplicate-note").replaceChildren("This file, read this way, is already stored: ", link(`/run?id=${encodeURIComponent(runId)}`, `run ${runId}`), ". Storing it again only links to that run, unless the box is ticked.");
   box.hidden = false;
 }
 
