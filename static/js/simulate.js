@@ -34,7 +34,9 @@ function renderKind() {
     fields.append(el("label", {}, "ISO 8608 class ", select));
   }
   if (kind === "release") {
-    const lift = el("select", { name: "x_lift" }, el("option", { value: "bench", text: "bench (both masses)" }), el("option", { value: "body", text: "body (wheel in balance)" }));
+    // The body lift is the linear model's default; a bench lift makes its tire pull and is
+    // refused unless the model lets the tire leave the road.
+    const lift = el("select", { name: "x_lift" }, el("option", { value: "body", text: "body (wheel in balance)" }), el("option", { value: "bench", text: "bench (both masses)" }));
     fields.append(el("label", {}, "lift ", lift));
   }
 }
