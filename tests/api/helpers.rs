@@ -29,6 +29,30 @@ pub async fn spawn_app() -> TestApp {
 pub async fn spawn_app_with(adjust: impl FnOnce(&mut ServeConfig)) -> TestApp {
     let dir = tempfile::tempdir().expect("temp dir");
     let db_path = dir.path().join("nested").join("quartercar.db");
+    start_app(dir, db_path, adjust).await
+}
+
+/// Starts the app on a copy of the database the first release wrote
+/// (`tests/fixtures/first_release.db`), which the migrations bring forward.
+pub async fn spawn_app_on_first_release_db() -> TestApp {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let db_path = dir.path().join("class.db");
+    std::fs::copy(
+        concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/tests/fixtures/first_release.db"
+        ),
+        &db_path,
+    )
+    .expect("copy the fixture");
+    start_app(dir, db_path, |_| {}).await
+}
+
+async fn start_app(
+    dir: TempDir,
+    db_path: PathBuf,
+    adjust: impl FnOnce(&mut ServeConfig),
+) -> TestApp {
     let mut config = ServeConfig::for_database(db_path.to_str().unwrap());
     config.workers = 2;
     adjust(&mut config);

@@ -4,21 +4,11 @@
 //! simulation, a sweep and a fit still queued, written by that release's own binary: five
 //! runs once the queued fit has stored its fitted run (sweeps store none).
 
-use crate::helpers::{is_final, poll_until, spawn_app_with};
+use crate::helpers::{is_final, poll_until, spawn_app_on_first_release_db};
 
 #[tokio::test]
 async fn a_first_release_database_comes_forward_with_every_run_and_job() {
-    let dir = tempfile::tempdir().expect("temp dir");
-    let db = dir.path().join("class.db");
-    std::fs::copy(
-        concat!(
-            env!("CARGO_MANIFEST_DIR"),
-            "/tests/fixtures/first_release.db"
-        ),
-        &db,
-    )
-    .expect("copy the fixture");
-    let app = spawn_app_with(|c| c.database = db.to_str().unwrap().to_string()).await;
+    let app = spawn_app_on_first_release_db().await;
     // The jobs left queued by the first release run now, from the specs it wrote.
     let runs = poll_until("every run to finish", async || {
         let (status, page) = app.get_json("/api/v1/runs?limit=50").await;
@@ -65,7 +55,7 @@ async fn a_first_release_database_comes_forward_with_every_run_and_job() {
         .unwrap();
     assert_eq!(z_s["offset_m"], 0.37);
     // Every study, finished before or queued, has its result.
-    let db_jobs = study_ids(&db).await;
+    let db_jobs = study_ids(&app.db_path).await;
     assert_eq!(db_jobs.len(), 4);
     for (kind, id) in db_jobs {
         let doc = app.follow(&format!("/api/v1/{kind}s/{id}")).await;

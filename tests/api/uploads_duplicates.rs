@@ -1,7 +1,7 @@
 //! Duplicates are the same bytes read with the same options by the same owner: anything
 //! else is a run of its own, and earlier uploads are keyed when the server starts.
 
-use crate::helpers::{Answer, TestApp, fixture, spawn_app, spawn_app_with};
+use crate::helpers::{Answer, TestApp, fixture, spawn_app, spawn_app_on_first_release_db};
 use serde_json::Value;
 
 const TAB: &str = "sample_tracker_tab.txt";
@@ -118,17 +118,7 @@ async fn labels_do_not_make_a_new_run_but_a_copy_does_and_the_preview_says_which
 async fn an_upload_stored_by_the_first_release_is_keyed_at_start() {
     // The first release's database holds the run "bench track", an upload of this file
     // read with the default options.
-    let dir = tempfile::tempdir().expect("temp dir");
-    let db = dir.path().join("class.db");
-    std::fs::copy(
-        concat!(
-            env!("CARGO_MANIFEST_DIR"),
-            "/tests/fixtures/first_release.db"
-        ),
-        &db,
-    )
-    .expect("copy the fixture");
-    let app = spawn_app_with(|c| c.database = db.to_str().unwrap().to_string()).await;
+    let app = spawn_app_on_first_release_db().await;
     let again = upload(&app, "").await;
     assert_eq!(
         (again.status, &again.body["duplicate"]),
