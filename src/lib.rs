@@ -6,6 +6,8 @@
 //! `api` and `cli` (the two front ends), `app` (assembly). Imports point one way:
 //! `api`/`cli` → `service` → `jobs` → `store` → core, with `wire` beside them over the core.
 
+/// Roles, token scopes, the acting caller and who may do what.
+pub mod access;
 /// Pure analysis: spectra, free decay, forced response, parameter identification.
 pub mod analysis;
 /// The HTTP API and pages.

@@ -1,4 +1,4 @@
-//! Public identifiers of runs and jobs: opaque 128-bit random values written as 32
+//! Public identifiers of runs, jobs, courses, teams, people and API tokens: opaque 128-bit random values written as 32
 //! lower-case hex digits. They are what clients see and send; the internal `seq` numbers
 //! that order rows never leave the store.
 
@@ -62,6 +62,23 @@ opaque_id!(
 opaque_id!(
     /// The public id of a job (a fit's or sweep's id is its job's).
     JobId
+);
+
+opaque_id!(
+    /// The public id of a course.
+    CourseId
+);
+opaque_id!(
+    /// The public id of a team of a course.
+    TeamId
+);
+opaque_id!(
+    /// The public id of a person (an account).
+    PersonId
+);
+opaque_id!(
+    /// The public id of an API token (not the token: the token is a secret).
+    TokenId
 );
 
 #[cfg(test)]

@@ -18,7 +18,7 @@ mod runs;
 mod series;
 
 pub use experiments::{NewExperiment, Original, Stored, UnkeyedExperiment};
-pub use ids::{JobId, RunId};
+pub use ids::{CourseId, JobId, PersonId, RunId, TeamId, TokenId};
 pub use jobs::{CancelOutcome, ClaimedJob, StoredJob, StudyFilter, StudyRun};
 pub use kinds::{JobKind, JobStatus, RunKind, RunStatus};
 pub use maintenance::{backup, check};

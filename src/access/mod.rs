@@ -1,0 +1,12 @@
+//! Who may do what: the roles of a course, the scopes of an API token, the resolved caller
+//! of a request ([`Actor`]) and the rule that decides each use case ([`policy`]).
+//!
+//! Nothing here does I/O: the API resolves a credential into an [`Actor`] through the
+//! store, and the use cases ask [`policy`] before they read or change anything. Anything
+//! the policy does not grant is denied.
+
+mod role;
+mod scope;
+
+pub use role::Role;
+pub use scope::{Scope, Scopes};
