@@ -14,6 +14,8 @@ pub mod analysis;
 pub mod api;
 /// Building and running the server.
 pub mod app;
+/// Credential primitives: API tokens, random secrets, password hashes.
+pub mod auth;
 /// Engine benchmarks shared by `quartercar bench` and `benches/`.
 pub mod bench;
 /// The command line.
