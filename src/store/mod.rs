@@ -7,26 +7,37 @@
 //! each other for the lock ("database is locked" cannot happen inside one process), and
 //! reads use a separate pool that WAL mode lets run beside the writer.
 
+mod audit;
 mod blob;
+mod courses;
 mod experiments;
 mod ids;
 mod jobs;
 mod kinds;
 mod maintenance;
+mod password_links;
+mod people;
 mod run;
 mod runs;
 mod series;
+mod sessions;
+mod tokens;
 
+pub use audit::{AuditEntry, NewAudit};
+pub use courses::{Course, NewCourse, Team};
 pub use experiments::{NewExperiment, Original, Stored, UnkeyedExperiment};
 pub use ids::{CourseId, JobId, PersonId, RunId, TeamId, TokenId};
 pub use jobs::{CancelOutcome, ClaimedJob, StoredJob, StudyFilter, StudyRun};
 pub use kinds::{JobKind, JobStatus, RunKind, RunStatus};
 pub use maintenance::{backup, check};
+pub use people::{Membership, Memberships, NewMember, Person, RosterEntry};
 pub use run::{
     ChannelFacts, ExperimentSource, JobRef, OriginalInfo, RunSource, SimulationSource,
     StoredAnalysis, StoredRun,
 };
 pub use runs::RunFilter;
+pub use sessions::SessionInfo;
+pub use tokens::{NewToken, TokenCheck, TokenGrant, TokenHolder, TokenInfo, TokenOwner};
 
 use sqlx::sqlite::{
     SqliteConnectOptions, SqliteJournalMode, SqlitePool, SqlitePoolOptions, SqliteSynchronous,
@@ -46,6 +57,12 @@ pub const BUSY_TIMEOUT: Duration = Duration::from_secs(10);
 pub enum StoreError {
     #[error("not found")]
     NotFound,
+    /// A unique value (a course code, a username, a team name, an enrollment) exists.
+    #[error("{0} exists")]
+    Conflict(String),
+    /// A value the store checks (a time, a team of another course) is not acceptable.
+    #[error("{0}")]
+    Invalid(String),
     /// The job queue is at capacity.
     #[error("the job queue is full ({capacity} jobs waiting)")]
     QueueFull { capacity: usize },
@@ -170,3 +187,52 @@ impl Store {
 
 /// The current time as RFC 3339 UTC with milliseconds, as SQLite writes it.
 const NOW: &str = "strftime('%Y-%m-%dT%H:%M:%fZ', 'now')";
+
+/// The current time moved by the SQLite modifier bound in its place (`'+3600 seconds'`),
+/// in the format of [`NOW`], so that stored times compare as text.
+const NOW_PLUS: &str = "strftime('%Y-%m-%dT%H:%M:%fZ', 'now', ?)";
+
+/// The modifier of [`NOW_PLUS`] that adds `d` (whole seconds).
+fn plus(d: Duration) -> String {
+    format!("+{} seconds", d.as_secs())
+}
+
+/// The modifier of [`NOW_PLUS`] that subtracts `d` (whole seconds).
+fn minus(d: Duration) -> String {
+    format!("-{} seconds", d.as_secs())
+}
+
+/// Writes within this long of the last one are skipped (`last_used_at`, `last_seen_at`).
+const TOUCH_EVERY: Duration = Duration::from_secs(60);
+
+/// Whether a unique constraint refused the statement.
+fn is_unique_violation(e: &sqlx::Error) -> bool {
+    matches!(e, sqlx::Error::Database(db) if db.is_unique_violation())
+}
+
+impl Store {
+    /// `text` (RFC 3339, any offset) as the store writes times: UTC with milliseconds
+    /// (`2025-06-30T21:59:59.000Z`), so stored times compare as text.
+    ///
+    /// # Errors
+    /// [`StoreError::Invalid`] when `text` is no RFC 3339 time.
+    pub async fn normalize_time(&self, text: &str) -> Result<String, StoreError> {
+        let looks_like_a_date = text.len() >= 10
+            && text.as_bytes()[..10].iter().enumerate().all(|(i, c)| {
+                if i == 4 || i == 7 {
+                    *c == b'-'
+                } else {
+                    c.is_ascii_digit()
+                }
+            });
+        let normalized: Option<String> = if looks_like_a_date {
+            sqlx::query_scalar("select strftime('%Y-%m-%dT%H:%M:%fZ', ?)")
+                .bind(text)
+                .fetch_one(&self.read)
+                .await?
+        } else {
+            None
+        };
+        normalized.ok_or_else(|| StoreError::Invalid(format!("{text:?} is no RFC 3339 time")))
+    }
+}

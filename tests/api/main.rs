@@ -1,3 +1,4 @@
+mod accounts;
 mod cli;
 mod compare;
 mod contract_bodies;
