@@ -1,16 +1,18 @@
 //! The `quartercar` command line: `serve`, `simulate`, `modal`, `sweep`, `fit`, `bench`,
-//! `health`, `db`, one file per command.
+//! `health`, `db`, `admin`, one file per command.
 //!
 //! Every command but `serve` and `health` runs the core in-process (no server) through the
 //! same use cases and readers the API uses, with progress bars on standard error for
 //! lab scripts that prefer a terminal.
 
+mod admin;
 mod bench;
 mod db;
 mod fit;
 mod health;
 mod modal;
 mod output;
+mod roster;
 mod serve;
 mod simulate;
 mod sweep;
@@ -115,6 +117,8 @@ pub enum Command {
     },
     /// Back up or check the database file.
     Db(db::DbArgs),
+    /// Courses, people, set-password links and API tokens of a class.
+    Admin(admin::AdminArgs),
     /// Run the engine benchmarks.
     Bench {
         /// Print `{"cases": [...]}` as JSON.
@@ -191,5 +195,6 @@ pub async fn run(cli: Cli) -> anyhow::Result<()> {
             seconds,
         } => bench::run(json, threads, seconds),
         Command::Db(args) => db::run(&args).await,
+        Command::Admin(args) => admin::run(&args).await,
     }
 }

@@ -1,4 +1,5 @@
 mod accounts;
+mod admin;
 mod cli;
 mod compare;
 mod contract_bodies;
