@@ -88,7 +88,7 @@ async fn compare_100k(client: &reqwest::Client, base: &str) -> [f64; 3] {
 /// `GET /api/v1/runs` (first page and a filtered one) on a database of 10 000 runs.
 async fn list_10k() -> f64 {
     use quartercar::jobs::JobSpec;
-    use quartercar::store::{JobId, Store};
+    use quartercar::store::{JobId, Owner, Store};
     use quartercar::wire::simulation::SimulationRequest;
     let dir = tempfile::tempdir().expect("temp dir");
     let db = dir.path().join("list.db");
@@ -106,7 +106,7 @@ async fn list_10k() -> f64 {
         .expect("request");
         let sim = request.validate(usize::MAX).expect("valid");
         store
-            .insert_simulation(&JobId::new(), &sim, &spec, usize::MAX)
+            .insert_simulation(&JobId::new(), &sim, &spec, usize::MAX, &Owner::NONE)
             .await
             .expect("insert");
     }

@@ -5,7 +5,9 @@
 //! `App::run` serves until the shutdown future resolves, drains in-flight requests, then
 //! stops the workers.
 
-use crate::api::{ApiConfig, AppState, router};
+use crate::api::auth::{Mode, SessionConfig};
+use crate::api::login_limit::LoginLimits;
+use crate::api::{ApiConfig, AppState, AuthState, router};
 use crate::ingest::Limits;
 use crate::jobs::{Jobs, PoolConfig, Workers};
 use crate::service::{Service, ServiceLimits};
@@ -39,6 +41,8 @@ pub struct ServeConfig {
     pub max_attempts: i64,
     /// How long running jobs may take to finish at shutdown.
     pub drain: Duration,
+    /// Session lifetimes, and whether the pages are reached over HTTPS.
+    pub sessions: SessionConfig,
 }
 
 impl ServeConfig {
@@ -56,6 +60,7 @@ impl ServeConfig {
             max_upload_rows: DEFAULT_MAX_UPLOAD_ROWS,
             max_attempts: 3,
             drain: Duration::from_secs(30),
+            sessions: SessionConfig::default(),
         }
     }
 }
@@ -80,6 +85,15 @@ pub enum StartError {
         bind: String,
         source: std::io::Error,
     },
+    /// A database without accounts served beyond loopback: anyone reaching the port
+    /// would own everything.
+    #[error(
+        "refusing to serve a database without accounts on {bind}: anyone who reaches it \
+         could read and delete every run. Create the course and its first instructor with \
+         `quartercar admin init --course CODE --title TITLE --instructor USERNAME`, or bind \
+         a loopback address (127.0.0.1) for personal use"
+    )]
+    OpenWithoutAccounts { bind: String },
     /// The duplicate keys of uploads stored by an earlier version could not be made.
     #[error("keying earlier uploads: {0}")]
     Keys(#[from] crate::service::ServiceError),
@@ -101,6 +115,13 @@ impl App {
                 failed,
                 "recovered jobs left running by a previous process"
             );
+        }
+        let class = store.has_accounts().await?;
+        if !class && !is_loopback(&config.bind).await {
+            store.close().await;
+            return Err(StartError::OpenWithoutAccounts {
+                bind: config.bind.clone(),
+            });
         }
         let listener =
             TcpListener::bind(&config.bind)
@@ -136,6 +157,11 @@ impl App {
                 max_body_bytes: config.max_body_bytes,
                 max_upload_bytes: config.max_upload_bytes,
             }),
+            auth: Arc::new(AuthState {
+                mode: Mode::new(class),
+                sessions: config.sessions.clone(),
+                logins: LoginLimits::default(),
+            }),
         };
         let keyed = state.service.key_earlier_uploads().await?;
         if keyed > 0 {
@@ -161,12 +187,26 @@ impl App {
     ) -> std::io::Result<()> {
         let store = self.store;
         let app = router(self.state);
-        let served = axum::serve(self.listener, app)
-            .with_graceful_shutdown(shutdown)
-            .await;
+        let served = axum::serve(
+            self.listener,
+            app.into_make_service_with_connect_info::<SocketAddr>(),
+        )
+        .with_graceful_shutdown(shutdown)
+        .await;
         self.workers.stop(self.drain).await;
         store.close().await;
         served
+    }
+}
+
+/// Whether every address `bind` names is a loopback one (an unresolvable name is not).
+async fn is_loopback(bind: &str) -> bool {
+    match tokio::net::lookup_host(bind).await {
+        Ok(addrs) => {
+            let addrs: Vec<SocketAddr> = addrs.collect();
+            !addrs.is_empty() && addrs.iter().all(|a| a.ip().is_loopback())
+        }
+        Err(_) => false,
     }
 }
 

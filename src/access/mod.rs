@@ -5,8 +5,12 @@
 //! store, and the use cases ask [`policy`] before they read or change anything. Anything
 //! the policy does not grant is denied.
 
+mod actor;
+pub mod policy;
 mod role;
 mod scope;
 
+pub use actor::{Actor, Bench, Credential, Membership, Person};
+pub use policy::{Denial, Sight};
 pub use role::Role;
 pub use scope::{Scope, Scopes};

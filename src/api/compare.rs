@@ -3,17 +3,20 @@
 
 use super::AppState;
 use super::error::ApiResult;
-use super::extract::{AppJson, AppQuery};
+use super::extract::{Acting, AppJson, AppQuery};
+use crate::service::Actor;
 use crate::service::compare::CompareResponse;
 use crate::wire::compare::{CompareQuery, CompareRequest, CompareSpec};
 use axum::Json;
 use axum::extract::State;
 
-async fn answer(state: &AppState, request: CompareRequest) -> ApiResult<Json<CompareResponse>> {
+async fn answer(
+    state: &AppState,
+    actor: &Actor,
+    request: CompareRequest,
+) -> ApiResult<Json<CompareResponse>> {
     let spec = CompareSpec::try_from(request)?;
-    Ok(Json(
-        state.service.compare(&state.actor(), &spec).await?.response,
-    ))
+    Ok(Json(state.service.compare(actor, &spec).await?.response))
 }
 
 /// Compares runs given as query parameters.
@@ -23,9 +26,10 @@ async fn answer(state: &AppState, request: CompareRequest) -> ApiResult<Json<Com
         (status = 422, description = "bad query, missing channel, no overlap, more than 8 runs")))]
 pub async fn get_compare(
     State(state): State<AppState>,
+    Acting(actor): Acting,
     AppQuery(q): AppQuery<CompareQuery>,
 ) -> ApiResult<Json<CompareResponse>> {
-    answer(&state, CompareRequest::try_from(q)?).await
+    answer(&state, &actor, CompareRequest::try_from(q)?).await
 }
 
 /// Compares runs given as a JSON body.
@@ -34,7 +38,8 @@ pub async fn get_compare(
         (status = 404, description = "unknown run"), (status = 422, description = "bad request")))]
 pub async fn post_compare(
     State(state): State<AppState>,
+    Acting(actor): Acting,
     AppJson(request): AppJson<CompareRequest>,
 ) -> ApiResult<Json<CompareResponse>> {
-    answer(&state, request).await
+    answer(&state, &actor, request).await
 }

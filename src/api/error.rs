@@ -73,6 +73,23 @@ impl ApiError {
         .with("parameter", parameter)
     }
 
+    /// A known caller without the right (`403 forbidden`).
+    #[must_use]
+    pub fn forbidden(detail: impl Into<String>) -> Self {
+        Self::new(StatusCode::FORBIDDEN, "forbidden", "Forbidden", detail)
+    }
+
+    /// No usable credential (`401 unauthenticated`, with `WWW-Authenticate: Bearer`).
+    #[must_use]
+    pub fn unauthenticated(detail: impl Into<String>) -> Self {
+        Self::new(
+            StatusCode::UNAUTHORIZED,
+            "unauthenticated",
+            "Unauthenticated",
+            detail,
+        )
+    }
+
     #[must_use]
     pub fn internal() -> Self {
         Self::new(
@@ -273,6 +290,13 @@ impl From<ServiceError> for ApiError {
                     serde_json::to_value(&columns).unwrap_or_default(),
                 )
             }
+            ServiceError::Forbidden(detail) => Self::forbidden(detail),
+            ServiceError::BadCredentials => Self::new(
+                StatusCode::UNAUTHORIZED,
+                "invalid_credentials",
+                "Invalid credentials",
+                detail,
+            ),
             ServiceError::Store(e) => e.into(),
             ServiceError::Internal(reason) => {
                 tracing::error!(%reason, "internal failure");
@@ -302,6 +326,12 @@ impl IntoResponse for ApiError {
         );
         if let Some(s) = self.retry_after_s {
             headers.insert(header::RETRY_AFTER, HeaderValue::from(s));
+        }
+        if self.status == StatusCode::UNAUTHORIZED {
+            headers.insert(
+                header::WWW_AUTHENTICATE,
+                HeaderValue::from_static("Bearer realm=\"quartercar\""),
+            );
         }
         response
     }

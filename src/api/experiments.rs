@@ -10,7 +10,7 @@
 
 use super::AppState;
 use super::error::{ApiError, ApiResult};
-use super::extract::{AppPath, read_body};
+use super::extract::{Acting, AppPath, read_body};
 use super::located;
 use crate::service::experiments::Upload;
 use crate::store::RunId;
@@ -174,11 +174,12 @@ async fn read_upload(state: &AppState, raw_query: Option<&str>, req: Request) ->
         (status = 422, description = "a bad Tracker file (with `line`/`column`), bad metadata (with `pointer`), or `implausible_units` (with `likely_unit`)")))]
 pub async fn create_experiment(
     State(state): State<AppState>,
+    Acting(actor): Acting,
     RawQuery(raw): RawQuery,
     req: Request,
 ) -> ApiResult<Response> {
     let upload = read_upload(&state, raw.as_deref(), req).await?;
-    let (run, duplicate) = state.service.upload(&state.actor(), upload).await?;
+    let (run, duplicate) = state.service.upload(&actor, upload).await?;
     let location = format!("/api/v1/runs/{}", run.id);
     let body = ExperimentResponse {
         run: RunView::from(&run),
@@ -203,11 +204,12 @@ pub async fn create_experiment(
         (status = 422, description = "a bad Tracker file or bad metadata")))]
 pub async fn preview_experiment(
     State(state): State<AppState>,
+    Acting(actor): Acting,
     RawQuery(raw): RawQuery,
     req: Request,
 ) -> ApiResult<Json<PreviewResponse>> {
     let upload = read_upload(&state, raw.as_deref(), req).await?;
-    let preview = state.service.preview(&state.actor(), upload).await?;
+    let preview = state.service.preview(&actor, upload).await?;
     let upload = &preview.upload;
     let file = OriginalView {
         filename: upload.filename.clone(),
@@ -256,11 +258,12 @@ fn content_disposition(filename: &str) -> String {
         (status = 404, description = "no such run, or not an experiment")))]
 pub async fn get_original(
     State(state): State<AppState>,
+    Acting(actor): Acting,
     AppPath(id): AppPath,
 ) -> ApiResult<Response> {
     let original = state
         .service
-        .original(&state.actor(), &RunId::from_client(&id))
+        .original(&actor, &RunId::from_client(&id))
         .await?;
     // Uploads stored before media types were inferred may say application/octet-stream.
     let media_type = HeaderValue::from_str(&media_type_of(

@@ -1,6 +1,7 @@
 //! Extractors whose rejections are problem documents, never axum's plain text.
 
 use super::error::ApiError;
+use crate::service::Actor;
 use axum::body::Bytes;
 use axum::extract::{FromRequest, FromRequestParts, Request};
 use axum::http::header;
@@ -122,5 +123,34 @@ mod tests {
         ] {
             assert!(!is_json(ct), "{ct}");
         }
+    }
+}
+
+/// The caller the authentication layer resolved for this request (see [`super::auth`]).
+/// A handler that takes it is never reached without one: its route's rule requires a
+/// caller.
+pub struct Acting(pub Actor);
+
+impl<S: Send + Sync> FromRequestParts<S> for Acting {
+    type Rejection = ApiError;
+
+    async fn from_request_parts(parts: &mut Parts, _state: &S) -> Result<Self, ApiError> {
+        parts
+            .extensions
+            .get::<Actor>()
+            .cloned()
+            .map(Acting)
+            .ok_or_else(|| ApiError::unauthenticated("sign in, or send an API token"))
+    }
+}
+
+impl<S: Send + Sync> axum::extract::OptionalFromRequestParts<S> for Acting {
+    type Rejection = std::convert::Infallible;
+
+    async fn from_request_parts(
+        parts: &mut Parts,
+        _state: &S,
+    ) -> Result<Option<Self>, Self::Rejection> {
+        Ok(parts.extensions.get::<Actor>().cloned().map(Acting))
     }
 }

@@ -3,7 +3,7 @@
 
 use super::AppState;
 use super::error::ApiResult;
-use super::extract::{AppJson, AppPath, AppQuery};
+use super::extract::{Acting, AppJson, AppPath, AppQuery};
 use super::simulations::{WaitQuery, created_or_accepted, parse_wait};
 use crate::store::{JobId, JobKind};
 use crate::wire::fit::FitRequest;
@@ -26,11 +26,12 @@ use axum::response::Response;
         (status = 429, description = "queue full")))]
 pub async fn create_fit(
     State(state): State<AppState>,
+    Acting(actor): Acting,
     AppQuery(q): AppQuery<WaitQuery>,
     AppJson(request): AppJson<FitRequest>,
 ) -> ApiResult<Response> {
     let wait = parse_wait(q.wait)?;
-    let done = state.service.fit(&state.actor(), request, wait).await?;
+    let done = state.service.fit(&actor, request, wait).await?;
     let view = StudyView::from(&done.value);
     let location = view.links.get("self").cloned().unwrap_or_default();
     Ok(created_or_accepted(done.finished, &location, view))
@@ -41,10 +42,11 @@ pub async fn create_fit(
     responses((status = 200, body = StudyPage), (status = 422, description = "bad query, with `parameter`")))]
 pub async fn list_fits(
     State(state): State<AppState>,
+    Acting(actor): Acting,
     RawQuery(raw): RawQuery,
 ) -> ApiResult<Json<StudyPage>> {
     Ok(Json(
-        super::studies::list(&state, JobKind::Fit, raw.as_deref()).await?,
+        super::studies::list(&state, &actor, JobKind::Fit, raw.as_deref()).await?,
     ))
 }
 
@@ -54,11 +56,12 @@ pub async fn list_fits(
     responses((status = 200, body = StudyView), (status = 404, description = "no such fit")))]
 pub async fn get_fit(
     State(state): State<AppState>,
+    Acting(actor): Acting,
     AppPath(id): AppPath,
 ) -> ApiResult<Json<StudyView>> {
     let job = state
         .service
-        .study(&state.actor(), JobKind::Fit, &JobId::from_client(&id))
+        .study(&actor, JobKind::Fit, &JobId::from_client(&id))
         .await?;
     Ok(Json(StudyView::from(&job)))
 }

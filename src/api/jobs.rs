@@ -2,7 +2,7 @@
 
 use super::AppState;
 use super::error::ApiResult;
-use super::extract::AppPath;
+use super::extract::{Acting, AppPath};
 use crate::store::JobId;
 use crate::wire::views::JobView;
 use axum::Json;
@@ -14,12 +14,10 @@ use axum::http::StatusCode;
     responses((status = 200, body = JobView), (status = 404, description = "no such job")))]
 pub async fn get_job(
     State(state): State<AppState>,
+    Acting(actor): Acting,
     AppPath(id): AppPath,
 ) -> ApiResult<Json<JobView>> {
-    let job = state
-        .service
-        .job(&state.actor(), &JobId::from_client(&id))
-        .await?;
+    let job = state.service.job(&actor, &JobId::from_client(&id)).await?;
     Ok(Json(JobView::from(&job)))
 }
 
@@ -31,11 +29,12 @@ pub async fn get_job(
         (status = 409, description = "already finished")))]
 pub async fn cancel_job(
     State(state): State<AppState>,
+    Acting(actor): Acting,
     AppPath(id): AppPath,
 ) -> ApiResult<(StatusCode, Json<JobView>)> {
     let (job, cancelled) = state
         .service
-        .cancel_job(&state.actor(), &JobId::from_client(&id))
+        .cancel_job(&actor, &JobId::from_client(&id))
         .await?;
     let status = if cancelled {
         StatusCode::OK

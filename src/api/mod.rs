@@ -4,25 +4,31 @@
 //! of [`crate::service`] and renders the answer. All errors are problem documents (see
 //! [`error`]).
 
+pub mod auth;
 pub mod compare;
+pub mod courses;
 pub mod error;
 pub mod experiments;
 pub mod extract;
 pub mod fits;
 pub mod health;
 pub mod jobs;
+pub mod login_limit;
 pub mod model;
 pub mod openapi;
 pub mod pages;
 pub mod plots;
+pub mod rules;
 pub mod runs;
 pub mod samples;
+pub mod security;
+pub mod session;
 pub mod simulations;
 pub mod spectrum;
 mod studies;
 pub mod sweeps;
 
-use crate::service::{Actor, Service};
+use crate::service::Service;
 use axum::Router;
 use axum::extract::DefaultBodyLimit;
 use axum::http::{Request, StatusCode};
@@ -51,14 +57,16 @@ pub struct ApiConfig {
 pub struct AppState {
     pub service: Service,
     pub config: Arc<ApiConfig>,
+    pub auth: Arc<AuthState>,
 }
 
-impl AppState {
-    /// Who a request acts as. Personal mode: the database's local owner.
-    #[must_use]
-    pub fn actor(&self) -> Actor {
-        Actor::LocalOwner
-    }
+/// What authentication keeps between requests.
+pub struct AuthState {
+    /// Personal or class mode.
+    pub mode: auth::Mode,
+    pub sessions: auth::SessionConfig,
+    /// Sign-in attempts per address and username.
+    pub logins: login_limit::LoginLimits,
 }
 
 /// A JSON answer with `status` and the `Location` of the resource it describes.
@@ -106,6 +114,21 @@ fn api_routes(config: &ApiConfig) -> OpenApiRouter<AppState> {
         .routes(routes!(plots::run_plot_png))
         .routes(routes!(plots::compare_plot_svg))
         .routes(routes!(plots::compare_plot_png))
+        .routes(routes!(
+            session::get_session,
+            session::create_session,
+            session::delete_session
+        ))
+        .routes(routes!(session::set_password))
+        .routes(routes!(session::list_tokens, session::create_token))
+        .routes(routes!(session::revoke_token))
+        .routes(routes!(courses::get_course))
+        .routes(routes!(courses::get_roster))
+        .routes(routes!(courses::put_release))
+        .routes(routes!(courses::get_audit))
+        .routes(routes!(courses::list_course_tokens))
+        .routes(routes!(courses::create_bench_token))
+        .routes(routes!(courses::revoke_course_token))
         .merge(uploads)
 }
 
@@ -123,6 +146,10 @@ pub fn router(state: AppState) -> Router {
             axum::routing::get(move || openapi::serve(doc.clone())),
         )
         .merge(pages::router())
+        .route_layer(axum::middleware::from_fn_with_state(
+            state.clone(),
+            auth::authenticate,
+        ))
         .fallback(|| async {
             ApiError::new(
                 StatusCode::NOT_FOUND,
@@ -141,6 +168,7 @@ pub fn router(state: AppState) -> Router {
         })
         .with_state(state)
         .layer(DefaultBodyLimit::max(max_body))
+        .layer(axum::middleware::from_fn(security::headers))
         .layer(CompressionLayer::new())
         .layer(CatchPanicLayer::custom(|_panic| {
             tracing::error!("a handler panicked");

@@ -148,6 +148,13 @@ fn serve(media_type: &'static str, body: impl Into<Bytes>) -> Response {
         .into_response()
 }
 
+/// Whether `path` is one of the pages or embedded assets (all public: what they show
+/// comes from the API, which checks the caller).
+#[must_use]
+pub fn is_page(path: &str) -> bool {
+    PAGES.iter().any(|p| p.path == path) || ASSETS.iter().any(|a| a.path == path)
+}
+
 /// Routes for every page and embedded asset; `/` is the runs list.
 pub fn router() -> Router<AppState> {
     let mut router = Router::new();

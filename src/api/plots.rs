@@ -3,8 +3,9 @@
 
 use super::AppState;
 use super::error::ApiResult;
-use super::extract::{AppPath, AppQuery};
+use super::extract::{Acting, AppPath, AppQuery};
 use crate::plot::Figure;
+use crate::service::Actor;
 use crate::service::plots::{Domain, Encoding, plot_size, render};
 use crate::store::RunId;
 use crate::wire::compare::{CompareQuery, CompareRequest, CompareSpec};
@@ -58,12 +59,17 @@ async fn respond(figure: Figure, encoding: Encoding) -> ApiResult<Response> {
         .into_response())
 }
 
-async fn run_figure(state: &AppState, id: &str, q: RunPlotQuery) -> ApiResult<Figure> {
+async fn run_figure(
+    state: &AppState,
+    actor: &Actor,
+    id: &str,
+    q: RunPlotQuery,
+) -> ApiResult<Figure> {
     let size = plot_size(q.width, q.height)?;
     Ok(state
         .service
         .run_plot(
-            &state.actor(),
+            actor,
             &RunId::from_client(id),
             q.channel.as_deref(),
             q.domain.unwrap_or(Domain::Time),
@@ -72,7 +78,7 @@ async fn run_figure(state: &AppState, id: &str, q: RunPlotQuery) -> ApiResult<Fi
         .await?)
 }
 
-async fn compare_figure(state: &AppState, q: ComparePlotQuery) -> ApiResult<Figure> {
+async fn compare_figure(state: &AppState, actor: &Actor, q: ComparePlotQuery) -> ApiResult<Figure> {
     let size = plot_size(q.width, q.height)?;
     let request = CompareRequest::try_from(CompareQuery {
         runs: q.runs,
@@ -85,7 +91,7 @@ async fn compare_figure(state: &AppState, q: ComparePlotQuery) -> ApiResult<Figu
     Ok(state
         .service
         .compare_plot(
-            &state.actor(),
+            actor,
             &spec,
             q.domain.unwrap_or(Domain::Time),
             q.residuals.unwrap_or(true),
@@ -100,10 +106,11 @@ async fn compare_figure(state: &AppState, q: ComparePlotQuery) -> ApiResult<Figu
         (status = 404, description = "no such run"), (status = 422, description = "bad query")))]
 pub async fn run_plot_svg(
     State(state): State<AppState>,
+    Acting(actor): Acting,
     AppPath(id): AppPath,
     AppQuery(q): AppQuery<RunPlotQuery>,
 ) -> ApiResult<Response> {
-    respond(run_figure(&state, &id, q).await?, Encoding::Svg).await
+    respond(run_figure(&state, &actor, &id, q).await?, Encoding::Svg).await
 }
 
 /// A run's channel as a PNG plot.
@@ -113,10 +120,11 @@ pub async fn run_plot_svg(
         (status = 404, description = "no such run"), (status = 422, description = "bad query")))]
 pub async fn run_plot_png(
     State(state): State<AppState>,
+    Acting(actor): Acting,
     AppPath(id): AppPath,
     AppQuery(q): AppQuery<RunPlotQuery>,
 ) -> ApiResult<Response> {
-    respond(run_figure(&state, &id, q).await?, Encoding::Png).await
+    respond(run_figure(&state, &actor, &id, q).await?, Encoding::Png).await
 }
 
 /// A comparison as an SVG plot: overlaid aligned traces with residuals, or spectra.
@@ -125,9 +133,10 @@ pub async fn run_plot_png(
         (status = 404, description = "unknown run"), (status = 422, description = "bad query")))]
 pub async fn compare_plot_svg(
     State(state): State<AppState>,
+    Acting(actor): Acting,
     AppQuery(q): AppQuery<ComparePlotQuery>,
 ) -> ApiResult<Response> {
-    respond(compare_figure(&state, q).await?, Encoding::Svg).await
+    respond(compare_figure(&state, &actor, q).await?, Encoding::Svg).await
 }
 
 /// A comparison as a PNG plot.
@@ -136,7 +145,8 @@ pub async fn compare_plot_svg(
         (status = 404, description = "unknown run"), (status = 422, description = "bad query")))]
 pub async fn compare_plot_png(
     State(state): State<AppState>,
+    Acting(actor): Acting,
     AppQuery(q): AppQuery<ComparePlotQuery>,
 ) -> ApiResult<Response> {
-    respond(compare_figure(&state, q).await?, Encoding::Png).await
+    respond(compare_figure(&state, &actor, q).await?, Encoding::Png).await
 }

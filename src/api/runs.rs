@@ -2,7 +2,7 @@
 
 use super::AppState;
 use super::error::{ApiError, ApiResult};
-use super::extract::{AppPath, AppQuery};
+use super::extract::{Acting, AppPath, AppQuery};
 use super::samples::{SampleFormat, render};
 use crate::service::runs::pick_channels;
 use crate::store::{RunFilter, RunId, RunKind};
@@ -189,10 +189,11 @@ pub(super) fn decode_cursor(cursor: &str) -> Option<i64> {
         (status = 422, description = "bad query")))]
 pub async fn list_runs(
     State(state): State<AppState>,
+    Acting(actor): Acting,
     RawQuery(raw): RawQuery,
 ) -> ApiResult<Response> {
     let ListRequest { filter, format } = parse_list_query(raw.as_deref())?;
-    let runs = state.service.runs(&state.actor(), &filter).await?;
+    let runs = state.service.runs(&actor, &filter).await?;
     let next_cursor = (runs.len() as i64 == filter.limit)
         .then(|| runs.last().map(|r| encode_cursor(r.seq())))
         .flatten();
@@ -243,12 +244,10 @@ pub async fn list_runs(
     responses((status = 200, body = RunView), (status = 404, description = "no such run")))]
 pub async fn get_run(
     State(state): State<AppState>,
+    Acting(actor): Acting,
     AppPath(id): AppPath,
 ) -> ApiResult<Json<RunView>> {
-    let run = state
-        .service
-        .run(&state.actor(), &RunId::from_client(&id))
-        .await?;
+    let run = state.service.run(&actor, &RunId::from_client(&id)).await?;
     Ok(Json(RunView::from(&run)))
 }
 
@@ -258,11 +257,12 @@ pub async fn get_run(
     responses((status = 204, description = "deleted"), (status = 404, description = "no such run")))]
 pub async fn delete_run(
     State(state): State<AppState>,
+    Acting(actor): Acting,
     AppPath(id): AppPath,
 ) -> ApiResult<StatusCode> {
     state
         .service
-        .delete_run(&state.actor(), &RunId::from_client(&id))
+        .delete_run(&actor, &RunId::from_client(&id))
         .await?;
     Ok(StatusCode::NO_CONTENT)
 }
@@ -275,13 +275,11 @@ pub async fn delete_run(
         (status = 422, description = "a channel the run lacks")))]
 pub async fn get_samples(
     State(state): State<AppState>,
+    Acting(actor): Acting,
     AppPath(id): AppPath,
     AppQuery(q): AppQuery<SamplesQuery>,
 ) -> ApiResult<Response> {
-    let run = state
-        .service
-        .run(&state.actor(), &RunId::from_client(&id))
-        .await?;
+    let run = state.service.run(&actor, &RunId::from_client(&id)).await?;
     let channels = pick_channels(&run, q.channels.as_deref())?;
     let series = state.service.series(&run, &channels).await?;
     let format = q.format.unwrap_or(SampleFormat::Json);

@@ -1,7 +1,7 @@
 //! `POST /api/v1/simulations`: validate, commit the job, optionally wait for it.
 
 use super::error::{ApiError, ApiResult};
-use super::extract::{AppJson, AppQuery};
+use super::extract::{Acting, AppJson, AppQuery};
 use super::{AppState, located};
 use crate::wire::simulation::SimulationRequest;
 use crate::wire::views::RunView;
@@ -49,12 +49,13 @@ pub fn parse_wait(wait: Option<f64>) -> ApiResult<Option<Duration>> {
         (status = 429, description = "queue full, with Retry-After")))]
 pub async fn create_simulation(
     State(state): State<AppState>,
+    Acting(actor): Acting,
     AppQuery(q): AppQuery<WaitQuery>,
     AppJson(request): AppJson<SimulationRequest>,
 ) -> ApiResult<Response> {
     let wait = parse_wait(q.wait)?;
     let sim = request.validate(state.service.limits().max_samples)?;
-    let done = state.service.simulate(&state.actor(), sim, wait).await?;
+    let done = state.service.simulate(&actor, sim, wait).await?;
     let location = format!("/api/v1/runs/{}", done.value.id);
     Ok(created_or_accepted(
         done.finished,

@@ -7,7 +7,7 @@
 
 use super::AppState;
 use super::error::ApiResult;
-use super::extract::{AppPath, AppQuery};
+use super::extract::{Acting, AppPath, AppQuery};
 use crate::analysis::{DEFAULT_MAX_SPECTRUM_POINTS, Spectrum};
 use crate::store::RunId;
 use axum::Json;
@@ -43,13 +43,14 @@ pub struct SpectrumView {
         (status = 422, description = "a channel the run lacks, or a signal without a spectrum")))]
 pub async fn get_spectrum(
     State(state): State<AppState>,
+    Acting(actor): Acting,
     AppPath(id): AppPath,
     AppQuery(q): AppQuery<SpectrumQuery>,
 ) -> ApiResult<Json<SpectrumView>> {
     let (channel, spectrum) = state
         .service
         .spectrum(
-            &state.actor(),
+            &actor,
             &RunId::from_client(&id),
             q.channel.as_deref(),
             q.points.unwrap_or(DEFAULT_MAX_SPECTRUM_POINTS),

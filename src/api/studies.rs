@@ -4,6 +4,7 @@
 use super::AppState;
 use super::error::{ApiError, ApiResult};
 use super::runs::{DEFAULT_LIMIT, MAX_LIMIT, decode_cursor, encode_cursor};
+use crate::service::Actor;
 use crate::store::{JobKind, JobStatus, StudyFilter};
 use crate::wire::views::{StudyPage, StudyView};
 
@@ -65,11 +66,12 @@ fn parse_study_query(raw: Option<&str>) -> ApiResult<StudyFilter> {
 /// The page of studies of `kind` that the raw query asks for.
 pub(super) async fn list(
     state: &AppState,
+    actor: &Actor,
     kind: JobKind,
     raw: Option<&str>,
 ) -> ApiResult<StudyPage> {
     let filter = parse_study_query(raw)?;
-    let jobs = state.service.studies(&state.actor(), kind, &filter).await?;
+    let jobs = state.service.studies(actor, kind, &filter).await?;
     let next_cursor = (jobs.len() as i64 == filter.limit)
         .then(|| jobs.last().map(|j| encode_cursor(j.seq())))
         .flatten();

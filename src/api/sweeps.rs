@@ -2,7 +2,7 @@
 
 use super::AppState;
 use super::error::ApiResult;
-use super::extract::{AppJson, AppPath, AppQuery};
+use super::extract::{Acting, AppJson, AppPath, AppQuery};
 use super::samples::{SampleFormat, download_name};
 use super::simulations::{WaitQuery, created_or_accepted, parse_wait};
 use crate::export::columns_csv;
@@ -28,11 +28,12 @@ use serde::Deserialize;
         (status = 429, description = "queue full")))]
 pub async fn create_sweep(
     State(state): State<AppState>,
+    Acting(actor): Acting,
     AppQuery(q): AppQuery<WaitQuery>,
     AppJson(request): AppJson<SweepRequest>,
 ) -> ApiResult<Response> {
     let wait = parse_wait(q.wait)?;
-    let done = state.service.sweep(&state.actor(), request, wait).await?;
+    let done = state.service.sweep(&actor, request, wait).await?;
     let view = StudyView::from(&done.value);
     let location = view.links.get("self").cloned().unwrap_or_default();
     Ok(created_or_accepted(done.finished, &location, view))
@@ -43,10 +44,11 @@ pub async fn create_sweep(
     responses((status = 200, body = StudyPage), (status = 422, description = "bad query, with `parameter`")))]
 pub async fn list_sweeps(
     State(state): State<AppState>,
+    Acting(actor): Acting,
     RawQuery(raw): RawQuery,
 ) -> ApiResult<Json<StudyPage>> {
     Ok(Json(
-        super::studies::list(&state, JobKind::Sweep, raw.as_deref()).await?,
+        super::studies::list(&state, &actor, JobKind::Sweep, raw.as_deref()).await?,
     ))
 }
 
@@ -65,12 +67,13 @@ pub struct SweepQuery {
         (status = 409, description = "CSV asked for before the sweep succeeded")))]
 pub async fn get_sweep(
     State(state): State<AppState>,
+    Acting(actor): Acting,
     AppPath(id): AppPath,
     AppQuery(q): AppQuery<SweepQuery>,
 ) -> ApiResult<Response> {
     let job = state
         .service
-        .study(&state.actor(), JobKind::Sweep, &JobId::from_client(&id))
+        .study(&actor, JobKind::Sweep, &JobId::from_client(&id))
         .await?;
     if q.format != Some(SampleFormat::Csv) {
         return Ok(Json(StudyView::from(&job)).into_response());

@@ -1,10 +1,12 @@
 //! `quartercar serve`: the server, configured by flags or `QUARTERCAR_*` variables.
 
+use crate::api::auth::SessionConfig;
 use crate::app::{
     App, DEFAULT_MAX_UPLOAD_BYTES, DEFAULT_MAX_UPLOAD_ROWS, ServeConfig, shutdown_signal,
 };
 use crate::model::spec::DEFAULT_MAX_SAMPLES;
 use std::io::Write;
+use std::time::Duration;
 
 #[derive(Debug, clap::Args)]
 pub struct ServeArgs {
@@ -32,6 +34,16 @@ pub struct ServeArgs {
     /// Most data rows in an uploaded Tracker file (more get 413).
     #[arg(long, env = "QUARTERCAR_MAX_UPLOAD_ROWS", default_value_t = DEFAULT_MAX_UPLOAD_ROWS)]
     pub max_upload_rows: usize,
+    /// The pages are reached over HTTPS (a TLS proxy in front): the session cookie is
+    /// `Secure` and named `__Host-qc_session`.
+    #[arg(long, env = "QUARTERCAR_HTTPS")]
+    pub https: bool,
+    /// Minutes without use after which a page session ends.
+    #[arg(long, env = "QUARTERCAR_SESSION_IDLE_MINUTES", default_value_t = 120)]
+    pub session_idle_minutes: u64,
+    /// Hours after sign-in at which a page session ends, however used.
+    #[arg(long, env = "QUARTERCAR_SESSION_HOURS", default_value_t = 12)]
+    pub session_hours: u64,
 }
 
 impl ServeArgs {
@@ -47,6 +59,11 @@ impl ServeArgs {
         c.max_body_bytes = self.max_body_bytes;
         c.max_upload_bytes = self.max_upload_bytes;
         c.max_upload_rows = self.max_upload_rows;
+        c.sessions = SessionConfig {
+            idle: Duration::from_secs(self.session_idle_minutes.max(1) * 60),
+            absolute: Duration::from_secs(self.session_hours.max(1) * 3600),
+            secure: self.https,
+        };
         c
     }
 }

@@ -19,7 +19,7 @@ pub mod sweep;
 pub use spec::{FitJob, JobSpec, Submission};
 
 use crate::model::spec::DEFAULT_MAX_SAMPLES;
-use crate::store::{JobId, RunId, Store, StoreError};
+use crate::store::{JobId, Owner, RunId, Store, StoreError};
 use std::collections::HashMap;
 use std::sync::{Arc, Mutex};
 use std::time::Duration;
@@ -149,6 +149,7 @@ impl Jobs {
     pub async fn submit(
         &self,
         submission: Submission,
+        owner: &Owner,
         wait: bool,
     ) -> Result<Submitted, StoreError> {
         let job_id = JobId::new();
@@ -165,11 +166,11 @@ impl Jobs {
         let store = &self.inner.store;
         let queued = match &submission {
             Submission::Simulation(sim) => store
-                .insert_simulation(&job_id, sim, &text, capacity)
+                .insert_simulation(&job_id, sim, &text, capacity, owner)
                 .await
                 .map(Some),
             Submission::Fit(_) | Submission::Sweep(_) => store
-                .insert_study(&job_id, spec.kind(), &text, capacity)
+                .insert_study(&job_id, spec.kind(), &text, capacity, owner)
                 .await
                 .map(|()| None),
         };

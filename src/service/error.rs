@@ -1,6 +1,7 @@
 //! Why a use case did not do what was asked, in terms of the request (the API maps each
 //! to a status and a stable problem code; the CLI prints it).
 
+use crate::access::Denial;
 use crate::ingest::{ImplausibleUnit, IngestError};
 use crate::model::validation::ValidationError;
 use crate::store::{RunStatus, StoreError};
@@ -56,6 +57,12 @@ pub enum ServiceError {
         .0[0].likely_unit.map_or("m", |u| u.symbol())
     )]
     ImplausibleUnits(Vec<ImplausibleUnit>),
+    /// A sign-in with an unknown username or a wrong password (never saying which).
+    #[error("unknown username or wrong password")]
+    BadCredentials,
+    /// The caller sees the resource (or the use case) but may not do this.
+    #[error("{0}")]
+    Forbidden(String),
     #[error(transparent)]
     Store(#[from] StoreError),
     /// A fault of the server itself (logged, answered generically).
@@ -70,6 +77,14 @@ impl ServiceError {
             parameter,
             detail: detail.into(),
             run: None,
+        }
+    }
+
+    /// Maps a refusal of the access policy: what the caller may not see is "no `what`".
+    pub(crate) fn denied(what: &'static str) -> impl Fn(Denial) -> Self {
+        move |d| match d {
+            Denial::Hidden => Self::NotFound { what, id: None },
+            Denial::Forbidden(reason) => Self::Forbidden(reason),
         }
     }
 

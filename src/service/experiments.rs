@@ -102,7 +102,8 @@ impl Service {
         if !implausible.is_empty() && !spec.force {
             return Err(ServiceError::ImplausibleUnits(implausible.clone()));
         }
-        let duplicate_key = duplicate_key(actor.owner_key(), &sha256, &spec.reading_options());
+        let owner = actor.home().map_err(ServiceError::denied("course"))?;
+        let duplicate_key = duplicate_key(&actor.owner_key(), &sha256, &spec.reading_options());
         let new = NewExperiment {
             name: spec.meta.name.clone(),
             tags: spec.meta.tags.clone(),
@@ -122,12 +123,13 @@ impl Service {
                 bytes: upload.bytes,
             },
             duplicate_key,
+            owner,
         };
         let (run_id, duplicate) = match self.store.insert_experiment(&new, spec.copy).await? {
             Stored::Created { run_id } => (run_id, false),
             Stored::Duplicate { run_id } => (run_id, true),
         };
-        Ok((self.store.get_run(&run_id).await?, duplicate))
+        Ok((self.run(actor, &run_id).await?, duplicate))
     }
 
     /// Parses and analyses an upload without storing anything.
@@ -135,9 +137,10 @@ impl Service {
     /// # Errors
     /// The parser's refusal; storage errors.
     pub async fn preview(&self, actor: &Actor, upload: Upload) -> Result<Preview, ServiceError> {
+        actor.home().map_err(ServiceError::denied("course"))?;
         let (upload, prepared) = self.prepare(upload).await?;
         let key = duplicate_key(
-            actor.owner_key(),
+            &actor.owner_key(),
             &prepared.sha256,
             &upload.spec.reading_options(),
         );
@@ -160,7 +163,7 @@ impl Service {
         for e in &unkeyed {
             let options = ReadingOptions::from_stored(&e.metadata, e.params)
                 .map_err(|err| ServiceError::Internal(format!("run {}: {err}", e.run_seq)))?;
-            let key = duplicate_key(owner.owner_key(), &e.sha256, &options);
+            let key = duplicate_key(&owner.owner_key(), &e.sha256, &options);
             self.store.set_duplicate_key(e.run_seq, &key).await?;
         }
         Ok(unkeyed.len())

@@ -5,9 +5,12 @@
 //! CPU work (parsing an upload, a comparison, a plot) runs here on blocking threads; jobs
 //! are handed to [`crate::jobs`]; every query goes through [`crate::store`].
 
+pub mod accounts;
 pub mod compare;
+pub mod courses;
 mod error;
 pub mod experiments;
+mod identity;
 pub mod model;
 pub mod plots;
 pub mod runs;
@@ -15,30 +18,14 @@ pub mod simulations;
 pub mod spectrum;
 pub mod studies;
 
+pub use crate::access::Actor;
 pub use error::ServiceError;
+pub use identity::IdentityError;
 
 use crate::ingest::Limits;
 use crate::jobs::Jobs;
 use crate::store::Store;
 use std::sync::Arc;
-
-/// Who is acting. In personal mode every request acts as the local owner of the
-/// database, who may do everything.
-#[derive(Debug, Clone, PartialEq, Eq)]
-pub enum Actor {
-    LocalOwner,
-}
-
-impl Actor {
-    /// The owner whose uploads this actor's are compared with for duplicates: stable
-    /// across restarts, and distinct for every owner a database may have.
-    #[must_use]
-    pub fn owner_key(&self) -> &str {
-        match self {
-            Self::LocalOwner => "local",
-        }
-    }
-}
 
 /// Limits the use cases enforce.
 #[derive(Debug, Clone)]
@@ -71,6 +58,12 @@ impl Service {
             jobs,
             limits: Arc::new(limits),
         }
+    }
+
+    /// The store, for the authentication layer's mode check.
+    #[must_use]
+    pub fn store(&self) -> &Store {
+        &self.store
     }
 
     #[must_use]

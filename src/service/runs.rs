@@ -1,6 +1,7 @@
 //! Reading and deleting runs, and their samples.
 
 use super::{Actor, Service, ServiceError};
+use crate::access::{Scope, Sight};
 use crate::model::channels::Channel;
 use crate::model::series::RunSeries;
 use crate::store::{Original, RunFilter, RunId, RunStatus, StoreError, StoredRun};
@@ -10,11 +11,16 @@ impl Service {
     ///
     /// # Errors
     /// `not_found`; storage errors.
-    pub async fn run(&self, _actor: &Actor, id: &RunId) -> Result<StoredRun, ServiceError> {
-        self.store
+    pub async fn run(&self, actor: &Actor, id: &RunId) -> Result<StoredRun, ServiceError> {
+        let run = self
+            .store
             .get_run(id)
             .await
-            .map_err(ServiceError::not_found("run"))
+            .map_err(ServiceError::not_found("run"))?;
+        let sight = actor
+            .read(&run.owner)
+            .map_err(ServiceError::denied("run"))?;
+        Ok(as_seen(run, sight))
     }
 
     /// The runs matching `filter`.
@@ -23,21 +29,49 @@ impl Service {
     /// Storage errors.
     pub async fn runs(
         &self,
-        _actor: &Actor,
+        actor: &Actor,
         filter: &RunFilter,
     ) -> Result<Vec<StoredRun>, ServiceError> {
-        Ok(self.store.list_runs(filter).await?)
+        actor
+            .require(Scope::RunsRead)
+            .map_err(ServiceError::denied("run"))?;
+        let filter = RunFilter {
+            visibility: actor.visibility(),
+            ..filter.clone()
+        };
+        let runs = self.store.list_runs(&filter).await?;
+        Ok(runs
+            .into_iter()
+            .filter_map(|run| {
+                let sight = actor.read(&run.owner).ok()?;
+                Some(as_seen(run, sight))
+            })
+            .collect())
     }
 
     /// Deletes a run with its samples and job.
     ///
     /// # Errors
     /// `not_found`; storage errors.
-    pub async fn delete_run(&self, _actor: &Actor, id: &RunId) -> Result<(), ServiceError> {
+    pub async fn delete_run(&self, actor: &Actor, id: &RunId) -> Result<(), ServiceError> {
+        let run = self
+            .store
+            .get_run(id)
+            .await
+            .map_err(ServiceError::not_found("run"))?;
+        actor
+            .change(&run.owner)
+            .map_err(ServiceError::denied("run"))?;
         self.store
             .delete_run(id)
             .await
-            .map_err(ServiceError::not_found("run"))
+            .map_err(ServiceError::not_found("run"))?;
+        if let Some(course) = &run.owner.course {
+            let name = Some(run.meta.name.as_str());
+            self.course_audit_entry(actor, course, "run_deleted", Some(id.as_str()), name)
+                .await;
+        }
+        Ok(())
     }
 
     /// The samples of `channels` of a run that has succeeded. Every channel must be one
@@ -63,7 +97,14 @@ impl Service {
     ///
     /// # Errors
     /// `not_found` for no run or a run that is not an experiment.
-    pub async fn original(&self, _actor: &Actor, id: &RunId) -> Result<Original, ServiceError> {
+    pub async fn original(&self, actor: &Actor, id: &RunId) -> Result<Original, ServiceError> {
+        self.run(actor, id).await.map_err(|e| match e {
+            ServiceError::NotFound { .. } => ServiceError::NotFound {
+                what: "experiment",
+                id: None,
+            },
+            other => other,
+        })?;
         self.store.get_original(id).await.map_err(|e| match e {
             StoreError::NotFound => ServiceError::NotFound {
                 what: "experiment",
@@ -72,6 +113,18 @@ impl Service {
             other => other.into(),
         })
     }
+}
+
+/// A run as `sight` shows it: another team's run without its team and author when the
+/// course hides names.
+fn as_seen(mut run: StoredRun, sight: Sight) -> StoredRun {
+    if sight == Sight::Anonymised {
+        run.owner.team = None;
+        run.owner.author = None;
+        run.owner_names.team = None;
+        run.owner_names.author = None;
+    }
+    run
 }
 
 /// The channels named by `list` (comma-separated; empty means every channel the run

@@ -15,13 +15,18 @@ impl Service {
     /// `queue_full` and storage errors.
     pub async fn simulate(
         &self,
-        _actor: &Actor,
+        actor: &Actor,
         sim: Simulation,
         wait: Option<Duration>,
     ) -> Result<Waited<StoredRun>, ServiceError> {
+        let owner = actor.home().map_err(ServiceError::denied("course"))?;
         let mut submitted = self
             .jobs
-            .submit(Submission::Simulation(Box::new(sim)), wait.is_some())
+            .submit(
+                Submission::Simulation(Box::new(sim)),
+                &owner,
+                wait.is_some(),
+            )
             .await?;
         let finished = match wait {
             Some(w) => submitted.wait(w).await,
@@ -31,7 +36,7 @@ impl Service {
             .run_id
             .ok_or_else(|| ServiceError::Internal("a simulation job without a run".into()))?;
         Ok(Waited {
-            value: self.store.get_run(&run_id).await?,
+            value: self.run(actor, &run_id).await?,
             finished,
         })
     }

@@ -2,6 +2,7 @@
 //! following and cancelling any job.
 
 use super::{Actor, Service, ServiceError, Waited};
+use crate::access::Scope;
 use crate::analysis::track_fit::track_of;
 use crate::jobs::FitJob;
 use crate::jobs::Submission;
@@ -14,10 +15,12 @@ use std::time::Duration;
 impl Service {
     async fn submit_study(
         &self,
+        actor: &Actor,
         submission: Submission,
         wait: Option<Duration>,
     ) -> Result<Waited<StoredJob>, ServiceError> {
-        let mut submitted = self.jobs.submit(submission, wait.is_some()).await?;
+        let owner = actor.home().map_err(ServiceError::denied("course"))?;
+        let mut submitted = self.jobs.submit(submission, &owner, wait.is_some()).await?;
         let finished = match wait {
             Some(w) => submitted.wait(w).await,
             None => false,
@@ -65,7 +68,7 @@ impl Service {
             experiment_name: run.meta.name,
             experiment_tags: run.meta.tags,
         };
-        self.submit_study(Submission::Fit(Box::new(job)), wait)
+        self.submit_study(actor, Submission::Fit(Box::new(job)), wait)
             .await
     }
 
@@ -75,12 +78,13 @@ impl Service {
     /// `invalid_parameters` at the fields at fault; `queue_full`; storage errors.
     pub async fn sweep(
         &self,
-        _actor: &Actor,
+        actor: &Actor,
         request: SweepRequest,
         wait: Option<Duration>,
     ) -> Result<Waited<StoredJob>, ServiceError> {
+        actor.home().map_err(ServiceError::denied("course"))?;
         request.clone().validate(self.limits.max_samples)?;
-        self.submit_study(Submission::Sweep(Box::new(request)), wait)
+        self.submit_study(actor, Submission::Sweep(Box::new(request)), wait)
             .await
     }
 
@@ -88,11 +92,16 @@ impl Service {
     ///
     /// # Errors
     /// `not_found`; storage errors.
-    pub async fn job(&self, _actor: &Actor, id: &JobId) -> Result<StoredJob, ServiceError> {
-        self.store
+    pub async fn job(&self, actor: &Actor, id: &JobId) -> Result<StoredJob, ServiceError> {
+        let job = self
+            .store
             .get_job(id)
             .await
-            .map_err(ServiceError::not_found("job"))
+            .map_err(ServiceError::not_found("job"))?;
+        actor
+            .read(&job.owner)
+            .map_err(ServiceError::denied("job"))?;
+        Ok(job)
     }
 
     /// The fits or sweeps (`kind`) matching `filter`, newest first (a sweep without its
@@ -102,11 +111,18 @@ impl Service {
     /// Storage errors.
     pub async fn studies(
         &self,
-        _actor: &Actor,
+        actor: &Actor,
         kind: JobKind,
         filter: &StudyFilter,
     ) -> Result<Vec<StoredJob>, ServiceError> {
-        Ok(self.store.list_studies(kind, filter).await?)
+        actor
+            .require(Scope::RunsRead)
+            .map_err(ServiceError::denied("job"))?;
+        let filter = StudyFilter {
+            visibility: actor.visibility(),
+            ..filter.clone()
+        };
+        Ok(self.store.list_studies(kind, &filter).await?)
     }
 
     /// A fit or sweep by its id; `not_found` for a job of another kind.
@@ -139,6 +155,14 @@ impl Service {
         actor: &Actor,
         id: &JobId,
     ) -> Result<(StoredJob, bool), ServiceError> {
+        let job = self.job(actor, id).await?;
+        actor
+            .change(&job.owner)
+            .map_err(ServiceError::denied("job"))?;
+        if let Some(course) = &job.owner.course {
+            self.course_audit_entry(actor, course, "job_cancelled", Some(id.as_str()), None)
+                .await;
+        }
         let outcome = self
             .store
             .cancel_job(id)

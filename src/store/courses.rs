@@ -25,6 +25,8 @@ pub struct Course {
     pub results_release_at: Option<String>,
     pub show_team_names: bool,
     pub created_at: String,
+    /// Whether the release instant has passed (as of the query).
+    pub released: bool,
 }
 
 /// A stored team.
@@ -37,7 +39,8 @@ pub struct Team {
 }
 
 const COURSE_COLUMNS: &str = "id, code, title, term, term_ends_at, results_release_at, \
-    show_team_names, created_at";
+    show_team_names, created_at, \
+    coalesce(results_release_at <= strftime('%Y-%m-%dT%H:%M:%fZ', 'now'), 0) as released";
 const TEAM_COLUMNS: &str = "t.id, c.id as course, t.name, t.created_at";
 
 impl Store {
@@ -202,6 +205,36 @@ impl Store {
 }
 
 impl Store {
+    /// Sets when the course's results are released (`None`: never) and whether team
+    /// names show after release; returns the course as changed.
+    ///
+    /// # Errors
+    /// [`StoreError::NotFound`] for no such course; [`StoreError::Invalid`] for a time
+    /// that is not RFC 3339.
+    pub async fn set_release(
+        &self,
+        course: &CourseId,
+        release_at: Option<&str>,
+        show_team_names: bool,
+    ) -> Result<Course, StoreError> {
+        let release_at = match release_at {
+            Some(t) => Some(self.normalize_time(t).await?),
+            None => None,
+        };
+        let done = sqlx::query(
+            "update courses set results_release_at = ?, show_team_names = ? where id = ?",
+        )
+        .bind(release_at)
+        .bind(show_team_names)
+        .bind(course)
+        .execute(&self.write)
+        .await?;
+        if done.rows_affected() == 0 {
+            return Err(StoreError::NotFound);
+        }
+        self.get_course(course).await
+    }
+
     /// Hands every run and job that belongs to no course to `team` of `course`, written
     /// by `author`: how a year of personal-mode data joins a class. Returns how many runs
     /// and jobs moved.

@@ -5,6 +5,7 @@
 
 use super::ids::RunId;
 use super::kinds::{RunKind, RunStatus};
+use super::owner::{OWNER_COLUMNS, OWNER_VALUES, Owner};
 use super::runs::{insert_channels, insert_tags};
 use super::{NOW, Store, StoreError};
 use crate::model::params::ParamSet;
@@ -47,6 +48,8 @@ pub struct NewExperiment {
     pub original: Original,
     /// Hex SHA-256 of the bytes, reading options and owner: equal keys are duplicates.
     pub duplicate_key: String,
+    /// The course, team and author the run belongs to.
+    pub owner: Owner,
 }
 
 /// What storing an upload did.
@@ -159,8 +162,8 @@ impl Store {
         };
         let run_seq: i64 = sqlx::query_scalar(&format!(
             "insert into runs (id, kind, name, status, created_at, finished_at, params, \
-             duration_s, sample_rate_hz, n_samples, notes, analysis) \
-             values (?, ?, ?, ?, {NOW}, {NOW}, ?, ?, ?, ?, ?, ?) returning seq"
+             duration_s, sample_rate_hz, n_samples, notes, analysis, {OWNER_COLUMNS}) \
+             values (?, ?, ?, ?, {NOW}, {NOW}, ?, ?, ?, ?, ?, ?, {OWNER_VALUES}) returning seq"
         ))
         .bind(&run_id)
         .bind(RunKind::Experiment)
@@ -178,6 +181,9 @@ impl Store {
         .bind(new.t.len() as i64)
         .bind(&new.notes)
         .bind(json(&new.analysis))
+        .bind(new.owner.course.as_ref())
+        .bind(new.owner.team.as_ref())
+        .bind(new.owner.author.as_ref())
         .fetch_one(&mut *tx)
         .await?;
         insert_tags(&mut tx, run_seq, &new.tags).await?;

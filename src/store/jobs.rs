@@ -5,8 +5,9 @@
 //! still `running` in this attempt, so a result is stored exactly once. The queue knows a
 //! job's spec only as the JSON text its submitter wrote (the `jobs` module's `JobSpec`).
 
-use super::ids::{JobId, RunId};
+use super::ids::{CourseId, JobId, PersonId, RunId, TeamId};
 use super::kinds::{JobKind, JobStatus, RunStatus};
+use super::owner::{OWNER_COLUMNS, OWNER_VALUES, Owner, Visibility, push_visibility};
 use super::runs::{insert_channels, insert_simulation_row};
 use super::{NOW, Store, StoreError};
 use crate::model::spec::Simulation;
@@ -32,6 +33,8 @@ pub struct StoredJob {
     pub finished_at: Option<String>,
     /// The outcome of a fit or sweep.
     pub result: Option<Value>,
+    /// The course, team and author of the job.
+    pub owner: Owner,
 }
 
 #[derive(Debug, sqlx::FromRow)]
@@ -49,6 +52,9 @@ struct JobRow {
     started_at: Option<String>,
     finished_at: Option<String>,
     result: Option<String>,
+    course_id: Option<CourseId>,
+    team_id: Option<TeamId>,
+    author_id: Option<PersonId>,
 }
 
 impl StoredJob {
@@ -81,6 +87,11 @@ impl JobRow {
             started_at: self.started_at,
             finished_at: self.finished_at,
             result,
+            owner: Owner {
+                course: self.course_id,
+                team: self.team_id,
+                author: self.author_id,
+            },
         })
     }
 }
@@ -121,12 +132,20 @@ pub enum CancelOutcome {
 }
 
 const JOB_COLUMNS: &str = "j.seq, j.id, j.kind, r.id as run_id, j.status, j.progress, \
-    j.attempts, j.cancel_requested, j.error, j.created_at, j.started_at, j.finished_at";
+    j.attempts, j.cancel_requested, j.error, j.created_at, j.started_at, j.finished_at, \
+    co.id as course_id, tm.id as team_id, pa.id as author_id";
+
+/// The jobs with their run (simulations) and owner.
+const JOB_SOURCES: &str = "jobs j left join runs r on r.seq = j.run_seq \
+    left join courses co on co.seq = j.course_seq left join teams tm on tm.seq = j.team_seq \
+    left join people pa on pa.seq = j.author_seq";
 
 /// Filters of the fits and sweeps lists.
 #[derive(Debug, Clone, Default)]
 pub struct StudyFilter {
     pub status: Option<JobStatus>,
+    /// Which studies the caller may see.
+    pub visibility: Visibility,
     /// Only jobs older than this `seq` (the cursor).
     pub before_seq: Option<i64>,
     pub limit: i64,
@@ -244,15 +263,20 @@ impl Store {
         kind: JobKind,
         spec_json: &str,
         capacity: usize,
+        owner: &Owner,
     ) -> Result<(), StoreError> {
         let mut tx = self.write.begin().await?;
         ensure_room(&mut tx, capacity).await?;
         sqlx::query(&format!(
-            "insert into jobs (id, kind, status, spec, created_at) values (?, ?, 'queued', ?, {NOW})"
+            "insert into jobs (id, kind, status, spec, created_at, {OWNER_COLUMNS}) \
+             values (?, ?, 'queued', ?, {NOW}, {OWNER_VALUES})"
         ))
         .bind(id)
         .bind(kind)
         .bind(spec_json)
+        .bind(owner.course.as_ref())
+        .bind(owner.team.as_ref())
+        .bind(owner.author.as_ref())
         .execute(&mut *tx)
         .await?;
         tx.commit().await?;
@@ -285,13 +309,22 @@ impl Store {
             return Ok(false);
         }
         for run in runs {
-            let run_seq =
-                insert_simulation_row(&mut tx, &run.run_id, &run.simulation, RunStatus::Succeeded)
-                    .await?;
+            let run_seq = insert_simulation_row(
+                &mut tx,
+                &run.run_id,
+                &run.simulation,
+                RunStatus::Succeeded,
+                &Owner::NONE,
+            )
+            .await?;
+            // A study's runs belong to whoever owns the study.
             sqlx::query(&format!(
-                "update runs set finished_at = {NOW}, analysis = ? where seq = ?"
+                "update runs set finished_at = {NOW}, analysis = ?, \
+                 ({OWNER_COLUMNS}) = (select {OWNER_COLUMNS} from jobs where seq = ?) \
+                 where seq = ?"
             ))
             .bind(run.analysis.to_string())
+            .bind(job.seq)
             .bind(run_seq)
             .execute(&mut *tx)
             .await?;
@@ -419,8 +452,7 @@ impl Store {
     /// [`StoreError::NotFound`] when there is none.
     pub async fn get_job(&self, id: &JobId) -> Result<StoredJob, StoreError> {
         let row: JobRow = sqlx::query_as(&format!(
-            "select {JOB_COLUMNS}, j.result from jobs j left join runs r on r.seq = j.run_seq \
-             where j.id = ?"
+            "select {JOB_COLUMNS}, j.result from {JOB_SOURCES} where j.id = ?"
         ))
         .bind(id)
         .fetch_one(&self.read)
@@ -444,13 +476,13 @@ impl Store {
             "j.result"
         };
         let mut q = QueryBuilder::<Sqlite>::new(format!(
-            "select {JOB_COLUMNS}, {result} from jobs j left join runs r on r.seq = j.run_seq \
-             where j.kind = "
+            "select {JOB_COLUMNS}, {result} from {JOB_SOURCES} where j.kind = "
         ));
         q.push_bind(kind);
         if let Some(status) = filter.status {
             q.push(" and j.status = ").push_bind(status);
         }
+        push_visibility(&mut q, &filter.visibility, "j");
         if let Some(cursor) = filter.before_seq {
             q.push(" and j.seq < ").push_bind(cursor);
         }

@@ -15,6 +15,7 @@ mod ids;
 mod jobs;
 mod kinds;
 mod maintenance;
+mod owner;
 mod password_links;
 mod people;
 mod run;
@@ -30,6 +31,7 @@ pub use ids::{CourseId, JobId, PersonId, RunId, TeamId, TokenId};
 pub use jobs::{CancelOutcome, ClaimedJob, StoredJob, StudyFilter, StudyRun};
 pub use kinds::{JobKind, JobStatus, RunKind, RunStatus};
 pub use maintenance::{backup, check};
+pub use owner::{Owner, OwnerNames, Visibility};
 pub use people::{Membership, Memberships, NewMember, Person, RosterEntry};
 pub use run::{
     ChannelFacts, ExperimentSource, JobRef, OriginalInfo, RunSource, SimulationSource,

@@ -35,6 +35,9 @@ pub struct Membership {
     pub course_code: String,
     pub role: Role,
     pub team: Option<TeamId>,
+    /// Whether the course's release instant has passed (as of the query).
+    pub released: bool,
+    pub show_team_names: bool,
 }
 
 /// Everything a person may act as: what the request's actor is made from.
@@ -42,6 +45,7 @@ pub struct Membership {
 pub struct Memberships {
     pub person: PersonId,
     pub username: String,
+    pub display_name: String,
     pub site_admin: bool,
     pub courses: Vec<Membership>,
 }
@@ -79,6 +83,8 @@ struct MembershipRow {
     course_code: String,
     role: Role,
     team: Option<TeamId>,
+    released: bool,
+    show_team_names: bool,
 }
 
 /// The `seq` of a course inside a transaction.
@@ -434,7 +440,9 @@ impl Store {
     pub async fn membership_of(&self, person: &PersonId) -> Result<Memberships, StoreError> {
         let found = self.get_person(person).await?;
         let rows: Vec<MembershipRow> = sqlx::query_as(
-            "select c.id as course, c.code as course_code, e.role, t.id as team \
+            "select c.id as course, c.code as course_code, e.role, t.id as team, \
+               coalesce(c.results_release_at <= strftime('%Y-%m-%dT%H:%M:%fZ', 'now'), 0) \
+                 as released, c.show_team_names \
              from enrollments e join people p on p.seq = e.person_seq \
              join courses c on c.seq = e.course_seq left join teams t on t.seq = e.team_seq \
              where p.id = ? order by c.code",
@@ -445,6 +453,7 @@ impl Store {
         Ok(Memberships {
             person: found.id,
             username: found.username,
+            display_name: found.display_name,
             site_admin: found.site_admin,
             courses: rows
                 .into_iter()
@@ -453,6 +462,8 @@ impl Store {
                     course_code: r.course_code,
                     role: r.role,
                     team: r.team,
+                    released: r.released,
+                    show_team_names: r.show_team_names,
                 })
                 .collect(),
         })

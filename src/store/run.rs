@@ -7,8 +7,10 @@
 //! outside the store sees the row's text columns.
 
 use super::StoreError;
+use super::ids::{CourseId, PersonId, TeamId};
 use super::ids::{JobId, RunId};
 use super::kinds::{JobStatus, RunKind, RunStatus};
+use super::owner::{Owner, OwnerNames};
 use crate::analysis::TestKind;
 use crate::model::channels::Channel;
 use crate::model::excitation::{Excitation, Initial};
@@ -37,6 +39,9 @@ pub struct StoredRun {
     pub analysis: Option<StoredAnalysis>,
     /// The job that computes a simulation (absent for experiments).
     pub job: Option<JobRef>,
+    /// The course, team and author the run belongs to (none in a personal database).
+    pub owner: Owner,
+    pub owner_names: OwnerNames,
 }
 
 /// Where a run's samples come from.
@@ -293,6 +298,12 @@ pub(super) struct RunRow {
     original_sha256: Option<String>,
     #[sqlx(json)]
     tags: BTreeMap<String, String>,
+    course_id: Option<CourseId>,
+    course_code: Option<String>,
+    team_id: Option<TeamId>,
+    team_name: Option<String>,
+    author_id: Option<PersonId>,
+    author_name: Option<String>,
 }
 
 /// The columns [`RunRow`] reads, over [`RUN_SOURCES`].
@@ -304,11 +315,15 @@ pub(super) const RUN_COLUMNS: &str = "r.seq, r.id, r.kind, r.name, r.status, r.e
     e.metadata as experiment, e.diagnostics, e.filename as original_filename, \
     e.media_type as original_media_type, e.size_bytes as original_size_bytes, \
     e.sha256 as original_sha256, \
-    (select coalesce(json_group_object(t.key, t.value), '{}') from run_tags t where t.run_seq = r.seq) as tags";
+    (select coalesce(json_group_object(t.key, t.value), '{}') from run_tags t where t.run_seq = r.seq) as tags, \
+    co.id as course_id, co.code as course_code, tm.id as team_id, tm.name as team_name, \
+    pa.id as author_id, pa.display_name as author_name";
 
 /// The runs with their job (simulations) or experiment row (uploads).
 pub(super) const RUN_SOURCES: &str = "runs r left join jobs j on j.run_seq = r.seq \
-    left join experiments e on e.run_seq = r.seq";
+    left join experiments e on e.run_seq = r.seq \
+    left join courses co on co.seq = r.course_seq left join teams tm on tm.seq = r.team_seq \
+    left join people pa on pa.seq = r.author_seq";
 
 fn document<T: serde::de::DeserializeOwned>(
     text: Option<&str>,
@@ -419,6 +434,16 @@ impl RunRow {
                 .transpose()?,
             job,
             id,
+            owner: Owner {
+                course: self.course_id,
+                team: self.team_id,
+                author: self.author_id,
+            },
+            owner_names: OwnerNames {
+                course: self.course_code,
+                team: self.team_name,
+                author: self.author_name,
+            },
         })
     }
 }

@@ -3,6 +3,7 @@
 use super::ids::{JobId, RunId};
 use super::jobs::ensure_room;
 use super::kinds::{RunKind, RunStatus};
+use super::owner::{OWNER_COLUMNS, OWNER_VALUES, Owner, Visibility, push_visibility};
 use super::run::{RUN_COLUMNS, RUN_SOURCES, RunRow, StoredRun};
 use super::{NOW, Store, StoreError, blob};
 use crate::model::params::ParamSet;
@@ -22,12 +23,13 @@ pub(super) async fn insert_simulation_row(
     run_id: &RunId,
     sim: &Simulation,
     status: RunStatus,
+    owner: &Owner,
 ) -> Result<i64, StoreError> {
     let spec = &sim.spec;
     let run_seq: i64 = sqlx::query_scalar(&format!(
         "insert into runs (id, kind, name, status, created_at, params, excitation, initial, \
-         duration_s, sample_rate_hz, n_samples, notes) \
-         values (?, ?, ?, ?, {NOW}, ?, ?, ?, ?, ?, ?, ?) returning seq"
+         duration_s, sample_rate_hz, n_samples, notes, {OWNER_COLUMNS}) \
+         values (?, ?, ?, ?, {NOW}, ?, ?, ?, ?, ?, ?, ?, {OWNER_VALUES}) returning seq"
     ))
     .bind(run_id)
     .bind(RunKind::Simulation)
@@ -40,6 +42,9 @@ pub(super) async fn insert_simulation_row(
     .bind(spec.sample_rate_hz)
     .bind(spec.n_samples as i64)
     .bind(&sim.meta.notes)
+    .bind(owner.course.as_ref())
+    .bind(owner.team.as_ref())
+    .bind(owner.author.as_ref())
     .fetch_one(&mut *tx)
     .await?;
     insert_tags(tx, run_seq, &sim.meta.tags).await?;
@@ -61,6 +66,8 @@ pub struct RunFilter {
     /// Oldest first instead of newest first (then `before_seq` means "after").
     pub oldest_first: bool,
     pub limit: i64,
+    /// Which runs the caller may see.
+    pub visibility: Visibility,
 }
 
 /// Inserts a run's tags inside a write transaction.
@@ -112,18 +119,20 @@ impl Store {
         sim: &Simulation,
         job_spec: &str,
         capacity: usize,
+        owner: &Owner,
     ) -> Result<RunId, StoreError> {
         let mut tx = self.write.begin().await?;
         ensure_room(&mut tx, capacity).await?;
         let run_id = RunId::new();
-        let run_seq = insert_simulation_row(&mut tx, &run_id, sim, RunStatus::Queued).await?;
+        let run_seq =
+            insert_simulation_row(&mut tx, &run_id, sim, RunStatus::Queued, owner).await?;
         sqlx::query(&format!(
-            "insert into jobs (id, kind, run_seq, status, spec, created_at) \
-             values (?, 'simulation', ?, 'queued', ?, {NOW})"
+            "insert into jobs (id, kind, run_seq, status, spec, created_at, {OWNER_COLUMNS}) \
+             select ?, 'simulation', seq, 'queued', ?, {NOW}, {OWNER_COLUMNS} from runs where seq = ?"
         ))
         .bind(job_id)
-        .bind(run_seq)
         .bind(job_spec)
+        .bind(run_seq)
         .execute(&mut *tx)
         .await?;
         tx.commit().await?;
@@ -183,6 +192,7 @@ impl Store {
                     .push_bind(*hi);
             }
         }
+        push_visibility(&mut q, &filter.visibility, "r");
         if let Some(cursor) = filter.before_seq {
             q.push(if filter.oldest_first {
                 " and r.seq > "

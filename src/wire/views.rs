@@ -5,7 +5,8 @@ use crate::export::{Cell, records_csv};
 use crate::model::channels::Channel;
 use crate::model::params::ParamSet;
 use crate::store::{
-    JobKind, JobStatus, RunId, RunKind, RunSource, RunStatus, StoredJob, StoredRun,
+    CourseId, JobKind, JobStatus, PersonId, RunId, RunKind, RunSource, RunStatus, StoredJob,
+    StoredRun, TeamId,
 };
 use serde::Serialize;
 use serde_json::Value;
@@ -85,8 +86,43 @@ pub struct RunView {
     #[schema(value_type = Option<Object>)]
     pub diagnostics: Option<Value>,
     pub job: Option<JobRefView>,
+    /// In a class: the course, team and author the run belongs to (absent in a personal
+    /// database, and team and author absent for another team's run in a course that hides
+    /// team names).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub owner: Option<OwnerView>,
     /// Related resources.
     pub links: BTreeMap<&'static str, String>,
+}
+
+/// The course, team and author of a run.
+#[derive(Debug, Serialize, utoipa::ToSchema)]
+pub struct OwnerView {
+    pub course_id: CourseId,
+    /// The course's code.
+    pub course: Option<String>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub team_id: Option<TeamId>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub team: Option<String>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub author_id: Option<PersonId>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub author: Option<String>,
+}
+
+impl OwnerView {
+    fn of(run: &StoredRun) -> Option<Self> {
+        let (owner, names) = (&run.owner, &run.owner_names);
+        Some(Self {
+            course_id: owner.course.clone()?,
+            course: names.course.clone(),
+            team_id: owner.team.clone(),
+            team: names.team.clone(),
+            author_id: owner.author.clone(),
+            author: names.author.clone(),
+        })
+    }
 }
 
 fn json<T: Serialize>(value: &T) -> Option<Value> {
@@ -161,6 +197,7 @@ impl From<&StoredRun> for RunView {
             experiment,
             diagnostics,
             job,
+            owner: OwnerView::of(run),
             links,
         }
     }

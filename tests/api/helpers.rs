@@ -29,7 +29,7 @@ pub async fn spawn_app() -> TestApp {
 pub async fn spawn_app_with(adjust: impl FnOnce(&mut ServeConfig)) -> TestApp {
     let dir = tempfile::tempdir().expect("temp dir");
     let db_path = dir.path().join("nested").join("quartercar.db");
-    start_app(dir, db_path, adjust).await
+    start_app_on(dir, db_path, adjust).await
 }
 
 /// Starts the app on a copy of the database the first release wrote
@@ -45,10 +45,11 @@ pub async fn spawn_app_on_first_release_db() -> TestApp {
         &db_path,
     )
     .expect("copy the fixture");
-    start_app(dir, db_path, |_| {}).await
+    start_app_on(dir, db_path, |_| {}).await
 }
 
-async fn start_app(
+/// Starts the app on the database at `db_path` (in `dir`, kept while the app lives).
+pub async fn start_app_on(
     dir: TempDir,
     db_path: PathBuf,
     adjust: impl FnOnce(&mut ServeConfig),

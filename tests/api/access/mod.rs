@@ -1,0 +1,7 @@
+//! Accounts and permissions: the route × caller matrix, credentials' life cycles, the
+//! start-up refusal and the secrets scan.
+
+mod class;
+mod credentials;
+mod matrix;
+mod visibility;
