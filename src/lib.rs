@@ -1,7 +1,7 @@
 //! quartercar: the results server of a 1:10 quarter-car suspension teaching bench.
 //!
-//! The pure core (`model`, `analysis`, `ingest`, `compare`, `plot`) has no I/O, no async
-//! and no wire types. The shell around it: `wire` (request and response bodies), `store`
+//! The pure core (`model`, `analysis`, `ingest`, `compare`, `class`, `plot`) has no I/O, no
+//! async and no wire types. The shell around it: `wire` (request and response bodies), `store`
 //! (the database), `jobs` (the durable queue and its workers), `service` (the use cases),
 //! `api` and `cli` (the two front ends), `app` (assembly). Imports point one way:
 //! `api`/`cli` → `service` → `jobs` → `store` → core, with `wire` beside them over the core.
@@ -16,6 +16,8 @@ pub mod api;
 pub mod app;
 /// Engine benchmarks shared by `quartercar bench` and `benches/`.
 pub mod bench;
+/// The instructor's class view: statistics, team summaries, aggregates, course tables.
+pub mod class;
 /// The command line.
 pub mod cli;
 /// Comparison of runs: alignment, common grid, metrics, decimation.

@@ -42,7 +42,7 @@ mod peaks;
 pub mod run;
 pub mod segment;
 pub mod spectrum;
-mod stats;
+pub(crate) mod stats;
 pub mod summary;
 pub mod timebase;
 pub mod track_fit;

@@ -1,0 +1,11 @@
+//! The instructor's class view (pure): statistics of repeated runs, the summary of every
+//! team's results against the model, aggregates of repeated runs with their mean aligned
+//! trace, and the course tables as CSV.
+//!
+//! Units are SI throughout (Hz, N/m, N·s/m, N, kg, m, s, rev/min for a cam); a damping
+//! ratio and a difference in percent have none. Nothing here reads the database or knows
+//! about requests: [`crate::service::class`] turns stored runs into [`ClassRun`]s.
+
+pub mod stats;
+
+pub use stats::Estimate;
