@@ -7,5 +7,7 @@
 //! about requests: [`crate::service::class`] turns stored runs into [`ClassRun`]s.
 
 pub mod stats;
+pub mod summary;
 
 pub use stats::Estimate;
+pub use summary::{ClassRun, ClassSummary, SummaryRow, summarise};
