@@ -6,8 +6,12 @@
 //! ratio and a difference in percent have none. Nothing here reads the database or knows
 //! about requests: [`crate::service::class`] turns stored runs into [`ClassRun`]s.
 
+pub mod aggregate;
 pub mod stats;
 pub mod summary;
+pub mod tables;
 
+pub use aggregate::{MeanTrace, RunsAggregate, aggregate_quantities, mean_trace};
 pub use stats::Estimate;
 pub use summary::{ClassRun, ClassSummary, SummaryRow, summarise};
+pub use tables::{course_csv, summary_csv};

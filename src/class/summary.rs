@@ -212,7 +212,7 @@ fn cmp_option(a: Option<f64>, b: Option<f64>) -> Ordering {
 }
 
 /// The order of rows: team, test, k_s, load, rpm.
-fn cmp_key(a: (&str, &Condition), b: (&str, &Condition)) -> Ordering {
+pub(crate) fn cmp_key(a: (&str, &Condition), b: (&str, &Condition)) -> Ordering {
     a.0.cmp(b.0)
         .then(test_rank(a.1.test).cmp(&test_rank(b.1.test)))
         .then(cmp_option(a.1.k_s_n_m, b.1.k_s_n_m))
@@ -328,4 +328,4 @@ pub fn summarise(runs: &[ClassRun]) -> ClassSummary {
 }
 
 #[cfg(test)]
-mod tests;
+pub(crate) mod tests;
