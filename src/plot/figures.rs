@@ -19,6 +19,7 @@ pub fn time_figure(title: &str, y_label: &str, series: Vec<Series>, size: (u32, 
             x_scale: Scale::Linear,
             y_scale: Scale::Linear,
             series,
+            x_categories: Vec::new(),
             weight: 1.0,
         }],
     }
@@ -74,8 +75,10 @@ pub fn spectrum_figure(
                     label,
                     x: f_hz[..shown].to_vec(),
                     y: a[..shown.min(a.len())].to_vec(),
+                    ..Series::default()
                 })
                 .collect(),
+            x_categories: Vec::new(),
             weight: 1.0,
         }],
     }
@@ -103,8 +106,10 @@ pub fn comparison_figure(
                 label: label.clone(),
                 x: t.to_vec(),
                 y: y.clone(),
+                ..Series::default()
             })
             .collect(),
+        x_categories: Vec::new(),
         weight: 2.0,
     }];
     if residuals && traces.len() > 1 {
@@ -129,8 +134,10 @@ pub fn comparison_figure(
                     } else {
                         y.iter().zip(base).map(|(a, b)| a - b).collect()
                     },
+                    ..Series::default()
                 })
                 .collect(),
+            x_categories: Vec::new(),
             weight: 1.0,
         });
     }

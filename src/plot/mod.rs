@@ -1,4 +1,4 @@
-//! Publication-quality line plots as SVG (pure), and PNG rasterised from the same SVG.
+//! Publication-quality line and marker plots as SVG (pure), and PNG rasterised from the same SVG.
 //!
 //! A [`Figure`] has one or more stacked [`Panel`]s sharing a width; each panel has axes
 //! labelled with quantity and unit, "nice" 1-2-5 ticks, light grid lines, and a legend.
@@ -6,6 +6,7 @@
 //! with a distinct dash pattern per series as a second cue. All user text is escaped.
 //! Output is deterministic: the same figure gives the same bytes.
 
+pub mod class;
 pub mod figures;
 pub mod png;
 pub mod svg;
@@ -13,13 +14,26 @@ pub mod ticks;
 
 pub use svg::render_svg;
 
-/// One line of a panel.
-#[derive(Debug, Clone)]
+/// How a series is drawn.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Style {
+    /// A line through the points; with `y_range`, a shaded band behind it.
+    #[default]
+    Line,
+    /// A marker at each point; with `y_range`, a vertical error bar through it.
+    Points,
+}
+
+/// One line (or set of markers) of a panel.
+#[derive(Debug, Clone, Default)]
 pub struct Series {
     /// Legend text (user text: escaped when rendered).
     pub label: String,
     pub x: Vec<f64>,
     pub y: Vec<f64>,
+    pub style: Style,
+    /// Per point, the low and high end of its band or error bar (empty: none).
+    pub y_range: Vec<(f64, f64)>,
 }
 
 /// Axis scale.
@@ -38,6 +52,8 @@ pub struct Panel {
     pub x_scale: Scale,
     pub y_scale: Scale,
     pub series: Vec<Series>,
+    /// Names of the x positions 0, 1, … of a categorical axis (user text; empty: numeric).
+    pub x_categories: Vec<String>,
     /// Relative height of this panel in the figure.
     pub weight: f64,
 }

@@ -1,7 +1,7 @@
 //! SVG rendering of a [`Figure`].
 
 use super::ticks::{label, linear_ticks, log_ticks};
-use super::{DASHES, Figure, PALETTE, Panel, Scale};
+use super::{DASHES, Figure, PALETTE, Panel, Scale, Series, Style};
 use crate::compare::decimate::min_max_indices;
 use std::fmt::Write as _;
 
@@ -80,6 +80,17 @@ impl Axis {
         }
     }
 
+    /// The axis of `n` named positions 0, 1, …, n − 1.
+    fn categories(n: usize) -> Self {
+        Self {
+            scale: Scale::Linear,
+            lo: -0.5,
+            hi: n as f64 - 0.5,
+            ticks: (0..n).map(|k| k as f64).collect(),
+            step: 1.0,
+        }
+    }
+
     fn tick_label(&self, v: f64) -> String {
         match self.scale {
             Scale::Linear => label(v, self.step),
@@ -90,8 +101,15 @@ impl Axis {
 
 fn render_panel(out: &mut String, panel: &Panel, x0: f64, y0: f64, w: f64, h: f64) {
     let all_x = panel.series.iter().flat_map(|s| s.x.iter().copied());
-    let all_y = panel.series.iter().flat_map(|s| s.y.iter().copied());
-    let xa = Axis::new(all_x, panel.x_scale, ((w / 90.0) as usize).max(2));
+    let all_y = panel.series.iter().flat_map(|s| {
+        let ranges = s.y_range.iter().flat_map(|(lo, hi)| [*lo, *hi]);
+        s.y.iter().copied().chain(ranges)
+    });
+    let xa = if panel.x_categories.is_empty() {
+        Axis::new(all_x, panel.x_scale, ((w / 90.0) as usize).max(2))
+    } else {
+        Axis::categories(panel.x_categories.len())
+    };
     let ya = Axis::new(all_y, panel.y_scale, ((h / 45.0) as usize).max(2));
     let px = |f: f64| x0 + f * w;
     let py = |f: f64| y0 + h - f * h;
@@ -102,6 +120,16 @@ fn render_panel(out: &mut String, panel: &Panel, x0: f64, y0: f64, w: f64, h: f6
     for &t in &xa.ticks {
         if let Some(f) = xa.fraction(t).filter(|f| (-1e-9..=1.0 + 1e-9).contains(f)) {
             let x = px(f);
+            if let Some(name) = panel.x_categories.get(t as usize) {
+                let name: String = name.chars().take(24).collect();
+                let y = y0 + h + 14.0;
+                let _ = write!(
+                    out,
+                    r##"<text x="{x:.2}" y="{y:.2}" font-size="11" text-anchor="end" fill="#222222" transform="rotate(-30 {x:.2} {y:.2})">{}</text>"##,
+                    escape(&name)
+                );
+                continue;
+            }
             let _ = write!(
                 out,
                 r##"<line x1="{x:.2}" y1="{y0:.2}" x2="{x:.2}" y2="{:.2}" stroke="#e3e3e3" stroke-width="1"/><text x="{x:.2}" y="{:.2}" font-size="12" text-anchor="middle" fill="#222222">{}</text>"##,
@@ -153,6 +181,17 @@ fn render_panel(out: &mut String, panel: &Panel, x0: f64, y0: f64, w: f64, h: f6
                 }
                 _ => segments.push(Vec::new()),
             }
+        }
+        let at = |k: usize, y: f64| match (xa.fraction(s.x[k]), ya.fraction(y)) {
+            (Some(fx), Some(fy)) => Some((px(fx.clamp(-0.05, 1.05)), py(fy.clamp(-0.05, 1.05)))),
+            _ => None,
+        };
+        if s.style == Style::Points {
+            draw_points(out, s, colour, &at);
+            continue;
+        }
+        if s.y_range.len() == s.x.len() && !s.x.is_empty() {
+            draw_band(out, s, colour, &at);
         }
         let dash_attr = if dash.is_empty() {
             String::new()
@@ -216,6 +255,57 @@ fn render_panel(out: &mut String, panel: &Panel, x0: f64, y0: f64, w: f64, h: f6
     }
 }
 
+/// Markers with their error bars.
+fn draw_points(
+    out: &mut String,
+    s: &Series,
+    colour: &str,
+    at: &dyn Fn(usize, f64) -> Option<(f64, f64)>,
+) {
+    for k in 0..s.x.len().min(s.y.len()) {
+        if let Some(&(lo, hi)) = s.y_range.get(k)
+            && let (Some((x, y_lo)), Some((_, y_hi))) = (at(k, lo), at(k, hi))
+        {
+            let _ = write!(
+                out,
+                r#"<path d="M{x:.2} {y_lo:.2}V{y_hi:.2}M{:.2} {y_lo:.2}H{:.2}M{:.2} {y_hi:.2}H{:.2}" stroke="{colour}" stroke-width="1.4" fill="none"/>"#,
+                x - 4.0,
+                x + 4.0,
+                x - 4.0,
+                x + 4.0
+            );
+        }
+        if let Some((x, y)) = at(k, s.y[k]) {
+            let _ = write!(
+                out,
+                r##"<circle cx="{x:.2}" cy="{y:.2}" r="4" fill="{colour}" stroke="#ffffff" stroke-width="1"/>"##
+            );
+        }
+    }
+}
+
+/// The shaded band between the low and high ends of `y_range`.
+fn draw_band(
+    out: &mut String,
+    s: &Series,
+    colour: &str,
+    at: &dyn Fn(usize, f64) -> Option<(f64, f64)>,
+) {
+    let upper = (0..s.x.len()).filter_map(|k| at(k, s.y_range[k].1));
+    let lower = (0..s.x.len()).rev().filter_map(|k| at(k, s.y_range[k].0));
+    let points: Vec<String> = upper
+        .chain(lower)
+        .map(|(x, y)| format!("{x:.2},{y:.2}"))
+        .collect();
+    if points.len() > 2 {
+        let _ = write!(
+            out,
+            r#"<polygon points="{}" fill="{colour}" fill-opacity="0.18" stroke="none"/>"#,
+            points.join(" ")
+        );
+    }
+}
+
 /// The figure as a standalone SVG document.
 #[must_use]
 pub fn render_svg(figure: &Figure) -> String {
@@ -247,7 +337,6 @@ pub fn render_svg(figure: &Figure) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::plot::Series;
 
     fn figure(label: &str) -> Figure {
         Figure {
@@ -259,11 +348,13 @@ mod tests {
                 y_label: "sprung displacement z_s [m]".into(),
                 x_scale: Scale::Linear,
                 y_scale: Scale::Linear,
+                x_categories: Vec::new(),
                 weight: 1.0,
                 series: vec![Series {
                     label: label.into(),
                     x: (0..1000).map(|k| k as f64 * 0.01).collect(),
                     y: (0..1000).map(|k| (k as f64 * 0.1).sin()).collect(),
+                    ..Series::default()
                 }],
             }],
         }

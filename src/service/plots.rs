@@ -108,6 +108,7 @@ impl Service {
                     label: String::new(),
                     x: t.into_owned(),
                     y,
+                    ..Series::default()
                 }],
                 size,
             )),
