@@ -113,15 +113,15 @@ fn differences(
 }
 
 /// A loaded run: its name and kind, the trace to compare, and its analysed quantities.
-struct Loaded {
+pub(super) struct Loaded {
     name: String,
     kind: RunKind,
-    trace: Trace,
+    pub(super) trace: Trace,
     features: BTreeMap<&'static str, f64>,
 }
 
 impl Service {
-    async fn load_compared(
+    pub(super) async fn load_compared(
         &self,
         actor: &Actor,
         id: &crate::store::RunId,

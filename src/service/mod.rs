@@ -5,6 +5,7 @@
 //! CPU work (parsing an upload, a comparison, a plot) runs here on blocking threads; jobs
 //! are handed to [`crate::jobs`]; every query goes through [`crate::store`].
 
+pub mod class;
 pub mod compare;
 mod error;
 pub mod experiments;

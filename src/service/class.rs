@@ -1,0 +1,244 @@
+//! The instructor's class view over the runs a caller may see: stored runs (and fits of
+//! them) turned into [`ClassRun`]s, then the summary, aggregates, tables and figures of
+//! [`crate::class`] and [`crate::plot::class`]. Which runs a caller may see, and which
+//! team and author each belongs to, the caller decides: these functions take the runs and
+//! their labels as given and check nothing.
+//!
+//! How a stored run is read:
+//! - the team and author from `names` (a run it does not label is in the team
+//!   [`NO_TEAM`]);
+//! - the test, load [kg] and rpm from an upload's metadata; a simulation's test from its
+//!   excitation (as its analysis read it), its rpm from a cam, no load;
+//! - k_s and the model's body mode from the run's parameters (with the load on the sprung
+//!   mass); none when an upload states no parameters;
+//! - the measured values from the analysis of `z_s` (natural frequency and damping ratio
+//!   only for a free test);
+//! - fitted k_s, c_s and f_c_s from the newest succeeded fit of the run that left them
+//!   free.
+
+use super::{Actor, Service, ServiceError, blocking};
+use crate::analysis::{AnalysisContext, TestKind};
+use crate::class::summary::{Condition, Fitted, Measured, ModelValues, Origin};
+use crate::class::{
+    ClassRun, ClassSummary, MeanTrace, course_csv, mean_trace, summarise, summary_csv,
+};
+use crate::model::channels::Channel;
+use crate::model::excitation::Excitation;
+use crate::plot::Figure;
+use crate::plot::class::overlay_figure;
+use crate::store::{JobKind, JobStatus, RunId, RunSource, StoredJob, StoredRun};
+use serde::Deserialize;
+use std::collections::BTreeMap;
+
+/// The team of a run that `names` does not label.
+pub const NO_TEAM: &str = "(no team)";
+
+/// Who a run belongs to, as the caller names them (user text).
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct RunLabel {
+    pub team: String,
+    pub author: Option<String>,
+}
+
+/// The labels of runs, by run id.
+pub type RunLabels = BTreeMap<RunId, RunLabel>;
+
+#[derive(Deserialize)]
+struct UploadFacts {
+    test: Option<TestKind>,
+    rpm: Option<f64>,
+    load_kg: Option<f64>,
+}
+
+#[derive(Deserialize)]
+struct FitDoc {
+    experiment: String,
+    fit: FitOutcomeDoc,
+}
+
+#[derive(Deserialize)]
+struct FitOutcomeDoc {
+    estimates: BTreeMap<String, EstimateDoc>,
+}
+
+#[derive(Deserialize)]
+struct EstimateDoc {
+    value: f64,
+}
+
+/// The fitted values of each experiment, from the newest succeeded fit of it.
+fn fitted_by_run(fits: &[StoredJob]) -> BTreeMap<String, Fitted> {
+    let mut newest: Vec<&StoredJob> = fits
+        .iter()
+        .filter(|j| j.kind == JobKind::Fit && j.status == JobStatus::Succeeded)
+        .collect();
+    newest.sort_by_key(|j| std::cmp::Reverse(j.seq));
+    let mut out = BTreeMap::new();
+    for job in newest {
+        let Some(doc) = job
+            .result
+            .as_ref()
+            .and_then(|r| FitDoc::deserialize(r).ok())
+        else {
+            continue;
+        };
+        let get = |name: &str| doc.fit.estimates.get(name).map(|e| e.value);
+        out.entry(doc.experiment.clone()).or_insert(Fitted {
+            k_s_n_m: get("k_s"),
+            c_s_n_s_m: get("c_s"),
+            f_c_s_n: get("f_c_s"),
+        });
+    }
+    out
+}
+
+fn condition_of(run: &StoredRun, k_s_n_m: Option<f64>) -> Condition {
+    let (test, load_kg, rpm) = match &run.source {
+        RunSource::Experiment(e) => {
+            let facts = UploadFacts::deserialize(&e.metadata).unwrap_or(UploadFacts {
+                test: None,
+                rpm: None,
+                load_kg: None,
+            });
+            let test = facts.test.unwrap_or(if facts.rpm.is_some() {
+                TestKind::Forced
+            } else {
+                TestKind::Free
+            });
+            (test, facts.load_kg, facts.rpm)
+        }
+        RunSource::Simulation(s) => {
+            let test = AnalysisContext::for_excitation(&s.spec.excitation, &s.spec.params).test;
+            let rpm = match &s.spec.excitation {
+                Excitation::Cam(cam) => Some(cam.rpm),
+                _ => None,
+            };
+            (test, None, rpm)
+        }
+    };
+    Condition {
+        test,
+        k_s_n_m,
+        load_kg,
+        rpm: rpm.filter(|_| test == TestKind::Forced),
+    }
+}
+
+fn class_run(run: &StoredRun, names: &RunLabels, fitted: &BTreeMap<String, Fitted>) -> ClassRun {
+    let label = names.get(&run.id);
+    let params = run.params().and_then(|p| p.validate("").ok());
+    let condition = condition_of(run, params.map(|p| p.k_s));
+    let facts = run.analysis.as_ref().and_then(|a| a.channel(Channel::ZS));
+    let free = condition.test == TestKind::Free;
+    let measured = facts.map_or_else(Measured::default, |f| Measured {
+        frequency_hz: f.frequency_hz.filter(|_| free),
+        damping_ratio: f.damping_ratio.filter(|_| free),
+        amplitude_m: f.amplitude_m,
+        phase_deg: f.phase_deg,
+        rest_value_m: f.rest_value_m,
+    });
+    ClassRun {
+        id: run.id.to_string(),
+        name: run.meta.name.clone(),
+        team: label.map_or_else(|| NO_TEAM.to_string(), |l| l.team.clone()),
+        author: label.and_then(|l| l.author.clone()),
+        origin: match run.source {
+            RunSource::Experiment(_) => Origin::Experiment,
+            RunSource::Simulation(_) => Origin::Simulation,
+        },
+        condition,
+        params,
+        measured,
+        model: params.map(|p| ModelValues::of(&p, condition.load_kg)),
+        fitted: fitted.get(run.id.as_str()).copied(),
+    }
+}
+
+/// The runs as the class view reads them (see the module documentation), with the fits
+/// among `fits` (jobs of any kind; only succeeded fits count).
+#[must_use]
+pub fn class_runs(runs: &[StoredRun], names: &RunLabels, fits: &[StoredJob]) -> Vec<ClassRun> {
+    let fitted = fitted_by_run(fits);
+    runs.iter().map(|r| class_run(r, names, &fitted)).collect()
+}
+
+/// The class summary of `runs`.
+#[must_use]
+pub fn summary(runs: &[StoredRun], names: &RunLabels) -> ClassSummary {
+    summary_with_fits(runs, names, &[])
+}
+
+/// The class summary of `runs`, with the fitted values of `fits`.
+#[must_use]
+pub fn summary_with_fits(
+    runs: &[StoredRun],
+    names: &RunLabels,
+    fits: &[StoredJob],
+) -> ClassSummary {
+    summarise(&class_runs(runs, names, fits))
+}
+
+/// The tidy course table (CSV, one row per run).
+#[must_use]
+pub fn course_table(runs: &[StoredRun], names: &RunLabels, fits: &[StoredJob]) -> String {
+    course_csv(&class_runs(runs, names, fits))
+}
+
+/// The summary table (CSV, one row per team and condition).
+#[must_use]
+pub fn summary_table(summary: &ClassSummary) -> String {
+    summary_csv(summary)
+}
+
+impl Service {
+    /// Each team's mean release-aligned `z_s` track over its free-test experiments among
+    /// `runs`, in team order; a team whose tracks share no time span is left out.
+    ///
+    /// # Errors
+    /// Storage errors.
+    pub async fn class_traces(
+        &self,
+        actor: &Actor,
+        runs: &[StoredRun],
+        names: &RunLabels,
+    ) -> Result<Vec<(String, MeanTrace)>, ServiceError> {
+        let mut by_team: BTreeMap<String, Vec<crate::compare::Trace>> = BTreeMap::new();
+        for run in runs {
+            let class = class_run(run, names, &BTreeMap::new());
+            if class.origin != Origin::Experiment || class.condition.test != TestKind::Free {
+                continue;
+            }
+            match self.load_compared(actor, &run.id, Channel::ZS).await {
+                Ok(loaded) if loaded.trace.release_s.is_some() => {
+                    by_team.entry(class.team).or_default().push(loaded.trace);
+                }
+                Ok(_) | Err(ServiceError::NotReady { .. } | ServiceError::NotFound { .. }) => {}
+                Err(e) => return Err(e),
+            }
+        }
+        blocking(move || {
+            by_team
+                .into_iter()
+                .filter_map(|(team, traces)| Some((team, mean_trace(&traces).ok()??)))
+                .collect()
+        })
+        .await
+    }
+
+    /// The overlay figure of [`Service::class_traces`].
+    ///
+    /// # Errors
+    /// As [`Service::class_traces`].
+    pub async fn class_overlay(
+        &self,
+        actor: &Actor,
+        runs: &[StoredRun],
+        names: &RunLabels,
+        size: (u32, u32),
+    ) -> Result<Figure, ServiceError> {
+        Ok(overlay_figure(
+            &self.class_traces(actor, runs, names).await?,
+            size,
+        ))
+    }
+}
