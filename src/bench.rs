@@ -305,6 +305,58 @@ pub fn tracker_export(rows: usize) -> Vec<u8> {
     s.into_bytes()
 }
 
+/// The class of `class_summary_30x20`: `teams` teams × `runs` free-test experiments each,
+/// half on a 200 N/m and half on a 400 N/m spring, with scattered measured values.
+#[must_use]
+pub fn synthetic_class(teams: usize, runs: usize) -> Vec<crate::class::ClassRun> {
+    use crate::analysis::TestKind;
+    use crate::class::summary::{ClassRun, Condition, Measured, ModelValues, Origin};
+    let mut out = Vec::with_capacity(teams * runs);
+    for team in 0..teams {
+        for k in 0..runs {
+            let k_s = if k % 2 == 0 { 200.0 } else { 400.0 };
+            let params = Params {
+                k_s,
+                ..Params::TABLE1
+            };
+            let model = ModelValues::of(&params, None);
+            let scatter = 0.01 * ((team * 7 + k * 3) % 11) as f64 - 0.05;
+            out.push(ClassRun {
+                id: format!("{team:02}-{k:02}"),
+                name: format!("release {k}"),
+                team: format!("team {team:02}"),
+                author: None,
+                origin: Origin::Experiment,
+                condition: Condition {
+                    test: TestKind::Free,
+                    k_s_n_m: Some(k_s),
+                    load_kg: None,
+                    rpm: None,
+                },
+                params: Some(params),
+                measured: Measured {
+                    frequency_hz: Some(model.frequency_hz * (1.0 + scatter)),
+                    damping_ratio: Some(model.damping_ratio * (1.0 - scatter)),
+                    ..Measured::default()
+                },
+                model: Some(model),
+                fitted: None,
+            });
+        }
+    }
+    out
+}
+
+/// The class view's case: the summary of 30 teams × 20 runs (samples = runs).
+#[must_use]
+pub fn run_class_cases(budget: Duration) -> Vec<CaseResult> {
+    let runs = synthetic_class(30, 20);
+    let time = median_time(budget, || {
+        std::hint::black_box(crate::class::summarise(std::hint::black_box(&runs)));
+    });
+    vec![result("class_summary_30x20", runs.len() as u64, time)]
+}
+
 /// Ingest and analysis cases: parsing a 200 000-row, 4-column Tracker export, and the
 /// displacement analysis of a 10 000-sample free decay (10 s at 1 kHz).
 #[must_use]

@@ -9,6 +9,7 @@ pub(super) fn run(json: bool, threads: Option<usize>, seconds: f64) -> anyhow::R
     let budget = Duration::from_secs_f64(seconds.clamp(0.01, 600.0));
     let mut cases = crate::bench::run_engine_cases(threads, budget);
     cases.extend(crate::bench::run_ingest_cases(budget));
+    cases.extend(crate::bench::run_class_cases(budget));
     if json {
         println!("{}", serde_json::json!({ "cases": cases }));
     } else {
