@@ -101,31 +101,6 @@ impl<S: Send + Sync> FromRequestParts<S> for AppPath {
     }
 }
 
-#[cfg(test)]
-mod tests {
-    use super::is_json;
-
-    #[test]
-    fn json_media_types_with_parameters_and_suffixes() {
-        for ct in [
-            "application/json",
-            "Application/JSON; charset=utf-8",
-            "application/problem+json",
-        ] {
-            assert!(is_json(ct), "{ct}");
-        }
-        for ct in [
-            "",
-            "text/plain",
-            "text/json",
-            "application/jsonp",
-            "multipart/form-data",
-        ] {
-            assert!(!is_json(ct), "{ct}");
-        }
-    }
-}
-
 /// The caller the authentication layer resolved for this request (see [`super::auth`]).
 /// A handler that takes it is never reached without one: its route's rule requires a
 /// caller.
@@ -152,5 +127,30 @@ impl<S: Send + Sync> axum::extract::OptionalFromRequestParts<S> for Acting {
         _state: &S,
     ) -> Result<Option<Self>, Self::Rejection> {
         Ok(parts.extensions.get::<Actor>().cloned().map(Acting))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::is_json;
+
+    #[test]
+    fn json_media_types_with_parameters_and_suffixes() {
+        for ct in [
+            "application/json",
+            "Application/JSON; charset=utf-8",
+            "application/problem+json",
+        ] {
+            assert!(is_json(ct), "{ct}");
+        }
+        for ct in [
+            "",
+            "text/plain",
+            "text/json",
+            "application/jsonp",
+            "multipart/form-data",
+        ] {
+            assert!(!is_json(ct), "{ct}");
+        }
     }
 }

@@ -5,6 +5,7 @@
 //! [`error`]).
 
 pub mod auth;
+pub mod class;
 pub mod compare;
 pub mod courses;
 pub mod error;
@@ -129,6 +130,9 @@ fn api_routes(config: &ApiConfig) -> OpenApiRouter<AppState> {
         .routes(routes!(courses::list_course_tokens))
         .routes(routes!(courses::create_bench_token))
         .routes(routes!(courses::revoke_course_token))
+        .routes(routes!(class::get_summary))
+        .routes(routes!(class::get_export))
+        .routes(routes!(class::get_plot))
         .merge(uploads)
 }
 

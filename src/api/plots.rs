@@ -44,7 +44,7 @@ pub struct ComparePlotQuery {
     pub height: Option<u32>,
 }
 
-async fn respond(figure: Figure, encoding: Encoding) -> ApiResult<Response> {
+pub(super) async fn respond(figure: Figure, encoding: Encoding) -> ApiResult<Response> {
     let bytes = render(figure, encoding).await?;
     Ok((
         [

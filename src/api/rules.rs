@@ -69,6 +69,9 @@ pub const API_RULES: &[(&str, &str, Rule)] = &[
     ("GET", "/api/v1/courses/{id}/tokens", Person),
     ("POST", "/api/v1/courses/{id}/bench-tokens", Person),
     ("DELETE", "/api/v1/courses/{id}/tokens/{token}", Person),
+    ("GET", "/api/v1/courses/{id}/summary", Caller),
+    ("GET", "/api/v1/courses/{id}/export.csv", Caller),
+    ("GET", "/api/v1/courses/{id}/plots/{plot}", Caller),
 ];
 
 /// The rule of `method` on the matched `path`; pages and embedded assets (every other

@@ -242,3 +242,84 @@ impl Service {
         ))
     }
 }
+
+/// Most runs of one course the class view reads.
+const MAX_COURSE_RUNS: i64 = 20_000;
+
+/// What the class view of a course reads: the runs the caller may read, their labels
+/// (another team's name hidden behind `another team N` where the course hides names), and
+/// the fits among them.
+pub struct CourseRuns {
+    pub runs: Vec<StoredRun>,
+    pub labels: RunLabels,
+    pub fits: Vec<StoredJob>,
+}
+
+impl Service {
+    /// The runs of `course` that `actor` may read, labelled for the class view.
+    ///
+    /// # Errors
+    /// `not_found` for a course the caller is not in; storage errors.
+    pub async fn course_runs(
+        &self,
+        actor: &Actor,
+        course: &crate::store::CourseId,
+    ) -> Result<CourseRuns, ServiceError> {
+        self.course(actor, course).await?;
+        actor
+            .require(crate::access::Scope::RunsRead)
+            .map_err(ServiceError::denied("course"))?;
+        let filter = crate::store::RunFilter {
+            visibility: actor.visibility(),
+            course: Some(course.clone()),
+            limit: MAX_COURSE_RUNS,
+            ..crate::store::RunFilter::default()
+        };
+        let stored = self.store.list_runs(&filter).await?;
+        let mut hidden_teams: Vec<crate::store::TeamId> = Vec::new();
+        let (mut runs, mut labels) = (Vec::new(), RunLabels::new());
+        for run in stored {
+            let Ok(sight) = actor.read(&run.owner) else {
+                continue;
+            };
+            let label = match (sight, &run.owner.team) {
+                (crate::access::Sight::Full, _) | (_, None) => RunLabel {
+                    team: run
+                        .owner_names
+                        .team
+                        .clone()
+                        .unwrap_or_else(|| NO_TEAM.to_string()),
+                    author: run.owner_names.author.clone(),
+                },
+                (crate::access::Sight::Anonymised, Some(team)) => {
+                    let k = hidden_teams
+                        .iter()
+                        .position(|t| t == team)
+                        .unwrap_or_else(|| {
+                            hidden_teams.push(team.clone());
+                            hidden_teams.len() - 1
+                        });
+                    RunLabel {
+                        team: format!("another team {}", k + 1),
+                        author: None,
+                    }
+                }
+            };
+            labels.insert(run.id.clone(), label);
+            runs.push(run);
+        }
+        let fits = self
+            .store
+            .list_studies(
+                JobKind::Fit,
+                &crate::store::StudyFilter {
+                    visibility: actor.visibility(),
+                    status: Some(JobStatus::Succeeded),
+                    limit: MAX_COURSE_RUNS,
+                    ..crate::store::StudyFilter::default()
+                },
+            )
+            .await?;
+        Ok(CourseRuns { runs, labels, fits })
+    }
+}

@@ -1,6 +1,6 @@
 //! Queries on runs, their tags and their sample channels.
 
-use super::ids::{JobId, RunId};
+use super::ids::{CourseId, JobId, RunId};
 use super::jobs::ensure_room;
 use super::kinds::{RunKind, RunStatus};
 use super::owner::{OWNER_COLUMNS, OWNER_VALUES, Owner, Visibility, push_visibility};
@@ -68,6 +68,8 @@ pub struct RunFilter {
     pub limit: i64,
     /// Which runs the caller may see.
     pub visibility: Visibility,
+    /// Only the runs of this course.
+    pub course: Option<CourseId>,
 }
 
 /// Inserts a run's tags inside a write transaction.
@@ -193,6 +195,10 @@ impl Store {
             }
         }
         push_visibility(&mut q, &filter.visibility, "r");
+        if let Some(course) = &filter.course {
+            q.push(" and co.id = ")
+                .push_bind(course.as_str().to_string());
+        }
         if let Some(cursor) = filter.before_seq {
             q.push(if filter.oldest_first {
                 " and r.seq > "

@@ -61,6 +61,9 @@ fn kind_of(method: &str, path: &str) -> Option<Kind> {
         ("DELETE", "/api/v1/runs/{id}" | "/api/v1/jobs/{id}") => ChangeB,
         (_, p) if p.starts_with("/api/v1/account/tokens") => Account,
         ("GET", "/api/v1/courses/{id}") => Course,
+        // Everyone in the course reads the class view of what they may read.
+        ("GET", "/api/v1/courses/{id}/summary" | "/api/v1/courses/{id}/export.csv") => Course,
+        ("GET", "/api/v1/courses/{id}/plots/{plot}") => Course,
         ("GET", "/api/v1/courses/{id}/roster") => Roster,
         (_, p) if p.starts_with("/api/v1/courses/{id}/") => Administer,
         _ => return None,
@@ -112,10 +115,29 @@ fn expect(kind: Kind, caller: Caller, released: bool) -> Expect {
 }
 
 /// What the database holds that a refused request must leave alone.
+/// What a refused request must leave unchanged, read once every job an earlier, allowed
+/// request started has finished (a sweep stores its runs when it ends, which would
+/// otherwise land between two readings).
 async fn fingerprint(app: &TestApp) -> Vec<i64> {
     let pool = sqlx::SqlitePool::connect(&format!("sqlite://{}", app.db_path.display()))
         .await
         .expect("read the database");
+    let deadline = std::time::Instant::now() + std::time::Duration::from_secs(120);
+    loop {
+        let busy: i64 =
+            sqlx::query_scalar("select count(*) from jobs where status in ('queued', 'running')")
+                .fetch_one(&pool)
+                .await
+                .expect("count busy jobs");
+        if busy == 0 {
+            break;
+        }
+        assert!(
+            std::time::Instant::now() < deadline,
+            "{busy} jobs still busy after 120 s"
+        );
+        tokio::time::sleep(std::time::Duration::from_millis(50)).await;
+    }
     let mut out = Vec::new();
     for q in [
         "select count(*) from runs",
@@ -230,7 +252,8 @@ fn concrete(
         }
         p if p.starts_with("/api/v1/courses/{id}") => p
             .replace("{id}", class.course.as_str())
-            .replace("{token}", "00000000000000000000000000000000"),
+            .replace("{token}", "00000000000000000000000000000000")
+            .replace("{plot}", "frequency.svg"),
         p => p.replace("{id}", "00000000000000000000000000000000"),
     };
     let body = match (method, path) {

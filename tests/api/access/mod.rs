@@ -2,6 +2,7 @@
 //! start-up refusal and the secrets scan.
 
 mod class;
+mod class_view;
 mod credentials;
 mod matrix;
 mod visibility;

@@ -1,0 +1,152 @@
+//! The class view of a course: `GET /api/v1/courses/{id}/summary` (JSON, or CSV with
+//! `format=csv`), `GET /api/v1/courses/{id}/export.csv` (one row per run), and the class
+//! plots `GET /api/v1/courses/{id}/plots/{frequency|damping|overlay}.{svg|png}`. Each
+//! covers the runs the caller may read (see [`crate::service::class`]).
+
+use super::AppState;
+use super::error::{ApiError, ApiResult};
+use super::extract::{Acting, AppPath};
+use super::plots::respond;
+use crate::plot::class::{damping_figure, frequency_figure};
+use crate::service::class::{course_table, summary_table, summary_with_fits};
+use crate::service::plots::{Encoding, plot_size};
+use crate::store::CourseId;
+use crate::wire::class::ClassSummaryView;
+use axum::Json;
+use axum::extract::{Path, RawQuery, State};
+use axum::http::{HeaderValue, header};
+use axum::response::{IntoResponse, Response};
+
+fn csv(body: String, filename: &'static str) -> Response {
+    (
+        [
+            (
+                header::CONTENT_TYPE,
+                HeaderValue::from_static("text/csv; charset=utf-8"),
+            ),
+            (
+                header::CONTENT_DISPOSITION,
+                HeaderValue::from_static(filename),
+            ),
+        ],
+        body,
+    )
+        .into_response()
+}
+
+/// The one query parameter `format` (`json` or `csv`) of the summary.
+fn wants_csv(raw: Option<&str>) -> ApiResult<bool> {
+    let mut csv = false;
+    for (key, value) in form_urlencoded::parse(raw.unwrap_or("").as_bytes()) {
+        match (key.as_ref(), value.as_ref()) {
+            ("format", "json") => csv = false,
+            ("format", "csv") => csv = true,
+            ("format", _) => {
+                return Err(ApiError::bad_parameter(
+                    "format",
+                    "format must be `json` or `csv`",
+                ));
+            }
+            (other, _) => {
+                return Err(ApiError::bad_parameter(
+                    "query",
+                    format!("unknown parameter `{other}`; this route takes format"),
+                ));
+            }
+        }
+    }
+    Ok(csv)
+}
+
+/// One row per team and condition: runs, measured frequency and damping (mean ± SD, 95 %
+/// interval), the model's values, the difference, fitted values and flags.
+#[utoipa::path(get, path = "/courses/{id}/summary", tag = "class",
+    params(("id" = String, Path, description = "course id"),
+        ("format" = Option<String>, Query, description = "`json` (default) or `csv`")),
+    responses((status = 200, body = ClassSummaryView), (status = 404, description = "not a course of the caller")))]
+pub async fn get_summary(
+    State(state): State<AppState>,
+    Acting(actor): Acting,
+    AppPath(id): AppPath,
+    RawQuery(raw): RawQuery,
+) -> ApiResult<Response> {
+    let as_csv = wants_csv(raw.as_deref())?;
+    let course = state
+        .service
+        .course_runs(&actor, &CourseId::from_client(&id))
+        .await?;
+    let summary = summary_with_fits(&course.runs, &course.labels, &course.fits);
+    Ok(if as_csv {
+        csv(
+            summary_table(&summary),
+            "attachment; filename=\"class-summary.csv\"",
+        )
+    } else {
+        Json(ClassSummaryView::from(&summary)).into_response()
+    })
+}
+
+/// The course's runs as a tidy table: one row per run with team, author, kind, condition,
+/// parameters and analysed quantities (text cells defused for spreadsheets).
+#[utoipa::path(get, path = "/courses/{id}/export.csv", tag = "class",
+    params(("id" = String, Path, description = "course id")),
+    responses((status = 200, content_type = "text/csv", description = "one row per run"),
+        (status = 404, description = "not a course of the caller")))]
+pub async fn get_export(
+    State(state): State<AppState>,
+    Acting(actor): Acting,
+    AppPath(id): AppPath,
+) -> ApiResult<Response> {
+    let course = state
+        .service
+        .course_runs(&actor, &CourseId::from_client(&id))
+        .await?;
+    Ok(csv(
+        course_table(&course.runs, &course.labels, &course.fits),
+        "attachment; filename=\"course-runs.csv\"",
+    ))
+}
+
+/// A class plot: `frequency` (measured against model natural frequency per team and
+/// spring, 95 % intervals, the 1:1 line), `damping` (damping ratio per team) or `overlay`
+/// (every team's mean free-vibration track, aligned at release); `.svg` or `.png`.
+#[utoipa::path(get, path = "/courses/{id}/plots/{plot}", tag = "class",
+    params(("id" = String, Path, description = "course id"),
+        ("plot" = String, Path, description = "frequency.svg, frequency.png, damping.svg, damping.png, overlay.svg or overlay.png")),
+    responses((status = 200, description = "the plot"), (status = 404, description = "no such plot or course")))]
+pub async fn get_plot(
+    State(state): State<AppState>,
+    Acting(actor): Acting,
+    Path((id, plot)): Path<(String, String)>,
+) -> ApiResult<Response> {
+    let (name, encoding) = match plot.rsplit_once('.') {
+        Some((name, "svg")) => (name, Encoding::Svg),
+        Some((name, "png")) => (name, Encoding::Png),
+        _ => return Err(ApiError::not_found("plot")),
+    };
+    if !["frequency", "damping", "overlay"].contains(&name) {
+        return Err(ApiError::not_found("plot"));
+    }
+    let size = plot_size(None, None)?;
+    let course = state
+        .service
+        .course_runs(&actor, &CourseId::from_client(&id))
+        .await?;
+    let figure = match name {
+        "overlay" => {
+            state
+                .service
+                .class_overlay(&actor, &course.runs, &course.labels, size)
+                .await?
+        }
+        _ => {
+            let summary = summary_with_fits(&course.runs, &course.labels, &course.fits);
+            if name == "frequency" {
+                frequency_figure(&summary, size)
+            } else {
+                damping_figure(&summary, size)
+            }
+        }
+    };
+    respond(figure, encoding).await
+}
