@@ -23,6 +23,7 @@ use super::segment::{Segment, SegmentBasis, find_steady_state};
 use super::spectrum::PaddedSpectrum;
 use super::timebase::Timebase;
 use super::{AnalysisContext, Warning, finite};
+use crate::model::oscillator::for_each_phasor_block;
 
 /// Where the analysed excitation frequency came from.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
@@ -77,15 +78,24 @@ pub(crate) struct SineFit {
 }
 
 /// Fits offset + a·sin 2πft + b·cos 2πft to the `n` samples `sample(i) = (t_i, z_i)`.
+#[cfg(test)]
 pub(crate) fn fit_sine(
     n: usize,
     sample: impl Fn(usize) -> (f64, f64),
     frequency_hz: f64,
 ) -> Option<SineFit> {
     let omega = std::f64::consts::TAU * frequency_hz;
-    let fit = fit_linear::<3>(n, |i| {
+    fit_phasors(n, |i| {
         let (t, z) = sample(i);
-        let (s, c) = (omega * t).sin_cos();
+        ((omega * t).sin_cos(), z)
+    })
+}
+
+/// Fits offset + a·sin 2πft + b·cos 2πft to the `n` samples `row(i) = ((sin 2πft_i,
+/// cos 2πft_i), z_i)`.
+pub(crate) fn fit_phasors(n: usize, row: impl Fn(usize) -> ((f64, f64), f64)) -> Option<SineFit> {
+    let fit = fit_linear::<3>(n, |i| {
+        let ((s, c), z) = row(i);
         ([s, c, 1.0], z)
     })?;
     let [a, b, offset] = fit.coefficients;
@@ -113,6 +123,65 @@ pub(crate) fn fit_sine(
         phase_se_rad,
         residual_rms: fit.residual_rms,
     })
+}
+
+/// Largest |2πf·(t − t_k)| (rad) by which [`GridWave::at`] turns the phasor of the grid
+/// time t_k by series (truncation error below 2e-21); farther times get their own `sin_cos`.
+const NEAR_GRID_RAD: f64 = 1e-3;
+
+/// sin 2πft and cos 2πft at the uniform times t_k = t0 + k·dt of a [`Timebase`], by the
+/// phasor recurrence of [`crate::model::oscillator`] (within ~1e-13 of `sin_cos`) instead
+/// of a `sin_cos` per sample and fit.
+pub(crate) struct GridWave {
+    omega: f64,
+    t0: f64,
+    dt: f64,
+    sin: Vec<f64>,
+    cos: Vec<f64>,
+}
+
+impl GridWave {
+    pub(crate) fn new(tb: &Timebase, frequency_hz: f64) -> Self {
+        let omega = std::f64::consts::TAU * frequency_hz;
+        let n = tb.z.len();
+        let (mut sin, mut cos) = (Vec::with_capacity(n), Vec::with_capacity(n));
+        for_each_phasor_block(n, omega * tb.dt, omega * tb.t0, |_, s, c| {
+            sin.extend_from_slice(s);
+            cos.extend_from_slice(c);
+        });
+        Self {
+            omega,
+            t0: tb.t0,
+            dt: tb.dt,
+            sin,
+            cos,
+        }
+    }
+
+    /// (sin 2πft, cos 2πft) at the uniform time t_k.
+    pub(crate) fn on_grid(&self, k: usize) -> (f64, f64) {
+        (self.sin[k], self.cos[k])
+    }
+
+    /// (sin 2πft, cos 2πft) at time `t` (s), an original sample's time next to t_k: the
+    /// phasor at t_k turned by x = 2πf·(t − t_k) when |x| ≤ [`NEAR_GRID_RAD`]
+    /// (sin x and cos x by their series through x⁵ and x⁴), else `sin_cos` of 2πft.
+    pub(crate) fn at(&self, k: usize, t: f64) -> (f64, f64) {
+        if k < self.sin.len() {
+            let x = self.omega * (t - (self.t0 + k as f64 * self.dt));
+            if x == 0.0 {
+                return self.on_grid(k);
+            }
+            if x.abs() <= NEAR_GRID_RAD {
+                let x2 = x * x;
+                let sx = x * (1.0 - x2 / 6.0 * (1.0 - x2 / 20.0));
+                let cx = 1.0 - x2 / 2.0 * (1.0 - x2 / 12.0);
+                let (s, c) = self.on_grid(k);
+                return (s * cx + c * sx, c * cx - s * sx);
+            }
+        }
+        (self.omega * t).sin_cos()
+    }
 }
 
 /// Everything a forced test gives: the analysed segment, its spectrum and the response.
@@ -175,11 +244,11 @@ pub(crate) fn analyse_forced(
         ));
     }
     let range = tb.original_range(segment.start_s, segment.end_s);
-    let fit = fit_sine(
-        range.len(),
-        |i| (tb.sample_t[range.start + i], tb.sample_z[range.start + i]),
-        frequency_hz,
-    );
+    let wave = GridWave::new(tb, frequency_hz);
+    let fit = fit_phasors(range.len(), |i| {
+        let k = range.start + i;
+        (wave.at(k, tb.sample_t[k]), tb.sample_z[k])
+    });
     let Some(fit) = fit else {
         warnings.push(Warning::new(
             "sine_fit_failed",
@@ -239,6 +308,28 @@ mod tests {
         assert!((fit.amplitude - 0.007).abs() < 1e-12);
         assert!((fit.phase_rad - phi).abs() < 1e-9);
         assert!((fit.offset - 0.4).abs() < 1e-12);
+    }
+
+    #[test]
+    fn grid_wave_is_within_1e_13_of_sin_cos_on_and_off_the_grid() {
+        let (t0, dt, n) = (0.25, 0.002, 5_001);
+        let t: Vec<f64> = (0..n).map(|k| t0 + k as f64 * dt).collect();
+        let tb = super::super::timebase::build_timebase(&t, &t).unwrap();
+        let f = 2.9;
+        let omega = std::f64::consts::TAU * f;
+        let wave = GridWave::new(&tb, f);
+        let mut worst: f64 = 0.0;
+        for k in 0..n {
+            // On the grid, slightly off it (series) and far off it (`sin_cos`).
+            for t in [tb.time(k), tb.time(k) + 3e-7 * dt, tb.time(k) + 0.4 * dt] {
+                let (s, c) = wave.at(k, t);
+                let (s0, c0) = (omega * t).sin_cos();
+                worst = worst.max((s - s0).abs()).max((c - c0).abs());
+            }
+            assert_eq!(wave.on_grid(k), wave.at(k, tb.time(k)));
+        }
+        assert!(worst < 1e-13, "{worst}");
+        assert_eq!(wave.at(n, 30.0), (omega * 30.0).sin_cos());
     }
 
     #[test]

@@ -1,4 +1,5 @@
-//! Fast sampled sinusoids: `A·sin(ω·k + φ)` for k = 0, 1, 2, … without a `sin` per sample.
+//! Fast sampled sinusoids: `sin(ω·k + φ)` and `cos(ω·k + φ)` for k = 0, 1, 2, … without a
+//! `sin` per sample.
 //!
 //! The phasor `(sin, cos)` is rotated by the fixed per-sample angle and re-anchored with an
 //! exact `sin_cos` every [`RESYNC`] samples, so rounding error stays below ~1e-13 relative
@@ -11,29 +12,51 @@ pub const RESYNC: usize = 256;
 /// recurrences do not wait on each other and the compiler can vectorise them.
 const PHASORS: usize = 4;
 
-/// Adds `amplitude·sin(omega_per_sample·k + phase_rad)` to `out[k]` for every k.
-pub fn add_sine(out: &mut [f64], amplitude: f64, omega_per_sample: f64, phase_rad: f64) {
+/// Calls `block(k0, sin, cos)` for k = 0..n in consecutive blocks of at most [`RESYNC`]
+/// samples, where `sin[j]` and `cos[j]` are `sin(omega_per_sample·(k0 + j) + phase_rad)`
+/// and its cosine.
+pub fn for_each_phasor_block(
+    n: usize,
+    omega_per_sample: f64,
+    phase_rad: f64,
+    mut block: impl FnMut(usize, &[f64], &[f64]),
+) {
     let (rot_s, rot_c) = (omega_per_sample * PHASORS as f64).sin_cos();
-    for (block, chunk) in out.chunks_mut(RESYNC).enumerate() {
-        let k0 = block * RESYNC;
+    let mut sin = [0.0; RESYNC];
+    let mut cos = [0.0; RESYNC];
+    for k0 in (0..n).step_by(RESYNC) {
+        let len = RESYNC.min(n - k0);
         let mut s = [0.0; PHASORS];
         let mut c = [0.0; PHASORS];
         for j in 0..PHASORS {
             (s[j], c[j]) = (omega_per_sample * (k0 + j) as f64 + phase_rad).sin_cos();
         }
-        let mut groups = chunk.chunks_exact_mut(PHASORS);
-        for group in &mut groups {
+        let (sin, cos) = (&mut sin[..len], &mut cos[..len]);
+        for (gs, gc) in sin
+            .chunks_exact_mut(PHASORS)
+            .zip(cos.chunks_exact_mut(PHASORS))
+        {
             for j in 0..PHASORS {
-                group[j] += amplitude * s[j];
+                (gs[j], gc[j]) = (s[j], c[j]);
                 let next_s = s[j] * rot_c + c[j] * rot_s;
                 c[j] = c[j] * rot_c - s[j] * rot_s;
                 s[j] = next_s;
             }
         }
-        for (value, sj) in groups.into_remainder().iter_mut().zip(s) {
-            *value += amplitude * sj;
-        }
+        let done = len - len % PHASORS;
+        sin[done..].copy_from_slice(&s[..len - done]);
+        cos[done..].copy_from_slice(&c[..len - done]);
+        block(k0, sin, cos);
     }
+}
+
+/// Adds `amplitude·sin(omega_per_sample·k + phase_rad)` to `out[k]` for every k.
+pub fn add_sine(out: &mut [f64], amplitude: f64, omega_per_sample: f64, phase_rad: f64) {
+    for_each_phasor_block(out.len(), omega_per_sample, phase_rad, |k0, sin, _| {
+        for (value, s) in out[k0..k0 + sin.len()].iter_mut().zip(sin) {
+            *value += amplitude * s;
+        }
+    });
 }
 
 #[cfg(test)]
@@ -52,5 +75,23 @@ mod tests {
             .map(|(k, v)| (v - 0.01 * (omega * k as f64 + 0.3).sin()).abs())
             .fold(0.0, f64::max);
         assert!(worst < 1e-15, "{worst}");
+    }
+
+    #[test]
+    fn blocks_cover_every_sample_once_with_sine_and_cosine_within_1e_13() {
+        let (n, omega, phase) = (1_003, 0.0371, -1.2);
+        let mut seen = 0;
+        let mut worst: f64 = 0.0;
+        for_each_phasor_block(n, omega, phase, |k0, sin, cos| {
+            assert_eq!(k0, seen);
+            assert_eq!(sin.len(), cos.len());
+            for (j, (s, c)) in sin.iter().zip(cos).enumerate() {
+                let (s0, c0) = (omega * (k0 + j) as f64 + phase).sin_cos();
+                worst = worst.max((s - s0).abs()).max((c - c0).abs());
+            }
+            seen += sin.len();
+        });
+        assert_eq!(seen, n);
+        assert!(worst < 1e-13, "{worst}");
     }
 }
