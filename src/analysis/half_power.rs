@@ -138,26 +138,56 @@ fn measured_width(
     })
 }
 
-/// S(Δ) of the module doc for decay rate `sigma` (1/s) and window length `length` (s).
-fn windowed_pole(delta: f64, sigma: f64, length: f64) -> Complex<f64> {
-    let g = |d: f64| {
-        let a = Complex::new(sigma, d);
-        let at = a * length;
-        if at.norm() < 1e-4 {
-            // (1 − e^{−x})/a with x = aT, by its series, to avoid cancellation.
-            Complex::new(length, 0.0) * (Complex::new(1.0, 0.0) - at / 2.0 + at * at / 6.0)
-        } else {
-            (Complex::new(1.0, 0.0) - (-at).exp()) / a
+/// The window of length `length` (s) over a decay at rate `sigma` (1/s): S(Δ) of the
+/// module doc, with the decay factor e^{−σT} that every term shares computed once.
+struct WindowedPole {
+    sigma: f64,
+    length: f64,
+    /// e^{−σT}, the modulus of e^{−aT} (a = σ + iΔ); `None` when σT is not finite.
+    decay: Option<f64>,
+}
+
+impl WindowedPole {
+    fn new(sigma: f64, length: f64) -> Self {
+        let decay = (sigma * length)
+            .is_finite()
+            .then(|| (-(sigma * length)).exp());
+        Self {
+            sigma,
+            length,
+            decay,
         }
-    };
-    let omega = TAU / length;
-    g(delta) * 0.5 - g(delta - omega) * 0.25 - g(delta + omega) * 0.25
+    }
+
+    /// S(Δ) at Δ = `delta` (rad/s).
+    fn at(&self, delta: f64) -> Complex<f64> {
+        let (sigma, length) = (self.sigma, self.length);
+        let g = |d: f64| {
+            let a = Complex::new(sigma, d);
+            let at = a * length;
+            // |aT| ≥ max(|Re|, |Im|): the modulus is needed only when both are small.
+            if at.re.abs() < 1e-4 && at.im.abs() < 1e-4 && at.norm() < 1e-4 {
+                // (1 − e^{−x})/a with x = aT, by its series, to avoid cancellation.
+                Complex::new(length, 0.0) * (Complex::new(1.0, 0.0) - at / 2.0 + at * at / 6.0)
+            } else {
+                // e^{−aT} as `Complex::exp` forms it (from_polar), with the shared modulus.
+                let e = self.decay.map_or_else(
+                    || (-at).exp(),
+                    |r| Complex::new(r * (-at.im).cos(), r * (-at.im).sin()),
+                );
+                (Complex::new(1.0, 0.0) - e) / a
+            }
+        };
+        let omega = TAU / length;
+        g(delta) * 0.5 - g(delta - omega) * 0.25 - g(delta + omega) * 0.25
+    }
 }
 
 /// Full half-power width of |S(Δ)| (rad/s); `None` if it is not found.
 fn half_power_width(sigma: f64, length: f64) -> Option<f64> {
-    let half = windowed_pole(0.0, sigma, length).norm() * FRAC_1_SQRT_2;
-    let below = |d: f64| windowed_pole(d, sigma, length).norm() < half;
+    let pole = WindowedPole::new(sigma, length);
+    let half = pole.at(0.0).norm() * FRAC_1_SQRT_2;
+    let below = |d: f64| pole.at(d).norm() < half;
     let step = TAU / length / 16.0;
     let limit = 64.0 * TAU / length + 16.0 * sigma;
     let mut hi = step;
@@ -215,6 +245,34 @@ mod tests {
         let w = half_power_width(sigma, 100.0).unwrap();
         let expected = 2.0 * sigma * (2f64.cbrt() - 1.0).sqrt();
         assert!((w / expected - 1.0).abs() < 1e-3, "{w} vs {expected}");
+    }
+
+    #[test]
+    fn the_shared_decay_factor_gives_exactly_what_complex_exp_gives() {
+        // S(Δ) straight from the module doc's formula, each e^{−aT} by `Complex::exp`.
+        let direct = |delta: f64, sigma: f64, length: f64| {
+            let g = |d: f64| {
+                let a = Complex::new(sigma, d);
+                let at = a * length;
+                if at.norm() < 1e-4 {
+                    Complex::new(length, 0.0) * (Complex::new(1.0, 0.0) - at / 2.0 + at * at / 6.0)
+                } else {
+                    (Complex::new(1.0, 0.0) - (-at).exp()) / a
+                }
+            };
+            let omega = TAU / length;
+            g(delta) * 0.5 - g(delta - omega) * 0.25 - g(delta + omega) * 0.25
+        };
+        for (sigma, length) in [(0.0, 10.0), (2.41, 10.0), (3.0, 100.0), (1e-7, 3.0)] {
+            let pole = WindowedPole::new(sigma, length);
+            for delta in [0.0, 1e-6, 0.013, 0.37, 1.9, -4.2, 60.0] {
+                assert_eq!(
+                    pole.at(delta),
+                    direct(delta, sigma, length),
+                    "{sigma} {delta}"
+                );
+            }
+        }
     }
 
     #[test]
