@@ -21,7 +21,12 @@ async fn names_listed(app: &TestApp, class: &Class, caller: Caller) -> Vec<(Stri
         .as_array()
         .expect("runs")
         .iter()
-        .map(|r| (r["name"].as_str().expect("name").to_string(), r["owner"].clone()))
+        .map(|r| {
+            (
+                r["name"].as_str().expect("name").to_string(),
+                r["owner"].clone(),
+            )
+        })
         .collect();
     out.sort_by(|a, b| a.0.cmp(&b.0));
     out
@@ -40,11 +45,18 @@ async fn each_caller_lists_what_the_table_lets_them_read() {
     let a = class.simulate(&app, Caller::StudentA, "a").await;
     class.simulate(&app, Caller::StudentB, "b").await;
     class.simulate(&app, Caller::Instructor, "reference").await;
-    class.simulate(&app, Caller::OtherInstructor, "elsewhere").await;
+    class
+        .simulate(&app, Caller::OtherInstructor, "elsewhere")
+        .await;
     class.simulate(&app, Caller::BenchA, "bench").await;
 
     let run: Value = class
-        .request(&app, Caller::StudentA, Method::GET, &format!("/api/v1/runs/{a}"))
+        .request(
+            &app,
+            Caller::StudentA,
+            Method::GET,
+            &format!("/api/v1/runs/{a}"),
+        )
         .send()
         .await
         .expect("get")
@@ -58,9 +70,18 @@ async fn each_caller_lists_what_the_table_lets_them_read() {
     assert_eq!(owner["team"], "Team A");
     assert_eq!(owner["author_id"], class.people[&Caller::StudentA].as_str());
 
-    assert_eq!(names(&names_listed(&app, &class, Caller::StudentA).await), ["a", "bench", "reference"]);
-    assert_eq!(names(&names_listed(&app, &class, Caller::BenchA).await), ["a", "bench", "reference"]);
-    assert_eq!(names(&names_listed(&app, &class, Caller::StudentB).await), ["b", "reference"]);
+    assert_eq!(
+        names(&names_listed(&app, &class, Caller::StudentA).await),
+        ["a", "bench", "reference"]
+    );
+    assert_eq!(
+        names(&names_listed(&app, &class, Caller::BenchA).await),
+        ["a", "bench", "reference"]
+    );
+    assert_eq!(
+        names(&names_listed(&app, &class, Caller::StudentB).await),
+        ["b", "reference"]
+    );
     assert_eq!(
         names(&names_listed(&app, &class, Caller::Ta).await),
         ["a", "b", "bench", "reference"]
@@ -68,10 +89,15 @@ async fn each_caller_lists_what_the_table_lets_them_read() {
     let elsewhere = names_listed(&app, &class, Caller::OtherInstructor).await;
     assert_eq!(names(&elsewhere), ["elsewhere"]);
     assert_eq!(elsewhere[0].1["course_id"], class.other_course.as_str());
-    assert_eq!(names(&names_listed(&app, &class, Caller::SiteAdmin).await).len(), 5);
+    assert_eq!(
+        names(&names_listed(&app, &class, Caller::SiteAdmin).await).len(),
+        5
+    );
 
     // After release: every team of the course, other teams without their names.
-    let store = Store::open(app.db_path.to_str().expect("utf-8")).await.expect("store");
+    let store = Store::open(app.db_path.to_str().expect("utf-8"))
+        .await
+        .expect("store");
     store
         .set_release(&class.course, Some("2001-01-01T00:00:00Z"), false)
         .await
@@ -81,10 +107,15 @@ async fn each_caller_lists_what_the_table_lets_them_read() {
     assert_eq!(names(&listed), ["a", "b", "bench", "reference"]);
     let b = &listed[1].1;
     assert_eq!(b["course_id"], class.course.as_str(), "{b}");
-    assert!(b.get("team").is_none() && b.get("team_id").is_none() && b.get("author").is_none(), "{b}");
+    assert!(
+        b.get("team").is_none() && b.get("team_id").is_none() && b.get("author").is_none(),
+        "{b}"
+    );
     assert_eq!(listed[0].1["team"], "Team A");
     // A course that shows team names shows them after release.
-    let store = Store::open(app.db_path.to_str().expect("utf-8")).await.expect("store");
+    let store = Store::open(app.db_path.to_str().expect("utf-8"))
+        .await
+        .expect("store");
     store
         .set_release(&class.course, Some("2001-01-01T00:00:00Z"), true)
         .await
