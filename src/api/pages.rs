@@ -75,14 +75,30 @@ const PAGES: &[Page] = &[
     page!("/upload", "/upload", "upload", "Upload a Tracker export", charts: false),
     page!("/docs", "/docs", "docs", "API reference", charts: false),
     page!("/docs/problems", "/docs", "docs", "API reference", charts: false),
+    page!("/login", "/account", "login", "Sign in", charts: false),
+    page!("/account", "/account", "account", "Account", charts: false),
+    page!("/account/password", "/account", "account", "Set your password", charts: false),
+    page!("/course", "/course", "course", "Course", charts: false),
 ];
 
-/// The navigation bar: address and label of each link.
-const NAV: &[(&str, &str)] = &[
-    ("/", "Runs"),
-    ("/simulate", "Simulate"),
-    ("/upload", "Upload"),
-    ("/docs", "API"),
+/// Who a navigation link is for.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Shown {
+    /// Everyone, in both modes.
+    Always,
+    /// In class mode only: served hidden, shown by `common.js` once `GET /api/v1/session`
+    /// says so (the account link to everyone, the course link to staff).
+    InClass(&'static str),
+}
+
+/// The navigation bar: address, label and audience of each link.
+const NAV: &[(&str, &str, Shown)] = &[
+    ("/", "Runs", Shown::Always),
+    ("/simulate", "Simulate", Shown::Always),
+    ("/upload", "Upload", Shown::Always),
+    ("/docs", "API", Shown::Always),
+    ("/course", "Course", Shown::InClass("course")),
+    ("/account", "Account", Shown::InClass("account")),
 ];
 
 const LAYOUT: &str = include_str!("../../static/layout.html");
@@ -101,6 +117,9 @@ const ASSETS: &[Asset] = &[
     asset!("/static/js/simulate.js", "js/simulate.js", JS),
     asset!("/static/js/upload.js", "js/upload.js", JS),
     asset!("/static/js/docs.js", "js/docs.js", JS),
+    asset!("/static/js/login.js", "js/login.js", JS),
+    asset!("/static/js/account.js", "js/account.js", JS),
+    asset!("/static/js/course.js", "js/course.js", JS),
     asset!(
         "/static/vendor/uplot/uPlot.iife.min.js",
         "vendor/uplot/uPlot.iife.min.js",
@@ -119,13 +138,17 @@ const ASSETS: &[Asset] = &[
 fn render(page: &Page) -> String {
     let nav: String = NAV
         .iter()
-        .map(|(href, label)| {
+        .map(|(href, label, shown)| {
             let current = if *href == page.section {
                 r#" aria-current="page""#
             } else {
                 ""
             };
-            format!(r#"<a href="{href}"{current}>{label}</a>"#)
+            let hidden = match shown {
+                Shown::Always => String::new(),
+                Shown::InClass(name) => format!(r#" data-nav="{name}" hidden"#),
+            };
+            format!(r#"<a href="{href}"{current}{hidden}>{label}</a>"#)
         })
         .collect();
     LAYOUT
@@ -187,6 +210,20 @@ mod tests {
                 page.path,
                 page.script
             );
+        }
+    }
+
+    #[test]
+    fn class_links_are_served_hidden_and_marked_for_common_js() {
+        let login = PAGES.iter().find(|p| p.path == "/login").map(render);
+        let login = login.expect("the sign-in page is served");
+        assert!(login.contains(
+            r#"<a href="/account" aria-current="page" data-nav="account" hidden>Account</a>"#
+        ));
+        assert!(login.contains(r#"<a href="/course" data-nav="course" hidden>Course</a>"#));
+        assert!(login.contains(r#"<a href="/upload">Upload</a>"#));
+        for path in ["/account", "/account/password", "/course"] {
+            assert!(is_page(path), "{path} is a page");
         }
     }
 }

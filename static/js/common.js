@@ -1,18 +1,112 @@
-// Shared helpers of the pages: requests, problem display, field errors, tags, formatting, tables.
-// User text is only ever set through textContent, never parsed as HTML.
+// Shared helpers of the pages: requests, the caller and the navigation bar, problem display,
+// field errors, tags, formatting, tables. User text is only ever set through textContent,
+// never parsed as HTML.
 
+/// The address to come back to after signing in: the current path and query.
+export function here() {
+  return `${location.pathname}${location.search}`;
+}
+
+/// `next` if it is a path of this site (`/…`, not `//…` or `/\…`), else `/`.
+export function safeNext(next) {
+  if (typeof next !== "string" || !next.startsWith("/") || next.startsWith("//") || next.startsWith("/\\")) return "/";
+  if (/[\u0000-\u001f\\]/.test(next)) return "/";
+  try {
+    return new URL(next, location.origin).origin === location.origin ? next : "/";
+  } catch {
+    return "/";
+  }
+}
+
+/// A request to the API: the parsed answer, or an error carrying the problem document,
+/// the status and any Retry-After. A caller without a usable credential in class mode
+/// (`401 unauthenticated`) is sent to the sign-in page, which brings them back here; the
+/// promise then never settles, so the page shows no error while it goes.
 export async function api(path, options = {}) {
   const response = await fetch(path, options);
   const type = response.headers.get("content-type") || "";
   const body = type.includes("json") ? await response.json() : await response.text();
   if (!response.ok) {
+    if (response.status === 401 && body?.code === "unauthenticated" && location.pathname !== "/login") {
+      location.assign(`/login?next=${encodeURIComponent(here())}`);
+      return new Promise(() => {});
+    }
     const error = new Error((body && body.detail) || `HTTP ${response.status}`);
     error.problem = typeof body === "object" ? body : null;
     error.status = response.status;
+    error.retryAfter = Number(response.headers.get("retry-after")) || null;
     throw error;
   }
   return body;
 }
+
+let caller = null;
+
+/// The caller, as `GET /api/v1/session` answers (asked once per page load): in personal
+/// mode `{mode: "personal", signed_in: true, site_admin: true, courses: []}`.
+export function session() {
+  caller ??= fetch("/api/v1/session", { headers: { accept: "application/json" } })
+    .then((r) => (r.ok ? r.json() : Promise.reject(new Error(`HTTP ${r.status}`))));
+  return caller;
+}
+
+/// The caller's membership of a course, if any.
+export function membership(who, courseId) {
+  return (who.courses || []).find((c) => c.course_id === courseId) || null;
+}
+
+/// Whether the caller is staff (TA or instructor) of some course, or a site admin.
+export function isStaff(who) {
+  return who.mode === "class" && (who.site_admin || (who.courses || []).some((c) => c.role !== "student"));
+}
+
+/// Whether the caller may delete `run`: always in personal mode, for site admins and the
+/// course's staff; a student only their own team's runs before the course's release.
+export function mayDelete(who, run) {
+  if (who.mode === "personal" || who.site_admin) return true;
+  const owner = run.owner;
+  const member = owner && membership(who, owner.course_id);
+  if (!member) return false;
+  if (member.role !== "student") return true;
+  return !member.released && Boolean(owner.team_id) && owner.team_id === member.team_id;
+}
+
+/// The run's course, team and author as one line (empty when it has no owner).
+export function ownerText(run) {
+  const o = run.owner;
+  if (!o) return "";
+  return [o.course || o.course_id, o.team, o.author].filter(Boolean).join(" · ");
+}
+
+/// The pages that work signed out in class mode: signing in, setting a password through
+/// a link, the API reference.
+export function isOpenPage() {
+  const path = location.pathname;
+  return ["/login", "/account/password", "/docs", "/docs/problems"].includes(path) || (path === "/account" && query().has("link"));
+}
+
+// The class-mode links of the navigation bar: "Account" (or "Sign in") for everyone,
+// "Course" for staff; none in personal mode. A signed-out visitor of any other page is
+// sent to sign in first.
+function showNav(who) {
+  if (who.mode !== "class") return;
+  if (!who.signed_in && !isOpenPage()) {
+    location.assign(`/login?next=${encodeURIComponent(here())}`);
+    return;
+  }
+  const account = document.querySelector('nav a[data-nav="account"]');
+  if (account) {
+    if (!who.signed_in) {
+      account.textContent = "Sign in";
+      account.href = location.pathname === "/login" ? location.href : `/login?next=${encodeURIComponent(here())}`;
+    }
+    account.hidden = false;
+  }
+  const course = document.querySelector('nav a[data-nav="course"]');
+  if (course && who.signed_in && isStaff(who)) course.hidden = false;
+}
+
+session().then(showNav, () => {});
 
 export function postJson(path, value) {
   return api(path, {
@@ -128,6 +222,20 @@ export function fillTable(table, rows) {
   for (const [label, value, unit] of rows) {
     table.append(el("tr", {}, el("th", { text: label }), el("td", { text: value }), el("td", { class: "unit", text: unit ?? "" })));
   }
+}
+
+/// A secret shown once: `button` copies the text of `source` to the clipboard, or selects
+/// it when the clipboard cannot be written, and says which in `status`.
+export function copyOnClick(button, source, status) {
+  button.addEventListener("click", async () => {
+    try {
+      await navigator.clipboard.writeText(source.textContent);
+      status.textContent = "Copied.";
+    } catch {
+      getSelection().selectAllChildren(source);
+      status.textContent = "Selected: press Ctrl+C (⌘C) to copy.";
+    }
+  });
 }
 
 export function query() {

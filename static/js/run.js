@@ -1,9 +1,10 @@
 // The run page: parameters, excitation, metadata, diagnostics, the analysis table,
-// interactive time and spectrum plots, and downloads.
+// interactive time and spectrum plots, and downloads; in a class its course, team and
+// author, and Delete where the caller may.
 
 import { analysisRows } from "./analysis.js";
 import { lineChart } from "./charts.js";
-import { api, el, fillTable, kvTable, link, query, showError } from "./common.js";
+import { api, el, fillTable, kvTable, link, mayDelete, ownerText, query, session, showError } from "./common.js";
 
 const id = query().get("id");
 const errorBox = document.getElementById("error");
@@ -44,6 +45,22 @@ async function plots(run, channel) {
   });
 }
 
+async function offerDelete(run) {
+  const who = await session().catch(() => null);
+  if (!who || !mayDelete(who, run)) return;
+  document.getElementById("actions").hidden = false;
+  document.getElementById("delete").addEventListener("click", async () => {
+    if (!window.confirm(`Delete the run “${run.name}” with its samples? This cannot be undone.`)) return;
+    errorBox.hidden = true;
+    try {
+      await api(`/api/v1/runs/${encodeURIComponent(run.id)}`, { method: "DELETE" });
+      location.assign("/");
+    } catch (e) {
+      showError(errorBox, e);
+    }
+  });
+}
+
 async function main() {
   if (!id) throw new Error("no run id in the address (…/run?id=RUN_ID)");
   const run = await api(`/api/v1/runs/${encodeURIComponent(id)}`);
@@ -51,6 +68,12 @@ async function main() {
   document.getElementById("title").textContent = run.name;
   document.getElementById("subtitle").textContent = `${run.kind} · ${run.status} · ${run.created_at} · ${run.n_samples ?? "–"} samples${run.error ? ` · ${run.error}` : ""}`;
   downloads(run);
+  if (run.owner) {
+    const owner = document.getElementById("owner");
+    owner.textContent = `Course · team · author: ${ownerText(run)}`;
+    owner.hidden = false;
+  }
+  offerDelete(run);
   const params = document.getElementById("params");
   if (run.params) params.append(kvTable(run.params, { m_s: "kg", m_u: "kg", k_s: "N/m", c_s: "N·s/m", k_t: "N/m", c_t: "N·s/m" }));
   else params.append(el("p", { class: "muted", text: "none given with the upload" }));

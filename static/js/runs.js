@@ -1,9 +1,10 @@
 // The runs list: filters (name, kind, tag, a parameter range, order), client-side sorting
 // of the loaded rows, cursor pagination, and selection for comparison. The filters live in
 // the address, in the API's own query parameters (`?kind=simulation&param=k_s:100:300`),
-// so reloading, going back and sharing the link keep them.
+// so reloading, going back and sharing the link keep them. In a class each run shows its
+// course, team and author, and a Delete button where the caller may delete it.
 
-import { api, el, link, num, showError } from "./common.js";
+import { api, el, link, mayDelete, num, ownerText, session, showError } from "./common.js";
 
 const body = document.querySelector("#runs tbody");
 const table = document.getElementById("runs");
@@ -14,6 +15,7 @@ const compareButton = document.getElementById("compare");
 const selectedText = document.getElementById("selected");
 let rows = [];
 let cursor = null;
+let who = null;
 const selected = new Set();
 
 const field = (id) => document.getElementById(id);
@@ -78,8 +80,31 @@ function showEmpty() {
   }
 }
 
+// Deletes a run after asking; a refusal (403) is shown like any error.
+async function remove(run) {
+  if (!window.confirm(`Delete the run “${run.name}” with its samples? This cannot be undone.`)) return;
+  errorBox.hidden = true;
+  try {
+    await api(`/api/v1/runs/${encodeURIComponent(run.id)}`, { method: "DELETE" });
+    rows = rows.filter((r) => r.id !== run.id);
+    selected.delete(run.id);
+    updateSelection();
+    render();
+  } catch (e) {
+    showError(errorBox, e);
+  }
+}
+
+function deleteButton(run) {
+  if (!who || !mayDelete(who, run)) return null;
+  const button = el("button", { type: "button", class: "delete", "aria-label": `delete ${run.name}`, text: "Delete" });
+  button.addEventListener("click", () => remove(run));
+  return button;
+}
+
 function render() {
   showEmpty();
+  table.classList.toggle("with-owner", rows.some((run) => run.owner));
   body.replaceChildren();
   for (const run of rows) {
     const box = el("input", { type: "checkbox", "aria-label": `select ${run.name}`, checked: selected.has(run.id) || undefined });
@@ -100,6 +125,8 @@ function render() {
         el("td", { text: run.params ? num(run.params.k_s) : "–" }),
         el("td", { text: num(analysed(run, "f")) }),
         el("td", { text: num(analysed(run, "zeta"), 3) }),
+        el("td", { class: "owner", text: ownerText(run) }),
+        el("td", {}, deleteButton(run)),
       ),
     );
   }
@@ -116,7 +143,8 @@ async function load(reset) {
   q.set("limit", "50");
   if (!reset && cursor) q.set("cursor", cursor);
   try {
-    const page = await api(`/api/v1/runs?${q}`);
+    const [page, caller] = await Promise.all([api(`/api/v1/runs?${q}`), session().catch(() => null)]);
+    who = caller;
     rows = reset ? page.runs : rows.concat(page.runs);
     cursor = page.next_cursor;
     moreButton.hidden = !cursor;

@@ -9,76 +9,17 @@
 
 import { test, before, after } from "node:test";
 import assert from "node:assert/strict";
-import { spawn } from "node:child_process";
-import { createInterface } from "node:readline";
-import { existsSync, mkdirSync, mkdtempSync, readFileSync, rmSync, writeFileSync } from "node:fs";
-import { createRequire } from "node:module";
+import { mkdtempSync, rmSync, writeFileSync } from "node:fs";
 import { tmpdir } from "node:os";
-import { dirname, join } from "node:path";
-import { fileURLToPath } from "node:url";
-import { chromium } from "playwright-core";
-
-const root = join(dirname(fileURLToPath(import.meta.url)), "..", "..");
-const binary = process.env.QUARTERCAR_BIN || join(root, "target", "debug", "quartercar");
-const browserPath = process.env.CHROMIUM || "/usr/bin/chromium";
-const sample = join(root, "tests", "fixtures", "tracker", "sample_tracker_tab.txt");
-const shots = join(root, "artifacts", "screenshots");
+import { join } from "node:path";
+import { accessibility, checkTools, launchBrowser, opener, sample, shot, startServer } from "./harness.mjs";
 
 let server;
 let base;
 let browser;
 let workdir;
+let open;
 const problems = [];
-
-function startServer() {
-  return new Promise((resolve, reject) => {
-    const db = join(workdir, "browser.db");
-    server = spawn(binary, ["serve", "--bind", "127.0.0.1:0", "--database", db, "--workers", "2"], {
-      stdio: ["ignore", "pipe", "inherit"],
-      env: { ...process.env, RUST_LOG: "warn" },
-    });
-    server.on("error", reject);
-    const lines = createInterface({ input: server.stdout });
-    lines.once("line", (line) => {
-      const match = /^listening on (http:\/\/\S+)$/.exec(line.trim());
-      if (match) resolve(match[1]);
-      else reject(new Error(`unexpected first line from the server: ${line}`));
-    });
-  });
-}
-
-// The policy the pages are written for: nothing inline, nothing from elsewhere. Every page
-// the tests open is served with it, so a violation is a console error like any other.
-const POLICY = "default-src 'self'";
-
-async function withPolicy(page) {
-  await page.route(
-    (url) => url.origin === base,
-    async (route) => {
-      if (route.request().resourceType() !== "document") return route.continue();
-      const response = await route.fetch();
-      return route.fulfill({ response, headers: { ...response.headers(), "content-security-policy": POLICY } });
-    },
-  );
-}
-
-// A page of the server, watched for errors; `expected` matches the console errors the test
-// provokes (a request answered with a problem is logged by the browser).
-async function open(path, name, { viewport = { width: 1200, height: 900 }, expected = null } = {}) {
-  const page = await browser.newPage({ viewport });
-  await withPolicy(page);
-  page.on("console", (message) => {
-    if (message.type() === "error" && !expected?.test(message.text())) problems.push(`${name}: console error: ${message.text()}`);
-  });
-  page.on("pageerror", (error) => problems.push(`${name}: page error: ${error.message}`));
-  page.on("requestfailed", (request) => problems.push(`${name}: request failed: ${request.url()}`));
-  await page.goto(`${base}${path}`);
-  return page;
-}
-
-async function shot(page, name) {
-  await page.screenshot({ path: join(shots, `${name}.png`), fullPage: true });
-}
 
 async function canvases(page) {
   return page.locator("canvas").count();
@@ -89,47 +30,14 @@ function numberIn(text) {
   return match ? Number(match[0]) : NaN;
 }
 
-// axe-core, injected into a page once its data has loaded. A page fails on text that is
-// hard to read and on controls or images without a name; other findings are reported.
-const axeSource = readFileSync(createRequire(import.meta.url).resolve("axe-core/axe.min.js"), "utf8");
-const FAILING_RULES = new Set([
-  "color-contrast",
-  "label",
-  "label-title-only",
-  "form-field-multiple-labels",
-  "select-name",
-  "aria-input-field-name",
-  "button-name",
-  "input-button-name",
-  "image-alt",
-  "input-image-alt",
-  "role-img-alt",
-  "svg-img-alt",
-]);
-
-async function accessibility(t, page, name) {
-  await page.evaluate(axeSource);
-  const violations = await page.evaluate(async () => (await window.axe.run(document, { resultTypes: ["violations"] })).violations
-    .map((v) => ({ id: v.id, help: v.help, targets: v.nodes.map((n) => `${n.target.join(" ")}: ${(n.failureSummary || "").split("\n").slice(1, 2).join("").trim()}`) })));
-  for (const v of violations.filter((v) => !FAILING_RULES.has(v.id))) {
-    t.diagnostic(`${name}: ${v.id} (${v.help}) on ${v.targets.length} element(s): ${v.targets.slice(0, 3).join("; ")}`);
-  }
-  return violations.filter((v) => FAILING_RULES.has(v.id)).map((v) => `${name}: ${v.id} (${v.help}):\n    ${v.targets.join("\n    ")}`);
-}
-
 const state = {};
 
 before(async () => {
-  assert.ok(existsSync(binary), `the server binary ${binary} is missing: run \`cargo build\` first`);
-  assert.ok(existsSync(browserPath), `Chromium was not found at ${browserPath}: install Debian's chromium package (or set CHROMIUM)`);
-  mkdirSync(shots, { recursive: true });
+  checkTools();
   workdir = mkdtempSync(join(tmpdir(), "quartercar-browser-"));
-  base = await startServer();
-  browser = await chromium.launch({
-    executablePath: browserPath,
-    headless: true,
-    args: ["--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run", "--disable-background-networking", "--disable-component-update", "--disable-sync"],
-  });
+  ({ server, base } = await startServer(join(workdir, "browser.db")));
+  browser = await launchBrowser();
+  open = opener({ browser, base }, problems);
 });
 
 after(async () => {
@@ -138,7 +46,7 @@ after(async () => {
   if (workdir) rmSync(workdir, { recursive: true, force: true });
 });
 
-const PAGES = ["/", "/run", "/compare", "/simulate", "/upload", "/docs", "/docs/problems"];
+const PAGES = ["/", "/run", "/compare", "/simulate", "/upload", "/docs", "/docs/problems", "/login", "/account", "/account/password", "/course"];
 
 test("every page has the one shared head, its script under /static/js/ and nothing inline", async () => {
   const heads = new Set();
@@ -301,6 +209,7 @@ test("a simulated run at rest prints its rest value as 0, not round-off", async 
   const response = await fetch(`${base}/api/v1/simulations?wait=30`, { method: "POST", headers: { "content-type": "application/json" }, body: JSON.stringify(spec) });
   const run = await response.json();
   assert.equal(response.status, 201, JSON.stringify(run));
+  state.restId = run.id;
   assert.ok(Math.abs(run.analysis.z_s.rest_value_m) < 1e-9, `the stored rest value is round-off: ${run.analysis.z_s.rest_value_m}`);
   const page = await open(`/run?id=${run.id}`, "run-at-rest");
   const rest = page.locator("#analysis tr", { hasText: "rest value" }).locator("td").first();
@@ -437,6 +346,27 @@ test("pages work on a narrow screen and load less than 300 KB", async () => {
   assert.ok(firstBytes < 300 * 1024, `the compare page's first load transferred ${firstBytes} bytes`);
   assert.ok(bytes > 0);
   await first.close();
+});
+
+// Without accounts the bar has no account or course link, runs show no owner, and every
+// run may be deleted (from the run page or the list, after a confirmation).
+test("personal mode: no account links in the bar, no owners, and Delete on every run", async () => {
+  assert.ok(state.restId, "the earlier test stored the run at rest");
+  const run = await open(`/run?id=${state.restId}`, "run-personal");
+  await run.locator("#actions").waitFor({ state: "visible" });
+  assert.equal(await run.locator("#owner").isVisible(), false, "a personal run has no owner line");
+  await run.close();
+  const page = await open("/", "runs-personal");
+  const row = page.locator(`tr[data-id="${state.restId}"]`);
+  await row.waitFor();
+  await page.evaluate(async () => (await import("/static/js/common.js")).session());
+  assert.equal(await page.locator("nav a[data-nav]:visible").count(), 0, "no Account, Sign in or Course link");
+  assert.equal(await page.locator("#runs th.owner").isVisible(), false, "no owner column");
+  page.once("dialog", (dialog) => dialog.accept());
+  await row.locator("button.delete").click();
+  await row.waitFor({ state: "detached" });
+  assert.equal((await fetch(`${base}/api/v1/runs/${state.restId}`)).status, 404, "the run is gone");
+  await page.close();
 });
 
 test("no page logged an error", () => {

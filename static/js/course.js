@@ -1,0 +1,178 @@
+// The course page of its staff: the release date of the results, the roster, the teams'
+// bench tokens (created, shown once, revoked), the audit log, and the class results when
+// the server offers them. A TA sees the roster only; the course is the caller's one staff
+// membership, or `?id=` among several.
+
+import { api, clearFieldErrors, copyOnClick, el, isStaff, link, membership, num, postJson, query, session, showError, showFieldErrors } from "./common.js";
+
+const $ = (id) => document.getElementById(id);
+const problem = $("problem");
+const day = (instant) => (instant ? instant.replace("T", " ").slice(0, 16) : "–");
+const failed = (e) => showError(problem, e);
+
+function say(...parts) {
+  $("note").replaceChildren(...parts);
+  $("note").hidden = false;
+}
+
+// An RFC 3339 instant as the value of a datetime-local input (local time), and back.
+function toLocalInput(instant) {
+  if (!instant) return "";
+  const d = new Date(instant);
+  return new Date(d.getTime() - d.getTimezoneOffset() * 60000).toISOString().slice(0, 16);
+}
+function fromLocalInput(value) {
+  return value ? new Date(value).toISOString().replace(/\.\d{3}Z$/, "Z") : null;
+}
+
+function tokenRow(t, revoke) {
+  return el("tr", { "data-token": t.id, class: t.revoked_at ? "revoked" : undefined },
+    el("td", { text: t.team || "–" }), el("td", { text: t.name }), el("td", {}, el("code", { text: `${t.prefix}…` })),
+    el("td", { text: day(t.created_at) }), el("td", { text: day(t.expires_at) }), el("td", { text: t.last_used_at ? day(t.last_used_at) : "never" }),
+    el("td", { text: t.revoked_at ? day(t.revoked_at) : "–" }), el("td", {}, revoke));
+}
+
+function chooser(courses, current) {
+  if (courses.length < 2) return;
+  const list = $("chooser").querySelector("ul");
+  for (const c of courses) {
+    const item = link(`/course?id=${encodeURIComponent(c.course_id)}`, `${c.code} (${c.role})`);
+    if (c.course_id === current) item.setAttribute("aria-current", "page");
+    list.append(el("li", {}, item));
+  }
+  $("chooser").hidden = false;
+}
+
+function showRelease(course) {
+  $("release-at").value = toLocalInput(course.results_release_at);
+  $("show-team-names").checked = course.show_team_names;
+  $("release-state").textContent = course.results_release_at
+    ? `${course.released ? "Released" : "To be released"} at ${course.results_release_at} (UTC)${course.show_team_names ? ", with team names" : ""}.`
+    : "Not set: the results are never released.";
+}
+
+function releaseForm(id, course) {
+  showRelease(course);
+  const save = async (at) => {
+    clearFieldErrors();
+    problem.hidden = true;
+    try {
+      const body = { results_release_at: at, show_team_names: $("show-team-names").checked };
+      showRelease(await api(`/api/v1/courses/${id}/release`, { method: "PUT", headers: { "content-type": "application/json" }, body: JSON.stringify(body) }));
+    } catch (e) {
+      showFieldErrors(e.problem);
+      failed(e);
+    }
+  };
+  $("release-form").addEventListener("submit", (event) => {
+    event.preventDefault();
+    save(fromLocalInput($("release-at").value));
+  });
+  $("release-never").addEventListener("click", () => save(null));
+  $("release").hidden = false;
+}
+
+async function roster(id) {
+  const people = await api(`/api/v1/courses/${id}/roster`);
+  $("roster-table").querySelector("tbody").replaceChildren(...people.map((p) => el("tr", { "data-person": p.person_id },
+    el("td", { text: p.username }), el("td", { text: p.name }), el("td", { text: p.role }),
+    el("td", { text: p.team || "–" }), el("td", { text: p.has_password ? "yes" : "not yet" }))));
+  $("roster").hidden = false;
+  return [...new Set(people.map((p) => p.team).filter(Boolean))].sort();
+}
+
+async function benchTokens(id) {
+  const tokens = (await api(`/api/v1/courses/${id}/tokens`)).filter((t) => t.team);
+  $("bench-table").querySelector("tbody").replaceChildren(...tokens.map((t) => {
+    let revoke = "";
+    if (!t.revoked_at) {
+      revoke = el("button", { type: "button", "aria-label": `revoke ${t.name} of ${t.team}`, text: "Revoke" });
+      revoke.addEventListener("click", async () => {
+        if (!window.confirm(`Revoke the bench token “${t.name}” of ${t.team}? The bench PC using it stops working.`)) return;
+        await api(`/api/v1/courses/${id}/tokens/${encodeURIComponent(t.id)}`, { method: "DELETE" }).then(() => benchTokens(id), failed);
+      });
+    }
+    return tokenRow(t, revoke);
+  }));
+  $("bench-table").hidden = tokens.length === 0;
+  $("no-bench").hidden = tokens.length > 0;
+}
+
+function benchForm(id, teams) {
+  $("bench-team").replaceChildren(...teams.map((team) => el("option", { value: team, text: team })));
+  $("bench-form").addEventListener("submit", async (event) => {
+    event.preventDefault();
+    clearFieldErrors();
+    problem.hidden = true;
+    const name = $("bench-name").value.trim();
+    if (!name) return showFieldErrors({ pointer: "/name", detail: "say what the token is for" });
+    try {
+      const created = await postJson(`/api/v1/courses/${id}/bench-tokens`, { team: $("bench-team").value, name });
+      $("new-token-value").textContent = created.token;
+      $("copied").textContent = "";
+      $("new-token").hidden = false;
+      $("bench-name").value = "";
+      $("copy-token").focus();
+      await benchTokens(id);
+    } catch (e) {
+      showFieldErrors(e.problem);
+      failed(e);
+    }
+  });
+  copyOnClick($("copy-token"), $("new-token-value"), $("copied"));
+  $("bench").hidden = false;
+  return benchTokens(id);
+}
+
+async function audit(id, before) {
+  const q = new URLSearchParams({ limit: "50" });
+  if (before) q.set("before", before);
+  const page = await api(`/api/v1/courses/${id}/audit?${q}`);
+  const body = $("audit-table").querySelector("tbody");
+  if (!before) body.replaceChildren();
+  body.append(...page.entries.map((a) => el("tr", {}, el("td", { text: a.at.replace("T", " ").slice(0, 19) }),
+    el("td", { text: a.actor }), el("td", { text: a.action }), el("td", { text: a.target || "" }), el("td", { text: a.detail || "" }))));
+  const more = $("audit-more");
+  more.hidden = !page.next_before;
+  more.onclick = () => audit(id, page.next_before).catch(failed);
+  $("audit").hidden = false;
+}
+
+// The class results, when the server has the route: a table of `rows`.
+async function summary(id) {
+  const response = await fetch(`/api/v1/courses/${id}/summary`, { headers: { accept: "application/json" } });
+  if (response.status !== 200) return;
+  const data = await response.json();
+  if (!Array.isArray(data.rows)) return;
+  const columns = [...new Set(data.rows.flatMap((row) => Object.keys(row)))].filter((k) => typeof data.rows.find((r) => r[k] !== undefined)?.[k] !== "object");
+  const table = $("class-table");
+  table.querySelector("thead").replaceChildren(el("tr", {}, ...columns.map((c) => el("th", { scope: "col", text: c }))));
+  table.querySelector("tbody").replaceChildren(...data.rows.map((row) => el("tr", {}, ...columns.map((c) => el("td", { text: typeof row[c] === "number" ? num(row[c]) : (row[c] ?? "–") })))));
+  $("class-summary").hidden = false;
+}
+
+async function main() {
+  const who = await session();
+  if (who.mode === "personal") return say("This server has no accounts, so no courses.");
+  if (!who.signed_in) return; // common.js sends the visitor to sign in
+  const staffCourses = who.courses.filter((c) => c.role !== "student");
+  const id = query().get("id") || (staffCourses.length === 1 ? staffCourses[0].course_id : null);
+  chooser(staffCourses, id);
+  if (!id) return say(staffCourses.length ? "Choose a course." : "You teach no course on this server.");
+  const role = membership(who, id)?.role;
+  const instructor = who.site_admin || role === "instructor";
+  if (!isStaff(who) || !(instructor || role === "ta")) return say("This page is for the course's instructors and TAs.");
+  const course = await api(`/api/v1/courses/${encodeURIComponent(id)}`);
+  const cid = encodeURIComponent(course.id);
+  document.title = `${course.code} · quartercar`;
+  $("title").textContent = `${course.code}: ${course.title}`;
+  $("subtitle").textContent = [course.term, course.term_ends_at && `term ends ${day(course.term_ends_at)}`, role || "site administrator"].filter(Boolean).join(" · ");
+  const teams = await roster(cid);
+  summary(cid).catch(() => {});
+  if (!instructor) return;
+  releaseForm(cid, course);
+  await benchForm(cid, teams);
+  await audit(cid);
+}
+
+main().catch(failed);
