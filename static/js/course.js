@@ -1,7 +1,7 @@
 // The course page of its staff: the release date of the results, the roster, the teams'
-// bench tokens (created, shown once, revoked), the audit log, and the class results when
-// the server offers them. A TA sees the roster only; the course is the caller's one staff
-// membership, or `?id=` among several.
+// bench tokens (created, shown once, revoked), the audit log, and the class results. A TA
+// sees the roster and the results only; the course is the caller's one staff membership,
+// or `?id=` among several.
 
 import { api, clearFieldErrors, copyOnClick, el, isStaff, link, membership, num, postJson, query, session, showError, showFieldErrors } from "./common.js";
 
@@ -138,16 +138,41 @@ async function audit(id, before) {
   $("audit").hidden = false;
 }
 
-// The class results, when the server has the route: a table of `rows`.
+// An estimate as "mean ± half-width of its 95 % interval (n)", or the mean alone.
+function estimate(e, digits) {
+  if (!e) return "–";
+  const mean = num(e.mean, digits);
+  if (!e.ci95) return `${mean} (n = ${e.n})`;
+  return `${mean} ± ${num((e.ci95[1] - e.ci95[0]) / 2, 2)} (n = ${e.n})`;
+}
+
+const pct = (v) => (v === null || v === undefined ? "–" : `${v > 0 ? "+" : ""}${v.toFixed(1)} %`);
+
+function flags(row, thresholds) {
+  const said = [];
+  if (row.flags.too_few_runs) said.push(`fewer than ${thresholds.min_runs} runs`);
+  if (row.flags.far_from_model) said.push(`over ${thresholds.far_from_model_pct} % from the model`);
+  if (row.flags.far_from_class) said.push("far from the class");
+  return said.join("; ") || "–";
+}
+
+// The class results of GET /api/v1/courses/{id}/summary: one row per team and test, with
+// the figures and the CSV tables beside them.
 async function summary(id) {
-  const response = await fetch(`/api/v1/courses/${id}/summary`, { headers: { accept: "application/json" } });
-  if (response.status !== 200) return;
-  const data = await response.json();
-  if (!Array.isArray(data.rows)) return;
-  const columns = [...new Set(data.rows.flatMap((row) => Object.keys(row)))].filter((k) => typeof data.rows.find((r) => r[k] !== undefined)?.[k] !== "object");
+  const data = await api(`/api/v1/courses/${id}/summary`);
   const table = $("class-table");
-  table.querySelector("thead").replaceChildren(el("tr", {}, ...columns.map((c) => el("th", { scope: "col", text: c }))));
-  table.querySelector("tbody").replaceChildren(...data.rows.map((row) => el("tr", {}, ...columns.map((c) => el("td", { text: typeof row[c] === "number" ? num(row[c]) : (row[c] ?? "–") })))));
+  table.querySelector("tbody").replaceChildren(...data.rows.map((row) => el("tr", { class: Object.values(row.flags).some(Boolean) ? "flagged" : undefined },
+    el("th", { scope: "row", text: row.team }), el("td", { text: row.test }), el("td", { text: String(row.runs) }),
+    el("td", { text: estimate(row.frequency_hz, 4) }), el("td", { text: row.model_frequency_hz === null ? "–" : num(row.model_frequency_hz, 4) }),
+    el("td", { text: pct(row.frequency_difference_pct) }), el("td", { text: estimate(row.damping_ratio, 3) }),
+    el("td", { text: flags(row, data.thresholds) }))));
+  $("class-empty").hidden = data.rows.length > 0;
+  const base = `/api/v1/courses/${encodeURIComponent(id)}`;
+  $("class-downloads").replaceChildren(link(`${base}/summary?format=csv`, "summary (CSV)"), " · ", link(`${base}/export.csv`, "every run (CSV)"));
+  const figures = [["frequency", "Measured against model natural frequency per team, with 95 % intervals"], ["damping", "Damping ratio per team"], ["overlay", "Each team's mean release-aligned track"]];
+  // The frequency figure needs a model: a row whose runs state the parameters.
+  const drawn = figures.filter(([name]) => data.rows.length && (name !== "frequency" || data.rows.some((r) => r.model_frequency_hz !== null)));
+  $("class-plots").replaceChildren(...drawn.map(([name, alt]) => el("img", { src: `${base}/plots/${name}.svg`, alt, loading: "lazy" })));
   $("class-summary").hidden = false;
 }
 
@@ -168,7 +193,7 @@ async function main() {
   $("title").textContent = `${course.code}: ${course.title}`;
   $("subtitle").textContent = [course.term, course.term_ends_at && `term ends ${day(course.term_ends_at)}`, role || "site administrator"].filter(Boolean).join(" · ");
   const teams = await roster(cid);
-  summary(cid).catch(() => {});
+  await summary(cid).catch(failed);
   if (!instructor) return;
   releaseForm(cid, course);
   await benchForm(cid, teams);

@@ -186,8 +186,20 @@ test("the instructor signs in and sees the course page: release, roster, bench t
   await bench.locator("button", { hasText: "Revoke" }).click();
   await page.locator("#bench-table tbody tr", { hasText: "bench PC A" }).locator("button").waitFor({ state: "detached" });
 
-  const summary = await asInstructor(`/api/v1/courses/${course.id}/summary`);
-  if (summary.status === 200) await page.locator("#class-summary table tbody tr").first().waitFor();
+  const summary = await (await asInstructor(`/api/v1/courses/${course.id}/summary`)).json();
+  assert.ok(summary.rows.length > 0, "the class has analysed runs");
+  await page.locator("#class-table tbody tr").first().waitFor();
+  assert.equal(await page.locator("#class-table tbody tr").count(), summary.rows.length, "one row per team and test");
+  const first = summary.rows[0];
+  const row = page.locator("#class-table tbody tr", { hasText: first.team }).first();
+  assert.match(await row.innerText(), new RegExp(String(Number(first.frequency_hz.mean.toPrecision(4))).replace(".", "\\.")), "the team's mean frequency is shown");
+  const figures = page.locator("#class-plots img");
+  const modelled = summary.rows.some((r) => r.model_frequency_hz !== null);
+  assert.equal(await figures.count(), modelled ? 3 : 2, "the frequency figure only where a run states its parameters");
+  for (const img of await figures.all()) {
+    await img.scrollIntoViewIfNeeded();
+    await page.waitForFunction((e) => e.complete && e.naturalWidth > 0, await img.elementHandle());
+  }
   await shot(page, "course");
   state.failures.push(...(await accessibility(t, page, "/course")));
 
