@@ -1,17 +1,18 @@
 //! The class view of a course: `GET /api/v1/courses/{id}/summary` (JSON, or CSV with
-//! `format=csv`), `GET /api/v1/courses/{id}/export.csv` (one row per run), and the class
-//! plots `GET /api/v1/courses/{id}/plots/{frequency|damping|overlay}.{svg|png}`. Each
-//! covers the runs the caller may read (see [`crate::service::class`]).
+//! `format=csv`), `GET /api/v1/courses/{id}/export.csv` and `export.json` (one row per
+//! run), and the class plots
+//! `GET /api/v1/courses/{id}/plots/{frequency|damping|overlay}.{svg|png}`. Each covers the
+//! runs the caller may read (see [`crate::service::class`]).
 
 use super::AppState;
 use super::error::{ApiError, ApiResult};
 use super::extract::{Acting, AppPath};
 use super::plots::respond;
 use crate::plot::class::{damping_figure, frequency_figure};
-use crate::service::class::{course_table, summary_table, summary_with_fits};
+use crate::service::class::{class_runs, course_table, summary_table, summary_with_fits};
 use crate::service::plots::{Encoding, plot_size};
 use crate::store::CourseId;
-use crate::wire::class::ClassSummaryView;
+use crate::wire::class::{ClassSummaryView, course_records};
 use axum::Json;
 use axum::extract::{Path, RawQuery, State};
 use axum::http::{HeaderValue, header};
@@ -105,6 +106,27 @@ pub async fn get_export(
         course_table(&course.runs, &course.labels, &course.fits),
         "attachment; filename=\"course-runs.csv\"",
     ))
+}
+
+/// The course's runs as JSON records: the columns of `export.csv`, one object per run.
+#[utoipa::path(get, path = "/courses/{id}/export.json", tag = "class",
+    params(("id" = String, Path, description = "course id")),
+    responses((status = 200, description = "one object per run"),
+        (status = 404, description = "not a course of the caller")))]
+pub async fn get_export_json(
+    State(state): State<AppState>,
+    Acting(actor): Acting,
+    AppPath(id): AppPath,
+) -> ApiResult<Json<Vec<serde_json::Map<String, serde_json::Value>>>> {
+    let course = state
+        .service
+        .course_runs(&actor, &CourseId::from_client(&id))
+        .await?;
+    Ok(Json(course_records(&class_runs(
+        &course.runs,
+        &course.labels,
+        &course.fits,
+    ))))
 }
 
 /// A class plot: `frequency` (measured against model natural frequency per team and

@@ -4,6 +4,7 @@
 //! of [`crate::service`] and renders the answer. All errors are problem documents (see
 //! [`error`]).
 
+pub mod aggregates;
 pub mod auth;
 pub mod class;
 pub mod compare;
@@ -130,8 +131,10 @@ fn api_routes(config: &ApiConfig) -> OpenApiRouter<AppState> {
         .routes(routes!(courses::list_course_tokens))
         .routes(routes!(courses::create_bench_token))
         .routes(routes!(courses::revoke_course_token))
+        .routes(routes!(aggregates::get_aggregate))
         .routes(routes!(class::get_summary))
         .routes(routes!(class::get_export))
+        .routes(routes!(class::get_export_json))
         .routes(routes!(class::get_plot))
         .merge(uploads)
 }

@@ -53,6 +53,7 @@ pub const API_RULES: &[(&str, &str, Rule)] = &[
     ("GET", "/api/v1/sweeps/{id}", Caller),
     ("GET", "/api/v1/compare", Caller),
     ("POST", "/api/v1/compare", Caller),
+    ("GET", "/api/v1/aggregates", Caller),
     ("GET", "/api/v1/compare/plot.svg", Caller),
     ("GET", "/api/v1/compare/plot.png", Caller),
     ("GET", "/api/v1/session", Public),
@@ -71,6 +72,7 @@ pub const API_RULES: &[(&str, &str, Rule)] = &[
     ("DELETE", "/api/v1/courses/{id}/tokens/{token}", Person),
     ("GET", "/api/v1/courses/{id}/summary", Caller),
     ("GET", "/api/v1/courses/{id}/export.csv", Caller),
+    ("GET", "/api/v1/courses/{id}/export.json", Caller),
     ("GET", "/api/v1/courses/{id}/plots/{plot}", Caller),
 ];
 

@@ -14,4 +14,4 @@ pub mod tables;
 pub use aggregate::{MeanTrace, RunsAggregate, aggregate_quantities, mean_trace};
 pub use stats::Estimate;
 pub use summary::{ClassRun, ClassSummary, SummaryRow, summarise};
-pub use tables::{course_csv, summary_csv};
+pub use tables::{COURSE_COLUMNS, course_csv, course_rows, summary_csv};

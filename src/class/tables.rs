@@ -6,6 +6,7 @@
 //!   the condition (test, k_s [N/m], load [kg], rpm), the other parameters (m_s, m_u [kg],
 //!   c_s [N·s/m], k_t [N/m]), the analysed quantities, the model's and the fit's values.
 //!   Rows in the summary's order (team, test, k_s, load, rpm), then by run id.
+//!   [`course_rows`] gives the same table as cells, for other encodings.
 //! - [`summary_csv`]: one row per summary row, each estimate as `_mean`, `_sd`, `_ci_lo`,
 //!   `_ci_hi` and `_n`, and the flags as `true`/`false`.
 
@@ -52,9 +53,10 @@ fn test_name(test: TestKind) -> &'static str {
     }
 }
 
-/// The tidy course table of `runs`.
+/// The tidy course table of `runs`: one row of [`COURSE_COLUMNS`] cells per run, in the
+/// summary's order.
 #[must_use]
-pub fn course_csv(runs: &[ClassRun]) -> String {
+pub fn course_rows(runs: &[ClassRun]) -> Vec<Vec<Cell<'_>>> {
     let mut ordered: Vec<&ClassRun> = runs.iter().collect();
     ordered.sort_by(|a, b| {
         super::summary::cmp_key((&a.team, &a.condition), (&b.team, &b.condition))
@@ -91,7 +93,13 @@ pub fn course_csv(runs: &[ClassRun]) -> String {
             Cell::Number(fitted(|f| f.f_c_s_n)),
         ]
     });
-    records_csv(&COURSE_COLUMNS, rows)
+    rows.collect()
+}
+
+/// [`course_rows`] as CSV.
+#[must_use]
+pub fn course_csv(runs: &[ClassRun]) -> String {
+    records_csv(&COURSE_COLUMNS, course_rows(runs))
 }
 
 /// The estimates of [`summary_csv`], each written as five columns.

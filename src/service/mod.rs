@@ -6,6 +6,7 @@
 //! are handed to [`crate::jobs`]; every query goes through [`crate::store`].
 
 pub mod accounts;
+pub mod aggregates;
 pub mod class;
 pub mod compare;
 pub mod courses;

@@ -2,7 +2,8 @@
 //! thresholds that set them. Units as in [`crate::class`]: Hz, N/m, N·s/m, N, kg, m.
 
 use crate::class::summary::{FAR_FROM_CLASS_SDS, FAR_FROM_MODEL_PCT, Flags, MIN_RUNS, SummaryRow};
-use crate::class::{ClassSummary, Estimate};
+use crate::class::{COURSE_COLUMNS, ClassRun, ClassSummary, Estimate, course_rows};
+use crate::export::Cell;
 use serde::Serialize;
 
 /// Mean, sample SD and 95 % interval of a quantity over runs.
@@ -128,4 +129,30 @@ impl From<&ClassSummary> for ClassSummaryView {
             },
         }
     }
+}
+
+/// The tidy course table as JSON records: one object per run with the keys of
+/// [`COURSE_COLUMNS`], text as strings (not defused: JSON is not read by spreadsheets),
+/// numbers as numbers, absent values as `null`.
+#[must_use]
+pub fn course_records(runs: &[ClassRun]) -> Vec<serde_json::Map<String, serde_json::Value>> {
+    use serde_json::Value;
+    course_rows(runs)
+        .into_iter()
+        .map(|row| {
+            COURSE_COLUMNS
+                .iter()
+                .zip(row)
+                .map(|(column, cell)| {
+                    let value = match cell {
+                        Cell::Text(text) => Value::String(text.into_owned()),
+                        Cell::Number(n) => n
+                            .and_then(serde_json::Number::from_f64)
+                            .map_or(Value::Null, Value::Number),
+                    };
+                    ((*column).to_string(), value)
+                })
+                .collect()
+        })
+        .collect()
 }

@@ -7,6 +7,7 @@
 //! `validate` method where a server limit applies. Views turn stored runs and jobs into
 //! the documents clients read.
 
+pub mod aggregate;
 pub mod class;
 pub mod compare;
 pub mod excitation;

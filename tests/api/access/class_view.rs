@@ -1,7 +1,8 @@
 //! The class view over the API: the summary's statistics against numbers computed here
 //! from each run's own analysis (mean, sample SD, Student-t interval with t(0.975, 2) =
 //! 4.302653 from the tables), what a student sees of it before and after release, the
-//! tidy export with a formula-like team name defused, and the class plots.
+//! tidy export with a formula-like team name defused, and the class plots; the aggregate
+//! of repeated runs for any caller, checked the same way.
 
 use super::class::{Caller, Class, write_class};
 use crate::helpers::{TestApp, release_track, start_app_on};
@@ -12,6 +13,17 @@ use serde_json::Value;
 const T_975_DF2: f64 = 4.302_653;
 
 async fn upload(app: &TestApp, class: &Class, caller: Caller, seed: u64) -> Value {
+    upload_with(app, class, caller, seed, "").await
+}
+
+/// An upload of a noisy release track; `extra` is appended to its query.
+async fn upload_with(
+    app: &TestApp,
+    class: &Class,
+    caller: Caller,
+    seed: u64,
+    extra: &str,
+) -> Value {
     let (t, z) = release_track(0.0, 0.0005, seed);
     let mut text = String::from("\tmass A\t\t\nt\tx\ty\t\n");
     for (t, z) in t.iter().zip(&z) {
@@ -23,7 +35,7 @@ async fn upload(app: &TestApp, class: &Class, caller: Caller, seed: u64) -> Valu
             app,
             caller,
             Method::POST,
-            &format!("/api/v1/experiments?name=r{seed}&test=free{params}"),
+            &format!("/api/v1/experiments?name=r{seed}&test=free{params}{extra}"),
         )
         .header("content-type", "text/plain")
         .body(text)
@@ -124,6 +136,30 @@ async fn the_class_summary_states_each_teams_mean_sd_and_interval_of_what_the_ca
     .await;
     assert_eq!(status, 200);
     assert_eq!(csv.lines().count(), 1 + 6, "{csv}");
+    let (status, json) = get(
+        &app,
+        &class,
+        Caller::Instructor,
+        &format!("/api/v1/courses/{}/export.json", class.course),
+    )
+    .await;
+    assert_eq!(status, 200, "{json}");
+    let records: Vec<serde_json::Map<String, Value>> = serde_json::from_str(&json).expect("json");
+    assert_eq!(records.len(), 6);
+    let header: Vec<&str> = csv.lines().next().expect("header").split(',').collect();
+    let keys: Vec<&str> = records[0].keys().map(String::as_str).collect();
+    let mut sorted_header = header.clone();
+    sorted_header.sort_unstable();
+    assert_eq!(keys, sorted_header, "the CSV's columns");
+    let mut exported: Vec<f64> = records
+        .iter()
+        .filter(|r| r["team"] == "Team A")
+        .map(|r| r["frequency_hz"].as_f64().expect("f"))
+        .collect();
+    exported.sort_by(f64::total_cmp);
+    let mut analysed = frequencies.clone();
+    analysed.sort_by(f64::total_cmp);
+    assert_eq!(exported, analysed, "each run's own analysed frequency");
     let (status, csv) = get(
         &app,
         &class,
@@ -155,4 +191,132 @@ async fn the_class_summary_states_each_teams_mean_sd_and_interval_of_what_the_ca
     )
     .await;
     assert_eq!(status, 404);
+}
+
+/// Mean, sample SD and the Student-t 95 % half-width of three values.
+fn mean_sd_half(values: &[f64; 3]) -> (f64, f64, f64) {
+    let mean = values.iter().sum::<f64>() / 3.0;
+    let sd = (values.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / 2.0).sqrt();
+    (mean, sd, T_975_DF2 * sd / 3f64.sqrt())
+}
+
+#[tokio::test]
+async fn the_aggregate_of_repeated_runs_states_every_quantity_and_the_mean_track_of_readable_runs()
+{
+    let dir = tempfile::tempdir().expect("temp dir");
+    let db = dir.path().join("class.db");
+    let class = write_class(db.to_str().expect("utf-8")).await;
+    let app = start_app_on(dir, db, |_| {}).await;
+    let mut ids = Vec::new();
+    let (mut f, mut zeta) = ([0.0; 3], [0.0; 3]);
+    for (k, seed) in (21..=23).enumerate() {
+        let run = upload_with(&app, &class, Caller::StudentA, seed, "&tag=series:soft").await;
+        ids.push(run["id"].as_str().expect("id").to_string());
+        let free = &run["analysis"]["z_s"]["free"];
+        f[k] = free["natural_frequency_hz"].as_f64().expect("f");
+        zeta[k] = free["damping_ratio"].as_f64().expect("zeta");
+    }
+    upload_with(&app, &class, Caller::StudentA, 24, "&tag=series:stiff").await;
+
+    let by_tag = get(
+        &app,
+        &class,
+        Caller::StudentA,
+        "/api/v1/aggregates?tag=series:soft",
+    )
+    .await;
+    assert_eq!(by_tag.0, 200, "{}", by_tag.1);
+    let by_tag: Value = serde_json::from_str(&by_tag.1).expect("json");
+    let mut listed: Vec<String> = by_tag["runs"]
+        .as_array()
+        .expect("runs")
+        .iter()
+        .map(|v| v.as_str().expect("id").to_string())
+        .collect();
+    listed.sort();
+    let mut expected = ids.clone();
+    expected.sort();
+    assert_eq!(listed, expected, "the three soft runs, not the stiff one");
+    let quantity = |doc: &Value, name: &str| -> Value {
+        doc["quantities"]
+            .as_array()
+            .expect("quantities")
+            .iter()
+            .find(|q| q["name"] == name)
+            .unwrap_or_else(|| panic!("{name} in {doc}"))
+            .clone()
+    };
+    for (name, values) in [("frequency_hz", f), ("damping_ratio", zeta)] {
+        let q = quantity(&by_tag, name);
+        let (mean, sd, half) = mean_sd_half(&values);
+        let e = &q["estimate"];
+        assert_eq!(e["n"], 3, "{q}");
+        assert_eq!(q["missing"], 0, "{q}");
+        let got = |k: &str| e[k].as_f64().expect("number");
+        assert!((got("mean") - mean).abs() <= 1e-12 * mean, "{name}: {e}");
+        assert!((got("sd") - sd).abs() <= 1e-9 * sd, "{name}: {e}");
+        let ci = e["ci95"].as_array().expect("ci95");
+        let (lo, hi) = (ci[0].as_f64().expect("lo"), ci[1].as_f64().expect("hi"));
+        // t(0.975, 2) is stated to 7 digits here: the half-width agrees to 1e-6 of itself.
+        assert!((lo - (mean - half)).abs() <= 1e-6 * half, "{name}: {e}");
+        assert!((hi - (mean + half)).abs() <= 1e-6 * half, "{name}: {e}");
+    }
+    let trace = &by_tag["mean_trace"];
+    assert_eq!(trace["tracks"], 3, "{trace:.200}");
+    let t = trace["t_s"].as_array().expect("t");
+    let (mean_m, sd_m) = (
+        trace["mean_m"].as_array().expect("mean"),
+        trace["sd_m"].as_array().expect("sd of three tracks"),
+    );
+    assert!(t.len() > 100 && t.len() == mean_m.len() && t.len() == sd_m.len());
+    let first = t[0].as_f64().expect("t0");
+    let last = t[t.len() - 1].as_f64().expect("t end");
+    assert!(
+        first <= 0.0 && first > -1.0 && last > 2.0,
+        "time since release, across the release: {first} to {last}"
+    );
+    let amplitude = mean_m
+        .iter()
+        .map(|v| v.as_f64().expect("m").abs())
+        .fold(0.0, f64::max);
+    assert!(
+        amplitude > 0.01 && amplitude < 0.5,
+        "displacement from rest in m: {amplitude}"
+    );
+
+    // The same runs by id give the same answer.
+    let by_ids = get(
+        &app,
+        &class,
+        Caller::StudentA,
+        &format!("/api/v1/aggregates?runs={}", ids.join(",")),
+    )
+    .await;
+    assert_eq!(by_ids.0, 200, "{}", by_ids.1);
+    let by_ids: Value = serde_json::from_str(&by_ids.1).expect("json");
+    assert_eq!(by_ids["quantities"], by_tag["quantities"]);
+
+    // Another team reads none of them before release: by id not found, by tag nothing.
+    let path = format!("/api/v1/aggregates?runs={}", ids.join(","));
+    let (status, body) = get(&app, &class, Caller::StudentB, &path).await;
+    assert_eq!(status, 404, "{body}");
+    let (status, body) = get(
+        &app,
+        &class,
+        Caller::StudentB,
+        "/api/v1/aggregates?tag=series:soft",
+    )
+    .await;
+    assert_eq!(status, 422, "{body}");
+    // A bad query is the caller's mistake, named.
+    for bad in [
+        "/api/v1/aggregates",
+        "/api/v1/aggregates?runs=a&tag=s:x",
+        "/api/v1/aggregates?tag=soft",
+    ] {
+        let (status, body) = get(&app, &class, Caller::StudentA, bad).await;
+        assert_eq!(status, 422, "{bad}: {body}");
+        let problem: Value = serde_json::from_str(&body).expect("problem");
+        assert_eq!(problem["code"], "invalid_parameters", "{bad}: {problem}");
+    }
 }

@@ -57,12 +57,14 @@ fn kind_of(method: &str, path: &str) -> Option<Kind> {
             ReadB
         }
         ("POST", "/api/v1/compare") => ReadB,
+        ("GET", "/api/v1/aggregates") => ReadB,
         ("GET", "/api/v1/jobs/{id}" | "/api/v1/fits/{id}" | "/api/v1/sweeps/{id}") => ReadB,
         ("DELETE", "/api/v1/runs/{id}" | "/api/v1/jobs/{id}") => ChangeB,
         (_, p) if p.starts_with("/api/v1/account/tokens") => Account,
         ("GET", "/api/v1/courses/{id}") => Course,
         // Everyone in the course reads the class view of what they may read.
         ("GET", "/api/v1/courses/{id}/summary" | "/api/v1/courses/{id}/export.csv") => Course,
+        ("GET", "/api/v1/courses/{id}/export.json") => Course,
         ("GET", "/api/v1/courses/{id}/plots/{plot}") => Course,
         ("GET", "/api/v1/courses/{id}/roster") => Roster,
         (_, p) if p.starts_with("/api/v1/courses/{id}/") => Administer,
@@ -247,7 +249,7 @@ fn concrete(
         p if p.starts_with("/api/v1/runs/{id}") => p.replace("{id}", &t.run),
         "/api/v1/jobs/{id}" | "/api/v1/sweeps/{id}" => path.replace("{id}", &t.sweep),
         "/api/v1/fits/{id}" => path.replace("{id}", &t.fit),
-        p if p.starts_with("/api/v1/compare") => {
+        p if p.starts_with("/api/v1/compare") || p == "/api/v1/aggregates" => {
             format!("{p}?runs={},{}", t.run, t.run2)
         }
         p if p.starts_with("/api/v1/courses/{id}") => p
