@@ -116,7 +116,7 @@ function [status, ctype, text] = via_curl(method, url, body, content_type, token
     fclose(fid);
     cmd = [cmd ' --data-binary @' quote(payload)];
   end
-  cmd = [cmd ' ' quote(url)];
+  cmd = [cmd ' ' quote(url) ' 2>&1'];
   [rc, out] = system(cmd);
   if rc ~= 0
     error('quartercar:connection', 'quartercar: %s %s failed: curl exit %d: %s', ...
