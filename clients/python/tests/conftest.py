@@ -30,6 +30,7 @@ RELEASE = {"kind": "release", "displacement_m": 0.05}
 
 COURSE = "QC-TEST"
 TEAM = "Team A"
+OTHER_TEAM = "Team B"
 
 
 def binary() -> Path:
@@ -90,6 +91,10 @@ def server(tmp_path_factory: pytest.TempPathFactory) -> Iterator[Server]:
     _admin(
         bin, database, "add-person", "--course", COURSE, "--username", "stu1",
         "--name", "Student One", "--role", "student", "--team", TEAM,
+    )
+    _admin(
+        bin, database, "add-person", "--course", COURSE, "--username", "stu2",
+        "--name", "Student Two", "--role", "student", "--team", OTHER_TEAM,
     )
     process = subprocess.Popen(
         [str(bin), "serve", "--database", str(database), "--bind", "127.0.0.1:0", "--workers", "2"],

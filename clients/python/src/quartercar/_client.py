@@ -705,6 +705,10 @@ class Client:
         )
         return self._submit_study("fit", "fit_status", body, wait, progress, "fit")
 
+    def get_fit(self, id: str) -> JSON:
+        """A fit's status, progress (0–1) and, once succeeded, its result."""
+        return self._json("fit_status", path={"id": id})
+
     def fits(self, status: Optional[str] = None, limit: Optional[int] = None) -> List[JSON]:
         """One page of fits, newest first."""
         return self._json("fits", query=_query([("status", status), ("limit", limit)]))["studies"]
@@ -757,6 +761,10 @@ class Client:
         if as_frame:
             return sweep_frame(study)
         return study
+
+    def get_sweep(self, id: str) -> JSON:
+        """A sweep's status, progress (0–1) and, once succeeded, its result."""
+        return self._json("sweep_status", path={"id": id})
 
     def sweeps(self, status: Optional[str] = None, limit: Optional[int] = None) -> List[JSON]:
         """One page of sweeps, newest first (without their tables)."""
