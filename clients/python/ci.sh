@@ -1,0 +1,78 @@
+#!/usr/bin/env bash
+# Tests of the Python client against the real server, then every example script.
+#
+#   bash clients/python/ci.sh [PATH_TO_QUARTERCAR_BINARY]
+#
+# The binary is the argument, else $QUARTERCAR_BIN, else target/debug/quartercar (what
+# `cargo test` builds). Makes a virtual environment in a temporary folder, installs the
+# package with its test extra and pandas/numpy (so the DataFrame paths are tested too),
+# runs pytest, then starts a server in class mode on a fresh database and runs
+# examples/python/*.py against it. Exits non-zero when anything fails.
+set -euo pipefail
+
+here="$(cd "$(dirname "$0")" && pwd)"
+repo="$(cd "$here/../.." && pwd)"
+bin="${1:-${QUARTERCAR_BIN:-target/debug/quartercar}}"
+case "$bin" in /*) ;; *) bin="$repo/$bin" ;; esac
+if [ ! -x "$bin" ]; then
+    echo "ci.sh: no quartercar binary at $bin (run cargo build, or pass its path)" >&2
+    exit 2
+fi
+python="${PYTHON:-python3}"
+
+work="$(mktemp -d)"
+server_pid=""
+cleanup() {
+    if [ -n "$server_pid" ]; then
+        kill "$server_pid" 2>/dev/null || true
+        wait "$server_pid" 2>/dev/null || true
+    fi
+    rm -rf "$work"
+}
+trap cleanup EXIT
+
+echo "== python client: virtual environment"
+"$python" -m venv "$work/venv"
+py="$work/venv/bin/python"
+"$py" -m pip install --quiet --disable-pip-version-check "$here[test]" pandas numpy
+
+echo "== python client: tests"
+(cd "$here" && QUARTERCAR_BIN="$bin" QUARTERCAR_TEST_FRAMES=1 "$py" -m pytest -q -p no:cacheprovider tests)
+
+echo "== python client: examples"
+db="$work/examples.db"
+init_out="$("$bin" admin --database "$db" init --course LAB-EX --title "Examples" --instructor teacher)"
+token="$(printf '%s\n' "$init_out" | grep -o 'qc_[0-9A-Za-z]*' | head -n 1)"
+if [ -z "$token" ]; then
+    echo "ci.sh: admin init printed no token" >&2
+    exit 1
+fi
+"$bin" serve --database "$db" --bind 127.0.0.1:0 --workers 2 >"$work/server.log" 2>&1 &
+server_pid=$!
+url=""
+for _ in $(seq 1 100); do
+    url="$(sed -n 's/.*listening on \(http:[^ ]*\).*/\1/p' "$work/server.log" | head -n 1)"
+    [ -n "$url" ] && break
+    sleep 0.1
+done
+if [ -z "$url" ]; then
+    echo "ci.sh: the server did not start:" >&2
+    cat "$work/server.log" >&2
+    exit 1
+fi
+mkdir -p "$work/out"
+failed=0
+for script in "$repo"/examples/python/[0-9]*.py; do
+    name="$(basename "$script")"
+    echo "-- $name"
+    start=$(date +%s)
+    if (cd "$work/out" && QUARTERCAR_URL="$url" QUARTERCAR_TOKEN="$token" timeout 120 "$py" "$script"); then
+        echo "   ok ($(( $(date +%s) - start )) s)"
+    else
+        echo "   FAILED: $name" >&2
+        failed=$((failed + 1))
+    fi
+done
+total=$(ls "$repo"/examples/python/[0-9]*.py | wc -l)
+echo "examples: $((total - failed)) passed, $failed failed"
+[ "$failed" -eq 0 ]
