@@ -5,7 +5,7 @@
 #
 # The binary is the argument, else $QUARTERCAR_BIN, else target/debug/quartercar (what
 # `cargo test` builds). Makes a virtual environment in a temporary folder, installs the
-# package with its test extra and pandas/numpy (so the DataFrame paths are tested too),
+# package with its test extra and pandas, numpy and tqdm (so those paths are tested too),
 # runs pytest, then starts a server in class mode on a fresh database and runs
 # examples/python/*.py against it. Exits non-zero when anything fails.
 set -euo pipefail
@@ -34,7 +34,7 @@ trap cleanup EXIT
 echo "== python client: virtual environment"
 "$python" -m venv "$work/venv"
 py="$work/venv/bin/python"
-"$py" -m pip install --quiet --disable-pip-version-check "$here[test]" pandas numpy
+"$py" -m pip install --quiet --disable-pip-version-check "$here[test]" pandas numpy tqdm
 
 echo "== python client: tests"
 (cd "$here" && QUARTERCAR_BIN="$bin" QUARTERCAR_TEST_FRAMES=1 "$py" -m pytest -q -p no:cacheprovider tests)

@@ -24,10 +24,16 @@ def test_fit_follows_its_job(qc, experiment):
     assert study["id"] in [s["id"] for s in qc.fits(status="succeeded")]
 
 
-def test_fit_times_out_and_can_be_cancelled(qc, experiment):
+def test_fit_times_out_and_can_be_cancelled(qc, experiment, capsys):
+    # a fit with friction takes ~10 s: the client polls (with a tqdm bar when installed)
     with pytest.raises(quartercar.JobTimeout) as err:
-        qc.fit(experiment["id"], model=BENCH, free=["k_s", "c_s", "f_c_s"], wait=3,
-               progress=False)
+        qc.fit(experiment["id"], model=BENCH, free=["k_s", "c_s", "f_c_s"], wait=3)
+    printed = capsys.readouterr().err
+    if quartercar._optional.tqdm() is not None:
+        assert "fit" in printed and "%" in printed
+    else:
+        assert not frames_required(), "tqdm should be installed for this run"
+        assert printed == ""
     assert err.value.job["status"] in ("queued", "running")
     assert qc.get_fit(err.value.job["id"])["kind"] == "fit"
     job = qc.cancel_job(err.value.job["id"])
@@ -75,3 +81,4 @@ def test_sweep_over_the_cap_is_refused(qc):
         qc.sweep(base=base, vary={"k_s": list(range(100, 500)), "c_s": list(range(1, 301))},
                  progress=False)
     assert err.value.status == 422 and err.value.pointer == "/vary"
+
