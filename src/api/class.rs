@@ -18,7 +18,7 @@ use axum::extract::{Path, RawQuery, State};
 use axum::http::{HeaderValue, header};
 use axum::response::{IntoResponse, Response};
 
-fn csv(body: String, filename: &'static str) -> Response {
+pub(super) fn csv(body: String, filename: &'static str) -> Response {
     (
         [
             (
@@ -36,7 +36,7 @@ fn csv(body: String, filename: &'static str) -> Response {
 }
 
 /// The one query parameter `format` (`json` or `csv`) of the summary.
-fn wants_csv(raw: Option<&str>) -> ApiResult<bool> {
+pub(super) fn wants_csv(raw: Option<&str>) -> ApiResult<bool> {
     let mut csv = false;
     for (key, value) in form_urlencoded::parse(raw.unwrap_or("").as_bytes()) {
         match (key.as_ref(), value.as_ref()) {

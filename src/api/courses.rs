@@ -5,11 +5,15 @@ use super::AppState;
 use super::error::{ApiError, ApiResult};
 use super::extract::{Acting, AppJson, AppPath};
 use super::session::TokenView;
+use crate::access::roster::links_csv;
+use crate::service::accounts::SET_PASSWORD_PATH;
+use crate::service::courses::Imported;
 use crate::store::{AuditEntry, Course, CourseId, RosterEntry, TokenId};
 use axum::Json;
+use axum::body::Bytes;
 use axum::extract::{Path, RawQuery, State};
-use axum::http::StatusCode;
-use axum::response::Response;
+use axum::http::{HeaderMap, StatusCode, header};
+use axum::response::{IntoResponse, Response};
 use serde::{Deserialize, Serialize};
 
 /// A course.
@@ -63,6 +67,38 @@ impl From<&RosterEntry> for RosterView {
             role: r.role.name(),
             team: r.team.as_ref().map(|(_, name)| name.clone()),
             has_password: r.person.has_password,
+        }
+    }
+}
+
+/// One person enrolled from a roster.
+#[derive(Debug, Serialize, utoipa::ToSchema)]
+pub struct ImportedView {
+    pub person_id: String,
+    pub username: String,
+    pub name: String,
+    /// `student`, `ta` or `instructor`.
+    pub role: &'static str,
+    pub team: Option<String>,
+    /// The path of the person's one-time set-password link on this server (shown in this
+    /// answer only); absent for someone who already has a password. The server does not
+    /// know the address students reach it by, so the link is a path: prefix the server's
+    /// address before handing it out.
+    pub link: Option<String>,
+}
+
+impl From<&Imported> for ImportedView {
+    fn from(i: &Imported) -> Self {
+        Self {
+            person_id: i.person.id.to_string(),
+            username: i.person.username.clone(),
+            name: i.line.name.clone(),
+            role: i.line.role.name(),
+            team: i.line.team.clone(),
+            link: i
+                .link
+                .as_ref()
+                .map(|l| format!("{SET_PASSWORD_PATH}{}", l.expose_secret())),
         }
     }
 }
@@ -143,6 +179,66 @@ pub async fn get_roster(
 ) -> ApiResult<Json<Vec<RosterView>>> {
     let roster = state.service.roster(&actor, &course_id(&id)).await?;
     Ok(Json(roster.iter().map(RosterView::from).collect()))
+}
+
+/// Enrolls a roster in the course (instructors): a `text/csv` body of
+/// `username,name,team,role` lines, all or nothing. Answers each person with the path of
+/// their one-time set-password link; `?format=csv` answers them as CSV
+/// (`username,name,team,link`) to hand out.
+#[utoipa::path(post, path = "/courses/{id}/roster", tag = "courses",
+    params(("id" = String, Path, description = "course id"),
+        ("format" = Option<String>, Query, description = "`json` (default) or `csv`")),
+    request_body(content = String, content_type = "text/csv", description = "username,name,team,role"),
+    responses((status = 201, body = Vec<ImportedView>), (status = 403, description = "below instructor"),
+        (status = 415, description = "not a text/csv or text/plain body"),
+        (status = 422, description = "invalid_roster: the first line at fault (`line`), nothing stored")))]
+pub async fn post_roster(
+    State(state): State<AppState>,
+    Acting(actor): Acting,
+    AppPath(id): AppPath,
+    RawQuery(raw): RawQuery,
+    headers: HeaderMap,
+    body: Bytes,
+) -> ApiResult<Response> {
+    let course = course_id(&id);
+    state.service.may_administer(&actor, &course)?;
+    let csv = super::class::wants_csv(raw.as_deref())?;
+    let content_type = headers
+        .get(header::CONTENT_TYPE)
+        .and_then(|v| v.to_str().ok())
+        .unwrap_or("");
+    if !matches!(
+        super::experiments::essence(content_type).as_str(),
+        "text/csv" | "text/plain"
+    ) {
+        return Err(ApiError::unsupported_media_type(format!(
+            "send the roster as a text/csv body, not `{content_type}`"
+        )));
+    }
+    let text = std::str::from_utf8(&body).map_err(|_| {
+        ApiError::new(
+            StatusCode::UNPROCESSABLE_ENTITY,
+            "invalid_roster",
+            "Invalid roster",
+            "the roster is not UTF-8 text",
+        )
+    })?;
+    let imported = state.service.import_roster(&actor, &course, text).await?;
+    let views: Vec<ImportedView> = imported.iter().map(ImportedView::from).collect();
+    if csv {
+        let body = links_csv(views.iter().map(|v| {
+            [
+                v.username.as_str(),
+                v.name.as_str(),
+                v.team.as_deref().unwrap_or(""),
+                v.link.as_deref().unwrap_or(""),
+            ]
+        }));
+        let mut response = super::class::csv(body, "attachment; filename=\"links.csv\"");
+        *response.status_mut() = StatusCode::CREATED;
+        return Ok(response);
+    }
+    Ok((StatusCode::CREATED, Json(views)).into_response())
 }
 
 /// Sets the release instant of the course's results (instructors).

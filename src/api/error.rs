@@ -290,6 +290,13 @@ impl From<ServiceError> for ApiError {
                     serde_json::to_value(&columns).unwrap_or_default(),
                 )
             }
+            ServiceError::Roster(e) => Self::new(
+                StatusCode::UNPROCESSABLE_ENTITY,
+                "invalid_roster",
+                "Invalid roster",
+                detail,
+            )
+            .with("line", e.line),
             ServiceError::Forbidden(detail) => Self::forbidden(detail),
             ServiceError::BadCredentials => Self::new(
                 StatusCode::UNAUTHORIZED,

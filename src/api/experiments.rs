@@ -28,7 +28,7 @@ pub const MAX_FILENAME_CHARS: usize = 255;
 /// Room for the metadata and the multipart framing above the file-size limit [bytes].
 pub const UPLOAD_OVERHEAD_BYTES: usize = 256 * 1024;
 
-fn essence(content_type: &str) -> String {
+pub(super) fn essence(content_type: &str) -> String {
     content_type
         .split(';')
         .next()

@@ -125,7 +125,7 @@ fn api_routes(config: &ApiConfig) -> OpenApiRouter<AppState> {
         .routes(routes!(session::list_tokens, session::create_token))
         .routes(routes!(session::revoke_token))
         .routes(routes!(courses::get_course))
-        .routes(routes!(courses::get_roster))
+        .routes(routes!(courses::get_roster, courses::post_roster))
         .routes(routes!(courses::put_release))
         .routes(routes!(courses::get_audit))
         .routes(routes!(courses::list_course_tokens))

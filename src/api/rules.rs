@@ -65,6 +65,7 @@ pub const API_RULES: &[(&str, &str, Rule)] = &[
     ("DELETE", "/api/v1/account/tokens/{id}", Person),
     ("GET", "/api/v1/courses/{id}", Caller),
     ("GET", "/api/v1/courses/{id}/roster", Person),
+    ("POST", "/api/v1/courses/{id}/roster", Person),
     ("PUT", "/api/v1/courses/{id}/release", Person),
     ("GET", "/api/v1/courses/{id}/audit", Person),
     ("GET", "/api/v1/courses/{id}/tokens", Person),

@@ -4,17 +4,15 @@
 //! once and never stored.
 
 use super::roster;
+use crate::access::roster::{RosterLine, check_line, check_username};
 use crate::access::{Role, Scopes};
 use crate::auth::{ApiToken, Secret};
 use crate::store::{Course, NewAudit, NewCourse, NewMember, NewToken, Store, TokenOwner};
 use anyhow::{Context, bail};
 use std::path::PathBuf;
-use std::time::Duration;
 
-/// How long a printed set-password link works.
-pub(super) const LINK_LIFETIME: Duration = Duration::from_secs(7 * 24 * 3600);
-/// The page a set-password link opens.
-const LINK_PATH: &str = "/account/password?link=";
+pub(super) use crate::service::accounts::PASSWORD_LINK_LIFETIME as LINK_LIFETIME;
+use crate::service::accounts::SET_PASSWORD_PATH as LINK_PATH;
 
 #[derive(Debug, clap::Args)]
 pub struct AdminArgs {
@@ -353,7 +351,7 @@ impl Admin<'_> {
         instructor: &str,
         name: Option<&str>,
     ) -> anyhow::Result<()> {
-        roster::check_username(instructor)?;
+        check_username(instructor).map_err(anyhow::Error::msg)?;
         let term_ends = term_ends.map(term_end);
         let course = match self
             .store
@@ -420,19 +418,22 @@ impl Admin<'_> {
         role: Role,
         team: Option<&str>,
     ) -> anyhow::Result<()> {
-        let line = roster::Line {
+        let line = RosterLine {
             username: username.into(),
             name: name.into(),
             team: team.map(Into::into),
             role,
         };
-        roster::check_line(&line)?;
+        check_line(&line).map_err(anyhow::Error::msg)?;
         let course = self.course(code).await?;
         let link = Secret::generate();
         let hash = link.sha256_hex();
         let added = self
             .store
-            .add_members(&course.id, &[line.member(&hash)])
+            .add_members(
+                &course.id,
+                &[NewMember::of_roster(&line, &hash, LINK_LIFETIME)],
+            )
             .await?;
         let (person, link_stored) = &added[0];
         self.audit(

@@ -13,8 +13,11 @@ use crate::store::{NewAudit, NewToken, PersonId, StoreError, TokenId, TokenInfo,
 use std::sync::LazyLock;
 use std::time::Duration;
 
-/// How long a set-password link made by a reset is valid.
+/// How long a set-password link is valid.
 pub const PASSWORD_LINK_LIFETIME: Duration = Duration::from_secs(7 * 24 * 3600);
+
+/// The page a set-password link opens; the link's secret follows.
+pub const SET_PASSWORD_PATH: &str = "/account/password?link=";
 
 /// A PHC hash of no one's password, verified against when the username is unknown.
 static DECOY_HASH: LazyLock<Option<String>> =

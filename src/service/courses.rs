@@ -5,13 +5,22 @@
 
 use super::{Actor, Service, ServiceError};
 use crate::access::Scopes;
-use crate::auth::ApiToken;
+use crate::access::roster::{RosterError, RosterLine, parse_roster};
+use crate::auth::{ApiToken, Secret};
 use crate::store::{
-    AuditEntry, Course, CourseId, NewAudit, NewToken, RosterEntry, StoreError, TokenId, TokenInfo,
-    TokenOwner,
+    AuditEntry, Course, CourseId, NewAudit, NewMember, NewToken, Person, RosterEntry, StoreError,
+    TokenId, TokenInfo, TokenOwner,
 };
 
-use super::accounts::CreatedToken;
+use super::accounts::{CreatedToken, PASSWORD_LINK_LIFETIME};
+
+/// One person of an imported roster: the line, the stored person, and the secret of their
+/// set-password link (shown once) unless they already had a password.
+pub struct Imported {
+    pub line: RosterLine,
+    pub person: Person,
+    pub link: Option<Secret>,
+}
 
 impl Service {
     /// Appends to the audit log of `course` (a failure to write it is logged).
@@ -66,6 +75,88 @@ impl Service {
             .read_roster(id)
             .map_err(ServiceError::denied("course"))?;
         Ok(self.store.roster(id).await?)
+    }
+
+    /// Whether `actor` may manage the course (instructors), before a request's body is read.
+    ///
+    /// # Errors
+    /// `not_found` outside the course; `forbidden` below instructor.
+    pub fn may_administer(&self, actor: &Actor, id: &CourseId) -> Result<(), ServiceError> {
+        actor.administer(id).map_err(ServiceError::denied("course"))
+    }
+
+    /// Enrolls a roster (`username,name,team,role` CSV) in the course in one transaction,
+    /// creating the people and teams it names, each new person with a set-password link
+    /// (instructors). Nothing is stored unless every line is valid and new to the course.
+    ///
+    /// # Errors
+    /// `not_found` outside the course; `forbidden` below instructor; the roster's first
+    /// line at fault, including a person already enrolled.
+    pub async fn import_roster(
+        &self,
+        actor: &Actor,
+        id: &CourseId,
+        text: &str,
+    ) -> Result<Vec<Imported>, ServiceError> {
+        self.may_administer(actor, id)?;
+        let roster = parse_roster(text)?;
+        let enrolled: std::collections::HashSet<String> = self
+            .store
+            .roster(id)
+            .await?
+            .into_iter()
+            .map(|e| e.person.username.to_lowercase())
+            .collect();
+        let line_of = |username: &str| {
+            roster
+                .iter()
+                .find(|(_, l)| l.username.eq_ignore_ascii_case(username))
+                .map_or(1, |(n, _)| *n)
+        };
+        if let Some((line, person)) = roster
+            .iter()
+            .find(|(_, l)| enrolled.contains(&l.username.to_lowercase()))
+        {
+            return Err(RosterError {
+                line: *line,
+                message: format!("{} is already enrolled in this course", person.username),
+            }
+            .into());
+        }
+        let links: Vec<Secret> = roster.iter().map(|_| Secret::generate()).collect();
+        let hashes: Vec<String> = links.iter().map(Secret::sha256_hex).collect();
+        let members: Vec<NewMember<'_>> = roster
+            .iter()
+            .zip(&hashes)
+            .map(|((_, l), h)| NewMember::of_roster(l, h, PASSWORD_LINK_LIFETIME))
+            .collect();
+        let added = self
+            .store
+            .add_members(id, &members)
+            .await
+            .map_err(|e| match e {
+                StoreError::Conflict(what) => {
+                    let username = what.strip_prefix("enrollment of ").unwrap_or(&what);
+                    ServiceError::from(RosterError {
+                        line: line_of(username),
+                        message: format!("{username} is already enrolled in this course"),
+                    })
+                }
+                other => other.into(),
+            })?;
+        let detail = format!("{} people from a roster", added.len());
+        self.course_audit_entry(actor, id, "person_added", Some("roster"), Some(&detail))
+            .await;
+        Ok(roster
+            .into_iter()
+            .zip(links)
+            .zip(added)
+            .map(|(((_, line), link), (person, stored))| Imported {
+                line,
+                person,
+                link: stored.then_some(link),
+            })
+            .collect())
     }
 
     /// Sets when the course's results are released to every student (`None`: never),

@@ -57,6 +57,9 @@ pub enum ServiceError {
         .0[0].likely_unit.map_or("m", |u| u.symbol())
     )]
     ImplausibleUnits(Vec<ImplausibleUnit>),
+    /// A roster that was refused, with its line at fault: nothing was stored.
+    #[error(transparent)]
+    Roster(#[from] crate::access::roster::RosterError),
     /// A sign-in with an unknown username or a wrong password (never saying which).
     #[error("unknown username or wrong password")]
     BadCredentials,

@@ -64,6 +64,25 @@ pub struct NewMember<'a> {
     pub link_lifetime: Duration,
 }
 
+impl<'a> NewMember<'a> {
+    /// The member a roster line names, with the hash of its set-password link.
+    #[must_use]
+    pub fn of_roster(
+        line: &'a crate::access::roster::RosterLine,
+        link_hash: &'a str,
+        link_lifetime: Duration,
+    ) -> Self {
+        Self {
+            username: &line.username,
+            display_name: &line.name,
+            role: line.role,
+            team: line.team.as_deref(),
+            link_hash,
+            link_lifetime,
+        }
+    }
+}
+
 pub(super) const PERSON_COLUMNS: &str = "p.id, p.username, p.display_name, p.site_admin, \
     p.password_hash is not null as has_password, p.created_at";
 

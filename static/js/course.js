@@ -81,6 +81,35 @@ async function roster(id) {
   return [...new Set(people.map((p) => p.team).filter(Boolean))].sort();
 }
 
+// A cell of the links CSV, quoted, with a leading formula character defused.
+const csvCell = (text) => `"${(/^[=+\-@\t\r]/.test(text) ? `'${text}` : text).replaceAll('"', '""')}"`;
+
+// The roster import (instructors): the file is sent as it is; the answer's links become
+// full addresses of this server, shown once and offered as a CSV download.
+function importForm(id) {
+  $("import-form").addEventListener("submit", async (event) => {
+    event.preventDefault();
+    problem.hidden = true;
+    const file = $("import-file").files[0];
+    if (!file) return failed(new Error("choose the roster's CSV file first"));
+    try {
+      const imported = await api(`/api/v1/courses/${id}/roster`, { method: "POST", headers: { "content-type": "text/csv" }, body: await file.text() });
+      const rows = imported.map((p) => ({ ...p, url: p.link ? `${window.location.origin}${p.link}` : "" }));
+      $("links-table").querySelector("tbody").replaceChildren(...rows.map((p) => el("tr", {},
+        el("td", { text: p.username }), el("td", { text: p.name }), el("td", { text: p.team || "–" }),
+        el("td", {}, p.url ? el("code", { text: p.url }) : "already has a password"))));
+      const csv = ["username,name,team,link", ...rows.map((p) => [p.username, p.name, p.team || "", p.url].map(csvCell).join(","))].join("\r\n");
+      $("links-download").href = URL.createObjectURL(new Blob([csv], { type: "text/csv" }));
+      $("imported").hidden = false;
+      $("import-file").value = "";
+      await roster(id);
+    } catch (e) {
+      failed(e);
+    }
+  });
+  $("import-form").hidden = false;
+}
+
 async function benchTokens(id) {
   const tokens = (await api(`/api/v1/courses/${id}/tokens`)).filter((t) => t.team);
   $("bench-table").querySelector("tbody").replaceChildren(...tokens.map((t) => {
@@ -195,6 +224,7 @@ async function main() {
   const teams = await roster(cid);
   await summary(cid).catch(failed);
   if (!instructor) return;
+  importForm(cid);
   releaseForm(cid, course);
   await benchForm(cid, teams);
   await audit(cid);

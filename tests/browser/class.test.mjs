@@ -186,6 +186,17 @@ test("the instructor signs in and sees the course page: release, roster, bench t
   await bench.locator("button", { hasText: "Revoke" }).click();
   await page.locator("#bench-table tbody tr", { hasText: "bench PC A" }).locator("button").waitFor({ state: "detached" });
 
+  const rosterRows = await page.locator("#roster-table tbody tr").count();
+  await page.setInputFiles("#import-file", { name: "roster.csv", mimeType: "text/csv", buffer: Buffer.from("username,name,team,role\ncaio,Caio Lima,Team B,student\ndora,Dora,,ta\n") });
+  await page.click('#import-form button[type="submit"]');
+  await page.locator("#imported").waitFor({ state: "visible" });
+  const links = await page.locator("#links-table tbody code").allInnerTexts();
+  assert.equal(links.length, 2, "a link for each imported person");
+  for (const url of links) assert.ok(url.startsWith(`${base}/account/password?link=`), url);
+  assert.match(await page.locator("#links-download").getAttribute("href"), /^blob:/);
+  await page.locator("#roster-table tbody tr", { hasText: "caio" }).waitFor();
+  assert.equal(await page.locator("#roster-table tbody tr").count(), rosterRows + 2);
+
   const summary = await (await asInstructor(`/api/v1/courses/${course.id}/summary`)).json();
   assert.ok(summary.rows.length > 0, "the class has analysed runs");
   await page.locator("#class-table tbody tr").first().waitFor();

@@ -1,8 +1,10 @@
 //! Accounts and permissions: the route × caller matrix, credentials' life cycles, the
-//! start-up refusal and the secrets scan.
+//! start-up refusal and the secrets scan, the class view and a roster imported over the
+//! API.
 
 mod class;
 mod class_view;
 mod credentials;
 mod matrix;
+mod roster;
 mod visibility;
