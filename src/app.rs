@@ -186,6 +186,7 @@ impl App {
         shutdown: impl std::future::Future<Output = ()> + Send + 'static,
     ) -> std::io::Result<()> {
         let store = self.store;
+        let purge = tokio::spawn(purge_sessions(store.clone(), self.state.auth.sessions.idle));
         let app = router(self.state);
         let served = axum::serve(
             self.listener,
@@ -193,9 +194,28 @@ impl App {
         )
         .with_graceful_shutdown(shutdown)
         .await;
+        purge.abort();
         self.workers.stop(self.drain).await;
         store.close().await;
         served
+    }
+}
+
+/// How often ended sessions are deleted.
+const SESSION_PURGE_EVERY: Duration = Duration::from_secs(15 * 60);
+
+/// Deletes ended sessions (past their absolute expiry, or unused for `idle`) at start and
+/// every [`SESSION_PURGE_EVERY`], until the task is aborted. They are refused either way;
+/// this keeps the table to the live ones.
+async fn purge_sessions(store: Store, idle: Duration) {
+    let mut every = tokio::time::interval(SESSION_PURGE_EVERY);
+    loop {
+        every.tick().await;
+        match store.purge_sessions(idle).await {
+            Ok(0) => {}
+            Ok(deleted) => tracing::debug!(deleted, "deleted ended sessions"),
+            Err(e) => tracing::warn!(error = %e, "cannot delete ended sessions"),
+        }
     }
 }
 

@@ -375,3 +375,54 @@ async fn no_secret_is_stored_or_logged_in_plain_text() {
         }
     }
 }
+
+#[tokio::test]
+async fn the_server_deletes_ended_sessions_and_keeps_live_ones() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let db = dir.path().join("class.db");
+    let db_text = db.to_str().expect("utf-8").to_string();
+    let class = write_class(&db_text).await;
+    let store = Store::open(&db_text).await.expect("store");
+    let ana = &class.people[&Caller::StudentA];
+    let (live, ended) = (Secret::generate(), Secret::generate());
+    for secret in [&live, &ended] {
+        store
+            .create_session(&secret.sha256_hex(), ana, Duration::from_secs(3600))
+            .await
+            .expect("session");
+    }
+    sqlx::query("update sessions set expires_at = '2000-01-01T00:00:00.000Z' where hash = ?")
+        .bind(ended.sha256_hex())
+        .execute(
+            &sqlx::SqlitePool::connect(&format!("sqlite://{db_text}"))
+                .await
+                .expect("pool"),
+        )
+        .await
+        .expect("age the session");
+    store.close().await;
+
+    let app = start_app_on(dir, db, |_| {}).await;
+    let pool = sqlx::SqlitePool::connect(&format!("sqlite://{}", app.db_path.display()))
+        .await
+        .expect("pool");
+    let count = |hash: String| {
+        let pool = pool.clone();
+        async move {
+            sqlx::query_scalar::<_, i64>("select count(*) from sessions where hash = ?")
+                .bind(hash)
+                .fetch_one(&pool)
+                .await
+                .expect("count")
+        }
+    };
+    let deadline = std::time::Instant::now() + Duration::from_secs(30);
+    while count(ended.sha256_hex()).await > 0 {
+        assert!(
+            std::time::Instant::now() < deadline,
+            "the ended session was not deleted"
+        );
+        tokio::time::sleep(Duration::from_millis(50)).await;
+    }
+    assert_eq!(count(live.sha256_hex()).await, 1, "the live session stays");
+}
