@@ -41,12 +41,7 @@ fn selection(raw: Option<&str>) -> ApiResult<Selection> {
                 }
                 runs = Some(ids);
             }
-            "tag" => {
-                let (k, v) = value.split_once(':').ok_or_else(|| {
-                    ApiError::bad_parameter("tag", "tag must be KEY:VALUE, e.g. group:3")
-                })?;
-                tags.push((k.to_string(), v.to_string()));
-            }
+            "tag" => super::runs::push_tag(&mut tags, &value)?,
             other => {
                 return Err(ApiError::bad_parameter(
                     "query",

@@ -52,6 +52,29 @@ pub struct ListQuery {
     pub format: Option<String>,
 }
 
+/// Most `tag` (and most `param`) filters of one query: each is one more condition of the
+/// database query.
+pub const MAX_FILTERS: usize = 32;
+
+fn too_many(parameter: &str) -> ApiError {
+    ApiError::bad_parameter(
+        parameter,
+        format!("at most {MAX_FILTERS} `{parameter}` filters in one query"),
+    )
+}
+
+/// Adds a `tag=KEY:VALUE` filter to `tags`.
+pub(super) fn push_tag(tags: &mut Vec<(String, String)>, value: &str) -> ApiResult<()> {
+    if tags.len() == MAX_FILTERS {
+        return Err(too_many("tag"));
+    }
+    let (k, v) = value
+        .split_once(':')
+        .ok_or_else(|| ApiError::bad_parameter("tag", "tag must be KEY:VALUE, e.g. group:3"))?;
+    tags.push((k.to_string(), v.to_string()));
+    Ok(())
+}
+
 /// The runs list as asked for: which runs, and in which format.
 #[derive(Debug)]
 struct ListRequest {
@@ -72,12 +95,7 @@ fn parse_list_query(raw: Option<&str>) -> ApiResult<ListRequest> {
                 })?);
             }
             "name" => filter.name = Some(value).filter(|v| !v.is_empty()),
-            "tag" => {
-                let (k, v) = value.split_once(':').ok_or_else(|| {
-                    ApiError::bad_parameter("tag", "tag must be KEY:VALUE, e.g. group:3")
-                })?;
-                filter.tags.push((k.to_string(), v.to_string()));
-            }
+            "tag" => push_tag(&mut filter.tags, &value)?,
             "limit" => limit = Some(value),
             "format" => {
                 format = match value.as_str() {
@@ -91,7 +109,12 @@ fn parse_list_query(raw: Option<&str>) -> ApiResult<ListRequest> {
                     }
                 };
             }
-            "param" => filter.param_ranges.push(parse_param_range(&value)?),
+            "param" => {
+                if filter.param_ranges.len() == MAX_FILTERS {
+                    return Err(too_many("param"));
+                }
+                filter.param_ranges.push(parse_param_range(&value)?);
+            }
             "order" => {
                 filter.oldest_first = match value.as_str() {
                     "newest" => false,

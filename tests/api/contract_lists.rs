@@ -269,3 +269,42 @@ async fn a_sweeps_csv_lists_the_varied_parameters_as_given_then_the_metrics_in_o
     );
     app.stop().await;
 }
+
+#[tokio::test]
+async fn repeated_filters_are_capped_with_a_named_422_and_work_up_to_the_cap() {
+    let app = spawn_app().await;
+    let (status, run) = app
+        .post_json("/api/v1/simulations?wait=30", &harmonic_request())
+        .await;
+    assert_eq!(status, 201, "{run}");
+    // 32 filters of each kind still make one query that answers.
+    let tags: String = (0..32).map(|k| format!("&tag=k{k}:v")).collect();
+    let params: String = (0..32).map(|_| "&param=k_s:1:1000").collect();
+    for query in [tags.clone(), params.clone()] {
+        let (status, page) = app.get_json(&format!("/api/v1/runs?limit=5{query}")).await;
+        assert_eq!(status, 200, "{page}");
+    }
+    let (_, page) = app.get_json(&format!("/api/v1/runs?limit=5{params}")).await;
+    assert_eq!(
+        page["runs"].as_array().map(Vec::len),
+        Some(1),
+        "k_s 200 is in range 32 times"
+    );
+    // Beyond it (the 500 and 1,000 filters that once reached SQLite's depth limit): 422.
+    let many_tags: String = (0..1000).map(|k| format!("&tag=k{k}:v")).collect();
+    let many_params: String = (0..500).map(|_| "&param=k_s:1:1000").collect();
+    for (name, path) in [
+        ("tag", format!("/api/v1/runs?limit=5{many_tags}")),
+        ("param", format!("/api/v1/runs?limit=5{many_params}")),
+        ("tag", format!("/api/v1/aggregates?tag=a:b{many_tags}")),
+    ] {
+        let (status, problem) = app.get_json(&path).await;
+        assert_eq!(status, 422, "{name}: {problem}");
+        assert_eq!(problem["code"], "invalid_parameters", "{problem}");
+        assert_eq!(problem["parameter"], name, "{problem}");
+        assert!(
+            problem["detail"].as_str().is_some_and(|d| d.contains("32")),
+            "{problem}"
+        );
+    }
+}
