@@ -265,6 +265,24 @@ const PARAM_FIELDS: [&str; 6] = ["m_s", "m_u", "k_s", "c_s", "k_t", "c_t"];
 /// Fields given as JSON text in a form field (`tracks={"sprung": "body"}`).
 const JSON_FIELDS: [&str; 3] = ["params", "tracks", "tags"];
 
+/// The name of a JSON form field, as a `'static` parameter name.
+fn json_field_name(key: &str) -> &'static str {
+    JSON_FIELDS
+        .iter()
+        .find(|k| **k == key)
+        .copied()
+        .unwrap_or("metadata")
+}
+
+/// How a JSON form field is written, or its flat form.
+fn json_field_example(key: &str) -> &'static str {
+    match key {
+        "params" => r#"{"m_s": 1.6, "k_s": 200} (or flat: m_s=1.6&k_s=200)"#,
+        "tracks" => r#"{"sprung": "mass A"} (or flat: sprung=mass A)"#,
+        _ => r#"{"group": "3"} (or flat: tag=group:3)"#,
+    }
+}
+
 fn scalar(text: &str) -> Value {
     text.trim()
         .parse::<f64>()
@@ -348,7 +366,19 @@ pub fn metadata_from_fields(fields: &[(String, String)]) -> Result<ExperimentMet
             }
             k if JSON_FIELDS.contains(&k) => {
                 if !value.trim().is_empty() {
-                    doc.insert(key.to_string(), parse_json(value.as_bytes())?);
+                    let parsed = parse_json::<Value>(value.as_bytes())
+                        .ok()
+                        .filter(Value::is_object)
+                        .ok_or_else(|| {
+                            WireError::parameter(
+                                json_field_name(k),
+                                format!(
+                                    "{k} must be a JSON object, e.g. {}",
+                                    json_field_example(k)
+                                ),
+                            )
+                        })?;
+                    doc.insert(key.to_string(), parsed);
                 }
             }
             _ => {

@@ -175,6 +175,19 @@ async fn a_wrong_content_type_is_415_and_bad_metadata_is_422_with_its_pointer() 
         (broken.status, &broken.body["code"]),
         (400, &Value::from("invalid_json"))
     );
+    // A JSON form field that is not a JSON object names the field, not the file.
+    for (query, parameter) in [
+        ("tracks=x", "tracks"),
+        ("params=%5B1%2C2%5D", "params"),
+        ("tags=%7B", "tags"),
+    ] {
+        let a = app
+            .post_raw("/api/v1/experiments", query, "text/plain", &good)
+            .await;
+        assert_eq!(a.status, 422, "{query}: {}", a.body);
+        assert_eq!(a.body["code"], "invalid_parameters", "{query}");
+        assert_eq!(a.body["parameter"], parameter, "{query}: {}", a.body);
+    }
     let unknown_track = app
         .post_raw("/api/v1/experiments", "sprung=roda", "text/plain", &good)
         .await;
