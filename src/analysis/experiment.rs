@@ -67,22 +67,6 @@ pub struct ReadingOptions {
     pub params: Option<ParamSet>,
 }
 
-impl ReadingOptions {
-    /// The options of a stored experiment: its metadata document (as
-    /// [`ExperimentSpec::stored_metadata`] wrote it) and its run's parameters.
-    ///
-    /// # Errors
-    /// When the document lacks a field or has one of the wrong type.
-    pub fn from_stored(
-        metadata: &serde_json::Value,
-        params: Option<ParamSet>,
-    ) -> Result<Self, serde_json::Error> {
-        let mut options = Self::deserialize(metadata)?;
-        options.params = params;
-        Ok(options)
-    }
-}
-
 /// Hex SHA-256 identifying an upload up to its labels: the owner's key, the bytes'
 /// SHA-256 and the canonical JSON of `options` (track names in the form they are compared
 /// in), each on its own line after a version tag.
@@ -235,7 +219,11 @@ mod tests {
         let params: Option<ParamSet> =
             serde_json::from_str(&serde_json::to_string(&s.params.map(ParamSet::from)).unwrap())
                 .unwrap();
-        let back = ReadingOptions::from_stored(&stored, params).unwrap();
+        // As the service reads it back: the document, then the run's parameters.
+        let back = ReadingOptions {
+            params,
+            ..ReadingOptions::deserialize(&stored).unwrap()
+        };
         assert_eq!(back, s.reading_options());
         assert_eq!(
             duplicate_key("local", "ab", &back),

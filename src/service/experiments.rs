@@ -13,6 +13,7 @@ use crate::analysis::analyse_run;
 use crate::analysis::experiment::{ExperimentSpec, ReadingOptions, duplicate_key};
 use crate::ingest::{ParsedTrack, parse_tracker};
 use crate::store::{NewExperiment, Original, RunId, Stored, StoredRun};
+use serde::Deserialize;
 use serde_json::Value;
 use sha2::{Digest, Sha256};
 
@@ -161,7 +162,11 @@ impl Service {
         let owner = Actor::LocalOwner;
         let unkeyed = self.store.unkeyed_experiments().await?;
         for e in &unkeyed {
-            let options = ReadingOptions::from_stored(&e.metadata, e.params)
+            let options = ReadingOptions::deserialize(&e.metadata)
+                .map(|read| ReadingOptions {
+                    params: e.params,
+                    ..read
+                })
                 .map_err(|err| ServiceError::Internal(format!("run {}: {err}", e.run_seq)))?;
             let key = duplicate_key(&owner.owner_key(), &e.sha256, &options);
             self.store.set_duplicate_key(e.run_seq, &key).await?;
