@@ -52,6 +52,8 @@ pub enum Cell<'a> {
     Text(std::borrow::Cow<'a, str>),
     /// A number in its shortest exact form; empty when absent or not finite.
     Number(Option<f64>),
+    /// A count, written as an integer (`2`, not `2.0`); empty when absent.
+    Count(Option<usize>),
 }
 
 /// CSV of records: a header row, then one row of cells per record.
@@ -67,6 +69,8 @@ pub fn records_csv<'a>(header: &[&str], rows: impl IntoIterator<Item = Vec<Cell<
             match cell {
                 Cell::Text(text) => out.push_str(&csv_text_cell(text)),
                 Cell::Number(v) => push_number(&mut out, &mut buf, v.unwrap_or(f64::NAN), ""),
+                Cell::Count(Some(n)) => out.push_str(&n.to_string()),
+                Cell::Count(None) => {}
             }
         }
         out.push('\n');

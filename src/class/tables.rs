@@ -145,7 +145,7 @@ fn estimate_cells(e: Option<&Estimate>) -> [Cell<'static>; 5] {
         Cell::Number(e.and_then(|e| e.sd)),
         Cell::Number(e.and_then(|e| e.ci95).map(|c| c.0)),
         Cell::Number(e.and_then(|e| e.ci95).map(|c| c.1)),
-        Cell::Number(e.map(|e| e.n as f64)),
+        Cell::Count(e.map(|e| e.n)),
     ]
 }
 
@@ -165,7 +165,7 @@ pub fn summary_csv(summary: &ClassSummary) -> String {
             Cell::Number(r.condition.k_s_n_m),
             Cell::Number(r.condition.load_kg),
             Cell::Number(r.condition.rpm),
-            Cell::Number(Some(r.runs as f64)),
+            Cell::Count(Some(r.runs)),
         ];
         for e in [
             r.frequency_hz.as_ref(),
@@ -216,7 +216,7 @@ mod tests {
         let summary = summary_csv(&summarise(&runs));
         let row = summary.lines().nth(1).unwrap();
         assert!(
-            row.starts_with(&format!("{defused},free,200.0,,,3.0,1.75,")),
+            row.starts_with(&format!("{defused},free,200.0,,,3,1.75,")),
             "{row}"
         );
         assert!(row.ends_with(",false,false,false"), "{row}");

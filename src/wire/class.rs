@@ -149,6 +149,7 @@ pub fn course_records(runs: &[ClassRun]) -> Vec<serde_json::Map<String, serde_js
                         Cell::Number(n) => n
                             .and_then(serde_json::Number::from_f64)
                             .map_or(Value::Null, Value::Number),
+                        Cell::Count(n) => n.map_or(Value::Null, Value::from),
                     };
                     ((*column).to_string(), value)
                 })
