@@ -1,7 +1,10 @@
 //! End-to-end throughput: 8 concurrent clients each `POST /api/v1/simulations?wait=10` of
 //! the `linear_single_10k` case, then `GET .../samples?channels=t,z_s`, against the real
-//! server on loopback with a fresh SQLite file. Run with `cargo bench --bench http`.
-//! Prints runs per second (whole round trips) as JSON.
+//! server on loopback with a fresh SQLite file, in personal mode and again in class mode
+//! with each client a student sending a bearer token. Then a token check (parse, hash,
+//! indexed lookup), the class summary of 30 teams × 20 uploaded runs over HTTP, uploads,
+//! comparisons and the runs list. Run with `cargo bench --bench http`. Prints runs per
+//! second (whole round trips) and times [s] as JSON.
 
 use quartercar::app::{App, ServeConfig};
 use serde_json::json;
@@ -131,6 +134,56 @@ async fn list_10k() -> f64 {
     first.max(filtered)
 }
 
+/// Seconds for `CLIENTS` concurrent clients to each simulate and fetch `RUNS_PER_CLIENT`
+/// runs of `linear_single_10k`; client `i` sends `auth[i % auth.len()]` as its
+/// `Authorization` header (the first `CLIENTS` are used), or none when `auth` is empty
+/// (personal mode).
+async fn simulate_and_fetch(client: &reqwest::Client, base: &str, auth: &[String]) -> f64 {
+    let request = json!({
+        "name": "linear_single_10k",
+        "params": {"m_s": 1.6, "m_u": 0.6, "k_s": 200, "c_s": 8, "k_t": 10000},
+        "excitation": {"kind": "harmonic", "amplitude_m": 0.01, "frequency_hz": 2.9},
+        "duration_s": 10, "sample_rate_hz": 1000
+    });
+    let start = Instant::now();
+    let tasks: Vec<_> = (0..CLIENTS)
+        .map(|i| {
+            let (client, base, request) = (client.clone(), base.to_string(), request.clone());
+            let auth = (!auth.is_empty()).then(|| auth[i % auth.len()].clone());
+            tokio::spawn(async move {
+                let with_auth = |r: reqwest::RequestBuilder| match &auth {
+                    Some(a) => r.header("authorization", a),
+                    None => r,
+                };
+                for _ in 0..RUNS_PER_CLIENT {
+                    let r = with_auth(client.post(format!("{base}/api/v1/simulations?wait=10")))
+                        .json(&request)
+                        .send()
+                        .await
+                        .expect("post");
+                    assert_eq!(r.status().as_u16(), 201, "run not finished within wait");
+                    let run: serde_json::Value = r.json().await.expect("run json");
+                    let id = run["id"].as_str().expect("id");
+                    let samples = with_auth(
+                        client.get(format!("{base}/api/v1/runs/{id}/samples?channels=t,z_s")),
+                    )
+                    .send()
+                    .await
+                    .expect("get")
+                    .bytes()
+                    .await
+                    .expect("body");
+                    assert!(samples.len() > 100_000);
+                }
+            })
+        })
+        .collect();
+    for t in tasks {
+        t.await.expect("client");
+    }
+    start.elapsed().as_secs_f64()
+}
+
 async fn run() {
     let dir = tempfile::tempdir().expect("temp dir");
     let db = dir.path().join("bench.db");
@@ -141,45 +194,31 @@ async fn run() {
     let server = tokio::spawn(app.run(async {
         let _ = stopped.await;
     }));
-    let request = json!({
-        "name": "linear_single_10k",
-        "params": {"m_s": 1.6, "m_u": 0.6, "k_s": 200, "c_s": 8, "k_t": 10000},
-        "excitation": {"kind": "harmonic", "amplitude_m": 0.01, "frequency_hz": 2.9},
-        "duration_s": 10, "sample_rate_hz": 1000
-    });
     let client = reqwest::Client::new();
-    let start = Instant::now();
-    let tasks: Vec<_> = (0..CLIENTS)
-        .map(|_| {
-            let (client, base, request) = (client.clone(), base.clone(), request.clone());
-            tokio::spawn(async move {
-                for _ in 0..RUNS_PER_CLIENT {
-                    let r = client
-                        .post(format!("{base}/api/v1/simulations?wait=10"))
-                        .json(&request)
-                        .send()
-                        .await
-                        .expect("post");
-                    assert_eq!(r.status().as_u16(), 201, "run not finished within wait");
-                    let run: serde_json::Value = r.json().await.expect("run json");
-                    let id = run["id"].as_str().expect("id");
-                    let samples = client
-                        .get(format!("{base}/api/v1/runs/{id}/samples?channels=t,z_s"))
-                        .send()
-                        .await
-                        .expect("get")
-                        .bytes()
-                        .await
-                        .expect("body");
-                    assert!(samples.len() > 100_000);
-                }
-            })
-        })
-        .collect();
-    for t in tasks {
-        t.await.expect("client");
+    // Personal mode and class mode (each client a student with a bearer token) in turn,
+    // twice each: the best of each mode, so one noisy round does not decide the ratio.
+    let class_dir = tempfile::tempdir().expect("temp dir");
+    let class_db = class_dir.path().join("class.db");
+    let class_db = class_db.to_str().expect("utf-8 path");
+    let class = write_class(class_db, 30).await;
+    let class_app = App::build(&ServeConfig::for_database(class_db))
+        .await
+        .expect("class app starts");
+    let class_base = format!("http://{}", class_app.addr);
+    let (class_stop, class_stopped) = tokio::sync::oneshot::channel::<()>();
+    let class_server = tokio::spawn(class_app.run(async {
+        let _ = class_stopped.await;
+    }));
+    let (mut seconds, mut bearer_seconds) = (f64::INFINITY, f64::INFINITY);
+    for _ in 0..2 {
+        seconds = seconds.min(simulate_and_fetch(&client, &base, &[]).await);
+        bearer_seconds =
+            bearer_seconds.min(simulate_and_fetch(&client, &class_base, &class.students).await);
     }
-    let seconds = start.elapsed().as_secs_f64();
+    let summary = class_summary(&client, &class_base, &class, 30, 20).await;
+    let _ = class_stop.send(());
+    let _ = class_server.await;
+    let token_check = token_check(class_db, &class.students[0]).await;
     let runs = CLIENTS * RUNS_PER_CLIENT;
     let upload = upload_200k(&client, &base).await;
     let compare = compare_100k(&client, &base).await;
@@ -188,6 +227,11 @@ async fn run() {
         json!({"cases": [
             {"name": "http_simulate_and_fetch_10k", "clients": CLIENTS, "runs": runs,
              "seconds": seconds, "runs_per_s": runs as f64 / seconds},
+            {"name": "http_simulate_and_fetch_10k_bearer", "clients": CLIENTS, "runs": runs,
+             "seconds": bearer_seconds, "runs_per_s": runs as f64 / bearer_seconds,
+             "time_vs_personal": bearer_seconds / seconds},
+            {"name": "token_check", "seconds": token_check},
+            {"name": "http_class_summary_30x20", "runs": 600, "seconds": summary},
             {"name": "http_upload_200k_rows", "rows": 200_000, "seconds": upload},
             {"name": "http_compare_2x100k", "seconds": compare[0]},
             {"name": "http_compare_plot_svg_2x100k", "seconds": compare[1]},
@@ -197,4 +241,159 @@ async fn run() {
     );
     let _ = stop.send(());
     let _ = server.await;
+}
+
+/// A course of `students` teams with one student each, as bearer headers, and its
+/// instructor's.
+struct BenchClass {
+    course: String,
+    students: Vec<String>,
+    instructor: String,
+}
+
+async fn bearer(
+    store: &quartercar::store::Store,
+    owner: quartercar::store::TokenOwner,
+    course: &quartercar::store::CourseId,
+) -> String {
+    use quartercar::access::Scopes;
+    use quartercar::auth::ApiToken;
+    let token = ApiToken::generate();
+    store
+        .create_token(&quartercar::store::NewToken {
+            name: "bench",
+            lookup: token.lookup(),
+            hash: &token.sha256_hex(),
+            owner,
+            course: Some(course),
+            scopes: Scopes::ALL,
+            expires_at: None,
+            created_by: None,
+        })
+        .await
+        .expect("token");
+    format!("Bearer {}", token.expose_secret())
+}
+
+/// Writes a course with `teams` teams of one student and an instructor into `db`.
+async fn write_class(db: &str, teams: usize) -> BenchClass {
+    use quartercar::access::Role;
+    use quartercar::store::{NewCourse, Store, TokenOwner};
+    let store = Store::open(db).await.expect("store");
+    let course = store
+        .create_course(&NewCourse {
+            code: "VD-101",
+            title: "Vehicle dynamics",
+            term: None,
+            term_ends_at: None,
+        })
+        .await
+        .expect("course");
+    let mut students = Vec::new();
+    for k in 0..teams {
+        let team = store
+            .create_team(&course.id, &format!("team {k:02}"))
+            .await
+            .expect("team");
+        let person = store
+            .create_person(&format!("student{k:02}"), "Student")
+            .await
+            .expect("person");
+        store
+            .enroll(&person.id, &course.id, Role::Student, Some(&team.id))
+            .await
+            .expect("enroll");
+        students.push(bearer(&store, TokenOwner::Person(person.id), &course.id).await);
+    }
+    let instructor = store
+        .create_person("instructor", "Instructor")
+        .await
+        .expect("instructor");
+    store
+        .enroll(&instructor.id, &course.id, Role::Instructor, None)
+        .await
+        .expect("enroll");
+    let instructor = bearer(&store, TokenOwner::Person(instructor.id), &course.id).await;
+    store.close().await;
+    BenchClass {
+        course: course.id.to_string(),
+        students,
+        instructor,
+    }
+}
+
+/// Median time [s] of one token check (parse, SHA-256, indexed lookup) over 2 000.
+async fn token_check(db: &str, header: &str) -> f64 {
+    use quartercar::auth::ApiToken;
+    let store = quartercar::store::Store::open(db).await.expect("store");
+    let secret = header.trim_start_matches("Bearer ");
+    let mut times = Vec::with_capacity(2000);
+    for _ in 0..2000 {
+        let start = Instant::now();
+        let parsed = ApiToken::parse(secret).expect("token");
+        let check = store
+            .authenticate_token(parsed.lookup(), &parsed.sha256_hex())
+            .await
+            .expect("lookup");
+        std::hint::black_box(check);
+        times.push(start.elapsed().as_secs_f64());
+    }
+    store.close().await;
+    times.sort_by(f64::total_cmp);
+    times[times.len() / 2]
+}
+
+/// Median time [s] of `GET /courses/{id}/summary` as the instructor, once `teams` teams
+/// (students of the class, in turn) have uploaded `runs` free-release tracks each.
+async fn class_summary(
+    client: &reqwest::Client,
+    base: &str,
+    class: &BenchClass,
+    teams: usize,
+    runs: usize,
+) -> f64 {
+    let (t, z) = quartercar::bench::release_track(0.0);
+    let mut text = String::from("\tmass A\t\t\nt\tx\ty\t\n");
+    for (t, z) in t.iter().zip(&z) {
+        text.push_str(&format!("{t:.4}\t0.1\t{z:.6}\n"));
+    }
+    for team in 0..teams {
+        let auth = &class.students[team];
+        for k in 0..runs {
+            let k_s = if k % 2 == 0 { 200 } else { 400 };
+            let r = client
+                .post(format!(
+                    "{base}/api/v1/experiments?name=t{team}r{k}&test=free&m_s=1.6&m_u=0.6\
+                     &k_s={k_s}&c_s=8&k_t=10000&tag=copy:{team}-{k}"
+                ))
+                .header("authorization", auth)
+                .header("content-type", "text/plain")
+                .body(format!("{text}\n{}", "\n".repeat(team * runs + k)))
+                .send()
+                .await
+                .expect("upload");
+            assert_eq!(
+                r.status().as_u16(),
+                201,
+                "upload: {}",
+                r.text().await.unwrap_or_default()
+            );
+        }
+    }
+    let url = format!("{base}/api/v1/courses/{}/summary", class.course);
+    let mut times = Vec::new();
+    for _ in 0..11 {
+        let start = Instant::now();
+        let r = client
+            .get(&url)
+            .header("authorization", &class.instructor)
+            .send()
+            .await
+            .expect("summary");
+        assert!(r.status().is_success(), "summary answered {}", r.status());
+        let _ = r.bytes().await;
+        times.push(start.elapsed().as_secs_f64());
+    }
+    times.sort_by(f64::total_cmp);
+    times[times.len() / 2]
 }
