@@ -19,7 +19,9 @@ use crate::model::series::MeasuredSeries;
 use crate::model::spec::{RunMeta, SimSpec};
 use crate::model::terms::Terms;
 use serde::Deserialize;
+use serde::de::IgnoredAny;
 use serde_json::Value;
+use serde_json::value::RawValue;
 use std::collections::BTreeMap;
 
 /// A run, decoded.
@@ -99,11 +101,12 @@ pub struct JobRef {
     pub progress: f64,
 }
 
-/// A run's stored analysis: the document served as it is, and the facts of each
+/// A run's stored analysis: the document served as it is (its checked JSON text, not a
+/// parsed tree: listing hundreds of runs reads only the facts), and the facts of each
 /// displacement channel the server itself uses (comparisons, summaries).
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone)]
 pub struct StoredAnalysis {
-    document: Value,
+    document: Box<RawValue>,
     /// The displacement channels whose analysis succeeded.
     channels: Vec<(Channel, ChannelFacts)>,
 }
@@ -126,10 +129,17 @@ pub struct ChannelFacts {
     pub phase_deg: Option<f64>,
 }
 
+/// The channels of an analysis document that [`ChannelFacts`] reads.
+#[derive(Deserialize)]
+struct AnalysisDoc {
+    z_s: Option<ChannelDoc>,
+    z_u: Option<ChannelDoc>,
+}
+
 /// The parts of a channel analysis document that [`ChannelFacts`] reads.
 #[derive(Deserialize)]
 struct ChannelDoc {
-    error: Option<Value>,
+    error: Option<IgnoredAny>,
     test: Option<TestKind>,
     rest_value_m: Option<f64>,
     free: Option<FreeDoc>,
@@ -156,27 +166,34 @@ struct ForcedDoc {
     phase_deg: Option<f64>,
 }
 
+impl PartialEq for StoredAnalysis {
+    fn eq(&self, other: &Self) -> bool {
+        self.document.get() == other.document.get() && self.channels == other.channels
+    }
+}
+
 impl StoredAnalysis {
     /// Decodes a stored analysis document.
     ///
     /// # Errors
     /// [`StoreError::Corrupt`] when it is not JSON.
     pub(crate) fn decode(text: &str) -> Result<Self, StoreError> {
-        let document: Value = serde_json::from_str(text)
-            .map_err(|e| StoreError::Corrupt(format!("analysis: {e}")))?;
-        let channels = [Channel::ZS, Channel::ZU]
+        let corrupt = |e: serde_json::Error| StoreError::Corrupt(format!("analysis: {e}"));
+        let document = RawValue::from_string(text.to_owned()).map_err(corrupt)?;
+        let doc: AnalysisDoc = serde_json::from_str(document.get()).map_err(corrupt)?;
+        let channels = [(Channel::ZS, doc.z_s), (Channel::ZU, doc.z_u)]
             .into_iter()
-            .filter_map(|c| {
-                let doc = ChannelDoc::deserialize(document.get(c.name())?).ok()?;
+            .filter_map(|(c, doc)| {
+                let doc = doc?;
                 doc.error.is_none().then(|| (c, ChannelFacts::of(doc)))
             })
             .collect();
         Ok(Self { document, channels })
     }
 
-    /// The whole document, as served.
+    /// The whole document, as stored and served.
     #[must_use]
-    pub fn document(&self) -> &Value {
+    pub fn document(&self) -> &RawValue {
         &self.document
     }
 

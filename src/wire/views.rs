@@ -77,7 +77,7 @@ pub struct RunView {
     /// Computed results: `z_s` and `z_u` (displacement analyses, or `{"error": …}`), and
     /// `modal` for a simulation.
     #[schema(value_type = Option<Object>)]
-    pub analysis: Option<Value>,
+    pub analysis: Option<Box<serde_json::value::RawValue>>,
     /// Experiments only: the upload's metadata and its original file.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub experiment: Option<ExperimentView>,
@@ -193,7 +193,7 @@ impl From<&StoredRun> for RunView {
             channels,
             tags: run.meta.tags.clone(),
             notes: run.meta.notes.clone(),
-            analysis: run.analysis.as_ref().map(|a| a.document().clone()),
+            analysis: run.analysis.as_ref().map(|a| a.document().to_owned()),
             experiment,
             diagnostics,
             job,
