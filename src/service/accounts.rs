@@ -213,6 +213,7 @@ impl Service {
             });
         }
         let info = self.store.revoke_token(id).await?;
+        self.tokens.forget(&info.id);
         self.audit(&actor.audit_label(), "token_revoked", Some(id.as_str()))
             .await;
         Ok(info)

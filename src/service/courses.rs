@@ -306,6 +306,7 @@ impl Service {
             });
         }
         let info = self.store.revoke_token(token).await?;
+        self.tokens.forget(&info.id);
         self.course_audit_entry(actor, id, "token_revoked", Some(token.as_str()), None)
             .await;
         Ok(info)

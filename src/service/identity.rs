@@ -5,7 +5,7 @@
 use super::Service;
 use crate::access::{Actor, Bench, Credential, Membership, Person, Role, Scopes};
 use crate::auth::ApiToken;
-use crate::store::{CourseId, PersonId, StoreError, TokenCheck, TokenHolder};
+use crate::store::{CourseId, PersonId, StoreError, TokenCheck, TokenGrant, TokenHolder};
 use std::time::Duration;
 
 /// Why a credential names no caller.
@@ -24,13 +24,21 @@ impl Service {
     /// # Errors
     /// [`IdentityError::Refused`] for a malformed, unknown, revoked or expired token.
     pub async fn token_actor(&self, text: &str) -> Result<Actor, IdentityError> {
-        let store = &self.store;
         let parsed = ApiToken::parse(text)
             .map_err(|_| IdentityError::Refused("that is not a quartercar API token (`qc_…`)"))?;
-        let grant = match store
-            .authenticate_token(parsed.lookup(), &parsed.sha256_hex())
-            .await?
-        {
+        let hash = parsed.sha256_hex();
+        let grant = match self.tokens.get(&hash) {
+            Some(grant) => grant,
+            None => self.verify_token(parsed.lookup(), hash).await?,
+        };
+        self.grant_actor(&grant).await
+    }
+
+    /// Asks the database about a token not verified lately, remembers it if valid, and
+    /// records its use.
+    async fn verify_token(&self, lookup: &str, hash: String) -> Result<TokenGrant, IdentityError> {
+        let store = &self.store;
+        let grant = match store.authenticate_token(lookup, &hash).await? {
             TokenCheck::Valid(grant) => grant,
             TokenCheck::Unknown => return Err(IdentityError::Refused("unknown API token")),
             TokenCheck::Revoked { .. } => {
@@ -43,6 +51,13 @@ impl Service {
         if let Err(e) = store.touch_token(&grant).await {
             tracing::warn!(error = %e, "cannot record a token's use");
         }
+        self.tokens.insert(hash, grant.clone());
+        Ok(grant)
+    }
+
+    /// The caller a valid token's grant acts as, with their memberships as of now.
+    async fn grant_actor(&self, grant: &TokenGrant) -> Result<Actor, IdentityError> {
+        let store = &self.store;
         match &grant.holder {
             TokenHolder::Person { id, .. } => Ok(self
                 .person_actor(

@@ -19,6 +19,7 @@ pub mod runs;
 pub mod simulations;
 pub mod spectrum;
 pub mod studies;
+pub mod token_cache;
 
 pub use crate::access::Actor;
 pub use error::ServiceError;
@@ -44,6 +45,7 @@ pub struct Service {
     store: Store,
     jobs: Jobs,
     limits: Arc<ServiceLimits>,
+    tokens: Arc<token_cache::TokenCache>,
 }
 
 /// A result and whether it waited to a finished job (`?wait=`).
@@ -59,6 +61,7 @@ impl Service {
             store,
             jobs,
             limits: Arc::new(limits),
+            tokens: Arc::default(),
         }
     }
 

@@ -66,6 +66,21 @@ pub struct TokenGrant {
     needs_touch: bool,
 }
 
+#[cfg(test)]
+impl TokenGrant {
+    /// A grant as the store would give it, for tests of its users.
+    pub(crate) fn for_test(token: TokenId, holder: TokenHolder, scopes: Scopes) -> Self {
+        Self {
+            token,
+            name: "test".into(),
+            holder,
+            course: None,
+            scopes,
+            needs_touch: false,
+        }
+    }
+}
+
 /// The outcome of [`Store::authenticate_token`]. Callers answer every refusal alike; the
 /// kind is for the audit log.
 #[derive(Debug, Clone, PartialEq, Eq)]
