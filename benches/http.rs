@@ -230,7 +230,8 @@ async fn run() {
             {"name": "http_simulate_and_fetch_10k_bearer", "clients": CLIENTS, "runs": runs,
              "seconds": bearer_seconds, "runs_per_s": runs as f64 / bearer_seconds,
              "time_vs_personal": bearer_seconds / seconds},
-            {"name": "token_check", "seconds": token_check},
+            {"name": "token_check_cached", "seconds": token_check.0},
+            {"name": "token_check_database", "seconds": token_check.1},
             {"name": "http_class_summary_30x20", "runs": 600, "seconds": summary},
             {"name": "http_upload_200k_rows", "rows": 200_000, "seconds": upload},
             {"name": "http_compare_2x100k", "seconds": compare[0]},
@@ -322,12 +323,17 @@ async fn write_class(db: &str, teams: usize) -> BenchClass {
     }
 }
 
-/// Median time [s] of one token check (parse, SHA-256, indexed lookup) over 2 000.
-async fn token_check(db: &str, header: &str) -> f64 {
+/// Median times [s] of one token check (parse, SHA-256, lookup) over 2 000: against the
+/// server's cache of recently verified tokens, and against the database (a token not
+/// seen in the last 10 s).
+async fn token_check(db: &str, header: &str) -> (f64, f64) {
     use quartercar::auth::ApiToken;
+    use quartercar::service::token_cache::TokenCache;
+    use quartercar::store::TokenCheck;
     let store = quartercar::store::Store::open(db).await.expect("store");
     let secret = header.trim_start_matches("Bearer ");
-    let mut times = Vec::with_capacity(2000);
+    let cache = TokenCache::default();
+    let (mut cached, mut database) = (Vec::with_capacity(2000), Vec::with_capacity(2000));
     for _ in 0..2000 {
         let start = Instant::now();
         let parsed = ApiToken::parse(secret).expect("token");
@@ -335,12 +341,22 @@ async fn token_check(db: &str, header: &str) -> f64 {
             .authenticate_token(parsed.lookup(), &parsed.sha256_hex())
             .await
             .expect("lookup");
-        std::hint::black_box(check);
-        times.push(start.elapsed().as_secs_f64());
+        database.push(start.elapsed().as_secs_f64());
+        let TokenCheck::Valid(grant) = check else {
+            panic!("the student's token is valid");
+        };
+        cache.insert(parsed.sha256_hex(), grant);
+        let start = Instant::now();
+        let parsed = ApiToken::parse(secret).expect("token");
+        std::hint::black_box(cache.get(&parsed.sha256_hex()).expect("cached"));
+        cached.push(start.elapsed().as_secs_f64());
     }
     store.close().await;
-    times.sort_by(f64::total_cmp);
-    times[times.len() / 2]
+    let median = |mut v: Vec<f64>| {
+        v.sort_by(f64::total_cmp);
+        v[v.len() / 2]
+    };
+    (median(cached), median(database))
 }
 
 /// Median time [s] of `GET /courses/{id}/summary` as the instructor, once `teams` teams
