@@ -215,10 +215,10 @@ async fn run() {
         bearer_seconds =
             bearer_seconds.min(simulate_and_fetch(&client, &class_base, &class.students).await);
     }
-    let summary = class_summary(&client, &class_base, &class, 30, 20).await;
     let _ = class_stop.send(());
     let _ = class_server.await;
     let token_check = token_check(class_db, &class.students[0]).await;
+    let summary = class_summary_30x20(&client).await;
     let runs = CLIENTS * RUNS_PER_CLIENT;
     let upload = upload_200k(&client, &base).await;
     let compare = compare_100k(&client, &base).await;
@@ -357,6 +357,26 @@ async fn token_check(db: &str, header: &str) -> (f64, f64) {
         v[v.len() / 2]
     };
     (median(cached), median(database))
+}
+
+/// The class summary case on a course of its own: 30 teams × 20 uploads and nothing else.
+async fn class_summary_30x20(client: &reqwest::Client) -> f64 {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let db = dir.path().join("summary.db");
+    let db = db.to_str().expect("utf-8 path");
+    let class = write_class(db, 30).await;
+    let app = App::build(&ServeConfig::for_database(db))
+        .await
+        .expect("app starts");
+    let base = format!("http://{}", app.addr);
+    let (stop, stopped) = tokio::sync::oneshot::channel::<()>();
+    let server = tokio::spawn(app.run(async {
+        let _ = stopped.await;
+    }));
+    let seconds = class_summary(client, &base, &class, 30, 20).await;
+    let _ = stop.send(());
+    let _ = server.await;
+    seconds
 }
 
 /// Median time [s] of `GET /courses/{id}/summary` as the instructor, once `teams` teams
