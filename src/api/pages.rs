@@ -5,8 +5,13 @@
 //! element), around the page's own body, `static/pages/NAME.html`, with its script
 //! `static/js/NAME.js`. The pages are assembled once, when the router is built. None holds
 //! an inline script, an inline style or an event-handler attribute, so a strict
-//! Content-Security-Policy (`default-src 'self'`) fits all of them; a second language is a
-//! second assembly of the same files with another message catalogue, chosen per request.
+//! Content-Security-Policy (`default-src 'self'`) fits all of them.
+//!
+//! The pages speak English and Brazilian Portuguese. The HTML is served in English, its
+//! text marked with message keys (`data-i18n`, the title's and the navigation's too);
+//! `common.js` picks the language in the browser (a stored choice, else the browser's
+//! preferred languages), fetches that language's catalogue, `static/i18n/LANG.json`, and
+//! puts the messages in before the page's own script runs.
 
 use super::AppState;
 use axum::Router;
@@ -22,12 +27,13 @@ struct Asset {
     body: &'static [u8],
 }
 
-/// A page: its URL path, the navigation link it belongs to, its title, its script and
-/// its body.
+/// A page: its URL path, the navigation link it belongs to, its title (in English, and
+/// the key of its message), its script and its body.
 struct Page {
     path: &'static str,
     section: &'static str,
     title: &'static str,
+    title_key: &'static str,
     script: &'static str,
     body: &'static str,
     /// Whether the page draws charts, so its head loads uPlot.
@@ -40,6 +46,7 @@ const CSS: &str = "text/css; charset=utf-8";
 const JS: &str = "text/javascript; charset=utf-8";
 const TEXT: &str = "text/plain; charset=utf-8";
 const SVG: &str = "image/svg+xml";
+const JSON: &str = "application/json";
 
 /// Declares an asset by its URL path and its file under `static/`.
 macro_rules! asset {
@@ -52,14 +59,15 @@ macro_rules! asset {
     };
 }
 
-/// Declares a page by its URL path, navigation section, name (of its body and script)
-/// and title.
+/// Declares a page by its URL path, navigation section, name (of its body and script),
+/// title and the title's message key.
 macro_rules! page {
-    ($path:literal, $section:literal, $name:literal, $title:literal, charts: $charts:literal) => {
+    ($path:literal, $section:literal, $name:literal, $title:literal, $key:literal, charts: $charts:literal) => {
         Page {
             path: $path,
             section: $section,
             title: $title,
+            title_key: $key,
             script: concat!("/static/js/", $name, ".js"),
             body: include_str!(concat!("../../static/pages/", $name, ".html")),
             charts: $charts,
@@ -68,17 +76,17 @@ macro_rules! page {
 }
 
 const PAGES: &[Page] = &[
-    page!("/", "/", "runs", "Runs", charts: false),
-    page!("/run", "/", "run", "Run", charts: true),
-    page!("/compare", "/", "compare", "Compare runs", charts: true),
-    page!("/simulate", "/simulate", "simulate", "Simulate the bench", charts: true),
-    page!("/upload", "/upload", "upload", "Upload a Tracker export", charts: false),
-    page!("/docs", "/docs", "docs", "API reference", charts: false),
-    page!("/docs/problems", "/docs", "docs", "API reference", charts: false),
-    page!("/login", "/account", "login", "Sign in", charts: false),
-    page!("/account", "/account", "account", "Account", charts: false),
-    page!("/account/password", "/account", "account", "Set your password", charts: false),
-    page!("/course", "/course", "course", "Course", charts: false),
+    page!("/", "/", "runs", "Runs", "title.runs", charts: false),
+    page!("/run", "/", "run", "Run", "title.run", charts: true),
+    page!("/compare", "/", "compare", "Compare runs", "title.compare", charts: true),
+    page!("/simulate", "/simulate", "simulate", "Simulate the bench", "title.simulate", charts: true),
+    page!("/upload", "/upload", "upload", "Upload a Tracker export", "title.upload", charts: false),
+    page!("/docs", "/docs", "docs", "API reference", "title.docs", charts: false),
+    page!("/docs/problems", "/docs", "docs", "API reference", "title.docs", charts: false),
+    page!("/login", "/account", "login", "Sign in", "title.login", charts: false),
+    page!("/account", "/account", "account", "Account", "title.account", charts: false),
+    page!("/account/password", "/account", "account", "Set your password", "title.setPassword", charts: false),
+    page!("/course", "/course", "course", "Course", "title.course", charts: false),
 ];
 
 /// Who a navigation link is for.
@@ -91,14 +99,20 @@ enum Shown {
     InClass(&'static str),
 }
 
-/// The navigation bar: address, label and audience of each link.
-const NAV: &[(&str, &str, Shown)] = &[
-    ("/", "Runs", Shown::Always),
-    ("/simulate", "Simulate", Shown::Always),
-    ("/upload", "Upload", Shown::Always),
-    ("/docs", "API", Shown::Always),
-    ("/course", "Course", Shown::InClass("course")),
-    ("/account", "Account", Shown::InClass("account")),
+/// The navigation bar: address, label (in English), its message key and audience of each
+/// link.
+const NAV: &[(&str, &str, &str, Shown)] = &[
+    ("/", "Runs", "nav.runs", Shown::Always),
+    ("/simulate", "Simulate", "nav.simulate", Shown::Always),
+    ("/upload", "Upload", "nav.upload", Shown::Always),
+    ("/docs", "API", "nav.api", Shown::Always),
+    ("/course", "Course", "nav.course", Shown::InClass("course")),
+    (
+        "/account",
+        "Account",
+        "nav.account",
+        Shown::InClass("account"),
+    ),
 ];
 
 const LAYOUT: &str = include_str!("../../static/layout.html");
@@ -120,6 +134,8 @@ const ASSETS: &[Asset] = &[
     asset!("/static/js/login.js", "js/login.js", JS),
     asset!("/static/js/account.js", "js/account.js", JS),
     asset!("/static/js/course.js", "js/course.js", JS),
+    asset!("/static/i18n/en.json", "i18n/en.json", JSON),
+    asset!("/static/i18n/pt-BR.json", "i18n/pt-BR.json", JSON),
     asset!(
         "/static/vendor/uplot/uPlot.iife.min.js",
         "vendor/uplot/uPlot.iife.min.js",
@@ -138,7 +154,7 @@ const ASSETS: &[Asset] = &[
 fn render(page: &Page) -> String {
     let nav: String = NAV
         .iter()
-        .map(|(href, label, shown)| {
+        .map(|(href, label, key, shown)| {
             let current = if *href == page.section {
                 r#" aria-current="page""#
             } else {
@@ -148,10 +164,11 @@ fn render(page: &Page) -> String {
                 Shown::Always => String::new(),
                 Shown::InClass(name) => format!(r#" data-nav="{name}" hidden"#),
             };
-            format!(r#"<a href="{href}"{current}{hidden}>{label}</a>"#)
+            format!(r#"<a href="{href}"{current}{hidden} data-i18n="{key}">{label}</a>"#)
         })
         .collect();
     LAYOUT
+        .replace("{{title_key}}", page.title_key)
         .replace("{{title}}", page.title)
         .replace("{{charts}}", if page.charts { CHARTS_HEAD } else { "" })
         .replace("{{script}}", page.script)
@@ -218,12 +235,34 @@ mod tests {
         let login = PAGES.iter().find(|p| p.path == "/login").map(render);
         let login = login.expect("the sign-in page is served");
         assert!(login.contains(
-            r#"<a href="/account" aria-current="page" data-nav="account" hidden>Account</a>"#
+            r#"<a href="/account" aria-current="page" data-nav="account" hidden data-i18n="nav.account">Account</a>"#
         ));
-        assert!(login.contains(r#"<a href="/course" data-nav="course" hidden>Course</a>"#));
-        assert!(login.contains(r#"<a href="/upload">Upload</a>"#));
+        assert!(login.contains(
+            r#"<a href="/course" data-nav="course" hidden data-i18n="nav.course">Course</a>"#
+        ));
+        assert!(login.contains(r#"<a href="/upload" data-i18n="nav.upload">Upload</a>"#));
         for path in ["/account", "/account/password", "/course"] {
             assert!(is_page(path), "{path} is a page");
         }
+    }
+
+    #[test]
+    fn both_message_catalogues_are_served_and_every_title_and_link_has_a_key() {
+        for lang in ["en", "pt-BR"] {
+            let path = format!("/static/i18n/{lang}.json");
+            let asset = ASSETS.iter().find(|a| a.path == path);
+            let asset = asset.unwrap_or_else(|| panic!("{path} is not served"));
+            let catalogue: serde_json::Map<String, serde_json::Value> =
+                serde_json::from_slice(asset.body).expect("a catalogue is a JSON object");
+            let keys = PAGES.iter().map(|p| p.title_key);
+            for key in keys.chain(NAV.iter().map(|(_, _, key, _)| *key)) {
+                assert!(catalogue.contains_key(key), "{path} has no message {key}");
+            }
+        }
+        let runs = PAGES.iter().find(|p| p.path == "/").map(render);
+        assert!(
+            runs.expect("the runs list is served")
+                .contains(r#"<title data-i18n="title.runs">Runs · quartercar</title>"#)
+        );
     }
 }

@@ -1,6 +1,198 @@
-// Shared helpers of the pages: requests, the caller and the navigation bar, problem display,
-// field errors, tags, formatting, tables. User text is only ever set through textContent,
-// never parsed as HTML.
+// Shared helpers of the pages: the language and its messages, requests, the caller and the
+// navigation bar, problem display, field errors, tags, formatting, tables. User text is
+// only ever set through textContent, never parsed as HTML; so are the messages.
+
+// ---- Language -------------------------------------------------------------------------
+// The pages speak English and Brazilian Portuguese. The choice stored by the switch in the
+// bar wins; otherwise the first of the browser's preferred languages (what it sends as
+// Accept-Language) that is English or Portuguese decides, any Portuguese meaning pt-BR;
+// otherwise English. The messages are one JSON catalogue per language; this module waits
+// for them (top-level await), so every page script, built on it, runs with them in place.
+
+export const LANGUAGES = ["en", "pt-BR"];
+const STORAGE_KEY = "quartercar.lang";
+
+function storedLanguage() {
+  try {
+    return localStorage.getItem(STORAGE_KEY);
+  } catch {
+    return null;
+  }
+}
+
+function chooseLanguage() {
+  const stored = storedLanguage();
+  if (LANGUAGES.includes(stored)) return stored;
+  const preferred = navigator.languages?.length ? navigator.languages : [navigator.language || "en"];
+  for (const tag of preferred) {
+    if (/^pt(-|$)/i.test(tag)) return "pt-BR";
+    if (/^en(-|$)/i.test(tag)) return "en";
+  }
+  return "en";
+}
+
+/// The language of the page: "en" or "pt-BR".
+export const lang = chooseLanguage();
+
+async function loadMessages(code) {
+  const response = await fetch(`/static/i18n/${code}.json`);
+  if (!response.ok) throw new Error(`HTTP ${response.status}`);
+  return response.json();
+}
+
+let messages = {};
+try {
+  messages = await loadMessages(lang);
+} catch (error) {
+  console.error(`the ${lang} messages could not be loaded: ${error.message}`);
+}
+
+const plurals = new Intl.PluralRules(lang);
+const counts = new Intl.NumberFormat(lang);
+
+// A message's text: the plural form for `count` when the message has forms.
+function messageText(key, params) {
+  const message = messages[key];
+  if (message === undefined) {
+    console.error(`no message "${key}" in the ${lang} catalogue`);
+    return key;
+  }
+  if (typeof message === "string") return message;
+  return message[plurals.select(Number(params.count))] ?? message.other;
+}
+
+// A placeholder's value as text: numbers (counts) in the language's digits.
+const shown = (value) => (typeof value === "number" ? counts.format(value) : String(value ?? ""));
+
+/// The message `key` with its `{name}` placeholders filled from `params`, as text.
+export function t(key, params = {}) {
+  return messageText(key, params).replace(/\{(\w+)\}/g, (whole, name) => (name in params ? shown(params[name]) : whole));
+}
+
+/// The message `key` as nodes: `inline code` between backticks becomes <code>, and a
+/// placeholder whose value is a node (a link, say) is that node.
+export function tNodes(key, params = {}) {
+  const fragment = document.createDocumentFragment();
+  const parts = messageText(key, params).split("`");
+  if (parts.length % 2 === 0) parts.splice(-2, 2, `${parts.at(-2)}\`${parts.at(-1)}`);
+  parts.forEach((part, i) => {
+    if (i % 2) {
+      fragment.append(el("code", { text: part }));
+      return;
+    }
+    part.split(/\{(\w+)\}/).forEach((piece, j) => {
+      if (j % 2 === 0) fragment.append(piece);
+      else if (!(piece in params)) fragment.append(`{${piece}}`);
+      else fragment.append(params[piece] instanceof Node ? params[piece] : shown(params[piece]));
+    });
+  });
+  return fragment;
+}
+
+/// The translation of a value the API names (a kind, a status, a role), or the value
+/// itself when the catalogue has none: `tValue("status", "succeeded")`.
+export function tValue(group, value) {
+  const key = `${group}.${value}`;
+  return typeof messages[key] === "string" ? messages[key] : String(value ?? "");
+}
+
+// Static text of the pages: an element with `data-i18n="key"` gets the message as its
+// content (a <label> around a control keeps the control: its first text is replaced); an
+// element marked `data-i18n-slot="name"` inside it is the message's `{name}`; the title
+// gets " · quartercar". `data-i18n-attr="aria-label:key; placeholder:key2"` sets attributes.
+function translateElement(node) {
+  const key = node.dataset.i18n;
+  if (node.tagName === "TITLE") {
+    document.title = `${t(key)} · quartercar`;
+    return;
+  }
+  const slots = Object.fromEntries(Array.from(node.querySelectorAll("[data-i18n-slot]"), (slot) => [slot.dataset.i18nSlot, slot]));
+  if (node.matches("label") && node.querySelector("input, select, textarea")) {
+    const text = Array.from(node.childNodes).find((c) => c.nodeType === Node.TEXT_NODE && c.textContent.trim());
+    if (text) {
+      const [, lead, , tail] = /^(\s*)([\s\S]*?)(\s*)$/.exec(text.textContent);
+      text.textContent = `${lead}${t(key)}${tail}`;
+    }
+    return;
+  }
+  node.replaceChildren(tNodes(key, slots));
+}
+
+/// Translates the marked elements under `root` (the whole page once the messages are in).
+export function translate(root = document) {
+  for (const node of root.querySelectorAll("[data-i18n]")) translateElement(node);
+  for (const node of root.querySelectorAll("[data-i18n-attr]")) {
+    for (const pair of node.dataset.i18nAttr.split(";")) {
+      const [attr, key] = pair.split(":").map((s) => s.trim());
+      if (attr && key) node.setAttribute(attr, t(key));
+    }
+  }
+}
+
+// The switch in the bar: a button per language, the current one pressed. Choosing another
+// stores it and reloads the page, which then renders everything in it.
+function languageSwitch() {
+  for (const button of document.querySelectorAll(".languages button[data-lang]")) {
+    button.setAttribute("aria-pressed", String(button.dataset.lang === lang));
+    button.addEventListener("click", () => {
+      if (button.dataset.lang === lang) return;
+      try {
+        localStorage.setItem(STORAGE_KEY, button.dataset.lang);
+      } catch {
+        return;
+      }
+      location.reload();
+    });
+  }
+}
+
+// ---- Numbers --------------------------------------------------------------------------
+
+const DECIMAL = new Intl.NumberFormat(lang).formatToParts(1.5).find((p) => p.type === "decimal")?.value || ".";
+const significant = new Map();
+
+/// A number with `digits` significant digits in the page's language (a decimal comma in
+/// pt-BR, no digit grouping), an exponent for the tiny and the huge, or an en dash when
+/// absent.
+export function num(value, digits = 4) {
+  if (value === null || value === undefined || !Number.isFinite(value)) return "–";
+  if (value === 0) return "0";
+  const magnitude = Math.abs(value);
+  if (magnitude >= 1e5 || magnitude < 1e-3) return value.toExponential(digits - 1).replace(".", DECIMAL);
+  if (!significant.has(digits)) significant.set(digits, new Intl.NumberFormat(lang, { maximumSignificantDigits: digits, useGrouping: false }));
+  return significant.get(digits).format(value);
+}
+
+/// A number with a fixed count of decimals, in the page's language (no grouping).
+export function fixed(value, decimals) {
+  return new Intl.NumberFormat(lang, { minimumFractionDigits: decimals, maximumFractionDigits: decimals, useGrouping: false }).format(value);
+}
+
+/// What the user typed into a number field, as a number (NaN when it is not one): a point
+/// is the decimal separator, and in pt-BR a comma too (`1,6` and `1.6` are both 1.6).
+export function parseNumber(text) {
+  let s = String(text ?? "").trim();
+  if (DECIMAL === ",") s = s.replace(",", ".");
+  return /^[+-]?(\d+\.?\d*|\.\d+)(e[+-]?\d+)?$/i.test(s) ? Number(s) : NaN;
+}
+
+/// A typed number as the API's text (`1,6` → `1.6`), or the text as it is when it is not
+/// a number, for the server to say what is wrong with it.
+export function numberText(text) {
+  const trimmed = String(text ?? "").trim();
+  const value = parseNumber(trimmed);
+  return Number.isFinite(value) ? String(value) : trimmed;
+}
+
+/// A number as the value of a number field in the page's language (all its digits).
+export function inputNumber(value) {
+  return value === null || value === undefined || value === "" ? "" : String(value).replace(".", DECIMAL);
+}
+
+translate();
+languageSwitch();
+// Said last, once the text is in that language.
+document.documentElement.lang = lang;
 
 /// The address to come back to after signing in: the current path and query.
 export function here() {
@@ -97,7 +289,7 @@ function showNav(who) {
   const account = document.querySelector('nav a[data-nav="account"]');
   if (account) {
     if (!who.signed_in) {
-      account.textContent = "Sign in";
+      account.textContent = t("nav.signIn");
       account.href = location.pathname === "/login" ? location.href : `/login?next=${encodeURIComponent(here())}`;
     }
     account.hidden = false;
@@ -128,15 +320,6 @@ export function el(tag, attrs = {}, ...children) {
   return node;
 }
 
-/// A number with `digits` significant digits, or an en dash when absent.
-export function num(value, digits = 4) {
-  if (value === null || value === undefined || !Number.isFinite(value)) return "–";
-  if (value === 0) return "0";
-  const magnitude = Math.abs(value);
-  if (magnitude >= 1e5 || magnitude < 1e-3) return value.toExponential(digits - 1);
-  return Number(value.toPrecision(digits)).toString();
-}
-
 /// Text with `inline code` between backticks, as text nodes and <code> elements: the text
 /// is never parsed as HTML. An unpaired backtick stays as it is.
 export function richText(text) {
@@ -154,9 +337,9 @@ export function richText(text) {
 /// field or parameter at fault, and a link to the description of its code.
 export function showError(box, error) {
   const problem = error.problem || {};
-  box.replaceChildren(el("strong", { text: `${problem.title || "Error"}: ` }), richText(error.message));
+  box.replaceChildren(el("strong", { text: t("error.title", { title: problem.title || t("error.untitled") }) }), " ", richText(error.message));
   for (const name of [problem.pointer, problem.parameter]) if (name) box.append(" ", el("code", { text: name }));
-  if (problem.code && problem.type) box.append(" (", link(problem.type, `about ${problem.code}`), ")");
+  if (problem.code && problem.type) box.append(" (", link(problem.type, t("error.about", { code: problem.code })), ")");
   box.hidden = false;
   box.scrollIntoView({ block: "nearest" });
   box.focus({ preventScroll: true });
@@ -169,8 +352,8 @@ export function parseTags(text) {
   for (const pair of String(text ?? "").split(",").map((p) => p.trim()).filter(Boolean)) {
     const colon = pair.indexOf(":");
     if (colon < 1) {
-      const detail = `\`${pair}\` is not key:value (e.g. group:3)`;
-      throw Object.assign(new Error(detail), { problem: { title: "Invalid tags", detail, pointer: "/tags" } });
+      const detail = t("tags.invalid", { pair });
+      throw Object.assign(new Error(detail), { problem: { title: t("tags.invalidTitle"), detail, pointer: "/tags" } });
     }
     tags[pair.slice(0, colon).trim()] = pair.slice(colon + 1).trim();
   }
@@ -230,10 +413,10 @@ export function copyOnClick(button, source, status) {
   button.addEventListener("click", async () => {
     try {
       await navigator.clipboard.writeText(source.textContent);
-      status.textContent = "Copied.";
+      status.textContent = t("copy.done");
     } catch {
       getSelection().selectAllChildren(source);
-      status.textContent = "Selected: press Ctrl+C (⌘C) to copy.";
+      status.textContent = t("copy.selected");
     }
   });
 }
