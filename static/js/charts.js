@@ -1,6 +1,12 @@
 // Interactive plots with the vendored uPlot (global `uPlot`): drag to zoom, double-click to
 // reset, the cursor shows values. Colours are the Okabe–Ito palette used by the server's
-// SVG plots, which stays distinguishable for colour-blind readers.
+// SVG plots, which stays distinguishable for colour-blind readers. Numbers on the axes and
+// in the legend are written in the page's language (a decimal comma in pt-BR).
+
+import { lang, num } from "./common.js";
+
+const tick = new Intl.NumberFormat(lang, { maximumSignificantDigits: 6, useGrouping: false });
+const ticks = (u, splits) => splits.map((v) => (v === null || v === undefined ? "" : tick.format(v)));
 
 export const PALETTE = ["#0072B2", "#D55E00", "#009E73", "#CC79A7", "#E69F00", "#56B4E9", "#000000"];
 const DASHES = [[], [6, 3], [2, 2], [8, 3, 2, 3], [4, 4], [1, 3], [10, 4]];
@@ -20,14 +26,14 @@ export function lineChart(container, { title, xLabel, yLabel, x, series, height 
     height,
     // A log axis spans the data, not the decades around it.
     scales: { x: logX ? { time: false, distr: 3, log: 10, range: (u, min, max) => [min, max] } : { time: false } },
-    axes: [{ label: xLabel }, { label: yLabel, size: 70 }],
-    series: [{ label: xLabel }].concat(
+    axes: [{ label: xLabel, values: ticks }, { label: yLabel, size: 70, values: ticks }],
+    series: [{ label: xLabel, value: (u, v) => num(v, 6) }].concat(
       series.map((s, i) => ({
         label: s.label,
         stroke: PALETTE[(s.colour ?? i) % PALETTE.length],
         dash: DASHES[(s.colour ?? i) % DASHES.length],
         width: 1.6,
-        value: (u, v) => (v === null || v === undefined ? "–" : Number(v.toPrecision(5)).toString()),
+        value: (u, v) => num(v, 5),
       })),
     ),
     cursor: { drag: { x: true, y: true } },

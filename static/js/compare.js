@@ -2,7 +2,7 @@
 // so a comparison can be shared by its URL.
 
 import { joinSeries, lineChart } from "./charts.js";
-import { api, el, link, num, query, showError } from "./common.js";
+import { api, el, link, num, query, showError, t, tNodes, tValue } from "./common.js";
 
 const errorBox = document.getElementById("error");
 const state = query();
@@ -27,15 +27,15 @@ function currentQuery() {
 
 function difference(d, digits = 4) {
   if (!d) return "–";
-  const rel = d.rel === null || d.rel === undefined ? "" : ` (${num(100 * d.rel, 3)} %)`;
-  return `${num(d.abs, digits)}${rel}`;
+  if (d.rel === null || d.rel === undefined) return num(d.abs, digits);
+  return t("compare.difference", { abs: num(d.abs, digits), rel: num(100 * d.rel, 3) });
 }
 
 // One table of a row per run: a header row, then the run's name and its cells.
 function perRunTable(table, result, headers, cells) {
-  table.replaceChildren(el("tr", {}, ...["run"].concat(headers).map((h) => el("th", { scope: "col", text: h }))));
+  table.replaceChildren(el("tr", {}, ...[t("compare.col.run")].concat(headers).map((h) => el("th", { scope: "col", text: h }))));
   for (const r of result.runs) {
-    const name = r.id === result.reference ? `${r.name} (reference)` : r.name;
+    const name = r.id === result.reference ? t("compare.asReference", { name: r.name }) : r.name;
     table.append(el("tr", { "data-run": r.id }, el("th", { scope: "row" }, link(`/run?id=${encodeURIComponent(r.id)}`, name)), ...cells(r)));
   }
 }
@@ -44,11 +44,11 @@ function perRunTable(table, result, headers, cells) {
 // each fit the page.
 function metricsTables(result) {
   perRunTable(document.getElementById("metrics"), result,
-    ["alignment", "lag [s]", "offset [m]", `RMSE [${result.unit}]`, "NRMSE", "R²", `max |error| [${result.unit}]`],
+    [t("compare.col.alignment"), t("compare.col.lag"), t("compare.col.offset"), `RMSE [${result.unit}]`, "NRMSE", "R²", t("compare.col.maxError", { unit: result.unit })],
     (r) => {
       const m = r.metrics || {};
       return [
-        el("td", { text: r.alignment }),
+        el("td", { text: tValue("alignment", r.alignment) }),
         el("td", { text: num(r.lag_s) }),
         el("td", { text: num(r.offset_m) }),
         el("td", { class: "rmse", text: num(m.rmse) }),
@@ -58,11 +58,11 @@ function metricsTables(result) {
       ];
     });
   perRunTable(document.getElementById("differences"), result,
-    ["kind", "Δf [Hz]", "Δζ", "Δamplitude [m]", "Δphase [°]"],
+    [t("compare.col.kind"), "Δf [Hz]", "Δζ", t("compare.col.dAmplitude"), t("compare.col.dPhase")],
     (r) => {
       const d = r.differences || {};
       return [
-        el("td", { text: r.kind }),
+        el("td", { text: tValue("kind", r.kind) }),
         el("td", { class: "d-frequency", text: difference(d.frequency_hz) }),
         el("td", { text: difference(d.damping_ratio, 3) }),
         el("td", { text: difference(d.amplitude_m) }),
@@ -72,11 +72,11 @@ function metricsTables(result) {
 }
 
 function charts(result) {
-  const label = (r) => (r.id === result.reference ? `${r.name} (reference)` : r.name);
+  const label = (r) => (r.id === result.reference ? t("compare.asReference", { name: r.name }) : r.name);
   const overlay = joinSeries(result.runs.map((r) => ({ x: r.series.t, y: r.series.y })));
   lineChart(document.getElementById("overlay-chart"), {
-    title: `${result.channel}, aligned to the reference`,
-    xLabel: "time t [s]",
+    title: t("compare.chart.overlay", { channel: result.channel }),
+    xLabel: t("chart.time"),
     yLabel: `${result.channel} [${result.unit}]`,
     x: overlay.x,
     series: result.runs.map((r, i) => ({ label: label(r), y: overlay.ys[i] })),
@@ -85,9 +85,9 @@ function charts(result) {
   const withResidual = result.runs.filter((r) => r.residual);
   const residuals = joinSeries(withResidual.map((r) => ({ x: r.residual.t, y: r.residual.y })));
   lineChart(document.getElementById("residual-chart"), {
-    title: "run − reference",
-    xLabel: "time t [s]",
-    yLabel: `residual [${result.unit}]`,
+    title: t("compare.chart.residual"),
+    xLabel: t("chart.time"),
+    yLabel: t("compare.chart.residualAxis", { unit: result.unit }),
     x: residuals.x,
     series: withResidual.map((r, i) => ({ label: r.name, y: residuals.ys[i], colour: colour.get(r.id) })),
     height: 220,
@@ -95,9 +95,9 @@ function charts(result) {
   const f = result.spectra.f_hz;
   const top = Math.min(f.length, Math.max(16, f.findIndex((v) => v > 30) + 1 || f.length));
   lineChart(document.getElementById("spectrum-chart"), {
-    title: "amplitude spectra on the common grid",
-    xLabel: "frequency f [Hz]",
-    yLabel: `amplitude [${result.unit}]`,
+    title: t("compare.chart.spectra"),
+    xLabel: t("chart.frequency"),
+    yLabel: t("chart.amplitude", { unit: result.unit }),
     x: f.slice(0, top),
     series: result.runs.map((r) => ({ label: label(r), y: (result.spectra.amplitudes[r.id] || []).slice(0, top) })),
   });
@@ -114,12 +114,14 @@ async function run() {
   if (!ids.includes(inputs.reference.value)) inputs.reference.value = ids[0];
   metricsTables(result);
   charts(result);
-  document.getElementById("method").textContent =
-    `Grid: ${result.grid.n} points from ${num(result.grid.start_s)} s every ${num(result.grid.step_s)} s; ${result.grid.method}.`;
-  const share = document.getElementById("share");
-  share.replaceChildren("Share: ", link(location.href, "this comparison"), " · plots: ",
-    link(`/api/v1/compare/plot.svg?${q}`, "SVG"), " · ", link(`/api/v1/compare/plot.png?${q}`, "PNG"), " · ",
-    link(`/api/v1/compare/plot.svg?${q}&domain=frequency`, "spectra (SVG)"), " · ", link(`/api/v1/compare?${q}`, "JSON"));
+  // The method is the server's words, in English.
+  const method = el("span", { lang: "en", text: result.grid.method });
+  document.getElementById("method").replaceChildren(
+    tNodes("compare.grid", { count: result.grid.n, start: num(result.grid.start_s), step: num(result.grid.step_s), method }));
+  const plots = document.createDocumentFragment();
+  plots.append(link(`/api/v1/compare/plot.svg?${q}`, "SVG"), " · ", link(`/api/v1/compare/plot.png?${q}`, "PNG"), " · ",
+    link(`/api/v1/compare/plot.svg?${q}&domain=frequency`, t("compare.share.spectra")), " · ", link(`/api/v1/compare?${q}`, "JSON"));
+  document.getElementById("share").replaceChildren(tNodes("compare.share", { comparison: link(location.href, t("compare.share.this")), plots }));
 }
 
 document.getElementById("controls").addEventListener("submit", (event) => {

@@ -4,7 +4,7 @@
 // so reloading, going back and sharing the link keep them. In a class each run shows its
 // course, team and author, and a Delete button where the caller may delete it.
 
-import { api, el, link, mayDelete, num, ownerText, session, showError } from "./common.js";
+import { api, el, inputNumber, link, mayDelete, num, numberText, ownerText, parseNumber, session, showError, t, tNodes, tValue } from "./common.js";
 
 const body = document.querySelector("#runs tbody");
 const table = document.getElementById("runs");
@@ -27,8 +27,8 @@ function filterQuery() {
   const kind = field("f-kind").value;
   const tag = field("f-tag").value.trim();
   const param = field("f-param").value;
-  const min = field("f-min").value;
-  const max = field("f-max").value;
+  const min = numberText(field("f-min").value);
+  const max = numberText(field("f-max").value);
   if (name) q.set("name", name);
   if (kind) q.set("kind", kind);
   if (tag) q.set("tag", tag);
@@ -45,8 +45,10 @@ function showFilters(q) {
   field("f-order").value = q.get("order") || "newest";
   const [param = "", min = "", max = ""] = (q.get("param") || "").split(":");
   field("f-param").value = param;
-  field("f-min").value = min;
-  field("f-max").value = max;
+  // The bounds in the page's language (a decimal comma in pt-BR) where they are numbers.
+  const typed = (text) => (Number.isFinite(parseNumber(text)) ? inputNumber(parseNumber(text)) : text);
+  field("f-min").value = typed(min);
+  field("f-max").value = typed(max);
 }
 
 // Whether any filter narrows the list (the order does not).
@@ -74,15 +76,15 @@ function showEmpty() {
   emptyText.hidden = rows.length > 0;
   if (rows.length) return;
   if (filtering()) {
-    emptyText.replaceChildren("No runs match these filters. ", link("/", "Show all runs"), ".");
+    emptyText.replaceChildren(tNodes("runs.empty.noMatch", { all: link("/", t("runs.empty.showAll")) }));
   } else {
-    emptyText.replaceChildren("No runs yet: ", link("/simulate", "simulate the bench"), " or ", link("/upload", "upload a Tracker export"), ".");
+    emptyText.replaceChildren(tNodes("runs.empty.none", { simulate: link("/simulate", t("runs.empty.simulate")), upload: link("/upload", t("runs.empty.upload")) }));
   }
 }
 
 // Deletes a run after asking; a refusal (403) is shown like any error.
 async function remove(run) {
-  if (!window.confirm(`Delete the run “${run.name}” with its samples? This cannot be undone.`)) return;
+  if (!window.confirm(t("run.confirmDelete", { name: run.name }))) return;
   errorBox.hidden = true;
   try {
     await api(`/api/v1/runs/${encodeURIComponent(run.id)}`, { method: "DELETE" });
@@ -97,7 +99,7 @@ async function remove(run) {
 
 function deleteButton(run) {
   if (!who || !mayDelete(who, run)) return null;
-  const button = el("button", { type: "button", class: "delete", "aria-label": `delete ${run.name}`, text: "Delete" });
+  const button = el("button", { type: "button", class: "delete", "aria-label": t("runs.deleteLabel", { name: run.name }), text: t("runs.delete") });
   button.addEventListener("click", () => remove(run));
   return button;
 }
@@ -107,7 +109,7 @@ function render() {
   table.classList.toggle("with-owner", rows.some((run) => run.owner));
   body.replaceChildren();
   for (const run of rows) {
-    const box = el("input", { type: "checkbox", "aria-label": `select ${run.name}`, checked: selected.has(run.id) || undefined });
+    const box = el("input", { type: "checkbox", "aria-label": t("runs.selectLabel", { name: run.name }), checked: selected.has(run.id) || undefined });
     box.addEventListener("change", () => {
       if (box.checked) selected.add(run.id);
       else selected.delete(run.id);
@@ -118,8 +120,8 @@ function render() {
       el("tr", { "data-id": run.id },
         el("td", {}, box),
         el("td", {}, link(`/run?id=${encodeURIComponent(run.id)}`, run.name)),
-        el("td", { text: run.kind }),
-        el("td", { text: run.status, class: `status ${run.status}` }),
+        el("td", { text: tValue("kind", run.kind) }),
+        el("td", { text: tValue("status", run.status), class: `status ${run.status}` }),
         el("td", { text: run.created_at.replace("T", " ").slice(0, 19) }),
         el("td", { text: tags }),
         el("td", { text: run.params ? num(run.params.k_s) : "–" }),
@@ -134,7 +136,7 @@ function render() {
 
 function updateSelection() {
   compareButton.disabled = selected.size < 2 || selected.size > 8;
-  selectedText.textContent = selected.size ? `${selected.size} selected (2 to 8 can be compared)` : "";
+  selectedText.textContent = selected.size ? t("runs.selected", { count: selected.size }) : "";
 }
 
 async function load(reset) {
