@@ -2,7 +2,7 @@
 // and |z_s/z_r| updated as the parameters change, and submission of the simulation.
 
 import { lineChart } from "./charts.js";
-import { api, clearFieldErrors, el, num, parseTags, postJson, showError, showFieldErrors } from "./common.js";
+import { api, clearFieldErrors, el, inputNumber, num, parseNumber, parseTags, postJson, showError, showFieldErrors, t, tValue } from "./common.js";
 
 const form = document.getElementById("form");
 const errorBox = document.getElementById("error");
@@ -10,40 +10,47 @@ const statusText = document.getElementById("status");
 const fields = document.getElementById("excitation-fields");
 const TABLE1 = { m_s: 1.6, m_u: 0.6, k_s: 200, c_s: 8, k_t: 10000, c_t: 0 };
 
-// Fields of each excitation kind: [name, label, default].
+// Fields of each excitation kind: [name, label key, default].
 const KINDS = {
-  release: [["from_height_m", "from height [m]", 0.55], ["rest_height_m", "rest height [m]", 0.37]],
-  harmonic: [["amplitude_m", "amplitude [m]", 0.01], ["frequency_hz", "frequency [Hz]", 2.9], ["phase_deg", "phase [°]", 0]],
-  cam: [["rpm", "speed [rpm]", 90], ["lift_m", "lift, peak to peak [m]", 0.02], ["lobes", "lobes", 2]],
-  step: [["amplitude_m", "height [m]", 0.02], ["t0_s", "at [s]", 0]],
-  chirp: [["amplitude_m", "amplitude [m]", 0.01], ["f_start_hz", "from [Hz]", 0.5], ["f_end_hz", "to [Hz]", 10]],
-  bump: [["height_m", "height [m]", 0.02], ["length_m", "length [m]", 0.3], ["speed_m_s", "speed [m/s]", 1], ["t0_s", "at [s]", 0.5]],
-  road: [["speed_m_s", "speed [m/s]", 2], ["seed", "seed", 1], ["length_scale", "length scale", 0.1]],
+  release: [["from_height_m", "field.fromHeight", 0.55], ["rest_height_m", "field.restHeight", 0.37]],
+  harmonic: [["amplitude_m", "field.amplitude", 0.01], ["frequency_hz", "field.frequency", 2.9], ["phase_deg", "field.phase", 0]],
+  cam: [["rpm", "field.camSpeed", 90], ["lift_m", "field.lift", 0.02], ["lobes", "field.lobes", 2]],
+  step: [["amplitude_m", "field.height", 0.02], ["t0_s", "field.at", 0]],
+  chirp: [["amplitude_m", "field.amplitude", 0.01], ["f_start_hz", "field.from", 0.5], ["f_end_hz", "field.to", 10]],
+  bump: [["height_m", "field.height", 0.02], ["length_m", "field.length", 0.3], ["speed_m_s", "field.speed", 1], ["t0_s", "field.at", 0.5]],
+  road: [["speed_m_s", "field.speed", 2], ["seed", "field.seed", 1], ["length_scale", "field.lengthScale", 0.1]],
   none: [],
 };
+
+// A number field's value (a decimal comma is fine in pt-BR); an empty field is 0, and
+// what is not a number goes to the server as null, which names the field at fault.
+function fieldNumber(text) {
+  return String(text ?? "").trim() === "" ? 0 : parseNumber(text);
+}
 
 function renderKind() {
   const kind = document.getElementById("kind").value;
   fields.replaceChildren();
   for (const [name, label, value] of KINDS[kind]) {
-    fields.append(el("label", {}, `${label} `, el("input", { name: `x_${name}`, type: "number", step: "any", value }), el("span", { class: "field-error", "data-for": `/excitation/${name}` })));
+    const input = el("input", { name: `x_${name}`, inputmode: "decimal", autocomplete: "off", value: inputNumber(value) });
+    fields.append(el("label", {}, `${t(`simulate.${label}`)} `, input, el("span", { class: "field-error", "data-for": `/excitation/${name}` })));
   }
   if (kind === "road") {
     const select = el("select", { name: "x_class" }, ..."ABCDEFGH".split("").map((c) => el("option", { text: c })));
     select.value = "C";
-    fields.append(el("label", {}, "ISO 8608 class ", select));
+    fields.append(el("label", {}, `${t("simulate.field.roadClass")} `, select));
   }
   if (kind === "release") {
     // The body lift is the linear model's default; a bench lift makes its tire pull and is
     // refused unless the model lets the tire leave the road.
-    const lift = el("select", { name: "x_lift" }, el("option", { value: "body", text: "body (wheel in balance)" }), el("option", { value: "bench", text: "bench (both masses)" }));
-    fields.append(el("label", {}, "lift ", lift));
+    const lift = el("select", { name: "x_lift" }, el("option", { value: "body", text: t("simulate.lift.body") }), el("option", { value: "bench", text: t("simulate.lift.bench") }));
+    fields.append(el("label", {}, `${t("simulate.field.liftKind")} `, lift));
   }
 }
 
 function params() {
   const data = new FormData(form);
-  return Object.fromEntries(["m_s", "m_u", "k_s", "c_s", "k_t", "c_t"].map((k) => [k, Number(data.get(k))]));
+  return Object.fromEntries(["m_s", "m_u", "k_s", "c_s", "k_t", "c_t"].map((k) => [k, fieldNumber(data.get(k))]));
 }
 
 function request() {
@@ -53,14 +60,14 @@ function request() {
   for (const [key, value] of data.entries()) {
     if (!key.startsWith("x_")) continue;
     const name = key.slice(2);
-    excitation[name] = name === "class" || name === "lift" ? value : Number(value);
+    excitation[name] = name === "class" || name === "lift" ? value : fieldNumber(value);
   }
   return {
     name: data.get("name") || undefined,
     params: params(),
     excitation,
-    duration_s: Number(data.get("duration_s")),
-    sample_rate_hz: Number(data.get("sample_rate_hz")),
+    duration_s: fieldNumber(data.get("duration_s")),
+    sample_rate_hz: fieldNumber(data.get("sample_rate_hz")),
     tags: parseTags(data.get("tags")),
   };
 }
@@ -81,16 +88,16 @@ async function updateModal() {
     const p = params();
     const m = await postJson("/api/v1/modal", { params: p, f_min_hz: 0.1, f_max_hz: responseTop(p), points: 400 });
     const table = document.getElementById("modal");
-    table.replaceChildren(el("tr", {}, ...["mode", "f undamped [Hz]", "f natural [Hz]", "f damped [Hz]", "ζ"].map((h) => el("th", { text: h }))));
+    table.replaceChildren(el("tr", {}, ...[t("simulate.col.mode"), t("simulate.col.undamped"), t("simulate.col.natural"), t("simulate.col.damped"), "ζ"].map((h) => el("th", { text: h }))));
     for (const [name, mode] of [["body", m.modal.body], ["wheel hop", m.modal.wheel_hop]]) {
-      table.append(el("tr", { "data-mode": name }, el("td", { text: name }), el("td", { class: "f-undamped", text: num(mode.f_undamped_hz, 5) }),
+      table.append(el("tr", { "data-mode": name }, el("td", { text: tValue("mode", name.replace(" ", "_")) }), el("td", { class: "f-undamped", text: num(mode.f_undamped_hz, 5) }),
         el("td", { text: num(mode.f_natural_hz, 5) }), el("td", { text: num(mode.f_damped_hz, 5) }), el("td", { text: num(mode.damping_ratio, 4) })));
     }
     const r = m.frequency_response;
-    table.append(el("tr", {}, el("td", { text: "peak |z_s/z_r|" }), el("td", { text: `${num(r.z_s_peak.mag, 4)} at ${num(r.z_s_peak.f_hz, 4)} Hz`, colspan: "4" })));
+    table.append(el("tr", {}, el("td", { text: t("simulate.peak") }), el("td", { text: t("simulate.peakValue", { mag: num(r.z_s_peak.mag, 4), f: num(r.z_s_peak.f_hz, 4) }), colspan: "4" })));
     lineChart(document.getElementById("transmissibility-chart"), {
-      title: "transmissibility",
-      xLabel: "frequency f [Hz]",
+      title: t("simulate.chart.transmissibility"),
+      xLabel: t("chart.frequency"),
       yLabel: "|z/z_r| [–]",
       x: r.f_hz,
       series: [{ label: "|z_s/z_r|", y: r.z_s.mag }, { label: "|z_u/z_r|", y: r.z_u.mag }],
@@ -108,7 +115,7 @@ function scheduleModal() {
 }
 
 function preset(values) {
-  for (const [k, v] of Object.entries(values)) form.elements[k].value = v;
+  for (const [k, v] of Object.entries(values)) form.elements[k].value = inputNumber(v);
   scheduleModal();
 }
 
@@ -122,14 +129,14 @@ form.addEventListener("submit", async (event) => {
   event.preventDefault();
   errorBox.hidden = true;
   clearFieldErrors();
-  statusText.textContent = "simulating…";
+  statusText.textContent = t("simulate.running");
   try {
     let run = await postJson("/api/v1/simulations?wait=30", request());
     while (run.status === "queued" || run.status === "running") {
       await new Promise((resolve) => setTimeout(resolve, 500));
       run = await api(`/api/v1/runs/${encodeURIComponent(run.id)}`);
     }
-    statusText.textContent = run.status;
+    statusText.textContent = tValue("status", run.status);
     location.href = `/run?id=${encodeURIComponent(run.id)}`;
   } catch (e) {
     statusText.textContent = "";

@@ -2,7 +2,7 @@
 // metadata, store. Every text from the file or the server goes in as text, never as HTML.
 
 import { analysisRows } from "./analysis.js";
-import { api, clearFieldErrors, el, fillTable, link, num, parseTags, showError, showFieldErrors } from "./common.js";
+import { api, clearFieldErrors, el, fillTable, link, num, numberText, parseTags, showError, showFieldErrors, t, tNodes } from "./common.js";
 
 const $ = (id) => document.getElementById(id);
 const form = $("form");
@@ -12,6 +12,9 @@ let file = null;
 
 const TEXT_FIELDS = ["name", "notes", "test", "rpm", "lobes", "load_kg", "units", "fps", "sprung", "unsprung"];
 const PARAM_FIELDS = ["m_s", "m_u", "k_s", "c_s", "k_t"];
+// The fields typed as numbers: sent with a decimal point whichever separator was typed.
+const NUMBER_FIELDS = new Set(["rpm", "lobes", "load_kg", "fps", ...PARAM_FIELDS]);
+const fieldText = (name) => (NUMBER_FIELDS.has(name) ? numberText($(name).value) : $(name).value.trim());
 
 function clearErrors() {
   clearFieldErrors();
@@ -30,11 +33,11 @@ function showUnitsCheck(found) {
     return;
   }
   const first = found[0];
-  $("units-warning").textContent = `The positions of track ${first.track} (column ${first.column}) run from ${num(first.min_m, 4)} to ${num(first.max_m, 4)} m: more than the bench moves, and no unit was stated.`;
+  $("units-warning").textContent = t("upload.implausible", { track: first.track, column: first.column, min: num(first.min_m, 4), max: num(first.max_m, 4) });
   const use = $("use-likely-unit");
   use.hidden = !first.likely_unit;
   if (first.likely_unit) {
-    use.textContent = `Read them as ${first.likely_unit}`;
+    use.textContent = t("upload.readAs", { unit: first.likely_unit });
     use.onclick = () => {
       $("units").value = first.likely_unit;
       preview();
@@ -52,7 +55,7 @@ function showDuplicateCheck(runId) {
     $("copy").checked = false;
     return;
   }
-  $("duplicate-note").replaceChildren("This file, read this way, is already stored: ", link(`/run?id=${encodeURIComponent(runId)}`, `run ${runId}`), ". Storing it again only links to that run, unless the box is ticked.");
+  $("duplicate-note").replaceChildren(tNodes("upload.duplicate", { run: link(`/run?id=${encodeURIComponent(runId)}`, t("upload.runLink", { run: runId })) }));
   box.hidden = false;
 }
 
@@ -60,11 +63,11 @@ function body() {
   const data = new FormData();
   data.append("file", file, file.name);
   for (const name of TEXT_FIELDS) {
-    const value = $(name).value.trim();
+    const value = fieldText(name);
     if (value !== "") data.append(name, value);
   }
   if (PARAM_FIELDS.some((name) => $(name).value.trim() !== "")) {
-    for (const name of PARAM_FIELDS) data.append(name, $(name).value.trim());
+    for (const name of PARAM_FIELDS) data.append(name, fieldText(name));
   }
   for (const [key, value] of Object.entries(parseTags($("tags").value))) data.append("tag", `${key}:${value}`);
   for (const flag of ["force", "copy"]) if ($(flag).checked) data.append(flag, "true");
@@ -79,7 +82,7 @@ async function excerpt(line, column) {
   for (let n = Math.max(1, line - 3); n <= Math.min(lines.length, line + 3); n++) {
     pre.append(el("span", { class: n === line ? "bad" : undefined, text: `${String(n).padStart(5)}  ${lines[n - 1] ?? ""}\n` }));
   }
-  if (column) pre.append(el("span", { text: `line ${line}, column ${column}\n` }));
+  if (column) pre.append(el("span", { text: `${t("upload.where", { line, column })}\n` }));
   return pre;
 }
 
@@ -90,7 +93,7 @@ async function showProblem(error) {
   showFieldErrors(problem);
   const box = $("problem");
   showError(box, error);
-  if (problem.line) box.append(el("p", { text: "The file around the problem:" }), await excerpt(problem.line, problem.column));
+  if (problem.line) box.append(el("p", { text: t("upload.around") }), await excerpt(problem.line, problem.column));
 }
 
 async function send(url, doing) {
@@ -111,25 +114,25 @@ function fillTracks(tracks) {
   for (const id of ["sprung", "unsprung"]) {
     const select = $(id);
     const chosen = select.value;
-    select.replaceChildren(new Option("automatic", ""), ...tracks.map((t) => new Option(t.name, t.name)));
-    select.value = tracks.some((t) => t.name === chosen) ? chosen : "";
+    select.replaceChildren(new Option(t("upload.automatic"), ""), ...tracks.map((track) => new Option(track.name, track.name)));
+    select.value = tracks.some((track) => track.name === chosen) ? chosen : "";
   }
 }
 
 function showPreview(p) {
   const d = p.diagnostics;
-  $("summary").textContent = `${p.n_samples} samples of ${p.channels.join(", ")} from ${p.filename} (${p.size_bytes} bytes)`;
+  $("summary").textContent = t("upload.summary", { count: p.n_samples, channels: p.channels.join(", "), file: p.filename, bytes: p.size_bytes });
   showDuplicateCheck(p.duplicate_of);
   showUnitsCheck(d.implausible_units);
   fillTable($("diagnostics"), [
-    ["Tracker variant", d.variant],
-    ["delimiter / decimal", `${JSON.stringify(d.delimiter)} / ${d.decimal_separator}`],
-    ["precision, encoding, line ends", `${d.precision}, ${d.encoding}, ${d.line_ending}`],
-    ["tracks", d.tracks.map((t) => `${t.name} (${t.columns.join(" ")})`).join("; ")],
-    ["sprung / unsprung track", `${d.sprung_track} / ${d.unsprung_track ?? "—"}`],
-    ["rows read / kept", `${d.rows_read} / ${d.rows_kept}`],
-    ...(d.unsprung_track ? [["unsprung marks missing", `${d.unsprung_gaps.rows} rows in ${d.unsprung_gaps.gaps} gaps`]] : []),
-    ["frame interval", `${num(d.frame_interval_s, 5)}${d.frame_interval_uniform ? " (uniform)" : " (not uniform)"}`, "s"],
+    [t("upload.d.variant"), d.variant],
+    [t("upload.d.delimiter"), `${JSON.stringify(d.delimiter)} / ${d.decimal_separator}`],
+    [t("upload.d.format"), `${d.precision}, ${d.encoding}, ${d.line_ending}`],
+    [t("upload.d.tracks"), d.tracks.map((track) => `${track.name} (${track.columns.join(" ")})`).join("; ")],
+    [t("upload.d.sprung"), `${d.sprung_track} / ${d.unsprung_track ?? "—"}`],
+    [t("upload.d.rows"), `${d.rows_read} / ${d.rows_kept}`],
+    ...(d.unsprung_track ? [[t("upload.d.gaps"), t("upload.d.gapsValue", { count: d.unsprung_gaps.rows, gaps: t("upload.d.gapCount", { count: d.unsprung_gaps.gaps }) })]] : []),
+    [t("upload.d.interval"), t(d.frame_interval_uniform ? "upload.d.uniform" : "upload.d.notUniform", { interval: num(d.frame_interval_s, 5) }), "s"],
   ]);
   $("warnings").replaceChildren(...d.warnings.map((w) => el("li", { text: w })));
   fillTracks(d.tracks);
@@ -153,7 +156,7 @@ async function preview() {
   if (!file) return;
   previewButton.disabled = true;
   try {
-    const p = await send("/api/v1/experiments/preview", "reading the file…");
+    const p = await send("/api/v1/experiments/preview", t("upload.reading.status"));
     if (p) showPreview(p);
   } finally {
     previewButton.disabled = false;
@@ -188,17 +191,17 @@ form.addEventListener("submit", async (e) => {
   if (!file) return;
   storeButton.disabled = true;
   try {
-    const run = await send("/api/v1/experiments", "storing…");
+    const run = await send("/api/v1/experiments", t("upload.storing"));
     if (!run) return;
     const href = `/run?id=${encodeURIComponent(run.id)}`;
     if (run.duplicate) {
       // Nothing new was stored: say where it is, and offer a copy.
-      $("stored").replaceChildren("This file, read this way, was already stored as ", link(href, run.name), ".");
+      $("stored").replaceChildren(tNodes("upload.alreadyStored", { run: link(href, run.name) }));
       $("stored").hidden = false;
       showDuplicateCheck(run.id);
       return;
     }
-    $("stored").replaceChildren("Stored as run ", link(href, run.name));
+    $("stored").replaceChildren(tNodes("upload.stored", { run: link(href, run.name) }));
     $("stored").hidden = false;
     // Land on the new run's page.
     location.href = href;
