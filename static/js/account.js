@@ -2,7 +2,7 @@
 // form to choose a password. Otherwise, signed in: who the caller is and in which
 // courses, their API tokens (create, shown once; revoke), and signing out.
 
-import { api, clearFieldErrors, copyOnClick, el, postJson, query, session, showError, showFieldErrors } from "./common.js";
+import { api, clearFieldErrors, copyOnClick, el, postJson, query, session, showError, showFieldErrors, t, tNodes, tValue } from "./common.js";
 
 const $ = (id) => document.getElementById(id);
 const problem = $("problem");
@@ -18,8 +18,8 @@ const day = (instant) => (instant ? instant.replace("T", " ").slice(0, 16) : "�
 
 // Setting a password through a link.
 function setPassword(linkSecret) {
-  document.title = "Set your password · quartercar";
-  $("title").textContent = "Set your password";
+  document.title = `${t("title.setPassword")} · quartercar`;
+  $("title").textContent = t("title.setPassword");
   $("set-password").hidden = false;
   const form = $("password-form");
   form.addEventListener("submit", async (event) => {
@@ -29,12 +29,12 @@ function setPassword(linkSecret) {
     const password = $("new-password").value;
     const repeat = $("repeat-password").value;
     if (password.length < MIN_PASSWORD) {
-      showFieldErrors({ pointer: "/password", detail: `at least ${MIN_PASSWORD} characters` });
+      showFieldErrors({ pointer: "/password", detail: t("account.tooShort", { count: MIN_PASSWORD }) });
       $("new-password").focus();
       return;
     }
     if (password !== repeat) {
-      showFieldErrors({ pointer: "/repeat", detail: "the two passwords differ" });
+      showFieldErrors({ pointer: "/repeat", detail: t("account.differ") });
       $("repeat-password").focus();
       return;
     }
@@ -42,11 +42,11 @@ function setPassword(linkSecret) {
     try {
       await postJson("/api/v1/account/password", { link: linkSecret, password });
       $("set-password").hidden = true;
-      say("Your password is set. ", el("a", { href: "/login", id: "sign-in-link", text: "Sign in" }), " with your username and it.");
+      say(tNodes("account.passwordSet", { signIn: el("a", { href: "/login", id: "sign-in-link", text: t("account.signIn") }) }));
       note.className = "ok";
       $("sign-in-link").focus();
     } catch (e) {
-      if (e.status === 404) e.message = "this link is unknown, used already or expired: ask your instructor for a new one";
+      if (e.status === 404) e.message = t("account.badLink");
       showError(problem, e);
       $("set-button").disabled = false;
     }
@@ -55,17 +55,17 @@ function setPassword(linkSecret) {
 }
 
 function showWho(who) {
-  const rows = [["username", who.username], ["name", who.display_name], ["signed in with", who.credential]];
-  if (who.site_admin) rows.push(["site administrator", "yes"]);
+  const rows = [[t("account.username"), who.username], [t("account.name"), who.display_name], [t("account.credential"), tValue("credential", who.credential)]];
+  if (who.site_admin) rows.push([t("account.siteAdmin"), t("common.yes")]);
   $("who").replaceChildren(...rows.filter(([, v]) => v).map(([k, v]) => el("tr", {}, el("th", { text: k }), el("td", { text: v }))));
   const body = document.querySelector("#courses tbody");
   body.replaceChildren();
   for (const c of who.courses) {
     const title = el("td", { text: "…" });
     body.append(el("tr", { "data-course": c.course_id },
-      el("td", { text: c.code }), title, el("td", { text: c.role }),
+      el("td", { text: c.code }), title, el("td", { text: tValue("role", c.role) }),
       el("td", {}, c.team_id ? el("code", { text: c.team_id }) : "–"),
-      el("td", { text: c.released ? "yes" : "not yet" })));
+      el("td", { text: c.released ? t("common.yes") : t("common.notYet") })));
     api(`/api/v1/courses/${encodeURIComponent(c.course_id)}`).then((course) => {
       title.textContent = course.title;
     }, () => {
@@ -80,23 +80,23 @@ async function loadTokens() {
   const tokens = await api("/api/v1/account/tokens");
   const body = document.querySelector("#tokens tbody");
   body.replaceChildren();
-  for (const t of tokens) {
-    const revoke = t.revoked_at ? "" : el("button", { type: "button", "aria-label": `revoke ${t.name}`, text: "Revoke" });
+  for (const token of tokens) {
+    const revoke = token.revoked_at ? "" : el("button", { type: "button", "aria-label": t("token.revokeLabel", { name: token.name }), text: t("token.revoke") });
     if (revoke) {
       revoke.addEventListener("click", async () => {
-        if (!window.confirm(`Revoke the token “${t.name}” (${t.prefix}…)? Scripts using it stop working.`)) return;
+        if (!window.confirm(t("account.confirmRevoke", { name: token.name, prefix: token.prefix }))) return;
         try {
-          await api(`/api/v1/account/tokens/${encodeURIComponent(t.id)}`, { method: "DELETE" });
+          await api(`/api/v1/account/tokens/${encodeURIComponent(token.id)}`, { method: "DELETE" });
           await loadTokens();
         } catch (e) {
           showError(problem, e);
         }
       });
     }
-    body.append(el("tr", { "data-token": t.id, class: t.revoked_at ? "revoked" : undefined },
-      el("td", { text: t.name }), el("td", {}, el("code", { text: `${t.prefix}…` })), el("td", { text: t.scopes }),
-      el("td", { text: day(t.created_at) }), el("td", { text: day(t.expires_at) }), el("td", { text: t.last_used_at ? day(t.last_used_at) : "never" }),
-      el("td", { text: t.revoked_at ? day(t.revoked_at) : "–" }), el("td", {}, revoke)));
+    body.append(el("tr", { "data-token": token.id, class: token.revoked_at ? "revoked" : undefined },
+      el("td", { text: token.name }), el("td", {}, el("code", { text: `${token.prefix}…` })), el("td", { text: token.scopes }),
+      el("td", { text: day(token.created_at) }), el("td", { text: day(token.expires_at) }), el("td", { text: token.last_used_at ? day(token.last_used_at) : t("common.never") }),
+      el("td", { text: token.revoked_at ? day(token.revoked_at) : "–" }), el("td", {}, revoke)));
   }
   $("tokens").hidden = tokens.length === 0;
   $("no-tokens").hidden = tokens.length > 0;
@@ -109,8 +109,8 @@ function tokenForm() {
     problem.hidden = true;
     const name = $("token-name").value.trim();
     const scopes = Array.from(document.querySelectorAll('input[name="scope"]:checked'), (box) => box.value);
-    if (!name) return showFieldErrors({ pointer: "/name", detail: "give the token a name" });
-    if (!scopes.length) return showFieldErrors({ pointer: "/scopes", detail: "tick at least one scope" });
+    if (!name) return showFieldErrors({ pointer: "/name", detail: t("account.needName") });
+    if (!scopes.length) return showFieldErrors({ pointer: "/scopes", detail: t("account.needScope") });
     try {
       const created = await postJson("/api/v1/account/tokens", { name, scopes: scopes.join(" ") });
       $("new-token-value").textContent = created.token;
@@ -132,7 +132,7 @@ async function main() {
   if (linkSecret) return setPassword(linkSecret);
   const who = await session();
   if (who.mode === "personal") {
-    say("This server has no accounts: everything here is yours, nothing needs signing in.");
+    say(t("account.personal"));
     return;
   }
   if (!who.signed_in) return; // common.js sends the visitor to sign in

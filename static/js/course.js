@@ -3,7 +3,7 @@
 // sees the roster and the results only; the course is the caller's one staff membership,
 // or `?id=` among several.
 
-import { api, clearFieldErrors, copyOnClick, el, isStaff, link, membership, num, postJson, query, session, showError, showFieldErrors } from "./common.js";
+import { api, clearFieldErrors, copyOnClick, el, fixed, isStaff, link, membership, num, postJson, query, session, showError, showFieldErrors, t, tValue } from "./common.js";
 
 const $ = (id) => document.getElementById(id);
 const problem = $("problem");
@@ -25,18 +25,18 @@ function fromLocalInput(value) {
   return value ? new Date(value).toISOString().replace(/\.\d{3}Z$/, "Z") : null;
 }
 
-function tokenRow(t, revoke) {
-  return el("tr", { "data-token": t.id, class: t.revoked_at ? "revoked" : undefined },
-    el("td", { text: t.team || "–" }), el("td", { text: t.name }), el("td", {}, el("code", { text: `${t.prefix}…` })),
-    el("td", { text: day(t.created_at) }), el("td", { text: day(t.expires_at) }), el("td", { text: t.last_used_at ? day(t.last_used_at) : "never" }),
-    el("td", { text: t.revoked_at ? day(t.revoked_at) : "–" }), el("td", {}, revoke));
+function tokenRow(token, revoke) {
+  return el("tr", { "data-token": token.id, class: token.revoked_at ? "revoked" : undefined },
+    el("td", { text: token.team || "–" }), el("td", { text: token.name }), el("td", {}, el("code", { text: `${token.prefix}…` })),
+    el("td", { text: day(token.created_at) }), el("td", { text: day(token.expires_at) }), el("td", { text: token.last_used_at ? day(token.last_used_at) : t("common.never") }),
+    el("td", { text: token.revoked_at ? day(token.revoked_at) : "–" }), el("td", {}, revoke));
 }
 
 function chooser(courses, current) {
   if (courses.length < 2) return;
   const list = $("chooser").querySelector("ul");
   for (const c of courses) {
-    const item = link(`/course?id=${encodeURIComponent(c.course_id)}`, `${c.code} (${c.role})`);
+    const item = link(`/course?id=${encodeURIComponent(c.course_id)}`, t("course.choice", { code: c.code, role: tValue("role", c.role) }));
     if (c.course_id === current) item.setAttribute("aria-current", "page");
     list.append(el("li", {}, item));
   }
@@ -46,9 +46,10 @@ function chooser(courses, current) {
 function showRelease(course) {
   $("release-at").value = toLocalInput(course.results_release_at);
   $("show-team-names").checked = course.show_team_names;
+  const state = course.released ? "released" : "toBeReleased";
   $("release-state").textContent = course.results_release_at
-    ? `${course.released ? "Released" : "To be released"} at ${course.results_release_at} (UTC)${course.show_team_names ? ", with team names" : ""}.`
-    : "Not set: the results are never released.";
+    ? t(`course.state.${state}${course.show_team_names ? "WithNames" : ""}`, { at: course.results_release_at })
+    : t("course.state.never");
 }
 
 function releaseForm(id, course) {
@@ -75,8 +76,8 @@ function releaseForm(id, course) {
 async function roster(id) {
   const people = await api(`/api/v1/courses/${id}/roster`);
   $("roster-table").querySelector("tbody").replaceChildren(...people.map((p) => el("tr", { "data-person": p.person_id },
-    el("td", { text: p.username }), el("td", { text: p.name }), el("td", { text: p.role }),
-    el("td", { text: p.team || "–" }), el("td", { text: p.has_password ? "yes" : "not yet" }))));
+    el("td", { text: p.username }), el("td", { text: p.name }), el("td", { text: tValue("role", p.role) }),
+    el("td", { text: p.team || "–" }), el("td", { text: p.has_password ? t("common.yes") : t("common.notYet") }))));
   $("roster").hidden = false;
   return [...new Set(people.map((p) => p.team).filter(Boolean))].sort();
 }
@@ -91,13 +92,13 @@ function importForm(id) {
     event.preventDefault();
     problem.hidden = true;
     const file = $("import-file").files[0];
-    if (!file) return failed(new Error("choose the roster's CSV file first"));
+    if (!file) return failed(new Error(t("course.chooseFile")));
     try {
       const imported = await api(`/api/v1/courses/${id}/roster`, { method: "POST", headers: { "content-type": "text/csv" }, body: await file.text() });
       const rows = imported.map((p) => ({ ...p, url: p.link ? `${window.location.origin}${p.link}` : "" }));
       $("links-table").querySelector("tbody").replaceChildren(...rows.map((p) => el("tr", {},
         el("td", { text: p.username }), el("td", { text: p.name }), el("td", { text: p.team || "–" }),
-        el("td", {}, p.url ? el("code", { text: p.url }) : "already has a password"))));
+        el("td", {}, p.url ? el("code", { text: p.url }) : t("course.hasPassword")))));
       const csv = ["username,name,team,link", ...rows.map((p) => [p.username, p.name, p.team || "", p.url].map(csvCell).join(","))].join("\r\n");
       $("links-download").href = URL.createObjectURL(new Blob([csv], { type: "text/csv" }));
       $("imported").hidden = false;
@@ -111,17 +112,17 @@ function importForm(id) {
 }
 
 async function benchTokens(id) {
-  const tokens = (await api(`/api/v1/courses/${id}/tokens`)).filter((t) => t.team);
-  $("bench-table").querySelector("tbody").replaceChildren(...tokens.map((t) => {
+  const tokens = (await api(`/api/v1/courses/${id}/tokens`)).filter((token) => token.team);
+  $("bench-table").querySelector("tbody").replaceChildren(...tokens.map((token) => {
     let revoke = "";
-    if (!t.revoked_at) {
-      revoke = el("button", { type: "button", "aria-label": `revoke ${t.name} of ${t.team}`, text: "Revoke" });
+    if (!token.revoked_at) {
+      revoke = el("button", { type: "button", "aria-label": t("course.revokeLabel", { name: token.name, team: token.team }), text: t("token.revoke") });
       revoke.addEventListener("click", async () => {
-        if (!window.confirm(`Revoke the bench token “${t.name}” of ${t.team}? The bench PC using it stops working.`)) return;
-        await api(`/api/v1/courses/${id}/tokens/${encodeURIComponent(t.id)}`, { method: "DELETE" }).then(() => benchTokens(id), failed);
+        if (!window.confirm(t("course.confirmRevoke", { name: token.name, team: token.team }))) return;
+        await api(`/api/v1/courses/${id}/tokens/${encodeURIComponent(token.id)}`, { method: "DELETE" }).then(() => benchTokens(id), failed);
       });
     }
-    return tokenRow(t, revoke);
+    return tokenRow(token, revoke);
   }));
   $("bench-table").hidden = tokens.length === 0;
   $("no-bench").hidden = tokens.length > 0;
@@ -134,7 +135,7 @@ function benchForm(id, teams) {
     clearFieldErrors();
     problem.hidden = true;
     const name = $("bench-name").value.trim();
-    if (!name) return showFieldErrors({ pointer: "/name", detail: "say what the token is for" });
+    if (!name) return showFieldErrors({ pointer: "/name", detail: t("course.needName") });
     try {
       const created = await postJson(`/api/v1/courses/${id}/bench-tokens`, { team: $("bench-team").value, name });
       $("new-token-value").textContent = created.token;
@@ -171,17 +172,17 @@ async function audit(id, before) {
 function estimate(e, digits) {
   if (!e) return "–";
   const mean = num(e.mean, digits);
-  if (!e.ci95) return `${mean} (n = ${e.n})`;
-  return `${mean} ± ${num((e.ci95[1] - e.ci95[0]) / 2, 2)} (n = ${e.n})`;
+  if (!e.ci95) return t("course.estimate", { mean, n: e.n });
+  return t("course.estimateCi", { mean, half: num((e.ci95[1] - e.ci95[0]) / 2, 2), n: e.n });
 }
 
-const pct = (v) => (v === null || v === undefined ? "–" : `${v > 0 ? "+" : ""}${v.toFixed(1)} %`);
+const pct = (v) => (v === null || v === undefined ? "–" : `${v > 0 ? "+" : ""}${fixed(v, 1)} %`);
 
 function flags(row, thresholds) {
   const said = [];
-  if (row.flags.too_few_runs) said.push(`fewer than ${thresholds.min_runs} runs`);
-  if (row.flags.far_from_model) said.push(`over ${thresholds.far_from_model_pct} % from the model`);
-  if (row.flags.far_from_class) said.push("far from the class");
+  if (row.flags.too_few_runs) said.push(t("course.flag.fewRuns", { count: thresholds.min_runs }));
+  if (row.flags.far_from_model) said.push(t("course.flag.farFromModel", { pct: num(thresholds.far_from_model_pct) }));
+  if (row.flags.far_from_class) said.push(t("course.flag.farFromClass"));
   return said.join("; ") || "–";
 }
 
@@ -191,14 +192,14 @@ async function summary(id) {
   const data = await api(`/api/v1/courses/${id}/summary`);
   const table = $("class-table");
   table.querySelector("tbody").replaceChildren(...data.rows.map((row) => el("tr", { class: Object.values(row.flags).some(Boolean) ? "flagged" : undefined },
-    el("th", { scope: "row", text: row.team }), el("td", { text: row.test }), el("td", { text: String(row.runs) }),
+    el("th", { scope: "row", text: row.team }), el("td", { text: tValue("test", row.test) }), el("td", { text: String(row.runs) }),
     el("td", { text: estimate(row.frequency_hz, 4) }), el("td", { text: row.model_frequency_hz === null ? "–" : num(row.model_frequency_hz, 4) }),
     el("td", { text: pct(row.frequency_difference_pct) }), el("td", { text: estimate(row.damping_ratio, 3) }),
     el("td", { text: flags(row, data.thresholds) }))));
   $("class-empty").hidden = data.rows.length > 0;
   const base = `/api/v1/courses/${encodeURIComponent(id)}`;
-  $("class-downloads").replaceChildren(link(`${base}/summary?format=csv`, "summary (CSV)"), " · ", link(`${base}/export.csv`, "every run (CSV)"));
-  const figures = [["frequency", "Measured against model natural frequency per team, with 95 % intervals"], ["damping", "Damping ratio per team"], ["overlay", "Each team's mean release-aligned track"]];
+  $("class-downloads").replaceChildren(link(`${base}/summary?format=csv`, t("course.download.summary")), " · ", link(`${base}/export.csv`, t("course.download.export")));
+  const figures = [["frequency", t("course.figure.frequency")], ["damping", t("course.figure.damping")], ["overlay", t("course.figure.overlay")]];
   // The frequency figure needs a model: a row whose runs state the parameters.
   const drawn = figures.filter(([name]) => data.rows.length && (name !== "frequency" || data.rows.some((r) => r.model_frequency_hz !== null)));
   $("class-plots").replaceChildren(...drawn.map(([name, alt]) => el("img", { src: `${base}/plots/${name}.svg`, alt, loading: "lazy" })));
@@ -207,20 +208,20 @@ async function summary(id) {
 
 async function main() {
   const who = await session();
-  if (who.mode === "personal") return say("This server has no accounts, so no courses.");
+  if (who.mode === "personal") return say(t("course.personal"));
   if (!who.signed_in) return; // common.js sends the visitor to sign in
   const staffCourses = who.courses.filter((c) => c.role !== "student");
   const id = query().get("id") || (staffCourses.length === 1 ? staffCourses[0].course_id : null);
   chooser(staffCourses, id);
-  if (!id) return say(staffCourses.length ? "Choose a course." : "You teach no course on this server.");
+  if (!id) return say(staffCourses.length ? t("course.choose") : t("course.none"));
   const role = membership(who, id)?.role;
   const instructor = who.site_admin || role === "instructor";
-  if (!isStaff(who) || !(instructor || role === "ta")) return say("This page is for the course's instructors and TAs.");
+  if (!isStaff(who) || !(instructor || role === "ta")) return say(t("course.staffOnly"));
   const course = await api(`/api/v1/courses/${encodeURIComponent(id)}`);
   const cid = encodeURIComponent(course.id);
   document.title = `${course.code} · quartercar`;
   $("title").textContent = `${course.code}: ${course.title}`;
-  $("subtitle").textContent = [course.term, course.term_ends_at && `term ends ${day(course.term_ends_at)}`, role || "site administrator"].filter(Boolean).join(" · ");
+  $("subtitle").textContent = [course.term, course.term_ends_at && t("course.termEnds", { day: day(course.term_ends_at) }), role ? tValue("role", role) : t("account.siteAdmin")].filter(Boolean).join(" · ");
   const teams = await roster(cid);
   await summary(cid).catch(failed);
   if (!instructor) return;

@@ -2,7 +2,7 @@
 // only) or the runs list. Wrong credentials and too many attempts show in an alert box,
 // focused; after too many attempts the button waits out the Retry-After.
 
-import { api, link, query, safeNext, session, showError } from "./common.js";
+import { api, link, query, safeNext, session, showError, t, tNodes } from "./common.js";
 
 const form = document.getElementById("login");
 const problem = document.getElementById("problem");
@@ -16,10 +16,10 @@ function wait(seconds) {
   const tick = () => {
     if (left <= 0) {
       button.disabled = false;
-      button.textContent = "Sign in";
+      button.textContent = t("login.submit");
       return;
     }
-    button.textContent = `Sign in (wait ${left} s)`;
+    button.textContent = t("login.wait", { seconds: left });
     left -= 1;
     setTimeout(tick, 1000);
   };
@@ -32,7 +32,7 @@ form.addEventListener("submit", async (event) => {
   const username = form.username.value.trim();
   const password = form.password.value;
   if (!username || !password) {
-    showError(problem, { message: "enter your username and your password", problem: { title: "Missing" } });
+    showError(problem, { message: t("login.missing"), problem: { title: t("login.missingTitle") } });
     (username ? form.password : form.username).focus();
     return;
   }
@@ -48,11 +48,11 @@ form.addEventListener("submit", async (event) => {
   } catch (e) {
     const code = e.problem?.code;
     if (code === "invalid_credentials") {
-      showError(problem, { message: "the username or the password is wrong", problem: { title: "Not signed in" } });
+      showError(problem, { message: t("login.wrong"), problem: { title: t("login.wrongTitle") } });
       form.password.value = "";
     } else if (code === "too_many_attempts") {
       const seconds = e.retryAfter || 60;
-      showError(problem, { message: `too many sign-in attempts: try again in ${seconds} s`, problem: { title: "Wait" } });
+      showError(problem, { message: t("login.tooMany", { seconds }), problem: { title: t("login.tooManyTitle") } });
       wait(seconds);
       return;
     } else {
@@ -64,11 +64,11 @@ form.addEventListener("submit", async (event) => {
 
 session().then((who) => {
   if (who.mode === "personal") {
-    note.replaceChildren("This server has no accounts: there is nothing to sign in to. ", link("/", "Go to the runs"), ".");
+    note.replaceChildren(tNodes("login.personal", { runs: link("/", t("login.toRuns")) }));
     note.hidden = false;
     form.hidden = true;
   } else if (who.signed_in) {
-    note.replaceChildren(`You are signed in as ${who.username}. `, link(next, "Continue"), " or ", link("/account", "see your account"), ".");
+    note.replaceChildren(tNodes("login.signedIn", { username: who.username, next: link(next, t("login.continue")), account: link("/account", t("login.seeAccount")) }));
     note.hidden = false;
   }
 }, () => {});
