@@ -1,24 +1,28 @@
 // The API reference: the OpenAPI document rendered in the order of a lab session, with a
 // curl example per operation and the parts of the multipart uploads. Every text from the
-// document goes in as text; `inline code` in it becomes <code>.
+// document goes in as text; `inline code` in it becomes <code>. The page's own words (the
+// sections, the headings, the labels) are translated; the reference text of the document
+// stays English and is marked so (lang="en").
 
-import { api, el, richText } from "./common.js";
+import { api, el, richText, t } from "./common.js";
 
 const METHODS = ["get", "post", "put", "patch", "delete"];
 
 // The sections, in the order a lab uses them, and the operations (by operationId) of each.
 // An operation of the document in none of them is listed at the end, under "Other routes".
+// Each section: its anchor, whether it has an introduction, and its operations; its title
+// and introduction are the messages docs.section.ANCHOR(.intro).
 const SECTIONS = [
-  ["Simulate", "Modes and transmissibility of a parameter set, and simulations of the bench.", ["compute_modal", "create_simulation"]],
-  ["Upload experiments", "Tracker exports, previewed or stored as experiment runs.", ["preview_experiment", "create_experiment"]],
-  ["Runs and samples", "Every run, simulated or measured, with its parameters, channels and samples.", ["list_runs", "get_run", "get_samples", "get_original", "delete_run"]],
-  ["Analysis and spectra", "Each run is analysed when it is stored (`analysis` of `GET /api/v1/runs/{id}`); its spectra are served on their own.", ["get_spectrum"]],
-  ["Compare and plot", "Runs aligned to a reference, with metrics, and figures of runs and comparisons.", ["get_compare", "post_compare", "compare_plot_svg", "compare_plot_png", "run_plot_svg", "run_plot_png"]],
-  ["Fits", "Parameters identified from a track.", ["create_fit", "list_fits", "get_fit"]],
-  ["Sweeps", "One simulation over a grid of parameters.", ["create_sweep", "list_sweeps", "get_sweep"]],
-  ["Design and scaling", "Suspension parameters for a target, and the step between bench and car.", ["create_design", "scale"]],
-  ["Jobs", "Simulations, fits and sweeps run as jobs.", ["get_job", "cancel_job"]],
-  ["Health", "", ["health"]],
+  ["simulate", true, ["compute_modal", "create_simulation"]],
+  ["upload-experiments", true, ["preview_experiment", "create_experiment"]],
+  ["runs-and-samples", true, ["list_runs", "get_run", "get_samples", "get_original", "delete_run"]],
+  ["analysis-and-spectra", true, ["get_spectrum"]],
+  ["compare-and-plot", true, ["get_compare", "post_compare", "compare_plot_svg", "compare_plot_png", "run_plot_svg", "run_plot_png"]],
+  ["fits", true, ["create_fit", "list_fits", "get_fit"]],
+  ["sweeps", true, ["create_sweep", "list_sweeps", "get_sweep"]],
+  ["design-and-scaling", true, ["create_design", "scale"]],
+  ["jobs", true, ["get_job", "cancel_job"]],
+  ["health", false, ["health"]],
 ];
 
 const BENCH = '"params": {"m_s": 1.6, "m_u": 0.6, "k_s": 200, "c_s": 8, "k_t": 10000}';
@@ -73,16 +77,19 @@ curl -sOJ 'ORIGIN/api/v1/runs/RUN_ID/samples?channels=t,z_s&format=csv'`,
 
 // The parts of a multipart upload that its schema (the metadata alone) does not name.
 const UPLOAD_PARTS = [
-  ["file", "yes", "The Tracker export, as exported: a text file (Export > Data or a copy of the data table; any delimiter, decimal comma, UTF-8, UTF-16 or Windows-1252)."],
-  ["metadata", "no", "A JSON object with the fields below. The same fields may instead come as parts of their own, flat: `name`, `notes`, `test`, `rpm`, … , `tag=KEY:VALUE` (repeatable), `sprung`, `unsprung`, `m_s` … `k_t`; a part of its own wins over the JSON."],
+  ["file", true, "The Tracker export, as exported: a text file (Export > Data or a copy of the data table; any delimiter, decimal comma, UTF-8, UTF-16 or Windows-1252)."],
+  ["metadata", false, "A JSON object with the fields below. The same fields may instead come as parts of their own, flat: `name`, `notes`, `test`, `rpm`, … , `tag=KEY:VALUE` (repeatable), `sprung`, `unsprung`, `m_s` … `k_t`; a part of its own wins over the JSON."],
 ];
 const MULTIPART_PARTS = { create_experiment: UPLOAD_PARTS, preview_experiment: UPLOAD_PARTS };
 
 // OpenAPI texts are wrapped source comments: a single line break is a space, a blank line
-// a new paragraph.
-function paragraphs(text) {
-  return String(text ?? "").split(/\n\s*\n/).filter((p) => p.trim()).map((p) => el("p", {}, richText(p.replace(/\s*\n\s*/g, " "))));
+// a new paragraph. `lang` is the language of the text (the document's is English).
+function paragraphs(text, lang = "en") {
+  return String(text ?? "").split(/\n\s*\n/).filter((p) => p.trim()).map((p) => el("p", { lang }, richText(p.replace(/\s*\n\s*/g, " "))));
 }
+
+// Reference text of the document, in English, inside the page's own language.
+const english = (text) => el("span", { lang: "en" }, richText(text));
 
 function refName(ref) {
   return ref.split("/").pop();
@@ -125,21 +132,21 @@ function requestBody(op, components) {
   const content = op.requestBody?.content || {};
   const nodes = [];
   if (content["application/json"]) {
-    nodes.push(el("p", {}, "Body (JSON): ", el("code", { text: schemaText(content["application/json"].schema, components) })));
+    nodes.push(el("p", {}, `${t("docs.bodyJson")} `, el("code", { text: schemaText(content["application/json"].schema, components) })));
   }
   const multipart = content["multipart/form-data"];
   if (multipart) {
-    nodes.push(el("h4", { text: "Body: multipart/form-data" }), ...paragraphs(op.requestBody.description));
+    nodes.push(el("h4", { text: t("docs.bodyMultipart") }), ...paragraphs(op.requestBody.description));
     const parts = MULTIPART_PARTS[op.operationId];
-    if (parts) nodes.push(table(["part", "required", "content"], parts.map(([name, need, text]) => [el("code", { text: name }), need, richText(text)])));
+    if (parts) nodes.push(table([t("docs.col.part"), t("docs.col.required"), t("docs.col.content")], parts.map(([name, need, text]) => [el("code", { text: name }), need ? t("common.yes") : t("common.no"), english(text)])));
     const schema = multipart.schema?.$ref ? components[refName(multipart.schema.$ref)] : multipart.schema;
     if (schema?.properties) {
-      nodes.push(el("p", {}, "Fields of ", el("code", { text: parts ? "metadata" : refName(multipart.schema.$ref || "body") }), ":"));
+      nodes.push(el("p", {}, `${t("docs.fieldsOf")} `, el("code", { text: parts ? "metadata" : refName(multipart.schema.$ref || "body") })));
       const rows = Object.entries(schema.properties).map(([name, field]) => {
         const [shape, text] = fieldSummary(field, components);
-        return [el("code", { text: name }), el("code", { text: shape }), richText(text.replace(/\s*\n\s*/g, " "))];
+        return [el("code", { text: name }), el("code", { text: shape }), english(text.replace(/\s*\n\s*/g, " "))];
       });
-      nodes.push(table(["field", "type", "description"], rows));
+      nodes.push(table([t("docs.col.field"), t("docs.col.type"), t("docs.col.description")], rows));
     }
   }
   return nodes;
@@ -152,37 +159,40 @@ function operation(path, method, op, components) {
   article.append(...paragraphs(op.summary), ...paragraphs(op.description));
   const params = op.parameters || [];
   if (params.length) {
-    article.append(table(["parameter", "in", "description"], params.map((p) => [el("code", { text: p.name }), `${p.in}${p.required ? ", required" : ""}`, richText(p.description || "")])));
+    article.append(table([t("docs.col.parameter"), t("docs.col.in"), t("docs.col.description")], params.map((p) => [el("code", { text: p.name }), p.required ? t("docs.inRequired", { in: p.in }) : p.in, english(p.description || "")])));
   }
   article.append(...requestBody(op, components));
   const responses = el("ul", { class: "responses" });
   for (const [status, r] of Object.entries(op.responses || {})) {
     const json = r.content?.["application/json"];
-    responses.append(el("li", {}, el("strong", { text: status }), " ", richText(r.description || ""), " ", json ? el("code", { text: schemaText(json.schema, components) }) : ""));
+    responses.append(el("li", {}, el("strong", { text: status }), " ", english(r.description || ""), " ", json ? el("code", { text: schemaText(json.schema, components) }) : ""));
   }
   article.append(responses);
   const example = EXAMPLES[op.operationId];
-  if (example) article.append(el("h4", { text: "Example" }), el("pre", { class: "example" }, el("code", { text: example.replaceAll("ORIGIN", location.origin) })));
+  if (example) article.append(el("h4", { text: t("docs.example") }), el("pre", { class: "example" }, el("code", { text: example.replaceAll("ORIGIN", location.origin) })));
   return { id, article };
 }
 
 async function main() {
   const doc = await api("/api/v1/openapi.json");
   const components = doc.components?.schemas || {};
-  document.getElementById("summary").replaceChildren(richText(doc.info.description || ""));
+  const summary = document.getElementById("summary");
+  summary.replaceChildren(richText(doc.info.description || ""));
+  summary.lang = "en";
   const operations = new Map();
   for (const [path, item] of Object.entries(doc.paths)) {
     for (const method of METHODS) if (item[method]) operations.set(item[method].operationId, [path, method, item[method]]);
   }
   const listed = new Set(SECTIONS.flatMap(([, , ids]) => ids));
-  const sections = SECTIONS.concat([["Other routes", "", Array.from(operations.keys()).filter((id) => !listed.has(id))]]);
+  const sections = SECTIONS.concat([["other-routes", false, Array.from(operations.keys()).filter((id) => !listed.has(id))]]);
   const toc = document.getElementById("toc");
   const routes = document.getElementById("routes");
-  for (const [title, intro, ids] of sections) {
+  for (const [sectionId, intro, ids] of sections) {
     const ops = ids.filter((id) => operations.has(id)).map((id) => operation(...operations.get(id), components));
     if (!ops.length) continue;
-    const sectionId = title.toLowerCase().replace(/[^a-z0-9]+/g, "-");
-    routes.append(el("section", { id: sectionId, class: "api-section" }, el("h2", { text: title }), ...paragraphs(intro), ...ops.map((o) => o.article)));
+    const title = t(`docs.section.${sectionId}`);
+    const introduction = intro ? paragraphs(t(`docs.section.${sectionId}.intro`), document.documentElement.lang) : [];
+    routes.append(el("section", { id: sectionId, class: "api-section" }, el("h2", { text: title }), ...introduction, ...ops.map((o) => o.article)));
     toc.append(el("div", { class: "toc-section" }, el("a", { href: `#${sectionId}`, class: "toc-title", text: title }), " ",
       ...ops.map((o) => el("a", { href: `#${o.id}`, class: "toc-item", text: o.article.querySelector("h3").textContent }))));
   }
@@ -191,5 +201,5 @@ async function main() {
 }
 
 main().catch((e) => {
-  document.getElementById("summary").textContent = `Could not load the API description: ${e.message}`;
+  document.getElementById("summary").textContent = t("docs.failed", { message: e.message });
 });
