@@ -64,7 +64,7 @@ async function runCount() {
 // page, then signs in on the sign-in page, sent there from `path` and brought back to it.
 async function signIn(t, name, path, { check = false, expected = /status of 401/ } = {}) {
   const person = people[name];
-  person.context = await browser.newContext({ viewport: { width: 1200, height: 900 } });
+  person.context = await browser.newContext({ viewport: { width: 1200, height: 900 }, locale: "en-US" });
   const within = person.context;
   const setPage = await open(person.link, `${name} set-password`, { within });
   await setPage.fill("#new-password", person.password);

@@ -70,12 +70,12 @@ async function withPolicy(page, base) {
 }
 
 /// `open(path, name, options)` for a server: a page (of `within`, a browser context that
-/// keeps its cookies, or else of a context of its own) watched for errors into `problems`;
-/// `expected` matches the console errors the test provokes (a request answered with a
-/// problem is logged by the browser).
+/// keeps its cookies, or else of a context of its own in `locale`, English unless told)
+/// watched for errors into `problems`; `expected` matches the console errors the test
+/// provokes (a request answered with a problem is logged by the browser).
 export function opener(target, problems) {
-  return async (path, name, { viewport = { width: 1200, height: 900 }, expected = null, within = null } = {}) => {
-    const page = within ? await within.newPage() : await target.browser.newPage({ viewport });
+  return async (path, name, { viewport = { width: 1200, height: 900 }, expected = null, within = null, locale = "en-US" } = {}) => {
+    const page = within ? await within.newPage() : await target.browser.newPage({ viewport, locale });
     await withPolicy(page, target.base);
     page.on("console", (message) => {
       if (message.type() === "error" && !expected?.test(message.text())) problems.push(`${name}: console error: ${message.text()}`);
@@ -85,6 +85,14 @@ export function opener(target, problems) {
     await page.goto(`${target.base}${path}`);
     return page;
   };
+}
+
+/// The message catalogues, by language.
+export const catalogues = Object.fromEntries(["en", "pt-BR"].map((lang) => [lang, JSON.parse(readFileSync(join(root, "static", "i18n", `${lang}.json`), "utf8"))]));
+
+/// Resolves once the page's messages are in: `<html lang>` is set last, to `lang`.
+export async function translated(page, lang) {
+  await page.waitForFunction((want) => document.documentElement.lang === want && document.querySelector(".languages button[aria-pressed]"), lang);
 }
 
 export async function shot(page, name) {

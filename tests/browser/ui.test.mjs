@@ -62,7 +62,7 @@ test("every page has the one shared head, its script under /static/js/ and nothi
     scripts.add(own[0]);
     assert.doesNotMatch(html, /<style|\sstyle=|\son[a-z]+=/i, `${path} has an inline style or event handler`);
     // Apart from its title, its script and whether it loads the chart library, a head is the layout's.
-    heads.add(head.replace(/<title>.*<\/title>/, "").replace(own[0], "").replace(/<[^>]*\/static\/vendor\/uplot\/[^>]*>(<\/script>)?\n/g, ""));
+    heads.add(head.replace(/<title[^>]*>.*<\/title>/, "").replace(own[0], "").replace(/<[^>]*\/static\/vendor\/uplot\/[^>]*>(<\/script>)?\n/g, ""));
   }
   assert.equal(heads.size, 1, `the pages have ${heads.size} different heads`);
   for (const src of scripts) {
@@ -316,7 +316,7 @@ test("the API reference: said once, code as code, in the order of a lab, with cu
 });
 
 test("pages work on a narrow screen and load less than 300 KB", async () => {
-  const page = await browser.newPage({ viewport: { width: 390, height: 800 } });
+  const page = await browser.newPage({ viewport: { width: 390, height: 800 }, locale: "en-US" });
   let bytes = 0;
   page.on("response", async (response) => {
     const length = Number(response.headers()["content-length"] || 0);
@@ -336,7 +336,7 @@ test("pages work on a narrow screen and load less than 300 KB", async () => {
     assert.ok(sideways <= 1, `${path} scrolls sideways by ${sideways} px on a phone`);
     await narrow.close();
   }
-  const first = await browser.newPage();
+  const first = await browser.newPage({ locale: "en-US" });
   let firstBytes = 0;
   first.on("response", async (response) => {
     firstBytes += (await response.body().catch(() => Buffer.alloc(0))).length;
