@@ -12,7 +12,7 @@ import { createServer } from "node:http";
 import { mkdtempSync, rmSync } from "node:fs";
 import { tmpdir } from "node:os";
 import { join } from "node:path";
-import { accessibility, admin, checkTools, launchBrowser, opener, sample, shot, startServer } from "./harness.mjs";
+import { accessibility, admin, catalogues, checkTools, launchBrowser, opener, sample, shot, startServer, translated, untranslated } from "./harness.mjs";
 
 let server;
 let base;
@@ -220,6 +220,58 @@ test("the instructor signs in and sees the course page: release, roster, bench t
   assert.equal(await page.locator("#runs tbody button.delete").count(), await page.locator("#runs tbody tr").count(), "staff may delete every run");
   await page.close();
   assert.equal(state.failures.length, 0, `accessibility violations:\n${state.failures.join("\n")}`);
+});
+
+// The same class pages in Portuguese: the instructor switches (the choice is stored in
+// their browser), a visitor whose browser prefers Portuguese signs in in Portuguese.
+test("the class pages in pt-BR: course, account and sign-in, nothing left untranslated", async (t) => {
+  assert.ok(people.ines.context, "ines signed in earlier");
+  const pt = catalogues["pt-BR"];
+  const within = people.ines.context;
+  const failures = [];
+  const runs = await open("/", "ines runs pt-BR", { within });
+  await Promise.all([runs.waitForEvent("load"), runs.click('.languages button[data-lang="pt-BR"]')]);
+  await translated(runs, "pt-BR");
+  await runs.locator("#runs tbody tr").first().waitFor();
+  assert.equal(await runs.locator("#runs th.owner").innerText(), pt["runs.col.owner"]);
+  failures.push(...(await untranslated(runs)).map((what) => `/ (class): ${what}`));
+  await runs.close();
+
+  const page = await open("/course", "ines course pt-BR", { within, expected: /status of 404/ });
+  await translated(page, "pt-BR");
+  await page.locator("#audit-table tbody tr").first().waitFor();
+  await page.locator("#class-table tbody tr").first().waitFor();
+  assert.equal(await page.locator("#roster h2").innerText(), pt["course.roster"]);
+  assert.equal(await page.locator('nav a[data-nav="course"]').innerText(), pt["nav.course"]);
+  assert.match(await page.locator("#release-state").innerText(), /^Serão liberados em 2099-06-01/);
+  const courseId = (await (await asInstructor("/api/v1/session")).json()).courses[0].course_id;
+  const summary = await (await asInstructor(`/api/v1/courses/${encodeURIComponent(courseId)}/summary`)).json();
+  const first = summary.rows[0];
+  const mean = String(Number(first.frequency_hz.mean.toPrecision(4))).replace(".", ",");
+  assert.ok((await page.locator("#class-table tbody tr", { hasText: first.team }).first().innerText()).includes(mean), `the mean frequency ${mean} with a decimal comma`);
+  failures.push(...(await untranslated(page)).map((what) => `/course: ${what}`));
+  failures.push(...(await accessibility(t, page, "/course (pt-BR)")));
+  await shot(page, "pt-BR-course-class");
+  await page.close();
+
+  const account = await open("/account", "ines account pt-BR", { within });
+  await translated(account, "pt-BR");
+  await account.locator('#courses tr[data-course] td', { hasText: "VD-101" }).waitFor();
+  assert.match(await account.locator("#courses tbody").innerText(), new RegExp(pt["role.instructor"]));
+  failures.push(...(await untranslated(account)).map((what) => `/account: ${what}`));
+  failures.push(...(await accessibility(t, account, "/account (pt-BR)")));
+  await account.close();
+
+  const visitor = await browser.newContext({ locale: "pt-BR" });
+  const login = await open("/upload", "visitor sign-in pt-BR", { within: visitor, expected: /status of 401/ });
+  await login.waitForURL((url) => url.pathname === "/login");
+  await translated(login, "pt-BR");
+  await login.locator('nav a[data-nav="account"]', { hasText: pt["nav.signIn"] }).waitFor();
+  assert.equal(await login.locator("#submit").innerText(), pt["login.submit"]);
+  failures.push(...(await untranslated(login)).map((what) => `/login: ${what}`));
+  failures.push(...(await accessibility(t, login, "/login (pt-BR)")));
+  await visitor.close();
+  assert.deepEqual(failures, []);
 });
 
 test("a form posted from another origin creates no run", async () => {

@@ -95,6 +95,36 @@ export async function translated(page, lang) {
   await page.waitForFunction((want) => document.documentElement.lang === want && document.querySelector(".languages button[aria-pressed]"), lang);
 }
 
+// What a page shows that is not in its language's words: a raw key, an unfilled
+// placeholder, a key it names that a catalogue lacks. Code, the API's routes and text
+// marked English (the reference text of the API) are left out of the placeholder check.
+export async function untranslated(page) {
+  return page.evaluate((keys) => {
+    const said = [];
+    const named = new Set();
+    for (const node of document.querySelectorAll("[data-i18n]")) {
+      named.add(node.dataset.i18n);
+      if (node.tagName !== "TITLE" && node.textContent.trim() === node.dataset.i18n) said.push(`raw key ${node.dataset.i18n}`);
+    }
+    for (const node of document.querySelectorAll("[data-i18n-attr]")) {
+      for (const pair of node.dataset.i18nAttr.split(";")) named.add(pair.split(":")[1].trim());
+    }
+    for (const key of named) if (!keys.includes(key)) said.push(`the page names ${key}, which a catalogue lacks`);
+    const copy = document.body.cloneNode(true);
+    for (const node of copy.querySelectorAll("code, pre, #routes, #toc, [lang='en'], [hidden], script")) node.remove();
+    const text = `${document.title}\n${copy.textContent}`;
+    for (const m of text.matchAll(/\{\w+\}/g)) said.push(`unfilled placeholder ${m[0]}`);
+    for (const key of keys) if (text.includes(key)) said.push(`raw key ${key} in the text`);
+    for (const node of document.querySelectorAll("[aria-label], [placeholder], [title], img[alt]")) {
+      for (const attr of ["aria-label", "placeholder", "title", "alt"]) {
+        const value = node.getAttribute(attr) || "";
+        if (/\{\w+\}/.test(value) || keys.includes(value)) said.push(`${attr}="${value}"`);
+      }
+    }
+    return said;
+  }, Object.keys(catalogues.en).filter((key) => key in catalogues["pt-BR"]));
+}
+
 export async function shot(page, name) {
   await page.screenshot({ path: join(shots, `${name}.png`), fullPage: true });
 }

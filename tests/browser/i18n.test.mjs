@@ -12,7 +12,7 @@ import assert from "node:assert/strict";
 import { mkdtempSync, rmSync } from "node:fs";
 import { tmpdir } from "node:os";
 import { join } from "node:path";
-import { accessibility, catalogues, checkTools, launchBrowser, opener, sample, shot, startServer, translated } from "./harness.mjs";
+import { accessibility, catalogues, checkTools, launchBrowser, opener, sample, shot, startServer, translated, untranslated } from "./harness.mjs";
 
 let server;
 let base;
@@ -69,36 +69,6 @@ function pages() {
     "/account": (page) => page.locator("#note").waitFor(),
     "/course": (page) => page.locator("#note").waitFor(),
   };
-}
-
-// What a page shows that is not in its language's words: a raw key, an unfilled
-// placeholder, a key it names that a catalogue lacks. Code, the API's routes and text
-// marked English (the reference text of the API) are left out of the placeholder check.
-async function untranslated(page) {
-  return page.evaluate((keys) => {
-    const said = [];
-    const named = new Set();
-    for (const node of document.querySelectorAll("[data-i18n]")) {
-      named.add(node.dataset.i18n);
-      if (node.tagName !== "TITLE" && node.textContent.trim() === node.dataset.i18n) said.push(`raw key ${node.dataset.i18n}`);
-    }
-    for (const node of document.querySelectorAll("[data-i18n-attr]")) {
-      for (const pair of node.dataset.i18nAttr.split(";")) named.add(pair.split(":")[1].trim());
-    }
-    for (const key of named) if (!keys.includes(key)) said.push(`the page names ${key}, which a catalogue lacks`);
-    const copy = document.body.cloneNode(true);
-    for (const node of copy.querySelectorAll("code, pre, #routes, #toc, [lang='en'], [hidden], script")) node.remove();
-    const text = `${document.title}\n${copy.textContent}`;
-    for (const m of text.matchAll(/\{\w+\}/g)) said.push(`unfilled placeholder ${m[0]}`);
-    for (const key of keys) if (text.includes(key)) said.push(`raw key ${key} in the text`);
-    for (const node of document.querySelectorAll("[aria-label], [placeholder], [title], img[alt]")) {
-      for (const attr of ["aria-label", "placeholder", "title", "alt"]) {
-        const value = node.getAttribute(attr) || "";
-        if (/\{\w+\}/.test(value) || keys.includes(value)) said.push(`${attr}="${value}"`);
-      }
-    }
-    return said;
-  }, Object.keys(catalogues.en).filter((key) => key in catalogues["pt-BR"]));
 }
 
 test("a browser preferring Portuguese gets every page in pt-BR, one preferring English gets English", async (t) => {
@@ -184,8 +154,9 @@ test("pt-BR numbers: shown with a decimal comma, typed with a comma or a point, 
   await list.fill("#f-max", "1.7");
   await list.click('#filters button[type="submit"]');
   await list.waitForURL(/param=m_s%3A1\.5%3A1\.7/);
+  // The track states no parameters, so the bounds leave it out.
+  await list.locator(`tr[data-id="${state.trackId}"]`).waitFor({ state: "detached" });
   await list.locator(`tr[data-id="${id}"]`).waitFor();
-  assert.equal(await list.locator(`tr[data-id="${state.trackId}"]`).count(), 0, "the track states no parameters");
   await list.reload();
   await list.locator(`tr[data-id="${id}"]`).waitFor();
   assert.equal(await list.inputValue("#f-min"), "1,5", "the bound is shown back with a comma");
