@@ -70,12 +70,12 @@ async function withPolicy(page, base) {
 }
 
 /// `open(path, name, options)` for a server: a page (of `within`, a browser context that
-/// keeps its cookies, or else of a context of its own) watched for errors into `problems`;
-/// `expected` matches the console errors the test provokes (a request answered with a
-/// problem is logged by the browser).
+/// keeps its cookies, or else of a context of its own in `locale`, English unless told)
+/// watched for errors into `problems`; `expected` matches the console errors the test
+/// provokes (a request answered with a problem is logged by the browser).
 export function opener(target, problems) {
-  return async (path, name, { viewport = { width: 1200, height: 900 }, expected = null, within = null } = {}) => {
-    const page = within ? await within.newPage() : await target.browser.newPage({ viewport });
+  return async (path, name, { viewport = { width: 1200, height: 900 }, expected = null, within = null, locale = "en-US" } = {}) => {
+    const page = within ? await within.newPage() : await target.browser.newPage({ viewport, locale });
     await withPolicy(page, target.base);
     page.on("console", (message) => {
       if (message.type() === "error" && !expected?.test(message.text())) problems.push(`${name}: console error: ${message.text()}`);
@@ -85,6 +85,44 @@ export function opener(target, problems) {
     await page.goto(`${target.base}${path}`);
     return page;
   };
+}
+
+/// The message catalogues, by language.
+export const catalogues = Object.fromEntries(["en", "pt-BR"].map((lang) => [lang, JSON.parse(readFileSync(join(root, "static", "i18n", `${lang}.json`), "utf8"))]));
+
+/// Resolves once the page's messages are in: `<html lang>` is set last, to `lang`.
+export async function translated(page, lang) {
+  await page.waitForFunction((want) => document.documentElement.lang === want && document.querySelector(".languages button[aria-pressed]"), lang);
+}
+
+// What a page shows that is not in its language's words: a raw key, an unfilled
+// placeholder, a key it names that a catalogue lacks. Code, the API's routes and text
+// marked English (the reference text of the API) are left out of the placeholder check.
+export async function untranslated(page) {
+  return page.evaluate((keys) => {
+    const said = [];
+    const named = new Set();
+    for (const node of document.querySelectorAll("[data-i18n]")) {
+      named.add(node.dataset.i18n);
+      if (node.tagName !== "TITLE" && node.textContent.trim() === node.dataset.i18n) said.push(`raw key ${node.dataset.i18n}`);
+    }
+    for (const node of document.querySelectorAll("[data-i18n-attr]")) {
+      for (const pair of node.dataset.i18nAttr.split(";")) named.add(pair.split(":")[1].trim());
+    }
+    for (const key of named) if (!keys.includes(key)) said.push(`the page names ${key}, which a catalogue lacks`);
+    const copy = document.body.cloneNode(true);
+    for (const node of copy.querySelectorAll("code, pre, #routes, #toc, [lang='en'], [hidden], script")) node.remove();
+    const text = `${document.title}\n${copy.textContent}`;
+    for (const m of text.matchAll(/\{\w+\}/g)) said.push(`unfilled placeholder ${m[0]}`);
+    for (const key of keys) if (text.includes(key)) said.push(`raw key ${key} in the text`);
+    for (const node of document.querySelectorAll("[aria-label], [placeholder], [title], img[alt]")) {
+      for (const attr of ["aria-label", "placeholder", "title", "alt"]) {
+        const value = node.getAttribute(attr) || "";
+        if (/\{\w+\}/.test(value) || keys.includes(value)) said.push(`${attr}="${value}"`);
+      }
+    }
+    return said;
+  }, Object.keys(catalogues.en).filter((key) => key in catalogues["pt-BR"]));
 }
 
 export async function shot(page, name) {
