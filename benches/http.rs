@@ -116,12 +116,8 @@ async fn list_10k() -> f64 {
     store.close().await;
     let mut config = ServeConfig::for_database(db);
     config.workers = 0;
-    let app = App::build(&config).await.expect("app starts");
-    let base = format!("http://{}", app.addr);
-    let (stop, stopped) = tokio::sync::oneshot::channel::<()>();
-    let server = tokio::spawn(app.run(async {
-        let _ = stopped.await;
-    }));
+    let served = serve(&config).await;
+    let base = &served.base;
     let client = reqwest::Client::new();
     let first = median_get(&client, &format!("{base}/api/v1/runs?limit=50")).await;
     let filtered = median_get(
@@ -129,8 +125,7 @@ async fn list_10k() -> f64 {
         &format!("{base}/api/v1/runs?limit=50&tag=group:7&name=run%2099"),
     )
     .await;
-    let _ = stop.send(());
-    let _ = server.await;
+    served.stop().await;
     first.max(filtered)
 }
 
@@ -184,16 +179,35 @@ async fn simulate_and_fetch(client: &reqwest::Client, base: &str, auth: &[String
     start.elapsed().as_secs_f64()
 }
 
-async fn run() {
-    let dir = tempfile::tempdir().expect("temp dir");
-    let db = dir.path().join("bench.db");
-    let config = ServeConfig::for_database(db.to_str().expect("utf-8 path"));
-    let app = App::build(&config).await.expect("app starts");
+/// A server on a loopback port of its own, until [`Served::stop`].
+struct Served {
+    base: String,
+    stop: tokio::sync::oneshot::Sender<()>,
+    server: tokio::task::JoinHandle<std::io::Result<()>>,
+}
+
+async fn serve(config: &ServeConfig) -> Served {
+    let app = App::build(config).await.expect("app starts");
     let base = format!("http://{}", app.addr);
     let (stop, stopped) = tokio::sync::oneshot::channel::<()>();
     let server = tokio::spawn(app.run(async {
         let _ = stopped.await;
     }));
+    Served { base, stop, server }
+}
+
+impl Served {
+    async fn stop(self) {
+        let _ = self.stop.send(());
+        let _ = self.server.await;
+    }
+}
+
+async fn run() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let db = dir.path().join("bench.db");
+    let personal = serve(&ServeConfig::for_database(db.to_str().expect("utf-8 path"))).await;
+    let base = personal.base.clone();
     let client = reqwest::Client::new();
     // Personal mode and class mode (each client a student with a bearer token) in turn,
     // twice each: the best of each mode, so one noisy round does not decide the ratio.
@@ -201,22 +215,15 @@ async fn run() {
     let class_db = class_dir.path().join("class.db");
     let class_db = class_db.to_str().expect("utf-8 path");
     let class = write_class(class_db, 30).await;
-    let class_app = App::build(&ServeConfig::for_database(class_db))
-        .await
-        .expect("class app starts");
-    let class_base = format!("http://{}", class_app.addr);
-    let (class_stop, class_stopped) = tokio::sync::oneshot::channel::<()>();
-    let class_server = tokio::spawn(class_app.run(async {
-        let _ = class_stopped.await;
-    }));
+    let class_server = serve(&ServeConfig::for_database(class_db)).await;
+    let class_base = class_server.base.clone();
     let (mut seconds, mut bearer_seconds) = (f64::INFINITY, f64::INFINITY);
     for _ in 0..2 {
         seconds = seconds.min(simulate_and_fetch(&client, &base, &[]).await);
         bearer_seconds =
             bearer_seconds.min(simulate_and_fetch(&client, &class_base, &class.students).await);
     }
-    let _ = class_stop.send(());
-    let _ = class_server.await;
+    class_server.stop().await;
     let token_check = token_check(class_db, &class.students[0]).await;
     let summary = class_summary_30x20(&client).await;
     let runs = CLIENTS * RUNS_PER_CLIENT;
@@ -240,8 +247,7 @@ async fn run() {
             {"name": "http_runs_list_of_10k", "seconds": list_10k().await}
         ]})
     );
-    let _ = stop.send(());
-    let _ = server.await;
+    personal.stop().await;
 }
 
 /// A course of `students` teams with one student each, as bearer headers, and its
@@ -365,17 +371,9 @@ async fn class_summary_30x20(client: &reqwest::Client) -> f64 {
     let db = dir.path().join("summary.db");
     let db = db.to_str().expect("utf-8 path");
     let class = write_class(db, 30).await;
-    let app = App::build(&ServeConfig::for_database(db))
-        .await
-        .expect("app starts");
-    let base = format!("http://{}", app.addr);
-    let (stop, stopped) = tokio::sync::oneshot::channel::<()>();
-    let server = tokio::spawn(app.run(async {
-        let _ = stopped.await;
-    }));
-    let seconds = class_summary(client, &base, &class, 30, 20).await;
-    let _ = stop.send(());
-    let _ = server.await;
+    let served = serve(&ServeConfig::for_database(db)).await;
+    let seconds = class_summary(client, &served.base, &class, 30, 20).await;
+    served.stop().await;
     seconds
 }
 
