@@ -35,7 +35,7 @@ pub use owner::{Owner, OwnerNames, Visibility};
 pub use people::{Membership, Memberships, NewMember, Person, RosterEntry};
 pub use run::{
     ChannelFacts, ExperimentSource, JobRef, OriginalInfo, RunSource, SimulationSource,
-    StoredAnalysis, StoredRun,
+    StoredAnalysis, StoredJson, StoredRun,
 };
 pub use runs::RunFilter;
 pub use sessions::SessionInfo;

@@ -77,8 +77,8 @@ pub struct ExperimentSource {
     pub channels: Vec<Channel>,
     /// The upload's metadata as validated (test, rpm, lobes, load_kg, units, fps, tracks).
     pub metadata: Value,
-    /// How the parser read the file.
-    pub diagnostics: Value,
+    /// How the parser read the file, as stored and served.
+    pub diagnostics: StoredJson,
     pub original: OriginalInfo,
 }
 
@@ -101,12 +101,38 @@ pub struct JobRef {
     pub progress: f64,
 }
 
+/// A JSON document kept as its checked text, served as it is (never parsed into a tree
+/// that nothing reads).
+#[derive(Debug, Clone)]
+pub struct StoredJson(Box<RawValue>);
+
+impl StoredJson {
+    /// Checks that `text` is one JSON document.
+    ///
+    /// # Errors
+    /// When it is not.
+    pub fn new(text: String) -> Result<Self, serde_json::Error> {
+        RawValue::from_string(text).map(Self)
+    }
+
+    #[must_use]
+    pub fn raw(&self) -> &RawValue {
+        &self.0
+    }
+}
+
+impl PartialEq for StoredJson {
+    fn eq(&self, other: &Self) -> bool {
+        self.0.get() == other.0.get()
+    }
+}
+
 /// A run's stored analysis: the document served as it is (its checked JSON text, not a
 /// parsed tree: listing hundreds of runs reads only the facts), and the facts of each
 /// displacement channel the server itself uses (comparisons, summaries).
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct StoredAnalysis {
-    document: Box<RawValue>,
+    document: StoredJson,
     /// The displacement channels whose analysis succeeded.
     channels: Vec<(Channel, ChannelFacts)>,
 }
@@ -166,12 +192,6 @@ struct ForcedDoc {
     phase_deg: Option<f64>,
 }
 
-impl PartialEq for StoredAnalysis {
-    fn eq(&self, other: &Self) -> bool {
-        self.document.get() == other.document.get() && self.channels == other.channels
-    }
-}
-
 impl StoredAnalysis {
     /// Decodes a stored analysis document.
     ///
@@ -179,8 +199,8 @@ impl StoredAnalysis {
     /// [`StoreError::Corrupt`] when it is not JSON.
     pub(crate) fn decode(text: &str) -> Result<Self, StoreError> {
         let corrupt = |e: serde_json::Error| StoreError::Corrupt(format!("analysis: {e}"));
-        let document = RawValue::from_string(text.to_owned()).map_err(corrupt)?;
-        let doc: AnalysisDoc = serde_json::from_str(document.get()).map_err(corrupt)?;
+        let document = StoredJson::new(text.to_owned()).map_err(corrupt)?;
+        let doc: AnalysisDoc = serde_json::from_str(document.raw().get()).map_err(corrupt)?;
         let channels = [(Channel::ZS, doc.z_s), (Channel::ZU, doc.z_u)]
             .into_iter()
             .filter_map(|(c, doc)| {
@@ -194,7 +214,7 @@ impl StoredAnalysis {
     /// The whole document, as stored and served.
     #[must_use]
     pub fn document(&self) -> &RawValue {
-        &self.document
+        self.document.raw()
     }
 
     /// The facts of a displacement channel whose analysis succeeded.
@@ -413,7 +433,11 @@ impl RunRow {
                         .collect(),
                     metadata: document(self.experiment.as_deref(), "metadata", &id)?
                         .ok_or_else(|| corrupt("metadata", &id))?,
-                    diagnostics: document(self.diagnostics.as_deref(), "diagnostics", &id)?
+                    diagnostics: self
+                        .diagnostics
+                        .map(StoredJson::new)
+                        .transpose()
+                        .map_err(|e| StoreError::Corrupt(format!("diagnostics of run {id}: {e}")))?
                         .ok_or_else(|| corrupt("diagnostics", &id))?,
                     original: OriginalInfo {
                         filename: self.original_filename.unwrap_or_default(),

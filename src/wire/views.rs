@@ -84,7 +84,7 @@ pub struct RunView {
     /// Experiments only: how the Tracker file was read.
     #[serde(skip_serializing_if = "Option::is_none")]
     #[schema(value_type = Option<Object>)]
-    pub diagnostics: Option<Value>,
+    pub diagnostics: Option<Box<serde_json::value::RawValue>>,
     pub job: Option<JobRefView>,
     /// In a class: the course, team and author the run belongs to (absent in a personal
     /// database, and team and author absent for another team's run in a course that hides
@@ -164,7 +164,7 @@ impl From<&StoredRun> for RunView {
                         sha256: e.original.sha256.clone(),
                     },
                 });
-                diagnostics = Some(e.diagnostics.clone());
+                diagnostics = Some(e.diagnostics.raw().to_owned());
                 (Some(e.duration_s), e.sample_rate_hz)
             }
         };
