@@ -24,6 +24,7 @@ use crate::class::{
 };
 use crate::model::channels::Channel;
 use crate::model::excitation::Excitation;
+use crate::model::params::Params;
 use crate::plot::Figure;
 use crate::plot::class::overlay_figure;
 use crate::store::{JobKind, JobStatus, RunId, RunSource, StoredJob, StoredRun};
@@ -124,7 +125,36 @@ fn condition_of(run: &StoredRun, k_s_n_m: Option<f64>) -> Condition {
     }
 }
 
-fn class_run(run: &StoredRun, names: &RunLabels, fitted: &BTreeMap<String, Fitted>) -> ClassRun {
+/// The model's values of each parameter set and load met so far: a class's runs share a
+/// few benches, and a modal table per run would be most of the summary's time.
+#[derive(Default)]
+struct Models(std::collections::HashMap<[u64; 7], ModelValues>);
+
+impl Models {
+    fn of(&mut self, p: &Params, load_kg: Option<f64>) -> ModelValues {
+        let key = [
+            p.m_s,
+            p.m_u,
+            p.k_s,
+            p.c_s,
+            p.k_t,
+            p.c_t,
+            load_kg.unwrap_or(0.0),
+        ]
+        .map(f64::to_bits);
+        *self
+            .0
+            .entry(key)
+            .or_insert_with(|| ModelValues::of(p, load_kg))
+    }
+}
+
+fn class_run(
+    run: &StoredRun,
+    names: &RunLabels,
+    fitted: &BTreeMap<String, Fitted>,
+    models: &mut Models,
+) -> ClassRun {
     let label = names.get(&run.id);
     let params = run.params().and_then(|p| p.validate("").ok());
     let condition = condition_of(run, params.map(|p| p.k_s));
@@ -149,7 +179,7 @@ fn class_run(run: &StoredRun, names: &RunLabels, fitted: &BTreeMap<String, Fitte
         condition,
         params,
         measured,
-        model: params.map(|p| ModelValues::of(&p, condition.load_kg)),
+        model: params.map(|p| models.of(&p, condition.load_kg)),
         fitted: fitted.get(run.id.as_str()).copied(),
     }
 }
@@ -159,7 +189,10 @@ fn class_run(run: &StoredRun, names: &RunLabels, fitted: &BTreeMap<String, Fitte
 #[must_use]
 pub fn class_runs(runs: &[StoredRun], names: &RunLabels, fits: &[StoredJob]) -> Vec<ClassRun> {
     let fitted = fitted_by_run(fits);
-    runs.iter().map(|r| class_run(r, names, &fitted)).collect()
+    let mut models = Models::default();
+    runs.iter()
+        .map(|r| class_run(r, names, &fitted, &mut models))
+        .collect()
 }
 
 /// The class summary of `runs`.
@@ -204,7 +237,7 @@ impl Service {
     ) -> Result<Vec<(String, MeanTrace)>, ServiceError> {
         let mut by_team: BTreeMap<String, Vec<crate::compare::Trace>> = BTreeMap::new();
         for run in runs {
-            let class = class_run(run, names, &BTreeMap::new());
+            let class = class_run(run, names, &BTreeMap::new(), &mut Models::default());
             if class.origin != Origin::Experiment || class.condition.test != TestKind::Free {
                 continue;
             }
