@@ -101,34 +101,24 @@ pub struct JobRef {
     pub progress: f64,
 }
 
-/// A JSON document kept as its checked text, served as it is (never parsed into a tree
-/// that nothing reads).
-#[derive(Debug, Clone)]
-pub struct StoredJson(Box<RawValue>);
+/// A JSON document the server wrote, kept as its text and served as it is: nothing
+/// parses it into a tree that nothing reads, and it is checked once, when served.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StoredJson(String);
 
 impl StoredJson {
-    /// Checks that `text` is one JSON document.
-    ///
-    /// # Errors
-    /// When it is not.
-    pub fn new(text: String) -> Result<Self, serde_json::Error> {
-        RawValue::from_string(text).map(Self)
-    }
-
+    /// The document as served; `None` (and an error logged) when the stored text is not
+    /// JSON.
     #[must_use]
-    pub fn raw(&self) -> &RawValue {
-        &self.0
+    pub fn to_raw(&self) -> Option<Box<RawValue>> {
+        RawValue::from_string(self.0.clone())
+            .map_err(|e| tracing::error!(error = %e, "a stored JSON document is damaged"))
+            .ok()
     }
 }
 
-impl PartialEq for StoredJson {
-    fn eq(&self, other: &Self) -> bool {
-        self.0.get() == other.0.get()
-    }
-}
-
-/// A run's stored analysis: the document served as it is (its checked JSON text, not a
-/// parsed tree: listing hundreds of runs reads only the facts), and the facts of each
+/// A run's stored analysis: the document served as it is (its JSON text, not a parsed
+/// tree: listing hundreds of runs reads only the facts), and the facts of each
 /// displacement channel the server itself uses (comparisons, summaries).
 #[derive(Debug, Clone, PartialEq)]
 pub struct StoredAnalysis {
@@ -199,8 +189,9 @@ impl StoredAnalysis {
     /// [`StoreError::Corrupt`] when it is not JSON.
     pub(crate) fn decode(text: &str) -> Result<Self, StoreError> {
         let corrupt = |e: serde_json::Error| StoreError::Corrupt(format!("analysis: {e}"));
-        let document = StoredJson::new(text.to_owned()).map_err(corrupt)?;
-        let doc: AnalysisDoc = serde_json::from_str(document.raw().get()).map_err(corrupt)?;
+        // Reading the facts checks the whole text.
+        let doc: AnalysisDoc = serde_json::from_str(text).map_err(corrupt)?;
+        let document = StoredJson(text.to_owned());
         let channels = [(Channel::ZS, doc.z_s), (Channel::ZU, doc.z_u)]
             .into_iter()
             .filter_map(|(c, doc)| {
@@ -213,8 +204,8 @@ impl StoredAnalysis {
 
     /// The whole document, as stored and served.
     #[must_use]
-    pub fn document(&self) -> &RawValue {
-        self.document.raw()
+    pub fn document(&self) -> Option<Box<RawValue>> {
+        self.document.to_raw()
     }
 
     /// The facts of a displacement channel whose analysis succeeded.
@@ -433,12 +424,10 @@ impl RunRow {
                         .collect(),
                     metadata: document(self.experiment.as_deref(), "metadata", &id)?
                         .ok_or_else(|| corrupt("metadata", &id))?,
-                    diagnostics: self
-                        .diagnostics
-                        .map(StoredJson::new)
-                        .transpose()
-                        .map_err(|e| StoreError::Corrupt(format!("diagnostics of run {id}: {e}")))?
-                        .ok_or_else(|| corrupt("diagnostics", &id))?,
+                    diagnostics: StoredJson(
+                        self.diagnostics
+                            .ok_or_else(|| corrupt("diagnostics", &id))?,
+                    ),
                     original: OriginalInfo {
                         filename: self.original_filename.unwrap_or_default(),
                         media_type: self.original_media_type.unwrap_or_default(),

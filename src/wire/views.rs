@@ -164,7 +164,7 @@ impl From<&StoredRun> for RunView {
                         sha256: e.original.sha256.clone(),
                     },
                 });
-                diagnostics = Some(e.diagnostics.raw().to_owned());
+                diagnostics = e.diagnostics.to_raw();
                 (Some(e.duration_s), e.sample_rate_hz)
             }
         };
@@ -193,7 +193,10 @@ impl From<&StoredRun> for RunView {
             channels,
             tags: run.meta.tags.clone(),
             notes: run.meta.notes.clone(),
-            analysis: run.analysis.as_ref().map(|a| a.document().to_owned()),
+            analysis: run
+                .analysis
+                .as_ref()
+                .and_then(crate::store::StoredAnalysis::document),
             experiment,
             diagnostics,
             job,
