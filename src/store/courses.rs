@@ -1,7 +1,7 @@
 //! Courses and their teams.
 
 use super::ids::{CourseId, TeamId};
-use super::{NOW, Store, StoreError, is_unique_violation};
+use super::{NOW, Store, StoreError, conflict_on_unique};
 
 /// A course to create.
 #[derive(Debug, Clone)]
@@ -75,13 +75,7 @@ impl Store {
         .bind(term_ends_at)
         .fetch_one(&self.write)
         .await
-        .map_err(|e| {
-            if is_unique_violation(&e) {
-                StoreError::Conflict(format!("course {}", course.code))
-            } else {
-                e.into()
-            }
-        })
+        .map_err(conflict_on_unique(|| format!("course {}", course.code)))
     }
 
     /// The course of that code.
@@ -126,13 +120,7 @@ impl Store {
         .bind(course)
         .execute(&self.write)
         .await
-        .map_err(|e| {
-            if is_unique_violation(&e) {
-                StoreError::Conflict(format!("team {name}"))
-            } else {
-                StoreError::from(e)
-            }
-        })?;
+        .map_err(conflict_on_unique(|| format!("team {name}")))?;
         self.get_team(&id).await
     }
 
@@ -190,13 +178,7 @@ impl Store {
             .bind(team)
             .execute(&self.write)
             .await
-            .map_err(|e| {
-                if is_unique_violation(&e) {
-                    StoreError::Conflict(format!("team {name}"))
-                } else {
-                    StoreError::from(e)
-                }
-            })?;
+            .map_err(conflict_on_unique(|| format!("team {name}")))?;
         if done.rows_affected() == 0 {
             return Err(StoreError::NotFound);
         }

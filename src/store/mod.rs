@@ -208,8 +208,13 @@ fn minus(d: Duration) -> String {
 const TOUCH_EVERY: Duration = Duration::from_secs(60);
 
 /// Whether a unique constraint refused the statement.
-fn is_unique_violation(e: &sqlx::Error) -> bool {
-    matches!(e, sqlx::Error::Database(db) if db.is_unique_violation())
+/// Maps a database error to [`StoreError::Conflict`] naming `what` when it is a unique
+/// constraint's violation (a name or id already taken), else to the database error.
+fn conflict_on_unique(what: impl FnOnce() -> String) -> impl FnOnce(sqlx::Error) -> StoreError {
+    move |e| match &e {
+        sqlx::Error::Database(db) if db.is_unique_violation() => StoreError::Conflict(what()),
+        _ => e.into(),
+    }
 }
 
 impl Store {

@@ -1,7 +1,7 @@
 //! People (accounts), their enrollments in courses, rosters and memberships.
 
 use super::ids::{CourseId, PersonId, TeamId};
-use super::{NOW, Store, StoreError, is_unique_violation};
+use super::{NOW, Store, StoreError, conflict_on_unique};
 use crate::access::Role;
 use sqlx::SqliteConnection;
 use std::time::Duration;
@@ -170,13 +170,7 @@ impl Store {
         .bind(display_name)
         .execute(&self.write)
         .await
-        .map_err(|e| {
-            if is_unique_violation(&e) {
-                StoreError::Conflict(format!("username {username}"))
-            } else {
-                StoreError::from(e)
-            }
-        })?;
+        .map_err(conflict_on_unique(|| format!("username {username}")))?;
         self.get_person(&id).await
     }
 
@@ -267,13 +261,7 @@ impl Store {
         .bind(team)
         .execute(&self.write)
         .await
-        .map_err(|e| {
-            if is_unique_violation(&e) {
-                StoreError::Conflict("enrollment".into())
-            } else {
-                StoreError::from(e)
-            }
-        })?;
+        .map_err(conflict_on_unique(|| "enrollment".into()))?;
         if done.rows_affected() == 0 {
             return Err(StoreError::NotFound);
         }
@@ -397,13 +385,9 @@ impl Store {
             .bind(team)
             .execute(&mut *tx)
             .await
-            .map_err(|e| {
-                if is_unique_violation(&e) {
-                    StoreError::Conflict(format!("enrollment of {}", member.username))
-                } else {
-                    StoreError::from(e)
-                }
-            })?;
+            .map_err(conflict_on_unique(|| {
+                format!("enrollment of {}", member.username)
+            }))?;
             if !has_password {
                 super::password_links::insert(
                     &mut tx,

@@ -3,7 +3,7 @@
 //! `last_used_at` is written at most once a minute.
 
 use super::ids::{CourseId, PersonId, TeamId, TokenId};
-use super::{NOW, Store, StoreError, TOUCH_EVERY, is_unique_violation, minus};
+use super::{NOW, Store, StoreError, TOUCH_EVERY, conflict_on_unique, minus};
 use crate::access::Scopes;
 use crate::auth::hashes_match;
 
@@ -231,13 +231,7 @@ impl Store {
         .bind(token.course)
         .execute(&self.write)
         .await
-        .map_err(|e| {
-            if is_unique_violation(&e) {
-                StoreError::Conflict("token lookup".into())
-            } else {
-                StoreError::from(e)
-            }
-        })?;
+        .map_err(conflict_on_unique(|| "token lookup".into()))?;
         if done.rows_affected() == 0 {
             return Err(StoreError::NotFound);
         }
