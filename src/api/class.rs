@@ -8,8 +8,9 @@ use super::AppState;
 use super::error::{ApiError, ApiResult};
 use super::extract::{Acting, AppPath};
 use super::plots::respond;
+use crate::class::course_csv;
 use crate::plot::class::{damping_figure, frequency_figure};
-use crate::service::class::{class_runs, course_table, summary_table, summary_with_fits};
+use crate::service::class::summary_table;
 use crate::service::plots::{Encoding, plot_size};
 use crate::store::CourseId;
 use crate::wire::class::{ClassSummaryView, course_records};
@@ -72,11 +73,10 @@ pub async fn get_summary(
     RawQuery(raw): RawQuery,
 ) -> ApiResult<Response> {
     let as_csv = wants_csv(raw.as_deref())?;
-    let course = state
+    let summary = state
         .service
-        .course_runs(&actor, &CourseId::from_client(&id))
+        .course_summary(&actor, &CourseId::from_client(&id))
         .await?;
-    let summary = summary_with_fits(&course.runs, &course.labels, &course.fits);
     Ok(if as_csv {
         csv(
             summary_table(&summary),
@@ -98,12 +98,12 @@ pub async fn get_export(
     Acting(actor): Acting,
     AppPath(id): AppPath,
 ) -> ApiResult<Response> {
-    let course = state
+    let runs = state
         .service
-        .course_runs(&actor, &CourseId::from_client(&id))
+        .course_class_runs(&actor, &CourseId::from_client(&id))
         .await?;
     Ok(csv(
-        course_table(&course.runs, &course.labels, &course.fits),
+        course_csv(&runs),
         "attachment; filename=\"course-runs.csv\"",
     ))
 }
@@ -118,15 +118,11 @@ pub async fn get_export_json(
     Acting(actor): Acting,
     AppPath(id): AppPath,
 ) -> ApiResult<Json<Vec<serde_json::Map<String, serde_json::Value>>>> {
-    let course = state
+    let runs = state
         .service
-        .course_runs(&actor, &CourseId::from_client(&id))
+        .course_class_runs(&actor, &CourseId::from_client(&id))
         .await?;
-    Ok(Json(course_records(&class_runs(
-        &course.runs,
-        &course.labels,
-        &course.fits,
-    ))))
+    Ok(Json(course_records(&runs)))
 }
 
 /// A class plot: `frequency` (measured against model natural frequency per team and
@@ -150,19 +146,17 @@ pub async fn get_plot(
         return Err(ApiError::not_found("plot"));
     }
     let size = plot_size(None, None)?;
-    let course = state
-        .service
-        .course_runs(&actor, &CourseId::from_client(&id))
-        .await?;
+    let course = CourseId::from_client(&id);
     let figure = match name {
         "overlay" => {
+            let read = state.service.course_runs(&actor, &course).await?;
             state
                 .service
-                .class_overlay(&actor, &course.runs, &course.labels, size)
+                .class_overlay(&actor, &read.runs, &read.labels, size)
                 .await?
         }
         _ => {
-            let summary = summary_with_fits(&course.runs, &course.labels, &course.fits);
+            let summary = state.service.course_summary(&actor, &course).await?;
             if name == "frequency" {
                 frequency_figure(&summary, size)
             } else {

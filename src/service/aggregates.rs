@@ -101,8 +101,8 @@ impl Service {
             }
         }
         let ids = runs.iter().map(|r| r.id.clone()).collect();
-        let class = class_runs(&runs, &Default::default(), &[]);
         blocking(move || {
+            let class = class_runs(&runs, &Default::default(), &[]);
             let quantities = aggregate_quantities(&class.iter().collect::<Vec<_>>());
             let mean_trace = mean_trace(&traces)
                 .map_err(|e| ServiceError::NoOverlap(e.to_string()))?

@@ -19,9 +19,7 @@
 use super::{Actor, Service, ServiceError, blocking};
 use crate::analysis::{AnalysisContext, TestKind};
 use crate::class::summary::{Condition, Fitted, Measured, ModelValues, Origin};
-use crate::class::{
-    ClassRun, ClassSummary, MeanTrace, course_csv, mean_trace, summarise, summary_csv,
-};
+use crate::class::{ClassRun, ClassSummary, MeanTrace, mean_trace, summarise, summary_csv};
 use crate::model::channels::Channel;
 use crate::model::excitation::Excitation;
 use crate::model::params::Params;
@@ -195,28 +193,6 @@ pub fn class_runs(runs: &[StoredRun], names: &RunLabels, fits: &[StoredJob]) -> 
         .collect()
 }
 
-/// The class summary of `runs`.
-#[must_use]
-pub fn summary(runs: &[StoredRun], names: &RunLabels) -> ClassSummary {
-    summary_with_fits(runs, names, &[])
-}
-
-/// The class summary of `runs`, with the fitted values of `fits`.
-#[must_use]
-pub fn summary_with_fits(
-    runs: &[StoredRun],
-    names: &RunLabels,
-    fits: &[StoredJob],
-) -> ClassSummary {
-    summarise(&class_runs(runs, names, fits))
-}
-
-/// The tidy course table (CSV, one row per run).
-#[must_use]
-pub fn course_table(runs: &[StoredRun], names: &RunLabels, fits: &[StoredJob]) -> String {
-    course_csv(&class_runs(runs, names, fits))
-}
-
 /// The summary table (CSV, one row per team and condition).
 #[must_use]
 pub fn summary_table(summary: &ClassSummary) -> String {
@@ -354,5 +330,35 @@ impl Service {
             )
             .await?;
         Ok(CourseRuns { runs, labels, fits })
+    }
+}
+
+impl Service {
+    /// The class view's runs of `course`, as `actor` may read them (see
+    /// [`Service::course_runs`]), read off the async threads.
+    ///
+    /// # Errors
+    /// As [`Service::course_runs`].
+    pub async fn course_class_runs(
+        &self,
+        actor: &Actor,
+        course: &crate::store::CourseId,
+    ) -> Result<Vec<ClassRun>, ServiceError> {
+        let read = self.course_runs(actor, course).await?;
+        blocking(move || class_runs(&read.runs, &read.labels, &read.fits)).await
+    }
+
+    /// The class summary of `course` as `actor` may read it, computed off the async
+    /// threads.
+    ///
+    /// # Errors
+    /// As [`Service::course_runs`].
+    pub async fn course_summary(
+        &self,
+        actor: &Actor,
+        course: &crate::store::CourseId,
+    ) -> Result<ClassSummary, ServiceError> {
+        let read = self.course_runs(actor, course).await?;
+        blocking(move || summarise(&class_runs(&read.runs, &read.labels, &read.fits))).await
     }
 }
