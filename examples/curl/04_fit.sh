@@ -17,11 +17,14 @@ echo "track run $track"
 
 echo "== start the fit"
 # model: the start values (and the fixed ones) [kg, N/m, N·s/m]; free: what is fitted.
+# Besides the bench's k_s [N/m], c_s [N·s/m] and f_c_s [N], the track's rest height
+# (offset [m]) and the release instant (t0 [s]: the video does not start exactly when the
+# body is let go) are fitted too; left at their first guesses they bias k_s and c_s.
 request fit.json -H 'content-type: application/json' "$API/fits" --data-binary @- <<JSON
 {
   "experiment": "$track",
   "model": {"m_s": 1.6, "m_u": 0.6, "k_s": 200, "c_s": 8, "k_t": 10000},
-  "free": ["k_s", "c_s", "f_c_s"]
+  "free": ["k_s", "c_s", "f_c_s", "offset", "t0"]
 }
 JSON
 fit=$(field fit.json id)
@@ -39,13 +42,16 @@ echo "  c_s   = $(field fit.json result.fit.estimates.c_s.value) ± $(field fit.
 echo "  f_c_s = $(field fit.json result.fit.estimates.f_c_s.value) ± $(field fit.json result.fit.estimates.f_c_s.std_error) N"
 rms_before=$(field fit.json result.fit.rms_before_m)
 rms_after=$(field fit.json result.fit.rms_after_m)
+echo "  offset = $(field fit.json result.fit.estimates.offset.value) m, t0 = $(field fit.json result.fit.estimates.t0.value) s"
 echo "  RMS residual $rms_before m -> $rms_after m ($(field fit.json result.fit.stop_reason))"
 echo "  model choice: $(field fit.json result.model_choice.verdict)"
 echo "  fitted model run: $(field fit.json result.fitted_run)"
-# The fit improves on its start and lands on a bench near the paper's: k_s 200 N/m,
-# c_s 8 N·s/m, a few tenths of a newton of friction at most.
-check_between "$rms_after" 0 "$rms_before" "RMS residual after the fit [m]"
-check_between "$(field fit.json result.fit.estimates.k_s.value)" 180 250 "k_s [N/m]"
-check_between "$(field fit.json result.fit.estimates.c_s.value)" 4 10 "c_s [N·s/m]"
-check_between "$(field fit.json result.fit.estimates.f_c_s.value)" 0 1 "f_c_s [N]"
+# On the sample the fit follows the track to under 2 mm RMS (from about 11 mm at the
+# start), with a softer spring than the nominal 200 N/m (about 185 N/m), about 7 N·s/m of
+# damping and next to no friction; the rest height is the sample's 0.37 m.
+check_between "$rms_after" 0 0.002 "RMS residual after the fit [m]"
+check_between "$(field fit.json result.fit.estimates.k_s.value)" 175 195 "k_s [N/m]"
+check_between "$(field fit.json result.fit.estimates.c_s.value)" 6 8 "c_s [N·s/m]"
+check_between "$(field fit.json result.fit.estimates.f_c_s.value)" 0 0.2 "f_c_s [N]"
+check_between "$(field fit.json result.fit.estimates.offset.value)" 0.365 0.375 "offset [m]"
 echo "saved fit.json"
