@@ -3,8 +3,9 @@
     python run_notebook.py --check-clean NOTEBOOK...   # no outputs, no execution counts
     python run_notebook.py NOTEBOOK [--cwd FOLDER]     # execute it (nbclient, ipykernel)
 
-Executing needs nbclient and ipykernel (and what the notebook imports: the quartercar
-client and matplotlib) in this Python; the kernel is this environment's ``python3``. The
+The check needs nothing beyond Python. Executing needs nbclient and ipykernel (and what
+the notebook imports: the quartercar client and matplotlib) in this Python; the kernel is
+this environment's ``python3`` (its kernel spec wins over a user's of that name). The
 server and token come from QUARTERCAR_URL and QUARTERCAR_TOKEN, as in the notebook. After
 the notebook's own cells one more is run that checks the values the notebook computed for
 the repository's sample Tracker export (so run it on that file, the default). Files the
@@ -13,10 +14,10 @@ notebook is not clean or a cell fails.
 """
 
 import argparse
+import json
+import os
 import sys
 from pathlib import Path
-
-import nbformat
 
 # What the notebook must have found for the shipped sample and the Table 1 bench.
 SAMPLE_CHECKS = r'''
@@ -42,10 +43,10 @@ print("sample checks passed")
 
 def unclean(path: Path) -> list:
     """What keeps a notebook from being clean: outputs or execution counts of code cells."""
-    nb = nbformat.read(path, as_version=4)
+    nb = json.loads(path.read_text(encoding="utf-8"))
     problems = []
-    for number, cell in enumerate(nb.cells, start=1):
-        if cell.cell_type != "code":
+    for number, cell in enumerate(nb["cells"], start=1):
+        if cell["cell_type"] != "code":
             continue
         if cell.get("outputs"):
             problems.append(f"cell {number} has outputs")
@@ -75,6 +76,9 @@ def main() -> int:
             print("strip them with: jupyter nbconvert --clear-output --inplace NOTEBOOK", file=sys.stderr)
         return 1 if failed else 0
 
+    # This environment's kernel spec (installed with ipykernel) before a user's own.
+    os.environ["JUPYTER_PREFER_ENV_PATH"] = "1"
+    import nbformat
     from nbclient import NotebookClient
 
     for path in args.notebooks:
