@@ -10,7 +10,7 @@
 set -eu
 . "$(dirname "$0")/common.sh"
 
-echo "== simulate the release test"
+echo ">> simulate the release test"
 # Masses [kg], stiffnesses [N/m], damping [N·s/m]; held 0.55 m high, at rest at 0.37 m.
 # wait=30: the server holds the answer up to 30 s, so it comes back finished (201).
 request release.json -H 'content-type: application/json' \
@@ -46,7 +46,7 @@ check_between "$f_track" "$(awk -v f="$f_model" 'BEGIN { print 0.99 * f }')" \
     "$(awk -v f="$f_model" 'BEGIN { print 1.01 * f }')" "analysed natural frequency [Hz]"
 check_between "$zeta_track" 0.20 0.235 "analysed damping ratio"
 
-echo "== samples and plot"
+echo ">> samples and plot"
 request release.csv "$API/runs/$run/samples?channels=t,z_s,z_u&format=csv"
 check_equal "$(head -n 1 release.csv | tr -d '\r')" "t,z_s,z_u" "CSV header"
 check_equal "$(( $(wc -l < release.csv) - 1 ))" "$(field release.json n_samples)" "CSV rows"

@@ -12,7 +12,7 @@ set -eu
 . "$(dirname "$0")/common.sh"
 file="${1:-$SAMPLE}"
 
-echo "== upload $file as a raw text/plain body, its metadata as query parameters"
+echo ">> upload $file as a raw text/plain body, its metadata as query parameters"
 # test=free: released and left to decay; load_kg [kg]; the bench as measured: m_s, m_u
 # [kg], k_s, k_t [N/m], c_s [N·s/m]; tag=KEY:VALUE, repeatable.
 request upload.json -H 'content-type: text/plain' --data-binary "@$file" \
@@ -23,7 +23,7 @@ echo "read $(field upload.json diagnostics.rows_kept) rows, $(field upload.json 
     "decimal '$(field upload.json diagnostics.decimal_separator)', sprung track '$(field upload.json diagnostics.sprung_track)'"
 echo "notes: $(field upload.json diagnostics.warnings)"
 
-echo "== the same file as a multipart form: a 'file' part and a JSON 'metadata' part"
+echo ">> the same file as a multipart form: a 'file' part and a JSON 'metadata' part"
 # The same bytes read the same way by the same owner are the same upload: the server
 # answers the stored run (200, duplicate true) instead of storing it twice.
 request upload_form.json -F "file=@$file" -F 'metadata={
@@ -34,7 +34,7 @@ request upload_form.json -F "file=@$file" -F 'metadata={
 check_equal "$(field upload_form.json id)" "$run" "run of the multipart upload"
 check_equal "$(field upload_form.json duplicate)" true "found as the same upload"
 
-echo "== its analysis"
+echo ">> its analysis"
 request upload.json "$API/runs/$run"
 f=$(field upload.json analysis.z_s.free.natural_frequency_hz)
 zeta=$(field upload.json analysis.z_s.free.damping_ratio)

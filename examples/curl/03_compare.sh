@@ -10,13 +10,13 @@
 set -eu
 . "$(dirname "$0")/common.sh"
 
-echo "== the track"
+echo ">> the track"
 request track.json -H 'content-type: text/plain' --data-binary "@$SAMPLE" \
     "$API/experiments?test=free&tag=lab:step3&filename=sample_tracker_tab.txt"
 track=$(field track.json id)
 echo "track run $track"
 
-echo "== the model of the bench, released from 0.55 m, at rest at 0.37 m"
+echo ">> the model of the bench, released from 0.55 m, at rest at 0.37 m"
 request model.json -H 'content-type: application/json' \
     "$API/simulations?wait=30" --data-binary @- <<'JSON'
 {
@@ -32,7 +32,7 @@ check_equal "$(field model.json status)" succeeded "model run status"
 model=$(field model.json id)
 echo "model run $model"
 
-echo "== compare on z_s (the track is the reference: the first run)"
+echo ">> compare on z_s (the track is the reference: the first run)"
 request compare.json -H 'content-type: application/json' "$API/compare" \
     --data "{\"runs\": [\"$track\", \"$model\"], \"channel\": \"z_s\", \"align\": \"auto\"}"
 for quantity in frequency_hz damping_ratio amplitude_m; do
@@ -49,7 +49,7 @@ check_between "$(field compare.json runs.1.differences.damping_ratio.rel)" -0.20
 check_between "$(field compare.json runs.1.metrics.r2)" 0.95 1 "R² of the model against the track"
 check_between "$(field compare.json runs.1.metrics.rmse)" 0 0.01 "RMSE [m]"
 
-echo "== the comparison plot"
+echo ">> the comparison plot"
 request compare.svg "$API/compare/plot.svg?runs=$track,$model&channel=z_s&residuals=true"
 check_equal "$(head -c 4 compare.svg)" "<svg" "plot format"
 echo "saved compare.json and compare.svg"

@@ -9,13 +9,13 @@
 set -eu
 . "$(dirname "$0")/common.sh"
 
-echo "== the track"
+echo ">> the track"
 request track.json -H 'content-type: text/plain' --data-binary "@$SAMPLE" \
     "$API/experiments?test=free&tag=lab:step4&filename=sample_tracker_tab.txt"
 track=$(field track.json id)
 echo "track run $track"
 
-echo "== start the fit"
+echo ">> start the fit"
 # model: the start values (and the fixed ones) [kg, N/m, N·s/m]; free: what is fitted.
 # Besides the bench's k_s [N/m], c_s [N·s/m] and f_c_s [N], the track's rest height
 # (offset [m]) and the release instant (t0 [s]: the video does not start exactly when the
@@ -30,10 +30,10 @@ JSON
 fit=$(field fit.json id)
 echo "fit $fit is $(field fit.json status)"
 
-echo "== follow its job"
+echo ">> follow its job"
 follow_job "$(basename "$(field fit.json links.job)")"
 
-echo "== the result"
+echo ">> the result"
 request fit.json "$API/fits/$fit"
 check_equal "$(field fit.json status)" succeeded "fit status"
 check_equal "$(field fit.json result.fit.converged)" true "converged"

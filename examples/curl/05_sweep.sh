@@ -9,7 +9,7 @@
 set -eu
 . "$(dirname "$0")/common.sh"
 
-echo "== run the sweep: 3 springs x 3 dampers"
+echo ">> run the sweep: 3 springs x 3 dampers"
 # base: the simulation every grid point starts from (a class C road at 2 m/s, its lengths
 # scaled to the 1:10 bench); vary: the values of k_s [N/m] and c_s [N·s/m].
 request sweep.json -H 'content-type: application/json' "$API/sweeps?wait=30" --data-binary @- <<'JSON'
@@ -29,7 +29,7 @@ if [ "$(field sweep.json status)" != succeeded ]; then
     follow_job "$sweep"
 fi
 
-echo "== the table"
+echo ">> the table"
 request sweep.csv "$API/sweeps/$sweep?format=csv"
 check_equal "$(head -n 1 sweep.csv | tr -d '\r')" \
     "k_s,c_s,body_f_hz,body_zeta,a_s_wk_rms_m_s2,travel_max_m,tire_load_rms_ratio" "columns"

@@ -10,7 +10,7 @@
 set -eu
 . "$(dirname "$0")/common.sh"
 
-echo "== who am I"
+echo ">> who am I"
 request session.json "$API/session"
 if [ "$(field session.json mode)" != class ]; then
     echo "this server has no accounts (personal mode): there is no course to export" >&2
@@ -36,13 +36,13 @@ set -- $course
 course_id=$1
 echo "$(field session.json username) is $3 of $2"
 
-echo "== the class summary"
+echo ">> the class summary"
 request course_summary.csv "$API/courses/$course_id/summary?format=csv"
 head -n 1 course_summary.csv | cut -d, -f1-7
 tail -n +2 course_summary.csv | cut -d, -f1-7
 check_equal "$(head -n 1 course_summary.csv | cut -d, -f1-2 | tr -d '\r')" "team,test" "summary columns"
 
-echo "== the export of every run"
+echo ">> the export of every run"
 request course_export.csv "$API/courses/$course_id/export.csv"
 check_equal "$(head -n 1 course_export.csv | cut -d, -f1-5 | tr -d '\r')" "id,name,team,author,kind" "export columns"
 runs=$(python3 -c 'import csv, sys; print(sum(1 for _ in csv.reader(open(sys.argv[1], encoding="utf-8"))) - 1)' course_export.csv)
