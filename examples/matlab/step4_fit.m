@@ -1,7 +1,8 @@
 % STEP4_FIT  Lab step 4: fit k_s, c_s and the guide's friction to a track.
 %   Uploads the sample Tracker export (or TRACKER_FILE) and fits the model's
 %   suspension stiffness, viscous damping and Coulomb friction on the
-%   sprung guide, starting from Table 1. Prints the estimates with their
+%   sprung guide, starting from Table 1, with the track's rest offset and
+%   release instant free too (held fixed they bias k_s). Prints the estimates with their
 %   standard errors, the residuals and which damping model the data favour.
 [~, fixtures] = qc_example_setup();
 if ~exist('tracker_file', 'var') || isempty(tracker_file)
@@ -10,11 +11,11 @@ end
 
 track = qc_upload('', tracker_file, struct('test', 'free'));
 start = struct('m_s', 1.6, 'm_u', 0.6, 'k_s', 200, 'c_s', 8, 'k_t', 10000);
-fit = qc_fit('', track.id, start, {'k_s', 'c_s', 'f_c_s'});
+fit = qc_fit('', track.id, start, {'k_s', 'c_s', 'f_c_s', 'offset', 't0'});
 
 r = fit.result.fit;
 fprintf('fit %s of track %s: %s\n', fit.id, track.id, r.stop_reason);
-units = struct('k_s', 'N/m', 'c_s', 'N*s/m', 'f_c_s', 'N');
+units = struct('k_s', 'N/m', 'c_s', 'N*s/m', 'f_c_s', 'N', 'offset', 'm', 't0', 's');
 for k = 1:numel(r.names)
   name = r.names{k};
   e = r.estimates.(name);
