@@ -1,9 +1,9 @@
 //! quartercar: the results server of a 1:10 quarter-car suspension teaching bench.
 //!
-//! The pure core (`model`, `analysis`, `ingest`, `compare`, `class`, `plot`) has no I/O, no
-//! async and no wire types. The shell around it: `wire` (request and response bodies), `store`
-//! (the database), `jobs` (the durable queue and its workers), `service` (the use cases),
-//! `api` and `cli` (the two front ends), `app` (assembly). Imports point one way:
+//! The pure core (`model`, `analysis`, `ingest`, `compare`, `class`, `plot`, `i18n`) has
+//! no I/O, no async and no wire types. The shell around it: `wire` (request and response
+//! bodies), `store` (the database), `jobs` (the durable queue and its workers), `service`
+//! (the use cases), `api` and `cli` (the two front ends), `app` (assembly). Imports point one way:
 //! `api`/`cli` → `service` → `jobs` → `store` → core, with `wire` beside them over the core.
 
 /// Roles, token scopes, the acting caller and who may do what.
@@ -26,6 +26,8 @@ pub mod cli;
 pub mod compare;
 /// Columnar JSON and CSV renderings of samples.
 pub mod export;
+/// The languages of problem details: negotiation and the pt-BR catalogue of messages.
+pub mod i18n;
 /// The Tracker parser: uploaded bytes to the bench's time series, with diagnostics.
 pub mod ingest;
 /// Durable jobs (simulations, fits, sweeps) and the workers that run them.
