@@ -4,9 +4,16 @@
 //! `title`, the HTTP `status`, a `detail` for humans, and where it applies the `pointer`
 //! (JSON pointer of the field at fault), the query `parameter`, or the `line`/`column`.
 //! Server faults are logged with their cause and answered with a generic 500.
+//!
+//! The code and the title are the same in every language. The `detail` and the `detail`
+//! of each entry of `errors` are written in the request's language ([`super::locale`])
+//! when the catalogue of [`crate::i18n`] translates all of them, and in English
+//! otherwise; `Content-Language` says which, and `Vary: Accept-Language` that it depends
+//! on the request.
 
+use crate::i18n::{Language, translate};
 use crate::ingest::{IngestError, IngestErrorKind};
-use crate::model::validation::{ValidationError, at_pointer};
+use crate::model::validation::{FieldError, ValidationError, at_pointer, summary};
 use crate::service::ServiceError;
 use crate::store::StoreError;
 use crate::wire::{JsonError, WireError};
@@ -20,8 +27,12 @@ pub struct ApiError {
     pub status: StatusCode,
     pub code: &'static str,
     pub title: &'static str,
+    /// In English.
     pub detail: String,
-    /// Extension members: `pointer`, `parameter`, `line`, `column`, `errors`, …
+    /// The fields at fault (`errors`), each with its pointer and English message; when
+    /// there are some, `detail` is their [`summary`].
+    pub errors: Box<[FieldError]>,
+    /// Extension members: `pointer`, `parameter`, `line`, `column`, …
     pub extra: Map<String, Value>,
     pub retry_after_s: Option<u64>,
 }
@@ -39,6 +50,7 @@ impl ApiError {
             code,
             title,
             detail: detail.into(),
+            errors: Box::default(),
             extra: Map::new(),
             retry_after_s: None,
         }
@@ -123,19 +135,15 @@ impl ApiError {
 
 impl From<ValidationError> for ApiError {
     fn from(e: ValidationError) -> Self {
-        let errors: Vec<Value> = e
-            .errors
-            .iter()
-            .map(|f| json!({"pointer": f.pointer, "detail": f.message}))
-            .collect();
-        Self::new(
+        let mut err = Self::new(
             StatusCode::UNPROCESSABLE_ENTITY,
             "invalid_parameters",
             "Invalid parameters",
             e.to_string(),
         )
-        .with("pointer", e.pointer())
-        .with("errors", errors)
+        .with("pointer", e.pointer());
+        err.errors = e.errors.into_boxed_slice();
+        err
     }
 }
 
@@ -176,17 +184,17 @@ impl From<JsonError> for ApiError {
             )
             .with("line", line)
             .with("column", column),
-            JsonError::Data { pointer, message } => Self::new(
-                StatusCode::UNPROCESSABLE_ENTITY,
-                "invalid_parameters",
-                "Invalid parameters",
-                at_pointer(&pointer, &message),
-            )
-            .with("pointer", pointer.clone())
-            .with(
-                "errors",
-                vec![json!({"pointer": pointer, "detail": message})],
-            ),
+            JsonError::Data { pointer, message } => {
+                let mut err = Self::new(
+                    StatusCode::UNPROCESSABLE_ENTITY,
+                    "invalid_parameters",
+                    "Invalid parameters",
+                    at_pointer(&pointer, &message),
+                )
+                .with("pointer", pointer.clone());
+                err.errors = Box::new([FieldError::new(pointer, message)]);
+                err
+            }
         }
     }
 }
@@ -313,8 +321,44 @@ impl From<ServiceError> for ApiError {
     }
 }
 
-impl IntoResponse for ApiError {
-    fn into_response(self) -> Response {
+impl ApiError {
+    /// The detail and the messages of `errors` in `language`, when the catalogue has all
+    /// of them.
+    fn texts_in(&self, language: Language) -> Option<(String, Vec<String>)> {
+        let messages = self
+            .errors
+            .iter()
+            .map(|f| translate(&f.message, language))
+            .collect::<Option<Vec<String>>>()?;
+        let fields = |messages: &[String]| {
+            summary(
+                self.errors
+                    .iter()
+                    .zip(messages)
+                    .map(|(f, m)| (f.pointer.as_str(), m.as_str())),
+            )
+        };
+        let english: Vec<String> = self.errors.iter().map(|f| f.message.clone()).collect();
+        let detail = if !self.errors.is_empty() && self.detail == fields(&english) {
+            fields(&messages)
+        } else {
+            translate(&self.detail, language)?
+        };
+        Some((detail, messages))
+    }
+
+    /// The problem document, in `language` where the catalogue translates all its text
+    /// and in English otherwise.
+    #[must_use]
+    pub fn render(self, language: Language) -> Response {
+        let (language, detail, messages) = match self.texts_in(language) {
+            Some((detail, messages)) => (language, detail, messages),
+            None => {
+                tracing::debug!(detail = %self.detail, language = language.tag(), "no translation");
+                let messages = self.errors.iter().map(|f| f.message.clone()).collect();
+                (Language::En, self.detail.clone(), messages)
+            }
+        };
         let mut body = Map::new();
         body.insert(
             "type".into(),
@@ -322,15 +366,29 @@ impl IntoResponse for ApiError {
         );
         body.insert("title".into(), self.title.into());
         body.insert("status".into(), self.status.as_u16().into());
-        body.insert("detail".into(), self.detail.into());
+        body.insert("detail".into(), detail.into());
         body.insert("code".into(), self.code.into());
         body.extend(self.extra);
+        if !self.errors.is_empty() {
+            let errors: Vec<Value> = self
+                .errors
+                .iter()
+                .zip(messages)
+                .map(|(f, message)| json!({"pointer": f.pointer, "detail": message}))
+                .collect();
+            body.insert("errors".into(), errors.into());
+        }
         let mut response = (self.status, Value::Object(body).to_string()).into_response();
         let headers = response.headers_mut();
         headers.insert(
             header::CONTENT_TYPE,
             HeaderValue::from_static("application/problem+json"),
         );
+        headers.insert(
+            header::CONTENT_LANGUAGE,
+            HeaderValue::from_static(language.tag()),
+        );
+        headers.append(header::VARY, HeaderValue::from_static("accept-language"));
         if let Some(s) = self.retry_after_s {
             headers.insert(header::RETRY_AFTER, HeaderValue::from(s));
         }
@@ -341,6 +399,13 @@ impl IntoResponse for ApiError {
             );
         }
         response
+    }
+}
+
+impl IntoResponse for ApiError {
+    /// The problem document in the language of the request being handled.
+    fn into_response(self) -> Response {
+        self.render(super::locale::current())
     }
 }
 

@@ -15,6 +15,7 @@ pub mod extract;
 pub mod fits;
 pub mod health;
 pub mod jobs;
+pub mod locale;
 pub mod login_limit;
 pub mod model;
 pub mod openapi;
@@ -185,6 +186,7 @@ pub fn router(state: AppState) -> Router {
             StatusCode::SERVICE_UNAVAILABLE,
             REQUEST_TIMEOUT,
         ))
+        .layer(axum::middleware::from_fn(locale::negotiate))
         .layer(
             TraceLayer::new_for_http().make_span_with(|req: &Request<_>| {
                 let matched = req

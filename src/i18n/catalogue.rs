@@ -36,10 +36,6 @@ pub const PT_BR: &[Entry] = &[
         "deve ser um número finito >= 0; recebido {value}",
     ),
     entry(
-        "must be a finite number, got {value}",
-        "deve ser um número finito; recebido {value}",
-    ),
-    entry(
         "must be between {lo} and {hi}, got {value}",
         "deve estar entre {lo} e {hi}; recebido {value}",
     ),
@@ -79,6 +75,10 @@ pub const PT_BR: &[Entry] = &[
         "valor desconhecido `{value}`; os valores aceitos são {expected}",
     ),
     entry(
+        "unknown variant `{value}`, expected `{a}` or `{b}`",
+        "valor desconhecido `{value}`; os valores aceitos são `{a}` e `{b}`",
+    ),
+    entry(
         "invalid type: string {value}, expected f64",
         "tipo inválido: o texto {value} no lugar de um número",
     ),
@@ -87,12 +87,24 @@ pub const PT_BR: &[Entry] = &[
         "tipo inválido: {found} no lugar de um objeto JSON de campos nomeados",
     ),
     entry(
+        "invalid type: {found}, expected f64",
+        "tipo inválido: {found} no lugar de um número",
+    ),
+    entry(
+        "invalid type: {found}, expected a string",
+        "tipo inválido: {found} no lugar de um texto",
+    ),
+    entry(
         "invalid type: {found}, expected {expected}",
         "tipo inválido: {found}; esperado {expected}",
     ),
     entry(
-        "invalid value: {found}, expected {expected}",
-        "valor inválido: {found}; esperado {expected}",
+        "invalid value: {found}, expected usize",
+        "valor inválido: {found}; esperado um número inteiro não negativo",
+    ),
+    entry(
+        "invalid value: {found}, expected u32",
+        "valor inválido: {found}; esperado um número inteiro não negativo",
     ),
     // ---- Bodies that are not JSON -----------------------------------------------------
     entry(
@@ -128,6 +140,10 @@ pub const PT_BR: &[Entry] = &[
         "o corpo não é JSON válido: o nome de um campo deve ser um texto entre aspas",
     ),
     entry(
+        "the body is not valid JSON: control character (\\u0000-\\u001F) found while parsing a string",
+        "o corpo não é JSON válido: um texto contém um caractere de controle (de \\u0000 a \\u001F)",
+    ),
+    entry(
         "the body is not valid JSON: number out of range",
         "o corpo não é JSON válido: número fora do intervalo de um double",
     ),
@@ -136,8 +152,8 @@ pub const PT_BR: &[Entry] = &[
         "metadata deve ser um objeto JSON",
     ),
     entry(
-        "{field} must be a JSON object, e.g. {example}",
-        "{field} deve ser um objeto JSON, p. ex. {example}",
+        "{field} must be a JSON object, e.g. {example} (or flat: {flat})",
+        "{field} deve ser um objeto JSON, p. ex. {example} (ou em campos simples: {flat})",
     ),
     // ---- Simulations and their excitations --------------------------------------------
     entry(
@@ -177,6 +193,10 @@ pub const PT_BR: &[Entry] = &[
         "deve ser uma altura finita dentro de ±{max} m; recebido {value}",
     ),
     entry(
+        "must have 2 to {max} points, got {n}",
+        "deve ter de 2 a {max} pontos; recebidos {n}",
+    ),
+    entry(
         "has {n} values but t_s has {m}: they must pair up",
         "tem {n} valores, mas t_s tem {m}: eles devem formar pares",
     ),
@@ -212,7 +232,7 @@ pub const PT_BR: &[Entry] = &[
     ),
     entry(
         "This looks like {kind}, not a text export. Upload the .txt or .csv file written by Tracker's File > Export > Data.",
-        "Isto parece {kind|a gzip-compressed file:um arquivo compactado com gzip|a ZIP archive (or an .xlsx/.docx document):um arquivo ZIP (ou um documento .xlsx/.docx)|an empty ZIP archive:um arquivo ZIP vazio|a PNG image:uma imagem PNG|a PDF document:um documento PDF|a JPEG image:uma imagem JPEG|an old Office document (.xls/.doc):um documento antigo do Office (.xls/.doc)|a 7-Zip archive:um arquivo 7-Zip|a RAR archive:um arquivo RAR|binary data (it contains NUL bytes; UTF-16 text needs a byte-order mark):dados binários (há bytes NUL; um texto UTF-16 precisa de uma marca de ordem de bytes)|binary data (it contains control characters):dados binários (há caracteres de controle)}, não uma exportação em texto. Envie o arquivo .txt ou .csv gravado por Arquivo > Exportar > Dados do Tracker.",
+        "Isto não é uma exportação em texto: parece {kind|a gzip-compressed file:ser um arquivo compactado com gzip|a ZIP archive (or an .xlsx/.docx document):ser um arquivo ZIP (ou um documento .xlsx/.docx)|an empty ZIP archive:ser um arquivo ZIP vazio|a PNG image:ser uma imagem PNG|a PDF document:ser um documento PDF|a JPEG image:ser uma imagem JPEG|an old Office document (.xls/.doc):ser um documento antigo do Office (.xls/.doc)|a 7-Zip archive:ser um arquivo 7-Zip|a RAR archive:ser um arquivo RAR|binary data (it contains NUL bytes; UTF-16 text needs a byte-order mark):conter dados binários (há bytes NUL; um texto UTF-16 precisa de uma marca de ordem de bytes)|binary data (it contains control characters):conter dados binários (há caracteres de controle)}. Envie o arquivo .txt ou .csv gravado por Arquivo > Exportar > Dados do Tracker.",
     ),
     entry(
         "The file starts like {encoding} text but is damaged. Save it again as UTF-8 text, or export it again from Tracker.",
@@ -289,14 +309,6 @@ pub const PT_BR: &[Entry] = &[
     entry(
         "Line {line}, column {column}: the unit `{unit}` cannot be used for this column. Use m, cm or mm for lengths and s or ms for time.",
         "Linha {line}, coluna {column}: a unidade `{unit}` não serve para esta coluna. Use m, cm ou mm para comprimentos e s ou ms para o tempo.",
-    ),
-    entry(
-        "The upload settings are invalid: the frame rate must be a positive number of frames per second.",
-        "As opções do envio são inválidas: a taxa de quadros deve ser um número positivo de quadros por segundo.",
-    ),
-    entry(
-        "The upload settings are invalid: the sprung and the unsprung track must be different tracks.",
-        "As opções do envio são inválidas: as trajetórias da massa suspensa e da não suspensa devem ser diferentes.",
     ),
     entry(
         "column `{column}` of track `{track}` runs from {lo} to {hi} {unit}, more than a 1:10 bench moves (span over {span} m or beyond ±{reach} m) and no unit was stated; it looks like {likely}: choose that unit. State the unit (`units`, e.g. units={likely}), or send force=true to store the numbers as they are",
@@ -384,10 +396,6 @@ pub const PT_BR: &[Entry] = &[
         "format deve ser `json` ou `csv`",
     ),
     entry(
-        "decimal must be `point` or `comma`",
-        "decimal deve ser `point` ou `comma`",
-    ),
-    entry(
         "kind must be `simulation` or `experiment`",
         "kind deve ser `simulation` ou `experiment`",
     ),
@@ -419,10 +427,18 @@ pub const PT_BR: &[Entry] = &[
         "unknown parameter `{parameter}`; this route takes {names}",
         "parâmetro `{parameter}` desconhecido; esta rota aceita {names}",
     ),
+    entry(
+        "unknown parameter `{parameter}`; this route takes runs or tag",
+        "parâmetro `{parameter}` desconhecido; esta rota aceita runs ou tag",
+    ),
     entry("a positive whole number", "um número inteiro positivo"),
     entry(
         "Failed to deserialize query string: {reason}",
         "Não foi possível ler os parâmetros da consulta: {reason}",
+    ),
+    entry(
+        "Failed to deserialize query string: {parameter}: unknown variant `{value}`, expected `{a}` or `{b}`",
+        "Não foi possível ler os parâmetros da consulta: {parameter}: valor desconhecido `{value}`; os valores aceitos são `{a}` e `{b}`",
     ),
     entry(
         "unknown channel `{name}`; this run has: {channels}",
@@ -444,10 +460,6 @@ pub const PT_BR: &[Entry] = &[
     entry(
         "the reference must be one of the compared runs",
         "a referência deve ser um dos ensaios comparados",
-    ),
-    entry(
-        "run {id} does not overlap the reference in time once aligned",
-        "o ensaio {id} não se sobrepõe no tempo à referência depois de alinhado",
     ),
     entry(
         "give runs or tag, not both",
@@ -520,7 +532,7 @@ pub const PT_BR: &[Entry] = &[
     ),
     entry(
         "signing in must come from this server's own pages",
-        "a entrada deve vir das próprias páginas deste servidor",
+        "o login deve ser feito pelas próprias páginas deste servidor",
     ),
     entry(
         "a password has at least {min} characters",
@@ -541,7 +553,7 @@ pub const PT_BR: &[Entry] = &[
     ),
     entry(
         "you are in no team yet: ask your instructor to put you in one",
-        "você ainda não está em nenhuma equipe: peça ao professor que o coloque em uma",
+        "você ainda não está em nenhuma equipe: peça ao professor para incluir você em uma",
     ),
     entry(
         "the course's results are released: only staff change them now",
@@ -556,10 +568,6 @@ pub const PT_BR: &[Entry] = &[
         "este ensaio pertence a outra equipe",
     ),
     entry(
-        "only site admins create courses",
-        "só administradores do site criam disciplinas",
-    ),
-    entry(
         "only instructors may do this",
         "só professores podem fazer isto",
     ),
@@ -571,10 +579,6 @@ pub const PT_BR: &[Entry] = &[
         "a team bench token cannot do this; sign in as a person",
         "um token de bancada de equipe não pode fazer isto; entre como uma pessoa",
     ),
-    entry(
-        "a team bench token has no account",
-        "um token de bancada de equipe não tem conta",
-    ),
     // ---- Rosters ----------------------------------------------------------------------
     entry(
         "the roster is not UTF-8 text",
@@ -583,6 +587,10 @@ pub const PT_BR: &[Entry] = &[
     entry(
         "line {line}: the header is `username,name,team,role`",
         "linha {line}: o cabeçalho é `username,name,team,role`",
+    ),
+    entry(
+        "line {line}: the roster names no one",
+        "linha {line}: a lista da turma não tem ninguém",
     ),
     entry(
         "line {line}: {count} cells, not 4 (username,name,team,role)",
@@ -594,7 +602,7 @@ pub const PT_BR: &[Entry] = &[
     ),
     entry(
         "line {line}: {username} is already enrolled in this course",
-        "linha {line}: {username} já está matriculado nesta disciplina",
+        "linha {line}: {username} já faz parte desta disciplina",
     ),
     // ---- Limits of the server ---------------------------------------------------------
     entry(
@@ -636,11 +644,11 @@ pub const PT_BR: &[Entry] = &[
     // ---- Conflicts ----------------------------------------------------------------------
     entry(
         "the run is {status}; samples exist once it has succeeded",
-        "o ensaio {status|queued:está na fila|running:está em execução|failed:falhou|cancelled:foi cancelado}; as amostras existem quando ele tiver sido concluído",
+        "o ensaio {status|queued:está na fila|running:está em execução|failed:falhou|cancelled:foi cancelado}; as amostras só existem depois que ele for concluído",
     ),
     entry(
         "the sweep is {status}; its table exists once it has succeeded",
-        "a varredura {status|queued:está na fila|running:está em execução|failed:falhou|cancelled:foi cancelada}; a tabela existe quando ela tiver sido concluída",
+        "a varredura {status|queued:está na fila|running:está em execução|failed:falhou|cancelled:foi cancelada}; a tabela só existe depois que ela for concluída",
     ),
     entry(
         "the job has already {status}",

@@ -41,14 +41,23 @@ pub struct ValidationError {
     pub errors: Vec<FieldError>,
 }
 
+/// One line for several field messages: each [`at_pointer`], joined by `; `.
+#[must_use]
+pub fn summary<'a>(fields: impl IntoIterator<Item = (&'a str, &'a str)>) -> String {
+    let parts: Vec<String> = fields
+        .into_iter()
+        .map(|(pointer, message)| at_pointer(pointer, message))
+        .collect();
+    parts.join("; ")
+}
+
 impl fmt::Display for ValidationError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        let parts: Vec<String> = self
-            .errors
-            .iter()
-            .map(|e| at_pointer(&e.pointer, &e.message))
-            .collect();
-        f.write_str(&parts.join("; "))
+        f.write_str(&summary(
+            self.errors
+                .iter()
+                .map(|e| (e.pointer.as_str(), e.message.as_str())),
+        ))
     }
 }
 

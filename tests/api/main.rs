@@ -14,6 +14,7 @@ mod experiments;
 mod fits;
 mod helpers;
 mod jobs;
+mod language;
 mod migration;
 mod modal;
 mod nonlinear;

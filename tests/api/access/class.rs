@@ -62,7 +62,7 @@ pub struct Class {
     pub people: BTreeMap<Caller, PersonId>,
 }
 
-async fn token(
+pub(crate) async fn token(
     store: &Store,
     name: &str,
     owner: TokenOwner,

@@ -16,7 +16,7 @@ use std::time::Duration;
 const PASSWORD: &str = "correct horse battery staple";
 
 /// Stores a set-password link for `username`; returns the link's secret.
-async fn link_for(db: &str, username: &str) -> String {
+pub(crate) async fn link_for(db: &str, username: &str) -> String {
     let store = Store::open(db).await.expect("store");
     let person = store.person_by_username(username).await.expect("person");
     let secret = Secret::generate();
@@ -28,7 +28,7 @@ async fn link_for(db: &str, username: &str) -> String {
     secret.expose_secret().to_string()
 }
 
-fn session_cookie(response: &reqwest::Response) -> String {
+pub(crate) fn session_cookie(response: &reqwest::Response) -> String {
     let set = response
         .headers()
         .get("set-cookie")

@@ -2,9 +2,9 @@
 //! start-up refusal and the secrets scan, the class view and a roster imported over the
 //! API.
 
-mod class;
+pub(crate) mod class;
 mod class_view;
-mod credentials;
+pub(crate) mod credentials;
 mod matrix;
 mod roster;
 mod visibility;
