@@ -161,20 +161,20 @@ pub fn parse_roster(text: &str) -> Result<Vec<(usize, RosterLine)>, RosterError>
     Ok(roster)
 }
 
-/// The set-password links handed out for a roster, as CSV: `username,name,team,link`,
-/// every cell defused for spreadsheets (an empty link: the person already had a password).
+/// The set-password links handed out for a roster, as CSV in `format`:
+/// `username,name,team,link`, every cell defused for spreadsheets (an empty link: the
+/// person already had a password).
 #[must_use]
-pub fn links_csv<'a>(rows: impl IntoIterator<Item = [&'a str; 4]>) -> String {
-    let mut csv = String::from("username,name,team,link\n");
+pub fn links_csv<'a>(
+    rows: impl IntoIterator<Item = [&'a str; 4]>,
+    format: crate::export::CsvFormat,
+) -> String {
+    let mut csv = crate::export::CsvWriter::new(format);
+    csv.text_row(["username", "name", "team", "link"]);
     for row in rows {
-        let cells: Vec<String> = row
-            .iter()
-            .map(|c| crate::export::csv_text_cell(c))
-            .collect();
-        csv.push_str(&cells.join(","));
-        csv.push('\n');
+        csv.text_row(row);
     }
-    csv
+    csv.finish()
 }
 
 #[cfg(test)]
@@ -222,10 +222,21 @@ mod tests {
 
     #[test]
     fn links_are_written_with_text_defused() {
-        let csv = links_csv([["ana", "=cmd()", "A", "/x?link=s"], ["bo", "Bo", "", ""]]);
+        use crate::export::CsvFormat;
+        let rows = [
+            ["ana", "=cmd()", "A", "/x?link=s"],
+            ["bo", "Bo; B.", "", ""],
+        ];
+        let csv = links_csv(rows, CsvFormat::DecimalPoint);
         let lines: Vec<&str> = csv.lines().collect();
         assert_eq!(lines[0], "username,name,team,link");
         assert!(!lines[1].contains(",=cmd"), "{}", lines[1]);
+        assert_eq!(lines[2], "bo,Bo; B.,,");
         assert_eq!(lines.len(), 3);
+        let csv = links_csv(rows, CsvFormat::DecimalComma);
+        let lines: Vec<&str> = csv.lines().collect();
+        assert_eq!(lines[0], "username;name;team;link");
+        assert_eq!(lines[1], "ana;'=cmd();A;/x?link=s");
+        assert_eq!(lines[2], "bo;\"Bo; B.\";;");
     }
 }

@@ -1,6 +1,6 @@
 //! The class view of a course: `GET /api/v1/courses/{id}/summary` (JSON, or CSV with
 //! `format=csv`), `GET /api/v1/courses/{id}/export.csv` and `export.json` (one row per
-//! run), and the class plots
+//! run), the CSV in either format of `decimal`, and the class plots
 //! `GET /api/v1/courses/{id}/plots/{frequency|damping|overlay}.{svg|png}`. Each covers the
 //! runs the caller may read (see [`crate::service::class`]).
 
@@ -9,6 +9,7 @@ use super::error::{ApiError, ApiResult};
 use super::extract::{Acting, AppPath};
 use super::plots::respond;
 use crate::class::course_csv;
+use crate::export::CsvFormat;
 use crate::plot::class::{damping_figure, frequency_figure};
 use crate::service::class::summary_table;
 use crate::service::plots::{Encoding, plot_size};
@@ -16,29 +17,12 @@ use crate::store::CourseId;
 use crate::wire::class::{ClassSummaryView, course_records};
 use axum::Json;
 use axum::extract::{Path, RawQuery, State};
-use axum::http::{HeaderValue, header};
 use axum::response::{IntoResponse, Response};
 
-pub(super) fn csv(body: String, filename: &'static str) -> Response {
-    (
-        [
-            (
-                header::CONTENT_TYPE,
-                HeaderValue::from_static("text/csv; charset=utf-8"),
-            ),
-            (
-                header::CONTENT_DISPOSITION,
-                HeaderValue::from_static(filename),
-            ),
-        ],
-        body,
-    )
-        .into_response()
-}
-
-/// The one query parameter `format` (`json` or `csv`) of the summary.
-pub(super) fn wants_csv(raw: Option<&str>) -> ApiResult<bool> {
-    let mut csv = false;
+/// The query parameters `format` (`json` or `csv`) and `decimal` of a route answering
+/// JSON or CSV: the CSV format when CSV is asked for.
+pub(super) fn csv_query(raw: Option<&str>) -> ApiResult<Option<CsvFormat>> {
+    let (mut csv, mut decimal) = (false, CsvFormat::default());
     for (key, value) in form_urlencoded::parse(raw.unwrap_or("").as_bytes()) {
         match (key.as_ref(), value.as_ref()) {
             ("format", "json") => csv = false,
@@ -49,62 +33,82 @@ pub(super) fn wants_csv(raw: Option<&str>) -> ApiResult<bool> {
                     "format must be `json` or `csv`",
                 ));
             }
+            ("decimal", value) => decimal = super::csv::decimal(Some(value))?,
             (other, _) => {
                 return Err(ApiError::bad_parameter(
                     "query",
-                    format!("unknown parameter `{other}`; this route takes format"),
+                    format!("unknown parameter `{other}`; this route takes format, decimal"),
                 ));
             }
         }
     }
-    Ok(csv)
+    Ok(csv.then_some(decimal))
+}
+
+/// The one query parameter `decimal` of a route answering CSV only.
+fn decimal_query(raw: Option<&str>) -> ApiResult<CsvFormat> {
+    let mut decimal = CsvFormat::default();
+    for (key, value) in form_urlencoded::parse(raw.unwrap_or("").as_bytes()) {
+        match key.as_ref() {
+            "decimal" => decimal = super::csv::decimal(Some(&value))?,
+            other => {
+                return Err(ApiError::bad_parameter(
+                    "query",
+                    format!("unknown parameter `{other}`; this route takes decimal"),
+                ));
+            }
+        }
+    }
+    Ok(decimal)
 }
 
 /// One row per team and condition: runs, measured frequency and damping (mean ± SD, 95 %
 /// interval), the model's values, the difference, fitted values and flags.
 #[utoipa::path(get, path = "/courses/{id}/summary", tag = "class",
     params(("id" = String, Path, description = "course id"),
-        ("format" = Option<String>, Query, description = "`json` (default) or `csv`")),
-    responses((status = 200, body = ClassSummaryView), (status = 404, description = "not a course of the caller")))]
+        ("format" = Option<String>, Query, description = "`json` (default) or `csv`"),
+        ("decimal" = Option<String>, Query, description = super::csv::DECIMAL_DESCRIPTION)),
+    responses((status = 200, body = ClassSummaryView), (status = 404, description = "not a course of the caller"),
+        (status = 422, description = "a bad `format` or `decimal`, with `parameter`")))]
 pub async fn get_summary(
     State(state): State<AppState>,
     Acting(actor): Acting,
     AppPath(id): AppPath,
     RawQuery(raw): RawQuery,
 ) -> ApiResult<Response> {
-    let as_csv = wants_csv(raw.as_deref())?;
+    let csv = csv_query(raw.as_deref())?;
     let summary = state
         .service
         .course_summary(&actor, &CourseId::from_client(&id))
         .await?;
-    Ok(if as_csv {
-        csv(
-            summary_table(&summary),
-            "attachment; filename=\"class-summary.csv\"",
-        )
-    } else {
-        Json(ClassSummaryView::from(&summary)).into_response()
+    Ok(match csv {
+        Some(format) => super::csv::download(summary_table(&summary, format), "class-summary.csv"),
+        None => Json(ClassSummaryView::from(&summary)).into_response(),
     })
 }
 
 /// The course's runs as a tidy table: one row per run with team, author, kind, condition,
 /// parameters and analysed quantities (text cells defused for spreadsheets).
 #[utoipa::path(get, path = "/courses/{id}/export.csv", tag = "class",
-    params(("id" = String, Path, description = "course id")),
+    params(("id" = String, Path, description = "course id"),
+        ("decimal" = Option<String>, Query, description = super::csv::DECIMAL_DESCRIPTION)),
     responses((status = 200, content_type = "text/csv", description = "one row per run"),
-        (status = 404, description = "not a course of the caller")))]
+        (status = 404, description = "not a course of the caller"),
+        (status = 422, description = "a bad `decimal`, with `parameter`")))]
 pub async fn get_export(
     State(state): State<AppState>,
     Acting(actor): Acting,
     AppPath(id): AppPath,
+    RawQuery(raw): RawQuery,
 ) -> ApiResult<Response> {
+    let format = decimal_query(raw.as_deref())?;
     let runs = state
         .service
         .course_class_runs(&actor, &CourseId::from_client(&id))
         .await?;
-    Ok(csv(
-        course_csv(&runs),
-        "attachment; filename=\"course-runs.csv\"",
+    Ok(super::csv::download(
+        course_csv(&runs, format),
+        "course-runs.csv",
     ))
 }
 

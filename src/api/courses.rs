@@ -184,10 +184,11 @@ pub async fn get_roster(
 /// Enrolls a roster in the course (instructors): a `text/csv` body of
 /// `username,name,team,role` lines, all or nothing. Answers each person with the path of
 /// their one-time set-password link; `?format=csv` answers them as CSV
-/// (`username,name,team,link`) to hand out.
+/// (`username,name,team,link`) to hand out, in the format of `decimal`.
 #[utoipa::path(post, path = "/courses/{id}/roster", tag = "courses",
     params(("id" = String, Path, description = "course id"),
-        ("format" = Option<String>, Query, description = "`json` (default) or `csv`")),
+        ("format" = Option<String>, Query, description = "`json` (default) or `csv`"),
+        ("decimal" = Option<String>, Query, description = super::csv::DECIMAL_DESCRIPTION)),
     request_body(content = String, content_type = "text/csv", description = "username,name,team,role"),
     responses((status = 201, body = Vec<ImportedView>), (status = 403, description = "below instructor"),
         (status = 415, description = "not a text/csv or text/plain body"),
@@ -202,7 +203,7 @@ pub async fn post_roster(
 ) -> ApiResult<Response> {
     let course = course_id(&id);
     state.service.may_administer(&actor, &course)?;
-    let csv = super::class::wants_csv(raw.as_deref())?;
+    let csv = super::class::csv_query(raw.as_deref())?;
     let content_type = headers
         .get(header::CONTENT_TYPE)
         .and_then(|v| v.to_str().ok())
@@ -225,16 +226,16 @@ pub async fn post_roster(
     })?;
     let imported = state.service.import_roster(&actor, &course, text).await?;
     let views: Vec<ImportedView> = imported.iter().map(ImportedView::from).collect();
-    if csv {
-        let body = links_csv(views.iter().map(|v| {
+    if let Some(format) = csv {
+        let rows = views.iter().map(|v| {
             [
                 v.username.as_str(),
                 v.name.as_str(),
                 v.team.as_deref().unwrap_or(""),
                 v.link.as_deref().unwrap_or(""),
             ]
-        }));
-        let mut response = super::class::csv(body, "attachment; filename=\"links.csv\"");
+        });
+        let mut response = super::csv::download(links_csv(rows, format), "links.csv");
         *response.status_mut() = StatusCode::CREATED;
         return Ok(response);
     }

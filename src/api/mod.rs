@@ -9,6 +9,7 @@ pub mod auth;
 pub mod class;
 pub mod compare;
 pub mod courses;
+pub mod csv;
 pub mod error;
 pub mod experiments;
 pub mod extract;

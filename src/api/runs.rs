@@ -4,6 +4,7 @@ use super::AppState;
 use super::error::{ApiError, ApiResult};
 use super::extract::{Acting, AppPath, AppQuery};
 use super::samples::{SampleFormat, render};
+use crate::export::CsvFormat;
 use crate::service::runs::pick_channels;
 use crate::store::{RunFilter, RunId, RunKind};
 use crate::wire::views::{RunPage, RunView, runs_csv};
@@ -26,6 +27,10 @@ pub struct SamplesQuery {
     pub channels: Option<String>,
     /// `json` (default) or `csv` (a download).
     pub format: Option<SampleFormat>,
+    /// CSV only: `point` (default) writes `1.5` with commas between cells; `comma` writes
+    /// `1,5` with semicolons between cells, as spreadsheets set to Portuguese (Brazil)
+    /// read it.
+    pub decimal: Option<String>,
 }
 
 /// Query of the runs list (the `tag` parameter may repeat).
@@ -50,6 +55,10 @@ pub struct ListQuery {
     /// `json` (default) or `csv`: a download of the same runs, up to 10 000 rows (the
     /// default `limit` then), with the next page's address in a `Link` header.
     pub format: Option<String>,
+    /// CSV only: `point` (default) writes `1.5` with commas between cells; `comma` writes
+    /// `1,5` with semicolons between cells, as spreadsheets set to Portuguese (Brazil)
+    /// read it.
+    pub decimal: Option<String>,
 }
 
 /// Most `tag` (and most `param`) filters of one query: each is one more condition of the
@@ -80,11 +89,13 @@ pub(super) fn push_tag(tags: &mut Vec<(String, String)>, value: &str) -> ApiResu
 struct ListRequest {
     filter: RunFilter,
     format: SampleFormat,
+    csv: CsvFormat,
 }
 
 fn parse_list_query(raw: Option<&str>) -> ApiResult<ListRequest> {
     let mut filter = RunFilter::default();
     let mut format = SampleFormat::Json;
+    let mut csv = CsvFormat::default();
     let mut limit = None;
     for (key, value) in form_urlencoded::parse(raw.unwrap_or("").as_bytes()) {
         let value = value.into_owned();
@@ -109,6 +120,7 @@ fn parse_list_query(raw: Option<&str>) -> ApiResult<ListRequest> {
                     }
                 };
             }
+            "decimal" => csv = super::csv::decimal(Some(&value))?,
             "param" => {
                 if filter.param_ranges.len() == MAX_FILTERS {
                     return Err(too_many("param"));
@@ -152,7 +164,11 @@ fn parse_list_query(raw: Option<&str>) -> ApiResult<ListRequest> {
             .filter(|l| (1..=max).contains(l))
             .ok_or_else(|| ApiError::bad_parameter("limit", format!("limit must be 1 to {max}")))?,
     };
-    Ok(ListRequest { filter, format })
+    Ok(ListRequest {
+        filter,
+        format,
+        csv,
+    })
 }
 
 /// Parameters a range filter may name.
@@ -215,7 +231,11 @@ pub async fn list_runs(
     Acting(actor): Acting,
     RawQuery(raw): RawQuery,
 ) -> ApiResult<Response> {
-    let ListRequest { filter, format } = parse_list_query(raw.as_deref())?;
+    let ListRequest {
+        filter,
+        format,
+        csv,
+    } = parse_list_query(raw.as_deref())?;
     let runs = state.service.runs(&actor, &filter).await?;
     let next_cursor = (runs.len() as i64 == filter.limit)
         .then(|| runs.last().map(|r| encode_cursor(r.seq())))
@@ -227,23 +247,10 @@ pub async fn list_runs(
         })
         .into_response());
     }
-    let csv = tokio::task::spawn_blocking(move || runs_csv(&runs))
+    let body = tokio::task::spawn_blocking(move || runs_csv(&runs, csv))
         .await
         .map_err(|_| ApiError::internal())?;
-    let mut response = (
-        [
-            (
-                header::CONTENT_TYPE,
-                HeaderValue::from_static("text/csv; charset=utf-8"),
-            ),
-            (
-                header::CONTENT_DISPOSITION,
-                HeaderValue::from_static("attachment; filename=\"runs.csv\""),
-            ),
-        ],
-        csv,
-    )
-        .into_response();
+    let mut response = super::csv::download(body, "runs.csv");
     if let Some(cursor) = next_cursor {
         let mut next: Vec<(String, String)> =
             form_urlencoded::parse(raw.unwrap_or_default().as_bytes())
@@ -306,8 +313,9 @@ pub async fn get_samples(
     let channels = pick_channels(&run, q.channels.as_deref())?;
     let series = state.service.series(&run, &channels).await?;
     let format = q.format.unwrap_or(SampleFormat::Json);
+    let csv = super::csv::decimal(q.decimal.as_deref())?;
     Ok(
-        tokio::task::spawn_blocking(move || render(&run, &series, &channels, format))
+        tokio::task::spawn_blocking(move || render(&run, &series, &channels, format, csv))
             .await
             .map_err(|_| ApiError::internal())?
             .into_response(),
@@ -367,6 +375,16 @@ mod tests {
         assert_eq!(e.extra["parameter"], "limit");
         let e = parse_list_query(Some("format=xml")).unwrap_err();
         assert_eq!(e.extra["parameter"], "format");
+    }
+
+    #[test]
+    fn the_csv_list_takes_a_decimal_comma() {
+        let r = parse_list_query(Some("format=csv&decimal=comma")).unwrap();
+        assert_eq!(r.csv, CsvFormat::DecimalComma);
+        let r = parse_list_query(Some("format=csv")).unwrap();
+        assert_eq!(r.csv, CsvFormat::DecimalPoint);
+        let e = parse_list_query(Some("format=csv&decimal=foo")).unwrap_err();
+        assert_eq!(e.extra["parameter"], "decimal");
     }
 
     #[test]

@@ -1,6 +1,6 @@
 //! Rendering samples: columnar JSON (`{"t": [...], "z_s": [...]}`, uPlot's data shape) or CSV.
 
-use crate::export::{Column, columns_csv, columns_json};
+use crate::export::{Column, CsvFormat, columns_csv, columns_json};
 use crate::model::channels::Channel;
 use crate::model::series::RunSeries;
 use crate::store::StoredRun;
@@ -33,13 +33,14 @@ pub fn download_name(name: &str, id: &str, extension: &str) -> String {
     format!("{stem}-{}.{extension}", &id[..id.len().min(8)])
 }
 
-/// Renders the channels of a run (those it lacks are left out).
+/// Renders the channels of a run (those it lacks are left out); CSV in `csv`.
 #[must_use]
 pub fn render(
     run: &StoredRun,
     series: &RunSeries,
     channels: &[Channel],
     format: SampleFormat,
+    csv: CsvFormat,
 ) -> Response {
     let owned: Vec<(Channel, Cow<'_, [f64]>)> = channels
         .iter()
@@ -55,25 +56,9 @@ pub fn render(
             columns_json(&columns),
         )
             .into_response(),
-        SampleFormat::Csv => {
-            let disposition = format!(
-                "attachment; filename=\"{}\"",
-                download_name(&run.meta.name, run.id.as_str(), "csv")
-            );
-            let mut response = (
-                [(
-                    header::CONTENT_TYPE,
-                    HeaderValue::from_static("text/csv; charset=utf-8"),
-                )],
-                columns_csv(&columns),
-            )
-                .into_response();
-            if let Ok(v) = HeaderValue::from_str(&disposition) {
-                response
-                    .headers_mut()
-                    .insert(header::CONTENT_DISPOSITION, v);
-            }
-            response
-        }
+        SampleFormat::Csv => super::csv::download(
+            columns_csv(&columns, csv),
+            &download_name(&run.meta.name, run.id.as_str(), "csv"),
+        ),
     }
 }

@@ -12,7 +12,6 @@ use crate::wire::sweep::SweepRequest;
 use crate::wire::views::{StudyPage, StudyView};
 use axum::Json;
 use axum::extract::{RawQuery, State};
-use axum::http::{HeaderValue, header};
 use axum::response::{IntoResponse, Response};
 use serde::Deserialize;
 
@@ -57,6 +56,10 @@ pub async fn list_sweeps(
 pub struct SweepQuery {
     /// `json` (default): status, progress and result; `csv`: the table, one row per point.
     pub format: Option<SampleFormat>,
+    /// CSV only: `point` (default) writes `1.5` with commas between cells; `comma` writes
+    /// `1,5` with semicolons between cells, as spreadsheets set to Portuguese (Brazil)
+    /// read it.
+    pub decimal: Option<String>,
 }
 
 /// A sweep's status, progress and result, or its table as CSV.
@@ -75,6 +78,7 @@ pub async fn get_sweep(
         .service
         .study(&actor, JobKind::Sweep, &JobId::from_client(&id))
         .await?;
+    let csv = super::csv::decimal(q.decimal.as_deref())?;
     if q.format != Some(SampleFormat::Csv) {
         return Ok(Json(StudyView::from(&job)).into_response());
     }
@@ -83,22 +87,8 @@ pub async fn get_sweep(
         .iter()
         .map(|(n, v)| (n.as_str(), v.as_slice()))
         .collect();
-    let mut response = (
-        [(
-            header::CONTENT_TYPE,
-            HeaderValue::from_static("text/csv; charset=utf-8"),
-        )],
-        columns_csv(&columns),
-    )
-        .into_response();
-    let disposition = format!(
-        "attachment; filename=\"{}\"",
-        download_name("sweep", job.id.as_str(), "csv")
-    );
-    if let Ok(v) = HeaderValue::from_str(&disposition) {
-        response
-            .headers_mut()
-            .insert(header::CONTENT_DISPOSITION, v);
-    }
-    Ok(response)
+    Ok(super::csv::download(
+        columns_csv(&columns, csv),
+        &download_name("sweep", job.id.as_str(), "csv"),
+    ))
 }

@@ -1,6 +1,6 @@
-//! The class view as CSV, in the export style of [`crate::export`]: numbers in their
-//! shortest exact form (empty when absent), text cells (team, author, run names) defused
-//! for spreadsheets by [`crate::export::csv_text_cell`].
+//! The class view as CSV, written by [`crate::export::CsvWriter`] in either of its
+//! formats: numbers in their shortest exact form (empty when absent), text cells (team,
+//! author, run names) defused for spreadsheets.
 //!
 //! - [`course_csv`]: the tidy course table, one row per run: id, name, team, author, kind,
 //!   the condition (test, k_s [N/m], load [kg], rpm), the other parameters (m_s, m_u [kg],
@@ -13,7 +13,7 @@
 use super::Estimate;
 use super::summary::{ClassRun, ClassSummary, Fitted, ModelValues};
 use crate::analysis::TestKind;
-use crate::export::{Cell, records_csv};
+use crate::export::{Cell, CsvFormat, records_csv};
 
 /// The columns of [`course_csv`].
 pub const COURSE_COLUMNS: [&str; 23] = [
@@ -96,10 +96,10 @@ pub fn course_rows(runs: &[ClassRun]) -> Vec<Vec<Cell<'_>>> {
     rows.collect()
 }
 
-/// [`course_rows`] as CSV.
+/// [`course_rows`] as CSV in `format`.
 #[must_use]
-pub fn course_csv(runs: &[ClassRun]) -> String {
-    records_csv(&COURSE_COLUMNS, course_rows(runs))
+pub fn course_csv(runs: &[ClassRun], format: CsvFormat) -> String {
+    records_csv(&COURSE_COLUMNS, course_rows(runs), format)
 }
 
 /// The estimates of [`summary_csv`], each written as five columns.
@@ -153,9 +153,9 @@ fn flag(b: bool) -> Cell<'static> {
     Cell::Text(if b { "true" } else { "false" }.into())
 }
 
-/// The summary table.
+/// The summary table in `format`.
 #[must_use]
-pub fn summary_csv(summary: &ClassSummary) -> String {
+pub fn summary_csv(summary: &ClassSummary, format: CsvFormat) -> String {
     let columns = summary_columns();
     let header: Vec<&str> = columns.iter().map(String::as_str).collect();
     let rows = summary.rows.iter().map(|r| {
@@ -189,7 +189,7 @@ pub fn summary_csv(summary: &ClassSummary) -> String {
         ]);
         cells
     });
-    records_csv(&header, rows)
+    records_csv(&header, rows, format)
 }
 
 #[cfg(test)]
@@ -207,13 +207,13 @@ mod tests {
             .collect();
         runs[0].author = Some("@ana".into());
         let defused = "\"'=HYPERLINK(\"\"http://x\"\",\"\"click\"\")\"";
-        let course = course_csv(&runs);
+        let course = course_csv(&runs, CsvFormat::DecimalPoint);
         let mut lines = course.lines();
         assert_eq!(lines.next(), Some(COURSE_COLUMNS.join(",").as_str()));
         let first = lines.next().unwrap();
         assert!(first.contains(&format!(",{defused},'@ana,experiment,free,200.0,")));
         assert_eq!(course.lines().count(), 4);
-        let summary = summary_csv(&summarise(&runs));
+        let summary = summary_csv(&summarise(&runs), CsvFormat::DecimalPoint);
         let row = summary.lines().nth(1).unwrap();
         assert!(
             row.starts_with(&format!("{defused},free,200.0,,,3,1.75,")),
@@ -226,9 +226,13 @@ mod tests {
     #[test]
     fn the_summary_table_has_a_column_per_header() {
         let runs: Vec<ClassRun> = (0..2).map(|k| free_run("A", k, 400.0, 1.7, 0.1)).collect();
-        let text = summary_csv(&summarise(&runs));
+        let text = summary_csv(&summarise(&runs), CsvFormat::DecimalPoint);
         let widths: Vec<usize> = text.lines().map(|l| l.split(',').count()).collect();
         assert_eq!(widths, [summary_columns().len(); 2]);
         assert!(text.lines().nth(1).unwrap().ends_with(",true,true,false"));
+        let text = summary_csv(&summarise(&runs), CsvFormat::DecimalComma);
+        let widths: Vec<usize> = text.lines().map(|l| l.split(';').count()).collect();
+        assert_eq!(widths, [summary_columns().len(); 2]);
+        assert!(text.lines().nth(1).unwrap().contains(";400,0;"), "{text}");
     }
 }

@@ -1,7 +1,7 @@
 //! What the commands share: reading a JSON spec file with error locations, writing a
 //! result, the output formats and progress bars on standard error.
 
-use crate::export::{Column, columns_csv, columns_json};
+use crate::export::{Column, CsvFormat, columns_csv, columns_json};
 use crate::wire::parse_json;
 use clap::ValueEnum;
 use std::io::Write;
@@ -45,7 +45,7 @@ pub(super) fn write_output(out: Option<&PathBuf>, text: &str) -> anyhow::Result<
 pub(super) fn columns(format: OutputFormat, columns: &[Column<'_>]) -> String {
     match format {
         OutputFormat::Json => columns_json(columns),
-        OutputFormat::Csv => columns_csv(columns),
+        OutputFormat::Csv => columns_csv(columns, CsvFormat::default()),
     }
 }
 

@@ -63,16 +63,21 @@ pub(super) async fn import(
             }
         })
         .collect();
-    let csv = links_csv(roster.iter().zip(&added).zip(&shown).map(
-        |(((_, line), (person, _)), link)| {
-            [
-                person.username.as_str(),
-                line.name.as_str(),
-                line.team.as_deref().unwrap_or(""),
-                link.as_str(),
-            ]
-        },
-    ));
+    let csv = links_csv(
+        roster
+            .iter()
+            .zip(&added)
+            .zip(&shown)
+            .map(|(((_, line), (person, _)), link)| {
+                [
+                    person.username.as_str(),
+                    line.name.as_str(),
+                    line.team.as_deref().unwrap_or(""),
+                    link.as_str(),
+                ]
+            }),
+        crate::export::CsvFormat::default(),
+    );
     let detail = format!("{} people", added.len());
     admin
         .audit(Some(&course), "person_added", Some("roster"), Some(&detail))

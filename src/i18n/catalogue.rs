@@ -396,6 +396,10 @@ pub const PT_BR: &[Entry] = &[
         "format deve ser `json` ou `csv`",
     ),
     entry(
+        "decimal must be `point` or `comma`",
+        "decimal deve ser `point` ou `comma`",
+    ),
+    entry(
         "kind must be `simulation` or `experiment`",
         "kind deve ser `simulation` ou `experiment`",
     ),

@@ -193,10 +193,10 @@ pub fn class_runs(runs: &[StoredRun], names: &RunLabels, fits: &[StoredJob]) -> 
         .collect()
 }
 
-/// The summary table (CSV, one row per team and condition).
+/// The summary table (CSV in `format`, one row per team and condition).
 #[must_use]
-pub fn summary_table(summary: &ClassSummary) -> String {
-    summary_csv(summary)
+pub fn summary_table(summary: &ClassSummary, format: crate::export::CsvFormat) -> String {
+    summary_csv(summary, format)
 }
 
 impl Service {

@@ -1,7 +1,7 @@
 //! What the API returns for stored runs and jobs: decoded rows turned into the documents
 //! clients read, with links to related resources.
 
-use crate::export::{Cell, records_csv};
+use crate::export::{Cell, CsvFormat, records_csv};
 use crate::model::channels::Channel;
 use crate::model::params::ParamSet;
 use crate::store::{
@@ -237,7 +237,7 @@ pub const RUNS_CSV_COLUMNS: [&str; 14] = [
 /// The runs as CSV, one row per run in the given order, every text cell defused for
 /// spreadsheets.
 #[must_use]
-pub fn runs_csv(runs: &[StoredRun]) -> String {
+pub fn runs_csv(runs: &[StoredRun], format: CsvFormat) -> String {
     let rows = runs.iter().map(|run| {
         let params = run.params();
         let param = |f: fn(&ParamSet) -> f64| Cell::Number(params.as_ref().map(f));
@@ -265,7 +265,7 @@ pub fn runs_csv(runs: &[StoredRun]) -> String {
             Cell::Number(z_s.and_then(|f| f.damping_ratio)),
         ]
     });
-    records_csv(&RUNS_CSV_COLUMNS, rows)
+    records_csv(&RUNS_CSV_COLUMNS, rows, format)
 }
 
 /// A job as returned by `GET /api/v1/jobs/{id}`.

@@ -9,6 +9,7 @@ mod contract_common;
 mod contract_db;
 mod contract_lists;
 mod contract_physics;
+mod csv_decimal;
 mod design;
 mod experiments;
 mod fits;

@@ -342,6 +342,7 @@ fn cases(sim: &str, job: &str, exp: &str) -> Vec<Case> {
         post("/api/v1/simulations?wait=1000", &harmonic_request()),
         get(format!("/api/v1/runs/{sim}/plot.svg?width=1")),
         get("/api/v1/runs?format=xml"),
+        get("/api/v1/runs?format=csv&decimal=foo"),
         get("/api/v1/runs?kind=other"),
         get("/api/v1/runs?order=random"),
         get("/api/v1/runs?tag=group"),
