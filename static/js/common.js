@@ -210,12 +210,15 @@ export function safeNext(next) {
   }
 }
 
-/// A request to the API: the parsed answer, or an error carrying the problem document,
-/// the status and any Retry-After. A caller without a usable credential in class mode
+/// A request to the API in the page's language (so a problem's detail comes in it): the
+/// parsed answer, or an error carrying the problem document, the status and any
+/// Retry-After. A caller without a usable credential in class mode
 /// (`401 unauthenticated`) is sent to the sign-in page, which brings them back here; the
 /// promise then never settles, so the page shows no error while it goes.
 export async function api(path, options = {}) {
-  const response = await fetch(path, options);
+  const headers = new Headers(options.headers);
+  if (!headers.has("accept-language")) headers.set("accept-language", lang);
+  const response = await fetch(path, { ...options, headers });
   const type = response.headers.get("content-type") || "";
   const body = type.includes("json") ? await response.json() : await response.text();
   if (!response.ok) {
@@ -237,7 +240,7 @@ let caller = null;
 /// The caller, as `GET /api/v1/session` answers (asked once per page load): in personal
 /// mode `{mode: "personal", signed_in: true, site_admin: true, courses: []}`.
 export function session() {
-  caller ??= fetch("/api/v1/session", { headers: { accept: "application/json" } })
+  caller ??= fetch("/api/v1/session", { headers: { accept: "application/json", "accept-language": lang } })
     .then((r) => (r.ok ? r.json() : Promise.reject(new Error(`HTTP ${r.status}`))));
   return caller;
 }
@@ -386,6 +389,16 @@ export function clearFieldErrors() {
 
 export function link(href, text) {
   return el("a", { href, text });
+}
+
+/// The CSV dialect of the page's language: in pt-BR semicolons between cells and decimal
+/// commas, as spreadsheets set to Portuguese read them; otherwise commas and points.
+export const CSV_DELIMITER = lang === "pt-BR" ? ";" : ",";
+
+/// The address of a CSV download of the API in the page's dialect (`decimal=comma` in pt-BR).
+export function csvUrl(url) {
+  if (lang !== "pt-BR") return url;
+  return `${url}${url.includes("?") ? "&" : "?"}decimal=comma`;
 }
 
 /// Key/value rows of an object into a two-column table body.

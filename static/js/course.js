@@ -3,7 +3,7 @@
 // sees the roster and the results only; the course is the caller's one staff membership,
 // or `?id=` among several.
 
-import { api, clearFieldErrors, copyOnClick, el, fixed, isStaff, link, membership, num, postJson, query, session, showError, showFieldErrors, t, tValue } from "./common.js";
+import { api, clearFieldErrors, copyOnClick, CSV_DELIMITER, csvUrl, el, fixed, isStaff, link, membership, num, postJson, query, session, showError, showFieldErrors, t, tValue } from "./common.js";
 
 const $ = (id) => document.getElementById(id);
 const problem = $("problem");
@@ -86,7 +86,8 @@ async function roster(id) {
 const csvCell = (text) => `"${(/^[=+\-@\t\r]/.test(text) ? `'${text}` : text).replaceAll('"', '""')}"`;
 
 // The roster import (instructors): the file is sent as it is; the answer's links become
-// full addresses of this server, shown once and offered as a CSV download.
+// full addresses of this server, shown once and offered as a CSV download (with
+// semicolons between cells in pt-BR, as the API's `decimal=comma`).
 function importForm(id) {
   $("import-form").addEventListener("submit", async (event) => {
     event.preventDefault();
@@ -99,7 +100,8 @@ function importForm(id) {
       $("links-table").querySelector("tbody").replaceChildren(...rows.map((p) => el("tr", {},
         el("td", { text: p.username }), el("td", { text: p.name }), el("td", { text: p.team || "–" }),
         el("td", {}, p.url ? el("code", { text: p.url }) : t("course.hasPassword")))));
-      const csv = ["username,name,team,link", ...rows.map((p) => [p.username, p.name, p.team || "", p.url].map(csvCell).join(","))].join("\r\n");
+      const header = ["username", "name", "team", "link"].join(CSV_DELIMITER);
+      const csv = [header, ...rows.map((p) => [p.username, p.name, p.team || "", p.url].map(csvCell).join(CSV_DELIMITER))].join("\r\n");
       $("links-download").href = URL.createObjectURL(new Blob([csv], { type: "text/csv" }));
       $("imported").hidden = false;
       $("import-file").value = "";
@@ -198,7 +200,7 @@ async function summary(id) {
     el("td", { text: flags(row, data.thresholds) }))));
   $("class-empty").hidden = data.rows.length > 0;
   const base = `/api/v1/courses/${encodeURIComponent(id)}`;
-  $("class-downloads").replaceChildren(link(`${base}/summary?format=csv`, t("course.download.summary")), " · ", link(`${base}/export.csv`, t("course.download.export")));
+  $("class-downloads").replaceChildren(link(csvUrl(`${base}/summary?format=csv`), t("course.download.summary")), " · ", link(csvUrl(`${base}/export.csv`), t("course.download.export")));
   const figures = [["frequency", t("course.figure.frequency")], ["damping", t("course.figure.damping")], ["overlay", t("course.figure.overlay")]];
   // The frequency figure needs a model: a row whose runs state the parameters.
   const drawn = figures.filter(([name]) => data.rows.length && (name !== "frequency" || data.rows.some((r) => r.model_frequency_hz !== null)));

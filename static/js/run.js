@@ -4,7 +4,7 @@
 
 import { analysisRows } from "./analysis.js";
 import { lineChart } from "./charts.js";
-import { api, el, fillTable, kvTable, link, mayDelete, num, ownerText, query, session, showError, t, tNodes, tValue } from "./common.js";
+import { api, csvUrl, el, fillTable, kvTable, link, mayDelete, num, ownerText, query, session, showError, t, tNodes, tValue } from "./common.js";
 
 const id = query().get("id");
 const errorBox = document.getElementById("error");
@@ -14,7 +14,7 @@ function downloads(run) {
   const base = `/api/v1/runs/${encodeURIComponent(run.id)}`;
   const box = document.getElementById("downloads");
   const links = [
-    link(`${base}/samples?format=csv`, t("run.download.samplesCsv")),
+    link(csvUrl(`${base}/samples?format=csv`), t("run.download.samplesCsv")),
     link(`${base}/samples`, t("run.download.samplesJson")),
     link(`${base}/plot.svg`, t("run.download.plotSvg")),
     link(`${base}/plot.png`, t("run.download.plotPng")),

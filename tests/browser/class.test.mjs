@@ -249,6 +249,13 @@ test("the class pages in pt-BR: course, account and sign-in, nothing left untran
   const first = summary.rows[0];
   const mean = String(Number(first.frequency_hz.mean.toPrecision(4))).replace(".", ",");
   assert.ok((await page.locator("#class-table tbody tr", { hasText: first.team }).first().innerText()).includes(mean), `the mean frequency ${mean} with a decimal comma`);
+  const downloads = await page.locator("#class-downloads a").evaluateAll((links) => links.map((a) => a.getAttribute("href")));
+  assert.equal(downloads.length, 2, downloads.join(" "));
+  for (const href of downloads) {
+    assert.match(href, /[?&]decimal=comma$/, "the class tables download with a decimal comma");
+    const csv = await (await asInstructor(href)).text();
+    assert.match(csv.split("\n")[0], /^[a-z_]+;[a-z_]+;/, `${href}: semicolons between cells`);
+  }
   failures.push(...(await untranslated(page)).map((what) => `/course: ${what}`));
   failures.push(...(await accessibility(t, page, "/course (pt-BR)")));
   await shot(page, "pt-BR-course-class");

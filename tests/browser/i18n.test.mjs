@@ -201,6 +201,49 @@ test("the switch in the bar changes the language and is remembered across reload
   await portuguese.close();
 });
 
+test("a page in Portuguese asks the API in Portuguese and offers its CSV with a decimal comma", async () => {
+  const pt = catalogues["pt-BR"];
+  // The browser prefers English; the switch chose Portuguese.
+  const context = await browser.newContext({ viewport: { width: 1200, height: 900 }, locale: "en-US" });
+  await context.addInitScript(() => localStorage.setItem("quartercar.lang", "pt-BR"));
+  const asked = [];
+  context.on("request", (request) => {
+    if (new URL(request.url()).pathname.startsWith("/api/v1/")) asked.push([request.url(), request.headers()["accept-language"]]);
+  });
+  const missing = await open("/run?id=nope", "pt-BR missing run", { within: context, expected: /status of 404/ });
+  await translated(missing, "pt-BR");
+  const box = missing.locator("#error");
+  await box.waitFor({ state: "visible" });
+  const problem = async (language) => (await fetch(`${base}/api/v1/runs/nope`, { headers: { "accept-language": language } })).json();
+  const [portuguese, english] = [await problem("pt-BR"), await problem("en")];
+  assert.notEqual(portuguese.detail, english.detail, "the server translates this detail");
+  const shown = await box.innerText();
+  assert.ok(shown.includes(portuguese.detail), `the Portuguese detail is shown: ${shown}`);
+  assert.ok(!shown.includes(english.detail), `not the English one: ${shown}`);
+  await missing.close();
+
+  const run = await open(`/run?id=${state.simId}`, "pt-BR run downloads", { within: context });
+  await translated(run, "pt-BR");
+  const csvLink = run.locator("#downloads a", { hasText: pt["run.download.samplesCsv"] });
+  await csvLink.waitFor();
+  const href = await csvLink.getAttribute("href");
+  assert.match(href, /[?&]format=csv&decimal=comma$/, href);
+  const csv = await (await fetch(`${base}${href}`)).text();
+  assert.match(csv.split("\n")[0], /^t;z_r;/, "semicolons between cells");
+  assert.match(csv.split("\n")[2], /^0,0\d+;/, "a decimal comma");
+  await run.close();
+  assert.ok(asked.length >= 3, `the pages asked the API: ${JSON.stringify(asked)}`);
+  assert.deepEqual(asked.filter(([, language]) => language !== "pt-BR"), [], "every API request is in the page's language");
+  await context.close();
+
+  const englishRun = await open(`/run?id=${state.simId}`, "en run downloads", { locale: "en-US" });
+  await translated(englishRun, "en");
+  const englishLink = englishRun.locator("#downloads a", { hasText: catalogues.en["run.download.samplesCsv"] });
+  await englishLink.waitFor();
+  assert.match(await englishLink.getAttribute("href"), /[?&]format=csv$/);
+  await englishRun.close();
+});
+
 test("no page logged an error", () => {
   assert.deepEqual(problems, []);
 });
