@@ -24,7 +24,7 @@ pub mod class;
 pub mod cli;
 /// Comparison of runs: alignment, common grid, metrics, decimation.
 pub mod compare;
-/// Columnar JSON and CSV renderings of samples.
+/// Columnar JSON of samples, and CSV tables in the decimal-point or decimal-comma format.
 pub mod export;
 /// The languages of problem details: negotiation and the pt-BR catalogue of messages.
 pub mod i18n;
