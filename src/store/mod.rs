@@ -5,10 +5,13 @@
 //!
 //! Writes go through a pool of exactly one connection, so write transactions never race
 //! each other for the lock ("database is locked" cannot happen inside one process), and
-//! reads use a separate pool that WAL mode lets run beside the writer.
+//! reads use a separate pool that WAL mode lets run beside the writer. A third connection
+//! folds the write-ahead log into the database file in the background (see
+//! [`checkpoint`]), so that no commit waits for that copy and its `fsync`.
 
 mod audit;
 mod blob;
+mod checkpoint;
 mod courses;
 mod experiments;
 mod ids;
@@ -109,6 +112,7 @@ impl From<sqlx::Error> for StoreError {
 pub struct Store {
     write: SqlitePool,
     read: SqlitePool,
+    checkpoint: SqlitePool,
 }
 
 /// Connection options from a file path or a `sqlite://` URL, with every pragma explicit.
@@ -154,19 +158,25 @@ impl Store {
         }
         let write = SqlitePoolOptions::new()
             .max_connections(1)
-            .connect_with(options.clone())
+            .connect_with(checkpoint::writer_options(options.clone()))
             .await?;
         MIGRATOR.run(&write).await?;
+        let checkpoint = checkpoint::start(options.clone()).await?;
         let read = SqlitePoolOptions::new()
             .max_connections(8)
             .connect_with(options.read_only(true))
             .await?;
-        Ok(Self { write, read })
+        Ok(Self {
+            write,
+            read,
+            checkpoint,
+        })
     }
 
     /// Closes both pools, waiting for connections to return, and folds the write-ahead
     /// log into the main file (then empty), so that the file alone is the whole database.
     pub async fn close(&self) {
+        self.checkpoint.close().await;
         self.read.close().await;
         if let Err(e) = sqlx::query("pragma wal_checkpoint(truncate)")
             .execute(&self.write)
