@@ -3,8 +3,14 @@
 //! server on loopback with a fresh SQLite file, in personal mode and again in class mode
 //! with each client a student sending a bearer token. Then a token check (parse, hash,
 //! indexed lookup), the class summary of 30 teams × 20 uploaded runs over HTTP, uploads,
-//! comparisons and the runs list. Run with `cargo bench --bench http`. Prints runs per
-//! second (whole round trips) and times [s] as JSON.
+//! comparisons and the runs list. Run with `cargo bench --bench http`
+//! (`cargo bench --bench http -- throughput` stops after the throughput rounds). Prints runs
+//! per second (whole round trips) and times [s] as JSON.
+//!
+//! Runs per second depend on what else the machine is doing; `cpu_ms_per_run`, the
+//! process's CPU time (user + system, server and clients together, from `/proc/self/stat`
+//! on Linux) per run of the faster round, much less so: compare it across builds measured
+//! on a busy machine.
 
 use quartercar::app::{App, ServeConfig};
 use serde_json::json;
@@ -129,11 +135,48 @@ async fn list_10k() -> f64 {
     first.max(filtered)
 }
 
-/// Seconds for `CLIENTS` concurrent clients to each simulate and fetch `RUNS_PER_CLIENT`
-/// runs of `linear_single_10k`; client `i` sends `auth[i % auth.len()]` as its
-/// `Authorization` header (the first `CLIENTS` are used), or none when `auth` is empty
-/// (personal mode).
-async fn simulate_and_fetch(client: &reqwest::Client, base: &str, auth: &[String]) -> f64 {
+/// This process's CPU time so far (user + system) [s], where Linux tells it.
+fn process_cpu_s() -> Option<f64> {
+    let stat = std::fs::read_to_string("/proc/self/stat").ok()?;
+    // Fields after the parenthesised command name; utime and stime are the 12th and 13th.
+    let mut fields = stat.get(stat.rfind(')')? + 2..)?.split(' ').skip(11);
+    let ticks = |f: Option<&str>| f.and_then(|v| v.parse::<u64>().ok());
+    let (user, system) = (ticks(fields.next())?, ticks(fields.next())?);
+    // Clock ticks of 1/100 s, as on every Linux architecture this builds for.
+    Some((user + system) as f64 / 100.0)
+}
+
+/// One throughput round: wall seconds and process CPU seconds.
+#[derive(Clone, Copy)]
+struct Round {
+    seconds: f64,
+    cpu_s: Option<f64>,
+}
+
+impl Round {
+    const NONE: Self = Self {
+        seconds: f64::INFINITY,
+        cpu_s: None,
+    };
+
+    /// The faster of two rounds.
+    fn best(self, other: Self) -> Self {
+        if other.seconds < self.seconds {
+            other
+        } else {
+            self
+        }
+    }
+
+    fn cpu_ms_per_run(self, runs: usize) -> Option<f64> {
+        self.cpu_s.map(|c| 1000.0 * c / runs as f64)
+    }
+}
+
+/// `CLIENTS` concurrent clients each simulate and fetch `RUNS_PER_CLIENT` runs of
+/// `linear_single_10k`; client `i` sends `auth[i % auth.len()]` as its `Authorization`
+/// header (the first `CLIENTS` are used), or none when `auth` is empty (personal mode).
+async fn simulate_and_fetch(client: &reqwest::Client, base: &str, auth: &[String]) -> Round {
     let request = json!({
         "name": "linear_single_10k",
         "params": {"m_s": 1.6, "m_u": 0.6, "k_s": 200, "c_s": 8, "k_t": 10000},
@@ -141,6 +184,7 @@ async fn simulate_and_fetch(client: &reqwest::Client, base: &str, auth: &[String
         "duration_s": 10, "sample_rate_hz": 1000
     });
     let start = Instant::now();
+    let cpu_start = process_cpu_s();
     let tasks: Vec<_> = (0..CLIENTS)
         .map(|i| {
             let (client, base, request) = (client.clone(), base.to_string(), request.clone());
@@ -176,7 +220,12 @@ async fn simulate_and_fetch(client: &reqwest::Client, base: &str, auth: &[String
     for t in tasks {
         t.await.expect("client");
     }
-    start.elapsed().as_secs_f64()
+    Round {
+        seconds: start.elapsed().as_secs_f64(),
+        cpu_s: process_cpu_s()
+            .zip(cpu_start)
+            .map(|(end, start)| end - start),
+    }
 }
 
 /// A server on a loopback port of its own, until [`Served::stop`].
@@ -217,26 +266,37 @@ async fn run() {
     let class = write_class(class_db, 30).await;
     let class_server = serve(&ServeConfig::for_database(class_db)).await;
     let class_base = class_server.base.clone();
-    let (mut seconds, mut bearer_seconds) = (f64::INFINITY, f64::INFINITY);
+    let (mut personal_round, mut bearer_round) = (Round::NONE, Round::NONE);
     for _ in 0..2 {
-        seconds = seconds.min(simulate_and_fetch(&client, &base, &[]).await);
-        bearer_seconds =
-            bearer_seconds.min(simulate_and_fetch(&client, &class_base, &class.students).await);
+        personal_round = personal_round.best(simulate_and_fetch(&client, &base, &[]).await);
+        bearer_round =
+            bearer_round.best(simulate_and_fetch(&client, &class_base, &class.students).await);
     }
     class_server.stop().await;
+    let runs = CLIENTS * RUNS_PER_CLIENT;
+    let (seconds, bearer_seconds) = (personal_round.seconds, bearer_round.seconds);
+    let throughput = json!([
+        {"name": "http_simulate_and_fetch_10k", "clients": CLIENTS, "runs": runs,
+         "seconds": seconds, "runs_per_s": runs as f64 / seconds,
+         "cpu_ms_per_run": personal_round.cpu_ms_per_run(runs)},
+        {"name": "http_simulate_and_fetch_10k_bearer", "clients": CLIENTS, "runs": runs,
+         "seconds": bearer_seconds, "runs_per_s": runs as f64 / bearer_seconds,
+         "cpu_ms_per_run": bearer_round.cpu_ms_per_run(runs),
+         "time_vs_personal": bearer_seconds / seconds},
+    ]);
+    if std::env::args().skip(1).any(|a| a == "throughput") {
+        println!("{}", json!({ "cases": throughput }));
+        personal.stop().await;
+        return;
+    }
     let token_check = token_check(class_db, &class.students[0]).await;
     let summary = class_summary_30x20(&client).await;
-    let runs = CLIENTS * RUNS_PER_CLIENT;
     let upload = upload_200k(&client, &base).await;
     let compare = compare_100k(&client, &base).await;
     println!(
         "{}",
         json!({"cases": [
-            {"name": "http_simulate_and_fetch_10k", "clients": CLIENTS, "runs": runs,
-             "seconds": seconds, "runs_per_s": runs as f64 / seconds},
-            {"name": "http_simulate_and_fetch_10k_bearer", "clients": CLIENTS, "runs": runs,
-             "seconds": bearer_seconds, "runs_per_s": runs as f64 / bearer_seconds,
-             "time_vs_personal": bearer_seconds / seconds},
+            throughput[0], throughput[1],
             {"name": "token_check_cached", "seconds": token_check.0},
             {"name": "token_check_database", "seconds": token_check.1},
             {"name": "http_class_summary_30x20", "runs": 600, "seconds": summary},
