@@ -123,13 +123,13 @@ pub fn unpadded_fft_peak(z: &[f64], sample_rate_hz: f64) -> Option<UnpaddedPeak>
         return None;
     }
     let mean = z.iter().sum::<f64>() / n as f64;
-    let x = forward_fft(n, z.iter().map(|v| v - mean));
-    let (bin, value) = x
-        .iter()
-        .enumerate()
-        .skip(1)
-        .map(|(k, c)| (k, c.norm_sqr().sqrt()))
-        .max_by(|a, b| a.1.total_cmp(&b.1))?;
+    let (bin, value) = forward_fft(n, z.iter().map(|v| v - mean), |x| {
+        x.iter()
+            .enumerate()
+            .skip(1)
+            .map(|(k, c)| (k, c.norm_sqr().sqrt()))
+            .max_by(|a, b| a.1.total_cmp(&b.1))
+    })?;
     Some(UnpaddedPeak {
         bin,
         n_fft: n,
@@ -138,25 +138,55 @@ pub fn unpadded_fft_peak(z: &[f64], sample_rate_hz: f64) -> Option<UnpaddedPeak>
     })
 }
 
+/// An FFT plan's buffers, kept with it: zeroed megabyte-sized vectors allocated for every
+/// transform cost as much as the transform of a padded 10 s record.
+struct FftBuffers {
+    input: Vec<f64>,
+    output: Vec<Complex<f64>>,
+    scratch: Vec<Complex<f64>>,
+}
+
 thread_local! {
     /// FFT plans by size, kept per thread: planning a 2¹⁷-point transform computes its
     /// twiddle factors, which costs more than the transform itself. A pure cache: the
     /// results do not depend on it.
     static PLANNER: std::cell::RefCell<RealFftPlanner<f64>> =
         std::cell::RefCell::new(RealFftPlanner::new());
+    /// The buffers of the last transform this thread ran, reused when large enough.
+    static BUFFERS: std::cell::RefCell<FftBuffers> = const {
+        std::cell::RefCell::new(FftBuffers {
+            input: Vec::new(),
+            output: Vec::new(),
+            scratch: Vec::new(),
+        })
+    };
 }
 
-/// rfft of `values` zero-padded to `n_fft`.
-fn forward_fft(n_fft: usize, values: impl Iterator<Item = f64>) -> Vec<Complex<f64>> {
+/// `read(X)` of X = rfft of `values` zero-padded to `n_fft` (bins 0 … n_fft/2).
+fn forward_fft<R>(
+    n_fft: usize,
+    values: impl Iterator<Item = f64>,
+    read: impl FnOnce(&[Complex<f64>]) -> R,
+) -> R {
     let r2c = PLANNER.with(|p| p.borrow_mut().plan_fft_forward(n_fft));
-    let mut input = r2c.make_input_vec();
-    for (slot, v) in input.iter_mut().zip(values) {
-        *slot = v;
-    }
-    let mut output = r2c.make_output_vec();
-    r2c.process(&mut input, &mut output)
-        .expect("buffers are made by the plan itself");
-    output
+    BUFFERS.with(|buffers| {
+        let buffers = &mut *buffers.borrow_mut();
+        buffers.input.clear();
+        buffers.input.extend(values.take(n_fft));
+        buffers.input.resize(n_fft, 0.0);
+        let zero = Complex::new(0.0, 0.0);
+        buffers.output.clear();
+        buffers.output.resize(n_fft / 2 + 1, zero);
+        buffers.scratch.clear();
+        buffers.scratch.resize(r2c.get_scratch_len(), zero);
+        r2c.process_with_scratch(
+            &mut buffers.input,
+            &mut buffers.output,
+            &mut buffers.scratch,
+        )
+        .expect("buffers are sized by the plan itself");
+        read(&buffers.output)
+    })
 }
 
 /// The full zero-padded Hann amplitude spectrum, before thinning.
@@ -180,28 +210,26 @@ impl PaddedSpectrum {
             .min(MAX_FFT_LEN)
             .max(n);
         let step = std::f64::consts::TAU / n as f64;
-        let window = |i: usize| 0.5 - 0.5 * (step * i as f64).cos();
-        let window_sum: f64 = (0..n).map(window).sum();
-        let x = forward_fft(
-            n_fft,
-            z.iter()
-                .enumerate()
-                .map(|(i, v)| (v - baseline) * window(i)),
-        );
-        let last = x.len() - 1;
-        let amplitudes = x
-            .iter()
-            .enumerate()
-            .map(|(k, c)| {
-                // DC and (even n_fft) Nyquist have no negative-frequency twin.
-                let one_sided = if k == 0 || (k == last && n_fft.is_multiple_of(2)) {
-                    1.0
-                } else {
-                    2.0
-                };
-                one_sided * c.norm_sqr().sqrt() / window_sum
-            })
+        let window: Vec<f64> = (0..n)
+            .map(|i| 0.5 - 0.5 * (step * i as f64).cos())
             .collect();
+        let window_sum: f64 = window.iter().sum();
+        let windowed = z.iter().zip(&window).map(|(v, w)| (v - baseline) * w);
+        let amplitudes = forward_fft(n_fft, windowed, |x| {
+            let last = x.len() - 1;
+            x.iter()
+                .enumerate()
+                .map(|(k, c)| {
+                    // DC and (even n_fft) Nyquist have no negative-frequency twin.
+                    let one_sided = if k == 0 || (k == last && n_fft.is_multiple_of(2)) {
+                        1.0
+                    } else {
+                        2.0
+                    };
+                    one_sided * c.norm_sqr().sqrt() / window_sum
+                })
+                .collect()
+        });
         let sample_rate_hz = 1.0 / dt;
         Self {
             amplitudes,
