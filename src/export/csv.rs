@@ -71,7 +71,7 @@ pub enum Cell<'a> {
 pub struct CsvWriter {
     format: CsvFormat,
     out: String,
-    numbers: ryu::Buffer,
+    numbers: zmij::Buffer,
     /// Whether the current row has a cell yet.
     in_row: bool,
 }
@@ -88,7 +88,7 @@ impl CsvWriter {
         Self {
             format,
             out: String::with_capacity(bytes),
-            numbers: ryu::Buffer::new(),
+            numbers: zmij::Buffer::new(),
             in_row: false,
         }
     }

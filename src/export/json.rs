@@ -11,7 +11,7 @@ pub fn columns_json(columns: &[Column<'_>]) -> String {
     let n: usize = columns.iter().map(|(_, v)| v.len()).sum();
     let mut out = String::with_capacity(16 + n * 22);
     out.push('{');
-    let mut buf = ryu::Buffer::new();
+    let mut buf = zmij::Buffer::new();
     for (i, (name, values)) in columns.iter().enumerate() {
         if i > 0 {
             out.push(',');
