@@ -174,10 +174,11 @@ fn forward_fft<R>(
         buffers.input.clear();
         buffers.input.extend(values.take(n_fft));
         buffers.input.resize(n_fft, 0.0);
+        // The transform overwrites all of its output and scratch, so only their lengths
+        // are set (`resize` zeroes only what it adds); the input is its scratch too, so it
+        // is filled again every time.
         let zero = Complex::new(0.0, 0.0);
-        buffers.output.clear();
         buffers.output.resize(n_fft / 2 + 1, zero);
-        buffers.scratch.clear();
         buffers.scratch.resize(r2c.get_scratch_len(), zero);
         r2c.process_with_scratch(
             &mut buffers.input,
