@@ -218,16 +218,21 @@ impl SimulatedSeries {
     }
 
     /// Rebuilds a series from stored channels. Channels not given are left empty, so only
-    /// channels whose [`Channel::dependencies`] were given may be read from it.
-    #[must_use]
+    /// channels whose [`Channel::dependencies`] were given may be read from it
+    /// ([`Self::can_read`]).
+    ///
+    /// # Errors
+    /// When a given channel does not hold `n_samples` values (storage that does not
+    /// match its run): the series is refused rather than read out of bounds.
     pub fn from_stored(
         mut stored: std::collections::BTreeMap<String, Vec<f64>>,
         n_samples: usize,
         params: Params,
         sample_rate_hz: f64,
-    ) -> Self {
+    ) -> Result<Self, InconsistentSeries> {
+        check_lengths(&stored, n_samples)?;
         let mut take = |c: Channel| stored.remove(c.name()).unwrap_or_default();
-        Self {
+        Ok(Self {
             z_r: take(Channel::ZR),
             z_u: take(Channel::ZU),
             v_u: take(Channel::VU),
@@ -238,7 +243,17 @@ impl SimulatedSeries {
             terms: Terms::NONE,
             sample_rate_hz,
             n_samples,
-        }
+        })
+    }
+
+    /// Whether `channel` can be read: every channel it is computed from holds
+    /// [`Self::len`] values (a series rebuilt from part of storage lacks the others).
+    #[must_use]
+    pub fn can_read(&self, channel: Channel) -> bool {
+        channel
+            .dependencies()
+            .iter()
+            .all(|d| self.stored(*d).is_some_and(|v| v.len() == self.n_samples))
     }
 
     /// The same series, read with the force law of `terms`.
@@ -309,18 +324,17 @@ impl SimulatedSeries {
             Channel::Travel => self.z_s.iter().zip(&self.z_u).map(|(s, u)| s - u).collect(),
             Channel::AS | Channel::AU | Channel::TireForce | Channel::Contact => {
                 let zr_dot = self.road_velocity();
-                let z_r = |k: usize| {
-                    if self.z_r.is_empty() {
-                        0.0
-                    } else {
-                        self.z_r[k]
-                    }
-                };
+                let z_r = |k: usize| self.z_r.get(k).copied().unwrap_or(0.0);
                 let zr_dot = |k: usize| zr_dot.get(k).copied().unwrap_or(0.0);
                 let law = ForceLaw::new(&p, &self.terms);
-                (0..n)
-                    .map(|k| {
-                        let q = [self.z_u[k], self.v_u[k], self.z_s[k], self.v_s[k]];
+                // Zipped, never indexed: a series missing a state yields fewer values
+                // (callers check `can_read` first), never a panic.
+                let states = self.z_u.iter().zip(&self.v_u).zip(&self.z_s).zip(&self.v_s);
+                states
+                    .take(n)
+                    .enumerate()
+                    .map(|(k, (((z_u, v_u), z_s), v_s))| {
+                        let q = [*z_u, *v_u, *z_s, *v_s];
                         let e = law.evaluate(&q, z_r(k), zr_dot(k));
                         match channel {
                             Channel::AS => e.a_s,
@@ -339,9 +353,59 @@ impl SimulatedSeries {
     }
 }
 
+/// Stored channels whose lengths do not match their run.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("channel {channel} holds {found} values, its run {expected}")]
+pub struct InconsistentSeries {
+    pub channel: String,
+    pub expected: usize,
+    pub found: usize,
+}
+
+/// Checks that every channel of `stored` holds `n_samples` values.
+///
+/// # Errors
+/// The first channel that does not.
+pub fn check_lengths(
+    stored: &std::collections::BTreeMap<String, Vec<f64>>,
+    n_samples: usize,
+) -> Result<(), InconsistentSeries> {
+    match stored.iter().find(|(_, v)| v.len() != n_samples) {
+        Some((name, v)) => Err(InconsistentSeries {
+            channel: name.clone(),
+            expected: n_samples,
+            found: v.len(),
+        }),
+        None => Ok(()),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_channel_of_another_length_than_its_run_is_refused() {
+        let stored = std::collections::BTreeMap::from([
+            ("z_u".to_string(), vec![0.0; 5]),
+            ("z_s".to_string(), vec![0.0; 3]),
+        ]);
+        let err = SimulatedSeries::from_stored(stored, 5, Params::TABLE1, 10.0).unwrap_err();
+        assert_eq!(
+            (err.channel.as_str(), err.expected, err.found),
+            ("z_s", 5, 3)
+        );
+    }
+
+    #[test]
+    fn a_partial_series_reads_only_what_it_has_and_never_panics() {
+        let stored = std::collections::BTreeMap::from([("z_s".to_string(), vec![0.1; 4])]);
+        let s = SimulatedSeries::from_stored(stored, 4, Params::TABLE1, 10.0).unwrap();
+        assert!(s.can_read(Channel::ZS) && s.can_read(Channel::T));
+        assert!(!s.can_read(Channel::AS) && !s.can_read(Channel::Travel));
+        // Read anyway, a channel whose inputs are missing is short, not a panic.
+        assert!(s.channel(Channel::AS).len() < 4);
+    }
 
     #[test]
     fn every_channel_name_round_trips() {
@@ -379,8 +443,10 @@ mod tests {
                 .iter()
                 .map(|d| (d.name().to_string(), full.stored(*d).unwrap().to_vec()))
                 .collect();
-            let partial =
-                SimulatedSeries::from_stored(stored, n, full.params, 10.0).with_terms(full.terms);
+            let partial = SimulatedSeries::from_stored(stored, n, full.params, 10.0)
+                .unwrap()
+                .with_terms(full.terms);
+            assert!(partial.can_read(c), "{}", c.name());
             assert_eq!(partial.channel(c), full.channel(c), "{}", c.name());
         }
     }

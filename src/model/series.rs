@@ -5,7 +5,7 @@
 //! (with a wheel track) `z_u`, as absolute heights in metres, and derives nothing
 //! ([`MeasuredSeries`]). [`RunSeries`] serves either through one interface.
 
-use super::channels::{Channel, SimulatedSeries};
+use super::channels::{Channel, InconsistentSeries, SimulatedSeries, check_lengths};
 use std::borrow::Cow;
 use std::collections::BTreeMap;
 
@@ -25,13 +25,20 @@ impl MeasuredSeries {
     pub const STORED: [Channel; 3] = [Channel::T, Channel::ZS, Channel::ZU];
 
     /// Rebuilds the series from stored channels; absent ones stay empty (`z_u`: `None`).
-    #[must_use]
-    pub fn from_stored(mut stored: BTreeMap<String, Vec<f64>>) -> Self {
-        Self {
+    ///
+    /// # Errors
+    /// When a given channel does not hold `n_samples` values (storage that does not
+    /// match its run).
+    pub fn from_stored(
+        mut stored: BTreeMap<String, Vec<f64>>,
+        n_samples: usize,
+    ) -> Result<Self, InconsistentSeries> {
+        check_lengths(&stored, n_samples)?;
+        Ok(Self {
             t: stored.remove(Channel::T.name()).unwrap_or_default(),
             z_s: stored.remove(Channel::ZS.name()).unwrap_or_default(),
             z_u: stored.remove(Channel::ZU.name()),
-        }
+        })
     }
 
     /// A stored channel, or `None` when the experiment does not have it.
@@ -76,7 +83,7 @@ impl RunSeries {
     #[must_use]
     pub fn channel(&self, channel: Channel) -> Option<Cow<'_, [f64]>> {
         match self {
-            Self::Simulated(s) => Some(s.channel(channel)),
+            Self::Simulated(s) => s.can_read(channel).then(|| s.channel(channel)),
             Self::Measured(m) => m.channel(channel).map(Cow::Borrowed),
         }
     }
@@ -92,13 +99,22 @@ mod tests {
             ("t".to_string(), vec![0.0, 0.1]),
             ("z_s".to_string(), vec![0.5, 0.4]),
         ]);
-        let series = RunSeries::Measured(MeasuredSeries::from_stored(stored));
+        let series = RunSeries::Measured(MeasuredSeries::from_stored(stored, 2).unwrap());
         assert_eq!(
             series.channel(Channel::ZS).as_deref(),
             Some(&[0.5, 0.4][..])
         );
         assert!(series.channel(Channel::ZU).is_none());
         assert!(series.channel(Channel::AS).is_none());
+    }
+
+    #[test]
+    fn an_experiment_whose_channels_disagree_on_length_is_refused() {
+        let stored = BTreeMap::from([
+            ("t".to_string(), vec![0.0, 0.1, 0.2]),
+            ("z_s".to_string(), vec![0.5, 0.4]),
+        ]);
+        assert!(MeasuredSeries::from_stored(stored, 3).is_err());
     }
 
     #[test]

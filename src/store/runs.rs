@@ -109,6 +109,35 @@ pub(super) async fn insert_channels(
     Ok(())
 }
 
+/// The stored channels `names` of the run at `run_seq`, decoded, read on `conn` (inside
+/// the caller's transaction, so with the run's row from the same snapshot).
+///
+/// # Errors
+/// [`StoreError::Corrupt`] when a blob is not a whole number of f64 values.
+pub(super) async fn get_channels(
+    conn: &mut SqliteConnection,
+    run_seq: i64,
+    names: &[&str],
+) -> Result<BTreeMap<String, Vec<f64>>, StoreError> {
+    let mut q = QueryBuilder::<Sqlite>::new("select name, data from run_channels where run_seq = ");
+    q.push_bind(run_seq).push(" and name in (");
+    let mut list = q.separated(", ");
+    for n in names {
+        list.push_bind(n.to_string());
+    }
+    q.push(")");
+    let rows = q.build().fetch_all(&mut *conn).await?;
+    let mut out = BTreeMap::new();
+    for row in rows {
+        let name: String = row.get(0);
+        let data: Vec<u8> = row.get(1);
+        let values = blob::decode(&data)
+            .ok_or_else(|| StoreError::Corrupt(format!("channel {name} of run {run_seq}")))?;
+        out.insert(name, values);
+    }
+    Ok(out)
+}
+
 impl Store {
     /// Inserts a run and its queued job `job_id` (whose spec is `job_spec`) in one
     /// transaction, unless `capacity` jobs are already waiting. Returns the run's id.
@@ -230,35 +259,6 @@ impl Store {
             return Err(StoreError::NotFound);
         }
         Ok(())
-    }
-
-    /// The stored channels of a run, decoded, in storage order of `names`.
-    ///
-    /// # Errors
-    /// [`StoreError::Corrupt`] when a blob is not a whole number of f64 values.
-    pub(super) async fn get_channels(
-        &self,
-        run_seq: i64,
-        names: &[&str],
-    ) -> Result<BTreeMap<String, Vec<f64>>, StoreError> {
-        let mut q =
-            QueryBuilder::<Sqlite>::new("select name, data from run_channels where run_seq = ");
-        q.push_bind(run_seq).push(" and name in (");
-        let mut list = q.separated(", ");
-        for n in names {
-            list.push_bind(n.to_string());
-        }
-        q.push(")");
-        let rows = q.build().fetch_all(&self.read).await?;
-        let mut out = BTreeMap::new();
-        for row in rows {
-            let name: String = row.get(0);
-            let data: Vec<u8> = row.get(1);
-            let values = blob::decode(&data)
-                .ok_or_else(|| StoreError::Corrupt(format!("channel {name} of run {run_seq}")))?;
-            out.insert(name, values);
-        }
-        Ok(out)
     }
 
     /// Total size of the database file in bytes (page count × page size).

@@ -3,6 +3,7 @@
 //! integrated.
 
 use super::run::{RunSource, StoredRun};
+use super::runs::get_channels;
 use super::{Store, StoreError};
 use crate::model::channels::{Channel, SimulatedSeries};
 use crate::model::nonlinear::integrated_road_velocity;
@@ -10,12 +11,15 @@ use crate::model::series::{MeasuredSeries, RunSeries};
 
 impl Store {
     /// Loads from storage what reading `channels` of `run` needs, as the run's kind of
-    /// series. Regenerating a road (an ISO profile over many samples) is CPU work, so it
-    /// runs on a blocking thread.
+    /// series. The run's row and its channels are read in one read transaction, so they
+    /// come from one snapshot of the database: a run deleted meanwhile is not found, never
+    /// read in part. Regenerating a road (an ISO profile over many samples) is CPU work,
+    /// so it runs on a blocking thread.
     ///
     /// # Errors
-    /// [`StoreError::NotFound`] when the run was deleted meanwhile; corrupt or missing
-    /// channels; database errors.
+    /// [`StoreError::NotFound`] when the run was deleted meanwhile (or is no longer
+    /// finished); [`StoreError::Corrupt`] when a finished run lacks a channel or its
+    /// channels disagree with it on the number of samples; database errors.
     pub async fn load_series(
         &self,
         run: &StoredRun,
@@ -23,21 +27,53 @@ impl Store {
     ) -> Result<RunSeries, StoreError> {
         let simulated = matches!(run.source, RunSource::Simulation(_));
         let needed = RunSeries::needed_for(simulated, channels);
-        let mut stored = self.get_channels(run.seq, &needed).await?;
+        let mut stored = {
+            let mut snapshot = self.read.begin().await?;
+            // The same run (its unique id at its seq, which SQLite may reuse after a
+            // delete), still finished, in this snapshot.
+            let same: Option<i64> = sqlx::query_scalar(
+                "select seq from runs where seq = ? and id = ? and status = 'succeeded'",
+            )
+            .bind(run.seq)
+            .bind(&run.id)
+            .fetch_optional(&mut *snapshot)
+            .await?;
+            if same.is_none() {
+                return Err(StoreError::NotFound);
+            }
+            let stored = get_channels(&mut snapshot, run.seq, &needed).await?;
+            snapshot.commit().await?;
+            stored
+        };
+        let corrupt = |e: crate::model::channels::InconsistentSeries| {
+            StoreError::Corrupt(format!("run {}: {e}", run.id))
+        };
         let source = match &run.source {
-            RunSource::Experiment(_) => {
-                return Ok(RunSeries::Measured(MeasuredSeries::from_stored(stored)));
+            RunSource::Experiment(e) => {
+                // `z_u` is the one channel an experiment may lack.
+                if let Some(missing) = needed
+                    .iter()
+                    .find(|n| **n != Channel::ZU.name() && !stored.contains_key(**n))
+                {
+                    return Err(StoreError::Corrupt(format!(
+                        "experiment {} has no channel {missing}",
+                        run.id
+                    )));
+                }
+                let series = MeasuredSeries::from_stored(stored, e.n_samples).map_err(corrupt)?;
+                return Ok(RunSeries::Measured(series));
             }
             RunSource::Simulation(source) => source,
         };
         let n = source.spec.n_samples;
-        let states_present = needed
+        if let Some(missing) = needed
             .iter()
-            .filter(|name| **name != Channel::ZR.name())
-            .all(|name| stored.get(*name).is_some_and(|v| v.len() == n));
-        if !states_present {
-            // A run deleted (or never completed) between reading its row and its channels.
-            return Err(StoreError::NotFound);
+            .find(|n| **n != Channel::ZR.name() && !stored.contains_key(**n))
+        {
+            return Err(StoreError::Corrupt(format!(
+                "simulation {} has no channel {missing}",
+                run.id
+            )));
         }
         let mut road_velocity = Vec::new();
         if needed.contains(&Channel::ZR.name()) {
@@ -55,8 +91,18 @@ impl Store {
             stored.insert(Channel::ZR.name().to_string(), z_r);
             road_velocity = velocity;
         }
-        Ok(RunSeries::Simulated(
+        if !road_velocity.is_empty() && road_velocity.len() != n {
+            return Err(StoreError::Corrupt(format!(
+                "simulation {}: the road velocity has {} values, the run {n}",
+                run.id,
+                road_velocity.len()
+            )));
+        }
+        let series =
             SimulatedSeries::from_stored(stored, n, source.spec.params, source.spec.sample_rate_hz)
+                .map_err(corrupt)?;
+        Ok(RunSeries::Simulated(
+            series
                 .with_terms(source.terms)
                 .with_road_velocity(road_velocity),
         ))

@@ -18,6 +18,7 @@ mod migration;
 mod modal;
 mod nonlinear;
 mod openapi;
+mod races;
 mod restart;
 mod service;
 mod simulations;
