@@ -6,6 +6,8 @@ services:
     environment:
       QUARTERCAR_BIND: "0.0.0.0:8080"
       QUARTERCAR_DATABASE: "/data/quartercar.db"
+      # The host's name(s) students type, besides its IP address (see README).
+      # QUARTERCAR_ALLOWED_HOSTS: "lab-server,lab-server.local"
       RUST_LOG: "info"
     ports:
       - "8080:8080"

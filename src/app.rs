@@ -6,6 +6,7 @@
 //! stops the workers.
 
 use crate::api::auth::{Mode, SessionConfig};
+use crate::api::hosts::AllowedHosts;
 use crate::api::login_limit::LoginLimits;
 use crate::api::{ApiConfig, AppState, AuthState, router};
 use crate::ingest::Limits;
@@ -43,6 +44,8 @@ pub struct ServeConfig {
     pub drain: Duration,
     /// Session lifetimes, and whether the pages are reached over HTTPS.
     pub sessions: SessionConfig,
+    /// Host names requests may name besides localhost and IP addresses.
+    pub allowed_hosts: AllowedHosts,
 }
 
 impl ServeConfig {
@@ -61,6 +64,7 @@ impl ServeConfig {
             max_attempts: 3,
             drain: Duration::from_secs(30),
             sessions: SessionConfig::default(),
+            allowed_hosts: AllowedHosts::default(),
         }
     }
 }
@@ -156,6 +160,7 @@ impl App {
             config: Arc::new(ApiConfig {
                 max_body_bytes: config.max_body_bytes,
                 max_upload_bytes: config.max_upload_bytes,
+                hosts: Arc::new(config.allowed_hosts.clone()),
             }),
             auth: Arc::new(AuthState {
                 mode: Mode::new(class),
@@ -166,6 +171,12 @@ impl App {
         let keyed = state.service.key_earlier_uploads().await?;
         if keyed > 0 {
             tracing::info!(keyed, "gave earlier uploads their duplicate keys");
+        }
+        if !addr.ip().is_loopback() && !config.allowed_hosts.has_names() {
+            tracing::info!(
+                "serving {addr}: requests naming it by IP address or localhost are answered; \
+                 to reach it by a host name, list the name in --allowed-hosts"
+            );
         }
         Ok(Self {
             addr,

@@ -14,6 +14,7 @@ pub mod experiments;
 pub mod extract;
 pub mod fits;
 pub mod health;
+pub mod hosts;
 pub mod jobs;
 pub mod login_limit;
 pub mod model;
@@ -52,6 +53,8 @@ pub struct ApiConfig {
     pub max_body_bytes: usize,
     /// Largest uploaded Tracker file [bytes].
     pub max_upload_bytes: usize,
+    /// The host names requests may name (see [`hosts`]).
+    pub hosts: Arc<hosts::AllowedHosts>,
 }
 
 /// What every handler can reach.
@@ -142,6 +145,7 @@ fn api_routes(config: &ApiConfig) -> OpenApiRouter<AppState> {
 /// The whole application router and its OpenAPI document.
 pub fn router(state: AppState) -> Router {
     let max_body = state.config.max_body_bytes;
+    let allowed_hosts = state.config.hosts.clone();
     let (router, doc) = OpenApiRouter::with_openapi(openapi::base_document())
         .nest("/api/v1", api_routes(&state.config))
         .routes(routes!(health::health))
@@ -175,6 +179,10 @@ pub fn router(state: AppState) -> Router {
         })
         .with_state(state)
         .layer(DefaultBodyLimit::max(max_body))
+        .layer(axum::middleware::from_fn_with_state(
+            allowed_hosts,
+            hosts::check,
+        ))
         .layer(axum::middleware::from_fn(security::headers))
         .layer(CompressionLayer::new())
         .layer(CatchPanicLayer::custom(|_panic| {

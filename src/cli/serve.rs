@@ -1,6 +1,7 @@
 //! `quartercar serve`: the server, configured by flags or `QUARTERCAR_*` variables.
 
 use crate::api::auth::SessionConfig;
+use crate::api::hosts::{AllowedHosts, BadHost};
 use crate::app::{
     App, DEFAULT_MAX_UPLOAD_BYTES, DEFAULT_MAX_UPLOAD_ROWS, ServeConfig, shutdown_signal,
 };
@@ -44,11 +45,19 @@ pub struct ServeArgs {
     /// Hours after sign-in at which a page session ends, however used.
     #[arg(long, env = "QUARTERCAR_SESSION_HOURS", default_value_t = 12)]
     pub session_hours: u64,
+    /// Host names the server answers to besides localhost and IP addresses (comma
+    /// separated, e.g. `lab-server,lab-server.local`; `*` for any): other `Host` headers
+    /// get 421, a defence against DNS rebinding.
+    #[arg(long, env = "QUARTERCAR_ALLOWED_HOSTS", value_delimiter = ',')]
+    pub allowed_hosts: Vec<String>,
 }
 
 impl ServeArgs {
-    #[must_use]
-    pub fn config(&self) -> ServeConfig {
+    /// The server's configuration from the flags.
+    ///
+    /// # Errors
+    /// An `--allowed-hosts` entry that is not a host name.
+    pub fn config(&self) -> Result<ServeConfig, BadHost> {
         let mut c = ServeConfig::for_database(&self.database);
         c.bind.clone_from(&self.bind);
         if let Some(w) = self.workers {
@@ -64,13 +73,14 @@ impl ServeArgs {
             absolute: Duration::from_secs(self.session_hours.max(1) * 3600),
             secure: self.https,
         };
-        c
+        c.allowed_hosts = AllowedHosts::new(&self.allowed_hosts)?;
+        Ok(c)
     }
 }
 
 /// Builds the server, says where it listens, and serves until Ctrl-C or SIGTERM.
 pub(super) async fn run(args: &ServeArgs) -> anyhow::Result<()> {
-    let app = App::build(&args.config()).await?;
+    let app = App::build(&args.config()?).await?;
     println!("listening on http://{}", app.addr);
     std::io::stdout().flush()?;
     app.run(shutdown_signal()).await?;

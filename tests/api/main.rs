@@ -3,6 +3,7 @@ mod accounts;
 mod admin;
 mod cli;
 mod compare;
+mod connections;
 mod contract_bodies;
 mod contract_cli;
 mod contract_common;
