@@ -2,7 +2,8 @@
 //!
 //! `App::build` opens and migrates the database, re-queues jobs a dead process left
 //! running, starts the workers and binds the listener (port 0 picks a free port).
-//! `App::run` serves until the shutdown future resolves, drains in-flight requests, then
+//! `App::run` serves until the shutdown future resolves, drains in-flight requests within
+//! the drain time (then closes the connections still open, slow clients included), then
 //! stops the workers.
 
 use crate::api::auth::{Mode, SessionConfig};
@@ -11,12 +12,14 @@ use crate::api::login_limit::LoginLimits;
 use crate::api::{ApiConfig, AppState, AuthState, router};
 use crate::ingest::Limits;
 use crate::jobs::{Jobs, PoolConfig, Workers};
+use crate::server::{ConnectionLimits, Stage};
 use crate::service::{Service, ServiceLimits};
 use crate::store::Store;
 use std::net::SocketAddr;
 use std::sync::Arc;
 use std::time::Duration;
 use tokio::net::TcpListener;
+use tokio::sync::watch;
 
 /// Default largest uploaded Tracker file: 10 MiB.
 pub const DEFAULT_MAX_UPLOAD_BYTES: usize = 10 << 20;
@@ -46,6 +49,8 @@ pub struct ServeConfig {
     pub sessions: SessionConfig,
     /// Host names requests may name besides localhost and IP addresses.
     pub allowed_hosts: AllowedHosts,
+    /// Connection cap, timeouts and head limits.
+    pub connections: ConnectionLimits,
 }
 
 impl ServeConfig {
@@ -65,6 +70,7 @@ impl ServeConfig {
             drain: Duration::from_secs(30),
             sessions: SessionConfig::default(),
             allowed_hosts: AllowedHosts::default(),
+            connections: ConnectionLimits::default(),
         }
     }
 }
@@ -77,6 +83,7 @@ pub struct App {
     store: Store,
     workers: Workers,
     drain: Duration,
+    connections: ConnectionLimits,
 }
 
 /// Why the server could not start.
@@ -160,6 +167,7 @@ impl App {
             config: Arc::new(ApiConfig {
                 max_body_bytes: config.max_body_bytes,
                 max_upload_bytes: config.max_upload_bytes,
+                body_timeout: config.connections.body_timeout,
                 hosts: Arc::new(config.allowed_hosts.clone()),
             }),
             auth: Arc::new(AuthState {
@@ -185,30 +193,43 @@ impl App {
             store,
             workers,
             drain: config.drain,
+            connections: config.connections,
         })
     }
 
-    /// Serves until `shutdown` resolves, then drains requests and stops the workers.
+    /// Serves until `shutdown` resolves, then drains requests (closing the connections
+    /// still open after the drain time) and stops the workers.
     ///
     /// # Errors
-    /// When the server fails while serving.
+    /// None at present; the signature keeps room for failures while serving.
     pub async fn run(
         self,
         shutdown: impl std::future::Future<Output = ()> + Send + 'static,
     ) -> std::io::Result<()> {
         let store = self.store;
         let purge = tokio::spawn(purge_sessions(store.clone(), self.state.auth.sessions.idle));
+        let (stage, stage_rx) = watch::channel(Stage::Serving);
+        let (closed, mut closed_rx) = watch::channel(false);
         let app = router(self.state);
-        let served = axum::serve(
-            self.listener,
-            app.into_make_service_with_connect_info::<SocketAddr>(),
-        )
-        .with_graceful_shutdown(shutdown)
+        let connections = self.connections;
+        tokio::spawn(async move {
+            crate::server::serve(self.listener, app, connections, stage_rx).await;
+            let _ = closed.send(true);
+        });
+        shutdown.await;
+        let _ = stage.send(Stage::Draining);
+        let drained = tokio::time::timeout(self.drain, async {
+            let _ = closed_rx.wait_for(|c| *c).await;
+        })
         .await;
+        if drained.is_err() {
+            let _ = stage.send(Stage::Closing);
+            let _ = closed_rx.wait_for(|c| *c).await;
+        }
         purge.abort();
         self.workers.stop(self.drain).await;
         store.close().await;
-        served
+        Ok(())
     }
 }
 

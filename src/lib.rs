@@ -34,6 +34,8 @@ pub mod jobs;
 pub mod model;
 /// SVG and PNG plots.
 pub mod plot;
+/// Serving HTTP/1.1 connections: the connection cap, head timeouts and limits, drains.
+pub mod server;
 /// The use cases, called by the API and the command line.
 pub mod service;
 /// SQLite storage: migrations, runs, samples, jobs.

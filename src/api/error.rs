@@ -313,8 +313,10 @@ impl From<ServiceError> for ApiError {
     }
 }
 
-impl IntoResponse for ApiError {
-    fn into_response(self) -> Response {
+impl ApiError {
+    /// The problem document, as JSON text.
+    #[must_use]
+    pub fn document(&self) -> String {
         let mut body = Map::new();
         body.insert(
             "type".into(),
@@ -322,10 +324,16 @@ impl IntoResponse for ApiError {
         );
         body.insert("title".into(), self.title.into());
         body.insert("status".into(), self.status.as_u16().into());
-        body.insert("detail".into(), self.detail.into());
+        body.insert("detail".into(), self.detail.clone().into());
         body.insert("code".into(), self.code.into());
-        body.extend(self.extra);
-        let mut response = (self.status, Value::Object(body).to_string()).into_response();
+        body.extend(self.extra.clone());
+        Value::Object(body).to_string()
+    }
+}
+
+impl IntoResponse for ApiError {
+    fn into_response(self) -> Response {
+        let mut response = (self.status, self.document()).into_response();
         let headers = response.headers_mut();
         headers.insert(
             header::CONTENT_TYPE,

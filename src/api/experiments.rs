@@ -46,6 +46,8 @@ fn query_pairs(raw: Option<&str>) -> Vec<(String, String)> {
 fn multipart_error(e: &axum::extract::multipart::MultipartError) -> ApiError {
     if e.status() == StatusCode::PAYLOAD_TOO_LARGE {
         ApiError::payload_too_large("the upload is larger than the server accepts")
+    } else if super::extract::is_body_timeout(e) {
+        super::extract::body_timeout()
     } else {
         ApiError::new(
             StatusCode::BAD_REQUEST,

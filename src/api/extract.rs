@@ -12,9 +12,35 @@ use serde::de::DeserializeOwned;
 /// `Content-Type`.
 pub struct AppJson<T>(pub T);
 
+/// Whether `error`, or an error it was caused by, is the body timeout's (see
+/// [`super::router`]).
+pub fn is_body_timeout(error: &(dyn std::error::Error + 'static)) -> bool {
+    let mut cause = Some(error);
+    while let Some(e) = cause {
+        if e.is::<tower_http::timeout::TimeoutError>() {
+            return true;
+        }
+        cause = e.source();
+    }
+    false
+}
+
+/// `408 body_timeout`: the body stopped arriving.
+#[must_use]
+pub fn body_timeout() -> ApiError {
+    ApiError::new(
+        axum::http::StatusCode::REQUEST_TIMEOUT,
+        "body_timeout",
+        "Request body too slow",
+        "the request body stopped arriving before it was complete          (serve --body-timeout-seconds)",
+    )
+}
+
 fn body_error(e: &axum::extract::rejection::BytesRejection) -> ApiError {
     if e.status() == axum::http::StatusCode::PAYLOAD_TOO_LARGE {
         ApiError::payload_too_large("the request body is larger than the server accepts")
+    } else if is_body_timeout(e) {
+        body_timeout()
     } else {
         ApiError::new(e.status(), "invalid_body", "Unreadable body", e.body_text())
     }

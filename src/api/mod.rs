@@ -33,7 +33,7 @@ pub mod sweeps;
 
 use crate::service::Service;
 use axum::Router;
-use axum::extract::DefaultBodyLimit;
+use axum::extract::{DefaultBodyLimit, State};
 use axum::http::{Request, StatusCode};
 use axum::response::{IntoResponse, Response};
 use error::ApiError;
@@ -41,7 +41,6 @@ use std::sync::Arc;
 use std::time::Duration;
 use tower_http::catch_panic::CatchPanicLayer;
 use tower_http::compression::CompressionLayer;
-use tower_http::timeout::TimeoutLayer;
 use tower_http::trace::TraceLayer;
 use utoipa_axum::router::OpenApiRouter;
 use utoipa_axum::routes;
@@ -53,6 +52,8 @@ pub struct ApiConfig {
     pub max_body_bytes: usize,
     /// Largest uploaded Tracker file [bytes].
     pub max_upload_bytes: usize,
+    /// Longest pause between two pieces of a request body (then `408 body_timeout`).
+    pub body_timeout: Duration,
     /// The host names requests may name (see [`hosts`]).
     pub hosts: Arc<hosts::AllowedHosts>,
 }
@@ -87,6 +88,40 @@ pub fn located(status: StatusCode, location: &str, body: impl serde::Serialize) 
 
 /// Longest a request may take: above the 60 s of `?wait=`.
 pub const REQUEST_TIMEOUT: Duration = Duration::from_secs(90);
+
+/// Answers `503 timeout` to a request not answered within [`REQUEST_TIMEOUT`] (its
+/// handler is dropped).
+async fn time_limit(request: axum::extract::Request, next: axum::middleware::Next) -> Response {
+    match tokio::time::timeout(REQUEST_TIMEOUT, next.run(request)).await {
+        Ok(response) => response,
+        Err(_) => {
+            tracing::warn!("a request was not answered within {REQUEST_TIMEOUT:?}");
+            ApiError::new(
+                StatusCode::SERVICE_UNAVAILABLE,
+                "timeout",
+                "Request took too long",
+                format!(
+                    "the server did not answer within {} s; retry, or ask for less at once",
+                    REQUEST_TIMEOUT.as_secs()
+                ),
+            )
+            .into_response()
+        }
+    }
+}
+
+/// Bounds the pauses of the request body: reading it fails with
+/// `tower_http::timeout::TimeoutError` (answered `408 body_timeout`, see
+/// [`extract::read_body`]) when no piece of it arrives for `after`.
+async fn body_time_limit(
+    State(after): State<Duration>,
+    request: axum::extract::Request,
+    next: axum::middleware::Next,
+) -> Response {
+    let request = request
+        .map(|body| axum::body::Body::new(tower_http::timeout::TimeoutBody::new(after, body)));
+    next.run(request).await
+}
 
 /// The routes under `/api/v1` with their OpenAPI descriptions. The upload routes have
 /// their own body limit: the file limit plus room for metadata and multipart framing.
@@ -145,6 +180,7 @@ fn api_routes(config: &ApiConfig) -> OpenApiRouter<AppState> {
 /// The whole application router and its OpenAPI document.
 pub fn router(state: AppState) -> Router {
     let max_body = state.config.max_body_bytes;
+    let body_timeout = state.config.body_timeout;
     let allowed_hosts = state.config.hosts.clone();
     let (router, doc) = OpenApiRouter::with_openapi(openapi::base_document())
         .nest("/api/v1", api_routes(&state.config))
@@ -180,6 +216,10 @@ pub fn router(state: AppState) -> Router {
         .with_state(state)
         .layer(DefaultBodyLimit::max(max_body))
         .layer(axum::middleware::from_fn_with_state(
+            body_timeout,
+            body_time_limit,
+        ))
+        .layer(axum::middleware::from_fn_with_state(
             allowed_hosts,
             hosts::check,
         ))
@@ -189,10 +229,7 @@ pub fn router(state: AppState) -> Router {
             tracing::error!("a handler panicked");
             ApiError::internal().into_response()
         }))
-        .layer(TimeoutLayer::with_status_code(
-            StatusCode::SERVICE_UNAVAILABLE,
-            REQUEST_TIMEOUT,
-        ))
+        .layer(axum::middleware::from_fn(time_limit))
         .layer(
             TraceLayer::new_for_http().make_span_with(|req: &Request<_>| {
                 let matched = req

@@ -6,6 +6,10 @@ use crate::app::{
     App, DEFAULT_MAX_UPLOAD_BYTES, DEFAULT_MAX_UPLOAD_ROWS, ServeConfig, shutdown_signal,
 };
 use crate::model::spec::DEFAULT_MAX_SAMPLES;
+use crate::server::{
+    ConnectionLimits, DEFAULT_BODY_TIMEOUT, DEFAULT_HEADER_TIMEOUT, DEFAULT_IDLE_TIMEOUT,
+    DEFAULT_MAX_CONNECTIONS, DEFAULT_MAX_HEADER_BYTES, MIN_HEADER_BYTES,
+};
 use std::io::Write;
 use std::time::Duration;
 
@@ -50,6 +54,23 @@ pub struct ServeArgs {
     /// get 421, a defence against DNS rebinding.
     #[arg(long, env = "QUARTERCAR_ALLOWED_HOSTS", value_delimiter = ',')]
     pub allowed_hosts: Vec<String>,
+    /// Most connections served at once; further clients wait to be accepted.
+    #[arg(long, env = "QUARTERCAR_MAX_CONNECTIONS", default_value_t = DEFAULT_MAX_CONNECTIONS)]
+    pub max_connections: usize,
+    /// Seconds a client has to send a request's line and headers, from its first byte
+    /// (then 408).
+    #[arg(long, env = "QUARTERCAR_HEADER_TIMEOUT_SECONDS", default_value_t = DEFAULT_HEADER_TIMEOUT.as_secs())]
+    pub header_timeout_seconds: u64,
+    /// Longest pause, in seconds, between two pieces of a request body (then 408).
+    #[arg(long, env = "QUARTERCAR_BODY_TIMEOUT_SECONDS", default_value_t = DEFAULT_BODY_TIMEOUT.as_secs())]
+    pub body_timeout_seconds: u64,
+    /// Seconds a kept-alive connection may wait for its next request before it is closed.
+    #[arg(long, env = "QUARTERCAR_IDLE_TIMEOUT_SECONDS", default_value_t = DEFAULT_IDLE_TIMEOUT.as_secs())]
+    pub idle_timeout_seconds: u64,
+    /// Largest request line and headers, in bytes (a longer line gets 414, longer
+    /// headers 431).
+    #[arg(long, env = "QUARTERCAR_MAX_HEADER_BYTES", default_value_t = DEFAULT_MAX_HEADER_BYTES)]
+    pub max_header_bytes: usize,
 }
 
 impl ServeArgs {
@@ -74,8 +95,20 @@ impl ServeArgs {
             secure: self.https,
         };
         c.allowed_hosts = AllowedHosts::new(&self.allowed_hosts)?;
+        c.connections = ConnectionLimits {
+            max_connections: self.max_connections.max(1),
+            header_timeout: seconds(self.header_timeout_seconds),
+            body_timeout: seconds(self.body_timeout_seconds),
+            idle_timeout: seconds(self.idle_timeout_seconds),
+            max_header_bytes: self.max_header_bytes.max(MIN_HEADER_BYTES),
+        };
         Ok(c)
     }
+}
+
+/// A duration of whole seconds, at least one.
+fn seconds(s: u64) -> Duration {
+    Duration::from_secs(s.max(1))
 }
 
 /// Builds the server, says where it listens, and serves until Ctrl-C or SIGTERM.

@@ -1,4 +1,6 @@
-//! The connection level, spoken to byte by byte over TCP: the `Host` check.
+//! The connection level, spoken to byte by byte over TCP: the `Host` check, the head
+//! limits and timeouts, the connection cap, and the problem documents of every refusal
+//! the server makes before a handler runs.
 
 use crate::helpers::{TestApp, spawn_app, spawn_app_with};
 use quartercar::api::hosts::AllowedHosts;
@@ -150,5 +152,129 @@ async fn names_given_to_allowed_hosts_are_answered() {
     get_with_host(&app, "evil.example")
         .await
         .assert_problem(421, "unknown_host");
+    app.stop().await;
+}
+
+#[tokio::test]
+async fn a_100_kb_uri_and_oversized_headers_are_problems() {
+    let app = spawn_app().await;
+    for length in [20_000, 100_000] {
+        let request = format!(
+            "GET /api/v1/runs?name={} HTTP/1.1\r\nhost: localhost\r\n\r\n",
+            "a".repeat(length)
+        );
+        send(&app, request.as_bytes())
+            .await
+            .assert_problem(414, "uri_too_long");
+    }
+    let big = format!(
+        "GET /healthz HTTP/1.1\r\nhost: localhost\r\nx-big: {}\r\n\r\n",
+        "b".repeat(80_000)
+    );
+    send(&app, big.as_bytes())
+        .await
+        .assert_problem(431, "headers_too_large");
+    let many: String = (0..150).map(|i| format!("x-h{i}: 1\r\n")).collect();
+    let request = format!("GET /healthz HTTP/1.1\r\nhost: localhost\r\n{many}\r\n");
+    send(&app, request.as_bytes())
+        .await
+        .assert_problem(431, "headers_too_large");
+    // Within the limits, the same kind of request is answered.
+    let fine = format!(
+        "GET /healthz HTTP/1.1\r\nhost: localhost\r\nx-big: {}\r\nconnection: close\r\n\r\n",
+        "b".repeat(8_000)
+    );
+    assert_eq!(send(&app, fine.as_bytes()).await.status, 200);
+    app.stop().await;
+}
+
+#[tokio::test]
+async fn malformed_heads_unknown_routes_and_methods_are_problems() {
+    let app = spawn_app().await;
+    for malformed in [
+        &b"GET /healthz HTTP/1.1\r\nhost: localhost\r\nno colon here\r\n\r\n"[..],
+        b"GET /heal thz HTTP/1.1\r\nhost: localhost\r\n\r\n",
+        b"GET /healthz HTTP/7.3\r\nhost: localhost\r\n\r\n",
+    ] {
+        send(&app, malformed)
+            .await
+            .assert_problem(400, "bad_request");
+    }
+    let unknown = b"GET /no/such/page HTTP/1.1\r\nhost: localhost\r\nconnection: close\r\n\r\n";
+    send(&app, unknown).await.assert_problem(404, "not_found");
+    let method = b"PATCH /healthz HTTP/1.1\r\nhost: localhost\r\nconnection: close\r\n\r\n";
+    send(&app, method)
+        .await
+        .assert_problem(405, "method_not_allowed");
+    app.stop().await;
+}
+
+#[tokio::test]
+async fn a_head_or_body_that_stops_arriving_is_408_and_idle_connections_close() {
+    let second = Duration::from_secs(1);
+    let app = spawn_app_with(|c| {
+        c.connections.header_timeout = second;
+        c.connections.body_timeout = second;
+        c.connections.idle_timeout = second;
+    })
+    .await;
+    let started = Instant::now();
+    let doc = send(&app, b"GET /healthz HTTP/1.1\r\nhost: local")
+        .await
+        .assert_problem(408, "header_timeout");
+    assert!(started.elapsed() >= second, "{doc}");
+    let body = "POST /api/v1/modal HTTP/1.1\r\nhost: localhost\r\n\
+                content-type: application/json\r\ncontent-length: 100\r\n\r\n{\"params\":";
+    send(&app, body.as_bytes())
+        .await
+        .assert_problem(408, "body_timeout");
+    // An idle connection, new or kept alive after an answer, is closed without a word.
+    for request in [
+        &b""[..],
+        b"GET /healthz HTTP/1.1\r\nhost: localhost\r\n\r\n",
+    ] {
+        let mut stream = TcpStream::connect(addr(&app)).await.unwrap();
+        stream.write_all(request).await.unwrap();
+        if !request.is_empty() {
+            assert_eq!(read_answer(&mut stream).await.status, 200);
+        }
+        let mut rest = Vec::new();
+        let closed = tokio::time::timeout(PATIENCE, stream.read_to_end(&mut rest)).await;
+        assert!(matches!(closed, Ok(Ok(0))), "{closed:?} {rest:?}");
+    }
+    app.stop().await;
+}
+
+#[tokio::test]
+async fn clients_beyond_the_connection_cap_wait_for_a_free_slot() {
+    let app = spawn_app_with(|c| c.connections.max_connections = 2).await;
+    let mut held = Vec::new();
+    for _ in 0..2 {
+        let mut stream = TcpStream::connect(addr(&app)).await.unwrap();
+        stream
+            .write_all(b"GET /healthz HTTP/1.1\r\nhost: localhost\r\n\r\n")
+            .await
+            .unwrap();
+        assert_eq!(read_answer(&mut stream).await.status, 200);
+        held.push(stream);
+    }
+    let third = tokio::spawn({
+        let addr = addr(&app);
+        async move {
+            let mut stream = TcpStream::connect(addr).await.unwrap();
+            stream
+                .write_all(b"GET /healthz HTTP/1.1\r\nhost: localhost\r\nconnection: close\r\n\r\n")
+                .await
+                .unwrap();
+            read_answer(&mut stream).await.status
+        }
+    });
+    // Not answered while both slots are taken (a slow machine only makes this wait
+    // longer)...
+    tokio::time::sleep(Duration::from_millis(500)).await;
+    assert!(!third.is_finished(), "a third connection was served");
+    // ... and answered once one is free.
+    held.pop();
+    assert_eq!(third.await.unwrap(), 200);
     app.stop().await;
 }
