@@ -13,7 +13,8 @@ services:
       - "8080:8080"
     volumes:
       - quartercar-data:/data
-    # SIGTERM drains requests and lets running jobs finish before the deadline.
+    # SIGTERM stops the server within QUARTERCAR_DRAIN_SECONDS (30 s): running jobs
+    # are queued again for the next start.
     stop_grace_period: 40s
     healthcheck:
       # The slim image has no curl; the binary's own request is enough.

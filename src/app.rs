@@ -2,9 +2,18 @@
 //!
 //! `App::build` opens and migrates the database, re-queues jobs a dead process left
 //! running, starts the workers and binds the listener (port 0 picks a free port).
-//! `App::run` serves until the shutdown future resolves, drains in-flight requests within
-//! the drain time (then closes the connections still open, slow clients included), then
-//! stops the workers.
+//! `App::run` serves until the shutdown future resolves, then stops within
+//! [`ServeConfig::drain`]:
+//!
+//! 1. at once: no connection is accepted and no job starts any more; idle connections
+//!    close, the others once their request is answered; `?wait=` answers at once;
+//! 2. until `drain − grace` (grace: a quarter of `drain`, at most 5 s): requests and
+//!    running jobs may finish;
+//! 3. then connections still open are dropped (slow clients included) and running jobs
+//!    are interrupted: they stop at their next check and go back to the queue, their
+//!    attempt given back (see [`crate::store::Store::requeue_job`]);
+//! 4. at `drain`, the server stops waiting: a job that has not stopped stays `running` and
+//!    is queued again on the next start, as after a dead process.
 
 use crate::api::auth::{Mode, SessionConfig};
 use crate::api::hosts::AllowedHosts;
@@ -20,11 +29,18 @@ use std::sync::Arc;
 use std::time::Duration;
 use tokio::net::TcpListener;
 use tokio::sync::watch;
+use tokio::time::Instant;
 
 /// Default largest uploaded Tracker file: 10 MiB.
 pub const DEFAULT_MAX_UPLOAD_BYTES: usize = 10 << 20;
 /// Default most data rows of an uploaded Tracker file.
 pub const DEFAULT_MAX_UPLOAD_ROWS: usize = 200_000;
+/// Default longest stop after the shutdown signal.
+pub const DEFAULT_DRAIN: Duration = Duration::from_secs(30);
+/// Longest share of the drain kept for interrupted jobs to stop.
+const MAX_GRACE: Duration = Duration::from_secs(5);
+/// Longest wait for the database to close after the drain.
+const CLOSE_WITHIN: Duration = Duration::from_secs(2);
 
 /// Everything `serve` needs.
 #[derive(Debug, Clone)]
@@ -43,7 +59,8 @@ pub struct ServeConfig {
     pub max_upload_rows: usize,
     /// Attempts before a job that keeps dying with the process is failed.
     pub max_attempts: i64,
-    /// How long running jobs may take to finish at shutdown.
+    /// Longest the server takes to stop after the shutdown signal (see the module
+    /// documentation).
     pub drain: Duration,
     /// Session lifetimes, and whether the pages are reached over HTTPS.
     pub sessions: SessionConfig,
@@ -67,7 +84,7 @@ impl ServeConfig {
             max_upload_bytes: DEFAULT_MAX_UPLOAD_BYTES,
             max_upload_rows: DEFAULT_MAX_UPLOAD_ROWS,
             max_attempts: 3,
-            drain: Duration::from_secs(30),
+            drain: DEFAULT_DRAIN,
             sessions: SessionConfig::default(),
             allowed_hosts: AllowedHosts::default(),
             connections: ConnectionLimits::default(),
@@ -197,8 +214,8 @@ impl App {
         })
     }
 
-    /// Serves until `shutdown` resolves, then drains requests (closing the connections
-    /// still open after the drain time) and stops the workers.
+    /// Serves until `shutdown` resolves, then stops within the drain time (see the module
+    /// documentation).
     ///
     /// # Errors
     /// None at present; the signature keeps room for failures while serving.
@@ -206,31 +223,64 @@ impl App {
         self,
         shutdown: impl std::future::Future<Output = ()> + Send + 'static,
     ) -> std::io::Result<()> {
-        let store = self.store;
-        let purge = tokio::spawn(purge_sessions(store.clone(), self.state.auth.sessions.idle));
+        let Self {
+            listener,
+            state,
+            store,
+            mut workers,
+            drain,
+            connections,
+            ..
+        } = self;
+        let purge = tokio::spawn(purge_sessions(store.clone(), state.auth.sessions.idle));
         let (stage, stage_rx) = watch::channel(Stage::Serving);
         let (closed, mut closed_rx) = watch::channel(false);
-        let app = router(self.state);
-        let connections = self.connections;
+        let app = router(state);
         tokio::spawn(async move {
-            crate::server::serve(self.listener, app, connections, stage_rx).await;
+            crate::server::serve(listener, app, connections, stage_rx).await;
             let _ = closed.send(true);
         });
         shutdown.await;
+        let started = Instant::now();
+        let deadline = started + drain;
+        let interrupt_at = deadline - grace(drain);
         let _ = stage.send(Stage::Draining);
-        let drained = tokio::time::timeout(self.drain, async {
-            let _ = closed_rx.wait_for(|c| *c).await;
-        })
-        .await;
-        if drained.is_err() {
-            let _ = stage.send(Stage::Closing);
-            let _ = closed_rx.wait_for(|c| *c).await;
-        }
+        workers.drain();
         purge.abort();
-        self.workers.stop(self.drain).await;
-        store.close().await;
+        let mut connections_closed = async || {
+            let _ = closed_rx.wait_for(|c| *c).await;
+        };
+        let everything = async { tokio::join!(connections_closed(), workers.finished()) };
+        if tokio::time::timeout_at(interrupt_at, everything)
+            .await
+            .is_err()
+        {
+            tracing::warn!(
+                "still busy {:?} after the signal: closing connections, interrupting jobs",
+                started.elapsed()
+            );
+            let _ = stage.send(Stage::Closing);
+            workers.interrupt();
+            let rest = async { tokio::join!(connections_closed(), workers.finished()) };
+            if tokio::time::timeout_at(deadline, rest).await.is_err() {
+                tracing::warn!("jobs still running at the deadline; they will run again");
+            }
+        }
+        if tokio::time::timeout(CLOSE_WITHIN, store.close())
+            .await
+            .is_err()
+        {
+            tracing::warn!("the database did not close in time");
+        }
+        tracing::info!(elapsed_ms = started.elapsed().as_millis() as u64, "stopped");
         Ok(())
     }
+}
+
+/// The share of `drain` kept for interrupted jobs to stop: a quarter, at most
+/// [`MAX_GRACE`].
+fn grace(drain: Duration) -> Duration {
+    (drain / 4).min(MAX_GRACE)
 }
 
 /// How often ended sessions are deleted.

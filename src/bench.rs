@@ -249,9 +249,7 @@ fn issue5_cases(threads: usize, budget: Duration) -> Vec<CaseResult> {
     out.push(result("nonlinear_single_10k", spec.n_samples as u64, time));
     if let Ok(sweep) = sweep_10000_request().validate(usize::MAX) {
         let time = median_time(budget, || {
-            std::hint::black_box(run_sweep(&sweep, threads, &mut |_| {
-                ControlFlow::Continue(())
-            }));
+            std::hint::black_box(run_sweep(&sweep, threads, &|_| ControlFlow::Continue(())));
         });
         out.push(result(
             "sweep_10000",

@@ -18,10 +18,26 @@ fn main() -> std::process::ExitCode {
     }
     quartercar::telemetry::init();
     let cli = quartercar::cli::Cli::parse();
-    run(cli)
+    let runtime = match tokio::runtime::Builder::new_multi_thread()
+        .enable_all()
+        .build()
+    {
+        Ok(runtime) => runtime,
+        Err(e) => {
+            eprintln!("quartercar: cannot start the async runtime: {e}");
+            return std::process::ExitCode::FAILURE;
+        }
+    };
+    let code = runtime.block_on(run(cli));
+    // A computation that did not stop by the drain deadline must not hold the process:
+    // dropping the runtime would wait for its blocking thread without end.
+    runtime.shutdown_timeout(EXIT_WITHIN);
+    code
 }
 
-#[tokio::main]
+/// Longest the process waits, after the server stopped, for blocking threads to end.
+const EXIT_WITHIN: std::time::Duration = std::time::Duration::from_secs(1);
+
 async fn run(cli: quartercar::cli::Cli) -> std::process::ExitCode {
     match quartercar::cli::run(cli).await {
         Ok(()) => std::process::ExitCode::SUCCESS,

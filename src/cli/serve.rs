@@ -3,7 +3,8 @@
 use crate::api::auth::SessionConfig;
 use crate::api::hosts::{AllowedHosts, BadHost};
 use crate::app::{
-    App, DEFAULT_MAX_UPLOAD_BYTES, DEFAULT_MAX_UPLOAD_ROWS, ServeConfig, shutdown_signal,
+    App, DEFAULT_DRAIN, DEFAULT_MAX_UPLOAD_BYTES, DEFAULT_MAX_UPLOAD_ROWS, ServeConfig,
+    shutdown_signal,
 };
 use crate::model::spec::DEFAULT_MAX_SAMPLES;
 use crate::server::{
@@ -71,6 +72,11 @@ pub struct ServeArgs {
     /// headers 431).
     #[arg(long, env = "QUARTERCAR_MAX_HEADER_BYTES", default_value_t = DEFAULT_MAX_HEADER_BYTES)]
     pub max_header_bytes: usize,
+    /// Seconds the server takes at most to stop after SIGTERM or Ctrl-C: requests and
+    /// running jobs get this long to finish; jobs still running are then stopped and
+    /// queued again for the next start.
+    #[arg(long, env = "QUARTERCAR_DRAIN_SECONDS", default_value_t = DEFAULT_DRAIN.as_secs())]
+    pub drain_seconds: u64,
 }
 
 impl ServeArgs {
@@ -102,6 +108,7 @@ impl ServeArgs {
             idle_timeout: seconds(self.idle_timeout_seconds),
             max_header_bytes: self.max_header_bytes.max(MIN_HEADER_BYTES),
         };
+        c.drain = seconds(self.drain_seconds);
         Ok(c)
     }
 }

@@ -25,7 +25,7 @@ pub(super) fn run(
     let threads =
         threads.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, usize::from));
     let bar = progress_bar(1000, &format!("sweep of {} points", sweep.points));
-    let table = run_sweep(&sweep, threads, &mut |f| {
+    let table = run_sweep(&sweep, threads, &|f| {
         bar.set_position((f * 1000.0) as u64);
         ControlFlow::Continue(())
     })

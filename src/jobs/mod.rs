@@ -21,6 +21,7 @@ pub use spec::{FitJob, JobSpec, Submission};
 use crate::model::spec::DEFAULT_MAX_SAMPLES;
 use crate::store::{JobId, Owner, RunId, Store, StoreError};
 use std::collections::HashMap;
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, Mutex};
 use std::time::Duration;
 use tokio::sync::{Notify, oneshot, watch};
@@ -55,6 +56,12 @@ pub(crate) struct Inner {
     pub(crate) wake: Notify,
     waiters: Mutex<HashMap<JobId, Vec<oneshot::Sender<()>>>>,
     pub(crate) config: PoolConfig,
+    /// Set at the shutdown deadline: running computations stop at their next check and
+    /// their jobs are queued again.
+    pub(crate) interrupt: Arc<AtomicBool>,
+    /// Turns true when the server starts stopping: no job is claimed any more, and
+    /// `?wait=` answers at once.
+    stopping: watch::Receiver<bool>,
 }
 
 impl Inner {
@@ -77,25 +84,35 @@ pub struct Jobs {
     inner: Arc<Inner>,
 }
 
-/// The running workers, to be stopped at shutdown.
+/// The running workers, to be stopped at shutdown: [`Workers::drain`] at the signal,
+/// [`Workers::interrupt`] at the deadline, [`Workers::finished`] to wait for them.
 pub struct Workers {
     stop: watch::Sender<bool>,
+    interrupt: Arc<AtomicBool>,
     handles: Vec<JoinHandle<()>>,
 }
 
 impl Workers {
-    /// Stops claiming new jobs and waits up to `deadline` for running ones to finish.
-    /// Jobs still running after it stay `running` in the database and are queued again
-    /// on the next start.
-    pub async fn stop(self, deadline: Duration) {
+    /// No job starts any more (one claimed at this instant goes back to the queue); the
+    /// running ones go on.
+    pub fn drain(&self) {
         let _ = self.stop.send(true);
-        let all = async {
-            for h in self.handles {
-                let _ = h.await;
-            }
-        };
-        if tokio::time::timeout(deadline, all).await.is_err() {
-            tracing::warn!("workers still busy after the shutdown deadline; their jobs will rerun");
+    }
+
+    /// Running computations stop at their next check (a sweep between batches, a fit
+    /// between iterations, a simulation between blocks of samples) and their jobs are
+    /// queued again, to run after the next start.
+    pub fn interrupt(&self) {
+        self.drain();
+        self.interrupt.store(true, Ordering::Relaxed);
+    }
+
+    /// Waits until every worker has stopped (after [`Self::drain`]). Cancel-safe: a
+    /// worker already awaited is not awaited again.
+    pub async fn finished(&mut self) {
+        while let Some(handle) = self.handles.last_mut() {
+            let _ = handle.await;
+            self.handles.pop();
         }
     }
 }
@@ -106,15 +123,21 @@ pub struct Submitted {
     /// The run a simulation computes.
     pub run_id: Option<RunId>,
     done: Option<oneshot::Receiver<()>>,
+    stopping: watch::Receiver<bool>,
 }
 
 impl Submitted {
     /// Waits up to `timeout` for the job to reach a final status; returns whether it
-    /// did. Without a registered signal it returns `false` at once.
+    /// did. Without a registered signal it returns `false` at once, and so it does when
+    /// the server starts stopping (the answer then links the job instead).
     pub async fn wait(&mut self, timeout: Duration) -> bool {
-        match self.done.as_mut() {
-            Some(rx) => matches!(tokio::time::timeout(timeout, rx).await, Ok(Ok(()))),
-            None => false,
+        let Some(rx) = self.done.as_mut() else {
+            return false;
+        };
+        let stopping = self.stopping.wait_for(|s| *s);
+        tokio::select! {
+            done = tokio::time::timeout(timeout, rx) => matches!(done, Ok(Ok(()))),
+            _ = stopping => false,
         }
     }
 }
@@ -123,17 +146,27 @@ impl Jobs {
     /// Starts `config.workers` workers on `store`.
     #[must_use]
     pub fn start(store: Store, config: PoolConfig) -> (Self, Workers) {
+        let (stop, stop_rx) = watch::channel(false);
+        let interrupt = Arc::new(AtomicBool::new(false));
         let inner = Arc::new(Inner {
             store,
             wake: Notify::new(),
             waiters: Mutex::new(HashMap::new()),
             config,
+            interrupt: interrupt.clone(),
+            stopping: stop_rx.clone(),
         });
-        let (stop, stop_rx) = watch::channel(false);
         let handles = (0..config.workers)
             .map(|n| tokio::spawn(runner::work(inner.clone(), stop_rx.clone(), n)))
             .collect();
-        (Self { inner }, Workers { stop, handles })
+        (
+            Self { inner },
+            Workers {
+                stop,
+                interrupt,
+                handles,
+            },
+        )
     }
 
     #[must_use]
@@ -186,6 +219,7 @@ impl Jobs {
             job_id,
             run_id,
             done,
+            stopping: self.inner.stopping.clone(),
         })
     }
 }

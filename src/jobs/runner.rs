@@ -49,20 +49,25 @@ pub(super) struct ProducedRun {
 /// Why a job did not succeed.
 pub(super) enum Failure {
     Cancelled,
+    /// Stopped by the server's shutdown: queued again, to run after the next start.
+    Interrupted,
     Failed(String),
 }
 
 /// Progress reporting and cancellation as seen by a computation.
 pub(super) struct Control<'a> {
     progress: &'a AtomicU64,
+    /// Cancelled by request.
     cancel: &'a AtomicBool,
+    /// Interrupted by the server's shutdown.
+    interrupt: &'a AtomicBool,
 }
 
 impl Control<'_> {
     /// Records `fraction` (0–1) and says whether to go on.
     pub(super) fn report(&self, fraction: f64) -> ControlFlow<()> {
         self.progress.store(fraction.to_bits(), Ordering::Relaxed);
-        if self.cancel.load(Ordering::Relaxed) {
+        if self.cancel.load(Ordering::Relaxed) || self.interrupt.load(Ordering::Relaxed) {
             ControlFlow::Break(())
         } else {
             ControlFlow::Continue(())
@@ -87,11 +92,16 @@ impl Loaded {
     }
 }
 
-/// The worker loop: runs until `stop` turns true.
+/// The worker loop: runs until `stop` turns true. A job claimed as it turned goes back to
+/// the queue unstarted.
 pub(crate) async fn work(inner: Arc<Inner>, mut stop: watch::Receiver<bool>, n: usize) {
     tracing::debug!(worker = n, "worker started");
     while !*stop.borrow() {
         match inner.store.claim_next_job().await {
+            Ok(Some(job)) if *stop.borrow() => {
+                requeue(&inner, &job).await;
+                break;
+            }
             Ok(Some(job)) => {
                 let span = tracing::info_span!("job", job_id = %job.id, attempt = job.attempts);
                 run_job(&inner, job).instrument(span).await;
@@ -148,16 +158,29 @@ fn stored_channels(series: &SimulatedSeries) -> Vec<(&'static str, &[f64])> {
         .collect()
 }
 
+/// Puts a job this process claimed but will not finish back in the queue, giving back
+/// its attempt (see [`crate::store::Store::requeue_job`]).
+async fn requeue(inner: &Inner, job: &ClaimedJob) {
+    match inner.store.requeue_job(job).await {
+        Ok(true) => tracing::info!(job_id = %job.id, "job queued again for the next start"),
+        Ok(false) => {}
+        Err(e) => tracing::error!(error = %e, "cannot queue the job again; it reruns anyway"),
+    }
+    inner.finished(&job.id);
+}
+
 async fn compute(inner: &Inner, job: &ClaimedJob, loaded: Loaded) -> Result<Output, Failure> {
     let progress = Arc::new(AtomicU64::new(0f64.to_bits()));
     let cancel = Arc::new(AtomicBool::new(false));
     let mut task = {
         let (progress, cancel) = (progress.clone(), cancel.clone());
+        let interrupt = inner.interrupt.clone();
         tokio::task::spawn_blocking(move || {
             std::panic::catch_unwind(AssertUnwindSafe(|| {
                 loaded.compute(&Control {
                     progress: &progress,
                     cancel: &cancel,
+                    interrupt: &interrupt,
                 })
             }))
         })
@@ -178,6 +201,12 @@ async fn compute(inner: &Inner, job: &ClaimedJob, loaded: Loaded) -> Result<Outp
         }
     };
     match joined {
+        // Stopped by the shutdown rather than by a cancel request.
+        Ok(Ok(Err(Failure::Cancelled)))
+            if inner.interrupt.load(Ordering::Relaxed) && !cancel.load(Ordering::Relaxed) =>
+        {
+            Err(Failure::Interrupted)
+        }
         Ok(Ok(result)) => result,
         Ok(Err(panic)) => Err(Failure::Failed(format!(
             "internal error while computing: {}",
@@ -218,6 +247,10 @@ async fn store_outcome(
                 .finish_job_unsuccessfully(job, JobStatus::Cancelled, "cancelled by request")
                 .await?;
             Ok(JobStatus::Cancelled)
+        }
+        Err(Failure::Interrupted) => {
+            store.requeue_job(job).await?;
+            Ok(JobStatus::Queued)
         }
         Err(Failure::Failed(reason)) => {
             tracing::warn!(%reason, "job failed");

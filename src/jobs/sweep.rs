@@ -9,7 +9,6 @@ use crate::model::sweep::{SweepSpec, SweepTable, run_sweep};
 use crate::store::RunId;
 use crate::wire::sweep::SweepRequest;
 use serde_json::json;
-use std::ops::ControlFlow;
 
 /// A sweep ready to compute: the request (whose `vary` names the result's columns) and
 /// its validated grid.
@@ -61,7 +60,7 @@ pub(super) fn compute(input: &SweepInput, control: &Control<'_>) -> Result<Outpu
     let (request, sweep) = (&input.request, &input.sweep);
     let threads = std::thread::available_parallelism().map_or(2, usize::from);
     let table =
-        run_sweep(sweep, threads, &mut |f| control.report(0.95 * f)).ok_or(Failure::Cancelled)?;
+        run_sweep(sweep, threads, &|f| control.report(0.95 * f)).ok_or(Failure::Cancelled)?;
     let mut runs = Vec::new();
     let mut traces = Vec::new();
     for &point in &sweep.traces {
@@ -73,7 +72,8 @@ pub(super) fn compute(input: &SweepInput, control: &Control<'_>) -> Result<Outpu
         sim.meta
             .tags
             .insert("sweep_point".into(), point.to_string());
-        let series = simulate_checked(&sim, &mut |_| ControlFlow::Continue(()))?;
+        // A trace of millions of samples stops when told, like the grid.
+        let series = simulate_checked(&sim, &mut |_| control.report(0.95))?;
         let run_id = RunId::new();
         traces.push((point, run_id.clone()));
         runs.push(ProducedRun {

@@ -368,6 +368,36 @@ impl Store {
         Ok(())
     }
 
+    /// Puts a job this process claimed back in the queue, with its run: the server is
+    /// stopping and the job stopped cooperatively (or had not started). The attempt is
+    /// given back: `max_attempts` counts the attempts that died with their process (a
+    /// job that may be what kills it), and this one did not. Returns `false` when the job
+    /// was no longer running in this attempt.
+    ///
+    /// # Errors
+    /// Database errors.
+    pub async fn requeue_job(&self, job: &ClaimedJob) -> Result<bool, StoreError> {
+        let mut tx = self.write.begin().await?;
+        let done = sqlx::query(
+            "update jobs set status = 'queued', progress = 0, started_at = null, \
+             attempts = max(attempts - 1, 0) \
+             where seq = ? and status = 'running' and attempts = ?",
+        )
+        .bind(job.seq)
+        .bind(job.attempts)
+        .execute(&mut *tx)
+        .await?;
+        let requeued = done.rows_affected() > 0;
+        if requeued && let Some(run_seq) = job.run_seq {
+            sqlx::query("update runs set status = 'queued' where seq = ?")
+                .bind(run_seq)
+                .execute(&mut *tx)
+                .await?;
+        }
+        tx.commit().await?;
+        Ok(requeued)
+    }
+
     /// Cancels a job: at once when queued, at its next progress check when running.
     ///
     /// # Errors

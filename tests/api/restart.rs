@@ -1,5 +1,7 @@
 //! Durability: jobs accepted before the process is killed (SIGKILL) finish after a restart,
-//! each exactly once. These tests run the real binary as a child process.
+//! each exactly once; SIGTERM stops the server within its drain time, slow clients and a
+//! long sweep included, and what it interrupted runs after the restart. These tests run
+//! the real binary as a child process.
 
 use crate::helpers::{follow_url, harmonic_request, is_final, poll_until};
 use serde_json::Value;
@@ -22,10 +24,16 @@ impl Drop for Server {
 }
 
 fn start(db: &Path, workers: usize) -> Server {
+    start_with(db, workers, &[])
+}
+
+/// Starts the binary on `db` with `workers` and the further flags `args`.
+fn start_with(db: &Path, workers: usize, args: &[&str]) -> Server {
     let mut child = Command::new(env!("CARGO_BIN_EXE_quartercar"))
         .args(["serve", "--bind", "127.0.0.1:0", "--database"])
         .arg(db)
         .args(["--workers", &workers.to_string()])
+        .args(args)
         .env("RUST_LOG", "warn")
         .stdout(Stdio::piped())
         .stderr(Stdio::null())
@@ -205,6 +213,133 @@ async fn sigterm_drains_and_exits_cleanly_after_finishing_the_running_job() {
     // The accepted job is either finished or still queued for the next start, never lost.
     let mut server = start(&db, 1);
     wait_all_succeeded(&client, &server.base, &[id]).await;
+    server.child.kill().unwrap();
+    server.child.wait().unwrap();
+}
+
+/// A sweep that keeps one debug-build worker busy for many seconds (12 000 points of 2 001
+/// samples).
+fn long_sweep() -> Value {
+    serde_json::json!({
+        "base": {
+            "params": {"m_s": 1.6, "m_u": 0.6, "k_s": 200, "c_s": 8, "k_t": 10000},
+            "excitation": {"kind": "harmonic", "amplitude_m": 0.01, "frequency_hz": 2.9},
+            "duration_s": 2, "sample_rate_hz": 1000
+        },
+        "vary": {"k_s": {"from": 100, "to": 400, "steps": 12000}}
+    })
+}
+
+/// Status and attempts of the job whose id, or whose run's id, is `id`, read from the
+/// database file.
+async fn job_row(db: &Path, id: &str) -> (String, i64) {
+    let pool = sqlx::SqlitePool::connect(&format!("sqlite://{}", db.display()))
+        .await
+        .unwrap();
+    let row = sqlx::query(
+        "select j.status, j.attempts from jobs j left join runs r on j.run_seq = r.seq \
+         where j.id = ?1 or r.id = ?1",
+    )
+    .bind(id)
+    .fetch_one(&pool)
+    .await
+    .unwrap();
+    pool.close().await;
+    (row.get(0), row.get(1))
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn sigterm_stops_within_the_drain_time_despite_slow_clients_and_a_long_sweep() {
+    use tokio::io::AsyncWriteExt;
+    const DRAIN_S: u64 = 4;
+    // Exit within the drain plus this: the database close and the process's end are
+    // bounded at 3 s together; the rest is room for a loaded machine.
+    const MARGIN_S: u64 = 10;
+    let dir = tempfile::tempdir().unwrap();
+    let db = dir.path().join("class.db");
+    let client = reqwest::Client::new();
+    let drain = DRAIN_S.to_string();
+    // A header timeout beyond the drain: only the deadline can end the slow clients.
+    let flags = ["--drain-seconds", &drain, "--header-timeout-seconds", "300"];
+    let mut server = start_with(&db, 1, &flags);
+    let sweep: Value = client
+        .post(format!("{}/api/v1/sweeps", server.base))
+        .json(&long_sweep())
+        .send()
+        .await
+        .unwrap()
+        .json()
+        .await
+        .unwrap();
+    let sweep_id = sweep["id"].as_str().unwrap().to_string();
+    // Queued behind the sweep on the one worker: it must not start once the signal came.
+    let waiting = submit(&client, &server.base, &harmonic_request()).await;
+    let job_url = format!("{}/api/v1/jobs/{sweep_id}", server.base);
+    poll_until("the sweep to run", async || {
+        let job: Value = client
+            .get(&job_url)
+            .send()
+            .await
+            .unwrap()
+            .json()
+            .await
+            .unwrap();
+        assert!(
+            !is_final(&job),
+            "the sweep ended before the test could stop it: {job}"
+        );
+        (job["status"] == "running").then_some(())
+    })
+    .await;
+    let address = server.base.trim_start_matches("http://").to_string();
+    let mut slow = Vec::new();
+    for _ in 0..20 {
+        let mut stream = tokio::net::TcpStream::connect(&address).await.unwrap();
+        stream
+            .write_all(b"GET /healthz HTTP/1.1\r\nhost: 127.0.0.1\r\nx-never: ends")
+            .await
+            .unwrap();
+        slow.push(stream);
+    }
+    let signalled = std::time::Instant::now();
+    let status = Command::new("kill")
+        .args(["-TERM", &server.child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(status.success());
+    let bound = std::time::Duration::from_secs(DRAIN_S + MARGIN_S);
+    let code = loop {
+        if let Some(code) = server.child.try_wait().unwrap() {
+            break code;
+        }
+        assert!(
+            signalled.elapsed() < bound,
+            "still running {bound:?} after SIGTERM (drain {DRAIN_S} s)"
+        );
+        tokio::time::sleep(std::time::Duration::from_millis(50)).await;
+    };
+    let took = signalled.elapsed();
+    eprintln!("stopped {took:?} after SIGTERM with 20 slow clients and a sweep running");
+    assert!(code.success(), "exit status {code}");
+    drop(slow);
+    // The sweep finished in the drain or went back to the queue; never failed or lost.
+    let (status, attempts) = job_row(&db, &sweep_id).await;
+    eprintln!("the sweep is {status} after {attempts} counted attempts");
+    assert!(
+        ["queued", "succeeded", "running"].contains(&status.as_str()),
+        "the sweep is {status} after the stop"
+    );
+    // The job behind it never started.
+    assert_eq!(job_row(&db, &waiting).await, ("queued".to_string(), 0));
+    let mut server = start(&db, 1);
+    let done = follow_url(
+        &client,
+        &format!("{}/api/v1/sweeps/{sweep_id}", server.base),
+    )
+    .await;
+    assert_eq!(done["status"], "succeeded", "{done}");
+    assert_eq!(done["result"]["points"], 12000);
+    wait_all_succeeded(&client, &server.base, &[waiting]).await;
     server.child.kill().unwrap();
     server.child.wait().unwrap();
 }

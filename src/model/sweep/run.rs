@@ -16,8 +16,11 @@ use crate::model::params::{ParamSet, Params};
 use crate::model::terms::Terms;
 use std::ops::ControlFlow;
 
-/// Points per batch between progress reports.
+/// Most points per batch between two looks at `control`.
 const CHUNK: usize = 2048;
+/// Point-samples per batch of linear points between two looks at `control` (a fraction
+/// of a second of the batch engine): a sweep of long runs stops promptly when told.
+const WORK_PER_CHUNK: usize = 1 << 20;
 
 /// A sweep's table: named columns, one value per point.
 #[derive(Debug, Clone, PartialEq)]
@@ -26,12 +29,14 @@ pub struct SweepTable {
 }
 
 /// Runs the sweep on `threads` threads. `control` is called with the fraction done
-/// between chunks of points and may stop it (then `None`).
+/// between batches of points (each at most [`WORK_PER_CHUNK`] point-samples of linear
+/// points), and within each nonlinear point's integration, and may stop the sweep (then
+/// `None`).
 #[must_use]
 pub fn run_sweep(
     spec: &SweepSpec,
     threads: usize,
-    control: &mut dyn FnMut(f64) -> ControlFlow<()>,
+    control: &(dyn Fn(f64) -> ControlFlow<()> + Sync),
 ) -> Option<SweepTable> {
     let inputs: Vec<ParamSet> = (0..spec.points).map(|i| spec.point(i)).collect();
     let params: Vec<Params> = inputs
@@ -46,11 +51,17 @@ pub fn run_sweep(
         let sim = &spec.base.spec;
         let linear = inputs.iter().all(|p| p.terms().is_linear());
         let z_r = linear.then(|| sim.excitation.sample(&sim.grid()));
-        for start in (0..spec.points).step_by(CHUNK) {
-            if control(start as f64 / spec.points as f64).is_break() {
+        let chunk = if linear {
+            (WORK_PER_CHUNK / sim.n_samples.max(1)).clamp(threads.max(1), CHUNK)
+        } else {
+            CHUNK
+        };
+        for start in (0..spec.points).step_by(chunk) {
+            let done = start as f64 / spec.points as f64;
+            if control(done).is_break() {
                 return None;
             }
-            let end = (start + CHUNK).min(spec.points);
+            let end = (start + chunk).min(spec.points);
             let part: Vec<Option<RunSummary>> = match &z_r {
                 Some(z_r) => simulate_batch_weighted(
                     &params[start..end],
@@ -64,10 +75,16 @@ pub fn run_sweep(
                 .map(Some)
                 .collect(),
                 None => {
-                    nonlinear_points(spec, &params[start..end], &inputs[start..end], &wk, threads)
+                    let go_on = |_: f64| control(done);
+                    let points = (&params[start..end], &inputs[start..end]);
+                    nonlinear_points(spec, points, &wk, threads, &go_on)
                 }
             };
             summaries[start..end].copy_from_slice(&part);
+        }
+        // A point stopped within its integration left a gap: the sweep stops as a whole.
+        if control(1.0).is_break() {
+            return None;
         }
     }
     let modal: Vec<Option<_>> = if need_modal {
@@ -123,13 +140,13 @@ fn modal_tables(params: &[Params], threads: usize) -> Vec<Option<ModalTable>> {
 }
 
 /// Summaries of nonlinear points, spread over `threads` threads (`None` where the
-/// integrator gave up).
+/// integrator gave up, or `control` stopped it).
 fn nonlinear_points(
     spec: &SweepSpec,
-    params: &[Params],
-    inputs: &[ParamSet],
+    (params, inputs): (&[Params], &[ParamSet]),
     wk: &WkFilter,
     threads: usize,
+    control: &(dyn Fn(f64) -> ControlFlow<()> + Sync),
 ) -> Vec<Option<RunSummary>> {
     let per = params.len().div_ceil(threads.max(1)).max(1);
     std::thread::scope(|scope| {
@@ -144,7 +161,7 @@ fn nonlinear_points(
                             let mut sim = spec.base.spec.clone();
                             sim.params = *p;
                             let terms: Terms = i.terms();
-                            simulate(&sim, &terms, &mut |_| ControlFlow::Continue(()))
+                            simulate(&sim, &terms, &mut |f| control(f))
                                 .ok()
                                 .map(|series| RunSummary::of_series(&series, wk))
                         })
@@ -174,7 +191,7 @@ mod tests {
     fn every_point_equals_its_own_single_run_and_its_modal_table() {
         let spec =
             crate::model::sweep::test_support::spec(json!({"k_s": [150, 300], "c_s": [3, 12]}));
-        let table = run_sweep(&spec, 2, &mut go).unwrap();
+        let table = run_sweep(&spec, 2, &go).unwrap();
         let col = |n: &str| &table.columns.iter().find(|(c, _)| c == n).unwrap().1;
         for i in 0..spec.points {
             let sim = spec.point_simulation(i);
@@ -190,6 +207,50 @@ mod tests {
     }
 
     #[test]
+    fn a_sweep_looks_at_its_control_every_batch_of_bounded_work_and_stops_when_told() {
+        // 3 000 points of 1 001 samples: batches of at most 2^20 point-samples.
+        let spec = crate::model::sweep::test_support::spec(
+            json!({"k_s": {"from": 100, "to": 400, "steps": 3000}}),
+        );
+        let looks = std::sync::atomic::AtomicUsize::new(0);
+        let count = |_: f64| {
+            looks.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+            ControlFlow::Continue(())
+        };
+        assert!(run_sweep(&spec, 2, &count).is_some());
+        let batches = (3000 * 1001usize).div_ceil(WORK_PER_CHUNK);
+        assert!(looks.into_inner() > batches, "fewer looks than batches");
+        let stop_second = std::sync::atomic::AtomicUsize::new(0);
+        let stop = |_: f64| {
+            if stop_second.fetch_add(1, std::sync::atomic::Ordering::Relaxed) >= 1 {
+                ControlFlow::Break(())
+            } else {
+                ControlFlow::Continue(())
+            }
+        };
+        assert!(run_sweep(&spec, 2, &stop).is_none());
+        assert_eq!(stop_second.into_inner(), 2, "it stopped at the second look");
+    }
+
+    #[test]
+    fn a_nonlinear_sweep_told_to_stop_during_a_batch_gives_no_table() {
+        let mut params = table1();
+        params.lift_off = true;
+        let spec = spec_with(json!({"f_c_s": [0.0, 0.5, 1.0, 1.5]}), params, None);
+        // Only the first look (before the batch) lets it go on; any later one (within a
+        // point's integration, or after the batch) says stop: no table with gaps.
+        let first = std::sync::atomic::AtomicBool::new(true);
+        let once = |_: f64| {
+            if first.swap(false, std::sync::atomic::Ordering::Relaxed) {
+                ControlFlow::Continue(())
+            } else {
+                ControlFlow::Break(())
+            }
+        };
+        assert!(run_sweep(&spec, 2, &once).is_none());
+    }
+
+    #[test]
     fn nonlinear_points_use_the_integrator_and_scaled_sweeps_add_full_scale_columns() {
         let mut params = table1();
         params.lift_off = true;
@@ -199,7 +260,7 @@ mod tests {
             mass_scale: None,
         };
         let spec = spec_with(json!({"f_c_s": [0.0, 0.5]}), params, Some(scale.factors()));
-        let table = run_sweep(&spec, 2, &mut go).unwrap();
+        let table = run_sweep(&spec, 2, &go).unwrap();
         let col = |n: &str| &table.columns.iter().find(|(c, _)| c == n).unwrap().1;
         // Friction lowers the body's RMS travel.
         assert!(col("travel_rms_m")[1] < col("travel_rms_m")[0]);
