@@ -38,7 +38,7 @@ pub struct AllowedHosts {
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
 #[error(
     "{FLAG}: `{0}` is not a host name (give names like `lab-server` or \
-     `quartercar.example.edu`, without scheme, path or port, separated by commas)"
+     `quartercar.example.edu`, without scheme or path, separated by commas)"
 )]
 pub struct BadHost(pub String);
 

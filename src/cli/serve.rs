@@ -73,8 +73,9 @@ pub struct ServeArgs {
     #[arg(long, env = "QUARTERCAR_MAX_HEADER_BYTES", default_value_t = DEFAULT_MAX_HEADER_BYTES)]
     pub max_header_bytes: usize,
     /// Seconds the server takes at most to stop after SIGTERM or Ctrl-C: requests and
-    /// running jobs get this long to finish; jobs still running are then stopped and
-    /// queued again for the next start.
+    /// running jobs may finish until a grace before (a quarter, at most 5 s); then open
+    /// connections are closed and running jobs stopped and queued again for the next
+    /// start.
     #[arg(long, env = "QUARTERCAR_DRAIN_SECONDS", default_value_t = DEFAULT_DRAIN.as_secs())]
     pub drain_seconds: u64,
 }
