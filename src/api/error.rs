@@ -347,14 +347,16 @@ impl ApiError {
         Some((detail, messages))
     }
 
-    /// The problem document, in `language` where the catalogue translates all its text
-    /// and in English otherwise.
+    /// The problem document as JSON text, in `language` where the catalogue translates all
+    /// its text and in English otherwise, with the language it is written in.
     #[must_use]
-    pub fn render(self, language: Language) -> Response {
+    pub fn document_in(&self, language: Language) -> (Language, String) {
         let (language, detail, messages) = match self.texts_in(language) {
             Some((detail, messages)) => (language, detail, messages),
             None => {
-                tracing::debug!(detail = %self.detail, language = language.tag(), "no translation");
+                if language != Language::En {
+                    tracing::debug!(detail = %self.detail, language = language.tag(), "no translation");
+                }
                 let messages = self.errors.iter().map(|f| f.message.clone()).collect();
                 (Language::En, self.detail.clone(), messages)
             }
@@ -368,7 +370,7 @@ impl ApiError {
         body.insert("status".into(), self.status.as_u16().into());
         body.insert("detail".into(), detail.into());
         body.insert("code".into(), self.code.into());
-        body.extend(self.extra);
+        body.extend(self.extra.clone());
         if !self.errors.is_empty() {
             let errors: Vec<Value> = self
                 .errors
@@ -378,7 +380,22 @@ impl ApiError {
                 .collect();
             body.insert("errors".into(), errors.into());
         }
-        let mut response = (self.status, Value::Object(body).to_string()).into_response();
+        (language, Value::Object(body).to_string())
+    }
+
+    /// The problem document in English, as JSON text (for answers written below the
+    /// router, where no request language is known).
+    #[must_use]
+    pub fn document(&self) -> String {
+        self.document_in(Language::En).1
+    }
+
+    /// The problem response, in `language` where the catalogue translates all its text
+    /// and in English otherwise.
+    #[must_use]
+    pub fn render(self, language: Language) -> Response {
+        let (language, document) = self.document_in(language);
+        let mut response = (self.status, document).into_response();
         let headers = response.headers_mut();
         headers.insert(
             header::CONTENT_TYPE,
