@@ -2,7 +2,7 @@
 # non-root user. The binary embeds its migrations and pages, so nothing else is copied.
 FROM rust:1.95-slim-bookworm AS build
 WORKDIR /src
-COPY Cargo.toml Cargo.lock build.rs ./
+COPY Cargo.toml Cargo.lock ./
 COPY src src
 COPY migrations migrations
 COPY static static

@@ -3,11 +3,8 @@
 use serde::{Deserialize, Serialize};
 
 /// A person's role in a course, stored and served under its lower-case name.
-#[derive(
-    Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize, sqlx::Type, utoipa::ToSchema,
-)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize, utoipa::ToSchema)]
 #[serde(rename_all = "snake_case")]
-#[sqlx(rename_all = "snake_case")]
 pub enum Role {
     /// Works in one team: simulates, uploads and reads the team's runs.
     Student,
@@ -42,6 +39,8 @@ impl Role {
         matches!(self, Self::Ta | Self::Instructor)
     }
 }
+
+crate::store::name_column!(Role);
 
 #[cfg(test)]
 mod tests {

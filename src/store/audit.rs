@@ -2,6 +2,8 @@
 
 use super::ids::CourseId;
 use super::{NOW, Store, StoreError};
+use sqlx::sqlite::SqliteRow;
+use sqlx::{FromRow, Row};
 
 /// An audit row to append.
 #[derive(Debug, Clone)]
@@ -16,7 +18,7 @@ pub struct NewAudit<'a> {
 }
 
 /// A stored audit row.
-#[derive(Debug, Clone, PartialEq, Eq, sqlx::FromRow)]
+#[derive(Debug, Clone, PartialEq, Eq)]
 pub struct AuditEntry {
     /// The paging cursor: pass it as `before_seq` for the next page.
     pub seq: i64,
@@ -26,6 +28,20 @@ pub struct AuditEntry {
     pub action: String,
     pub target: Option<String>,
     pub detail: Option<String>,
+}
+
+impl FromRow<'_, SqliteRow> for AuditEntry {
+    fn from_row(row: &SqliteRow) -> sqlx::Result<Self> {
+        Ok(Self {
+            seq: row.try_get("seq")?,
+            at: row.try_get("at")?,
+            actor: row.try_get("actor")?,
+            course: row.try_get("course")?,
+            action: row.try_get("action")?,
+            target: row.try_get("target")?,
+            detail: row.try_get("detail")?,
+        })
+    }
 }
 
 impl Store {

@@ -2,6 +2,8 @@
 
 use super::ids::{CourseId, TeamId};
 use super::{NOW, Store, StoreError, conflict_on_unique};
+use sqlx::sqlite::SqliteRow;
+use sqlx::{FromRow, Row};
 
 /// A course to create.
 #[derive(Debug, Clone)]
@@ -15,7 +17,7 @@ pub struct NewCourse<'a> {
 }
 
 /// A stored course.
-#[derive(Debug, Clone, PartialEq, Eq, sqlx::FromRow)]
+#[derive(Debug, Clone, PartialEq, Eq)]
 pub struct Course {
     pub id: CourseId,
     pub code: String,
@@ -29,13 +31,40 @@ pub struct Course {
     pub released: bool,
 }
 
+impl FromRow<'_, SqliteRow> for Course {
+    fn from_row(row: &SqliteRow) -> sqlx::Result<Self> {
+        Ok(Self {
+            id: row.try_get("id")?,
+            code: row.try_get("code")?,
+            title: row.try_get("title")?,
+            term: row.try_get("term")?,
+            term_ends_at: row.try_get("term_ends_at")?,
+            results_release_at: row.try_get("results_release_at")?,
+            show_team_names: row.try_get("show_team_names")?,
+            created_at: row.try_get("created_at")?,
+            released: row.try_get("released")?,
+        })
+    }
+}
+
 /// A stored team.
-#[derive(Debug, Clone, PartialEq, Eq, sqlx::FromRow)]
+#[derive(Debug, Clone, PartialEq, Eq)]
 pub struct Team {
     pub id: TeamId,
     pub course: CourseId,
     pub name: String,
     pub created_at: String,
+}
+
+impl FromRow<'_, SqliteRow> for Team {
+    fn from_row(row: &SqliteRow) -> sqlx::Result<Self> {
+        Ok(Self {
+            id: row.try_get("id")?,
+            course: row.try_get("course")?,
+            name: row.try_get("name")?,
+            created_at: row.try_get("created_at")?,
+        })
+    }
 }
 
 const COURSE_COLUMNS: &str = "id, code, title, term, term_ends_at, results_release_at, \

@@ -12,7 +12,8 @@ use super::runs::{insert_channels, insert_simulation_row};
 use super::{NOW, Store, StoreError};
 use crate::model::spec::Simulation;
 use serde_json::Value;
-use sqlx::{QueryBuilder, Sqlite};
+use sqlx::sqlite::SqliteRow;
+use sqlx::{FromRow, QueryBuilder, Row, Sqlite};
 
 /// A job as clients see it.
 #[derive(Debug, Clone, PartialEq)]
@@ -37,7 +38,7 @@ pub struct StoredJob {
     pub owner: Owner,
 }
 
-#[derive(Debug, sqlx::FromRow)]
+#[derive(Debug)]
 struct JobRow {
     seq: i64,
     id: JobId,
@@ -55,6 +56,29 @@ struct JobRow {
     course_id: Option<CourseId>,
     team_id: Option<TeamId>,
     author_id: Option<PersonId>,
+}
+
+impl FromRow<'_, SqliteRow> for JobRow {
+    fn from_row(row: &SqliteRow) -> sqlx::Result<Self> {
+        Ok(Self {
+            seq: row.try_get("seq")?,
+            id: row.try_get("id")?,
+            kind: row.try_get("kind")?,
+            run_id: row.try_get("run_id")?,
+            status: row.try_get("status")?,
+            progress: row.try_get("progress")?,
+            attempts: row.try_get("attempts")?,
+            cancel_requested: row.try_get("cancel_requested")?,
+            error: row.try_get("error")?,
+            created_at: row.try_get("created_at")?,
+            started_at: row.try_get("started_at")?,
+            finished_at: row.try_get("finished_at")?,
+            result: row.try_get("result")?,
+            course_id: row.try_get("course_id")?,
+            team_id: row.try_get("team_id")?,
+            author_id: row.try_get("author_id")?,
+        })
+    }
 }
 
 impl StoredJob {
@@ -97,17 +121,31 @@ impl JobRow {
 }
 
 /// A job a worker has claimed.
-#[derive(Debug, Clone, sqlx::FromRow)]
+#[derive(Debug, Clone)]
 pub struct ClaimedJob {
     pub(crate) seq: i64,
     pub id: JobId,
     pub kind: JobKind,
     pub(crate) run_seq: Option<i64>,
-    #[sqlx(default)]
+    /// Read in a second statement, from `run_seq`, once the job is claimed.
     pub run_id: Option<RunId>,
     pub attempts: i64,
     /// The spec as its submitter wrote it.
     pub spec: String,
+}
+
+impl FromRow<'_, SqliteRow> for ClaimedJob {
+    fn from_row(row: &SqliteRow) -> sqlx::Result<Self> {
+        Ok(Self {
+            seq: row.try_get("seq")?,
+            id: row.try_get("id")?,
+            kind: row.try_get("kind")?,
+            run_seq: row.try_get("run_seq")?,
+            run_id: None,
+            attempts: row.try_get("attempts")?,
+            spec: row.try_get("spec")?,
+        })
+    }
 }
 
 /// A run produced by a study (a fitted model's run, a sweep point's trace), stored when

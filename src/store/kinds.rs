@@ -2,14 +2,12 @@
 //! either stands. Each is stored as its lower-case name (the `check` constraints of the
 //! migrations list the same names) and served under that name.
 
+use super::column::name_column;
 use serde::{Deserialize, Serialize};
 
 /// What a run holds.
-#[derive(
-    Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize, sqlx::Type, utoipa::ToSchema,
-)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize, utoipa::ToSchema)]
 #[serde(rename_all = "snake_case")]
-#[sqlx(rename_all = "snake_case")]
 pub enum RunKind {
     /// Computed by the engine from a parameter set and an excitation.
     Simulation,
@@ -36,12 +34,11 @@ impl RunKind {
     }
 }
 
+name_column!(RunKind);
+
 /// What a job computes.
-#[derive(
-    Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize, sqlx::Type, utoipa::ToSchema,
-)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize, utoipa::ToSchema)]
 #[serde(rename_all = "snake_case")]
-#[sqlx(rename_all = "snake_case")]
 pub enum JobKind {
     /// The samples of one simulation run.
     Simulation,
@@ -72,15 +69,22 @@ impl JobKind {
             Self::Sweep => Some("sweeps"),
         }
     }
+
+    /// The kind of that name.
+    #[must_use]
+    pub fn parse(name: &str) -> Option<Self> {
+        [Self::Simulation, Self::Fit, Self::Sweep]
+            .into_iter()
+            .find(|k| k.name() == name)
+    }
 }
+
+name_column!(JobKind);
 
 /// Where a job stands. A simulation run's status is its job's; an experiment is
 /// `succeeded` from the moment it is stored.
-#[derive(
-    Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize, sqlx::Type, utoipa::ToSchema,
-)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize, utoipa::ToSchema)]
 #[serde(rename_all = "snake_case")]
-#[sqlx(rename_all = "snake_case")]
 pub enum JobStatus {
     Queued,
     Running,
@@ -127,6 +131,8 @@ impl JobStatus {
     }
 }
 
+name_column!(JobStatus);
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -147,5 +153,7 @@ mod tests {
         assert_eq!(JobStatus::parse("cancelled"), Some(JobStatus::Cancelled));
         assert_eq!(JobStatus::parse("done"), None);
         assert_eq!(RunKind::parse("fit"), None);
+        assert_eq!(JobKind::parse("sweep"), Some(JobKind::Sweep));
+        assert_eq!(JobKind::parse("experiment"), None);
     }
 }

@@ -9,12 +9,14 @@
 
 mod audit;
 mod blob;
+mod column;
 mod courses;
 mod experiments;
 mod ids;
 mod jobs;
 mod kinds;
 mod maintenance;
+mod migrations;
 mod owner;
 mod password_links;
 mod people;
@@ -25,12 +27,14 @@ mod sessions;
 mod tokens;
 
 pub use audit::{AuditEntry, NewAudit};
+pub(crate) use column::name_column;
 pub use courses::{Course, NewCourse, Team};
 pub use experiments::{NewExperiment, Original, Stored, UnkeyedExperiment};
 pub use ids::{CourseId, JobId, PersonId, RunId, TeamId, TokenId};
 pub use jobs::{CancelOutcome, ClaimedJob, StoredJob, StudyFilter, StudyRun};
 pub use kinds::{JobKind, JobStatus, RunKind, RunStatus};
 pub use maintenance::{backup, check};
+use migrations::Embedded as Migrations;
 pub use owner::{Owner, OwnerNames, Visibility};
 pub use people::{Membership, Memberships, NewMember, Person, RosterEntry};
 pub use run::{
@@ -47,9 +51,6 @@ use sqlx::sqlite::{
 use std::path::PathBuf;
 use std::str::FromStr;
 use std::time::Duration;
-
-/// The migrations in `migrations/`, embedded at compile time.
-pub static MIGRATOR: sqlx::migrate::Migrator = sqlx::migrate!();
 
 /// How long a connection waits for a lock held by another process before giving up.
 pub const BUSY_TIMEOUT: Duration = Duration::from_secs(10);
@@ -156,7 +157,10 @@ impl Store {
             .max_connections(1)
             .connect_with(options.clone())
             .await?;
-        MIGRATOR.run(&write).await?;
+        sqlx::migrate::Migrator::new(Migrations)
+            .await?
+            .run(&write)
+            .await?;
         let read = SqlitePoolOptions::new()
             .max_connections(8)
             .connect_with(options.read_only(true))

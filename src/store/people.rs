@@ -3,11 +3,12 @@
 use super::ids::{CourseId, PersonId, TeamId};
 use super::{NOW, Store, StoreError, conflict_on_unique};
 use crate::access::Role;
-use sqlx::SqliteConnection;
+use sqlx::sqlite::SqliteRow;
+use sqlx::{FromRow, Row, SqliteConnection};
 use std::time::Duration;
 
 /// A stored person. The password hash is never part of it.
-#[derive(Debug, Clone, PartialEq, Eq, sqlx::FromRow)]
+#[derive(Debug, Clone, PartialEq, Eq)]
 pub struct Person {
     pub id: PersonId,
     pub username: String,
@@ -16,6 +17,19 @@ pub struct Person {
     /// Whether a password was set (through a set-password link).
     pub has_password: bool,
     pub created_at: String,
+}
+
+impl FromRow<'_, SqliteRow> for Person {
+    fn from_row(row: &SqliteRow) -> sqlx::Result<Self> {
+        Ok(Self {
+            id: row.try_get("id")?,
+            username: row.try_get("username")?,
+            display_name: row.try_get("display_name")?,
+            site_admin: row.try_get("site_admin")?,
+            has_password: row.try_get("has_password")?,
+            created_at: row.try_get("created_at")?,
+        })
+    }
 }
 
 /// One line of a course's roster.
@@ -86,9 +100,7 @@ impl<'a> NewMember<'a> {
 pub(super) const PERSON_COLUMNS: &str = "p.id, p.username, p.display_name, p.site_admin, \
     p.password_hash is not null as has_password, p.created_at";
 
-#[derive(sqlx::FromRow)]
 struct RosterRow {
-    #[sqlx(flatten)]
     person: Person,
     role: Role,
     team_id: Option<TeamId>,
@@ -96,7 +108,18 @@ struct RosterRow {
     enrolled_at: String,
 }
 
-#[derive(sqlx::FromRow)]
+impl FromRow<'_, SqliteRow> for RosterRow {
+    fn from_row(row: &SqliteRow) -> sqlx::Result<Self> {
+        Ok(Self {
+            person: Person::from_row(row)?,
+            role: row.try_get("role")?,
+            team_id: row.try_get("team_id")?,
+            team_name: row.try_get("team_name")?,
+            enrolled_at: row.try_get("enrolled_at")?,
+        })
+    }
+}
+
 struct MembershipRow {
     course: CourseId,
     course_code: String,
@@ -104,6 +127,19 @@ struct MembershipRow {
     team: Option<TeamId>,
     released: bool,
     show_team_names: bool,
+}
+
+impl FromRow<'_, SqliteRow> for MembershipRow {
+    fn from_row(row: &SqliteRow) -> sqlx::Result<Self> {
+        Ok(Self {
+            course: row.try_get("course")?,
+            course_code: row.try_get("course_code")?,
+            role: row.try_get("role")?,
+            team: row.try_get("team")?,
+            released: row.try_get("released")?,
+            show_team_names: row.try_get("show_team_names")?,
+        })
+    }
 }
 
 /// The `seq` of a course inside a transaction.

@@ -22,6 +22,9 @@ use serde::Deserialize;
 use serde::de::IgnoredAny;
 use serde_json::Value;
 use serde_json::value::RawValue;
+use sqlx::sqlite::SqliteRow;
+use sqlx::types::Json;
+use sqlx::{FromRow, Row};
 use std::collections::BTreeMap;
 
 /// A run, decoded.
@@ -295,7 +298,7 @@ impl StoredRun {
 }
 
 /// A run's row as the query reads it (text documents still encoded).
-#[derive(Debug, sqlx::FromRow)]
+#[derive(Debug)]
 pub(super) struct RunRow {
     seq: i64,
     id: RunId,
@@ -324,7 +327,7 @@ pub(super) struct RunRow {
     original_media_type: Option<String>,
     original_size_bytes: Option<i64>,
     original_sha256: Option<String>,
-    #[sqlx(json)]
+    /// A JSON object.
     tags: BTreeMap<String, String>,
     course_id: Option<CourseId>,
     course_code: Option<String>,
@@ -332,6 +335,46 @@ pub(super) struct RunRow {
     team_name: Option<String>,
     author_id: Option<PersonId>,
     author_name: Option<String>,
+}
+
+impl FromRow<'_, SqliteRow> for RunRow {
+    fn from_row(row: &SqliteRow) -> sqlx::Result<Self> {
+        Ok(Self {
+            seq: row.try_get("seq")?,
+            id: row.try_get("id")?,
+            kind: row.try_get("kind")?,
+            name: row.try_get("name")?,
+            status: row.try_get("status")?,
+            error: row.try_get("error")?,
+            created_at: row.try_get("created_at")?,
+            finished_at: row.try_get("finished_at")?,
+            params: row.try_get("params")?,
+            excitation: row.try_get("excitation")?,
+            initial: row.try_get("initial")?,
+            duration_s: row.try_get("duration_s")?,
+            sample_rate_hz: row.try_get("sample_rate_hz")?,
+            n_samples: row.try_get("n_samples")?,
+            notes: row.try_get("notes")?,
+            analysis: row.try_get("analysis")?,
+            job_id: row.try_get("job_id")?,
+            job_status: row.try_get("job_status")?,
+            job_progress: row.try_get("job_progress")?,
+            stored_channels: row.try_get("stored_channels")?,
+            experiment: row.try_get("experiment")?,
+            diagnostics: row.try_get("diagnostics")?,
+            original_filename: row.try_get("original_filename")?,
+            original_media_type: row.try_get("original_media_type")?,
+            original_size_bytes: row.try_get("original_size_bytes")?,
+            original_sha256: row.try_get("original_sha256")?,
+            tags: row.try_get::<Json<_>, _>("tags")?.0,
+            course_id: row.try_get("course_id")?,
+            course_code: row.try_get("course_code")?,
+            team_id: row.try_get("team_id")?,
+            team_name: row.try_get("team_name")?,
+            author_id: row.try_get("author_id")?,
+            author_name: row.try_get("author_name")?,
+        })
+    }
 }
 
 /// The columns [`RunRow`] reads, over [`RUN_SOURCES`].

@@ -3,11 +3,12 @@
 
 use super::ids::PersonId;
 use super::{NOW, NOW_PLUS, Store, StoreError, TOUCH_EVERY, minus, plus};
-use sqlx::SqliteConnection;
+use sqlx::sqlite::SqliteRow;
+use sqlx::{FromRow, Row, SqliteConnection};
 use std::time::Duration;
 
 /// A live session.
-#[derive(Debug, Clone, PartialEq, Eq, sqlx::FromRow)]
+#[derive(Debug, Clone, PartialEq, Eq)]
 pub struct SessionInfo {
     pub person: PersonId,
     pub created_at: String,
@@ -15,11 +16,29 @@ pub struct SessionInfo {
     pub expires_at: String,
 }
 
-#[derive(sqlx::FromRow)]
+impl FromRow<'_, SqliteRow> for SessionInfo {
+    fn from_row(row: &SqliteRow) -> sqlx::Result<Self> {
+        Ok(Self {
+            person: row.try_get("person")?,
+            created_at: row.try_get("created_at")?,
+            last_seen_at: row.try_get("last_seen_at")?,
+            expires_at: row.try_get("expires_at")?,
+        })
+    }
+}
+
 struct SessionRow {
-    #[sqlx(flatten)]
     info: SessionInfo,
     stale: bool,
+}
+
+impl FromRow<'_, SqliteRow> for SessionRow {
+    fn from_row(row: &SqliteRow) -> sqlx::Result<Self> {
+        Ok(Self {
+            info: SessionInfo::from_row(row)?,
+            stale: row.try_get("stale")?,
+        })
+    }
 }
 
 /// Deletes every session of a person inside a write transaction.

@@ -6,6 +6,8 @@ use super::ids::{CourseId, PersonId, TeamId, TokenId};
 use super::{NOW, Store, StoreError, TOUCH_EVERY, conflict_on_unique, minus};
 use crate::access::Scopes;
 use crate::auth::hashes_match;
+use sqlx::sqlite::SqliteRow;
+use sqlx::{FromRow, Row};
 
 /// Whom a new token acts for.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -109,7 +111,6 @@ impl TokenCheck {
     }
 }
 
-#[derive(sqlx::FromRow)]
 struct TokenRow {
     id: TokenId,
     name: String,
@@ -127,6 +128,29 @@ struct TokenRow {
     revoked_at: Option<String>,
     expired: bool,
     stale: bool,
+}
+
+impl FromRow<'_, SqliteRow> for TokenRow {
+    fn from_row(row: &SqliteRow) -> sqlx::Result<Self> {
+        Ok(Self {
+            id: row.try_get("id")?,
+            name: row.try_get("name")?,
+            lookup: row.try_get("lookup")?,
+            hash: row.try_get("hash")?,
+            person_id: row.try_get("person_id")?,
+            username: row.try_get("username")?,
+            team_id: row.try_get("team_id")?,
+            team_name: row.try_get("team_name")?,
+            course: row.try_get("course")?,
+            scopes: row.try_get("scopes")?,
+            created_at: row.try_get("created_at")?,
+            expires_at: row.try_get("expires_at")?,
+            last_used_at: row.try_get("last_used_at")?,
+            revoked_at: row.try_get("revoked_at")?,
+            expired: row.try_get("expired")?,
+            stale: row.try_get("stale")?,
+        })
+    }
 }
 
 impl TokenRow {
