@@ -128,6 +128,10 @@ impl<'a> Fields<'a> {
         let rest = self.rest?;
         let found = match self.delimiter.as_bytes() {
             [single] => rest.bytes().position(|b| b == *single),
+            // `str::find` prepares its search in time linear in the delimiter, even when
+            // the rest of the line is too short to hold it: a long custom delimiter would
+            // make every short row (a bare time, a text cell) cost its whole length.
+            _ if rest.len() < self.delimiter.len() => None,
             _ => rest.find(self.delimiter),
         };
         match found {
@@ -180,6 +184,26 @@ mod tests {
         let fields: Vec<_> = d.fields("  3.333333333E-2    4.877942062E-3 ").collect();
         assert_eq!(fields, ["3.333333333E-2", "4.877942062E-3"]);
         assert_eq!(d.fields("   ").count(), 0);
+    }
+
+    #[test]
+    fn short_rows_do_not_pay_for_a_long_delimiter() {
+        // Found by fuzzing (a generated export scaled up): with a 100 kB custom delimiter,
+        // 20 000 rows holding a bare time took 9 s in a debug build, each row preparing a
+        // search for the whole delimiter; a 10 MB upload could take tens of minutes. Now a row
+        // shorter than the delimiter is one field at once.
+        let d = Delimiter::Other(":".repeat(100_000));
+        let start = std::time::Instant::now();
+        for _ in 0..20_000 {
+            assert_eq!(d.fields("0.017").collect::<Vec<_>>(), ["0.017"]);
+        }
+        let elapsed = start.elapsed();
+        assert!(
+            elapsed.as_secs_f64() < 2.0,
+            "{elapsed:?} for 20 000 short rows"
+        );
+        let line = format!("1{0}2{0}", d.as_str());
+        assert_eq!(d.fields(&line).collect::<Vec<_>>(), ["1", "2", ""]);
     }
 
     #[test]
