@@ -36,13 +36,25 @@ pub struct SweepSpec {
     pub points: usize,
 }
 
-fn values_of(vary: &Vary, pointer: &str, check: &mut Checker) -> Vec<f64> {
+/// The number of values an axis declares (its list's length, or its range's steps when
+/// those are usable), known before any value is made.
+fn declared_len(vary: &Vary) -> usize {
+    match vary {
+        Vary::List(v) => v.len(),
+        Vary::Range { steps, .. } if (1..=MAX_POINTS).contains(steps) => *steps,
+        Vary::Range { .. } => 0,
+    }
+}
+
+/// Checks the shape of an axis and, unless `make` is false (a grid above the cap), makes
+/// its values.
+fn values_of(vary: &Vary, pointer: &str, make: bool, check: &mut Checker) -> Vec<f64> {
     match vary {
         Vary::List(v) => {
             if v.is_empty() || v.len() > MAX_POINTS {
                 check.push(pointer, format!("list 1 to {MAX_POINTS} values"));
             }
-            v.clone()
+            if make { v.clone() } else { Vec::new() }
         }
         Vary::Range {
             from,
@@ -61,6 +73,9 @@ fn values_of(vary: &Vary, pointer: &str, check: &mut Checker) -> Vec<f64> {
             check.finite(&format!("{pointer}/to"), *to);
             if *scale == Spacing::Log && !(*from > 0.0 && *to > 0.0) {
                 check.push(pointer.to_string(), "a log range needs from > 0 and to > 0");
+                return Vec::new();
+            }
+            if !make {
                 return Vec::new();
             }
             let n = *steps;
@@ -86,22 +101,35 @@ fn values_of(vary: &Vary, pointer: &str, check: &mut Checker) -> Vec<f64> {
 
 impl SweepSpec {
     /// The sweep of `base` (whose parameters as given are `base_params`; `None` when the
-    /// base itself was invalid) over `vary` (in the order given): every axis value is
-    /// checked as the parameter it sets, then the grid-size caps and the trace indices.
+    /// base itself was invalid) over `vary` (in the order given): the grid's size from
+    /// the axes' declared lengths first (a grid above [`MAX_POINTS`] is refused at `/vary`
+    /// before any value is made), then every axis value checked as the parameter it sets,
+    /// the work cap and the trace indices.
     /// Errors go to `check` with pointers relative to a sweep body (`/vary/k_s/1`,
     /// `/store_traces/0`, `/metrics`).
     pub fn check<'a>(
         base: Option<Simulation>,
         base_params: &ParamSet,
-        vary: impl ExactSizeIterator<Item = (&'a str, &'a Vary)>,
+        vary: impl Iterator<Item = (&'a str, &'a Vary)>,
         metrics: Option<Vec<Metric>>,
         factors: Option<Factors>,
         store_traces: Vec<usize>,
         check: &mut Checker,
     ) -> Option<Self> {
-        if vary.len() == 0 {
+        let vary: Vec<(&str, &Vary)> = vary.collect();
+        if vary.is_empty() {
             check.push("/vary", "vary at least one parameter");
         }
+        // The grid's size from what the axes declare, before any value is made: a grid
+        // above the cap is refused without making (or checking) its values.
+        let points = vary
+            .iter()
+            .filter(|(name, _)| VARIABLE.contains(name))
+            .try_fold(1usize, |acc, (_, v)| {
+                acc.checked_mul(declared_len(v).max(1))
+            })
+            .unwrap_or(usize::MAX);
+        let make = points <= MAX_POINTS;
         let mut axes = Vec::new();
         for (name, vary) in vary {
             let pointer = format!("/vary/{}", name.replace('~', "~0").replace('/', "~1"));
@@ -112,7 +140,7 @@ impl SweepSpec {
                 );
                 continue;
             }
-            let values = values_of(vary, &pointer, check);
+            let values = values_of(vary, &pointer, make, check);
             for (i, v) in values.iter().enumerate() {
                 let mut p = *base_params;
                 set(&mut p, name, *v);
@@ -129,11 +157,7 @@ impl SweepSpec {
             }
             axes.push((name.to_string(), values));
         }
-        let points = axes
-            .iter()
-            .try_fold(1usize, |acc, (_, v)| acc.checked_mul(v.len().max(1)))
-            .unwrap_or(usize::MAX);
-        if points > MAX_POINTS {
+        if !make {
             check.push(
                 "/vary",
                 format!("the grid has {points} points; at most {MAX_POINTS} are allowed"),
@@ -185,6 +209,40 @@ impl SweepSpec {
 mod tests {
     use crate::model::sweep::test_support::spec;
     use serde_json::json;
+
+    #[test]
+    fn a_grid_above_the_cap_is_refused_before_its_values_are_made() {
+        // Found by fuzzing: a 100-byte `vary` of two masses and a 100 000-step range made
+        // (and checked one by one) every value of the range, some 7 MB of allocations, only
+        // to refuse the 200 000-point grid they span; with masses out of range it also
+        // answered 100 000 field errors. Now the size comes from the declared lengths, and
+        // a grid above the cap is refused before any value is made.
+        use super::super::axis::Vary;
+        use crate::model::validation::Checker;
+        let base = crate::model::params::ParamSet::from(crate::model::params::Params::TABLE1);
+        let list = Vary::List(vec![0.1, 0.1]);
+        let range = Vary::Range {
+            from: -0.1,
+            to: -0.1,
+            steps: 100_000,
+            scale: super::Spacing::Linear,
+        };
+        let mut check = Checker::new();
+        let spec = super::SweepSpec::check(
+            None,
+            &base,
+            [("m_s", &list), ("m_u", &range)].into_iter(),
+            None,
+            None,
+            Vec::new(),
+            &mut check,
+        );
+        assert!(spec.is_none());
+        let err = check.finish(()).unwrap_err();
+        assert_eq!(err.errors.len(), 1, "first: {:?}", err.errors.first());
+        assert_eq!(err.pointer(), "/vary");
+        assert!(err.errors[0].message.contains("200000 points"), "{err}");
+    }
 
     #[test]
     fn the_grid_size_is_the_product_of_the_axes() {
