@@ -258,6 +258,40 @@ mod tests {
     use serde_json::json;
 
     #[test]
+    fn a_bad_bound_is_pointed_at_by_its_parameter_name() {
+        // Found by fuzzing: the map's keys are parameters, read as an enum, and the error
+        // path lost them: the pointer was `/bounds/?/0`, which is nowhere in the body (and
+        // an unknown name was `/bounds/?`).
+        let body = br#"{"bounds":{"c_s":["none",40],"k_s":[50,500],"t0":[-1,1]},
+            "channels":["z_s","z_u"],"compare_models":false,"experiment":"r1",
+            "free":["k_s","c_s","k_t","z0","t0"],
+            "model":{"c_s":8,"k_s":200,"k_t":10000,"m_s":1.6,"m_u":0.6},
+            "start":{"offset":0.37,"t0":0.3}}"#;
+        let err = crate::wire::parse_json::<FitRequest>(body).unwrap_err();
+        assert!(
+            matches!(&err, crate::wire::JsonError::Data { pointer, .. } if pointer == "/bounds/c_s/0"),
+            "{err:?}"
+        );
+        let err = crate::wire::parse_json::<FitRequest>(
+            br#"{"model":{"m_s":1,"m_u":1,"k_s":1,"c_s":1,"k_t":1},"free":["k_s"],"bounds":{"banana":[0,1]}}"#,
+        )
+        .unwrap_err();
+        assert!(
+            matches!(&err, crate::wire::JsonError::Data { pointer, message }
+                if pointer == "/bounds/banana" && message.contains("unknown variant `banana`")),
+            "{err:?}"
+        );
+        let free: Vec<FitParam> = serde_json::from_str(r#"["z0", "f_c_u"]"#).unwrap();
+        assert_eq!(free, [FitParam::Z0, FitParam::FCU]);
+        assert!(
+            FitParam::ALL
+                .iter()
+                .zip(FitParam::NAMES)
+                .all(|(p, n)| p.name() == n)
+        );
+    }
+
+    #[test]
     fn the_settled_height_leaves_the_gaps_of_a_track_out() {
         let mut z = vec![0.2; 10];
         z[9] = f64::NAN;

@@ -11,19 +11,7 @@ use crate::model::terms::Terms;
 use serde::{Deserialize, Serialize};
 
 /// A parameter the fit may adjust.
-#[derive(
-    Debug,
-    Clone,
-    Copy,
-    PartialEq,
-    Eq,
-    PartialOrd,
-    Ord,
-    Hash,
-    Serialize,
-    Deserialize,
-    utoipa::ToSchema,
-)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, utoipa::ToSchema)]
 pub enum FitParam {
     #[serde(rename = "m_s")]
     MS,
@@ -56,6 +44,28 @@ pub enum FitParam {
 }
 
 impl FitParam {
+    /// Every parameter, in the order of the wire names' list.
+    pub const ALL: [Self; 12] = [
+        Self::MS,
+        Self::MU,
+        Self::KS,
+        Self::CS,
+        Self::KT,
+        Self::CT,
+        Self::FCS,
+        Self::FCU,
+        Self::Offset,
+        Self::OffsetU,
+        Self::T0,
+        Self::Z0,
+    ];
+
+    /// The wire names of [`Self::ALL`].
+    pub const NAMES: [&'static str; 12] = [
+        "m_s", "m_u", "k_s", "c_s", "k_t", "c_t", "f_c_s", "f_c_u", "offset", "offset_u", "t0",
+        "z0",
+    ];
+
     /// The wire name.
     #[must_use]
     pub fn name(self) -> &'static str {
@@ -83,6 +93,19 @@ impl FitParam {
 
     pub(super) fn is_friction(self) -> bool {
         matches!(self, Self::FCS | Self::FCU)
+    }
+}
+
+/// Read from its wire name as a string rather than as an enum, so that where the name is
+/// the key of a map (a fit's `bounds`) an error's path records it: the pointer of a bad
+/// bound is `/bounds/c_s/0`, where an enum key left only `/bounds/?/0`.
+impl<'de> Deserialize<'de> for FitParam {
+    fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        let name = String::deserialize(deserializer)?;
+        Self::ALL
+            .into_iter()
+            .find(|p| p.name() == name)
+            .ok_or_else(|| serde::de::Error::unknown_variant(&name, &Self::NAMES))
     }
 }
 
