@@ -149,7 +149,7 @@ impl FitRequest {
             let pointer = format!("/bounds/{}", p.name());
             if !self.free.contains(p) {
                 check.push(pointer, "bounds apply to free parameters only");
-            } else if !(lo.is_finite() && hi.is_finite() && lo < hi) {
+            } else if !(lo.is_finite() && hi.is_finite() && lo < hi && (hi - lo).is_finite()) {
                 check.push(pointer, "must be [lo, hi] with finite lo < hi");
             } else if p.is_positive() && *lo < 0.0 {
                 check.push(pointer, "a physical parameter cannot be negative");
@@ -248,7 +248,40 @@ impl FitRequest {
             bounds,
         };
         spec.clamp_starts_into_bounds(&[]);
+        check_moved_starts(&spec, &mut check);
         check.finish(spec)
+    }
+}
+
+/// Refuses bounds that moved a start value out of what a start may be. A start is moved
+/// 1e-6 of its bounds' width inside them, so bounds far wider than the parameter's range
+/// (`c_s` in [0, 1e15]) push even a start well inside them out of it.
+fn check_moved_starts(spec: &FitSpec, check: &mut Checker) {
+    let start = spec.start();
+    let mut moved = Checker::new();
+    ParamSet::from_parts(start.params, start.terms).check_into("", &mut moved);
+    for (name, v) in [
+        ("offset", start.offset_m),
+        ("offset_u", start.offset_u_m),
+        ("t0", start.t0_s),
+        ("z0", start.z0_m),
+    ] {
+        moved.within(&format!("/{name}"), v, -1e3, 1e3);
+    }
+    let Err(e) = moved.finish(()) else {
+        return;
+    };
+    for f in e.errors {
+        let name = f.pointer.trim_start_matches('/');
+        if spec.bounds.keys().any(|p| p.name() == name) {
+            check.push(
+                format!("/bounds/{name}"),
+                format!(
+                    "these bounds are too wide: they move the start value 1e-6 of their width                      inside them, where it {}",
+                    f.message
+                ),
+            );
+        }
     }
 }
 
@@ -256,6 +289,39 @@ impl FitRequest {
 mod tests {
     use super::*;
     use serde_json::json;
+
+    #[test]
+    fn bounds_too_wide_for_the_start_value_are_refused() {
+        // Found by fuzzing. A start value is moved 1e-6 of its bounds' width inside them:
+        // c_s in [0, 1e15] started at 1e9 + 1 (past the accepted damping), and a width that
+        // overflows (t0 in [-1e308, 1e308]) made the margin infinite and `clamp` panic.
+        let (t, z) = track();
+        let tr = Track {
+            t: &t,
+            z_s: &z,
+            z_u: None,
+        };
+        let fit = |bounds: serde_json::Value| {
+            request(json!({
+                "experiment": "x", "free": ["k_s", "c_s", "t0"], "bounds": bounds,
+                "model": {"m_s": 1.6, "m_u": 0.6, "k_s": 200, "c_s": 8, "k_t": 10000}
+            }))
+            .validate(&tr)
+        };
+        let err =
+            fit(json!({"c_s": [0, 1_000_000_000_000_001_u64], "k_s": [50, 500]})).unwrap_err();
+        assert_eq!(err.pointer(), "/bounds/c_s", "{err}");
+        let err = fit(json!({"t0": [-1e308, 1e308]})).unwrap_err();
+        assert_eq!(err.pointer(), "/bounds/t0", "{err}");
+        // A start below its bounds goes 1e-6 of their width above the lower one.
+        let err = fit(json!({"t0": [100, 1e300]})).unwrap_err();
+        assert_eq!(err.pointer(), "/bounds/t0", "{err}");
+        assert!(fit(json!({"t0": [-1e300, 1e300]})).is_ok());
+        // Bounds of a sensible width keep their start, or move it just inside.
+        let spec = fit(json!({"c_s": [0, 40], "k_s": [250, 500]})).unwrap();
+        assert_eq!(spec.params.c_s, 8.0);
+        assert!((spec.params.k_s - 250.0).abs() < 1e-3 && spec.params.k_s > 250.0);
+    }
 
     #[test]
     fn a_bad_bound_is_pointed_at_by_its_parameter_name() {
