@@ -146,6 +146,32 @@ mod tests {
     use super::*;
 
     #[test]
+    fn a_design_whose_search_leaves_the_finite_numbers_ends() {
+        // Found by fuzzing `POST /design`: with a soft tire (k_t = 200 N/m) Newton's
+        // method took k_s past f64::MAX, and the eigenvalues of that matrix never
+        // returned. It runs on a thread here so that a regression fails instead of
+        // hanging the tests.
+        let base = Params {
+            k_t: 200.0,
+            ..Params::TABLE1
+        };
+        let (tx, rx) = std::sync::mpsc::channel();
+        std::thread::spawn(move || {
+            let _ = tx.send(design(&base, 1.5, 0.3));
+        });
+        let outcome = rx
+            .recv_timeout(std::time::Duration::from_secs(30))
+            .expect("the design returns");
+        match outcome {
+            Ok(d) => {
+                let t = modal_table(&d.params);
+                assert!((t.body.f_natural_hz - 1.5).abs() < 1e-9, "{t:?}");
+            }
+            Err(e) => assert_eq!(e, DesignError::NoSolution),
+        }
+    }
+
+    #[test]
     fn one_hertz_and_zeta_0_3_on_the_bench_are_met_on_the_exact_modal_table() {
         let d = design(&Params::TABLE1, 1.0, 0.3).unwrap();
         assert!((d.modal.body.f_natural_hz - 1.0).abs() < 1e-9);

@@ -91,11 +91,26 @@ fn polish_root(coeffs: &[f64], mut z: Complex<f64>) -> Complex<f64> {
     z
 }
 
-/// The eigenvalues of A, polished, sorted by magnitude (then by imaginary part).
+/// Most QR iterations of the Schur decomposition of A; a 4×4 matrix needs a few dozen.
+const MAX_SCHUR_ITERATIONS: usize = 1000;
+
+/// The eigenvalues of A, polished, sorted by magnitude (then by imaginary part); all NaN
+/// when A is not finite or its Schur decomposition does not converge.
 #[must_use]
 pub fn eigenvalues(p: &Params) -> [Complex<f64>; 4] {
+    let nan = [Complex::new(f64::NAN, f64::NAN); 4];
     let coeffs = characteristic_polynomial(p);
-    let raw = Continuous::new(p).a.complex_eigenvalues();
+    let a = Continuous::new(p).a;
+    // nalgebra's `complex_eigenvalues` iterates without limit, and never converges on a
+    // matrix holding an infinity or a NaN.
+    if !a.iter().all(|v| v.is_finite()) {
+        return nan;
+    }
+    let Some(schur) = nalgebra::linalg::Schur::try_new(a, f64::EPSILON, MAX_SCHUR_ITERATIONS)
+    else {
+        return nan;
+    };
+    let raw = schur.complex_eigenvalues();
     let mut roots = [Complex::new(0.0, 0.0); 4];
     for (root, estimate) in roots.iter_mut().zip(raw.iter()) {
         let polished = polish_root(&coeffs, *estimate);
@@ -151,6 +166,42 @@ pub fn modal_table(p: &Params) -> ModalTable {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_matrix_that_is_not_finite_has_nan_eigenvalues_at_once() {
+        // Found by fuzzing `POST /design`: a Newton step of the design took k_s past
+        // f64::MAX, and nalgebra's unbounded Schur iteration never returned on the
+        // infinite matrix, holding the request's thread for good. The solve runs on
+        // a thread here so that a regression fails instead of hanging the tests.
+        for p in [
+            Params {
+                k_s: f64::INFINITY,
+                ..Params::TABLE1
+            },
+            Params {
+                c_s: f64::INFINITY,
+                ..Params::TABLE1
+            },
+            Params {
+                k_s: f64::NAN,
+                ..Params::TABLE1
+            },
+        ] {
+            let (tx, rx) = std::sync::mpsc::channel();
+            std::thread::spawn(move || {
+                let _ = tx.send(eigenvalues(&p));
+            });
+            let roots = rx
+                .recv_timeout(std::time::Duration::from_secs(10))
+                .unwrap_or_else(|_| panic!("no eigenvalues of {p:?} after 10 s"));
+            assert!(
+                roots.iter().all(|r| r.re.is_nan() && r.im.is_nan()),
+                "{roots:?}"
+            );
+            let t = modal_table(&p);
+            assert!(t.body.f_natural_hz.is_nan(), "{t:?}");
+        }
+    }
 
     #[test]
     fn table1_body_mode_is_the_papers_1_76_hz() {
