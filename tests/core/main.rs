@@ -1,3 +1,4 @@
 mod analysis;
+mod fuzz;
 mod ingest;
 mod oracle;
