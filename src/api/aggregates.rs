@@ -22,7 +22,7 @@ pub struct AggregateQuery {
     pub tag: Option<String>,
 }
 
-fn selection(raw: Option<&str>) -> ApiResult<Selection> {
+pub(super) fn selection(raw: Option<&str>) -> ApiResult<Selection> {
     let (mut runs, mut tags) = (None, Vec::new());
     for (key, value) in form_urlencoded::parse(raw.unwrap_or("").as_bytes()) {
         match key.as_ref() {

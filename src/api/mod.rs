@@ -23,6 +23,8 @@ pub mod model;
 pub mod openapi;
 pub mod pages;
 pub mod plots;
+#[cfg(test)]
+mod query_fuzz;
 pub mod rules;
 pub mod runs;
 pub mod samples;

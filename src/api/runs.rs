@@ -86,13 +86,13 @@ pub(super) fn push_tag(tags: &mut Vec<(String, String)>, value: &str) -> ApiResu
 
 /// The runs list as asked for: which runs, and in which format.
 #[derive(Debug)]
-struct ListRequest {
-    filter: RunFilter,
+pub(super) struct ListRequest {
+    pub(super) filter: RunFilter,
     format: SampleFormat,
     csv: CsvFormat,
 }
 
-fn parse_list_query(raw: Option<&str>) -> ApiResult<ListRequest> {
+pub(super) fn parse_list_query(raw: Option<&str>) -> ApiResult<ListRequest> {
     let mut filter = RunFilter::default();
     let mut format = SampleFormat::Json;
     let mut csv = CsvFormat::default();

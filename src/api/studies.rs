@@ -22,7 +22,7 @@ pub struct StudyListQuery {
     pub cursor: Option<String>,
 }
 
-fn parse_study_query(raw: Option<&str>) -> ApiResult<StudyFilter> {
+pub(super) fn parse_study_query(raw: Option<&str>) -> ApiResult<StudyFilter> {
     let mut filter = StudyFilter {
         limit: DEFAULT_LIMIT,
         ..StudyFilter::default()
