@@ -46,7 +46,7 @@ pub(super) fn csv_query(raw: Option<&str>) -> ApiResult<Option<CsvFormat>> {
 }
 
 /// The one query parameter `decimal` of a route answering CSV only.
-fn decimal_query(raw: Option<&str>) -> ApiResult<CsvFormat> {
+pub(super) fn decimal_query(raw: Option<&str>) -> ApiResult<CsvFormat> {
     let mut decimal = CsvFormat::default();
     for (key, value) in form_urlencoded::parse(raw.unwrap_or("").as_bytes()) {
         match key.as_ref() {

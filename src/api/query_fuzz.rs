@@ -1,5 +1,6 @@
 //! Property-based fuzzing of the query strings the API reads by hand with
-//! `form_urlencoded` (the runs list, the fits and sweeps lists, the aggregate selection),
+//! `form_urlencoded` (the runs list, the fits and sweeps lists, the aggregate selection,
+//! the `format` and `decimal` of the class tables and the roster),
 //! which are private to their modules; the queries read through axum's `Query` are fuzzed
 //! in `tests/core/fuzz/queries.rs`.
 //!
@@ -8,6 +9,7 @@
 //! bounds. `PROPTEST_CASES` replaces the case count.
 
 use super::aggregates::selection;
+use super::class::{csv_query, decimal_query};
 use super::error::ApiError;
 use super::runs::{CSV_LIMIT, MAX_FILTERS, MAX_LIMIT, parse_list_query};
 use super::studies::parse_study_query;
@@ -171,6 +173,22 @@ proptest! {
             }
             // Neither `runs` nor `tag` given: the answer names `runs`.
             Err(e) => refused(&q, &["runs"], &e)?,
+        }
+    }
+}
+
+proptest! {
+    #![proptest_config(config(512))]
+
+    #[test]
+    fn class_table_and_roster_format_queries(q in query()) {
+        match csv_query(Some(&q)) {
+            Ok(_) => prop_assert!(names(&q).iter().all(|n| n == "format" || n == "decimal")),
+            Err(e) => refused(&q, &[], &e)?,
+        }
+        match decimal_query(Some(&q)) {
+            Ok(_) => prop_assert!(names(&q).iter().all(|n| n == "decimal")),
+            Err(e) => refused(&q, &[], &e)?,
         }
     }
 }
