@@ -138,20 +138,22 @@ pub fn read(
 
     let mut warnings = Vec::new();
     let (time, columns) = read_columns(column_row, number, &delimiter, limits, default_unit)?;
-    let mut tracks = match name_row {
+    let (mut tracks, ignored, ignored_count) = match name_row {
         Some(row) => named_tracks(row, &delimiter, &columns),
-        None => unnamed_tracks(&columns),
+        None => (unnamed_tracks(&columns), Vec::new(), 0),
     };
     for track in &mut tracks {
         dedupe_columns(track, &columns, &mut warnings);
     }
-    for track in tracks.iter().filter(|t| t.columns.is_empty()) {
+    for name in &ignored {
+        warnings.push(format!("track `{name}` has no columns and was ignored"));
+    }
+    if ignored_count > ignored.len() {
         warnings.push(format!(
-            "track `{}` has no columns and was ignored",
-            track.name
+            "{} more tracks have no columns and were ignored",
+            ignored_count - ignored.len()
         ));
     }
-    tracks.retain(|t| !t.columns.is_empty());
 
     let trailing = column_row.ends_with(delimiter.as_str());
     let variant = match name_row {
@@ -228,47 +230,73 @@ fn read_columns(
     Ok((time, rest))
 }
 
-/// Tracks from a name row, by position. With the Space delimiter a name containing
-/// spaces is split into neighbouring fields; those are joined back, and the positions
-/// after it shifted accordingly.
-fn named_tracks(row: &str, delimiter: &Delimiter, columns: &[Column]) -> Vec<Track> {
-    let mut names: Vec<(usize, String)> = Vec::new();
-    let mut shift = 0;
-    let mut previous_filled = false;
+/// Most tracks without columns named one by one in the warnings; the rest are counted.
+const MAX_IGNORED_NAMED: usize = 8;
+
+/// Tracks from a name row, by position, and the names of tracks that own no column (at
+/// most [`MAX_IGNORED_NAMED`] of them) with their count. With the Space delimiter a name
+/// containing spaces is split into neighbouring fields; those are joined back, and the
+/// positions after it shifted accordingly.
+///
+/// Only tracks that own a column are kept, so what is stored is bounded by the columns
+/// (and the column limit), not by the names a row can hold.
+fn named_tracks(
+    row: &str,
+    delimiter: &Delimiter,
+    columns: &[Column],
+) -> (Vec<Track>, Vec<String>, usize) {
+    let mut tracks: Vec<Track> = Vec::new();
+    let (mut ignored, mut ignored_count) = (Vec::new(), 0);
+    // The name being read.
+    let mut open: Option<String> = None;
+    let mut next_column = 0;
+    // Columns are in field order: each name takes those before `end` (the next name's
+    // position) that earlier names left, so the first also owns any column before it.
+    let mut close = |open: Option<String>, end: usize| {
+        let Some(name) = open else { return };
+        let from = next_column;
+        while next_column < columns.len() && columns[next_column].field < end {
+            next_column += 1;
+        }
+        if next_column > from {
+            tracks.push(Track {
+                name,
+                columns: (from..next_column).collect(),
+            });
+        } else {
+            ignored_count += 1;
+            if ignored.len() < MAX_IGNORED_NAMED {
+                ignored.push(name);
+            }
+        }
+    };
+    let (mut shift, mut previous_filled, mut names) = (0, false, 0usize);
     for (index, raw) in delimiter.fields(row).enumerate() {
         let text = raw.trim();
         if text.is_empty() {
             previous_filled = false;
             continue;
         }
-        match names.last_mut() {
-            Some((_, name)) if previous_filled && delimiter.splits_at_spaces() => {
+        match open.as_mut() {
+            Some(name) if previous_filled && delimiter.splits_at_spaces() => {
                 name.push(' ');
                 name.push_str(text);
                 shift += 1;
             }
-            _ => names.push((index - shift, text.to_owned())),
+            _ => {
+                let start = index - shift;
+                close(open.take(), start.max(1));
+                open = Some(text.to_owned());
+                names += 1;
+            }
         }
         previous_filled = true;
     }
-    if names.is_empty() {
-        return unnamed_tracks(columns);
+    if names == 0 {
+        return (unnamed_tracks(columns), Vec::new(), 0);
     }
-    let mut tracks: Vec<Track> = names
-        .iter()
-        .map(|(_, name)| Track {
-            name: name.clone(),
-            columns: Vec::new(),
-        })
-        .collect();
-    for (c, column) in columns.iter().enumerate() {
-        let owner = names
-            .iter()
-            .rposition(|(start, _)| (*start).max(1) <= column.field)
-            .unwrap_or(0);
-        tracks[owner].columns.push(c);
-    }
-    tracks
+    close(open, usize::MAX);
+    (tracks, ignored, ignored_count)
 }
 
 /// Tracks without a name row: a new track starts whenever a column name repeats.
@@ -451,6 +479,39 @@ mod tests {
             (e.code(), e.line(), e.column()),
             ("unsupported_unit", Some(1), Some(2))
         );
+    }
+
+    #[test]
+    fn names_without_columns_are_counted_not_kept() {
+        // Found by fuzzing (bytes allocated by a generated export): every name of the
+        // name row became a track, and every track without columns a warning, so 200 kB
+        // of one-letter names allocated 27 MB and left 100 000 warnings in the stored
+        // diagnostics. Only tracks that own a column are kept now; a few names of the
+        // others are given, and their count.
+        let mut text = String::from("\tmass A");
+        text.push_str(&"\tn".repeat(100_000));
+        text.push_str("\nt\ty\n");
+        let l = layout(&text).unwrap();
+        assert_eq!(summary(&l), [track("mass A", &["y"])]);
+        assert_eq!(
+            l.warnings.len(),
+            MAX_IGNORED_NAMED + 1,
+            "{:?}",
+            &l.warnings[..3]
+        );
+        assert_eq!(l.warnings[0], "track `n` has no columns and was ignored");
+        assert_eq!(
+            l.warnings[MAX_IGNORED_NAMED],
+            "99992 more tracks have no columns and were ignored"
+        );
+        // A name owns the columns from its position to the next name's, and one named
+        // past the last column owns nothing.
+        let l = layout("a\t\t\tb\t\tc\nt\tx\t\ty\n").unwrap();
+        assert_eq!(summary(&l), [track("a", &["x"]), track("b", &["y"])]);
+        assert_eq!(l.warnings, ["track `c` has no columns and was ignored"]);
+        let l = layout("a\t\tb\t\tc\t\td\nt\t\tx\t\ty\n").unwrap();
+        assert_eq!(summary(&l), [track("b", &["x"]), track("c", &["y"])]);
+        assert_eq!(l.warnings.len(), 2, "{:?}", l.warnings);
     }
 
     #[test]
