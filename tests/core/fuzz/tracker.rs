@@ -7,8 +7,8 @@
 //! every column. Two targets bound the time: an input repeated 64 times must not cost
 //! much more than 32 times the input repeated twice, and a generated export scaled up
 //! 32-fold along one of its dimensions (rows, delimiter length, cell length, padding, blank lines, comment
-//! lines, track names, columns) must cost about the same per byte. A third bounds the
-//! bytes allocated by the input's size.
+//! lines, track names, columns) must cost about the same per byte. The bytes allocated
+//! are bounded by the input's size, for all of these inputs.
 
 use super::alloc::allocated_by;
 use super::support::{config, fastest, linear};
@@ -605,7 +605,7 @@ enum Dimension {
     BlankLines,
     /// Comment lines above the headers, and the rows.
     Comments,
-    /// Track names in the name row, and the rows.
+    /// Track names in the name row (one letter each, 256 more per unit of scale).
     TrackNames,
     /// Named columns (up to the limit), and the rows.
     Columns,
@@ -710,13 +710,13 @@ fn scaled(r: &Recipe, along: Dimension, scale: usize) -> Vec<u8> {
         text.push_str(if c == 0 { "#multi:\n" } else { "# a comment\n" });
     }
     if r.name_row || along == Dimension::TrackNames {
-        let tracks = 4 * grow(Dimension::TrackNames) - 3;
+        let tracks = 256 * grow(Dimension::TrackNames) - 255;
         let names: Vec<String> = (0..tracks)
             .map(|k| {
                 if k == 0 {
                     "mass A".to_string()
                 } else {
-                    format!("n{k}")
+                    ["n", "m", "k"][k % 3].to_string()
                 }
             })
             .collect();
@@ -740,7 +740,13 @@ fn scaled(r: &Recipe, along: Dimension, scale: usize) -> Vec<u8> {
     };
     let pad = " ".repeat(4 * grow(Dimension::Padding) - 4);
     let long = "w".repeat(8 * grow(Dimension::CellLength));
-    for i in 0..r.rows * scale {
+    let rows = r.rows
+        * if along == Dimension::TrackNames {
+            1
+        } else {
+            scale
+        };
+    for i in 0..rows {
         let t = i as f64 / 60.0 + if r.jitter && i % 3 == 1 { 0.002 } else { 0.0 };
         let cells: Vec<String> = match r.shapes[i % r.shapes.len()] {
             Row::Full => (0..columns)
@@ -862,6 +868,11 @@ proptest! {
                 // Long delimiters in every cell of many rows: too big to time here.
                 continue;
             }
+            let (_, allocated) = allocated_by(|| parse_tracker(&big, &opts));
+            prop_assert!(
+                allocated <= 64 * big.len() + (1 << 16),
+                "along {along:?}: {allocated} bytes allocated for {} input bytes", big.len()
+            );
             let t_small = fastest(5, || parse_tracker(&small, &opts));
             let t_big = fastest(3, || parse_tracker(&big, &opts));
             prop_assert!(
@@ -944,6 +955,37 @@ fn short_rows_under_a_long_custom_delimiter_cost_linear_time() {
         ),
         "{t_small:?} for {} bytes, {t_big:?} for {} bytes",
         small.len(),
+        big.len()
+    );
+}
+
+#[test]
+fn thousands_of_track_names_allocate_in_proportion_to_the_file() {
+    // The case the scaled-export target shrank to: 7 937 one-letter track names over one
+    // column allocated 1.9 MB for a 16 kB file (121 bytes a byte), every name a track
+    // and every track without columns a warning.
+    let r = Recipe {
+        delimiter: Some("\t"),
+        repeat: 1,
+        comma_decimal: false,
+        name_row: false,
+        columns: 1,
+        rows: 8,
+        shapes: vec![Row::Full],
+        jitter: false,
+    };
+    let big = scaled(&r, Dimension::TrackNames, 32);
+    let (parsed, allocated) = allocated_by(|| parse_tracker(&big, &ParseOptions::default()));
+    let p = parsed.expect("the export is read");
+    assert_eq!(p.diagnostics.tracks.len(), 1);
+    assert!(
+        p.diagnostics.warnings.len() < 16,
+        "{} warnings",
+        p.diagnostics.warnings.len()
+    );
+    assert!(
+        allocated <= 64 * big.len() + (1 << 16),
+        "{allocated} bytes allocated for {} input bytes",
         big.len()
     );
 }
