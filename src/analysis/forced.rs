@@ -20,7 +20,8 @@ use serde::Serialize;
 
 use super::lsq::fit_linear;
 use super::segment::{Segment, SegmentBasis, find_steady_state};
-use super::spectrum::PaddedSpectrum;
+use super::spectral_peak::padded_peak;
+use super::spectrum::PeakReading;
 use super::timebase::Timebase;
 use super::{AnalysisContext, Warning, finite};
 use crate::model::oscillator::for_each_phasor_block;
@@ -184,10 +185,11 @@ impl GridWave {
     }
 }
 
-/// Everything a forced test gives: the analysed segment, its spectrum and the response.
+/// Everything a forced test gives: the analysed segment, its spectrum's peak and the
+/// response.
 pub(crate) struct ForcedAnalysis {
     pub segment: Segment,
-    pub spectrum: PaddedSpectrum,
+    pub spectrum: PeakReading,
     pub response: Option<ForcedResponse>,
 }
 
@@ -200,8 +202,8 @@ pub(crate) fn analyse_forced(
 ) -> ForcedAnalysis {
     let mean_of = |z: &[f64]| z.iter().sum::<f64>() / z.len() as f64;
     let first_guess = ctx.excitation_frequency_hz.or_else(|| {
-        PaddedSpectrum::new(&tb.z, tb.dt, mean_of(&tb.z))
-            .peak()
+        padded_peak(&tb.z, tb.dt, mean_of(&tb.z))
+            .peak
             .map(|(_, p)| p.frequency_hz)
     });
     let steady = first_guess.map(|f| find_steady_state(tb, f, noise));
@@ -215,8 +217,8 @@ pub(crate) fn analyse_forced(
     }
     let segment = Segment::from_uniform(tb, start, basis);
     let steady_z = &tb.z[start..];
-    let spectrum = PaddedSpectrum::new(steady_z, tb.dt, mean_of(steady_z));
-    let spectral_peak_hz = spectrum.peak().map(|(_, p)| p.frequency_hz);
+    let spectrum = padded_peak(steady_z, tb.dt, mean_of(steady_z));
+    let spectral_peak_hz = spectrum.peak.map(|(_, p)| p.frequency_hz);
     let (frequency_hz, frequency_source) = match (ctx.excitation_frequency_hz, spectral_peak_hz) {
         (Some(f), _) => (f, FrequencySource::Given),
         (None, Some(f)) => (f, FrequencySource::SpectralPeak),

@@ -64,7 +64,7 @@ pub struct SpectralEstimate {
 /// with marking noise σ = `noise` (m).
 pub(crate) fn spectral_estimate(spectrum: &PaddedSpectrum, noise: f64) -> Option<SpectralEstimate> {
     let (k, peak) = spectrum.peak()?;
-    let length = spectrum.window_length_s();
+    let length = spectrum.grid.window_length_s();
     let window_width = half_power_width(0.0, length)?;
     let measured = measured_width(spectrum, k, peak.amplitude_m);
     let width = measured.map(|m| m.width_hz);
@@ -72,7 +72,7 @@ pub(crate) fn spectral_estimate(spectrum: &PaddedSpectrum, noise: f64) -> Option
     let omega_d = TAU * peak.frequency_hz;
     let omega_n = sigma.map(|s| omega_d.hypot(s));
     let sigma_se = measured.zip(sigma).and_then(|(m, s)| {
-        let width_se = m.standard_error_hz(noise * (3.0 / spectrum.n_samples as f64).sqrt());
+        let width_se = m.standard_error_hz(noise * (3.0 / spectrum.grid.n_samples as f64).sqrt());
         // dσ/dW by a difference quotient over a step well above the bisection's precision.
         let h = 1e-4 * m.width_hz;
         let slope = (solve_sigma(TAU * (m.width_hz + h), length, window_width)? - s) / h;
@@ -132,9 +132,9 @@ fn measured_width(
         .find(|&j| a[j] < half)
         .map(|j| crossing(j + 1, j))?;
     Some(MeasuredWidth {
-        width_hz: (right - left) * spectrum.bin_hz,
-        left_slope: left_slope / spectrum.bin_hz,
-        right_slope: right_slope / spectrum.bin_hz,
+        width_hz: (right - left) * spectrum.grid.bin_hz,
+        left_slope: left_slope / spectrum.grid.bin_hz,
+        right_slope: right_slope / spectrum.grid.bin_hz,
     })
 }
 

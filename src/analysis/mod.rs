@@ -41,6 +41,7 @@ mod lsq;
 mod peaks;
 pub mod run;
 pub mod segment;
+mod spectral_peak;
 pub mod spectrum;
 pub(crate) mod stats;
 pub mod summary;
@@ -61,10 +62,6 @@ pub use timebase::Timing;
 
 /// Default points of a spectrum served on its own.
 pub const DEFAULT_MAX_SPECTRUM_POINTS: usize = 4096;
-
-/// Points of the spectrum kept inside a [`DisplacementAnalysis`]: none, only its peaks and
-/// how it was made, so that the analysis stored with every run stays small.
-pub const ANALYSIS_SPECTRUM_POINTS: usize = 0;
 
 /// The kind of test the record comes from.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, serde::Deserialize, utoipa::ToSchema)]
@@ -172,7 +169,9 @@ pub struct DisplacementAnalysis {
     /// the sine fit's offset, else the segment mean) (m).
     pub rest_value_m: f64,
     pub segment: Segment,
-    /// Spectrum of the segment, about the rest value (free) or the mean (forced).
+    /// Spectrum of the segment, about the rest value (free) or the mean (forced): its
+    /// peaks and how it was made, no points, so that the analysis stored with every run
+    /// stays small (the spectrum route serves the points).
     pub spectrum: Spectrum,
     pub summary: Summary,
     pub free: Option<FreeVibration>,
@@ -224,7 +223,7 @@ pub fn analyse_displacement(
             (
                 a.rest_value,
                 a.segment,
-                a.spectrum,
+                a.spectrum.peak_reading(),
                 a.summary,
                 Some(a.free),
                 None,
@@ -232,7 +231,7 @@ pub fn analyse_displacement(
         }
         TestKind::Forced => {
             let a = forced::analyse_forced(&tb, noise, ctx, &mut warnings);
-            let steady = &tb.z[tb.z.len() - a.spectrum.n_samples..];
+            let steady = &tb.z[tb.z.len() - a.spectrum.grid.n_samples..];
             let level = a.response.map_or_else(
                 || steady.iter().sum::<f64>() / steady.len() as f64,
                 |r| r.offset_m,
@@ -247,7 +246,7 @@ pub fn analyse_displacement(
             )
         }
     };
-    let segment_z = &tb.z[tb.z.len() - spectrum.n_samples..];
+    let segment_z = &tb.z[tb.z.len() - spectrum.grid.n_samples..];
     Ok(DisplacementAnalysis {
         test: ctx.test,
         n_samples: t.len(),
@@ -256,7 +255,7 @@ pub fn analyse_displacement(
         noise_rms_m: noise,
         rest_value_m,
         segment,
-        spectrum: spectrum.summary(segment_z, tb.timing, ANALYSIS_SPECTRUM_POINTS),
+        spectrum: spectrum.document(segment_z, tb.timing, (Vec::new(), Vec::new())),
         summary,
         free,
         forced,

@@ -163,7 +163,7 @@ thread_local! {
 }
 
 /// `read(X)` of X = rfft of `values` zero-padded to `n_fft` (bins 0 … n_fft/2).
-fn forward_fft<R>(
+pub(crate) fn forward_fft<R>(
     n_fft: usize,
     values: impl Iterator<Item = f64>,
     read: impl FnOnce(&[Complex<f64>]) -> R,
@@ -190,60 +190,74 @@ fn forward_fft<R>(
     })
 }
 
-/// The full zero-padded Hann amplitude spectrum, before thinning.
-#[derive(Debug, Clone)]
-pub(crate) struct PaddedSpectrum {
-    /// Amplitude of bin k = 0 … n_fft/2 (m).
-    pub amplitudes: Vec<f64>,
-    /// fs/n_fft (Hz).
-    pub bin_hz: f64,
-    pub n_samples: usize,
-    pub n_fft: usize,
-    pub sample_rate_hz: f64,
+/// Length of the zero-padded transform of an `n`-sample record (module doc).
+pub(crate) fn padded_length(n: usize) -> usize {
+    (PADDING_FACTOR * n)
+        .next_power_of_two()
+        .min(MAX_FFT_LEN)
+        .max(n)
 }
 
-impl PaddedSpectrum {
-    /// Hann-windowed, zero-padded spectrum of `z` (uniform, interval `dt`) about `baseline`.
-    pub fn new(z: &[f64], dt: f64, baseline: f64) -> Self {
-        let n = z.len();
-        let n_fft = (PADDING_FACTOR * n)
-            .next_power_of_two()
-            .min(MAX_FFT_LEN)
-            .max(n);
-        let step = std::f64::consts::TAU / n as f64;
-        let window: Vec<f64> = (0..n)
-            .map(|i| 0.5 - 0.5 * (step * i as f64).cos())
-            .collect();
-        let window_sum: f64 = window.iter().sum();
-        let windowed = z.iter().zip(&window).map(|(v, w)| (v - baseline) * w);
-        let amplitudes = forward_fft(n_fft, windowed, |x| {
-            let last = x.len() - 1;
-            x.iter()
-                .enumerate()
-                .map(|(k, c)| {
-                    // DC and (even n_fft) Nyquist have no negative-frequency twin.
-                    let one_sided = if k == 0 || (k == last && n_fft.is_multiple_of(2)) {
-                        1.0
-                    } else {
-                        2.0
-                    };
-                    one_sided * c.norm_sqr().sqrt() / window_sum
-                })
-                .collect()
-        });
+/// (z_i − baseline)·w_i with the periodic Hann window w_i = ½ − ½·cos(2πi/N), and Σw_i.
+pub(crate) fn hann_windowed(z: &[f64], baseline: f64) -> (Vec<f64>, f64) {
+    let step = std::f64::consts::TAU / z.len() as f64;
+    let mut window_sum = 0.0;
+    let windowed = z
+        .iter()
+        .enumerate()
+        .map(|(i, v)| {
+            let w = 0.5 - 0.5 * (step * i as f64).cos();
+            window_sum += w;
+            (v - baseline) * w
+        })
+        .collect();
+    (windowed, window_sum)
+}
+
+/// What a padded spectrum is, apart from its values: the record, the transform's length
+/// and its bins.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct PaddedGrid {
+    pub n_samples: usize,
+    /// Zero-padded FFT length.
+    pub n_fft: usize,
+    pub sample_rate_hz: f64,
+    /// fs/n_fft (Hz).
+    pub bin_hz: f64,
+}
+
+impl PaddedGrid {
+    /// The grid of an `n`-sample record at interval `dt` (s).
+    pub fn new(n: usize, dt: f64) -> Self {
+        let n_fft = padded_length(n);
         let sample_rate_hz = 1.0 / dt;
         Self {
-            amplitudes,
-            bin_hz: sample_rate_hz / n_fft as f64,
             n_samples: n,
             n_fft,
             sample_rate_hz,
+            bin_hz: sample_rate_hz / n_fft as f64,
         }
     }
 
     /// Frequency of padded bin `k` (Hz).
     pub fn frequency(&self, k: usize) -> f64 {
         k as f64 * self.bin_hz
+    }
+
+    /// Bins 0 … n_fft/2.
+    pub fn bins(&self) -> usize {
+        self.n_fft / 2 + 1
+    }
+
+    /// Amplitude (m) of bin `k` from the modulus of its transform value, for window sum
+    /// `window_sum`: DC and (even n_fft) Nyquist have no negative-frequency twin.
+    pub fn amplitude(&self, k: usize, modulus: f64, window_sum: f64) -> f64 {
+        let one_sided = if k == 0 || (k == self.bins() - 1 && self.n_fft.is_multiple_of(2)) {
+            1.0
+        } else {
+            2.0
+        };
+        one_sided * modulus / window_sum
     }
 
     /// Record length T = N/fs, the period of the Hann window (s).
@@ -256,42 +270,112 @@ impl PaddedSpectrum {
         2.0 / self.window_length_s()
     }
 
-    /// Bin of the largest amplitude at or above [`Self::min_peak_hz`], and the
+    /// First bin searched for peaks, the one at or above [`Self::min_peak_hz`].
+    pub fn first_peak_bin(&self) -> usize {
+        (self.min_peak_hz() / self.bin_hz).ceil() as usize
+    }
+
+    /// The peak at bin `k` of amplitude `a`, refined by a parabola through the logarithms
+    /// of `k` and its neighbours (their amplitudes from `amplitude_at`), when both exist
+    /// and are positive.
+    pub fn interpolated_peak(
+        &self,
+        k: usize,
+        a: f64,
+        mut amplitude_at: impl FnMut(usize) -> f64,
+    ) -> SpectralPeak {
+        if k > 0 && k + 1 < self.bins() {
+            let (l, r) = (amplitude_at(k - 1), amplitude_at(k + 1));
+            if l > 0.0 && r > 0.0 {
+                let (l, c, r) = (l.ln(), a.ln(), r.ln());
+                let curvature = l - 2.0 * c + r;
+                let p = if curvature < 0.0 {
+                    (0.5 * (l - r) / curvature).clamp(-0.5, 0.5)
+                } else {
+                    0.0
+                };
+                return SpectralPeak {
+                    frequency_hz: (k as f64 + p) * self.bin_hz,
+                    amplitude_m: (c - 0.25 * (l - r) * p).exp(),
+                };
+            }
+        }
+        SpectralPeak {
+            frequency_hz: self.frequency(k),
+            amplitude_m: a,
+        }
+    }
+}
+
+/// The padded spectrum's dominant peak: its bin and interpolated value, with the grid.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct PeakReading {
+    pub grid: PaddedGrid,
+    pub peak: Option<(usize, SpectralPeak)>,
+}
+
+impl PeakReading {
+    /// The served form of a spectrum with the points `points` (frequencies, amplitudes)
+    /// of the record `z` it was made from, made uniform as `timing` says.
+    pub fn document(&self, z: &[f64], timing: Timing, points: (Vec<f64>, Vec<f64>)) -> Spectrum {
+        let grid = &self.grid;
+        Spectrum {
+            frequencies_hz: points.0,
+            amplitudes_m: points.1,
+            window: "hann",
+            n_samples: grid.n_samples,
+            n_fft: grid.n_fft,
+            sample_rate_hz: grid.sample_rate_hz,
+            bin_spacing_hz: grid.bin_hz,
+            resolution_hz: grid.sample_rate_hz / grid.n_samples as f64,
+            timing,
+            peak: self.peak.map(|(_, p)| p),
+            unpadded_peak: unpadded_fft_peak(z, grid.sample_rate_hz),
+        }
+    }
+}
+
+/// The full zero-padded Hann amplitude spectrum, before thinning.
+#[derive(Debug, Clone)]
+pub(crate) struct PaddedSpectrum {
+    pub grid: PaddedGrid,
+    /// Amplitude of bin k = 0 … n_fft/2 (m).
+    pub amplitudes: Vec<f64>,
+}
+
+impl PaddedSpectrum {
+    /// Hann-windowed, zero-padded spectrum of `z` (uniform, interval `dt`) about `baseline`.
+    pub fn new(z: &[f64], dt: f64, baseline: f64) -> Self {
+        let grid = PaddedGrid::new(z.len(), dt);
+        let (windowed, window_sum) = hann_windowed(z, baseline);
+        let amplitudes = forward_fft(grid.n_fft, windowed.into_iter(), |x| {
+            x.iter()
+                .enumerate()
+                .map(|(k, c)| grid.amplitude(k, c.norm_sqr().sqrt(), window_sum))
+                .collect()
+        });
+        Self { grid, amplitudes }
+    }
+
+    /// Bin of the largest amplitude at or above [`PaddedGrid::min_peak_hz`], and the
     /// interpolated peak there.
     pub fn peak(&self) -> Option<(usize, SpectralPeak)> {
-        let first = (self.min_peak_hz() / self.bin_hz).ceil() as usize;
         let (k, &a) = self
             .amplitudes
             .iter()
             .enumerate()
-            .skip(first)
+            .skip(self.grid.first_peak_bin())
             .max_by(|a, b| a.1.total_cmp(b.1))?;
-        if !(a.is_finite() && a > 0.0) {
-            return None;
+        (a.is_finite() && a > 0.0)
+            .then(|| (k, self.grid.interpolated_peak(k, a, |j| self.amplitudes[j])))
+    }
+
+    /// The dominant peak with the grid.
+    pub fn peak_reading(&self) -> PeakReading {
+        PeakReading {
+            grid: self.grid,
+            peak: self.peak(),
         }
-        let raw = SpectralPeak {
-            frequency_hz: self.frequency(k),
-            amplitude_m: a,
-        };
-        let refined = (k > 0 && k + 1 < self.amplitudes.len())
-            .then(|| {
-                let (l, c, r) = (self.amplitudes[k - 1], a, self.amplitudes[k + 1]);
-                (l > 0.0 && r > 0.0).then(|| {
-                    let (l, c, r) = (l.ln(), c.ln(), r.ln());
-                    let curvature = l - 2.0 * c + r;
-                    let p = if curvature < 0.0 {
-                        (0.5 * (l - r) / curvature).clamp(-0.5, 0.5)
-                    } else {
-                        0.0
-                    };
-                    SpectralPeak {
-                        frequency_hz: (k as f64 + p) * self.bin_hz,
-                        amplitude_m: (c - 0.25 * (l - r) * p).exp(),
-                    }
-                })
-            })
-            .flatten();
-        Some((k, refined.unwrap_or(raw)))
     }
 
     /// The served form: at most `max_points` points (none for 0, at least 2 otherwise),
@@ -303,7 +387,7 @@ impl PaddedSpectrum {
             max_points.max(2)
         };
         let group = self.amplitudes.len().div_ceil(max_points.max(1));
-        let (frequencies_hz, amplitudes_m) = self
+        let points = self
             .amplitudes
             .chunks(group)
             .take(max_points)
@@ -314,22 +398,10 @@ impl PaddedSpectrum {
                     .enumerate()
                     .max_by(|a, b| a.1.total_cmp(b.1))
                     .unwrap_or((0, &0.0));
-                (self.frequency(g * group + j), a)
+                (self.grid.frequency(g * group + j), a)
             })
             .unzip();
-        Spectrum {
-            frequencies_hz,
-            amplitudes_m,
-            window: "hann",
-            n_samples: self.n_samples,
-            n_fft: self.n_fft,
-            sample_rate_hz: self.sample_rate_hz,
-            bin_spacing_hz: self.bin_hz,
-            resolution_hz: self.sample_rate_hz / self.n_samples as f64,
-            timing,
-            peak: self.peak().map(|(_, p)| p),
-            unpadded_peak: unpadded_fft_peak(z, self.sample_rate_hz),
-        }
+        self.peak_reading().document(z, timing, points)
     }
 }
 
@@ -372,7 +444,7 @@ mod tests {
         let z: Vec<f64> = t.iter().map(|&t| 0.005 * (TAU * 3.125 * t).cos()).collect();
         let p = PaddedSpectrum::new(&z, 1.0 / 64.0, 0.0);
         // n_fft = 4096 = 8 n, so record bin 25 is padded bin 200.
-        assert_eq!(p.n_fft, 4096);
+        assert_eq!(p.grid.n_fft, 4096);
         assert!((p.amplitudes[200] / 0.005 - 1.0).abs() < 1e-12);
     }
 
@@ -418,7 +490,7 @@ mod tests {
             (300_000, 300_000),
         ] {
             let z: Vec<f64> = (0..n).map(|i| (i as f64 * 0.1).sin()).collect();
-            assert_eq!(PaddedSpectrum::new(&z, 0.01, 0.0).n_fft, expected);
+            assert_eq!(PaddedSpectrum::new(&z, 0.01, 0.0).grid.n_fft, expected);
         }
     }
 }
