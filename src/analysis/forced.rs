@@ -18,7 +18,7 @@
 
 use serde::Serialize;
 
-use super::lsq::fit_linear;
+use super::lsq::{fit_linear, solve_linear};
 use super::segment::{Segment, SegmentBasis, find_steady_state};
 use super::spectral_peak::padded_peak;
 use super::spectrum::PeakReading;
@@ -65,10 +65,6 @@ pub struct ForcedResponse {
 /// A sine of known frequency plus offset, fitted by linear least squares.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct SineFit {
-    /// a of a·sin 2πft (m).
-    pub sin_coefficient: f64,
-    /// b of b·cos 2πft (m).
-    pub cos_coefficient: f64,
     pub offset: f64,
     pub amplitude: f64,
     pub amplitude_se: Option<f64>,
@@ -90,6 +86,19 @@ pub(crate) fn fit_sine(
         let (t, z) = sample(i);
         ((omega * t).sin_cos(), z)
     })
+}
+
+/// The phasor (a, b) of offset + a·sin 2πft + b·cos 2πft fitted to the `n` samples
+/// `row(i)` of [`fit_phasors`], without its uncertainties (one pass over the samples).
+pub(crate) fn phasor_coefficients(
+    n: usize,
+    row: impl Fn(usize) -> ((f64, f64), f64),
+) -> Option<(f64, f64)> {
+    let [a, b, _] = solve_linear::<3>(n, |i| {
+        let ((s, c), z) = row(i);
+        ([s, c, 1.0], z)
+    })?;
+    Some((a, b))
 }
 
 /// Fits offset + a·sin 2πft + b·cos 2πft to the `n` samples `row(i) = ((sin 2πft_i,
@@ -115,8 +124,6 @@ pub(crate) fn fit_phasors(n: usize, row: impl Fn(usize) -> ((f64, f64), f64)) ->
         _ => (None, None),
     };
     Some(SineFit {
-        sin_coefficient: a,
-        cos_coefficient: b,
         offset,
         amplitude,
         amplitude_se,

@@ -4,7 +4,7 @@
 //! abscissa centred by the callers, well conditioned. The coefficient covariance is
 //! s²·(XᵀX)⁻¹ with s² = SSR/(n − K), the usual estimate when the noise level is unknown.
 
-use nalgebra::{SMatrix, SVector};
+use nalgebra::{Cholesky, Const, SMatrix, SVector};
 
 /// Result of a linear least-squares fit with `K` coefficients.
 #[derive(Debug, Clone, Copy)]
@@ -18,6 +18,42 @@ pub(crate) struct LinearFit<const K: usize> {
     pub residual_rms: f64,
 }
 
+/// The normal equations XᵀX·c = Xᵀy of y ≈ Σ_k c_k·x_k over `n` rows, factored (Cholesky),
+/// and their solution; `None` when XᵀX is singular.
+fn solve_normal_equations<const K: usize>(
+    n: usize,
+    row: &impl Fn(usize) -> ([f64; K], f64),
+) -> Option<(Cholesky<f64, Const<K>>, SVector<f64, K>)> {
+    // XᵀX is symmetric: only its upper triangle is summed, on plain arrays.
+    let mut upper = [[0.0; K]; K];
+    let mut rhs = SVector::<f64, K>::zeros();
+    for i in 0..n {
+        let (x, y) = row(i);
+        for a in 0..K {
+            for b in a..K {
+                upper[a][b] += x[a] * x[b];
+            }
+            rhs[a] += x[a] * y;
+        }
+    }
+    let normal = SMatrix::<f64, K, K>::from_fn(|a, b| upper[a.min(b)][a.max(b)]);
+    let cholesky = normal.cholesky()?;
+    let beta = cholesky.solve(&rhs);
+    Some((cholesky, beta))
+}
+
+/// The coefficients of [`fit_linear`] alone, in one pass over the rows (no residuals, no
+/// covariance); `None` when the normal matrix is singular or the result is not finite.
+pub(crate) fn solve_linear<const K: usize>(
+    n: usize,
+    row: impl Fn(usize) -> ([f64; K], f64),
+) -> Option<[f64; K]> {
+    let (_, beta) = solve_normal_equations(n, &row)?;
+    beta.iter()
+        .all(|b| b.is_finite())
+        .then(|| std::array::from_fn(|k| beta[k]))
+}
+
 /// Fits y ≈ Σ_k c_k·x_k over `n` rows; `row(i)` gives the basis values and y of row i.
 ///
 /// `row` is called twice per row (normal equations, then residuals). `None` when the
@@ -26,16 +62,7 @@ pub(crate) fn fit_linear<const K: usize>(
     n: usize,
     row: impl Fn(usize) -> ([f64; K], f64),
 ) -> Option<LinearFit<K>> {
-    let mut normal = SMatrix::<f64, K, K>::zeros();
-    let mut rhs = SVector::<f64, K>::zeros();
-    for i in 0..n {
-        let (x, y) = row(i);
-        let x = SVector::<f64, K>::from(x);
-        normal += x * x.transpose();
-        rhs += x * y;
-    }
-    let cholesky = normal.cholesky()?;
-    let beta = cholesky.solve(&rhs);
+    let (cholesky, beta) = solve_normal_equations(n, &row)?;
     let ssr: f64 = (0..n)
         .map(|i| {
             let (x, y) = row(i);

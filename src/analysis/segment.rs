@@ -19,7 +19,7 @@
 
 use serde::Serialize;
 
-use super::forced::{GridWave, fit_phasors};
+use super::forced::{GridWave, phasor_coefficients};
 use super::stats::median;
 use super::timebase::Timebase;
 
@@ -166,8 +166,7 @@ pub(crate) fn find_steady_state(tb: &Timebase, frequency_hz: f64, noise: f64) ->
     let bound = |k: usize| ((k as f64 * per_cycle).round() as usize).min(n);
     let wave = GridWave::new(tb, frequency_hz);
     let phasor = |from: usize, to: usize| {
-        fit_phasors(to - from, |i| (wave.on_grid(from + i), tb.z[from + i]))
-            .map(|fit| (fit.sin_coefficient, fit.cos_coefficient))
+        phasor_coefficients(to - from, |i| (wave.on_grid(from + i), tb.z[from + i]))
     };
     let reference_cycles = cycles.div_ceil(3).max(2);
     let Some((a_ref, b_ref)) = phasor(bound(cycles - reference_cycles), bound(cycles)) else {
