@@ -2,7 +2,8 @@
 //!
 //! A single run is a chain of dependent updates, so its speed is bound by the latency of
 //! one step. The loop keeps Φ, Γ0 and Γ1 in locals, writes the sums as short trees and
-//! walks the input and outputs with iterators (no bounds checks, no allocation).
+//! walks the input and the preallocated outputs with iterators, writing each state in
+//! place (no bounds checks, no allocation, no length kept up to date per sample).
 
 use super::STATES;
 use super::channels::SimulatedSeries;
@@ -18,21 +19,23 @@ pub const PROGRESS_CHUNK: usize = 1 << 16;
 #[error("simulation cancelled")]
 pub struct Cancelled;
 
-/// The four state series being written, one `Vec` each, appended to in step order.
-pub struct StateVecs<'a> {
-    pub z_u: &'a mut Vec<f64>,
-    pub v_u: &'a mut Vec<f64>,
-    pub z_s: &'a mut Vec<f64>,
-    pub v_s: &'a mut Vec<f64>,
+/// The four state series being written, one slice each: `z_r.len() − 1` samples after
+/// the state the propagation starts from.
+pub struct StateSlices<'a> {
+    pub z_u: &'a mut [f64],
+    pub v_u: &'a mut [f64],
+    pub z_s: &'a mut [f64],
+    pub v_s: &'a mut [f64],
 }
 
-/// Propagates `q0` through the road samples `z_r`, appending the state after each of the
-/// `z_r.len() − 1` steps to `out`. Returns the last state.
+/// Propagates `q0` through the road samples `z_r`, writing the state after each of the
+/// `z_r.len() − 1` steps to `out` (steps beyond the shortest slice are not taken).
+/// Returns the last state.
 pub fn propagate(
     d: &Discrete,
     q0: [f64; STATES],
     z_r: &[f64],
-    out: StateVecs<'_>,
+    out: StateSlices<'_>,
 ) -> [f64; STATES] {
     let p = &d.phi;
     let (p00, p01, p02, p03) = (p[(0, 0)], p[(0, 1)], p[(0, 2)], p[(0, 3)]);
@@ -42,12 +45,12 @@ pub fn propagate(
     let (a0, a1, a2, a3) = (d.gamma0[0], d.gamma0[1], d.gamma0[2], d.gamma0[3]);
     let (b0, b1, b2, b3) = (d.gamma1[0], d.gamma1[1], d.gamma1[2], d.gamma1[3]);
     let [mut x0, mut x1, mut x2, mut x3] = q0;
-    let steps = z_r.len().saturating_sub(1);
-    out.z_u.reserve(steps);
-    out.v_u.reserve(steps);
-    out.z_s.reserve(steps);
-    out.v_s.reserve(steps);
-    for w in z_r.windows(2) {
+    let outputs = out
+        .z_u
+        .iter_mut()
+        .zip(out.v_u.iter_mut())
+        .zip(out.z_s.iter_mut().zip(out.v_s.iter_mut()));
+    for (w, ((z_u, v_u), (z_s, v_s))) in z_r.windows(2).zip(outputs) {
         let (u0, u1) = (w[0], w[1]);
         // The input terms do not depend on the state: added last, they stay off the chain.
         let y0 = (p00 * x0 + p01 * x1) + (p02 * x2 + p03 * x3) + (a0 * u0 + b0 * u1);
@@ -55,10 +58,7 @@ pub fn propagate(
         let y2 = (p20 * x0 + p21 * x1) + (p22 * x2 + p23 * x3) + (a2 * u0 + b2 * u1);
         let y3 = (p30 * x0 + p31 * x1) + (p32 * x2 + p33 * x3) + (a3 * u0 + b3 * u1);
         (x0, x1, x2, x3) = (y0, y1, y2, y3);
-        out.z_u.push(x0);
-        out.v_u.push(x1);
-        out.z_s.push(x2);
-        out.v_s.push(x3);
+        (*z_u, *v_u, *z_s, *v_s) = (x0, x1, x2, x3);
     }
     [x0, x1, x2, x3]
 }
@@ -76,9 +76,10 @@ pub fn simulate(
     let z_r = spec.excitation.sample(&spec.grid());
     let d = Discrete::new(&spec.params, spec.step_s());
     let q0 = spec.initial;
+    // Zeroed up front (fresh pages from the allocator) and written in place.
     let mut states: [Vec<f64>; STATES] = std::array::from_fn(|i| {
-        let mut v = Vec::with_capacity(n);
-        v.push(q0[i]);
+        let mut v = vec![0.0; n.max(1)];
+        v[0] = q0[i];
         v
     });
     let mut q = q0;
@@ -90,7 +91,14 @@ pub fn simulate(
         }
         let end = (start + PROGRESS_CHUNK).min(n - 1);
         let [z_u, v_u, z_s, v_s] = &mut states;
-        q = propagate(&d, q, &z_r[start..=end], StateVecs { z_u, v_u, z_s, v_s });
+        let after = start + 1..=end;
+        let out = StateSlices {
+            z_u: &mut z_u[after.clone()],
+            v_u: &mut v_u[after.clone()],
+            z_s: &mut z_s[after.clone()],
+            v_s: &mut v_s[after],
+        };
+        q = propagate(&d, q, &z_r[start..=end], out);
         start = end;
     }
     let _ = control(1.0);
