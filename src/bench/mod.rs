@@ -20,6 +20,9 @@ use crate::wire::simulation::SimulationRequest;
 use crate::wire::sweep::SweepRequest;
 use serde::Serialize;
 use std::ops::ControlFlow;
+
+mod reference;
+pub use reference::{Cpu, EngineRatio, reference_propagate, run_reference_cases};
 use std::time::{Duration, Instant};
 
 /// One benchmark result.
