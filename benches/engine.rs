@@ -47,8 +47,9 @@ fn discretise_one_parameter_set() -> Discrete {
 fn nonlinear_single_10k(bencher: divan::Bencher) {
     let spec = harmonic_spec(1000.0);
     let terms = quartercar::bench::nonlinear_terms();
+    let meter = quartercar::model::budget::Meter::unlimited();
     bencher.counter(ItemsCount::new(spec.n_samples)).bench(|| {
-        quartercar::model::nonlinear::simulate(divan::black_box(&spec), &terms, &mut |_| {
+        quartercar::model::nonlinear::simulate(divan::black_box(&spec), &terms, &meter, &mut |_| {
             std::ops::ControlFlow::Continue(())
         })
     });

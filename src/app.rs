@@ -20,7 +20,9 @@ use crate::api::hosts::AllowedHosts;
 use crate::api::login_limit::LoginLimits;
 use crate::api::{ApiConfig, AppState, AuthState, router};
 use crate::ingest::Limits;
+use crate::jobs::DEFAULT_MAX_JOB_TIME;
 use crate::jobs::{Jobs, PoolConfig, Workers};
+use crate::model::budget::Budget;
 use crate::server::{ConnectionLimits, Stage};
 use crate::service::{Service, ServiceLimits};
 use crate::store::Store;
@@ -59,6 +61,9 @@ pub struct ServeConfig {
     pub max_upload_rows: usize,
     /// Attempts before a job that keeps dying with the process is failed.
     pub max_attempts: i64,
+    /// What one job may compute and allocate, and its longest wall time.
+    pub job_budget: Budget,
+    pub max_job_time: Duration,
     /// Longest the server takes to stop after the shutdown signal (see the module
     /// documentation).
     pub drain: Duration,
@@ -84,6 +89,8 @@ impl ServeConfig {
             max_upload_bytes: DEFAULT_MAX_UPLOAD_BYTES,
             max_upload_rows: DEFAULT_MAX_UPLOAD_ROWS,
             max_attempts: 3,
+            job_budget: Budget::default(),
+            max_job_time: DEFAULT_MAX_JOB_TIME,
             drain: DEFAULT_DRAIN,
             sessions: SessionConfig::default(),
             allowed_hosts: AllowedHosts::default(),
@@ -169,6 +176,8 @@ impl App {
                 queue_capacity: config.queue_capacity,
                 max_attempts: config.max_attempts,
                 max_samples: config.max_samples,
+                budget: config.job_budget,
+                max_job_time: config.max_job_time,
             },
         );
         let limits = ServiceLimits {

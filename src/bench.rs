@@ -6,6 +6,7 @@
 
 use crate::analysis::identify::{Track, fit_staged};
 use crate::model::batch::simulate_batch;
+use crate::model::budget::Meter;
 use crate::model::engine;
 use crate::model::excitation::{Excitation, Harmonic};
 use crate::model::excitation::{Lift, Release};
@@ -208,9 +209,11 @@ pub fn release_track(f_c_s: f64) -> (Vec<f64>, Vec<f64>) {
         f_c_s,
         ..Terms::NONE
     };
-    let z = engine::simulate(&spec, &terms, &mut |_| ControlFlow::Continue(()))
-        .map(|s| s.z_s)
-        .unwrap_or_default();
+    let z = engine::simulate(&spec, &terms, &Meter::unlimited(), &mut |_| {
+        ControlFlow::Continue(())
+    })
+    .map(|s| s.z_s)
+    .unwrap_or_default();
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
     let mut uniform = || (rng.next_u64() >> 11) as f64 / (1u64 << 53) as f64;
     let t: Vec<f64> = (0..=300).map(|k| f64::from(k) / 60.0).collect();
@@ -243,13 +246,21 @@ fn issue5_cases(threads: usize, budget: Duration) -> Vec<CaseResult> {
     let terms = nonlinear_terms();
     let time = median_time(budget, || {
         std::hint::black_box(
-            engine::simulate(&spec, &terms, &mut |_| ControlFlow::Continue(())).ok(),
+            engine::simulate(&spec, &terms, &Meter::unlimited(), &mut |_| {
+                ControlFlow::Continue(())
+            })
+            .ok(),
         );
     });
     out.push(result("nonlinear_single_10k", spec.n_samples as u64, time));
     if let Ok(sweep) = sweep_10000_request().validate(usize::MAX) {
         let time = median_time(budget, || {
-            std::hint::black_box(run_sweep(&sweep, threads, &|_| ControlFlow::Continue(())));
+            std::hint::black_box(
+                run_sweep(&sweep, threads, &Meter::unlimited(), &|_| {
+                    ControlFlow::Continue(())
+                })
+                .ok(),
+            );
         });
         out.push(result(
             "sweep_10000",
@@ -275,7 +286,12 @@ fn issue5_cases(threads: usize, budget: Duration) -> Vec<CaseResult> {
             continue;
         };
         let time = median_time(budget, || {
-            std::hint::black_box(fit_staged(track, &fit_spec, &|_| ControlFlow::Continue(())).ok());
+            std::hint::black_box(
+                fit_staged(track, &fit_spec, &Meter::unlimited(), &|_| {
+                    ControlFlow::Continue(())
+                })
+                .ok(),
+            );
         });
         out.push(result(name, t.len() as u64, time));
     }

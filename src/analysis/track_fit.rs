@@ -5,6 +5,7 @@
 use super::identify::{
     FitError, FitOutcome, FitSpec, ModelChoice, Track, compare_models, fit_or_reuse,
 };
+use crate::model::budget::Meter;
 use crate::model::series::MeasuredSeries;
 use std::ops::ControlFlow;
 
@@ -53,19 +54,21 @@ pub struct Identified {
 /// evaluations so far and may stop the fit.
 ///
 /// # Errors
-/// [`FitError::Cancelled`] when `report` breaks; the fit's own failures.
+/// [`FitError::Cancelled`] when `report` breaks; [`FitError::OverBudget`] when the fits
+/// need more than `meter` allows; the fit's own failures.
 pub fn identify(
     track: Track<'_>,
     spec: &FitSpec,
     compare: bool,
+    meter: &Meter,
     report: &dyn Fn(usize) -> ControlFlow<()>,
 ) -> Result<Identified, FitError> {
     let comparison = if compare {
-        Some(compare_models(track, spec, report)?)
+        Some(compare_models(track, spec, meter, report)?)
     } else {
         None
     };
-    let fit = fit_or_reuse(track, spec, comparison.as_ref(), report)?;
+    let fit = fit_or_reuse(track, spec, comparison.as_ref(), meter, report)?;
     Ok(Identified {
         fit,
         model_choice: comparison.map(|c| c.choice),

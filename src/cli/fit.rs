@@ -5,6 +5,7 @@
 use super::output::{read_json, write_output};
 use crate::analysis::track_fit::{identify, track_of};
 use crate::ingest::{ParseOptions, read_track};
+use crate::model::budget::{Budget, Meter};
 use crate::model::series::MeasuredSeries;
 use crate::wire::fit::FitRequest;
 use std::ops::ControlFlow;
@@ -40,8 +41,15 @@ pub(super) fn run(
         spinner.tick();
         ControlFlow::Continue(())
     };
-    let identified = identify(track_data, &fit_spec, request.compare_models, &report)
-        .map_err(|e| anyhow::anyhow!("{e}"))?;
+    let meter = Meter::new(Budget::default());
+    let identified = identify(
+        track_data,
+        &fit_spec,
+        request.compare_models,
+        &meter,
+        &report,
+    )
+    .map_err(|e| anyhow::anyhow!("{e}"))?;
     spinner.finish_and_clear();
     let (main, choice) = (&identified.fit, &identified.model_choice);
     let result = serde_json::json!({

@@ -6,6 +6,8 @@ use crate::app::{
     App, DEFAULT_DRAIN, DEFAULT_MAX_UPLOAD_BYTES, DEFAULT_MAX_UPLOAD_ROWS, ServeConfig,
     shutdown_signal,
 };
+use crate::jobs::DEFAULT_MAX_JOB_TIME;
+use crate::model::budget::Budget;
 use crate::model::spec::DEFAULT_MAX_SAMPLES;
 use crate::server::{
     ConnectionLimits, DEFAULT_BODY_TIMEOUT, DEFAULT_HEADER_TIMEOUT, DEFAULT_IDLE_TIMEOUT,
@@ -72,6 +74,19 @@ pub struct ServeArgs {
     /// headers 431).
     #[arg(long, env = "QUARTERCAR_MAX_HEADER_BYTES", default_value_t = DEFAULT_MAX_HEADER_BYTES)]
     pub max_header_bytes: usize,
+    /// Most integrator steps one job may take over all its simulations (then it fails
+    /// with `budget_exceeded`).
+    #[arg(long, env = "QUARTERCAR_JOB_MAX_STEPS", default_value_t = Budget::default().steps)]
+    pub job_max_steps: u64,
+    /// Most model evaluations of one fit job.
+    #[arg(long, env = "QUARTERCAR_JOB_MAX_EVALUATIONS", default_value_t = Budget::default().evaluations)]
+    pub job_max_evaluations: u64,
+    /// Most memory one simulation of a job may take for its samples, in MiB.
+    #[arg(long, env = "QUARTERCAR_JOB_MAX_MEMORY_MIB", default_value_t = Budget::default().memory_bytes >> 20)]
+    pub job_max_memory_mib: u64,
+    /// Longest wall time of one job's computation, in seconds.
+    #[arg(long, env = "QUARTERCAR_JOB_MAX_SECONDS", default_value_t = DEFAULT_MAX_JOB_TIME.as_secs())]
+    pub job_max_seconds: u64,
     /// Seconds the server takes at most to stop after SIGTERM or Ctrl-C: requests and
     /// running jobs may finish until a grace before (a quarter, at most 5 s); then open
     /// connections are closed and running jobs stopped and queued again for the next
@@ -110,6 +125,12 @@ impl ServeArgs {
             max_header_bytes: self.max_header_bytes.max(MIN_HEADER_BYTES),
         };
         c.drain = seconds(self.drain_seconds);
+        c.job_budget = Budget {
+            steps: self.job_max_steps,
+            evaluations: self.job_max_evaluations,
+            memory_bytes: self.job_max_memory_mib.saturating_mul(1 << 20),
+        };
+        c.max_job_time = seconds(self.job_max_seconds);
         Ok(c)
     }
 }

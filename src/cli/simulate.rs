@@ -3,6 +3,7 @@
 
 use super::output::{OutputFormat, columns, read_json, write_output};
 use crate::export::Column;
+use crate::model::budget::{Budget, Meter};
 use crate::model::channels::Channel;
 use crate::model::engine;
 use crate::model::spec::DEFAULT_MAX_SAMPLES;
@@ -15,8 +16,13 @@ pub(super) fn run(spec: &Path, format: OutputFormat, out: Option<&PathBuf>) -> a
     let sim = request
         .validate(DEFAULT_MAX_SAMPLES)
         .map_err(|e| anyhow::anyhow!("{}: {e}", spec.display()))?;
-    let series = engine::simulate(&sim.spec, &sim.terms, &mut |_| ControlFlow::Continue(()))
-        .map_err(|e| anyhow::anyhow!("{}: {e}", spec.display()))?;
+    let series = engine::simulate(
+        &sim.spec,
+        &sim.terms,
+        &Meter::new(Budget::default()),
+        &mut |_| ControlFlow::Continue(()),
+    )
+    .map_err(|e| anyhow::anyhow!("{}: {e}", spec.display()))?;
     let owned: Vec<(Channel, std::borrow::Cow<'_, [f64]>)> = Channel::of_run(&sim.terms)
         .iter()
         .map(|c| (*c, series.channel(*c)))

@@ -3,6 +3,7 @@
 
 use super::output::{OutputFormat, columns, progress_bar, read_json, write_output};
 use crate::export::Column;
+use crate::model::budget::{Budget, Halted, Meter};
 use crate::model::spec::DEFAULT_MAX_SAMPLES;
 use crate::model::sweep::run_sweep;
 use crate::wire::sweep::SweepRequest;
@@ -25,11 +26,15 @@ pub(super) fn run(
     let threads =
         threads.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, usize::from));
     let bar = progress_bar(1000, &format!("sweep of {} points", sweep.points));
-    let table = run_sweep(&sweep, threads, &|f| {
+    let meter = Meter::new(Budget::default());
+    let table = run_sweep(&sweep, threads, &meter, &|f| {
         bar.set_position((f * 1000.0) as u64);
         ControlFlow::Continue(())
     })
-    .ok_or_else(|| anyhow::anyhow!("the sweep was stopped"))?;
+    .map_err(|e| match e {
+        Halted::Cancelled => anyhow::anyhow!("the sweep was stopped"),
+        Halted::OverBudget(e) => anyhow::anyhow!("{e}"),
+    })?;
     bar.finish();
     let table: Vec<Column<'_>> = table
         .columns

@@ -12,7 +12,6 @@ use crate::model::series::MeasuredSeries;
 use crate::model::spec::{MAX_NAME_CHARS, RunMeta, SimSpec, Simulation, sample_count};
 use crate::store::{RunId, RunKind, Store, StoreError};
 use serde::Serialize;
-use std::ops::ControlFlow;
 
 /// The stored result of a fit.
 #[derive(Debug, Clone, Serialize, utoipa::ToSchema)]
@@ -68,7 +67,8 @@ pub(super) async fn load(
 fn fit_failure(e: FitError) -> Failure {
     match e {
         FitError::Cancelled => Failure::Cancelled,
-        other => Failure::Failed(other.to_string()),
+        FitError::OverBudget(e) => Failure::OverBudget(e),
+        other @ FitError::BadStart(_) => Failure::Failed(other.to_string()),
     }
 }
 
@@ -77,12 +77,24 @@ pub(super) fn compute(input: &FitInput, control: &Control<'_>) -> Result<Output,
     let track = track_of(&input.track).map_err(Failure::Failed)?;
     let request = &input.job.request;
     let report = |n: usize| control.report(0.95 * n as f64 / (n as f64 + 200.0));
-    let identified =
-        identify(track, &input.spec, request.compare_models, &report).map_err(fit_failure)?;
+    let identified = identify(
+        track,
+        &input.spec,
+        request.compare_models,
+        control.meter,
+        &report,
+    )
+    .map_err(fit_failure)?;
     if control.report(0.99).is_break() {
         return Err(Failure::Cancelled);
     }
-    let run = fitted_run(&input.job, &input.spec, &identified.fit, &input.track)?;
+    let run = fitted_run(
+        &input.job,
+        &input.spec,
+        &identified.fit,
+        &input.track,
+        control,
+    )?;
     let result = FitResult {
         experiment: request.experiment.clone(),
         channels: request.channels.clone(),
@@ -106,6 +118,7 @@ fn fitted_run(
     spec: &FitSpec,
     outcome: &FitOutcome,
     track: &MeasuredSeries,
+    control: &Control<'_>,
 ) -> Result<ProducedRun, Failure> {
     let m = &outcome.fitted;
     let t = &track.t;
@@ -155,7 +168,7 @@ fn fitted_run(
         initial_input: None,
         terms: m.terms,
     };
-    let series = simulate_checked(&simulation, &mut |_| ControlFlow::Continue(()))?;
+    let series = simulate_checked(&simulation, control.meter, &mut |_| control.report(0.99))?;
     let analysis = serde_json::json!({
         "modal": modal_table(&simulation.spec.params),
         "fit": {"t0_s": m.t0_s, "offset_m": m.offset_m, "offset_u_m": m.offset_u_m},

@@ -9,6 +9,11 @@
 //!
 //! One file per kind ([`simulation`], [`fit`], [`sweep`]) loads what its job needs and
 //! computes it; [`runner`] claims jobs and stores their outcomes.
+//!
+//! Every job runs under a budget ([`crate::model::budget`]): the engines and the fit
+//! charge its steps, evaluations and buffers where the work happens, and the progress
+//! check the computation calls ends it at its wall time. A job over budget fails with a
+//! `budget_exceeded` problem naming the budget ([`failure`]).
 
 pub mod fit;
 mod runner;
@@ -18,6 +23,7 @@ pub mod sweep;
 
 pub use spec::{FitJob, JobSpec, Submission};
 
+use crate::model::budget::Budget;
 use crate::model::spec::DEFAULT_MAX_SAMPLES;
 use crate::store::{JobId, Owner, RunId, Store, StoreError};
 use std::collections::HashMap;
@@ -38,7 +44,14 @@ pub struct PoolConfig {
     pub max_attempts: i64,
     /// Most samples one simulated run may have (a sweep's points and a fit's run too).
     pub max_samples: usize,
+    /// What one job may compute and allocate.
+    pub budget: Budget,
+    /// Longest wall time of one job's computation; then it fails.
+    pub max_job_time: Duration,
 }
+
+/// Default longest wall time of one job.
+pub const DEFAULT_MAX_JOB_TIME: Duration = Duration::from_secs(600);
 
 impl Default for PoolConfig {
     fn default() -> Self {
@@ -47,6 +60,8 @@ impl Default for PoolConfig {
             queue_capacity: 10_000,
             max_attempts: 3,
             max_samples: DEFAULT_MAX_SAMPLES,
+            budget: Budget::default(),
+            max_job_time: DEFAULT_MAX_JOB_TIME,
         }
     }
 }

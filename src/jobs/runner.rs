@@ -7,15 +7,17 @@
 
 use super::spec::JobSpec;
 use super::{Inner, fit, simulation, sweep};
+use crate::model::budget::{Exceeded, Halted, Meter, Resource};
 use crate::model::channels::SimulatedSeries;
 use crate::model::spec::Simulation;
 use crate::store::{ClaimedJob, JobStatus, RunId, StoreError, StudyRun};
+use crate::wire::job_problem::JobProblem;
 use serde_json::Value;
 use std::ops::ControlFlow;
 use std::panic::AssertUnwindSafe;
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
-use std::time::Duration;
+use std::time::{Duration, Instant};
 use tokio::sync::watch;
 use tracing::Instrument;
 
@@ -52,22 +54,46 @@ pub(super) enum Failure {
     /// Stopped by the server's shutdown: queued again, to run after the next start.
     Interrupted,
     Failed(String),
+    /// One of the job's budgets ran out.
+    OverBudget(Exceeded),
 }
 
-/// Progress reporting and cancellation as seen by a computation.
+impl From<Halted> for Failure {
+    fn from(h: Halted) -> Self {
+        match h {
+            Halted::Cancelled => Self::Cancelled,
+            Halted::OverBudget(e) => Self::OverBudget(e),
+        }
+    }
+}
+
+/// Progress reporting, cancellation and the job's budget as seen by a computation.
 pub(super) struct Control<'a> {
     progress: &'a AtomicU64,
     /// Cancelled by request.
     cancel: &'a AtomicBool,
     /// Interrupted by the server's shutdown.
     interrupt: &'a AtomicBool,
+    /// The job's steps, evaluations and buffers, charged by the engines and the fit.
+    pub(super) meter: &'a Meter,
+    /// When the job's wall time runs out.
+    deadline: Instant,
+    /// Set when a report found the deadline passed.
+    out_of_time: &'a AtomicBool,
 }
 
 impl Control<'_> {
-    /// Records `fraction` (0–1) and says whether to go on.
+    /// Records `fraction` (0–1) and says whether to go on: not when cancelled,
+    /// interrupted, or past the job's wall time.
     pub(super) fn report(&self, fraction: f64) -> ControlFlow<()> {
         self.progress.store(fraction.to_bits(), Ordering::Relaxed);
-        if self.cancel.load(Ordering::Relaxed) || self.interrupt.load(Ordering::Relaxed) {
+        if Instant::now() >= self.deadline {
+            self.out_of_time.store(true, Ordering::Relaxed);
+        }
+        if self.cancel.load(Ordering::Relaxed)
+            || self.interrupt.load(Ordering::Relaxed)
+            || self.out_of_time.load(Ordering::Relaxed)
+        {
             ControlFlow::Break(())
         } else {
             ControlFlow::Continue(())
@@ -172,15 +198,21 @@ async fn requeue(inner: &Inner, job: &ClaimedJob) {
 async fn compute(inner: &Inner, job: &ClaimedJob, loaded: Loaded) -> Result<Output, Failure> {
     let progress = Arc::new(AtomicU64::new(0f64.to_bits()));
     let cancel = Arc::new(AtomicBool::new(false));
+    let out_of_time = Arc::new(AtomicBool::new(false));
+    let (budget, max_time) = (inner.config.budget, inner.config.max_job_time);
     let mut task = {
         let (progress, cancel) = (progress.clone(), cancel.clone());
-        let interrupt = inner.interrupt.clone();
+        let (interrupt, out_of_time) = (inner.interrupt.clone(), out_of_time.clone());
         tokio::task::spawn_blocking(move || {
+            let meter = Meter::new(budget);
             std::panic::catch_unwind(AssertUnwindSafe(|| {
                 loaded.compute(&Control {
                     progress: &progress,
                     cancel: &cancel,
                     interrupt: &interrupt,
+                    meter: &meter,
+                    deadline: Instant::now() + max_time,
+                    out_of_time: &out_of_time,
                 })
             }))
         })
@@ -206,6 +238,17 @@ async fn compute(inner: &Inner, job: &ClaimedJob, loaded: Loaded) -> Result<Outp
             if inner.interrupt.load(Ordering::Relaxed) && !cancel.load(Ordering::Relaxed) =>
         {
             Err(Failure::Interrupted)
+        }
+        // Stopped by its wall time.
+        Ok(Ok(Err(Failure::Cancelled)))
+            if out_of_time.load(Ordering::Relaxed) && !cancel.load(Ordering::Relaxed) =>
+        {
+            let limit = max_time.as_secs();
+            Err(Failure::OverBudget(Exceeded {
+                resource: Resource::WallTime,
+                limit,
+                needed: limit.saturating_add(1),
+            }))
         }
         Ok(Ok(result)) => result,
         Ok(Err(panic)) => Err(Failure::Failed(format!(
@@ -256,6 +299,14 @@ async fn store_outcome(
             tracing::warn!(%reason, "job failed");
             store
                 .finish_job_unsuccessfully(job, JobStatus::Failed, &reason)
+                .await?;
+            Ok(JobStatus::Failed)
+        }
+        Err(Failure::OverBudget(exceeded)) => {
+            tracing::warn!(%exceeded, "job over budget");
+            let problem = JobProblem::budget_exceeded(&exceeded).encode();
+            store
+                .finish_job_unsuccessfully(job, JobStatus::Failed, &problem)
                 .await?;
             Ok(JobStatus::Failed)
         }

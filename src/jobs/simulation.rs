@@ -3,6 +3,7 @@
 
 use super::runner::{Control, Failure, Output};
 use crate::analysis::{AnalysisContext, analyse_run, analysed_record};
+use crate::model::budget::Meter;
 use crate::model::channels::SimulatedSeries;
 use crate::model::engine;
 use crate::model::modal::modal_table;
@@ -43,7 +44,7 @@ pub(super) async fn load(
 }
 
 pub(super) fn compute(sim: &Simulation, control: &Control<'_>) -> Result<Output, Failure> {
-    let series = simulate_checked(sim, &mut |f| control.report(f))?;
+    let series = simulate_checked(sim, control.meter, &mut |f| control.report(f))?;
     let analysis = run_analysis(&sim.spec, &series)
         .map_err(|e| Failure::Failed(format!("cannot record the analysis: {e}")))?;
     Ok(Output::Simulation {
@@ -55,11 +56,13 @@ pub(super) fn compute(sim: &Simulation, control: &Control<'_>) -> Result<Output,
 /// Simulates with the right engine and refuses non-finite samples.
 pub(super) fn simulate_checked(
     sim: &Simulation,
+    meter: &Meter,
     control: &mut dyn FnMut(f64) -> ControlFlow<()>,
 ) -> Result<SimulatedSeries, Failure> {
-    let series = engine::simulate(&sim.spec, &sim.terms, control).map_err(|e| match e {
+    let series = engine::simulate(&sim.spec, &sim.terms, meter, control).map_err(|e| match e {
         NonlinearError::Cancelled => Failure::Cancelled,
         NonlinearError::Integrator(e) => Failure::Failed(e.to_string()),
+        NonlinearError::OverBudget(e) => Failure::OverBudget(e),
     })?;
     for channel in SimulatedSeries::STORED {
         if series

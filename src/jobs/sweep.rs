@@ -59,8 +59,7 @@ fn result_json(
 pub(super) fn compute(input: &SweepInput, control: &Control<'_>) -> Result<Output, Failure> {
     let (request, sweep) = (&input.request, &input.sweep);
     let threads = std::thread::available_parallelism().map_or(2, usize::from);
-    let table =
-        run_sweep(sweep, threads, &|f| control.report(0.95 * f)).ok_or(Failure::Cancelled)?;
+    let table = run_sweep(sweep, threads, control.meter, &|f| control.report(0.95 * f))?;
     let mut runs = Vec::new();
     let mut traces = Vec::new();
     for &point in &sweep.traces {
@@ -73,7 +72,7 @@ pub(super) fn compute(input: &SweepInput, control: &Control<'_>) -> Result<Outpu
             .tags
             .insert("sweep_point".into(), point.to_string());
         // A trace of millions of samples stops when told, like the grid.
-        let series = simulate_checked(&sim, &mut |_| control.report(0.95))?;
+        let series = simulate_checked(&sim, control.meter, &mut |_| control.report(0.95))?;
         let run_id = RunId::new();
         traces.push((point, run_id.clone()));
         runs.push(ProducedRun {

@@ -199,6 +199,10 @@ impl SimulatedSeries {
     /// Channels kept in storage: the states. (`z_r` is regenerated from the excitation.)
     pub const STORED: [Channel; 4] = [Channel::ZU, Channel::VU, Channel::ZS, Channel::VS];
 
+    /// Sample buffers an engine allocates for one run: the road, its velocity and the four
+    /// states (what a [`super::budget::Meter`] is charged before a simulation).
+    pub const BUFFERS: usize = 6;
+
     /// A series for `z_r` with all states zero.
     #[must_use]
     pub fn zeroed(z_r: Vec<f64>, params: Params, sample_rate_hz: f64) -> Self {

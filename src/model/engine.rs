@@ -4,8 +4,10 @@
 //!
 //! Both take the same [`SimSpec`] (SI units, states `[z_u, v_u, z_s, v_s]` as deviations
 //! from static equilibrium) and give the same [`SimulatedSeries`]; the progress callback
-//! receives the fraction of the run done, in [0, 1], and may stop it.
+//! receives the fraction of the run done, in [0, 1], and may stop it. Both are charged to
+//! the job's [`Meter`]: the sample buffers before they are allocated, the steps as taken.
 
+use super::budget::Meter;
 use super::channels::SimulatedSeries;
 use super::nonlinear::NonlinearError;
 use super::spec::SimSpec;
@@ -16,15 +18,21 @@ use std::ops::ControlFlow;
 /// the adaptive integrator otherwise.
 ///
 /// # Errors
-/// As [`super::nonlinear::simulate`]; a linear run can only be cancelled.
+/// As [`super::nonlinear::simulate`]; a linear run can only be cancelled or exceed the
+/// budget (its buffers, or one step per sample).
 pub fn simulate(
     spec: &SimSpec,
     terms: &Terms,
+    meter: &Meter,
     control: &mut dyn FnMut(f64) -> ControlFlow<()>,
 ) -> Result<SimulatedSeries, NonlinearError> {
     if terms.is_linear() {
+        meter
+            .check_buffers(SimulatedSeries::BUFFERS, spec.n_samples)
+            .and_then(|()| meter.charge_steps(spec.n_samples as u64))
+            .map_err(NonlinearError::OverBudget)?;
         super::linear::simulate(spec, control).map_err(|_| NonlinearError::Cancelled)
     } else {
-        super::nonlinear::simulate(spec, terms, control)
+        super::nonlinear::simulate(spec, terms, meter, control)
     }
 }

@@ -15,6 +15,7 @@
 //! ```
 
 pub mod batch;
+pub mod budget;
 pub mod channels;
 pub mod design;
 pub mod discrete;

@@ -16,6 +16,7 @@
 //! 1 cm at 2.9 Hz sampled at 1 kHz.) The derived channels of a run read the road velocity
 //! it was integrated with ([`integrated_road_velocity`]).
 
+use super::budget::{Exceeded, Meter, Resource};
 use super::channels::SimulatedSeries;
 use super::dopri::{Dopri5, DopriError, SampleCursor, System, Tolerances};
 use super::excitation::Excitation;
@@ -37,6 +38,8 @@ pub enum NonlinearError {
     Cancelled,
     #[error(transparent)]
     Integrator(DopriError),
+    #[error(transparent)]
+    OverBudget(Exceeded),
 }
 
 /// The road over one integration segment: `(z_r, ż_r)` at `t` [m, m/s].
@@ -102,13 +105,18 @@ pub fn integrated_road_velocity(excitation: &Excitation, grid: &Grid, terms: &Te
 ///
 /// # Errors
 /// [`NonlinearError::Cancelled`] when `control` breaks; the integrator's error when the
-/// run is too stiff or leaves double precision.
+/// run is too stiff or leaves double precision; [`NonlinearError::OverBudget`] when its
+/// buffers or its steps do not fit what is left of `meter`.
 pub fn simulate(
     spec: &SimSpec,
     terms: &Terms,
+    meter: &Meter,
     control: &mut dyn FnMut(f64) -> ControlFlow<()>,
 ) -> Result<SimulatedSeries, NonlinearError> {
     let n = spec.n_samples;
+    meter
+        .check_buffers(SimulatedSeries::BUFFERS, n)
+        .map_err(NonlinearError::OverBudget)?;
     let fs = spec.sample_rate_hz;
     let grid = spec.grid();
     let z_r = spec.excitation.sample(&grid);
@@ -120,7 +128,9 @@ pub fn simulate(
         v
     });
     let h0 = (1.0 / fs).min(1e-3);
-    let max_steps = 2_000u64.saturating_mul(n as u64).saturating_add(100_000);
+    let own_limit = 2_000u64.saturating_mul(n as u64).saturating_add(100_000);
+    let left = meter.steps_left();
+    let max_steps = own_limit.min(left);
     let mut solver = Dopri5::new(0.0, spec.initial, h0, Tolerances::default(), max_steps);
     let mut cursor = SampleCursor {
         next: 1,
@@ -137,18 +147,13 @@ pub fn simulate(
             ControlFlow::Continue(())
         }
     };
-    let failed = |e| match e {
-        DopriError::Stopped => NonlinearError::Cancelled,
-        other => NonlinearError::Integrator(other),
-    };
     let t_end = n.saturating_sub(1) as f64 / fs;
-    if let Some(road) = &smooth {
-        // One smooth segment: steps span as many samples as the tolerances allow.
-        let system = Bench { law, road: *road };
-        solver
-            .advance_to(&system, t_end, &mut cursor, false, &mut emit)
-            .map_err(failed)?;
-    } else {
+    let integrated = (|| -> Result<(), DopriError> {
+        if let Some(road) = &smooth {
+            // One smooth segment: steps span as many samples as the tolerances allow.
+            let system = Bench { law, road: *road };
+            return solver.advance_to(&system, t_end, &mut cursor, false, &mut emit);
+        }
         let slope = |k: usize| (z_r[k + 1] - z_r[k]) * fs;
         let mut start = 0;
         while start + 1 < n {
@@ -166,11 +171,25 @@ pub fn simulate(
             // The road enters through z_r (continuous under the hold) and, with tire
             // damping, through ż_r, which jumps at segment ends.
             let continuous = spec.params.c_t == 0.0;
-            solver
-                .advance_to(&system, end as f64 / fs, &mut cursor, continuous, &mut emit)
-                .map_err(failed)?;
+            solver.advance_to(&system, end as f64 / fs, &mut cursor, continuous, &mut emit)?;
             start = end;
         }
+        Ok(())
+    })();
+    let charged = meter.charge_steps(solver.stats.accepted + solver.stats.rejected);
+    match integrated {
+        // The job's budget, not the integrator's own limit, stopped the run.
+        Err(DopriError::TooManySteps { .. }) if max_steps < own_limit => {
+            let limit = meter.budget().steps;
+            return Err(NonlinearError::OverBudget(Exceeded {
+                resource: Resource::Steps,
+                limit,
+                needed: limit.saturating_add(1),
+            }));
+        }
+        Err(DopriError::Stopped) => return Err(NonlinearError::Cancelled),
+        Err(other) => return Err(NonlinearError::Integrator(other)),
+        Ok(()) => charged.map_err(NonlinearError::OverBudget)?,
     }
     let _ = control(1.0);
     let [z_u, v_u, z_s, v_s] = states;
@@ -217,7 +236,10 @@ mod tests {
     }
 
     fn run(spec: &SimSpec, terms: &Terms) -> SimulatedSeries {
-        simulate(spec, terms, &mut |_| ControlFlow::Continue(())).unwrap()
+        simulate(spec, terms, &Meter::unlimited(), &mut |_| {
+            ControlFlow::Continue(())
+        })
+        .unwrap()
     }
 
     fn worst_difference(a: &SimulatedSeries, b: &SimulatedSeries) -> f64 {

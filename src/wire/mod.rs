@@ -13,6 +13,7 @@ pub mod compare;
 pub mod excitation;
 pub mod experiment;
 pub mod fit;
+pub mod job_problem;
 mod json;
 pub mod model;
 mod objects;

@@ -1,6 +1,7 @@
 //! What the API returns for stored runs and jobs: decoded rows turned into the documents
 //! clients read, with links to related resources.
 
+use super::job_problem::JobProblem;
 use crate::export::{Cell, CsvFormat, records_csv};
 use crate::model::channels::Channel;
 use crate::model::params::ParamSet;
@@ -58,7 +59,11 @@ pub struct RunView {
     pub kind: RunKind,
     pub name: String,
     pub status: RunStatus,
+    /// Why the run did not succeed, in words.
     pub error: Option<String>,
+    /// The same as a problem document (`budget_exceeded`, `job_failed`, `job_cancelled`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub problem: Option<JobProblem>,
     /// RFC 3339 UTC.
     pub created_at: String,
     pub finished_at: Option<String>,
@@ -168,6 +173,7 @@ impl From<&StoredRun> for RunView {
                 (Some(e.duration_s), e.sample_rate_hz)
             }
         };
+        let problem = problem_of(run.error.as_deref(), run.status);
         let job = run.job.as_ref().map(|j| {
             links.insert("job", format!("/api/v1/jobs/{}", j.id));
             JobRefView {
@@ -181,7 +187,8 @@ impl From<&StoredRun> for RunView {
             kind: run.kind(),
             name: run.meta.name.clone(),
             status: run.status,
-            error: run.error.clone(),
+            error: detail(problem.as_ref(), run.error.as_deref()),
+            problem,
             created_at: run.created_at.clone(),
             finished_at: run.finished_at.clone(),
             params: run.params().as_ref().and_then(json),
@@ -268,6 +275,18 @@ pub fn runs_csv(runs: &[StoredRun], format: CsvFormat) -> String {
     records_csv(&RUNS_CSV_COLUMNS, rows, format)
 }
 
+/// The problem document of a stored error.
+fn problem_of(error: Option<&str>, status: JobStatus) -> Option<JobProblem> {
+    error.map(|e| JobProblem::decode(e, status == JobStatus::Cancelled))
+}
+
+/// The human detail of a stored error: the problem's detail when it was stored as one.
+fn detail(problem: Option<&JobProblem>, error: Option<&str>) -> Option<String> {
+    problem
+        .map(|p| p.detail.clone())
+        .or(error.map(str::to_string))
+}
+
 /// A job as returned by `GET /api/v1/jobs/{id}`.
 #[derive(Debug, Serialize, utoipa::ToSchema)]
 pub struct JobView {
@@ -281,7 +300,11 @@ pub struct JobView {
     pub progress: f64,
     pub attempts: i64,
     pub cancel_requested: bool,
+    /// Why the job did not succeed, in words.
     pub error: Option<String>,
+    /// The same as a problem document (`budget_exceeded`, `job_failed`, `job_cancelled`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub problem: Option<JobProblem>,
     pub created_at: String,
     pub started_at: Option<String>,
     pub finished_at: Option<String>,
@@ -290,6 +313,7 @@ pub struct JobView {
 
 impl From<&StoredJob> for JobView {
     fn from(j: &StoredJob) -> Self {
+        let problem = problem_of(j.error.as_deref(), j.status);
         let mut links = BTreeMap::from([("self", format!("/api/v1/jobs/{}", j.id))]);
         if let Some(run) = &j.run_id {
             links.insert("run", format!("/api/v1/runs/{run}"));
@@ -305,7 +329,8 @@ impl From<&StoredJob> for JobView {
             progress: j.progress,
             attempts: j.attempts,
             cancel_requested: j.cancel_requested,
-            error: j.error.clone(),
+            error: detail(problem.as_ref(), j.error.as_deref()),
+            problem,
             created_at: j.created_at.clone(),
             started_at: j.started_at.clone(),
             finished_at: j.finished_at.clone(),
@@ -322,7 +347,11 @@ pub struct StudyView {
     pub status: JobStatus,
     /// Fraction done, 0–1.
     pub progress: f64,
+    /// Why the job did not succeed, in words.
     pub error: Option<String>,
+    /// The same as a problem document (`budget_exceeded`, `job_failed`, `job_cancelled`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub problem: Option<JobProblem>,
     pub created_at: String,
     pub started_at: Option<String>,
     pub finished_at: Option<String>,
@@ -334,6 +363,7 @@ pub struct StudyView {
 
 impl From<&StoredJob> for StudyView {
     fn from(j: &StoredJob) -> Self {
+        let problem = problem_of(j.error.as_deref(), j.status);
         let collection = j.kind.collection().unwrap_or("jobs");
         let mut links = BTreeMap::from([
             ("self", format!("/api/v1/{collection}/{}", j.id)),
@@ -355,7 +385,8 @@ impl From<&StoredJob> for StudyView {
             kind: j.kind,
             status: j.status,
             progress: j.progress,
-            error: j.error.clone(),
+            error: detail(problem.as_ref(), j.error.as_deref()),
+            problem,
             created_at: j.created_at.clone(),
             started_at: j.started_at.clone(),
             finished_at: j.finished_at.clone(),

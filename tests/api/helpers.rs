@@ -435,8 +435,13 @@ pub fn release_track(f_c_s: f64, noise_m: f64, seed: u64) -> (Vec<f64>, Vec<f64>
         f_c_s,
         ..Terms::NONE
     };
-    let run =
-        engine::simulate(&spec, &terms, &mut |_| std::ops::ControlFlow::Continue(())).unwrap();
+    let run = engine::simulate(
+        &spec,
+        &terms,
+        &quartercar::model::budget::Meter::unlimited(),
+        &mut |_| std::ops::ControlFlow::Continue(()),
+    )
+    .unwrap();
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let mut uniform = || (rng.next_u64() >> 11) as f64 / (1u64 << 53) as f64;
     let t: Vec<f64> = (0..=300).map(|k| f64::from(k) / 60.0).collect();

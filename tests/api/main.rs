@@ -1,6 +1,8 @@
 mod access;
 mod accounts;
 mod admin;
+mod binary;
+mod budgets;
 mod cli;
 mod compare;
 mod connections;

@@ -3,54 +3,13 @@
 //! long sweep included, and what it interrupted runs after the restart. These tests run
 //! the real binary as a child process.
 
+use crate::binary::{start, start_with};
 use crate::helpers::{follow_url, harmonic_request, is_final, poll_until};
 use serde_json::Value;
 use sqlx::Row;
-use std::io::{BufRead, BufReader};
+
 use std::path::Path;
-use std::process::{Child, Command, Stdio};
-
-struct Server {
-    child: Child,
-    base: String,
-}
-
-/// A failing test must not leave its server running.
-impl Drop for Server {
-    fn drop(&mut self) {
-        let _ = self.child.kill();
-        let _ = self.child.wait();
-    }
-}
-
-fn start(db: &Path, workers: usize) -> Server {
-    start_with(db, workers, &[])
-}
-
-/// Starts the binary on `db` with `workers` and the further flags `args`.
-fn start_with(db: &Path, workers: usize, args: &[&str]) -> Server {
-    let mut child = Command::new(env!("CARGO_BIN_EXE_quartercar"))
-        .args(["serve", "--bind", "127.0.0.1:0", "--database"])
-        .arg(db)
-        .args(["--workers", &workers.to_string()])
-        .args(args)
-        .env("RUST_LOG", "warn")
-        .stdout(Stdio::piped())
-        .stderr(Stdio::null())
-        .spawn()
-        .expect("the binary starts");
-    let mut line = String::new();
-    BufReader::new(child.stdout.take().unwrap())
-        .read_line(&mut line)
-        .expect("it prints its address");
-    let base = line
-        .trim()
-        .strip_prefix("listening on ")
-        .unwrap_or_else(|| panic!("unexpected first line {line:?}"))
-        .to_string();
-    assert!(base.starts_with("http://127.0.0.1:"), "{base}");
-    Server { child, base }
-}
+use std::process::{Command, Stdio};
 
 /// Runs `quartercar health` (the container health check) against `url`.
 fn health(url: &str) -> bool {

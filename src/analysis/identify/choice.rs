@@ -11,6 +11,7 @@ use super::parameter::FitParam;
 use super::solver::fit;
 use super::spec::{Estimate, FitError, FitOutcome, FitSpec, Track};
 use super::staged::{fit_from_viscous, fit_staged};
+use crate::model::budget::Meter;
 use crate::model::params::STANDARD_GRAVITY;
 use serde::Serialize;
 use std::collections::BTreeMap;
@@ -100,11 +101,12 @@ pub struct Comparison {
 pub fn compare_models(
     track: Track<'_>,
     spec: &FitSpec,
+    meter: &Meter,
     control: &dyn Fn(usize) -> ControlFlow<()>,
 ) -> Result<Comparison, FitError> {
     let (viscous_spec, coulomb_spec) = model_choice_specs(spec);
-    let viscous = fit(track, &viscous_spec, control)?;
-    let coulomb = fit_from_viscous(track, &coulomb_spec, &viscous, control)?;
+    let viscous = fit(track, &viscous_spec, meter, control)?;
+    let coulomb = fit_from_viscous(track, &coulomb_spec, &viscous, meter, control)?;
     let choice = model_choice(&viscous, &coulomb);
     Ok(Comparison {
         viscous,
@@ -121,6 +123,7 @@ pub fn fit_or_reuse(
     track: Track<'_>,
     spec: &FitSpec,
     comparison: Option<&Comparison>,
+    meter: &Meter,
     control: &dyn Fn(usize) -> ControlFlow<()>,
 ) -> Result<FitOutcome, FitError> {
     if let Some(c) = comparison {
@@ -142,7 +145,7 @@ pub fn fit_or_reuse(
             return Ok(c.coulomb.clone());
         }
     }
-    fit_staged(track, spec, control)
+    fit_staged(track, spec, meter, control)
 }
 
 /// Builds the model-choice table from the two fits of [`model_choice_specs`].
@@ -203,8 +206,9 @@ mod tests {
             z_u: None,
         };
         let spec = start(&[KS, CS, FitParam::FCS, Offset, T0, Z0], Terms::NONE);
-        let comparison = compare_models(track, &spec, &go).unwrap();
-        let with_friction = fit_or_reuse(track, &spec, Some(&comparison), &go).unwrap();
+        let comparison = compare_models(track, &spec, &Meter::unlimited(), &go).unwrap();
+        let with_friction =
+            fit_or_reuse(track, &spec, Some(&comparison), &Meter::unlimited(), &go).unwrap();
         assert_eq!(with_friction, comparison.coulomb);
         let f = with_friction.estimates["f_c_s"];
         assert!((f.value / 0.4 - 1.0).abs() < 0.1, "{f:?}");
@@ -226,8 +230,8 @@ mod tests {
         };
         let (viscous, coulomb) = model_choice_specs(&start(&[KS, CS, Offset, T0, Z0], Terms::NONE));
         let choice = model_choice(
-            &fit(track, &viscous, &go).unwrap(),
-            &fit(track, &coulomb, &go).unwrap(),
+            &fit(track, &viscous, &Meter::unlimited(), &go).unwrap(),
+            &fit(track, &coulomb, &Meter::unlimited(), &go).unwrap(),
         );
         assert!(!choice.friction_explains_track, "{}", choice.verdict);
     }

@@ -12,9 +12,11 @@ use super::parameter::FittedModel;
 use super::spec::{FitSpec, Track};
 use super::transform::Transform;
 use crate::model::STATES;
+use crate::model::budget::{Exceeded, Meter};
 use crate::model::channels::SimulatedSeries;
 use crate::model::engine;
 use crate::model::excitation::{Excitation, Release};
+use crate::model::nonlinear::NonlinearError;
 use crate::model::spec::{SimSpec, sample_count};
 use std::ops::ControlFlow;
 
@@ -24,6 +26,8 @@ pub(super) struct Model<'a> {
     pub(super) spec: &'a FitSpec,
     pub(super) transforms: Vec<Transform>,
     pub(super) rate_hz: f64,
+    /// The job's budget, charged by every simulation.
+    pub(super) meter: &'a Meter,
 }
 
 impl Model<'_> {
@@ -36,8 +40,14 @@ impl Model<'_> {
     }
 
     /// Residuals `ẑ − z` [m] of the model `m`, or `None` when it cannot be simulated.
-    pub(super) fn residuals(&self, m: &FittedModel) -> Option<Vec<f64>> {
-        let series = simulate_fitted(self.spec, m, self.track.t, self.rate_hz)?;
+    ///
+    /// # Errors
+    /// [`Exceeded`] when its simulation does not fit the job's budget.
+    pub(super) fn residuals(&self, m: &FittedModel) -> Result<Option<Vec<f64>>, Exceeded> {
+        let Some(series) = simulate_fitted(self.spec, m, self.track.t, self.rate_hz, self.meter)?
+        else {
+            return Ok(None);
+        };
         let read = |states: (&[f64], &[f64]), tau: f64| hermite(states, self.rate_hz, tau);
         let mut out = Vec::with_capacity(self.track.t.len() * 2);
         for (t, z) in self.track.t.iter().zip(self.track.z_s) {
@@ -48,20 +58,28 @@ impl Model<'_> {
                 out.push(m.offset_u_m + read((&series.z_u, &series.v_u), t - m.t0_s) - z);
             }
         }
-        out.iter().all(|r| r.is_finite()).then_some(out)
+        Ok(out.iter().all(|r| r.is_finite()).then_some(out))
     }
 }
 
-/// Simulates a fitted model from its release (or its excitation) up to the end of `t`.
+/// Simulates a fitted model from its release (or its excitation) up to the end of `t`
+/// (`None` when it cannot be). The horizon grows as `t0` moves back, so the meter is
+/// asked before anything is allocated.
 fn simulate_fitted(
     spec: &FitSpec,
     m: &FittedModel,
     t: &[f64],
     rate_hz: f64,
-) -> Option<SimulatedSeries> {
-    let last = *t.last()?;
+    meter: &Meter,
+) -> Result<Option<SimulatedSeries>, Exceeded> {
+    let Some(last) = t.last() else {
+        return Ok(None);
+    };
     let duration_s = (last - m.t0_s).max(1.0 / rate_hz);
-    let n_samples = sample_count(duration_s, rate_hz)? + 1;
+    let Some(n_samples) = sample_count(duration_s, rate_hz) else {
+        return Ok(None);
+    };
+    let n_samples = n_samples + 1;
     let (excitation, initial) = match &spec.excitation {
         Some(e) => (e.clone(), [0.0; STATES]),
         None => {
@@ -71,7 +89,9 @@ fn simulate_fitted(
                 displacement_m: Some(m.z0_m),
                 lift: spec.lift,
             });
-            let q0 = e.initial_state(&m.params)?;
+            let Some(q0) = e.initial_state(&m.params) else {
+                return Ok(None);
+            };
             (e, q0)
         }
     };
@@ -83,7 +103,11 @@ fn simulate_fitted(
         sample_rate_hz: rate_hz,
         n_samples,
     };
-    engine::simulate(&sim, &m.terms, &mut |_| ControlFlow::Continue(())).ok()
+    match engine::simulate(&sim, &m.terms, meter, &mut |_| ControlFlow::Continue(())) {
+        Ok(series) => Ok(Some(series)),
+        Err(NonlinearError::OverBudget(e)) => Err(e),
+        Err(_) => Ok(None),
+    }
 }
 
 /// Cubic Hermite interpolation of a sampled position with its velocity at time `tau` [s]
@@ -142,8 +166,9 @@ mod tests {
             spec: &spec,
             transforms: Vec::new(),
             rate_hz: simulation_rate_hz(&t),
+            meter: &Meter::unlimited(),
         };
-        let r = model.residuals(&model.apply(&[])).unwrap();
+        let r = model.residuals(&model.apply(&[])).unwrap().unwrap();
         assert_eq!(r.len(), 2 * t.len() - 20);
         assert!(r.iter().all(|v| v.is_finite()));
     }

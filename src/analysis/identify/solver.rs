@@ -11,6 +11,7 @@ use super::residuals::{Model, rms, simulation_rate_hz};
 use super::spec::{Estimate, FitError, FitOutcome, FitSpec, Track};
 use super::transform::Transform;
 use super::uncertainty::uncertainties;
+use crate::model::budget::{Exceeded, Meter};
 use levenberg_marquardt::{LeastSquaresProblem, LevenbergMarquardt, TerminationReason};
 use nalgebra::{DMatrix, DVector, Dyn, Owned};
 use std::cell::Cell;
@@ -30,6 +31,8 @@ pub(super) struct Problem<'a, 'c> {
     evaluations: Cell<usize>,
     jacobians: Cell<usize>,
     stopped: Cell<bool>,
+    /// The budget that ran out, when one did (the fit then stops).
+    exceeded: Cell<Option<Exceeded>>,
     control: &'c dyn Fn(usize) -> ControlFlow<()>,
 }
 
@@ -51,7 +54,16 @@ impl Problem<'_, '_> {
             self.stopped.set(true);
             return None;
         }
-        self.model.residuals(&self.model.apply(&self.theta(u)))
+        let residuals = self
+            .model
+            .meter
+            .charge_evaluation()
+            .and_then(|()| self.model.residuals(&self.model.apply(&self.theta(u))));
+        residuals.unwrap_or_else(|e| {
+            self.exceeded.set(Some(e));
+            self.stopped.set(true);
+            None
+        })
     }
 }
 
@@ -119,7 +131,8 @@ fn describe(reason: &TerminationReason) -> (String, bool) {
 ///
 /// # Errors
 /// [`FitError::Cancelled`] when `control` breaks; [`FitError::BadStart`] when the model
-/// cannot be evaluated at the start values.
+/// cannot be evaluated at the start values; [`FitError::OverBudget`] when the fit needs
+/// more evaluations, steps or memory than `meter` allows.
 ///
 /// # Panics
 /// When `track` has fewer than two samples or more free parameters than residuals
@@ -127,6 +140,7 @@ fn describe(reason: &TerminationReason) -> (String, bool) {
 pub fn fit(
     track: Track<'_>,
     spec: &FitSpec,
+    meter: &Meter,
     control: &dyn Fn(usize) -> ControlFlow<()>,
 ) -> Result<FitOutcome, FitError> {
     assert!(track.t.len() >= 2, "a track needs two samples");
@@ -136,11 +150,12 @@ pub fn fit(
         spec,
         transforms,
         rate_hz: simulation_rate_hz(track.t),
+        meter,
     };
     let start = model.apply(&[]);
     let start_theta: Vec<f64> = spec.free.iter().map(|p| value_of(&start, *p)).collect();
     let before = model
-        .residuals(&start)
+        .residuals(&start)?
         .ok_or_else(|| FitError::BadStart("the simulation failed".into()))?;
     let m = before.len();
     assert!(m > spec.free.len(), "more free parameters than residuals");
@@ -157,11 +172,15 @@ pub fn fit(
         evaluations: Cell::new(0),
         jacobians: Cell::new(0),
         stopped: Cell::new(false),
+        exceeded: Cell::new(None),
         control,
     };
     let (problem, report) = LevenbergMarquardt::new()
         .with_patience(30)
         .minimize(problem);
+    if let Some(e) = problem.exceeded.get() {
+        return Err(FitError::OverBudget(e));
+    }
     if problem.stopped.get() {
         return Err(FitError::Cancelled);
     }
@@ -169,7 +188,7 @@ pub fn fit(
     let fitted = model.apply(&theta);
     // A failed last trial point is reported, but the best point is the one the solver holds.
     let after = model
-        .residuals(&fitted)
+        .residuals(&fitted)?
         .ok_or_else(|| FitError::BadStart("the fitted model cannot be simulated".into()))?;
     let rss: f64 = after.iter().map(|r| r * r).sum();
     let (stop_reason, converged) = describe(&report.termination);
@@ -222,7 +241,13 @@ mod tests {
             z_s: &z,
             z_u: None,
         };
-        let out = fit(track, &start(&[KS, CS, Offset, T0, Z0], Terms::NONE), &go).unwrap();
+        let out = fit(
+            track,
+            &start(&[KS, CS, Offset, T0, Z0], Terms::NONE),
+            &Meter::unlimited(),
+            &go,
+        )
+        .unwrap();
         let k = out.estimates["k_s"];
         let c = out.estimates["c_s"];
         assert!((k.value / 200.0 - 1.0).abs() < 0.02, "{k:?}");
@@ -251,7 +276,7 @@ mod tests {
         };
         let mut spec = start(&[KS, CS, Offset, T0, Z0], Terms::NONE);
         spec.bounds.insert(KS, (100.0, 180.0));
-        let out = fit(track, &spec, &go).unwrap();
+        let out = fit(track, &spec, &Meter::unlimited(), &go).unwrap();
         let k = out.estimates["k_s"].value;
         assert!((100.0..=180.0).contains(&k) && k > 175.0, "{k}");
     }
@@ -271,7 +296,12 @@ mod tests {
                 ControlFlow::Continue(())
             }
         };
-        let r = fit(track, &start(&[KS, CS], Terms::NONE), &stop);
+        let r = fit(
+            track,
+            &start(&[KS, CS], Terms::NONE),
+            &Meter::unlimited(),
+            &stop,
+        );
         assert_eq!(r.unwrap_err(), FitError::Cancelled);
     }
 }

@@ -7,6 +7,7 @@
 //! follows that order.
 
 use super::parameter::{FitParam, FittedModel};
+use crate::model::budget::Exceeded;
 use crate::model::excitation::{Excitation, Lift};
 use crate::model::params::Params;
 use crate::model::terms::Terms;
@@ -123,4 +124,7 @@ pub enum FitError {
     Cancelled,
     #[error("the model cannot be evaluated at the start values: {0}")]
     BadStart(String),
+    /// The job's budget ran out (see [`crate::model::budget`]).
+    #[error(transparent)]
+    OverBudget(#[from] Exceeded),
 }

@@ -10,6 +10,7 @@ use super::parameter::{FitParam, FittedModel};
 use super::residuals::{Model, rms, simulation_rate_hz};
 use super::solver::fit;
 use super::spec::{FitError, FitOutcome, FitSpec, Track};
+use crate::model::budget::Meter;
 use crate::model::params::STANDARD_GRAVITY;
 use std::ops::ControlFlow;
 
@@ -41,14 +42,15 @@ pub fn started_from(spec: &FitSpec, m: &FittedModel) -> FitSpec {
 pub fn fit_staged(
     track: Track<'_>,
     spec: &FitSpec,
+    meter: &Meter,
     control: &dyn Fn(usize) -> ControlFlow<()>,
 ) -> Result<FitOutcome, FitError> {
     if !spec.free.iter().any(|p| p.is_friction()) {
-        return fit(track, spec, control);
+        return fit(track, spec, meter, control);
     }
     let (viscous, _) = model_choice_specs(spec);
-    let first = fit(track, &viscous, control)?;
-    fit_from_viscous(track, spec, &first, control)
+    let first = fit(track, &viscous, meter, control)?;
+    fit_from_viscous(track, spec, &first, meter, control)
 }
 
 /// The second stage of [`fit_staged`], from the viscous fit `first`.
@@ -56,6 +58,7 @@ pub(super) fn fit_from_viscous(
     track: Track<'_>,
     spec: &FitSpec,
     first: &FitOutcome,
+    meter: &Meter,
     control: &dyn Fn(usize) -> ControlFlow<()>,
 ) -> Result<FitOutcome, FitError> {
     let from = started_from(spec, &first.fitted);
@@ -78,9 +81,9 @@ pub(super) fn fit_from_viscous(
             }
         }
         // A start that leads nowhere simulable is dropped; the others may still succeed.
-        let out = match fit(track, &clamp_friction(start), control) {
+        let out = match fit(track, &clamp_friction(start), meter, control) {
             Ok(out) => out,
-            Err(FitError::Cancelled) => return Err(FitError::Cancelled),
+            Err(e @ (FitError::Cancelled | FitError::OverBudget(_))) => return Err(e),
             Err(e) => {
                 failure = Some(e);
                 continue;
@@ -95,7 +98,7 @@ pub(super) fn fit_from_viscous(
     let Some(mut out) = best else {
         return Err(failure.unwrap_or(FitError::Cancelled));
     };
-    if let Some(before) = rms_at_start(track, spec) {
+    if let Some(before) = rms_at_start(track, spec, meter)? {
         out.rms_before_m = before;
     }
     out.iterations = iterations;
@@ -104,14 +107,15 @@ pub(super) fn fit_from_viscous(
 }
 
 /// RMS residual of `spec` at its start values [m].
-fn rms_at_start(track: Track<'_>, spec: &FitSpec) -> Option<f64> {
+fn rms_at_start(track: Track<'_>, spec: &FitSpec, meter: &Meter) -> Result<Option<f64>, FitError> {
     let model = Model {
         track,
         spec,
         transforms: Vec::new(),
         rate_hz: simulation_rate_hz(track.t),
+        meter,
     };
-    model.residuals(&model.apply(&[])).map(|r| rms(&r))
+    Ok(model.residuals(&model.apply(&[]))?.map(|r| rms(&r)))
 }
 
 /// The start of a friction parameter: its given value, or 2 % of the body weight when off.

@@ -7,6 +7,7 @@
 use super::parameter::FitParam;
 use super::residuals::{Model, simulation_rate_hz};
 use super::spec::{FitSpec, Track};
+use crate::model::budget::Meter;
 use crate::model::excitation::Lift;
 use crate::model::params::Params;
 use crate::model::terms::Terms;
@@ -45,8 +46,9 @@ pub(super) fn synthetic(
         spec: &spec,
         transforms: Vec::new(),
         rate_hz: simulation_rate_hz(&t),
+        meter: &Meter::unlimited(),
     };
-    let clean = m.residuals(&m.apply(&[])).unwrap();
+    let clean = m.residuals(&m.apply(&[])).unwrap().unwrap();
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let mut uniform = || (rng.next_u64() >> 11) as f64 / (1u64 << 53) as f64;
     let z = clean

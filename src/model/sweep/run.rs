@@ -4,14 +4,16 @@
 //!
 //! Columns are the varied parameters (in their SI units) and then the metrics, each also as
 //! `NAME_full` at full scale when the sweep is scaled. `control` receives the fraction of
-//! points done, in [0, 1], and may stop the sweep.
+//! points done, in [0, 1], and may stop the sweep; the steps of every point are charged to
+//! the job's [`Meter`] (a linear batch before it runs).
 
 use super::points::get;
 use super::spec::SweepSpec;
 use crate::model::batch::{RunSummary, simulate_batch_weighted};
+use crate::model::budget::{Exceeded, Halted, Meter};
 use crate::model::iso2631::WkFilter;
 use crate::model::modal::{ModalTable, modal_table};
-use crate::model::nonlinear::simulate;
+use crate::model::nonlinear::{NonlinearError, simulate};
 use crate::model::params::{ParamSet, Params};
 use crate::model::terms::Terms;
 use std::ops::ControlFlow;
@@ -30,14 +32,17 @@ pub struct SweepTable {
 
 /// Runs the sweep on `threads` threads. `control` is called with the fraction done
 /// between batches of points (each at most [`WORK_PER_CHUNK`] point-samples of linear
-/// points), and within each nonlinear point's integration, and may stop the sweep (then
-/// `None`).
-#[must_use]
+/// points), and within each nonlinear point's integration, and may stop the sweep.
+///
+/// # Errors
+/// [`Halted::Cancelled`] when `control` stops it, [`Halted::OverBudget`] when its points
+/// need more than `meter` allows.
 pub fn run_sweep(
     spec: &SweepSpec,
     threads: usize,
+    meter: &Meter,
     control: &(dyn Fn(f64) -> ControlFlow<()> + Sync),
-) -> Option<SweepTable> {
+) -> Result<SweepTable, Halted> {
     let inputs: Vec<ParamSet> = (0..spec.points).map(|i| spec.point(i)).collect();
     let params: Vec<Params> = inputs
         .iter()
@@ -50,6 +55,11 @@ pub fn run_sweep(
     if need_sim {
         let sim = &spec.base.spec;
         let linear = inputs.iter().all(|p| p.terms().is_linear());
+        if linear {
+            meter
+                .check_buffers(1, sim.n_samples)
+                .map_err(Halted::OverBudget)?;
+        }
         let z_r = linear.then(|| sim.excitation.sample(&sim.grid()));
         let chunk = if linear {
             (WORK_PER_CHUNK / sim.n_samples.max(1)).clamp(threads.max(1), CHUNK)
@@ -59,32 +69,37 @@ pub fn run_sweep(
         for start in (0..spec.points).step_by(chunk) {
             let done = start as f64 / spec.points as f64;
             if control(done).is_break() {
-                return None;
+                return Err(Halted::Cancelled);
             }
             let end = (start + chunk).min(spec.points);
             let part: Vec<Option<RunSummary>> = match &z_r {
-                Some(z_r) => simulate_batch_weighted(
-                    &params[start..end],
-                    sim.step_s(),
-                    sim.initial,
-                    z_r,
-                    threads,
-                    &wk,
-                )
-                .into_iter()
-                .map(Some)
-                .collect(),
+                Some(z_r) => {
+                    let work = (end - start) as u64 * sim.n_samples as u64;
+                    meter.charge_steps(work).map_err(Halted::OverBudget)?;
+                    simulate_batch_weighted(
+                        &params[start..end],
+                        sim.step_s(),
+                        sim.initial,
+                        z_r,
+                        threads,
+                        &wk,
+                    )
+                    .into_iter()
+                    .map(Some)
+                    .collect()
+                }
                 None => {
                     let go_on = |_: f64| control(done);
                     let points = (&params[start..end], &inputs[start..end]);
-                    nonlinear_points(spec, points, &wk, threads, &go_on)
+                    nonlinear_points(spec, points, &wk, threads, (meter, &go_on))
+                        .map_err(Halted::OverBudget)?
                 }
             };
             summaries[start..end].copy_from_slice(&part);
         }
         // A point stopped within its integration left a gap: the sweep stops as a whole.
         if control(1.0).is_break() {
-            return None;
+            return Err(Halted::Cancelled);
         }
     }
     let modal: Vec<Option<_>> = if need_modal {
@@ -114,7 +129,7 @@ pub fn run_sweep(
         }
     }
     let _ = control(1.0);
-    Some(SweepTable { columns })
+    Ok(SweepTable { columns })
 }
 
 /// The modal tables of `params`, spread over `threads` threads.
@@ -141,13 +156,16 @@ fn modal_tables(params: &[Params], threads: usize) -> Vec<Option<ModalTable>> {
 
 /// Summaries of nonlinear points, spread over `threads` threads (`None` where the
 /// integrator gave up, or `control` stopped it).
+///
+/// # Errors
+/// [`Exceeded`] when a point ran out of the job's budget.
 fn nonlinear_points(
     spec: &SweepSpec,
     (params, inputs): (&[Params], &[ParamSet]),
     wk: &WkFilter,
     threads: usize,
-    control: &(dyn Fn(f64) -> ControlFlow<()> + Sync),
-) -> Vec<Option<RunSummary>> {
+    (meter, control): (&Meter, &(dyn Fn(f64) -> ControlFlow<()> + Sync)),
+) -> Result<Vec<Option<RunSummary>>, Exceeded> {
     let per = params.len().div_ceil(threads.max(1)).max(1);
     std::thread::scope(|scope| {
         let handles: Vec<_> = params
@@ -161,9 +179,11 @@ fn nonlinear_points(
                             let mut sim = spec.base.spec.clone();
                             sim.params = *p;
                             let terms: Terms = i.terms();
-                            simulate(&sim, &terms, &mut |f| control(f))
-                                .ok()
-                                .map(|series| RunSummary::of_series(&series, wk))
+                            match simulate(&sim, &terms, meter, &mut |f| control(f)) {
+                                Ok(series) => Ok(Some(RunSummary::of_series(&series, wk))),
+                                Err(NonlinearError::OverBudget(e)) => Err(e),
+                                Err(_) => Ok(None),
+                            }
                         })
                         .collect::<Vec<_>>()
                 })
@@ -191,7 +211,7 @@ mod tests {
     fn every_point_equals_its_own_single_run_and_its_modal_table() {
         let spec =
             crate::model::sweep::test_support::spec(json!({"k_s": [150, 300], "c_s": [3, 12]}));
-        let table = run_sweep(&spec, 2, &go).unwrap();
+        let table = run_sweep(&spec, 2, &Meter::unlimited(), &go).unwrap();
         let col = |n: &str| &table.columns.iter().find(|(c, _)| c == n).unwrap().1;
         for i in 0..spec.points {
             let sim = spec.point_simulation(i);
@@ -217,7 +237,7 @@ mod tests {
             looks.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
             ControlFlow::Continue(())
         };
-        assert!(run_sweep(&spec, 2, &count).is_some());
+        assert!(run_sweep(&spec, 2, &Meter::unlimited(), &count).is_ok());
         let batches = (3000 * 1001usize).div_ceil(WORK_PER_CHUNK);
         assert!(looks.into_inner() > batches, "fewer looks than batches");
         let stop_second = std::sync::atomic::AtomicUsize::new(0);
@@ -228,7 +248,7 @@ mod tests {
                 ControlFlow::Continue(())
             }
         };
-        assert!(run_sweep(&spec, 2, &stop).is_none());
+        assert!(run_sweep(&spec, 2, &Meter::unlimited(), &stop) == Err(Halted::Cancelled));
         assert_eq!(stop_second.into_inner(), 2, "it stopped at the second look");
     }
 
@@ -247,7 +267,7 @@ mod tests {
                 ControlFlow::Break(())
             }
         };
-        assert!(run_sweep(&spec, 2, &once).is_none());
+        assert!(run_sweep(&spec, 2, &Meter::unlimited(), &once) == Err(Halted::Cancelled));
     }
 
     #[test]
@@ -260,7 +280,7 @@ mod tests {
             mass_scale: None,
         };
         let spec = spec_with(json!({"f_c_s": [0.0, 0.5]}), params, Some(scale.factors()));
-        let table = run_sweep(&spec, 2, &go).unwrap();
+        let table = run_sweep(&spec, 2, &Meter::unlimited(), &go).unwrap();
         let col = |n: &str| &table.columns.iter().find(|(c, _)| c == n).unwrap().1;
         // Friction lowers the body's RMS travel.
         assert!(col("travel_rms_m")[1] < col("travel_rms_m")[0]);

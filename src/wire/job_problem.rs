@@ -1,0 +1,133 @@
+//! Why a job (or its run) did not succeed, as a problem document (RFC 9457 members).
+//!
+//! A job's stored `error` is either plain text (most failures) or, for a failure with a
+//! code of its own such as `budget_exceeded`, this document encoded as JSON. Views read
+//! both: `error` is always the human detail, `problem` the document, with the code
+//! `job_failed` or `job_cancelled` when the stored text has none.
+
+use crate::model::budget::{Exceeded, Resource};
+use serde::{Deserialize, Serialize};
+
+/// Why a job did not succeed.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize, utoipa::ToSchema)]
+pub struct JobProblem {
+    /// `/docs/problems#CODE`.
+    #[serde(rename = "type")]
+    pub kind: String,
+    /// Stable machine code: `budget_exceeded`, `job_failed` or `job_cancelled`.
+    pub code: String,
+    pub title: String,
+    /// In English.
+    pub detail: String,
+    /// The budget that ran out (`budget_exceeded`): `steps`, `evaluations`, `memory`
+    /// or `wall_time`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub budget: Option<String>,
+    /// Its limit, in its unit (steps, evaluations, bytes, seconds).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub limit: Option<u64>,
+    /// What the work needed at least, in the same unit.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub needed: Option<u64>,
+    /// The server setting that raises the limit.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub setting: Option<String>,
+}
+
+/// The `serve` flag that sets the limit of `resource`.
+fn setting(resource: Resource) -> &'static str {
+    match resource {
+        Resource::Steps => "--job-max-steps",
+        Resource::Evaluations => "--job-max-evaluations",
+        Resource::Memory => "--job-max-memory-mib",
+        Resource::WallTime => "--job-max-seconds",
+    }
+}
+
+impl JobProblem {
+    fn plain(code: &str, title: &str, detail: &str) -> Self {
+        Self {
+            kind: format!("/docs/problems#{code}"),
+            code: code.into(),
+            title: title.into(),
+            detail: detail.into(),
+            budget: None,
+            limit: None,
+            needed: None,
+            setting: None,
+        }
+    }
+
+    /// The problem of a job over one of its budgets.
+    #[must_use]
+    pub fn budget_exceeded(e: &Exceeded) -> Self {
+        let flag = setting(e.resource);
+        Self {
+            budget: Some(e.resource.name().into()),
+            limit: Some(e.limit),
+            needed: Some(e.needed),
+            setting: Some(flag.into()),
+            ..Self::plain(
+                "budget_exceeded",
+                "Job budget exceeded",
+                &format!(
+                    "{e}; the job was stopped. Ask for less (a shorter run, fewer free \
+                     parameters, tighter bounds or better start values), or raise the \
+                     limit with `serve {flag}`"
+                ),
+            )
+        }
+    }
+
+    /// The text stored as the job's error.
+    #[must_use]
+    pub fn encode(&self) -> String {
+        serde_json::to_string(self).unwrap_or_else(|_| self.detail.clone())
+    }
+
+    /// The problem of a stored error: its document when it is one, else a `job_failed`
+    /// (or `job_cancelled`) problem whose detail is the text.
+    #[must_use]
+    pub fn decode(stored: &str, cancelled: bool) -> Self {
+        if stored.starts_with('{')
+            && let Ok(p) = serde_json::from_str::<Self>(stored)
+        {
+            return p;
+        }
+        if cancelled {
+            Self::plain("job_cancelled", "Job cancelled", stored)
+        } else {
+            Self::plain("job_failed", "Job failed", stored)
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_budget_problem_survives_storage_and_plain_text_becomes_job_failed() {
+        let e = Exceeded {
+            resource: Resource::Memory,
+            limit: 512 << 20,
+            needed: 3_566_000_000,
+        };
+        let p = JobProblem::budget_exceeded(&e);
+        let back = JobProblem::decode(&p.encode(), false);
+        assert_eq!(back, p);
+        assert_eq!(back.code, "budget_exceeded");
+        assert_eq!(back.budget.as_deref(), Some("memory"));
+        assert!(
+            back.detail.contains("--job-max-memory-mib"),
+            "{}",
+            back.detail
+        );
+        let plain = JobProblem::decode("the experiment is gone", false);
+        assert_eq!(
+            (plain.code.as_str(), plain.detail.as_str()),
+            ("job_failed", "the experiment is gone")
+        );
+        assert_eq!(JobProblem::decode("{not json", true).code, "job_cancelled");
+    }
+}

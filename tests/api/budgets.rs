@@ -1,0 +1,159 @@
+//! Job budgets: a job that would step, evaluate or allocate past its budget fails as a
+//! `budget_exceeded` problem naming the budget, and the server stays small and serving.
+
+use crate::binary::start_with;
+use crate::helpers::{fixture, follow_url, harmonic_request, release_track, spawn_app_with};
+use quartercar::model::budget::Budget;
+use serde_json::{Value, json};
+
+/// The fit that used to take the server's memory at ~300 MB/s until the kernel killed it:
+/// near-zero stiffnesses and a free `t0` let the solver try a release 74 000 s before the
+/// track, a simulation of 74 M samples.
+fn runaway_fit(experiment: &str) -> Value {
+    json!({
+        "experiment": experiment,
+        "model": {"m_s": 2.5, "m_u": 0.6, "k_s": 0.001, "c_s": 10, "k_t": 0.001},
+        "lift": "body",
+        "free": ["k_s", "c_s", "offset", "t0"]
+    })
+}
+
+fn assert_budget_problem(doc: &Value, budget: &str) {
+    assert_eq!(doc["status"], "failed", "{doc}");
+    let problem = &doc["problem"];
+    assert_eq!(problem["code"], "budget_exceeded", "{doc}");
+    assert_eq!(problem["type"], "/docs/problems#budget_exceeded");
+    assert_eq!(problem["budget"], budget, "{doc}");
+    assert!(problem["limit"].as_u64().is_some(), "{doc}");
+    assert!(
+        problem["needed"].as_u64().unwrap() > problem["limit"].as_u64().unwrap(),
+        "{doc}"
+    );
+    let detail = doc["error"].as_str().unwrap();
+    assert!(detail.contains(&format!("{budget} budget")), "{detail}");
+    assert_eq!(problem["detail"], detail);
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn the_runaway_fit_fails_on_its_memory_budget_while_the_server_stays_small() {
+    let dir = tempfile::tempdir().unwrap();
+    let server = start_with(&dir.path().join("budget.db"), 1, &[]);
+    let client = reqwest::Client::new();
+    let upload = client
+        .post(format!("{}/api/v1/experiments", server.base))
+        .header("content-type", "text/plain")
+        .body(fixture("sample_tracker_tab.txt"))
+        .send()
+        .await
+        .unwrap();
+    assert_eq!(upload.status().as_u16(), 201);
+    let experiment: Value = upload.json().await.unwrap();
+    let accepted = client
+        .post(format!("{}/api/v1/fits", server.base))
+        .json(&runaway_fit(experiment["id"].as_str().unwrap()))
+        .send()
+        .await
+        .unwrap();
+    assert_eq!(accepted.status().as_u16(), 202);
+    let accepted: Value = accepted.json().await.unwrap();
+    let link = accepted["links"]["self"].as_str().unwrap();
+    let fit = follow_url(&client, &format!("{}{link}", server.base)).await;
+    assert_budget_problem(&fit, "memory");
+    // The 74 M-sample trial needed 3.6 GB of buffers; it was refused before allocation.
+    assert!(
+        fit["problem"]["needed"].as_u64().unwrap() > 3_000_000_000,
+        "{fit}"
+    );
+    let (rss, peak) = server.rss_kb();
+    // A server that serves and fits small tracks stays well under 100 MB here; 1 GiB is a
+    // generous bound, far below the 24 GB the fit used to reach.
+    assert!(peak < 1 << 20, "peak RSS {peak} kB (now {rss} kB)");
+    let health = client
+        .get(format!("{}/healthz", server.base))
+        .send()
+        .await
+        .unwrap();
+    assert_eq!(health.status().as_u16(), 200, "the server still serves");
+}
+
+#[tokio::test]
+async fn a_simulation_past_the_step_budget_fails_naming_it() {
+    let app = spawn_app_with(|c| {
+        c.job_budget = Budget {
+            steps: 5_000,
+            ..Budget::default()
+        };
+    })
+    .await;
+    // 10 s at 1 kHz: 10 001 samples, one step each.
+    let run = app
+        .submit_and_follow("/api/v1/simulations", &harmonic_request())
+        .await;
+    assert_budget_problem(&run, "steps");
+    assert_eq!(run["problem"]["limit"], 5_000);
+    assert_eq!(run["problem"]["setting"], "--job-max-steps");
+    let job = app.follow(run["links"]["job"].as_str().unwrap()).await;
+    assert_budget_problem(&job, "steps");
+    let (status, _) = app
+        .get_json(&format!(
+            "/api/v1/runs/{}/samples",
+            run["id"].as_str().unwrap()
+        ))
+        .await;
+    assert_eq!(status, 409, "a failed run has no samples");
+}
+
+#[tokio::test]
+async fn a_fit_past_its_evaluation_budget_fails_naming_it() {
+    let app = spawn_app_with(|c| {
+        c.job_budget = Budget {
+            evaluations: 4,
+            ..Budget::default()
+        };
+    })
+    .await;
+    let (t, z) = release_track(0.0, 0.7e-3, 1);
+    let experiment = app.upload_track(&t, &z).await;
+    let fit = app
+        .submit_and_follow(
+            "/api/v1/fits",
+            &json!({
+                "experiment": experiment,
+                "model": {"m_s": 1.6, "m_u": 0.6, "k_s": 150, "c_s": 5, "k_t": 10000},
+                "free": ["k_s", "c_s", "offset", "t0", "z0"]
+            }),
+        )
+        .await;
+    assert_budget_problem(&fit, "evaluations");
+    assert_eq!(fit["problem"]["limit"], 4);
+    assert!(fit["result"].is_null(), "{fit}");
+}
+
+#[tokio::test]
+async fn a_sweep_past_the_step_budget_fails_and_a_job_within_it_succeeds() {
+    let app = spawn_app_with(|c| {
+        c.job_budget = Budget {
+            steps: 100_000,
+            ..Budget::default()
+        };
+    })
+    .await;
+    let sweep = |steps: u32| {
+        json!({
+            "base": {
+                "name": "budget",
+                "params": {"m_s": 1.6, "m_u": 0.6, "k_s": 200, "c_s": 8, "k_t": 10000},
+                "excitation": {"kind": "harmonic", "amplitude_m": 0.01, "frequency_hz": 2.9},
+                "duration_s": 1,
+                "sample_rate_hz": 1000
+            },
+            "vary": {"k_s": {"from": 100, "to": 400, "steps": steps}}
+        })
+    };
+    // 200 points of 1 001 samples: twice the budget.
+    let over = app.submit_and_follow("/api/v1/sweeps", &sweep(200)).await;
+    assert_budget_problem(&over, "steps");
+    let within = app.submit_and_follow("/api/v1/sweeps", &sweep(50)).await;
+    assert_eq!(within["status"], "succeeded", "{within}");
+    assert!(within.get("problem").is_none(), "{within}");
+}
