@@ -25,13 +25,13 @@ pub fn decimal(value: Option<&str>) -> ApiResult<CsvFormat> {
 
 /// A CSV download named `filename` (which must be a plain file name).
 #[must_use]
-pub fn download(body: String, filename: &str) -> Response {
+pub fn download(body: impl Into<axum::body::Body>, filename: &str) -> Response {
     let mut response = (
         [(
             header::CONTENT_TYPE,
             HeaderValue::from_static("text/csv; charset=utf-8"),
         )],
-        body,
+        body.into(),
     )
         .into_response();
     if let Ok(v) = HeaderValue::from_str(&format!("attachment; filename=\"{filename}\"")) {

@@ -103,12 +103,27 @@ impl<T: DeserializeOwned, S: Send + Sync> FromRequestParts<S> for AppQuery<T> {
     async fn from_request_parts(parts: &mut Parts, state: &S) -> Result<Self, Self::Rejection> {
         match axum::extract::Query::<T>::from_request_parts(parts, state).await {
             Ok(q) => Ok(Self(q.0)),
-            Err(e) => Err(ApiError::new(
-                axum::http::StatusCode::UNPROCESSABLE_ENTITY,
-                "invalid_parameters",
-                "Invalid parameters",
-                e.body_text(),
-            )),
+            Err(e) => {
+                let text = e.body_text();
+                let error = ApiError::new(
+                    axum::http::StatusCode::UNPROCESSABLE_ENTITY,
+                    "invalid_parameters",
+                    "Invalid parameters",
+                    text.clone(),
+                );
+                // serde names the field first: "…query string: t_from: invalid float literal".
+                let field = text
+                    .strip_prefix("Failed to deserialize query string: ")
+                    .and_then(|rest| rest.split_once(": "))
+                    .map(|(field, _)| field)
+                    .filter(|f| {
+                        !f.is_empty() && f.chars().all(|c| c.is_ascii_alphanumeric() || c == '_')
+                    });
+                Err(match field {
+                    Some(f) => error.with("parameter", f),
+                    None => error,
+                })
+            }
         }
     }
 }

@@ -3,10 +3,10 @@
 use super::AppState;
 use super::error::{ApiError, ApiResult};
 use super::extract::{Acting, AppPath, AppQuery};
-use super::samples::{SampleFormat, render};
+use super::samples::{SampleFormat, Selection, render};
 use crate::export::CsvFormat;
 use crate::service::runs::pick_channels;
-use crate::store::{RunFilter, RunId, RunKind};
+use crate::store::{RunFilter, RunId, RunKind, RunStatus};
 use crate::wire::views::{RunPage, RunView, runs_csv};
 use axum::Json;
 use axum::extract::{RawQuery, State};
@@ -31,6 +31,15 @@ pub struct SamplesQuery {
     /// `1,5` with semicolons between cells, as spreadsheets set to Portuguese (Brazil)
     /// read it.
     pub decimal: Option<String>,
+    /// Start of the time window [s], inclusive (default: the first sample).
+    pub t_from: Option<f64>,
+    /// End of the time window [s], inclusive (default: the last sample); not before
+    /// `t_from`.
+    pub t_to: Option<f64>,
+    /// Most rows: a longer window is decimated by min–max buckets, every channel keeping
+    /// its minimum and maximum of each bucket (and the window's last row).
+    #[param(minimum = 10, maximum = 4_000_000)]
+    pub max_points: Option<usize>,
 }
 
 /// Query of the runs list (the `tag` parameter may repeat).
@@ -300,26 +309,36 @@ pub async fn delete_run(
 /// The run's samples as columnar JSON or CSV.
 #[utoipa::path(get, path = "/runs/{id}/samples", tag = "runs",
     params(("id" = String, Path, description = "run id"), SamplesQuery),
-    responses((status = 200, description = "columnar JSON `{\"t\": [...], ...}` or CSV"),
+    responses((status = 200, description = "columnar JSON `{\"t\": [...], ...}` or CSV, \
+            streamed; at most 4 000 000 values (rows × channels)"),
         (status = 404, description = "no such run"), (status = 409, description = "not finished"),
-        (status = 422, description = "a channel the run lacks")))]
+        (status = 422, description = "a channel the run lacks, a bad window or `max_points`, \
+            or more values than one answer may hold (`response_too_large`)")))]
 pub async fn get_samples(
     State(state): State<AppState>,
     Acting(actor): Acting,
     AppPath(id): AppPath,
     AppQuery(q): AppQuery<SamplesQuery>,
 ) -> ApiResult<Response> {
+    let selection = Selection {
+        format: q.format.unwrap_or(SampleFormat::Json),
+        csv: super::csv::decimal(q.decimal.as_deref())?,
+        t_from: q.t_from,
+        t_to: q.t_to,
+        max_points: q.max_points,
+    }
+    .checked()?;
     let run = state.service.run(&actor, &RunId::from_client(&id)).await?;
     let channels = pick_channels(&run, q.channels.as_deref())?;
+    // Refused before the samples are read when the whole run is asked for (a run not yet
+    // finished is `not_ready` first).
+    if run.status == RunStatus::Succeeded {
+        selection.check_whole(run.n_samples(), channels.len())?;
+    }
     let series = state.service.series(&run, &channels).await?;
-    let format = q.format.unwrap_or(SampleFormat::Json);
-    let csv = super::csv::decimal(q.decimal.as_deref())?;
-    Ok(
-        tokio::task::spawn_blocking(move || render(&run, &series, &channels, format, csv))
-            .await
-            .map_err(|_| ApiError::internal())?
-            .into_response(),
-    )
+    tokio::task::spawn_blocking(move || render(&run, &series, &channels, &selection))
+        .await
+        .map_err(|_| ApiError::internal())?
 }
 
 #[cfg(test)]

@@ -29,8 +29,9 @@ impl Grid {
     }
 }
 
-/// Most points of a common grid.
-pub const MAX_GRID_POINTS: usize = 2_000_000;
+/// Most points of a common grid: the loaded traces are at most
+/// `MAX_COMPARED_SAMPLES` (the service's) long, so a finer grid would only interpolate.
+pub const MAX_GRID_POINTS: usize = 400_000;
 
 /// The grid over the span every series covers, with step `step_s` (widened if the span
 /// would need more than [`MAX_GRID_POINTS`]). `Err` names a series that leaves no overlap.

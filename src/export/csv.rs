@@ -15,6 +15,7 @@
 //! quoted, its quotes doubled.
 
 use super::Column;
+use super::chunks::CsvChunks;
 
 /// The dialect of a CSV file: its decimal separator and the delimiter that goes with it.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -167,6 +168,18 @@ impl CsvWriter {
         self.in_row = false;
     }
 
+    /// Bytes written so far.
+    #[must_use]
+    pub fn len(&self) -> usize {
+        self.out.len()
+    }
+
+    /// Whether nothing is written yet.
+    #[must_use]
+    pub fn is_empty(&self) -> bool {
+        self.out.is_empty()
+    }
+
     /// The text written.
     #[must_use]
     pub fn finish(self) -> String {
@@ -195,16 +208,7 @@ pub fn records_csv<'a>(
 /// CSV of the columns (all of the first column's length; shorter ones leave cells empty).
 #[must_use]
 pub fn columns_csv(columns: &[Column<'_>], format: CsvFormat) -> String {
-    let n = columns.first().map_or(0, |(_, v)| v.len());
-    let mut csv = CsvWriter::with_capacity(format, 64 + n * columns.len() * 22);
-    csv.text_row(columns.iter().map(|(name, _)| *name));
-    for k in 0..n {
-        for (_, values) in columns {
-            csv.number(values.get(k).copied());
-        }
-        csv.end_row();
-    }
-    csv.finish()
+    CsvChunks::new(columns.to_vec(), format).collect()
 }
 
 #[cfg(test)]

@@ -3,34 +3,12 @@
 //! non-finite value (never stored, but a derived value could overflow) is `null`.
 
 use super::Column;
-use std::fmt::Write as _;
+use super::chunks::JsonChunks;
 
 /// Columnar JSON of the columns, in the given order.
 #[must_use]
 pub fn columns_json(columns: &[Column<'_>]) -> String {
-    let n: usize = columns.iter().map(|(_, v)| v.len()).sum();
-    let mut out = String::with_capacity(16 + n * 22);
-    out.push('{');
-    let mut buf = zmij::Buffer::new();
-    for (i, (name, values)) in columns.iter().enumerate() {
-        if i > 0 {
-            out.push(',');
-        }
-        let _ = write!(out, "{}:[", serde_json::Value::from(*name));
-        for (k, v) in values.iter().enumerate() {
-            if k > 0 {
-                out.push(',');
-            }
-            if v.is_finite() {
-                out.push_str(buf.format_finite(*v));
-            } else {
-                out.push_str("null");
-            }
-        }
-        out.push(']');
-    }
-    out.push('}');
-    out
+    JsonChunks::new(columns.to_vec()).collect()
 }
 
 #[cfg(test)]

@@ -1,9 +1,11 @@
 //! Text renderings of tables (pure): columnar JSON of sample columns ([`json`]), and CSV
 //! in the dialect a spreadsheet expects ([`csv`]), from columns or from records.
 
+pub mod chunks;
 pub mod csv;
 pub mod json;
 
+pub use chunks::{CsvChunks, JsonChunks};
 pub use csv::{Cell, CsvFormat, CsvWriter, columns_csv, records_csv};
 pub use json::columns_json;
 

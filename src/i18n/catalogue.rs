@@ -454,6 +454,22 @@ pub const PT_BR: &[Entry] = &[
     ),
     entry("unknown channel `{name}`", "canal `{name}` desconhecido"),
     entry(
+        "{parameter} must be a finite time in seconds",
+        "{parameter} deve ser um tempo finito em segundos",
+    ),
+    entry(
+        "t_to must not be before t_from",
+        "t_to não pode ser anterior a t_from",
+    ),
+    entry(
+        "max_points must be {lo} to {hi}",
+        "max_points deve estar entre {lo} e {hi}",
+    ),
+    entry(
+        "the answer would hold {rows} rows of {channels} channels, more than the {limit} values one answer may hold; ask for max_points={fit} or less, a time window with t_from and t_to, or fewer channels",
+        "a resposta teria {rows} linhas de {channels} canais, mais que os {limit} valores que uma resposta pode conter; peça max_points={fit} ou menos, uma janela de tempo com t_from e t_to, ou menos canais",
+    ),
+    entry(
         "runs is required: runs=ID,ID",
         "runs é obrigatório: runs=ID,ID",
     ),

@@ -22,6 +22,10 @@ use std::collections::BTreeMap;
 
 /// Points of each spectrum in the answer.
 pub const SPECTRUM_POINTS: usize = 2048;
+/// Most samples of a run a comparison reads: a longer run is read every k-th sample
+/// (k the least that fits), before anything is copied or aligned, so eight runs of 2 M
+/// samples cost what eight of 400 000 do.
+pub const MAX_COMPARED_SAMPLES: usize = 400_000;
 
 /// Analysed quantities of one run, and their differences from the reference.
 #[derive(Debug, Clone, Copy, Serialize, utoipa::ToSchema)]
@@ -152,7 +156,9 @@ impl Service {
         } else {
             0.0
         };
-        let y: Vec<f64> = y.iter().map(|v| v + offset).collect();
+        let stride = t.len().div_ceil(MAX_COMPARED_SAMPLES).max(1);
+        let y: Vec<f64> = y.iter().step_by(stride).map(|v| v + offset).collect();
+        let t: Vec<f64> = t.iter().step_by(stride).copied().collect();
         let analysed_rest = facts
             .and_then(|f| f.rest_value_m)
             .map_or_else(|| tail_median(&y), |r| r + offset);
@@ -180,7 +186,7 @@ impl Service {
             features: features(facts),
             trace: Trace {
                 id: run.id.to_string(),
-                t: t.into_owned(),
+                t,
                 y,
                 rest,
                 release_s,

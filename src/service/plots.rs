@@ -4,6 +4,7 @@
 use super::compare::Compared;
 use super::{Actor, Service, ServiceError, blocking, runs::pick_channel};
 use crate::analysis::amplitude_spectrum;
+use crate::compare::decimate::min_max_indices;
 use crate::model::channels::Channel;
 use crate::plot::figures::{DEFAULT_SIZE, comparison_figure, spectrum_figure, time_figure};
 use crate::plot::png::svg_to_png;
@@ -98,22 +99,26 @@ impl Service {
             .offset_m()
             .filter(|_| matches!(channel, Channel::ZS | Channel::ZU))
             .unwrap_or(0.0);
-        let y: Vec<f64> = y.iter().map(|v| v + offset).collect();
         let title = format!("{} ({})", run.meta.name, run.kind().name());
         match domain {
-            Domain::Time => Ok(time_figure(
-                &title,
-                &channel.axis_label(),
-                vec![Series {
-                    label: String::new(),
-                    x: t.into_owned(),
-                    y,
-                    ..Series::default()
-                }],
-                size,
-            )),
+            Domain::Time => {
+                // Only the samples the drawing keeps are copied: two per pixel column.
+                let keep = min_max_indices(&y, 2 * SIZE_RANGE.1 as usize);
+                Ok(time_figure(
+                    &title,
+                    &channel.axis_label(),
+                    vec![Series {
+                        label: String::new(),
+                        x: keep.iter().map(|&k| t[k]).collect(),
+                        y: keep.iter().map(|&k| y[k] + offset).collect(),
+                        ..Series::default()
+                    }],
+                    size,
+                ))
+            }
             Domain::Frequency => {
                 let t = t.into_owned();
+                let y: Vec<f64> = y.iter().map(|v| v + offset).collect();
                 let s = blocking(move || amplitude_spectrum(&t, &y, 8192))
                     .await?
                     .map_err(|e| ServiceError::parameter("channel", format!("no spectrum: {e}")))?;

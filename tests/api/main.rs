@@ -25,6 +25,7 @@ mod nonlinear;
 mod openapi;
 mod races;
 mod restart;
+mod samples;
 mod service;
 mod simulations;
 mod storage;

@@ -360,6 +360,9 @@ fn cases(sim: &str, job: &str, exp: &str) -> Vec<Case> {
         get(format!("/api/v1/runs/{sim}/samples?format=xml")),
         post("/api/v1/simulations?wait=soon", &harmonic_request()),
         get(format!("/api/v1/runs/{sim}/samples?channels=t,nope")),
+        get(format!("/api/v1/runs/{sim}/samples?t_from=nan")),
+        get(format!("/api/v1/runs/{sim}/samples?t_from=2&t_to=1")),
+        get(format!("/api/v1/runs/{sim}/samples?max_points=3")),
         get(format!("/api/v1/runs/{sim}/spectrum?channel=nope")),
         get(format!("/api/v1/compare?runs={sim},{exp}&channel=nope")),
         get("/api/v1/compare"),
@@ -425,4 +428,12 @@ pub async fn check(report: &mut Report) {
     assert_eq!(uploaded.status, 201, "{}", uploaded.body);
     let exp = uploaded.body["id"].as_str().expect("run id").to_string();
     check_cases(&app, &cases(&sim, &job, &exp), report).await;
+    // 500 001 samples of every channel: more values than one answer may hold.
+    let mut long = harmonic_request();
+    long["duration_s"] = serde_json::json!(50);
+    long["sample_rate_hz"] = serde_json::json!(10_000);
+    let run = app.submit_and_follow("/api/v1/simulations", &long).await;
+    assert_eq!(run["status"], "succeeded", "{run}");
+    let path = format!("/api/v1/runs/{}/samples", run["id"].as_str().unwrap());
+    check_cases(&app, &[get(path)], report).await;
 }

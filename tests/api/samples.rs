@@ -1,0 +1,162 @@
+//! Bounded sample answers: time windows, min–max decimation keeping every peak, and the
+//! cap on what one answer may hold, on a run of a million samples.
+
+use crate::helpers::{TestApp, assert_problem, spawn_app, table1};
+use serde_json::{Value, json};
+
+/// A 100 s harmonic run at 10 kHz: 1 000 001 samples.
+async fn million_sample_run(app: &TestApp) -> String {
+    let run = app
+        .submit_and_follow(
+            "/api/v1/simulations",
+            &json!({
+                "name": "long harmonic",
+                "params": table1(),
+                "excitation": {"kind": "chirp", "amplitude_m": 0.01, "f_start_hz": 0.5, "f_end_hz": 20.0},
+                "duration_s": 100,
+                "sample_rate_hz": 10000
+            }),
+        )
+        .await;
+    assert_eq!(run["status"], "succeeded", "{run}");
+    run["id"].as_str().unwrap().to_string()
+}
+
+fn floats(doc: &Value, name: &str) -> Vec<f64> {
+    doc[name]
+        .as_array()
+        .unwrap_or_else(|| panic!("no column {name}"))
+        .iter()
+        .map(|v| v.as_f64().unwrap())
+        .collect()
+}
+
+/// The (t, z_s) rows of a CSV answer with a decimal comma.
+async fn csv_rows(app: &TestApp, url: &str) -> Vec<(f64, f64)> {
+    let r = app.get(url).await;
+    assert_eq!(r.status().as_u16(), 200);
+    let text = r.text().await.unwrap();
+    assert_eq!(text.lines().next(), Some("t;z_s"));
+    text.lines()
+        .skip(1)
+        .map(|l| {
+            let mut cells = l.split(';').map(|c| c.replace(',', ".").parse().unwrap());
+            (cells.next().unwrap(), cells.next().unwrap())
+        })
+        .collect()
+}
+
+fn extremes(v: &[f64]) -> (f64, f64) {
+    v.iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), x| {
+            (lo.min(*x), hi.max(*x))
+        })
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn a_huge_answer_is_refused_naming_max_points_and_windows_and_decimation_keep_the_truth() {
+    let app = spawn_app().await;
+    let id = million_sample_run(&app).await;
+    let samples = |q: &str| format!("/api/v1/runs/{id}/samples?{q}");
+
+    // Every channel of a million samples is more than one answer may hold.
+    let body = assert_problem(app.get(&samples("")).await, 422, "response_too_large").await;
+    assert_eq!(body["parameter"], "max_points");
+    let fit = body["max_points"].as_u64().unwrap();
+    assert!(
+        body["detail"].as_str().unwrap().contains("t_from"),
+        "{body}"
+    );
+
+    // Two channels in full fit; they are the reference for what follows.
+    let (status, full) = app.get_json(&samples("channels=t,z_s,a_s")).await;
+    assert_eq!(status, 200, "{full}");
+    let (t, z_s, a_s) = (
+        floats(&full, "t"),
+        floats(&full, "z_s"),
+        floats(&full, "a_s"),
+    );
+    assert_eq!(t.len(), 1_000_001);
+
+    // Decimated: at most max_points rows, each a real sample, in time order, and every
+    // channel's minimum and maximum (found here by a plain scan) kept.
+    let (status, few) = app
+        .get_json(&samples("channels=t,z_s,a_s&max_points=1000"))
+        .await;
+    assert_eq!(status, 200, "{few}");
+    let (tk, zk, ak) = (floats(&few, "t"), floats(&few, "z_s"), floats(&few, "a_s"));
+    // At least one row per bucket: 249 buckets of two channels.
+    assert!(tk.len() <= 1000 && tk.len() >= 249, "{} rows", tk.len());
+    assert!(tk.windows(2).all(|w| w[0] < w[1]));
+    for (k, tv) in tk.iter().enumerate() {
+        let row = (tv * 10_000.0).round() as usize;
+        assert_eq!(
+            (t[row], z_s[row], a_s[row]),
+            (*tv, zk[k], ak[k]),
+            "row {row}"
+        );
+    }
+    assert_eq!(extremes(&zk), extremes(&z_s));
+    assert_eq!(extremes(&ak), extremes(&a_s));
+    // The hint of the refusal is an answer that is accepted.
+    let (status, _) = app.get_json(&samples(&format!("max_points={fit}"))).await;
+    assert_eq!(status, 200);
+
+    // A window is the samples with t_from ≤ t ≤ t_to, exactly.
+    let (status, part) = app
+        .get_json(&samples("channels=t,z_s&t_from=10&t_to=10.5"))
+        .await;
+    assert_eq!(status, 200);
+    let (tw, zw) = (floats(&part, "t"), floats(&part, "z_s"));
+    assert_eq!(tw.len(), 5001);
+    assert_eq!((tw[0], tw[5000]), (10.0, 10.5));
+    assert_eq!(zw, z_s[100_000..=105_000].to_vec());
+
+    // Window and decimation together, as CSV with a decimal comma, against the whole
+    // window in CSV (serde_json reads floats to within an ulp, `str::parse` exactly, so
+    // CSV is compared with CSV).
+    let base = samples("channels=t,z_s&t_from=50&t_to=60&format=csv&decimal=comma");
+    let whole = csv_rows(&app, &base).await;
+    assert_eq!(whole.len(), 100_001);
+    let rows = csv_rows(&app, &format!("{base}&max_points=200")).await;
+    assert!(rows.len() <= 200, "{}", rows.len());
+    assert!(rows.iter().all(|(t, _)| (50.0..=60.0).contains(t)));
+    let values = |r: &[(f64, f64)]| r.iter().map(|(_, z)| *z).collect::<Vec<f64>>();
+    assert_eq!(extremes(&values(&rows)), extremes(&values(&whole)));
+    assert!(
+        rows.iter().all(|row| whole.contains(row)),
+        "rows are samples"
+    );
+    assert_eq!(
+        rows.last().unwrap().0,
+        60.0,
+        "the window's last row is kept"
+    );
+    app.stop().await;
+}
+
+#[tokio::test]
+async fn bad_windows_and_point_counts_are_refused_with_their_parameter() {
+    let app = spawn_app().await;
+    let run = app
+        .submit_and_follow("/api/v1/simulations", &crate::helpers::harmonic_request())
+        .await;
+    let id = run["id"].as_str().unwrap();
+    for (query, parameter) in [
+        ("t_from=nan", "t_from"),
+        ("t_to=inf", "t_to"),
+        ("t_from=2&t_to=1", "t_to"),
+        ("max_points=5", "max_points"),
+        ("max_points=4000001", "max_points"),
+        ("t_from=abc", "t_from"),
+    ] {
+        let r = app.get(&format!("/api/v1/runs/{id}/samples?{query}")).await;
+        let body = assert_problem(r, 422, "invalid_parameters").await;
+        assert_eq!(body["parameter"], parameter, "{query}: {body}");
+    }
+    // A window after the end is empty, not an error.
+    let (status, empty) = app
+        .get_json(&format!("/api/v1/runs/{id}/samples?channels=t&t_from=50"))
+        .await;
+    assert_eq!((status, empty), (200, json!({"t": []})));
+}
