@@ -251,7 +251,7 @@ pub async fn list_runs(
         .flatten();
     if format == SampleFormat::Json {
         return Ok(Json(RunPage {
-            runs: runs.iter().map(RunView::from).collect(),
+            runs: runs.iter().map(RunView::listed).collect(),
             next_cursor,
         })
         .into_response());

@@ -6,6 +6,25 @@ use crate::model::excitation::Excitation;
 use crate::model::validation::ValidationError;
 use serde::Deserialize;
 use serde::de::DeserializeOwned;
+use serde_json::{Value, json};
+
+/// An excitation as a list shows it: kinds of a few numbers whole, a `profile` as its
+/// size (`points`) and span (`duration_s` [s]) with `summary: true`, never its samples.
+#[must_use]
+pub fn excitation_summary(excitation: &Excitation) -> Value {
+    match excitation {
+        Excitation::Profile(p) => json!({
+            "kind": "profile",
+            "summary": true,
+            "points": p.t_s.len(),
+            "duration_s": match (p.t_s.first(), p.t_s.last()) {
+                (Some(a), Some(b)) => b - a,
+                _ => 0.0,
+            },
+        }),
+        other => serde_json::to_value(other).unwrap_or_else(|_| json!({"kind": other.kind()})),
+    }
+}
 
 fn parse_variant<T: DeserializeOwned>(
     value: serde_json::Value,

@@ -1,6 +1,7 @@
 //! What the API returns for stored runs and jobs: decoded rows turned into the documents
 //! clients read, with links to related resources.
 
+use super::excitation::excitation_summary;
 use super::job_problem::JobProblem;
 use crate::export::{Cell, CsvFormat, records_csv};
 use crate::model::channels::Channel;
@@ -136,6 +137,20 @@ fn json<T: Serialize>(value: &T) -> Option<Value> {
 
 impl From<&StoredRun> for RunView {
     fn from(run: &StoredRun) -> Self {
+        Self::of(run, false)
+    }
+}
+
+impl RunView {
+    /// A run as a list shows it: its excitation summarised ([`excitation_summary`]), so
+    /// a run with a long road profile costs the list a few bytes; the run resource has it
+    /// whole.
+    #[must_use]
+    pub fn listed(run: &StoredRun) -> Self {
+        Self::of(run, true)
+    }
+
+    fn of(run: &StoredRun, summary: bool) -> Self {
         let base = format!("/api/v1/runs/{}", run.id);
         let mut links = BTreeMap::from([("self", base.clone())]);
         links.insert("samples", format!("{base}/samples"));
@@ -154,7 +169,11 @@ impl From<&StoredRun> for RunView {
             (None, None, None, None);
         let (duration_s, sample_rate_hz) = match &run.source {
             RunSource::Simulation(s) => {
-                excitation = json(&s.spec.excitation);
+                excitation = if summary {
+                    Some(excitation_summary(&s.spec.excitation))
+                } else {
+                    json(&s.spec.excitation)
+                };
                 initial = s.initial_input.as_ref().and_then(json);
                 (Some(s.spec.duration_s), Some(s.spec.sample_rate_hz))
             }
@@ -213,7 +232,9 @@ impl From<&StoredRun> for RunView {
     }
 }
 
-/// One page of runs, newest first.
+/// One page of runs, newest first. Each run's `excitation` is a summary: a `profile`'s
+/// samples are left out (`{"kind": "profile", "summary": true, "points": N,
+/// "duration_s": …}`), every other kind is whole; `GET /api/v1/runs/{id}` has it all.
 #[derive(Debug, Serialize, utoipa::ToSchema)]
 pub struct RunPage {
     pub runs: Vec<RunView>,

@@ -19,6 +19,7 @@ mod fits;
 mod helpers;
 mod jobs;
 mod language;
+mod lists;
 mod migration;
 mod modal;
 mod nonlinear;
