@@ -8,6 +8,7 @@ pub mod aggregates;
 pub mod auth;
 pub mod class;
 pub mod compare;
+mod contract;
 pub mod courses;
 pub mod csv;
 pub mod error;
@@ -188,7 +189,7 @@ pub fn router(state: AppState) -> Router {
         .nest("/api/v1", api_routes(&state.config))
         .routes(routes!(health::health))
         .split_for_parts();
-    let doc = Arc::new(doc);
+    let doc = Arc::new(openapi::document(&doc));
     router
         .route(
             "/api/v1/openapi.json",

@@ -2,6 +2,7 @@
 
 use axum::Json;
 use axum::response::IntoResponse;
+use serde_json::{Map, Value};
 use std::sync::Arc;
 use utoipa::OpenApi;
 
@@ -38,7 +39,16 @@ pub fn base_document() -> utoipa::openapi::OpenApi {
     ApiDoc::openapi()
 }
 
+/// The served document: the generated one, completed with the statuses every operation
+/// can answer ([`super::contract::complete`]).
+#[must_use]
+pub fn document(generated: &utoipa::openapi::OpenApi) -> Value {
+    let mut doc = serde_json::to_value(generated).unwrap_or_else(|_| Value::Object(Map::new()));
+    super::contract::complete(&mut doc);
+    doc
+}
+
 /// `GET /api/v1/openapi.json`.
-pub async fn serve(doc: Arc<utoipa::openapi::OpenApi>) -> impl IntoResponse {
+pub async fn serve(doc: Arc<Value>) -> impl IntoResponse {
     Json(doc.as_ref().clone())
 }

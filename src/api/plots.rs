@@ -22,8 +22,10 @@ pub struct RunPlotQuery {
     /// `time` (default) or `frequency`.
     pub domain: Option<Domain>,
     /// Width in pixels (200–4000, default 900).
+    #[param(minimum = 200, maximum = 4000)]
     pub width: Option<u32>,
     /// Height in pixels (200–4000, default 520).
+    #[param(minimum = 200, maximum = 4000)]
     pub height: Option<u32>,
 }
 
@@ -35,12 +37,18 @@ pub struct ComparePlotQuery {
     pub channel: Option<String>,
     pub reference: Option<String>,
     pub align: Option<crate::compare::AlignMode>,
+    /// Display points per series (10–100000, default 2000).
+    #[param(minimum = 10, maximum = 100_000)]
     pub points: Option<usize>,
     /// `time` (default) or `frequency`.
     pub domain: Option<Domain>,
     /// Add a residual panel under the time traces (default true).
     pub residuals: Option<bool>,
+    /// Width in pixels (200–4000, default 900).
+    #[param(minimum = 200, maximum = 4000)]
     pub width: Option<u32>,
+    /// Height in pixels (200–4000, default 520).
+    #[param(minimum = 200, maximum = 4000)]
     pub height: Option<u32>,
 }
 

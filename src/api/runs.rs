@@ -54,6 +54,7 @@ pub struct ListQuery {
     /// `KEY:VALUE`; repeat for several tags (all must match).
     pub tag: Option<String>,
     /// Page size, 1–500 (default 50).
+    #[param(minimum = 1, maximum = 500)]
     pub limit: Option<i64>,
     /// Opaque cursor from the previous page's `next_cursor`.
     pub cursor: Option<String>,

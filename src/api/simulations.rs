@@ -18,6 +18,7 @@ pub const MAX_WAIT_S: f64 = 60.0;
 #[into_params(parameter_in = Query)]
 pub struct WaitQuery {
     /// Seconds to wait for the result (0–60): 201 with the finished run, or 202 if not done.
+    #[param(minimum = 0, maximum = 60)]
     pub wait: Option<f64>,
 }
 

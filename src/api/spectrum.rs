@@ -20,6 +20,7 @@ pub struct SpectrumQuery {
     /// Channel to transform (default `z_s`); any channel of the run but `t`.
     pub channel: Option<String>,
     /// Most points served (2–65536, default 4096); the largest bin of each run of bins is kept.
+    #[param(minimum = 2, maximum = 65536)]
     pub points: Option<usize>,
 }
 

@@ -25,7 +25,8 @@ pub struct CompareQuery {
     pub reference: Option<String>,
     /// `auto` (default) or `none`.
     pub align: Option<AlignMode>,
-    /// Display points per series (default 2000).
+    /// Display points per series (10–100000, default 2000).
+    #[param(minimum = 10, maximum = 100_000)]
     pub points: Option<usize>,
 }
 
@@ -37,6 +38,8 @@ pub struct CompareRequest {
     pub channel: Option<String>,
     pub reference: Option<String>,
     pub align: Option<AlignMode>,
+    /// Display points per series (10–100000, default 2000).
+    #[schema(minimum = 10, maximum = 100_000)]
     pub points: Option<usize>,
 }
 

@@ -42,7 +42,10 @@ async fn the_runs_list_summarises_long_profiles_and_the_run_keeps_them_whole() {
     let (status, run) = app.get_json(&format!("/api/v1/runs/{}", ids[0])).await;
     assert_eq!(status, 200);
     assert_eq!(run["excitation"]["t_s"].as_array().unwrap().len(), 400_000);
-    assert_eq!(run["excitation"]["z_r_m"].as_array().unwrap().len(), 400_000);
+    assert_eq!(
+        run["excitation"]["z_r_m"].as_array().unwrap().len(),
+        400_000
+    );
     assert_eq!(run["excitation"]["z_r_m"][0].as_f64(), Some(0.0));
     assert!(run["excitation"].get("summary").is_none());
 }

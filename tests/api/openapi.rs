@@ -211,3 +211,108 @@ async fn every_schema_the_openapi_document_references_is_defined_but_the_known_g
         assert!(doc.pointer(pointer).is_some(), "{r} does not resolve");
     }
 }
+
+/// Every operation of the document, as `(METHOD, path, operation)`.
+fn operations(doc: &Value) -> Vec<(String, String, &Value)> {
+    let paths = doc["paths"].as_object().expect("paths");
+    paths
+        .iter()
+        .flat_map(|(path, item)| {
+            item.as_object()
+                .into_iter()
+                .flatten()
+                .filter(|(m, _)| ["get", "post", "put", "delete", "patch"].contains(&m.as_str()))
+                .map(move |(m, op)| (m.to_uppercase(), path.clone(), op))
+        })
+        .collect()
+}
+
+#[tokio::test]
+async fn every_operation_documents_the_statuses_the_server_can_answer_as_problems() {
+    let doc = served_document().await;
+    let ops = operations(&doc);
+    assert!(ops.len() > 40, "{} operations", ops.len());
+    for (method, path, op) in &ops {
+        let responses = op["responses"].as_object().expect("responses");
+        let has = |s: &str| responses.contains_key(s);
+        let at = format!("{method} {path}");
+        for status in ["400", "408", "414", "421", "431", "500", "503"] {
+            assert!(has(status), "{at} lacks {status}");
+        }
+        if op.get("requestBody").is_some() {
+            for status in ["413", "415", "422"] {
+                assert!(has(status), "{at} takes a body but lacks {status}");
+            }
+        }
+        if path.contains('{') {
+            assert!(has("404"), "{at} lacks 404");
+        }
+        for (status, response) in responses {
+            if status.starts_with(['4', '5']) {
+                assert_eq!(
+                    response["content"]["application/problem+json"]["schema"]["$ref"],
+                    "#/components/schemas/Problem",
+                    "{at} {status}"
+                );
+            }
+        }
+    }
+    // The gaps named when the contract was checked by a fuzzer.
+    let status = |method: &str, path: &str, code: &str| {
+        ops.iter()
+            .find(|(m, p, _)| m == method && p == path)
+            .unwrap_or_else(|| panic!("no {method} {path}"))
+            .2["responses"]
+            .get(code)
+            .is_some()
+    };
+    for path in ["fits", "modal", "scale", "sweeps", "compare"] {
+        assert!(
+            status("POST", &format!("/api/v1/{path}"), "400"),
+            "POST {path}"
+        );
+    }
+    assert!(status("GET", "/api/v1/sweeps/{id}", "422"));
+    assert!(
+        status("GET", "/api/v1/runs", "401"),
+        "class servers ask for a caller"
+    );
+    let problem = &doc["components"]["schemas"]["Problem"];
+    assert_eq!(problem["required"][0], "type", "{problem}");
+}
+
+#[tokio::test]
+async fn the_bounds_the_server_enforces_are_in_the_document() {
+    let doc = served_document().await;
+    let param = |path: &str, name: &str| -> Value {
+        doc["paths"][path]["get"]["parameters"]
+            .as_array()
+            .unwrap_or_else(|| panic!("no parameters on {path}"))
+            .iter()
+            .find(|p| p["name"] == name)
+            .unwrap_or_else(|| panic!("no {name} on {path}"))["schema"]
+            .clone()
+    };
+    for path in ["/api/v1/runs", "/api/v1/fits", "/api/v1/sweeps"] {
+        let limit = param(path, "limit");
+        assert_eq!(
+            (limit["minimum"].as_f64(), limit["maximum"].as_f64()),
+            (Some(1.0), Some(500.0)),
+            "{path}"
+        );
+    }
+    let points = param("/api/v1/runs/{id}/samples", "max_points");
+    assert_eq!(
+        (points["minimum"].as_f64(), points["maximum"].as_f64()),
+        (Some(10.0), Some(4e6))
+    );
+    let width = param("/api/v1/runs/{id}/plot.svg", "width");
+    assert_eq!(
+        (width["minimum"].as_f64(), width["maximum"].as_f64()),
+        (Some(200.0), Some(4000.0))
+    );
+    let spectrum = param("/api/v1/runs/{id}/spectrum", "points");
+    assert_eq!(spectrum["maximum"].as_f64(), Some(65536.0));
+    let compare = param("/api/v1/compare", "points");
+    assert_eq!(compare["maximum"].as_f64(), Some(100_000.0));
+}
