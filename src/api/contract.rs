@@ -8,6 +8,7 @@
 //!   (headers too large), 500 (`internal`), 503 (`unavailable`, `timeout`);
 //! - with a request body: 413 (body over `--max-body-bytes`) and 415 (not its media type);
 //! - with a path parameter: 404; with query parameters or a body: 422;
+//! - every operation that writes: 507 (`storage_full`);
 //! - behind a sign-in ([`super::rules`]): 401, and 403 for a caller without the right;
 //! - every error response the handlers document without a body gets the problem schema.
 
@@ -99,6 +100,12 @@ fn added_statuses(
     }
     if path.contains('{') {
         out.push(("404", "no such resource (or one the caller may not see)"));
+    }
+    if !method.eq_ignore_ascii_case("get") {
+        out.push((
+            "507",
+            "the disk is full: nothing was stored (`storage_full`, with `Retry-After`)",
+        ));
     }
     if body || query {
         out.push((

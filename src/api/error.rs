@@ -223,6 +223,17 @@ impl From<StoreError> for ApiError {
                 err.retry_after_s = Some(1);
                 err
             }
+            StoreError::Full => {
+                tracing::error!("storage full: a write was refused");
+                let mut err = Self::new(
+                    StatusCode::INSUFFICIENT_STORAGE,
+                    "storage_full",
+                    "Storage full",
+                    "the server's disk is full: nothing was stored; retry once space is freed",
+                );
+                err.retry_after_s = Some(60);
+                err
+            }
             other => {
                 tracing::error!(error = %other, "storage failure");
                 Self::internal()

@@ -75,6 +75,9 @@ pub enum StoreError {
     /// The database stayed locked beyond the busy timeout.
     #[error("the database is busy")]
     Busy,
+    /// The disk (or the database's page limit) is full: the write was not committed.
+    #[error("the database or its disk is full")]
+    Full,
     /// A stored document could not be read back.
     #[error("corrupt stored data: {0}")]
     Corrupt(String),
@@ -103,6 +106,8 @@ impl From<sqlx::Error> for StoreError {
             {
                 Self::Busy
             }
+            // SQLITE_FULL.
+            sqlx::Error::Database(db) if db.code().is_some_and(|c| c == "13") => Self::Full,
             _ => Self::Sqlx(e),
         }
     }

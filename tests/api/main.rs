@@ -14,6 +14,7 @@ mod contract_lists;
 mod contract_physics;
 mod csv_decimal;
 mod design;
+mod disk_full;
 mod experiments;
 mod fits;
 mod helpers;

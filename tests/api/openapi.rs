@@ -247,6 +247,9 @@ async fn every_operation_documents_the_statuses_the_server_can_answer_as_problem
         if path.contains('{') {
             assert!(has("404"), "{at} lacks 404");
         }
+        if method != "GET" {
+            assert!(has("507"), "{at} writes but lacks 507");
+        }
         for (status, response) in responses {
             if status.starts_with(['4', '5']) {
                 assert_eq!(
