@@ -188,6 +188,7 @@ pub fn router(state: AppState) -> Router {
     let (router, doc) = OpenApiRouter::with_openapi(openapi::base_document())
         .nest("/api/v1", api_routes(&state.config))
         .routes(routes!(health::health))
+        .routes(routes!(health::ready))
         .split_for_parts();
     let doc = Arc::new(openapi::document(&doc));
     router
@@ -216,6 +217,10 @@ pub fn router(state: AppState) -> Router {
                 "this route does not take that method",
             )
         })
+        .layer(axum::middleware::from_fn_with_state(
+            state.clone(),
+            health::watch_storage,
+        ))
         .with_state(state)
         .layer(DefaultBodyLimit::max(max_body))
         .layer(axum::middleware::from_fn_with_state(

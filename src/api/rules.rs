@@ -28,6 +28,7 @@ use Rule::{Caller, Person, Public};
 /// router matches it.
 pub const API_RULES: &[(&str, &str, Rule)] = &[
     ("GET", "/healthz", Public),
+    ("GET", "/readyz", Public),
     ("GET", "/api/v1/openapi.json", Public),
     ("POST", "/api/v1/simulations", Caller),
     ("GET", "/api/v1/runs", Caller),

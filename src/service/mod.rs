@@ -18,6 +18,7 @@ pub mod plots;
 pub mod runs;
 pub mod simulations;
 pub mod spectrum;
+pub mod storage;
 pub mod studies;
 pub mod token_cache;
 
@@ -46,6 +47,7 @@ pub struct Service {
     jobs: Jobs,
     limits: Arc<ServiceLimits>,
     tokens: Arc<token_cache::TokenCache>,
+    storage: Arc<storage::StorageHealth>,
 }
 
 /// A result and whether it waited to a finished job (`?wait=`).
@@ -62,7 +64,14 @@ impl Service {
             jobs,
             limits: Arc::new(limits),
             tokens: Arc::default(),
+            storage: Arc::default(),
         }
+    }
+
+    /// Whether writes currently find the storage full.
+    #[must_use]
+    pub fn storage(&self) -> &storage::StorageHealth {
+        &self.storage
     }
 
     /// The store, for the authentication layer's mode check.

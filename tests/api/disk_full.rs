@@ -57,3 +57,111 @@ async fn a_write_past_the_database_page_limit_is_storage_full_answered_507() {
         .unwrap();
     assert_eq!(check, "ok");
 }
+
+/// Unmounts the test's tmpfs however the test ends.
+struct Mounted(std::path::PathBuf);
+
+impl Drop for Mounted {
+    fn drop(&mut self) {
+        let _ = std::process::Command::new("umount").arg(&self.0).status();
+    }
+}
+
+/// Mounts a tmpfs of `size` (e.g. `4m`) at `at`; `None` where mounting is not allowed.
+fn tmpfs(at: &std::path::Path, size: &str) -> Option<Mounted> {
+    let mounted = std::process::Command::new("mount")
+        .args(["-t", "tmpfs", "-o", &format!("size={size}"), "tmpfs"])
+        .arg(at)
+        .stderr(std::process::Stdio::null())
+        .status()
+        .is_ok_and(|s| s.success());
+    mounted.then(|| Mounted(at.to_path_buf()))
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn on_a_full_disk_writes_answer_507_health_degrades_and_all_recovers_with_space() {
+    let dir = tempfile::tempdir().unwrap();
+    let disk = dir.path().join("disk");
+    std::fs::create_dir(&disk).unwrap();
+    let Some(_mounted) = tmpfs(&disk, "3m") else {
+        eprintln!(
+            "SKIPPED on_a_full_disk_…: this machine does not let the test mount a tmpfs \
+             (it needs root); the page-limit test covers the error mapping"
+        );
+        return;
+    };
+    let server = crate::binary::start_with(&disk.join("full.db"), 0, &[]);
+    let client = reqwest::Client::new();
+    let url = |path: &str| format!("{}{path}", server.base);
+    let mut request = crate::helpers::harmonic_request();
+    request["notes"] = serde_json::json!("n".repeat(19_000));
+    let mut accepted = 0;
+    let refused = loop {
+        let r = client
+            .post(url("/api/v1/simulations"))
+            .json(&request)
+            .send()
+            .await
+            .unwrap();
+        match r.status().as_u16() {
+            202 => accepted += 1,
+            _ => break r,
+        }
+        assert!(accepted < 1_000, "3 MB took 1 000 runs of 19 kB notes");
+    };
+    assert_eq!(refused.status().as_u16(), 507);
+    assert_eq!(refused.headers()["retry-after"], "60");
+    let problem: serde_json::Value = refused.json().await.unwrap();
+    assert_eq!(problem["code"], "storage_full", "{problem}");
+    assert!(accepted > 10, "only {accepted} runs before the disk filled");
+    let health: serde_json::Value = client
+        .get(url("/healthz"))
+        .send()
+        .await
+        .unwrap()
+        .json()
+        .await
+        .unwrap();
+    assert_eq!(
+        (health["status"].as_str(), health["storage"].as_str()),
+        (Some("degraded"), Some("full")),
+        "{health}"
+    );
+    let ready = client.get(url("/readyz")).send().await.unwrap();
+    assert_eq!(ready.status().as_u16(), 503);
+    // Every run acknowledged is stored, the refused one is not.
+    let list: serde_json::Value = client
+        .get(url("/api/v1/runs?limit=500"))
+        .send()
+        .await
+        .unwrap()
+        .json()
+        .await
+        .unwrap();
+    assert_eq!(list["runs"].as_array().unwrap().len(), accepted);
+    // Space returns: the next write is stored and the server is ready again.
+    let grown = std::process::Command::new("mount")
+        .args(["-o", "remount,size=64m"])
+        .arg(&disk)
+        .status()
+        .unwrap();
+    assert!(grown.success());
+    let again = client
+        .post(url("/api/v1/simulations"))
+        .json(&request)
+        .send()
+        .await
+        .unwrap();
+    assert_eq!(again.status().as_u16(), 202);
+    let health: serde_json::Value = client
+        .get(url("/healthz"))
+        .send()
+        .await
+        .unwrap()
+        .json()
+        .await
+        .unwrap();
+    assert_eq!(health["status"], "ok", "{health}");
+    let ready = client.get(url("/readyz")).send().await.unwrap();
+    assert_eq!(ready.status().as_u16(), 200);
+}

@@ -46,7 +46,7 @@ enum Expect {
 fn kind_of(method: &str, path: &str) -> Option<Kind> {
     use Kind::{Account, Administer, AnyCaller, ChangeB, Course, Public, ReadB, Roster};
     Some(match (method, path) {
-        ("GET", "/healthz" | "/api/v1/openapi.json" | "/api/v1/session")
+        ("GET", "/healthz" | "/readyz" | "/api/v1/openapi.json" | "/api/v1/session")
         | ("POST", "/api/v1/session" | "/api/v1/account/password") => Public,
         ("POST", "/api/v1/simulations" | "/api/v1/experiments" | "/api/v1/experiments/preview")
         | ("POST", "/api/v1/fits" | "/api/v1/sweeps" | "/api/v1/modal" | "/api/v1/design")
