@@ -25,6 +25,8 @@ use tracing::Instrument;
 const PROGRESS_INTERVAL: Duration = Duration::from_millis(250);
 /// How often an idle worker looks for jobs queued by another process.
 const IDLE_POLL: Duration = Duration::from_secs(1);
+/// Pause of a worker after a job's outcome could not be stored, before it claims again.
+const STORE_RETRY: Duration = Duration::from_secs(2);
 
 /// What a finished computation produced.
 pub(super) enum Output {
@@ -329,7 +331,24 @@ async fn run_job(inner: &Inner, job: ClaimedJob) {
             elapsed_ms = started.elapsed().as_millis() as u64,
             "job done"
         ),
-        Err(e) => tracing::error!(error = %e, "cannot store the job's outcome; it will rerun"),
+        // Nothing was stored for a full disk or a busy database: the job goes back to the
+        // queue by itself, and its waiters keep waiting, so no `?wait` answers for it.
+        Err(e @ (StoreError::Full | StoreError::Busy)) => {
+            tracing::error!(error = %e, "cannot store the job's outcome; it is queued again");
+            if let Err(e) = inner.store.requeue_job(&job).await {
+                tracing::error!(error = %e, "cannot queue the job again; it reruns after a restart");
+            }
+            tokio::time::sleep(STORE_RETRY).await;
+            return;
+        }
+        // Any other fault would recur: the job fails, saying why.
+        Err(e) => {
+            tracing::error!(error = %e, "cannot store the job's outcome");
+            let reason = format!("the result could not be stored: {e}");
+            if let Err(e) = store_outcome(inner, &job, Err(Failure::Failed(reason))).await {
+                tracing::error!(error = %e, "cannot record the failure; it reruns after a restart");
+            }
+        }
     }
     inner.finished(&job.id);
 }

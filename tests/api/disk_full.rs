@@ -165,3 +165,56 @@ async fn on_a_full_disk_writes_answer_507_health_degrades_and_all_recovers_with_
     let ready = client.get(url("/readyz")).send().await.unwrap();
     assert_eq!(ready.status().as_u16(), 200);
 }
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn a_result_that_does_not_fit_the_disk_is_not_claimed_and_is_stored_once_space_returns() {
+    let dir = tempfile::tempdir().unwrap();
+    let disk = dir.path().join("disk");
+    std::fs::create_dir(&disk).unwrap();
+    let Some(_mounted) = tmpfs(&disk, "3m") else {
+        eprintln!(
+            "SKIPPED a_result_that_does_not_fit_…: this machine does not let the test mount \
+             a tmpfs (it needs root)"
+        );
+        return;
+    };
+    let server = crate::binary::start_with(&disk.join("full.db"), 1, &[]);
+    let client = reqwest::Client::new();
+    let url = |path: &str| format!("{}{path}", server.base);
+    // 1 000 001 samples: 32 MB of states, ten times the disk.
+    let mut request = crate::helpers::harmonic_request();
+    request["duration_s"] = serde_json::json!(100);
+    request["sample_rate_hz"] = serde_json::json!(10_000);
+    let r = client
+        .post(url("/api/v1/simulations?wait=5"))
+        .json(&request)
+        .send()
+        .await
+        .unwrap();
+    assert_eq!(
+        r.status().as_u16(),
+        202,
+        "a waited answer claims nothing unstored"
+    );
+    let run: serde_json::Value = r.json().await.unwrap();
+    assert_ne!(run["status"], "succeeded", "{run}");
+    let link = run["links"]["self"].as_str().unwrap().to_string();
+    // The job keeps going back to the queue by itself; it never ends failed or running
+    // forever. Give the worker room and it finishes without a restart.
+    let grown = std::process::Command::new("mount")
+        .args(["-o", "remount,size=128m"])
+        .arg(&disk)
+        .status()
+        .unwrap();
+    assert!(grown.success());
+    let done = crate::helpers::follow_url(&client, &url(&link)).await;
+    assert_eq!(done["status"], "succeeded", "{done}");
+    let samples = client
+        .get(url(&format!("{link}/samples?channels=t&t_from=99.999")))
+        .send()
+        .await
+        .unwrap();
+    assert_eq!(samples.status().as_u16(), 200);
+    let last: serde_json::Value = samples.json().await.unwrap();
+    assert_eq!(last["t"].as_array().unwrap().len(), 11, "{last}");
+}
