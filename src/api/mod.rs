@@ -8,6 +8,7 @@ pub mod aggregates;
 pub mod auth;
 pub mod class;
 pub mod compare;
+mod contract;
 pub mod courses;
 pub mod csv;
 pub mod error;
@@ -189,8 +190,9 @@ pub fn router(state: AppState) -> Router {
     let (router, doc) = OpenApiRouter::with_openapi(openapi::base_document())
         .nest("/api/v1", api_routes(&state.config))
         .routes(routes!(health::health))
+        .routes(routes!(health::ready))
         .split_for_parts();
-    let doc = Arc::new(doc);
+    let doc = Arc::new(openapi::document(&doc));
     router
         .route(
             "/api/v1/openapi.json",
@@ -217,6 +219,10 @@ pub fn router(state: AppState) -> Router {
                 "this route does not take that method",
             )
         })
+        .layer(axum::middleware::from_fn_with_state(
+            state.clone(),
+            health::watch_storage,
+        ))
         .with_state(state)
         .layer(DefaultBodyLimit::max(max_body))
         .layer(axum::middleware::from_fn_with_state(

@@ -1,6 +1,8 @@
 //! What the API returns for stored runs and jobs: decoded rows turned into the documents
 //! clients read, with links to related resources.
 
+use super::excitation::excitation_summary;
+use super::job_problem::JobProblem;
 use crate::export::{Cell, CsvFormat, records_csv};
 use crate::model::channels::Channel;
 use crate::model::params::ParamSet;
@@ -58,7 +60,11 @@ pub struct RunView {
     pub kind: RunKind,
     pub name: String,
     pub status: RunStatus,
+    /// Why the run did not succeed, in words.
     pub error: Option<String>,
+    /// The same as a problem document (`budget_exceeded`, `job_failed`, `job_cancelled`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub problem: Option<JobProblem>,
     /// RFC 3339 UTC.
     pub created_at: String,
     pub finished_at: Option<String>,
@@ -131,6 +137,20 @@ fn json<T: Serialize>(value: &T) -> Option<Value> {
 
 impl From<&StoredRun> for RunView {
     fn from(run: &StoredRun) -> Self {
+        Self::of(run, false)
+    }
+}
+
+impl RunView {
+    /// A run as a list shows it: its excitation summarised ([`excitation_summary`]), so
+    /// a run with a long road profile costs the list a few bytes; the run resource has it
+    /// whole.
+    #[must_use]
+    pub fn listed(run: &StoredRun) -> Self {
+        Self::of(run, true)
+    }
+
+    fn of(run: &StoredRun, summary: bool) -> Self {
         let base = format!("/api/v1/runs/{}", run.id);
         let mut links = BTreeMap::from([("self", base.clone())]);
         links.insert("samples", format!("{base}/samples"));
@@ -149,7 +169,11 @@ impl From<&StoredRun> for RunView {
             (None, None, None, None);
         let (duration_s, sample_rate_hz) = match &run.source {
             RunSource::Simulation(s) => {
-                excitation = json(&s.spec.excitation);
+                excitation = if summary {
+                    Some(excitation_summary(&s.spec.excitation))
+                } else {
+                    json(&s.spec.excitation)
+                };
                 initial = s.initial_input.as_ref().and_then(json);
                 (Some(s.spec.duration_s), Some(s.spec.sample_rate_hz))
             }
@@ -168,6 +192,7 @@ impl From<&StoredRun> for RunView {
                 (Some(e.duration_s), e.sample_rate_hz)
             }
         };
+        let problem = problem_of(run.error.as_deref(), run.status);
         let job = run.job.as_ref().map(|j| {
             links.insert("job", format!("/api/v1/jobs/{}", j.id));
             JobRefView {
@@ -181,7 +206,8 @@ impl From<&StoredRun> for RunView {
             kind: run.kind(),
             name: run.meta.name.clone(),
             status: run.status,
-            error: run.error.clone(),
+            error: detail(problem.as_ref(), run.error.as_deref()),
+            problem,
             created_at: run.created_at.clone(),
             finished_at: run.finished_at.clone(),
             params: run.params().as_ref().and_then(json),
@@ -206,7 +232,9 @@ impl From<&StoredRun> for RunView {
     }
 }
 
-/// One page of runs, newest first.
+/// One page of runs, newest first. Each run's `excitation` is a summary: a `profile`'s
+/// samples are left out (`{"kind": "profile", "summary": true, "points": N,
+/// "duration_s": …}`), every other kind is whole; `GET /api/v1/runs/{id}` has it all.
 #[derive(Debug, Serialize, utoipa::ToSchema)]
 pub struct RunPage {
     pub runs: Vec<RunView>,
@@ -268,6 +296,18 @@ pub fn runs_csv(runs: &[StoredRun], format: CsvFormat) -> String {
     records_csv(&RUNS_CSV_COLUMNS, rows, format)
 }
 
+/// The problem document of a stored error.
+fn problem_of(error: Option<&str>, status: JobStatus) -> Option<JobProblem> {
+    error.map(|e| JobProblem::decode(e, status == JobStatus::Cancelled))
+}
+
+/// The human detail of a stored error: the problem's detail when it was stored as one.
+fn detail(problem: Option<&JobProblem>, error: Option<&str>) -> Option<String> {
+    problem
+        .map(|p| p.detail.clone())
+        .or(error.map(str::to_string))
+}
+
 /// A job as returned by `GET /api/v1/jobs/{id}`.
 #[derive(Debug, Serialize, utoipa::ToSchema)]
 pub struct JobView {
@@ -281,7 +321,11 @@ pub struct JobView {
     pub progress: f64,
     pub attempts: i64,
     pub cancel_requested: bool,
+    /// Why the job did not succeed, in words.
     pub error: Option<String>,
+    /// The same as a problem document (`budget_exceeded`, `job_failed`, `job_cancelled`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub problem: Option<JobProblem>,
     pub created_at: String,
     pub started_at: Option<String>,
     pub finished_at: Option<String>,
@@ -290,6 +334,7 @@ pub struct JobView {
 
 impl From<&StoredJob> for JobView {
     fn from(j: &StoredJob) -> Self {
+        let problem = problem_of(j.error.as_deref(), j.status);
         let mut links = BTreeMap::from([("self", format!("/api/v1/jobs/{}", j.id))]);
         if let Some(run) = &j.run_id {
             links.insert("run", format!("/api/v1/runs/{run}"));
@@ -305,7 +350,8 @@ impl From<&StoredJob> for JobView {
             progress: j.progress,
             attempts: j.attempts,
             cancel_requested: j.cancel_requested,
-            error: j.error.clone(),
+            error: detail(problem.as_ref(), j.error.as_deref()),
+            problem,
             created_at: j.created_at.clone(),
             started_at: j.started_at.clone(),
             finished_at: j.finished_at.clone(),
@@ -322,7 +368,11 @@ pub struct StudyView {
     pub status: JobStatus,
     /// Fraction done, 0–1.
     pub progress: f64,
+    /// Why the job did not succeed, in words.
     pub error: Option<String>,
+    /// The same as a problem document (`budget_exceeded`, `job_failed`, `job_cancelled`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub problem: Option<JobProblem>,
     pub created_at: String,
     pub started_at: Option<String>,
     pub finished_at: Option<String>,
@@ -334,6 +384,7 @@ pub struct StudyView {
 
 impl From<&StoredJob> for StudyView {
     fn from(j: &StoredJob) -> Self {
+        let problem = problem_of(j.error.as_deref(), j.status);
         let collection = j.kind.collection().unwrap_or("jobs");
         let mut links = BTreeMap::from([
             ("self", format!("/api/v1/{collection}/{}", j.id)),
@@ -355,7 +406,8 @@ impl From<&StoredJob> for StudyView {
             kind: j.kind,
             status: j.status,
             progress: j.progress,
-            error: j.error.clone(),
+            error: detail(problem.as_ref(), j.error.as_deref()),
+            problem,
             created_at: j.created_at.clone(),
             started_at: j.started_at.clone(),
             finished_at: j.finished_at.clone(),

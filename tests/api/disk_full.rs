@@ -1,0 +1,220 @@
+//! A full disk is named as such: SQLite's SQLITE_FULL (here from a real database at its
+//! page limit, `max_page_count`) is `StoreError::Full`, answered 507 `storage_full` with
+//! `Retry-After`, never a 500 or a 404.
+
+use axum::response::IntoResponse;
+use quartercar::api::error::ApiError;
+use quartercar::store::StoreError;
+use sqlx::Connection;
+
+#[tokio::test]
+async fn a_write_past_the_database_page_limit_is_storage_full_answered_507() {
+    let dir = tempfile::tempdir().unwrap();
+    let url = format!("sqlite://{}?mode=rwc", dir.path().join("full.db").display());
+    let mut db = sqlx::SqliteConnection::connect(&url).await.unwrap();
+    sqlx::query("create table t (b blob)")
+        .execute(&mut db)
+        .await
+        .unwrap();
+    let pages: i64 = sqlx::query_scalar("pragma page_count")
+        .fetch_one(&mut db)
+        .await
+        .unwrap();
+    sqlx::query(&format!("pragma max_page_count = {}", pages + 4))
+        .execute(&mut db)
+        .await
+        .unwrap();
+    let mut failure = None;
+    for _ in 0..100 {
+        if let Err(e) = sqlx::query("insert into t values (zeroblob(4096))")
+            .execute(&mut db)
+            .await
+        {
+            failure = Some(e);
+            break;
+        }
+    }
+    let failure = failure.expect("the page limit stops the inserts");
+    let error = StoreError::from(failure);
+    assert!(matches!(error, StoreError::Full), "{error:?}");
+    let answer = ApiError::from(error).into_response();
+    assert_eq!(answer.status().as_u16(), 507);
+    assert_eq!(answer.headers()["retry-after"], "60");
+    let body = axum::body::to_bytes(answer.into_body(), usize::MAX)
+        .await
+        .unwrap();
+    let doc: serde_json::Value = serde_json::from_slice(&body).unwrap();
+    assert_eq!(doc["code"], "storage_full", "{doc}");
+    // What was refused is not there; what was committed before is intact.
+    let rows: i64 = sqlx::query_scalar("select count(*) from t")
+        .fetch_one(&mut db)
+        .await
+        .unwrap();
+    assert!(rows >= 1);
+    let check: String = sqlx::query_scalar("pragma integrity_check")
+        .fetch_one(&mut db)
+        .await
+        .unwrap();
+    assert_eq!(check, "ok");
+}
+
+/// Unmounts the test's tmpfs however the test ends.
+struct Mounted(std::path::PathBuf);
+
+impl Drop for Mounted {
+    fn drop(&mut self) {
+        let _ = std::process::Command::new("umount").arg(&self.0).status();
+    }
+}
+
+/// Mounts a tmpfs of `size` (e.g. `4m`) at `at`; `None` where mounting is not allowed.
+fn tmpfs(at: &std::path::Path, size: &str) -> Option<Mounted> {
+    let mounted = std::process::Command::new("mount")
+        .args(["-t", "tmpfs", "-o", &format!("size={size}"), "tmpfs"])
+        .arg(at)
+        .stderr(std::process::Stdio::null())
+        .status()
+        .is_ok_and(|s| s.success());
+    mounted.then(|| Mounted(at.to_path_buf()))
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn on_a_full_disk_writes_answer_507_health_degrades_and_all_recovers_with_space() {
+    let dir = tempfile::tempdir().unwrap();
+    let disk = dir.path().join("disk");
+    std::fs::create_dir(&disk).unwrap();
+    let Some(_mounted) = tmpfs(&disk, "3m") else {
+        eprintln!(
+            "SKIPPED on_a_full_disk_…: this machine does not let the test mount a tmpfs \
+             (it needs root); the page-limit test covers the error mapping"
+        );
+        return;
+    };
+    let server = crate::binary::start_with(&disk.join("full.db"), 0, &[]);
+    let client = reqwest::Client::new();
+    let url = |path: &str| format!("{}{path}", server.base);
+    let mut request = crate::helpers::harmonic_request();
+    request["notes"] = serde_json::json!("n".repeat(19_000));
+    let mut accepted = 0;
+    let refused = loop {
+        let r = client
+            .post(url("/api/v1/simulations"))
+            .json(&request)
+            .send()
+            .await
+            .unwrap();
+        match r.status().as_u16() {
+            202 => accepted += 1,
+            _ => break r,
+        }
+        assert!(accepted < 1_000, "3 MB took 1 000 runs of 19 kB notes");
+    };
+    assert_eq!(refused.status().as_u16(), 507);
+    assert_eq!(refused.headers()["retry-after"], "60");
+    let problem: serde_json::Value = refused.json().await.unwrap();
+    assert_eq!(problem["code"], "storage_full", "{problem}");
+    assert!(accepted > 10, "only {accepted} runs before the disk filled");
+    let health: serde_json::Value = client
+        .get(url("/healthz"))
+        .send()
+        .await
+        .unwrap()
+        .json()
+        .await
+        .unwrap();
+    assert_eq!(
+        (health["status"].as_str(), health["storage"].as_str()),
+        (Some("degraded"), Some("full")),
+        "{health}"
+    );
+    let ready = client.get(url("/readyz")).send().await.unwrap();
+    assert_eq!(ready.status().as_u16(), 503);
+    // Every run acknowledged is stored, the refused one is not.
+    let list: serde_json::Value = client
+        .get(url("/api/v1/runs?limit=500"))
+        .send()
+        .await
+        .unwrap()
+        .json()
+        .await
+        .unwrap();
+    assert_eq!(list["runs"].as_array().unwrap().len(), accepted);
+    // Space returns: the next write is stored and the server is ready again.
+    let grown = std::process::Command::new("mount")
+        .args(["-o", "remount,size=64m"])
+        .arg(&disk)
+        .status()
+        .unwrap();
+    assert!(grown.success());
+    let again = client
+        .post(url("/api/v1/simulations"))
+        .json(&request)
+        .send()
+        .await
+        .unwrap();
+    assert_eq!(again.status().as_u16(), 202);
+    let health: serde_json::Value = client
+        .get(url("/healthz"))
+        .send()
+        .await
+        .unwrap()
+        .json()
+        .await
+        .unwrap();
+    assert_eq!(health["status"], "ok", "{health}");
+    let ready = client.get(url("/readyz")).send().await.unwrap();
+    assert_eq!(ready.status().as_u16(), 200);
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn a_result_that_does_not_fit_the_disk_is_not_claimed_and_is_stored_once_space_returns() {
+    let dir = tempfile::tempdir().unwrap();
+    let disk = dir.path().join("disk");
+    std::fs::create_dir(&disk).unwrap();
+    let Some(_mounted) = tmpfs(&disk, "3m") else {
+        eprintln!(
+            "SKIPPED a_result_that_does_not_fit_…: this machine does not let the test mount \
+             a tmpfs (it needs root)"
+        );
+        return;
+    };
+    let server = crate::binary::start_with(&disk.join("full.db"), 1, &[]);
+    let client = reqwest::Client::new();
+    let url = |path: &str| format!("{}{path}", server.base);
+    // 1 000 001 samples: 32 MB of states, ten times the disk.
+    let mut request = crate::helpers::harmonic_request();
+    request["duration_s"] = serde_json::json!(100);
+    request["sample_rate_hz"] = serde_json::json!(10_000);
+    let r = client
+        .post(url("/api/v1/simulations?wait=5"))
+        .json(&request)
+        .send()
+        .await
+        .unwrap();
+    assert_eq!(
+        r.status().as_u16(),
+        202,
+        "a waited answer claims nothing unstored"
+    );
+    let run: serde_json::Value = r.json().await.unwrap();
+    assert_ne!(run["status"], "succeeded", "{run}");
+    let link = run["links"]["self"].as_str().unwrap().to_string();
+    // The job keeps going back to the queue by itself; it never ends failed or running
+    // forever. Give the worker room and it finishes without a restart.
+    let grown = std::process::Command::new("mount")
+        .args(["-o", "remount,size=128m"])
+        .arg(&disk)
+        .status()
+        .unwrap();
+    assert!(grown.success());
+    let done = crate::helpers::follow_url(&client, &url(&link)).await;
+    assert_eq!(done["status"], "succeeded", "{done}");
+    let samples = client
+        .get(url(&format!("{link}/samples?channels=t&t_from=99.999")))
+        .send()
+        .await
+        .unwrap();
+    assert_eq!(samples.status().as_u16(), 200);
+    let last: serde_json::Value = samples.json().await.unwrap();
+    assert_eq!(last["t"].as_array().unwrap().len(), 11, "{last}");
+}
