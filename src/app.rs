@@ -47,7 +47,7 @@ const CLOSE_WITHIN: Duration = Duration::from_secs(2);
 pub struct ServeConfig {
     /// Address to bind, e.g. `127.0.0.1:8080` (port 0 allowed).
     pub bind: String,
-    /// SQLite file path or `sqlite://` URL.
+    /// SQLite file path or `sqlite://` URL, or a `postgres://` URL.
     pub database: String,
     pub workers: usize,
     pub queue_capacity: usize,

@@ -18,7 +18,7 @@ use crate::service::accounts::SET_PASSWORD_PATH as LINK_PATH;
 pub struct AdminArgs {
     #[command(subcommand)]
     pub command: AdminCommand,
-    /// SQLite file path or sqlite:// URL of the database.
+    /// SQLite file path or sqlite:// URL, or postgres:// URL, of the database.
     #[arg(
         long,
         global = true,

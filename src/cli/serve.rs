@@ -19,7 +19,8 @@ pub struct ServeArgs {
     /// Address to listen on (port 0 picks a free port).
     #[arg(long, env = "QUARTERCAR_BIND", default_value = "127.0.0.1:8080")]
     pub bind: String,
-    /// SQLite file path or sqlite:// URL; the file and its folder are created.
+    /// SQLite file path or sqlite:// URL (the file and its folder are created), or a
+    /// postgres:// URL of a PostgreSQL database several processes share.
     #[arg(long, env = "QUARTERCAR_DATABASE", default_value = "./quartercar.db")]
     pub database: String,
     /// Simulation workers (default: number of cores; 0 queues jobs without running them).

@@ -1,4 +1,4 @@
-//! How the store's own types are written to and read from a SQLite column, written out by
+//! How the store's own types are written to and read from a column of either backend, written out by
 //! hand instead of derived: sqlx's derive macros would make its proc-macro crate, and with
 //! it a second build of sqlx and of the bundled SQLite for the host, part of every build.
 //!
@@ -6,70 +6,76 @@
 //! closed vocabulary as the name its `name()` gives and reads it back with `parse()`; rows
 //! are mapped by hand-written [`sqlx::FromRow`] impls beside each row type.
 
-/// `Type`, `Encode` and `Decode` for SQLite of a tuple struct over one `String`, stored as
-/// that text.
+/// `Type`, `Encode` and `Decode` for both backends of a tuple struct over one `String`,
+/// stored as that text.
 macro_rules! text_column {
     ($name:ident) => {
-        impl sqlx::Type<sqlx::Sqlite> for $name {
-            fn type_info() -> sqlx::sqlite::SqliteTypeInfo {
-                <String as sqlx::Type<sqlx::Sqlite>>::type_info()
+        $crate::store::column::text_column!($name, sqlx::Sqlite);
+        $crate::store::column::text_column!($name, sqlx::Postgres);
+    };
+    ($name:ident, $db:ty) => {
+        impl sqlx::Type<$db> for $name {
+            fn type_info() -> <$db as sqlx::Database>::TypeInfo {
+                <String as sqlx::Type<$db>>::type_info()
             }
 
-            fn compatible(ty: &sqlx::sqlite::SqliteTypeInfo) -> bool {
-                <String as sqlx::Type<sqlx::Sqlite>>::compatible(ty)
+            fn compatible(ty: &<$db as sqlx::Database>::TypeInfo) -> bool {
+                <String as sqlx::Type<$db>>::compatible(ty)
             }
         }
 
-        impl<'q> sqlx::Encode<'q, sqlx::Sqlite> for $name {
+        impl<'q> sqlx::Encode<'q, $db> for $name {
             fn encode_by_ref(
                 &self,
-                buf: &mut <sqlx::Sqlite as sqlx::Database>::ArgumentBuffer<'q>,
+                buf: &mut <$db as sqlx::Database>::ArgumentBuffer<'q>,
             ) -> Result<sqlx::encode::IsNull, sqlx::error::BoxDynError> {
-                <String as sqlx::Encode<'q, sqlx::Sqlite>>::encode_by_ref(&self.0, buf)
+                <String as sqlx::Encode<'q, $db>>::encode_by_ref(&self.0, buf)
             }
         }
 
-        impl<'r> sqlx::Decode<'r, sqlx::Sqlite> for $name {
+        impl<'r> sqlx::Decode<'r, $db> for $name {
             fn decode(
-                value: sqlx::sqlite::SqliteValueRef<'r>,
+                value: <$db as sqlx::Database>::ValueRef<'r>,
             ) -> Result<Self, sqlx::error::BoxDynError> {
-                Ok(Self(<String as sqlx::Decode<'r, sqlx::Sqlite>>::decode(
-                    value,
-                )?))
+                Ok(Self(<String as sqlx::Decode<'r, $db>>::decode(value)?))
             }
         }
     };
 }
 
-/// `Type`, `Encode` and `Decode` for SQLite of a fieldless enum with `fn name(self) ->
-/// &'static str` and `fn parse(&str) -> Option<Self>`, stored as its name; any other text
-/// in the column is a decoding error naming the value and the type.
+/// `Type`, `Encode` and `Decode` for both backends of a fieldless enum with `fn name(self)
+/// -> &'static str` and `fn parse(&str) -> Option<Self>`, stored as its name; any other
+/// text in the column is a decoding error naming the value and the type.
 macro_rules! name_column {
     ($name:ident) => {
-        impl sqlx::Type<sqlx::Sqlite> for $name {
-            fn type_info() -> sqlx::sqlite::SqliteTypeInfo {
-                <&str as sqlx::Type<sqlx::Sqlite>>::type_info()
+        $crate::store::name_column!($name, sqlx::Sqlite);
+        $crate::store::name_column!($name, sqlx::Postgres);
+    };
+    ($name:ident, $db:ty) => {
+        impl sqlx::Type<$db> for $name {
+            fn type_info() -> <$db as sqlx::Database>::TypeInfo {
+                <&str as sqlx::Type<$db>>::type_info()
             }
 
-            fn compatible(ty: &sqlx::sqlite::SqliteTypeInfo) -> bool {
-                <&str as sqlx::Type<sqlx::Sqlite>>::compatible(ty)
+            fn compatible(ty: &<$db as sqlx::Database>::TypeInfo) -> bool {
+                <&str as sqlx::Type<$db>>::compatible(ty)
             }
         }
 
-        impl<'q> sqlx::Encode<'q, sqlx::Sqlite> for $name {
+        impl<'q> sqlx::Encode<'q, $db> for $name {
             fn encode_by_ref(
                 &self,
-                buf: &mut <sqlx::Sqlite as sqlx::Database>::ArgumentBuffer<'q>,
+                buf: &mut <$db as sqlx::Database>::ArgumentBuffer<'q>,
             ) -> Result<sqlx::encode::IsNull, sqlx::error::BoxDynError> {
-                <&str as sqlx::Encode<'q, sqlx::Sqlite>>::encode(self.name(), buf)
+                <&str as sqlx::Encode<'q, $db>>::encode(self.name(), buf)
             }
         }
 
-        impl<'r> sqlx::Decode<'r, sqlx::Sqlite> for $name {
+        impl<'r> sqlx::Decode<'r, $db> for $name {
             fn decode(
-                value: sqlx::sqlite::SqliteValueRef<'r>,
+                value: <$db as sqlx::Database>::ValueRef<'r>,
             ) -> Result<Self, sqlx::error::BoxDynError> {
-                let text = <&str as sqlx::Decode<'r, sqlx::Sqlite>>::decode(value)?;
+                let text = <&str as sqlx::Decode<'r, $db>>::decode(value)?;
                 Self::parse(text).ok_or_else(|| {
                     format!("invalid value {text:?} for {}", stringify!($name)).into()
                 })

@@ -1,4 +1,5 @@
-//! The migrations of `migrations/`, embedded in the binary with `include_str!`.
+//! The migrations of `migrations/sqlite/` and `migrations/postgres/`, embedded in the
+//! binary with `include_str!`: one folder per backend, each with its own versions.
 //!
 //! They are listed here by file name rather than found by `sqlx::migrate!`, whose
 //! proc-macro crate would build sqlx and the bundled SQLite a second time, for the host.
@@ -13,18 +14,19 @@ use std::borrow::Cow;
 use std::future::Future;
 use std::pin::Pin;
 
-/// `[(file name, SQL)]` of the files of `migrations/` named.
+/// `[(file name, SQL)]` of the files named of folder `migrations/<folder>/`.
 macro_rules! embed {
-    ($($file:literal),* $(,)?) => {
+    ($folder:literal: $($file:literal),* $(,)?) => {
         [$((
             $file,
-            include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/migrations/", $file)),
+            include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/migrations/", $folder, "/", $file)),
         )),*]
     };
 }
 
-/// Every file of `migrations/`, oldest first.
-const FILES: [(&str, &str); 7] = embed![
+/// Every file of `migrations/sqlite/`, oldest first. Their bytes never change: a database
+/// migrated by an earlier binary holds their checksums.
+const SQLITE: [(&str, &str); 7] = embed!["sqlite":
     "0001_runs.sql",
     "0002_jobs.sql",
     "0003_experiments.sql",
@@ -34,11 +36,34 @@ const FILES: [(&str, &str); 7] = embed![
     "0007_class.sql",
 ];
 
-/// The embedded migrations as a source for [`sqlx::migrate::Migrator::new`].
-#[derive(Debug, Clone, Copy)]
-pub struct Embedded;
+/// Every file of `migrations/postgres/`, oldest first.
+const POSTGRES: [(&str, &str); 1] = embed!["postgres": "0001_schema.sql"];
+
+/// The embedded migrations of a backend, as a source for [`sqlx::migrate::Migrator::new`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Embedded {
+    Sqlite,
+    Postgres,
+}
 
 impl Embedded {
+    /// `[(file name, SQL)]`, oldest first.
+    fn files(self) -> &'static [(&'static str, &'static str)] {
+        match self {
+            Self::Sqlite => &SQLITE,
+            Self::Postgres => &POSTGRES,
+        }
+    }
+
+    /// The folder under `migrations/`.
+    #[cfg(test)]
+    fn folder(self) -> &'static str {
+        match self {
+            Self::Sqlite => "sqlite",
+            Self::Postgres => "postgres",
+        }
+    }
+
     /// The migrations, oldest first.
     ///
     /// # Panics
@@ -46,7 +71,7 @@ impl Embedded {
     /// reads every one).
     #[must_use]
     pub fn migrations(self) -> Vec<Migration> {
-        FILES
+        self.files()
             .iter()
             .map(|&(file, sql)| {
                 let (version, description) = file
@@ -93,22 +118,32 @@ mod tests {
     }
 
     #[tokio::test]
-    async fn the_embedded_migrations_are_the_folder_as_sqlx_reads_it() {
-        let folder = Path::new(env!("CARGO_MANIFEST_DIR")).join("migrations");
+    async fn the_embedded_migrations_are_the_folders_as_sqlx_reads_them() {
+        for source in [Embedded::Sqlite, Embedded::Postgres] {
+            same_as_the_folder(source).await;
+        }
+    }
+
+    async fn same_as_the_folder(source: Embedded) {
+        let folder = Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("migrations")
+            .join(source.folder());
         let mut on_disk: Vec<String> = std::fs::read_dir(&folder)
             .unwrap()
             .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
             .collect();
         on_disk.sort();
-        let embedded: Vec<&str> = FILES.iter().map(|(file, _)| *file).collect();
+        let embedded: Vec<&str> = source.files().iter().map(|(file, _)| *file).collect();
         assert_eq!(
-            embedded, on_disk,
-            "every file of migrations/ is listed in FILES of src/store/migrations.rs"
+            embedded,
+            on_disk,
+            "every file of migrations/{} is listed in src/store/migrations.rs",
+            source.folder()
         );
 
         // sqlx's reader of the folder is the one `sqlx::migrate!` runs at compile time.
         let read = Migrator::new(folder).await.unwrap();
-        let embedded = Migrator::new(Embedded).await.unwrap();
+        let embedded = Migrator::new(source).await.unwrap();
         let read: Vec<_> = read.iter().map(facts).collect();
         let embedded: Vec<_> = embedded.iter().map(facts).collect();
         assert_eq!(embedded, read);

@@ -1,32 +1,43 @@
-//! SQLite storage through sqlx: connection set-up, migrations, and the queries of runs,
-//! samples and jobs. The use cases and the job runner call these functions; no SQL lives
-//! elsewhere, and what they exchange are decoded values ([`StoredRun`], [`StoredJob`],
-//! typed ids and kinds), never row text.
+//! Storage through sqlx, on SQLite (the embedded default: one file) or PostgreSQL (a
+//! server several processes share), chosen by the database URL ([`Store::open`]). The use
+//! cases and the job runner call [`Store`]'s methods (the interface, in `interface.rs`);
+//! no SQL lives elsewhere, and what they exchange are decoded values ([`StoredRun`],
+//! [`StoredJob`], typed ids and kinds), never row text. They cannot tell the backends
+//! apart.
 //!
-//! Writes go through a pool of exactly one connection, so write transactions never race
-//! each other for the lock ("database is locked" cannot happen inside one process), and
-//! reads use a separate pool that WAL mode lets run beside the writer. A third connection
-//! folds the write-ahead log into the database file in the background (see
-//! [`checkpoint`]), so that no commit waits for that copy and its `fsync`.
+//! One text of each query serves both engines. The row types and what is pure stay in
+//! the files of this folder (`jobs.rs`, `runs.rs`, …); the queries are in `sql/`, and each
+//! backend compiles those files as its own modules (`sqlite/` and `postgres/`, through
+//! `#[path]`) against its `dialect`: the types `Db`, `DbRow`, `DbConnection`, the
+//! statement builders and the few fragments the engines write differently (the current
+//! time, case-insensitive `LIKE`, a number inside a JSON document, a JSON object
+//! aggregate). Queries are written with `?` placeholders, which the PostgreSQL dialect
+//! numbers. What only one engine has lives in its backend folder: SQLite's single-writer
+//! pools, pragmas, checkpoints, backup and check; PostgreSQL's pool and UTC sessions.
+//!
+//! Both keep the same values: `seq` integers order rows and never leave the store, ids
+//! are opaque text, times are RFC 3339 UTC text with milliseconds (so they compare as
+//! text), JSON documents are text, samples are little-endian f64 blobs (`bytea` on
+//! PostgreSQL, 8 bytes a value), flags are booleans (SQLite: 0/1). Each backend has its
+//! migration folder, `migrations/sqlite` and `migrations/postgres`.
 
 mod audit;
 mod blob;
-mod checkpoint;
 mod column;
 mod courses;
 mod experiments;
 mod ids;
+mod interface;
 mod jobs;
 mod kinds;
-mod maintenance;
 mod migrations;
 mod owner;
-mod password_links;
 mod people;
+mod postgres;
 mod run;
 mod runs;
-mod series;
 mod sessions;
+mod sqlite;
 mod tokens;
 
 pub use audit::{AuditEntry, NewAudit};
@@ -36,8 +47,6 @@ pub use experiments::{NewExperiment, Original, Stored, UnkeyedExperiment};
 pub use ids::{CourseId, JobId, PersonId, RunId, TeamId, TokenId};
 pub use jobs::{CancelOutcome, ClaimedJob, StoredJob, StudyFilter, StudyRun};
 pub use kinds::{JobKind, JobStatus, RunKind, RunStatus};
-pub use maintenance::{backup, check};
-use migrations::Embedded as Migrations;
 pub use owner::{Owner, OwnerNames, Visibility};
 pub use people::{Membership, Memberships, NewMember, Person, RosterEntry};
 pub use run::{
@@ -46,13 +55,11 @@ pub use run::{
 };
 pub use runs::RunFilter;
 pub use sessions::SessionInfo;
+pub use sqlite::connect_options;
+pub use sqlite::maintenance::{backup, check};
 pub use tokens::{NewToken, TokenCheck, TokenGrant, TokenHolder, TokenInfo, TokenOwner};
 
-use sqlx::sqlite::{
-    SqliteConnectOptions, SqliteJournalMode, SqlitePool, SqlitePoolOptions, SqliteSynchronous,
-};
 use std::path::PathBuf;
-use std::str::FromStr;
 use std::time::Duration;
 
 /// How long a connection waits for a lock held by another process before giving up.
@@ -99,7 +106,11 @@ impl From<sqlx::Error> for StoreError {
             sqlx::Error::Database(db)
                 if db
                     .code()
-                    .is_some_and(|c| c == "5" || c == "6" || c == "517") =>
+                    // SQLite: busy, locked, busy snapshot; PostgreSQL: serialization
+                    // failure, deadlock, lock not available.
+                    .is_some_and(|c| {
+                        matches!(&*c, "5" | "6" | "517" | "40001" | "40P01" | "55P03")
+                    }) =>
             {
                 Self::Busy
             }
@@ -108,120 +119,55 @@ impl From<sqlx::Error> for StoreError {
     }
 }
 
-/// The class's shared database.
+/// The class's shared database: SQLite (the default, one file) or PostgreSQL (a server
+/// several processes share), chosen by the URL it is opened with.
 #[derive(Debug, Clone)]
 pub struct Store {
-    write: SqlitePool,
-    read: SqlitePool,
-    checkpoint: SqlitePool,
+    engine: Engine,
 }
 
-/// Connection options from a file path or a `sqlite://` URL, with every pragma explicit.
-///
-/// # Errors
-/// When the URL cannot be parsed.
-pub fn connect_options(database: &str) -> Result<SqliteConnectOptions, StoreError> {
-    Ok(location(database)?
-        .create_if_missing(true)
-        .journal_mode(SqliteJournalMode::Wal)
-        // NORMAL in WAL mode survives a process crash; only power loss may lose the
-        // last commits.
-        .synchronous(SqliteSynchronous::Normal)
-        .busy_timeout(BUSY_TIMEOUT)
-        .foreign_keys(true))
+/// The backend a [`Store`] opened.
+#[derive(Debug, Clone)]
+enum Engine {
+    Sqlite(sqlite::Backend),
+    Postgres(postgres::Backend),
 }
 
-/// The database a file path or `sqlite://` URL names, with no pragma set.
-fn location(database: &str) -> Result<SqliteConnectOptions, StoreError> {
-    Ok(if database.starts_with("sqlite:") {
-        SqliteConnectOptions::from_str(database)?
-    } else {
-        SqliteConnectOptions::new().filename(database)
-    })
+/// Whether `database` names a PostgreSQL database (`postgres://` or `postgresql://`);
+/// anything else is a SQLite path or `sqlite:` URL.
+#[must_use]
+pub fn is_postgres(database: &str) -> bool {
+    database.starts_with("postgres://") || database.starts_with("postgresql://")
 }
 
 impl Store {
-    /// Opens (creating the file and its folder) and migrates the database.
+    /// Opens and migrates the database `database` names: a `postgres://` URL, or a SQLite
+    /// path or `sqlite://` URL (the file and its folder are created).
     ///
     /// # Errors
-    /// When the folder or file cannot be created, or a migration fails.
+    /// When the database cannot be reached or created, or a migration fails.
     pub async fn open(database: &str) -> Result<Self, StoreError> {
-        let options = connect_options(database)?;
-        let file = options.get_filename().to_path_buf();
-        if let Some(parent) = file.parent()
-            && !parent.as_os_str().is_empty()
-            && file.as_os_str() != ":memory:"
-        {
-            std::fs::create_dir_all(parent).map_err(|source| StoreError::Folder {
-                path: parent.to_path_buf(),
-                source,
-            })?;
+        let engine = if is_postgres(database) {
+            Engine::Postgres(postgres::Backend::open(database).await?)
+        } else {
+            Engine::Sqlite(sqlite::Backend::open(database).await?)
+        };
+        Ok(Self { engine })
+    }
+
+    /// The engine's name: `sqlite` or `postgres`.
+    #[must_use]
+    pub fn engine(&self) -> &'static str {
+        match self.engine {
+            Engine::Sqlite(_) => "sqlite",
+            Engine::Postgres(_) => "postgres",
         }
-        let write = SqlitePoolOptions::new()
-            .max_connections(1)
-            .connect_with(checkpoint::writer_options(options.clone()))
-            .await?;
-        sqlx::migrate::Migrator::new(Migrations)
-            .await?
-            .run(&write)
-            .await?;
-        let checkpoint = checkpoint::start(options.clone()).await?;
-        let read = SqlitePoolOptions::new()
-            .max_connections(8)
-            .connect_with(options.read_only(true))
-            .await?;
-        Ok(Self {
-            write,
-            read,
-            checkpoint,
-        })
     }
-
-    /// Closes both pools, waiting for connections to return, and folds the write-ahead
-    /// log into the main file (then empty), so that the file alone is the whole database.
-    pub async fn close(&self) {
-        self.checkpoint.close().await;
-        self.read.close().await;
-        if let Err(e) = sqlx::query("pragma wal_checkpoint(truncate)")
-            .execute(&self.write)
-            .await
-        {
-            tracing::warn!(error = %e, "could not fold the write-ahead log into the database");
-        }
-        self.write.close().await;
-    }
-
-    /// Checks that the database answers a trivial query.
-    ///
-    /// # Errors
-    /// When it does not.
-    pub async fn ping(&self) -> Result<(), StoreError> {
-        sqlx::query("select 1").execute(&self.read).await?;
-        Ok(())
-    }
-}
-
-/// The current time as RFC 3339 UTC with milliseconds, as SQLite writes it.
-const NOW: &str = "strftime('%Y-%m-%dT%H:%M:%fZ', 'now')";
-
-/// The current time moved by the SQLite modifier bound in its place (`'+3600 seconds'`),
-/// in the format of [`NOW`], so that stored times compare as text.
-const NOW_PLUS: &str = "strftime('%Y-%m-%dT%H:%M:%fZ', 'now', ?)";
-
-/// The modifier of [`NOW_PLUS`] that adds `d` (whole seconds).
-fn plus(d: Duration) -> String {
-    format!("+{} seconds", d.as_secs())
-}
-
-/// The modifier of [`NOW_PLUS`] that subtracts `d` (whole seconds).
-fn minus(d: Duration) -> String {
-    format!("-{} seconds", d.as_secs())
 }
 
 /// Writes within this long of the last one are skipped (`last_used_at`, `last_seen_at`).
 const TOUCH_EVERY: Duration = Duration::from_secs(60);
 
-/// Whether a unique constraint refused the statement.
 /// Maps a database error to [`StoreError::Conflict`] naming `what` when it is a unique
 /// constraint's violation (a name or id already taken), else to the database error.
 fn conflict_on_unique(what: impl FnOnce() -> String) -> impl FnOnce(sqlx::Error) -> StoreError {
@@ -231,29 +177,30 @@ fn conflict_on_unique(what: impl FnOnce() -> String) -> impl FnOnce(sqlx::Error)
     }
 }
 
-impl Store {
-    /// `text` (RFC 3339, any offset) as the store writes times: UTC with milliseconds
-    /// (`2025-06-30T21:59:59.000Z`), so stored times compare as text.
-    ///
-    /// # Errors
-    /// [`StoreError::Invalid`] when `text` is no RFC 3339 time.
-    pub async fn normalize_time(&self, text: &str) -> Result<String, StoreError> {
-        let looks_like_a_date = text.len() >= 10
-            && text.as_bytes()[..10].iter().enumerate().all(|(i, c)| {
-                if i == 4 || i == 7 {
-                    *c == b'-'
-                } else {
-                    c.is_ascii_digit()
-                }
-            });
-        let normalized: Option<String> = if looks_like_a_date {
-            sqlx::query_scalar("select strftime('%Y-%m-%dT%H:%M:%fZ', ?)")
-                .bind(text)
-                .fetch_one(&self.read)
-                .await?
-        } else {
-            None
-        };
-        normalized.ok_or_else(|| StoreError::Invalid(format!("{text:?} is no RFC 3339 time")))
-    }
+/// The interval text that adds `d` (whole seconds) to now, bound in place of the `?` of a
+/// backend's `NOW_PLUS`: `+3600 seconds` (an SQLite modifier and a PostgreSQL interval).
+fn plus(d: Duration) -> String {
+    format!("+{} seconds", d.as_secs())
+}
+
+/// The interval text of [`plus`] that subtracts `d` (whole seconds).
+fn minus(d: Duration) -> String {
+    format!("-{} seconds", d.as_secs())
+}
+
+/// Whether `text` starts like an RFC 3339 date (`YYYY-MM-DD`), before a backend reads it.
+fn looks_like_a_date(text: &str) -> bool {
+    text.len() >= 10
+        && text.as_bytes()[..10].iter().enumerate().all(|(i, c)| {
+            if i == 4 || i == 7 {
+                *c == b'-'
+            } else {
+                c.is_ascii_digit()
+            }
+        })
+}
+
+/// The refusal of `text` as a time.
+fn not_a_time(text: &str) -> StoreError {
+    StoreError::Invalid(format!("{text:?} is no RFC 3339 time"))
 }

@@ -22,9 +22,6 @@ use serde::Deserialize;
 use serde::de::IgnoredAny;
 use serde_json::Value;
 use serde_json::value::RawValue;
-use sqlx::sqlite::SqliteRow;
-use sqlx::types::Json;
-use sqlx::{FromRow, Row};
 use std::collections::BTreeMap;
 
 /// A run, decoded.
@@ -109,25 +106,14 @@ pub struct JobRef {
 #[derive(Debug, Clone, PartialEq)]
 pub struct StoredJson(String);
 
-impl StoredJson {
-    /// The document as served; `None` (and an error logged) when the stored text is not
-    /// JSON.
-    #[must_use]
-    pub fn to_raw(&self) -> Option<Box<RawValue>> {
-        RawValue::from_string(self.0.clone())
-            .map_err(|e| tracing::error!(error = %e, "a stored JSON document is damaged"))
-            .ok()
-    }
-}
-
 /// A run's stored analysis: the document served as it is (its JSON text, not a parsed
 /// tree: listing hundreds of runs reads only the facts), and the facts of each
 /// displacement channel the server itself uses (comparisons, summaries).
 #[derive(Debug, Clone, PartialEq)]
 pub struct StoredAnalysis {
-    document: StoredJson,
+    pub(super) document: StoredJson,
     /// The displacement channels whose analysis succeeded.
-    channels: Vec<(Channel, ChannelFacts)>,
+    pub(super) channels: Vec<(Channel, ChannelFacts)>,
 }
 
 /// What the analysis of one displacement channel found, where it succeeded.
@@ -150,74 +136,39 @@ pub struct ChannelFacts {
 
 /// The channels of an analysis document that [`ChannelFacts`] reads.
 #[derive(Deserialize)]
-struct AnalysisDoc {
-    z_s: Option<ChannelDoc>,
-    z_u: Option<ChannelDoc>,
+pub(super) struct AnalysisDoc {
+    pub(super) z_s: Option<ChannelDoc>,
+    pub(super) z_u: Option<ChannelDoc>,
 }
 
 /// The parts of a channel analysis document that [`ChannelFacts`] reads.
 #[derive(Deserialize)]
-struct ChannelDoc {
-    error: Option<IgnoredAny>,
-    test: Option<TestKind>,
-    rest_value_m: Option<f64>,
-    free: Option<FreeDoc>,
-    forced: Option<ForcedDoc>,
+pub(super) struct ChannelDoc {
+    pub(super) error: Option<IgnoredAny>,
+    pub(super) test: Option<TestKind>,
+    pub(super) rest_value_m: Option<f64>,
+    pub(super) free: Option<FreeDoc>,
+    pub(super) forced: Option<ForcedDoc>,
 }
 
 #[derive(Deserialize)]
-struct FreeDoc {
-    release_time_s: Option<f64>,
-    natural_frequency_hz: Option<f64>,
-    damping_ratio: Option<f64>,
-    damped_sine_fit: Option<AmplitudeDoc>,
+pub(super) struct FreeDoc {
+    pub(super) release_time_s: Option<f64>,
+    pub(super) natural_frequency_hz: Option<f64>,
+    pub(super) damping_ratio: Option<f64>,
+    pub(super) damped_sine_fit: Option<AmplitudeDoc>,
 }
 
 #[derive(Deserialize)]
-struct AmplitudeDoc {
-    amplitude_m: Option<f64>,
+pub(super) struct AmplitudeDoc {
+    pub(super) amplitude_m: Option<f64>,
 }
 
 #[derive(Deserialize)]
-struct ForcedDoc {
-    frequency_hz: Option<f64>,
-    amplitude_m: Option<f64>,
-    phase_deg: Option<f64>,
-}
-
-impl StoredAnalysis {
-    /// Decodes a stored analysis document.
-    ///
-    /// # Errors
-    /// [`StoreError::Corrupt`] when it is not JSON.
-    pub(crate) fn decode(text: &str) -> Result<Self, StoreError> {
-        let corrupt = |e: serde_json::Error| StoreError::Corrupt(format!("analysis: {e}"));
-        // Reading the facts checks the whole text.
-        let doc: AnalysisDoc = serde_json::from_str(text).map_err(corrupt)?;
-        let document = StoredJson(text.to_owned());
-        let channels = [(Channel::ZS, doc.z_s), (Channel::ZU, doc.z_u)]
-            .into_iter()
-            .filter_map(|(c, doc)| {
-                let doc = doc?;
-                doc.error.is_none().then(|| (c, ChannelFacts::of(doc)))
-            })
-            .collect();
-        Ok(Self { document, channels })
-    }
-
-    /// The whole document, as stored and served.
-    #[must_use]
-    pub fn document(&self) -> Option<Box<RawValue>> {
-        self.document.to_raw()
-    }
-
-    /// The facts of a displacement channel whose analysis succeeded.
-    #[must_use]
-    pub fn channel(&self, channel: Channel) -> Option<&ChannelFacts> {
-        self.channels
-            .iter()
-            .find_map(|(c, facts)| (*c == channel).then_some(facts))
-    }
+pub(super) struct ForcedDoc {
+    pub(super) frequency_hz: Option<f64>,
+    pub(super) amplitude_m: Option<f64>,
+    pub(super) phase_deg: Option<f64>,
 }
 
 impl ChannelFacts {
@@ -242,159 +193,45 @@ impl ChannelFacts {
     }
 }
 
-impl StoredRun {
-    /// The run's place in the order of runs (newest highest), for pagination cursors.
-    #[must_use]
-    pub fn seq(&self) -> i64 {
-        self.seq
-    }
-
-    #[must_use]
-    pub fn kind(&self) -> RunKind {
-        match self.source {
-            RunSource::Simulation(_) => RunKind::Simulation,
-            RunSource::Experiment(_) => RunKind::Experiment,
-        }
-    }
-
-    /// The channels the run offers: every channel of a simulation (with `contact` when it
-    /// models lift-off); what an experiment stored.
-    #[must_use]
-    pub fn channels(&self) -> Vec<Channel> {
-        match &self.source {
-            RunSource::Simulation(s) => Channel::of_run(&s.terms).to_vec(),
-            RunSource::Experiment(e) => e.channels.clone(),
-        }
-    }
-
-    /// The height to add to a simulation's displacements for absolute heights (a
-    /// release's rest height) [m].
-    #[must_use]
-    pub fn offset_m(&self) -> Option<f64> {
-        match &self.source {
-            RunSource::Simulation(s) => s.spec.excitation.offset_m(),
-            RunSource::Experiment(_) => None,
-        }
-    }
-
-    /// The parameter set of the run, as given: a simulation's, or the bench's that an
-    /// experiment's uploader stated.
-    #[must_use]
-    pub fn params(&self) -> Option<ParamSet> {
-        match &self.source {
-            RunSource::Simulation(s) => Some(ParamSet::from_parts(s.spec.params, s.terms)),
-            RunSource::Experiment(e) => e.params,
-        }
-    }
-
-    /// Samples per channel (0 for a simulation not run yet).
-    #[must_use]
-    pub fn n_samples(&self) -> usize {
-        match &self.source {
-            RunSource::Simulation(s) => s.spec.n_samples,
-            RunSource::Experiment(e) => e.n_samples,
-        }
-    }
-}
-
 /// A run's row as the query reads it (text documents still encoded).
 #[derive(Debug)]
 pub(super) struct RunRow {
-    seq: i64,
-    id: RunId,
-    kind: RunKind,
-    name: String,
-    status: RunStatus,
-    error: Option<String>,
-    created_at: String,
-    finished_at: Option<String>,
-    params: Option<String>,
-    excitation: Option<String>,
-    initial: Option<String>,
-    duration_s: Option<f64>,
-    sample_rate_hz: Option<f64>,
-    n_samples: Option<i64>,
-    notes: Option<String>,
-    analysis: Option<String>,
-    job_id: Option<JobId>,
-    job_status: Option<JobStatus>,
-    job_progress: Option<f64>,
+    pub(super) seq: i64,
+    pub(super) id: RunId,
+    pub(super) kind: RunKind,
+    pub(super) name: String,
+    pub(super) status: RunStatus,
+    pub(super) error: Option<String>,
+    pub(super) created_at: String,
+    pub(super) finished_at: Option<String>,
+    pub(super) params: Option<String>,
+    pub(super) excitation: Option<String>,
+    pub(super) initial: Option<String>,
+    pub(super) duration_s: Option<f64>,
+    pub(super) sample_rate_hz: Option<f64>,
+    pub(super) n_samples: Option<i64>,
+    pub(super) notes: Option<String>,
+    pub(super) analysis: Option<String>,
+    pub(super) job_id: Option<JobId>,
+    pub(super) job_status: Option<JobStatus>,
+    pub(super) job_progress: Option<f64>,
     /// Names of the stored channels, comma-separated.
-    stored_channels: Option<String>,
-    experiment: Option<String>,
-    diagnostics: Option<String>,
-    original_filename: Option<String>,
-    original_media_type: Option<String>,
-    original_size_bytes: Option<i64>,
-    original_sha256: Option<String>,
+    pub(super) stored_channels: Option<String>,
+    pub(super) experiment: Option<String>,
+    pub(super) diagnostics: Option<String>,
+    pub(super) original_filename: Option<String>,
+    pub(super) original_media_type: Option<String>,
+    pub(super) original_size_bytes: Option<i64>,
+    pub(super) original_sha256: Option<String>,
     /// A JSON object.
-    tags: BTreeMap<String, String>,
-    course_id: Option<CourseId>,
-    course_code: Option<String>,
-    team_id: Option<TeamId>,
-    team_name: Option<String>,
-    author_id: Option<PersonId>,
-    author_name: Option<String>,
+    pub(super) tags: BTreeMap<String, String>,
+    pub(super) course_id: Option<CourseId>,
+    pub(super) course_code: Option<String>,
+    pub(super) team_id: Option<TeamId>,
+    pub(super) team_name: Option<String>,
+    pub(super) author_id: Option<PersonId>,
+    pub(super) author_name: Option<String>,
 }
-
-impl FromRow<'_, SqliteRow> for RunRow {
-    fn from_row(row: &SqliteRow) -> sqlx::Result<Self> {
-        Ok(Self {
-            seq: row.try_get("seq")?,
-            id: row.try_get("id")?,
-            kind: row.try_get("kind")?,
-            name: row.try_get("name")?,
-            status: row.try_get("status")?,
-            error: row.try_get("error")?,
-            created_at: row.try_get("created_at")?,
-            finished_at: row.try_get("finished_at")?,
-            params: row.try_get("params")?,
-            excitation: row.try_get("excitation")?,
-            initial: row.try_get("initial")?,
-            duration_s: row.try_get("duration_s")?,
-            sample_rate_hz: row.try_get("sample_rate_hz")?,
-            n_samples: row.try_get("n_samples")?,
-            notes: row.try_get("notes")?,
-            analysis: row.try_get("analysis")?,
-            job_id: row.try_get("job_id")?,
-            job_status: row.try_get("job_status")?,
-            job_progress: row.try_get("job_progress")?,
-            stored_channels: row.try_get("stored_channels")?,
-            experiment: row.try_get("experiment")?,
-            diagnostics: row.try_get("diagnostics")?,
-            original_filename: row.try_get("original_filename")?,
-            original_media_type: row.try_get("original_media_type")?,
-            original_size_bytes: row.try_get("original_size_bytes")?,
-            original_sha256: row.try_get("original_sha256")?,
-            tags: row.try_get::<Json<_>, _>("tags")?.0,
-            course_id: row.try_get("course_id")?,
-            course_code: row.try_get("course_code")?,
-            team_id: row.try_get("team_id")?,
-            team_name: row.try_get("team_name")?,
-            author_id: row.try_get("author_id")?,
-            author_name: row.try_get("author_name")?,
-        })
-    }
-}
-
-/// The columns [`RunRow`] reads, over [`RUN_SOURCES`].
-pub(super) const RUN_COLUMNS: &str = "r.seq, r.id, r.kind, r.name, r.status, r.error, \
-    r.created_at, r.finished_at, r.params, r.excitation, r.initial, r.duration_s, \
-    r.sample_rate_hz, r.n_samples, r.notes, r.analysis, j.id as job_id, \
-    j.status as job_status, j.progress as job_progress, \
-    (select group_concat(c.name) from run_channels c where c.run_seq = r.seq) as stored_channels, \
-    e.metadata as experiment, e.diagnostics, e.filename as original_filename, \
-    e.media_type as original_media_type, e.size_bytes as original_size_bytes, \
-    e.sha256 as original_sha256, \
-    (select coalesce(json_group_object(t.key, t.value), '{}') from run_tags t where t.run_seq = r.seq) as tags, \
-    co.id as course_id, co.code as course_code, tm.id as team_id, tm.name as team_name, \
-    pa.id as author_id, pa.display_name as author_name";
-
-/// The runs with their job (simulations) or experiment row (uploads).
-pub(super) const RUN_SOURCES: &str = "runs r left join jobs j on j.run_seq = r.seq \
-    left join experiments e on e.run_seq = r.seq \
-    left join courses co on co.seq = r.course_seq left join teams tm on tm.seq = r.team_seq \
-    left join people pa on pa.seq = r.author_seq";
 
 fn document<T: serde::de::DeserializeOwned>(
     text: Option<&str>,
@@ -518,5 +355,106 @@ impl RunRow {
                 author: self.author_name,
             },
         })
+    }
+}
+
+impl StoredJson {
+    /// The document as served; `None` (and an error logged) when the stored text is not
+    /// JSON.
+    #[must_use]
+    pub fn to_raw(&self) -> Option<Box<RawValue>> {
+        RawValue::from_string(self.0.clone())
+            .map_err(|e| tracing::error!(error = %e, "a stored JSON document is damaged"))
+            .ok()
+    }
+}
+
+impl StoredAnalysis {
+    /// Decodes a stored analysis document.
+    ///
+    /// # Errors
+    /// [`StoreError::Corrupt`] when it is not JSON.
+    pub(crate) fn decode(text: &str) -> Result<Self, StoreError> {
+        let corrupt = |e: serde_json::Error| StoreError::Corrupt(format!("analysis: {e}"));
+        // Reading the facts checks the whole text.
+        let doc: AnalysisDoc = serde_json::from_str(text).map_err(corrupt)?;
+        let document = StoredJson(text.to_owned());
+        let channels = [(Channel::ZS, doc.z_s), (Channel::ZU, doc.z_u)]
+            .into_iter()
+            .filter_map(|(c, doc)| {
+                let doc = doc?;
+                doc.error.is_none().then(|| (c, ChannelFacts::of(doc)))
+            })
+            .collect();
+        Ok(Self { document, channels })
+    }
+
+    /// The whole document, as stored and served.
+    #[must_use]
+    pub fn document(&self) -> Option<Box<RawValue>> {
+        self.document.to_raw()
+    }
+
+    /// The facts of a displacement channel whose analysis succeeded.
+    #[must_use]
+    pub fn channel(&self, channel: Channel) -> Option<&ChannelFacts> {
+        self.channels
+            .iter()
+            .find_map(|(c, facts)| (*c == channel).then_some(facts))
+    }
+}
+
+impl StoredRun {
+    /// The run's place in the order of runs (newest highest), for pagination cursors.
+    #[must_use]
+    pub fn seq(&self) -> i64 {
+        self.seq
+    }
+
+    #[must_use]
+    pub fn kind(&self) -> RunKind {
+        match self.source {
+            RunSource::Simulation(_) => RunKind::Simulation,
+            RunSource::Experiment(_) => RunKind::Experiment,
+        }
+    }
+
+    /// The channels the run offers: every channel of a simulation (with `contact` when it
+    /// models lift-off); what an experiment stored.
+    #[must_use]
+    pub fn channels(&self) -> Vec<Channel> {
+        match &self.source {
+            RunSource::Simulation(s) => Channel::of_run(&s.terms).to_vec(),
+            RunSource::Experiment(e) => e.channels.clone(),
+        }
+    }
+
+    /// The height to add to a simulation's displacements for absolute heights (a
+    /// release's rest height) [m].
+    #[must_use]
+    pub fn offset_m(&self) -> Option<f64> {
+        match &self.source {
+            RunSource::Simulation(s) => s.spec.excitation.offset_m(),
+            RunSource::Experiment(_) => None,
+        }
+    }
+
+    /// The parameter set of the run, as given: a simulation's, or the bench's that an
+    /// experiment's uploader stated.
+    #[must_use]
+    pub fn params(&self) -> Option<ParamSet> {
+        match &self.source {
+            RunSource::Simulation(s) => Some(ParamSet::from_parts(s.spec.params, s.terms)),
+            RunSource::Experiment(e) => e.params,
+        }
+    }
+
+    /// Samples per channel (0 for a simulation not run yet).
+    #[must_use]
+    pub fn n_samples(&self) -> usize {
+        match &self.source {
+            RunSource::Simulation(s) => s.spec.n_samples,
+            RunSource::Experiment(e) => e.n_samples,
+        }
     }
 }

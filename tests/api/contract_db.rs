@@ -1,7 +1,7 @@
-//! The database file as backups see it: whole after a clean stop, copied consistently
-//! while the server serves, and checked for damage.
+//! The SQLite database file as backups see it: whole after a clean stop, copied
+//! consistently while the server serves, and checked for damage.
 
-use crate::helpers::{TestApp, harmonic_request, spawn_app, spawn_app_with};
+use crate::helpers::{TestApp, harmonic_request, spawn_sqlite_app_with};
 use std::path::Path;
 use std::process::{Command, Output};
 
@@ -30,7 +30,7 @@ async fn simulate(app: &TestApp, n: usize) {
 /// The number of runs a server on `database` lists.
 async fn runs_in(database: &Path) -> usize {
     let db = database.to_str().unwrap().to_string();
-    let app = spawn_app_with(|c| c.database = db).await;
+    let app = spawn_sqlite_app_with(|c| c.database = db).await;
     let n = app.runs().await.len();
     app.stop().await;
     n
@@ -38,7 +38,7 @@ async fn runs_in(database: &Path) -> usize {
 
 #[tokio::test]
 async fn after_a_clean_stop_the_main_file_alone_holds_every_run() {
-    let app = spawn_app().await;
+    let app = spawn_sqlite_app_with(|_| {}).await;
     simulate(&app, 3).await;
     let db = app.db_path.clone();
     let dir = app.stop().await;
@@ -55,7 +55,7 @@ async fn after_a_clean_stop_the_main_file_alone_holds_every_run() {
 
 #[tokio::test]
 async fn a_backup_taken_while_serving_opens_with_every_run_and_never_overwrites() {
-    let app = spawn_app().await;
+    let app = spawn_sqlite_app_with(|_| {}).await;
     simulate(&app, 2).await;
     let out = tempfile::tempdir().unwrap();
     let backup = out.path().join("backup.db");
@@ -86,7 +86,7 @@ async fn a_backup_taken_while_serving_opens_with_every_run_and_never_overwrites(
 
 #[tokio::test]
 async fn db_check_fails_on_a_damaged_copy() {
-    let app = spawn_app().await;
+    let app = spawn_sqlite_app_with(|_| {}).await;
     simulate(&app, 2).await;
     let db = app.db_path.clone();
     let dir = app.stop().await;

@@ -1,5 +1,6 @@
 //! The test app of the server's black-box tests: the real application on 127.0.0.1:0 with
-//! a fresh SQLite file per test, requests and their answers, fixtures, synthetic tracks
+//! a fresh database per test (a SQLite file, or with `QUARTERCAR_TEST_BACKEND=postgres` a
+//! PostgreSQL database of its own), requests and their answers, fixtures, synthetic tracks
 //! and the assertions every module shares.
 
 use quartercar::app::{App, ServeConfig};
@@ -14,7 +15,11 @@ use tokio::task::JoinHandle;
 pub struct TestApp {
     pub base: String,
     pub client: reqwest::Client,
+    /// The SQLite file, for the tests that work on the file itself (meaningless when
+    /// `database` is a PostgreSQL URL).
     pub db_path: PathBuf,
+    /// What the server was started with: the SQLite path or the PostgreSQL URL.
+    pub database: String,
     shutdown: Option<oneshot::Sender<()>>,
     server: Option<JoinHandle<std::io::Result<()>>>,
     _dir: TempDir,
@@ -26,7 +31,20 @@ pub async fn spawn_app() -> TestApp {
 }
 
 /// Like [`spawn_app`], after `adjust` has changed the configuration.
+/// The backend is SQLite, or PostgreSQL when `QUARTERCAR_TEST_BACKEND=postgres`.
 pub async fn spawn_app_with(adjust: impl FnOnce(&mut ServeConfig)) -> TestApp {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let db_path = dir.path().join("nested").join("quartercar.db");
+    let database = if crate::postgres::selected() {
+        crate::postgres::fresh_database().await
+    } else {
+        db_path.to_str().expect("utf-8").to_string()
+    };
+    start_app_at(dir, db_path, database, adjust).await
+}
+
+/// Like [`spawn_app_with`], always on a SQLite file (for tests of the file itself).
+pub async fn spawn_sqlite_app_with(adjust: impl FnOnce(&mut ServeConfig)) -> TestApp {
     let dir = tempfile::tempdir().expect("temp dir");
     let db_path = dir.path().join("nested").join("quartercar.db");
     start_app_on(dir, db_path, adjust).await
@@ -48,15 +66,27 @@ pub async fn spawn_app_on_first_release_db() -> TestApp {
     start_app_on(dir, db_path, |_| {}).await
 }
 
-/// Starts the app on the database at `db_path` (in `dir`, kept while the app lives).
+/// Starts the app on the SQLite database at `db_path` (in `dir`, kept while the app lives).
 pub async fn start_app_on(
     dir: TempDir,
     db_path: PathBuf,
     adjust: impl FnOnce(&mut ServeConfig),
 ) -> TestApp {
-    let mut config = ServeConfig::for_database(db_path.to_str().unwrap());
+    let database = db_path.to_str().expect("utf-8").to_string();
+    start_app_at(dir, db_path, database, adjust).await
+}
+
+/// Starts the app on `database` (a SQLite path or a PostgreSQL URL).
+async fn start_app_at(
+    dir: TempDir,
+    db_path: PathBuf,
+    database: String,
+    adjust: impl FnOnce(&mut ServeConfig),
+) -> TestApp {
+    let mut config = ServeConfig::for_database(&database);
     config.workers = 2;
     adjust(&mut config);
+    let database = config.database.clone();
     let app = App::build(&config).await.expect("app starts");
     let base = format!("http://{}", app.addr);
     let (tx, rx) = oneshot::channel::<()>();
@@ -67,6 +97,7 @@ pub async fn start_app_on(
         base,
         client: reqwest::Client::new(),
         db_path,
+        database,
         shutdown: Some(tx),
         server: Some(server),
         _dir: dir,
@@ -254,17 +285,27 @@ impl TestApp {
 
     /// Number of jobs of every kind in the database.
     pub async fn job_count(&self) -> i64 {
-        let pool = sqlx::SqlitePool::connect_with(
-            quartercar::store::connect_options(self.db_path.to_str().unwrap()).unwrap(),
-        )
-        .await
-        .expect("db");
-        let n = sqlx::query_scalar("select count(*) from jobs")
-            .fetch_one(&pool)
+        self.count("select count(*) from jobs").await
+    }
+
+    /// The number a `select count(*) …` of `sql` (no parameters) answers, read directly
+    /// from the database on either backend.
+    pub async fn count(&self, sql: &str) -> i64 {
+        if quartercar::store::is_postgres(&self.database) {
+            let pool = sqlx::PgPool::connect(&self.database).await.expect("db");
+            let n = sqlx::query_scalar(sql).fetch_one(&pool).await.expect(sql);
+            pool.close().await;
+            n
+        } else {
+            let pool = sqlx::SqlitePool::connect_with(
+                quartercar::store::connect_options(&self.database).unwrap(),
+            )
             .await
-            .expect("count");
-        pool.close().await;
-        n
+            .expect("db");
+            let n = sqlx::query_scalar(sql).fetch_one(&pool).await.expect(sql);
+            pool.close().await;
+            n
+        }
     }
 
     /// Uploads a Tracker table (mass A: `t`, `x`, `y`) of the sprung-mass track as an

@@ -21,6 +21,7 @@ mod migration;
 mod modal;
 mod nonlinear;
 mod openapi;
+mod postgres;
 mod races;
 mod restart;
 mod service;

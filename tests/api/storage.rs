@@ -1,9 +1,10 @@
-//! The on-disk cost of samples: at most 8.5 bytes per stored value on a 100-run database.
+//! The on-disk cost of samples: at most 8.5 bytes per stored value on a 100-run database,
+//! on either backend.
 
 use crate::helpers::{harmonic_request, spawn_app};
 use sqlx::Row;
 
-/// The budget per stored sample value, including SQLite's page overhead [bytes].
+/// The budget per stored sample value, including the engine's page overhead [bytes].
 const MAX_BYTES_PER_VALUE: f64 = 8.5;
 
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
@@ -21,8 +22,26 @@ async fn a_hundred_runs_cost_at_most_8_5_bytes_per_stored_value() {
         let run = app.follow(link).await;
         assert_eq!(run["status"], "succeeded", "{run}");
     }
-    let db = app.db_path.clone();
-    let _dir = app.stop().await;
+    let (bytes, values) = if quartercar::store::is_postgres(&app.database) {
+        let database = app.database.clone();
+        let _dir = app.stop().await;
+        postgres_bytes_and_values(&database).await
+    } else {
+        let db = app.db_path.clone();
+        let _dir = app.stop().await;
+        sqlite_bytes_and_values(&db).await
+    };
+    assert_eq!(values, 100 * 4 * 10_001);
+    let per_value = bytes / values as f64;
+    println!("{per_value:.4} bytes per stored value ({bytes} bytes, {values} values)");
+    assert!(
+        per_value <= MAX_BYTES_PER_VALUE,
+        "{per_value:.3} bytes per value"
+    );
+}
+
+/// The size of the vacuumed file and the number of stored values.
+async fn sqlite_bytes_and_values(db: &std::path::Path) -> (f64, i64) {
     let pool = sqlx::SqlitePool::connect(&format!("sqlite://{}", db.display()))
         .await
         .unwrap();
@@ -37,12 +56,28 @@ async fn a_hundred_runs_cost_at_most_8_5_bytes_per_stored_value() {
         .unwrap()
         .get(0);
     pool.close().await;
-    assert_eq!(values, 100 * 4 * 10_001);
-    let bytes = std::fs::metadata(&db).unwrap().len() as f64;
-    let per_value = bytes / values as f64;
-    println!("{per_value:.4} bytes per stored value ({bytes} bytes, {values} values)");
-    assert!(
-        per_value <= MAX_BYTES_PER_VALUE,
-        "{per_value:.3} bytes per value"
-    );
+    (std::fs::metadata(db).unwrap().len() as f64, values)
+}
+
+/// The size on disk of the vacuumed tables of runs (rows, out-of-line values and
+/// indexes: the database's fixed catalog is not the runs' cost) and the number of stored
+/// values.
+async fn postgres_bytes_and_values(database: &str) -> (f64, i64) {
+    let pool = sqlx::PgPool::connect(database).await.unwrap();
+    sqlx::raw_sql("vacuum").execute(&pool).await.unwrap();
+    let values: i64 = sqlx::query("select sum(length(data))::bigint / 8 from run_channels")
+        .fetch_one(&pool)
+        .await
+        .unwrap()
+        .get(0);
+    let bytes: i64 = sqlx::query(
+        "select (pg_total_relation_size('run_channels') + pg_total_relation_size('runs') \
+         + pg_total_relation_size('jobs'))::bigint",
+    )
+    .fetch_one(&pool)
+    .await
+    .unwrap()
+    .get(0);
+    pool.close().await;
+    (bytes as f64, values)
 }

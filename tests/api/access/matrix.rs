@@ -121,16 +121,11 @@ fn expect(kind: Kind, caller: Caller, released: bool) -> Expect {
 /// request started has finished (a sweep stores its runs when it ends, which would
 /// otherwise land between two readings).
 async fn fingerprint(app: &TestApp) -> Vec<i64> {
-    let pool = sqlx::SqlitePool::connect(&format!("sqlite://{}", app.db_path.display()))
-        .await
-        .expect("read the database");
     let deadline = std::time::Instant::now() + std::time::Duration::from_secs(120);
     loop {
-        let busy: i64 =
-            sqlx::query_scalar("select count(*) from jobs where status in ('queued', 'running')")
-                .fetch_one(&pool)
-                .await
-                .expect("count busy jobs");
+        let busy = app
+            .count("select count(*) from jobs where status in ('queued', 'running')")
+            .await;
         if busy == 0 {
             break;
         }
@@ -144,15 +139,14 @@ async fn fingerprint(app: &TestApp) -> Vec<i64> {
     for q in [
         "select count(*) from runs",
         "select count(*) from jobs",
-        "select count(*) from jobs where cancel_requested = 1 or status = 'cancelled'",
+        "select count(*) from jobs where cancel_requested or status = 'cancelled'",
         "select count(*) from api_tokens",
         "select count(*) from api_tokens where revoked_at is not null",
         "select count(*) from sessions",
         "select count(*) from courses where results_release_at is not null",
     ] {
-        out.push(sqlx::query_scalar(q).fetch_one(&pool).await.expect(q));
+        out.push(app.count(q).await);
     }
-    pool.close().await;
     out
 }
 

@@ -2,24 +2,16 @@
 //! regenerated from its excitation (it is never stored) with the velocity its engine
 //! integrated.
 
-use super::run::{RunSource, StoredRun};
+use super::Backend;
+use super::dialect::*;
 use super::runs::get_channels;
-use super::{Store, StoreError};
 use crate::model::channels::{Channel, SimulatedSeries};
 use crate::model::nonlinear::integrated_road_velocity;
 use crate::model::series::{MeasuredSeries, RunSeries};
+use crate::store::StoreError;
+use crate::store::run::{RunSource, StoredRun};
 
-impl Store {
-    /// Loads from storage what reading `channels` of `run` needs, as the run's kind of
-    /// series. The run's row and its channels are read in one read transaction, so they
-    /// come from one snapshot of the database: a run deleted meanwhile is not found, never
-    /// read in part. Regenerating a road (an ISO profile over many samples) is CPU work,
-    /// so it runs on a blocking thread.
-    ///
-    /// # Errors
-    /// [`StoreError::NotFound`] when the run was deleted meanwhile (or is no longer
-    /// finished); [`StoreError::Corrupt`] when a finished run lacks a channel or its
-    /// channels disagree with it on the number of samples; database errors.
+impl Backend {
     pub async fn load_series(
         &self,
         run: &StoredRun,
@@ -28,10 +20,10 @@ impl Store {
         let simulated = matches!(run.source, RunSource::Simulation(_));
         let needed = RunSeries::needed_for(simulated, channels);
         let mut stored = {
-            let mut snapshot = self.read.begin().await?;
+            let mut snapshot = self.snapshot().await?;
             // The same run (its unique id at its seq, which SQLite may reuse after a
             // delete), still finished, in this snapshot.
-            let same: Option<i64> = sqlx::query_scalar(
+            let same: Option<i64> = query_scalar(
                 "select seq from runs where seq = ? and id = ? and status = 'succeeded'",
             )
             .bind(run.seq)
@@ -108,10 +100,6 @@ impl Store {
         ))
     }
 
-    /// The measured track of an experiment: `t`, `z_s` and, when stored, `z_u`.
-    ///
-    /// # Errors
-    /// [`StoreError::NotFound`] for a run that is not an experiment; database errors.
     pub async fn load_track(&self, run: &StoredRun) -> Result<MeasuredSeries, StoreError> {
         match self.load_series(run, &MeasuredSeries::STORED).await? {
             RunSeries::Measured(m) => Ok(m),

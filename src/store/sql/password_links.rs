@@ -2,25 +2,26 @@
 //! replaces a person's unused links; using one sets the password, spends the link and
 //! ends the person's page sessions, in one transaction.
 
-use super::ids::PersonId;
+use super::Backend;
+use super::dialect::*;
 use super::people::PERSON_COLUMNS;
-use super::{NOW, NOW_PLUS, Person, Store, StoreError, plus};
-use sqlx::SqliteConnection;
+use crate::store::ids::PersonId;
+use crate::store::{Person, StoreError, plus};
 use std::time::Duration;
 
 /// Stores a link of the person `person_seq` inside a write transaction, in place of their
 /// unused ones.
 pub(super) async fn insert(
-    tx: &mut SqliteConnection,
+    tx: &mut DbConnection,
     hash: &str,
     person_seq: i64,
     lifetime: Duration,
 ) -> Result<(), StoreError> {
-    sqlx::query("delete from password_links where person_seq = ? and used_at is null")
+    query("delete from password_links where person_seq = ? and used_at is null")
         .bind(person_seq)
         .execute(&mut *tx)
         .await?;
-    sqlx::query(&format!(
+    query(&format!(
         "insert into password_links (hash, person_seq, created_at, expires_at) \
          values (?, ?, {NOW}, {NOW_PLUS})"
     ))
@@ -32,12 +33,7 @@ pub(super) async fn insert(
     Ok(())
 }
 
-impl Store {
-    /// Stores a set-password link for `person`, valid for `lifetime`; the person's
-    /// earlier unused links stop working.
-    ///
-    /// # Errors
-    /// [`StoreError::NotFound`] when there is no such person.
+impl Backend {
     pub async fn create_password_link(
         &self,
         hash: &str,
@@ -45,7 +41,7 @@ impl Store {
         lifetime: Duration,
     ) -> Result<(), StoreError> {
         let mut tx = self.write.begin().await?;
-        let person_seq: i64 = sqlx::query_scalar("select seq from people where id = ?")
+        let person_seq: i64 = query_scalar("select seq from people where id = ?")
             .bind(person)
             .fetch_one(&mut *tx)
             .await?;
@@ -54,12 +50,8 @@ impl Store {
         Ok(())
     }
 
-    /// The person an unused, unexpired link is for (to show whose password is set).
-    ///
-    /// # Errors
-    /// [`StoreError::NotFound`] when the link is unknown, used or expired.
     pub async fn password_link(&self, hash: &str) -> Result<Person, StoreError> {
-        Ok(sqlx::query_as(&format!(
+        Ok(query_as(&format!(
             "select {PERSON_COLUMNS} from password_links l join people p on p.seq = l.person_seq \
              where l.hash = ? and l.used_at is null and l.expires_at > {NOW}"
         ))
@@ -68,18 +60,13 @@ impl Store {
         .await?)
     }
 
-    /// Spends a link: sets the person's password hash (a PHC string), marks the link used
-    /// and ends the person's sessions. Returns the person.
-    ///
-    /// # Errors
-    /// [`StoreError::NotFound`] when the link is unknown, used or expired.
     pub async fn consume_password_link(
         &self,
         hash: &str,
         password_hash: &str,
     ) -> Result<PersonId, StoreError> {
         let mut tx = self.write.begin().await?;
-        let person_seq: i64 = sqlx::query_scalar(&format!(
+        let person_seq: i64 = query_scalar(&format!(
             "update password_links set used_at = {NOW} \
              where hash = ? and used_at is null and expires_at > {NOW} returning person_seq"
         ))
@@ -87,7 +74,7 @@ impl Store {
         .fetch_one(&mut *tx)
         .await?;
         let person: PersonId =
-            sqlx::query_scalar("update people set password_hash = ? where seq = ? returning id")
+            query_scalar("update people set password_hash = ? where seq = ? returning id")
                 .bind(password_hash)
                 .bind(person_seq)
                 .fetch_one(&mut *tx)

@@ -9,7 +9,7 @@
 //! checkpoint is kept only as a backstop, at [`BACKSTOP_PAGES`], for when the disk falls
 //! so far behind that the log would otherwise grow without bound.
 
-use super::StoreError;
+use crate::store::StoreError;
 use sqlx::sqlite::{SqliteConnectOptions, SqlitePool, SqlitePoolOptions};
 use std::time::Duration;
 
@@ -60,7 +60,8 @@ pub(super) async fn start(options: SqliteConnectOptions) -> Result<SqlitePool, S
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::store::Store;
+    use crate::store::sqlite::Backend;
+
     use sqlx::Row;
 
     /// Rows of table `scratch` as the main file alone holds them (the log ignored).
@@ -86,7 +87,7 @@ mod tests {
     async fn commits_reach_the_database_file_without_an_inline_checkpoint() {
         let dir = tempfile::tempdir().expect("temp dir");
         let path = dir.path().join("c.db");
-        let store = Store::open(path.to_str().expect("utf-8"))
+        let store = Backend::open(path.to_str().expect("utf-8"))
             .await
             .expect("open");
         let backstop: i64 = sqlx::query("pragma wal_autocheckpoint")

@@ -2,13 +2,21 @@
 //! Both open an existing database without migrating or changing it, so they can run
 //! beside a serving process (WAL mode lets a reader work next to the writer).
 
-use super::{BUSY_TIMEOUT, StoreError, location};
+use super::location;
+use crate::store::{BUSY_TIMEOUT, StoreError};
 use sqlx::sqlite::SqlitePoolOptions;
 use sqlx::{Row, SqlitePool};
 use std::path::Path;
 
 /// One connection to an existing database, its pragmas as they are.
 async fn attach(database: &str) -> Result<SqlitePool, StoreError> {
+    if crate::store::is_postgres(database) {
+        return Err(StoreError::Invalid(
+            "db backup and db check read a SQLite file; a PostgreSQL database is backed up \
+             with pg_dump and checked by its server"
+                .into(),
+        ));
+    }
     let options = location(database)?
         .create_if_missing(false)
         .busy_timeout(BUSY_TIMEOUT);

@@ -1,0 +1,383 @@
+//! The queries of [`crate::store::jobs`]'s rows, compiled once per backend (see [`crate::store`]).
+
+use super::Backend;
+use super::dialect::*;
+use super::owner::{OWNER_COLUMNS, OWNER_VALUES, push_visibility};
+use super::runs::{insert_channels, insert_simulation_row};
+use crate::store::StoreError;
+use crate::store::ids::JobId;
+use crate::store::jobs::*;
+use crate::store::kinds::{JobKind, JobStatus, RunStatus};
+use crate::store::owner::Owner;
+use serde_json::Value;
+use sqlx::{FromRow, QueryBuilder, Row};
+
+impl FromRow<'_, DbRow> for JobRow {
+    fn from_row(row: &DbRow) -> sqlx::Result<Self> {
+        Ok(Self {
+            seq: row.try_get("seq")?,
+            id: row.try_get("id")?,
+            kind: row.try_get("kind")?,
+            run_id: row.try_get("run_id")?,
+            status: row.try_get("status")?,
+            progress: row.try_get("progress")?,
+            attempts: row.try_get("attempts")?,
+            cancel_requested: row.try_get("cancel_requested")?,
+            error: row.try_get("error")?,
+            created_at: row.try_get("created_at")?,
+            started_at: row.try_get("started_at")?,
+            finished_at: row.try_get("finished_at")?,
+            result: row.try_get("result")?,
+            course_id: row.try_get("course_id")?,
+            team_id: row.try_get("team_id")?,
+            author_id: row.try_get("author_id")?,
+        })
+    }
+}
+
+impl FromRow<'_, DbRow> for ClaimedJob {
+    fn from_row(row: &DbRow) -> sqlx::Result<Self> {
+        Ok(Self {
+            seq: row.try_get("seq")?,
+            id: row.try_get("id")?,
+            kind: row.try_get("kind")?,
+            run_seq: row.try_get("run_seq")?,
+            run_id: None,
+            attempts: row.try_get("attempts")?,
+            spec: row.try_get("spec")?,
+        })
+    }
+}
+
+const JOB_COLUMNS: &str = "j.seq, j.id, j.kind, r.id as run_id, j.status, j.progress, \
+    j.attempts, j.cancel_requested, j.error, j.created_at, j.started_at, j.finished_at, \
+    co.id as course_id, tm.id as team_id, pa.id as author_id";
+
+/// The jobs with their run (simulations) and owner.
+const JOB_SOURCES: &str = "jobs j left join runs r on r.seq = j.run_seq \
+    left join courses co on co.seq = j.course_seq left join teams tm on tm.seq = j.team_seq \
+    left join people pa on pa.seq = j.author_seq";
+
+/// Refuses a new job, inside its write transaction, when `capacity` jobs are waiting.
+pub(super) async fn ensure_room(tx: &mut DbConnection, capacity: usize) -> Result<(), StoreError> {
+    let waiting: i64 = query_scalar("select count(*) from jobs where status = 'queued'")
+        .fetch_one(&mut *tx)
+        .await?;
+    if waiting as usize >= capacity {
+        return Err(StoreError::QueueFull { capacity });
+    }
+    Ok(())
+}
+
+impl Backend {
+    pub async fn claim_next_job(&self) -> Result<Option<ClaimedJob>, StoreError> {
+        let mut tx = self.write.begin().await?;
+        let mut job: Option<ClaimedJob> = query_as(&format!(
+            "update jobs set status = 'running', attempts = attempts + 1, started_at = {NOW}, \
+             progress = 0 \
+             where seq = (select seq from jobs where status = 'queued' order by seq limit 1{SKIP_LOCKED}) \
+             and status = 'queued' \
+             returning seq, id, kind, run_seq, attempts, spec"
+        ))
+        .fetch_optional(&mut *tx)
+        .await?;
+        if let Some(job) = &mut job
+            && let Some(run_seq) = job.run_seq
+        {
+            job.run_id = Some(
+                query_scalar("update runs set status = 'running' where seq = ? returning id")
+                    .bind(run_seq)
+                    .fetch_one(&mut *tx)
+                    .await?,
+            );
+        }
+        tx.commit().await?;
+        Ok(job)
+    }
+
+    pub async fn set_progress(&self, job: &ClaimedJob, progress: f64) -> Result<bool, StoreError> {
+        let cancel: Option<bool> = query_scalar(
+            "update jobs set progress = ? where seq = ? and status = 'running' \
+             returning cancel_requested",
+        )
+        .bind(progress.clamp(0.0, 1.0))
+        .bind(job.seq)
+        .fetch_optional(&self.write)
+        .await?;
+        // A job that is gone (its run deleted) or no longer running should stop too.
+        Ok(cancel.unwrap_or(true))
+    }
+
+    pub async fn complete_simulation(
+        &self,
+        job: &ClaimedJob,
+        channels: &[(&str, &[f64])],
+        analysis: &Value,
+        n_samples: usize,
+    ) -> Result<bool, StoreError> {
+        let mut tx = self.write.begin().await?;
+        let done = query(&format!(
+            "update jobs set status = 'succeeded', progress = 1, finished_at = {NOW} \
+             where seq = ? and status = 'running' and attempts = ?"
+        ))
+        .bind(job.seq)
+        .bind(job.attempts)
+        .execute(&mut *tx)
+        .await?;
+        if done.rows_affected() == 0 {
+            return Ok(false);
+        }
+        let run_seq = job
+            .run_seq
+            .ok_or_else(|| StoreError::Corrupt(format!("simulation job {} has no run", job.id)))?;
+        insert_channels(&mut tx, run_seq, channels).await?;
+        query(&format!(
+            "update runs set status = 'succeeded', finished_at = {NOW}, analysis = ?, \
+             n_samples = ? where seq = ?"
+        ))
+        .bind(analysis.to_string())
+        .bind(n_samples as i64)
+        .bind(run_seq)
+        .execute(&mut *tx)
+        .await?;
+        tx.commit().await?;
+        Ok(true)
+    }
+
+    pub async fn insert_study(
+        &self,
+        id: &JobId,
+        kind: JobKind,
+        spec_json: &str,
+        capacity: usize,
+        owner: &Owner,
+    ) -> Result<(), StoreError> {
+        let mut tx = self.write.begin().await?;
+        ensure_room(&mut tx, capacity).await?;
+        query(&format!(
+            "insert into jobs (id, kind, status, spec, created_at, {OWNER_COLUMNS}) \
+             values (?, ?, 'queued', ?, {NOW}, {OWNER_VALUES})"
+        ))
+        .bind(id)
+        .bind(kind)
+        .bind(spec_json)
+        .bind(owner.course.as_ref())
+        .bind(owner.team.as_ref())
+        .bind(owner.author.as_ref())
+        .execute(&mut *tx)
+        .await?;
+        tx.commit().await?;
+        Ok(())
+    }
+
+    pub async fn complete_study(
+        &self,
+        job: &ClaimedJob,
+        result_json: &str,
+        runs: &[StudyRun<'_>],
+    ) -> Result<bool, StoreError> {
+        let mut tx = self.write.begin().await?;
+        let done = query(&format!(
+            "update jobs set status = 'succeeded', progress = 1, finished_at = {NOW}, result = ? \
+             where seq = ? and status = 'running' and attempts = ?"
+        ))
+        .bind(result_json)
+        .bind(job.seq)
+        .bind(job.attempts)
+        .execute(&mut *tx)
+        .await?;
+        if done.rows_affected() == 0 {
+            return Ok(false);
+        }
+        for run in runs {
+            let run_seq = insert_simulation_row(
+                &mut tx,
+                &run.run_id,
+                &run.simulation,
+                RunStatus::Succeeded,
+                &Owner::NONE,
+            )
+            .await?;
+            // A study's runs belong to whoever owns the study.
+            query(&format!(
+                "update runs set finished_at = {NOW}, analysis = ?, \
+                 ({OWNER_COLUMNS}) = (select {OWNER_COLUMNS} from jobs where seq = ?) \
+                 where seq = ?"
+            ))
+            .bind(run.analysis.to_string())
+            .bind(job.seq)
+            .bind(run_seq)
+            .execute(&mut *tx)
+            .await?;
+            insert_channels(&mut tx, run_seq, &run.channels).await?;
+        }
+        tx.commit().await?;
+        Ok(true)
+    }
+
+    pub async fn finish_job_unsuccessfully(
+        &self,
+        job: &ClaimedJob,
+        status: JobStatus,
+        reason: &str,
+    ) -> Result<(), StoreError> {
+        let mut tx = self.write.begin().await?;
+        let done = query(&format!(
+            "update jobs set status = ?, error = ?, finished_at = {NOW} \
+             where seq = ? and status = 'running'"
+        ))
+        .bind(status)
+        .bind(reason)
+        .bind(job.seq)
+        .execute(&mut *tx)
+        .await?;
+        if done.rows_affected() > 0 {
+            query(&format!(
+                "update runs set status = ?, error = ?, finished_at = {NOW} where seq = ?"
+            ))
+            .bind(status)
+            .bind(reason)
+            .bind(job.run_seq)
+            .execute(&mut *tx)
+            .await?;
+        }
+        tx.commit().await?;
+        Ok(())
+    }
+
+    pub async fn requeue_job(&self, job: &ClaimedJob) -> Result<bool, StoreError> {
+        let mut tx = self.write.begin().await?;
+        let done = query(
+            "update jobs set status = 'queued', progress = 0, started_at = null, \
+             attempts = case when attempts > 0 then attempts - 1 else 0 end \
+             where seq = ? and status = 'running' and attempts = ?",
+        )
+        .bind(job.seq)
+        .bind(job.attempts)
+        .execute(&mut *tx)
+        .await?;
+        let requeued = done.rows_affected() > 0;
+        if requeued && let Some(run_seq) = job.run_seq {
+            query("update runs set status = 'queued' where seq = ?")
+                .bind(run_seq)
+                .execute(&mut *tx)
+                .await?;
+        }
+        tx.commit().await?;
+        Ok(requeued)
+    }
+
+    pub async fn cancel_job(&self, job_id: &JobId) -> Result<CancelOutcome, StoreError> {
+        let mut tx = self.write.begin().await?;
+        let (seq, run_seq, status): (i64, Option<i64>, JobStatus) =
+            query_as("select seq, run_seq, status from jobs where id = ?")
+                .bind(job_id)
+                .fetch_one(&mut *tx)
+                .await?;
+        let outcome = match status {
+            JobStatus::Queued => {
+                query(&format!(
+                    "update jobs set status = 'cancelled', error = 'cancelled by request', \
+                     finished_at = {NOW} where seq = ?"
+                ))
+                .bind(seq)
+                .execute(&mut *tx)
+                .await?;
+                query(&format!(
+                    "update runs set status = 'cancelled', error = 'cancelled by request', \
+                     finished_at = {NOW} where seq = ?"
+                ))
+                .bind(run_seq)
+                .execute(&mut *tx)
+                .await?;
+                CancelOutcome::Cancelled
+            }
+            JobStatus::Running => {
+                query("update jobs set cancel_requested = true where seq = ?")
+                    .bind(seq)
+                    .execute(&mut *tx)
+                    .await?;
+                CancelOutcome::Requested
+            }
+            _ => CancelOutcome::AlreadyFinished,
+        };
+        tx.commit().await?;
+        Ok(outcome)
+    }
+
+    pub async fn requeue_unfinished_jobs(
+        &self,
+        max_attempts: i64,
+    ) -> Result<(u64, u64), StoreError> {
+        let mut tx = self.write.begin().await?;
+        let reason = format!("gave up after {max_attempts} attempts that did not finish");
+        let failed = query(&format!(
+            "update jobs set status = 'failed', error = ?, finished_at = {NOW} \
+             where status = 'running' and attempts >= ?"
+        ))
+        .bind(&reason)
+        .bind(max_attempts)
+        .execute(&mut *tx)
+        .await?
+        .rows_affected();
+        let requeued =
+            query("update jobs set status = 'queued', progress = 0 where status = 'running'")
+                .execute(&mut *tx)
+                .await?
+                .rows_affected();
+        query(
+            "update runs set status = (select j.status from jobs j where j.run_seq = runs.seq), \
+             error = (select j.error from jobs j where j.run_seq = runs.seq) \
+             where status = 'running'",
+        )
+        .execute(&mut *tx)
+        .await?;
+        tx.commit().await?;
+        Ok((requeued, failed))
+    }
+
+    pub async fn get_job(&self, id: &JobId) -> Result<StoredJob, StoreError> {
+        let row: JobRow = query_as(&format!(
+            "select {JOB_COLUMNS}, j.result from {JOB_SOURCES} where j.id = ?"
+        ))
+        .bind(id)
+        .fetch_one(&self.read)
+        .await?;
+        row.decode()
+    }
+
+    pub async fn list_studies(
+        &self,
+        kind: JobKind,
+        filter: &StudyFilter,
+    ) -> Result<Vec<StoredJob>, StoreError> {
+        let result = if kind == JobKind::Sweep {
+            "null as result"
+        } else {
+            "j.result"
+        };
+        let mut q = QueryBuilder::<Db>::new(format!(
+            "select {JOB_COLUMNS}, {result} from {JOB_SOURCES} where j.kind = "
+        ));
+        q.push_bind(kind);
+        if let Some(status) = filter.status {
+            q.push(" and j.status = ").push_bind(status);
+        }
+        push_visibility(&mut q, &filter.visibility, "j");
+        if let Some(cursor) = filter.before_seq {
+            q.push(" and j.seq < ").push_bind(cursor);
+        }
+        q.push(" order by j.seq desc limit ")
+            .push_bind(filter.limit);
+        let rows: Vec<JobRow> = q.build_query_as().fetch_all(&self.read).await?;
+        rows.into_iter().map(JobRow::decode).collect()
+    }
+
+    pub async fn queued_jobs(&self) -> Result<i64, StoreError> {
+        Ok(
+            query_scalar("select count(*) from jobs where status = 'queued'")
+                .fetch_one(&self.read)
+                .await?,
+        )
+    }
+}

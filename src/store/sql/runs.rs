@@ -1,0 +1,228 @@
+//! The queries of [`crate::store::runs`]'s rows, compiled once per backend (see [`crate::store`]).
+
+use super::Backend;
+use super::dialect::*;
+use super::jobs::ensure_room;
+use super::owner::{OWNER_COLUMNS, OWNER_VALUES, push_visibility};
+use super::run::{RUN_COLUMNS, RUN_SOURCES};
+use crate::model::params::ParamSet;
+use crate::model::spec::Simulation;
+use crate::store::ids::{JobId, RunId};
+use crate::store::kinds::{RunKind, RunStatus};
+use crate::store::owner::Owner;
+use crate::store::run::{RunRow, StoredRun};
+use crate::store::runs::*;
+use crate::store::{StoreError, blob};
+use sqlx::{QueryBuilder, Row};
+use std::collections::BTreeMap;
+
+fn encode<T: serde::Serialize>(value: &T) -> Result<String, StoreError> {
+    serde_json::to_string(value).map_err(|e| StoreError::Corrupt(e.to_string()))
+}
+
+/// Inserts a simulation run's row and tags with `status` inside a write transaction;
+/// returns its `seq`. The row holds the whole simulation: parameters, excitation, initial
+/// state and grid.
+pub(super) async fn insert_simulation_row(
+    tx: &mut DbConnection,
+    run_id: &RunId,
+    sim: &Simulation,
+    status: RunStatus,
+    owner: &Owner,
+) -> Result<i64, StoreError> {
+    let spec = &sim.spec;
+    let run_seq: i64 = query_scalar(&format!(
+        "insert into runs (id, kind, name, status, created_at, params, excitation, initial, \
+         duration_s, sample_rate_hz, n_samples, notes, {OWNER_COLUMNS}) \
+         values (?, ?, ?, ?, {NOW}, ?, ?, ?, ?, ?, ?, ?, {OWNER_VALUES}) returning seq"
+    ))
+    .bind(run_id)
+    .bind(RunKind::Simulation)
+    .bind(&sim.meta.name)
+    .bind(status)
+    .bind(encode(&ParamSet::from_parts(spec.params, sim.terms))?)
+    .bind(encode(&spec.excitation)?)
+    .bind(sim.initial_input.as_ref().map(encode).transpose()?)
+    .bind(spec.duration_s)
+    .bind(spec.sample_rate_hz)
+    .bind(spec.n_samples as i64)
+    .bind(&sim.meta.notes)
+    .bind(owner.course.as_ref())
+    .bind(owner.team.as_ref())
+    .bind(owner.author.as_ref())
+    .fetch_one(&mut *tx)
+    .await?;
+    insert_tags(tx, run_seq, &sim.meta.tags).await?;
+    Ok(run_seq)
+}
+
+/// Inserts a run's tags inside a write transaction.
+pub(super) async fn insert_tags(
+    tx: &mut DbConnection,
+    run_seq: i64,
+    tags: &BTreeMap<String, String>,
+) -> Result<(), StoreError> {
+    for (key, value) in tags {
+        query("insert into run_tags (run_seq, key, value) values (?, ?, ?)")
+            .bind(run_seq)
+            .bind(key)
+            .bind(value)
+            .execute(&mut *tx)
+            .await?;
+    }
+    Ok(())
+}
+
+/// Inserts a run's sample channels (little-endian f64 blobs) inside a write transaction.
+pub(super) async fn insert_channels(
+    tx: &mut DbConnection,
+    run_seq: i64,
+    channels: &[(&str, &[f64])],
+) -> Result<(), StoreError> {
+    if channels.is_empty() {
+        return Ok(());
+    }
+    // One statement for all channels: one round trip to the database thread.
+    let mut insert = QueryBuilder::<Db>::new("insert into run_channels (run_seq, name, data) ");
+    insert.push_values(channels, |mut row, (name, values)| {
+        row.push_bind(run_seq)
+            .push_bind(*name)
+            .push_bind(blob::encode(values));
+    });
+    insert.build().execute(&mut *tx).await?;
+    Ok(())
+}
+
+/// The stored channels `names` of the run at `run_seq`, decoded, read on `conn` (inside
+/// the caller's transaction, so with the run's row from the same snapshot).
+///
+/// # Errors
+/// [`StoreError::Corrupt`] when a blob is not a whole number of f64 values.
+pub(super) async fn get_channels(
+    conn: &mut DbConnection,
+    run_seq: i64,
+    names: &[&str],
+) -> Result<BTreeMap<String, Vec<f64>>, StoreError> {
+    let mut q = QueryBuilder::<Db>::new("select name, data from run_channels where run_seq = ");
+    q.push_bind(run_seq).push(" and name in (");
+    let mut list = q.separated(", ");
+    for n in names {
+        list.push_bind(n.to_string());
+    }
+    q.push(")");
+    let rows = q.build().fetch_all(&mut *conn).await?;
+    let mut out = BTreeMap::new();
+    for row in rows {
+        let name: String = row.get(0);
+        let data: Vec<u8> = row.get(1);
+        let values = blob::decode(&data)
+            .ok_or_else(|| StoreError::Corrupt(format!("channel {name} of run {run_seq}")))?;
+        out.insert(name, values);
+    }
+    Ok(out)
+}
+
+impl Backend {
+    pub async fn insert_simulation(
+        &self,
+        job_id: &JobId,
+        sim: &Simulation,
+        job_spec: &str,
+        capacity: usize,
+        owner: &Owner,
+    ) -> Result<RunId, StoreError> {
+        let mut tx = self.write.begin().await?;
+        ensure_room(&mut tx, capacity).await?;
+        let run_id = RunId::new();
+        let run_seq =
+            insert_simulation_row(&mut tx, &run_id, sim, RunStatus::Queued, owner).await?;
+        query(&format!(
+            "insert into jobs (id, kind, run_seq, status, spec, created_at, {OWNER_COLUMNS}) \
+             select ?, 'simulation', seq, 'queued', ?, {NOW}, {OWNER_COLUMNS} from runs where seq = ?"
+        ))
+        .bind(job_id)
+        .bind(job_spec)
+        .bind(run_seq)
+        .execute(&mut *tx)
+        .await?;
+        tx.commit().await?;
+        Ok(run_id)
+    }
+
+    pub async fn get_run(&self, id: &RunId) -> Result<StoredRun, StoreError> {
+        let row: RunRow = query_as(&format!(
+            "select {RUN_COLUMNS} from {RUN_SOURCES} where r.id = ?"
+        ))
+        .bind(id)
+        .fetch_one(&self.read)
+        .await?;
+        row.decode()
+    }
+
+    pub async fn list_runs(&self, filter: &RunFilter) -> Result<Vec<StoredRun>, StoreError> {
+        let mut q = QueryBuilder::<Db>::new(format!(
+            "select {RUN_COLUMNS} from {RUN_SOURCES} where 1 = 1"
+        ));
+        if let Some(kind) = &filter.kind {
+            q.push(" and r.kind = ").push_bind(*kind);
+        }
+        if let Some(name) = &filter.name {
+            let escaped = name
+                .replace('\\', "\\\\")
+                .replace('%', "\\%")
+                .replace('_', "\\_");
+            q.push(format!(" and r.name {LIKE} "))
+                .push_bind(format!("%{escaped}%"))
+                .push(" escape '\\'");
+        }
+        for (key, value) in &filter.tags {
+            q.push(" and exists (select 1 from run_tags t where t.run_seq = r.seq and t.key = ")
+                .push_bind(key.clone())
+                .push(" and t.value = ")
+                .push_bind(value.clone())
+                .push(")");
+        }
+        for (name, lo, hi) in &filter.param_ranges {
+            // `name` is one of the fixed parameter names, never client text.
+            let value = param_number(name);
+            if let Some(lo) = lo {
+                q.push(format!(" and {value} >= ")).push_bind(*lo);
+            }
+            if let Some(hi) = hi {
+                q.push(format!(" and {value} <= ")).push_bind(*hi);
+            }
+        }
+        push_visibility(&mut q, &filter.visibility, "r");
+        if let Some(course) = &filter.course {
+            q.push(" and co.id = ")
+                .push_bind(course.as_str().to_string());
+        }
+        if let Some(cursor) = filter.before_seq {
+            q.push(if filter.oldest_first {
+                " and r.seq > "
+            } else {
+                " and r.seq < "
+            })
+            .push_bind(cursor);
+        }
+        q.push(if filter.oldest_first {
+            " order by r.seq asc limit "
+        } else {
+            " order by r.seq desc limit "
+        })
+        .push_bind(filter.limit);
+        let rows: Vec<RunRow> = q.build_query_as().fetch_all(&self.read).await?;
+        rows.into_iter().map(RunRow::decode).collect()
+    }
+
+    pub async fn delete_run(&self, id: &RunId) -> Result<(), StoreError> {
+        let done = query("delete from runs where id = ?")
+            .bind(id)
+            .execute(&self.write)
+            .await?;
+        if done.rows_affected() == 0 {
+            return Err(StoreError::NotFound);
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,57 @@
+//! What the shared queries of `sql/` need from SQLite: its types, the statement builders
+//! (placeholders are `?`, as the queries write them) and the few SQL fragments that differ
+//! from PostgreSQL's.
+
+use sqlx::FromRow;
+use sqlx::query::{Query, QueryAs, QueryScalar};
+
+pub type Db = sqlx::Sqlite;
+pub type DbRow = sqlx::sqlite::SqliteRow;
+pub type DbConnection = sqlx::SqliteConnection;
+type Args<'q> = <Db as sqlx::Database>::Arguments<'q>;
+
+/// A statement of `sql`.
+pub fn query(sql: &str) -> Query<'_, Db, Args<'_>> {
+    sqlx::query(sql)
+}
+
+/// A statement of `sql` whose rows are `O`.
+pub fn query_as<O>(sql: &str) -> QueryAs<'_, Db, O, Args<'_>>
+where
+    O: for<'r> FromRow<'r, DbRow>,
+{
+    sqlx::query_as(sql)
+}
+
+/// A statement of `sql` whose rows are one `O` each.
+pub fn query_scalar<O>(sql: &str) -> QueryScalar<'_, Db, O, Args<'_>>
+where
+    (O,): for<'r> FromRow<'r, DbRow>,
+{
+    sqlx::query_scalar(sql)
+}
+
+/// The current time as RFC 3339 UTC with milliseconds, as the store writes times.
+pub const NOW: &str = "strftime('%Y-%m-%dT%H:%M:%fZ', 'now')";
+
+/// The current time moved by the interval bound in place of its `?` (`'+3600 seconds'`,
+/// see [`crate::store::plus`]), in the format of [`NOW`].
+pub const NOW_PLUS: &str = "strftime('%Y-%m-%dT%H:%M:%fZ', 'now', ?)";
+
+/// The claim's row lock: none, the single writer claims one job at a time.
+pub const SKIP_LOCKED: &str = "";
+
+/// Case-insensitive `LIKE` (SQLite's is, for ASCII letters).
+pub const LIKE: &str = "like";
+
+/// The number at key `name` of a run's `params` document.
+pub fn param_number(name: &str) -> String {
+    format!("json_extract(r.params, '$.{name}')")
+}
+
+/// The JSON object of a run's tags (`run_tags t`), `null` for none.
+macro_rules! tags_object {
+    () => {
+        "json_group_object(t.key, t.value)"
+    };
+}
