@@ -59,6 +59,9 @@ pub struct ServeConfig {
     pub max_upload_rows: usize,
     /// Attempts before a job that keeps dying with the process is failed.
     pub max_attempts: i64,
+    /// How long a claimed job stays its worker's without a heartbeat (see
+    /// [`crate::jobs::PoolConfig::lease`]).
+    pub lease: Duration,
     /// Longest the server takes to stop after the shutdown signal (see the module
     /// documentation).
     pub drain: Duration,
@@ -84,6 +87,7 @@ impl ServeConfig {
             max_upload_bytes: DEFAULT_MAX_UPLOAD_BYTES,
             max_upload_rows: DEFAULT_MAX_UPLOAD_ROWS,
             max_attempts: 3,
+            lease: Duration::from_secs(30),
             drain: DEFAULT_DRAIN,
             sessions: SessionConfig::default(),
             allowed_hosts: AllowedHosts::default(),
@@ -136,7 +140,9 @@ impl App {
     /// or the address cannot be bound.
     pub async fn build(config: &ServeConfig) -> Result<Self, StartError> {
         let store = Store::open(&config.database).await?;
-        let (requeued, failed) = store.requeue_unfinished_jobs(config.max_attempts).await?;
+        let (requeued, failed) = store
+            .requeue_unfinished_jobs(config.max_attempts, true)
+            .await?;
         if requeued + failed > 0 {
             tracing::info!(
                 requeued,
@@ -169,6 +175,7 @@ impl App {
                 queue_capacity: config.queue_capacity,
                 max_attempts: config.max_attempts,
                 max_samples: config.max_samples,
+                lease: config.lease,
             },
         );
         let limits = ServiceLimits {

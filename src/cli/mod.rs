@@ -1,5 +1,5 @@
-//! The `quartercar` command line: `serve`, `simulate`, `modal`, `sweep`, `fit`, `bench`,
-//! `health`, `db`, `admin`, one file per command.
+//! The `quartercar` command line: `serve`, `worker`, `simulate`, `modal`, `sweep`, `fit`,
+//! `bench`, `health`, `db`, `admin`, one file per command.
 //!
 //! Every command but `serve` and `health` runs the core in-process (no server) through the
 //! same use cases and readers the API uses, with progress bars on standard error for
@@ -16,10 +16,12 @@ mod roster;
 mod serve;
 mod simulate;
 mod sweep;
+mod worker;
 
 pub use modal::ModalFormat;
 pub use output::OutputFormat;
 pub use serve::ServeArgs;
+pub use worker::WorkerArgs;
 
 use crate::ingest::{LengthUnit, ParseOptions, TrackSelection};
 use clap::{Parser, Subcommand, ValueEnum};
@@ -40,6 +42,8 @@ pub struct Cli {
 pub enum Command {
     /// Run the server.
     Serve(ServeArgs),
+    /// Run job workers without HTTP, on a PostgreSQL database servers share.
+    Worker(WorkerArgs),
     /// Simulate a spec file (the body of POST /api/v1/simulations) without a server.
     Simulate {
         /// The spec, JSON.
@@ -158,6 +162,7 @@ impl From<TrackUnit> for LengthUnit {
 pub async fn run(cli: Cli) -> anyhow::Result<()> {
     match cli.command {
         Command::Serve(args) => serve::run(&args).await,
+        Command::Worker(args) => worker::run(&args).await,
         Command::Simulate { spec, format, out } => simulate::run(&spec, format, out.as_ref()),
         Command::Modal {
             params,

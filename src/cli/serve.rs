@@ -79,6 +79,10 @@ pub struct ServeArgs {
     /// start.
     #[arg(long, env = "QUARTERCAR_DRAIN_SECONDS", default_value_t = DEFAULT_DRAIN.as_secs())]
     pub drain_seconds: u64,
+    /// Seconds a job claimed by a worker stays its own without a heartbeat (renewed
+    /// while it computes); a job whose worker died is queued again after its lease.
+    #[arg(long, env = "QUARTERCAR_LEASE_SECONDS", default_value_t = 30)]
+    pub lease_seconds: u64,
 }
 
 impl ServeArgs {
@@ -111,6 +115,7 @@ impl ServeArgs {
             max_header_bytes: self.max_header_bytes.max(MIN_HEADER_BYTES),
         };
         c.drain = seconds(self.drain_seconds);
+        c.lease = seconds(self.lease_seconds);
         Ok(c)
     }
 }

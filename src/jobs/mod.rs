@@ -19,7 +19,7 @@ pub mod sweep;
 pub use spec::{FitJob, JobSpec, Submission};
 
 use crate::model::spec::DEFAULT_MAX_SAMPLES;
-use crate::store::{JobId, Owner, RunId, Store, StoreError};
+use crate::store::{JobId, Owner, QueueEvent, RunId, Store, StoreError};
 use std::collections::HashMap;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, Mutex};
@@ -38,7 +38,14 @@ pub struct PoolConfig {
     pub max_attempts: i64,
     /// Most samples one simulated run may have (a sweep's points and a fit's run too).
     pub max_samples: usize,
+    /// How long a claimed job stays its worker's without a heartbeat; the heartbeat
+    /// renews it with every progress write. A job whose lease ran out is queued again
+    /// by any process (see [`LEASE_CHECKS`]).
+    pub lease: Duration,
 }
+
+/// How many times per lease a process looks for jobs whose lease ran out.
+pub const LEASE_CHECKS: u32 = 3;
 
 impl Default for PoolConfig {
     fn default() -> Self {
@@ -47,12 +54,15 @@ impl Default for PoolConfig {
             queue_capacity: 10_000,
             max_attempts: 3,
             max_samples: DEFAULT_MAX_SAMPLES,
+            lease: Duration::from_secs(30),
         }
     }
 }
 
 pub(crate) struct Inner {
     pub(crate) store: Store,
+    /// This process among those sharing the database: the prefix of its workers' ids.
+    pub(crate) process: String,
     pub(crate) wake: Notify,
     waiters: Mutex<HashMap<JobId, Vec<oneshot::Sender<()>>>>,
     pub(crate) config: PoolConfig,
@@ -74,6 +84,54 @@ impl Inner {
             .unwrap_or_default();
         for tx in senders.into_iter().flatten() {
             let _ = tx.send(());
+        }
+    }
+}
+
+/// Queues again (or fails) the jobs whose lease ran out, [`LEASE_CHECKS`] times per lease,
+/// until the stop; wakes a worker when it queued some.
+async fn recover_expired(inner: Arc<Inner>, mut stop: watch::Receiver<bool>) {
+    let mut tick = tokio::time::interval(inner.config.lease / LEASE_CHECKS);
+    tick.set_missed_tick_behavior(tokio::time::MissedTickBehavior::Delay);
+    while !*stop.borrow() {
+        tokio::select! {
+            _ = tick.tick() => {}
+            _ = stop.changed() => break,
+        }
+        match inner
+            .store
+            .requeue_unfinished_jobs(inner.config.max_attempts, false)
+            .await
+        {
+            Ok((0, 0)) => {}
+            Ok((requeued, failed)) => {
+                tracing::info!(requeued, failed, "recovered jobs whose lease ran out");
+                inner.wake.notify_one();
+            }
+            Err(e) => tracing::warn!(error = %e, "cannot look for jobs whose lease ran out"),
+        }
+    }
+}
+
+/// Passes the queue's events from other processes (and this one) on to the idle workers
+/// and the `?wait=` waiters, until the stop.
+async fn relay(
+    inner: Arc<Inner>,
+    mut events: tokio::sync::broadcast::Receiver<QueueEvent>,
+    mut stop: watch::Receiver<bool>,
+) {
+    use tokio::sync::broadcast::error::RecvError;
+    loop {
+        let event = tokio::select! {
+            event = events.recv() => event,
+            _ = stop.changed() => break,
+        };
+        match event {
+            Ok(QueueEvent::Queued) => inner.wake.notify_one(),
+            Ok(QueueEvent::Finished(job)) => inner.finished(&job),
+            // Events were missed: the workers look at the queue.
+            Err(RecvError::Lagged(_)) => inner.wake.notify_waiters(),
+            Err(RecvError::Closed) => break,
         }
     }
 }
@@ -148,17 +206,30 @@ impl Jobs {
     pub fn start(store: Store, config: PoolConfig) -> (Self, Workers) {
         let (stop, stop_rx) = watch::channel(false);
         let interrupt = Arc::new(AtomicBool::new(false));
+        let process = format!(
+            "{}-{}",
+            std::process::id(),
+            &uuid::Uuid::new_v4().simple().to_string()[..8]
+        );
         let inner = Arc::new(Inner {
             store,
+            process,
             wake: Notify::new(),
             waiters: Mutex::new(HashMap::new()),
             config,
             interrupt: interrupt.clone(),
             stopping: stop_rx.clone(),
         });
-        let handles = (0..config.workers)
+        let mut handles: Vec<JoinHandle<()>> = (0..config.workers)
             .map(|n| tokio::spawn(runner::work(inner.clone(), stop_rx.clone(), n)))
             .collect();
+        handles.push(tokio::spawn(recover_expired(
+            inner.clone(),
+            stop_rx.clone(),
+        )));
+        if let Some(events) = inner.store.queue_events() {
+            handles.push(tokio::spawn(relay(inner.clone(), events, stop_rx.clone())));
+        }
         (
             Self { inner },
             Workers {

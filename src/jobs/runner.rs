@@ -95,9 +95,14 @@ impl Loaded {
 /// The worker loop: runs until `stop` turns true. A job claimed as it turned goes back to
 /// the queue unstarted.
 pub(crate) async fn work(inner: Arc<Inner>, mut stop: watch::Receiver<bool>, n: usize) {
-    tracing::debug!(worker = n, "worker started");
+    let worker_id = format!("{}/{n}", inner.process);
+    tracing::debug!(worker = %worker_id, "worker started");
     while !*stop.borrow() {
-        match inner.store.claim_next_job().await {
+        match inner
+            .store
+            .claim_next_job(&worker_id, inner.config.lease)
+            .await
+        {
             Ok(Some(job)) if *stop.borrow() => {
                 requeue(&inner, &job).await;
                 break;
@@ -119,7 +124,7 @@ pub(crate) async fn work(inner: Arc<Inner>, mut stop: watch::Receiver<bool>, n: 
             }
         }
     }
-    tracing::debug!(worker = n, "worker stopped");
+    tracing::debug!(worker = %worker_id, "worker stopped");
 }
 
 /// Reads the job's spec and what it needs from the store. `Ok(Err(_))` is a failure of
@@ -192,7 +197,7 @@ async fn compute(inner: &Inner, job: &ClaimedJob, loaded: Loaded) -> Result<Outp
             joined = &mut task => break joined,
             _ = tick.tick() => {
                 let fraction = f64::from_bits(progress.load(Ordering::Relaxed));
-                match inner.store.set_progress(job, fraction).await {
+                match inner.store.set_progress(job, fraction, inner.config.lease).await {
                     Ok(true) => cancel.store(true, Ordering::Relaxed),
                     Ok(false) => {}
                     Err(e) => tracing::warn!(error = %e, "cannot record progress"),

@@ -373,16 +373,21 @@ interface! {
     pub async fn get_original(&self, run_id: &RunId) -> Result<Original, StoreError>;
 
     // jobs
-    /// Claims the oldest queued job, marking it and its run `running`.
+    /// Claims the oldest queued job that is due (a job queued again after its worker died
+    /// waits out its backoff) for `worker_id`, leased for `lease`, marking it and its run
+    /// `running` and counting the attempt. On PostgreSQL, claims running at once skip each
+    /// other's rows (`FOR UPDATE SKIP LOCKED`).
     ///
     /// # Errors
     /// Database errors.
-    pub async fn claim_next_job(&self) -> Result<Option<ClaimedJob>, StoreError>;
-    /// Records progress (0–1) of a running job; returns whether a cancel was requested.
+    pub async fn claim_next_job(&self, worker_id: &str, lease: Duration) -> Result<Option<ClaimedJob>, StoreError>;
+    /// Records progress (0–1) of a running job and renews its lease for `lease` (the
+    /// heartbeat); returns whether it should stop: a cancel was requested, or the job is
+    /// no longer this worker's in this attempt.
     ///
     /// # Errors
     /// Database errors.
-    pub async fn set_progress(&self, job: &ClaimedJob, progress: f64) -> Result<bool, StoreError>;
+    pub async fn set_progress(&self, job: &ClaimedJob, progress: f64, lease: Duration) -> Result<bool, StoreError>;
     /// Stores the results of a running job and marks it `succeeded`. Returns `false` (and
     /// stores nothing) when the job is no longer running: cancelled, deleted or requeued.
     ///
@@ -421,12 +426,14 @@ interface! {
     /// # Errors
     /// [`StoreError::NotFound`] for an unknown job.
     pub async fn cancel_job(&self, job_id: &JobId) -> Result<CancelOutcome, StoreError>;
-    /// On start: jobs left `running` by a dead process go back to `queued`, unless they
-    /// have used `max_attempts`, in which case they fail. Returns (requeued, failed).
+    /// Jobs whose lease ran out (their worker died) go back to `queued` after a backoff,
+    /// unless they have used `max_attempts`, in which case they fail; any process may
+    /// call it, at any time. `at_start` on SQLite takes every running job (the file's one
+    /// writing process is starting, so none is alive). Returns (requeued, failed).
     ///
     /// # Errors
     /// Database errors.
-    pub async fn requeue_unfinished_jobs( &self, max_attempts: i64) -> Result<(u64, u64), StoreError>;
+    pub async fn requeue_unfinished_jobs(&self, max_attempts: i64, at_start: bool) -> Result<(u64, u64), StoreError>;
     /// One job by its public id.
     ///
     /// # Errors

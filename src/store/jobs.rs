@@ -98,6 +98,8 @@ pub struct ClaimedJob {
     pub attempts: i64,
     /// The spec as its submitter wrote it.
     pub spec: String,
+    /// The worker holding the job's lease.
+    pub(crate) worker_id: String,
 }
 
 /// A run produced by a study (a fitted model's run, a sweep point's trace), stored when

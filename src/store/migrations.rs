@@ -26,7 +26,7 @@ macro_rules! embed {
 
 /// Every file of `migrations/sqlite/`, oldest first. Their bytes never change: a database
 /// migrated by an earlier binary holds their checksums.
-const SQLITE: [(&str, &str); 7] = embed!["sqlite":
+const SQLITE: [(&str, &str); 8] = embed!["sqlite":
     "0001_runs.sql",
     "0002_jobs.sql",
     "0003_experiments.sql",
@@ -34,10 +34,11 @@ const SQLITE: [(&str, &str); 7] = embed!["sqlite":
     "0005_job_specs_once.sql",
     "0006_duplicate_keys.sql",
     "0007_class.sql",
+    "0008_leases.sql",
 ];
 
 /// Every file of `migrations/postgres/`, oldest first.
-const POSTGRES: [(&str, &str); 1] = embed!["postgres": "0001_schema.sql"];
+const POSTGRES: [(&str, &str); 2] = embed!["postgres": "0001_schema.sql", "0002_leases.sql"];
 
 /// The embedded migrations of a backend, as a source for [`sqlx::migrate::Migrator::new`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

@@ -165,6 +165,34 @@ impl Store {
     }
 }
 
+/// The notification channel of "a job was queued" (PostgreSQL `NOTIFY`; no payload).
+const QUEUED_CHANNEL: &str = "quartercar_queued";
+
+/// The notification channel of "a job reached a final status" (its public id).
+const DONE_CHANNEL: &str = "quartercar_done";
+
+/// What the queue tells the processes that share the database.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum QueueEvent {
+    /// A job was queued: an idle worker looks for it.
+    Queued,
+    /// A job reached a final status: `?wait=` answers.
+    Finished(JobId),
+}
+
+impl Store {
+    /// The queue's events from every process on a shared database, this one's included;
+    /// `None` when no other process writes to it (SQLite), where this process's own
+    /// wake-ups say everything.
+    #[must_use]
+    pub fn queue_events(&self) -> Option<tokio::sync::broadcast::Receiver<QueueEvent>> {
+        match &self.engine {
+            Engine::Sqlite(_) => None,
+            Engine::Postgres(b) => Some(b.events()),
+        }
+    }
+}
+
 /// Writes within this long of the last one are skipped (`last_used_at`, `last_seen_at`).
 const TOUCH_EVERY: Duration = Duration::from_secs(60);
 

@@ -83,6 +83,24 @@ pub const NOW: &str = "to_char(statement_timestamp(), 'YYYY-MM-DD\"T\"HH24:MI:SS
 pub const NOW_PLUS: &str = "to_char(statement_timestamp() + cast(? as interval), \
     'YYYY-MM-DD\"T\"HH24:MI:SS.MS\"Z\"')";
 
+/// Whether several processes share the database: yes.
+pub const SHARED: bool = true;
+
+/// Tells every process listening on `channel` of a queue event, when the transaction on
+/// `conn` commits (PostgreSQL's `NOTIFY`).
+pub async fn notify(
+    conn: &mut DbConnection,
+    channel: &str,
+    payload: &str,
+) -> Result<(), sqlx::Error> {
+    query("select pg_notify(?, ?)")
+        .bind(channel)
+        .bind(payload)
+        .execute(conn)
+        .await?;
+    Ok(())
+}
+
 /// The claim's row lock: concurrent claims skip a job another one is taking.
 pub const SKIP_LOCKED: &str = " for update skip locked";
 

@@ -22,6 +22,9 @@ mod experiments;
 #[path = "../sql/jobs.rs"]
 mod jobs;
 #[allow(clippy::duplicate_mod)]
+#[path = "../sql/leases.rs"]
+mod leases;
+#[allow(clippy::duplicate_mod)]
 #[path = "../sql/owner.rs"]
 mod owner;
 #[allow(clippy::duplicate_mod)]
@@ -46,11 +49,12 @@ mod sessions;
 #[path = "../sql/tokens.rs"]
 mod tokens;
 
-use super::StoreError;
+use super::{DONE_CHANNEL, JobId, QUEUED_CHANNEL, QueueEvent, StoreError};
 use dialect::{query, query_scalar};
-use sqlx::postgres::{PgConnectOptions, PgPool, PgPoolOptions};
+use sqlx::postgres::{PgConnectOptions, PgListener, PgPool, PgPoolOptions};
 use std::str::FromStr;
 use std::time::Duration;
+use tokio::sync::{broadcast, watch};
 
 /// Connections a process keeps open.
 const MAX_CONNECTIONS: u32 = 16;
@@ -61,6 +65,54 @@ const MAX_CONNECTIONS: u32 = 16;
 pub struct Backend {
     write: PgPool,
     read: PgPool,
+    /// The queue's notifications, as [`listen`] receives them.
+    events: broadcast::Sender<QueueEvent>,
+    /// Turns true when the store closes: the listener stops.
+    closed: watch::Sender<bool>,
+}
+
+/// Notifications kept for a slow receiver before it misses some (it then looks at the
+/// database, as on a wake-up).
+const EVENTS_KEPT: usize = 1024;
+
+/// Receives the queue's notifications on a connection of its own and sends them on,
+/// reconnecting after a lost connection (until then, workers and waiters fall back to
+/// polling); ends when the store closes.
+async fn listen(
+    pool: PgPool,
+    events: broadcast::Sender<QueueEvent>,
+    mut closed: watch::Receiver<bool>,
+) {
+    while !*closed.borrow() {
+        let listening = async {
+            let mut listener = PgListener::connect_with(&pool).await?;
+            listener.listen_all([QUEUED_CHANNEL, DONE_CHANNEL]).await?;
+            // Anything may have happened while no connection listened.
+            let _ = events.send(QueueEvent::Queued);
+            loop {
+                let n = listener.recv().await?;
+                let event = if n.channel() == DONE_CHANNEL {
+                    QueueEvent::Finished(JobId::from_client(n.payload()))
+                } else {
+                    QueueEvent::Queued
+                };
+                let _ = events.send(event);
+            }
+        };
+        tokio::select! {
+            result = listening => {
+                let result: Result<(), sqlx::Error> = result;
+                if let Err(e) = result {
+                    tracing::warn!(error = %e, "not listening for queue notifications; retrying");
+                }
+                tokio::select! {
+                    () = tokio::time::sleep(Duration::from_secs(1)) => {}
+                    _ = closed.changed() => {}
+                }
+            }
+            _ = closed.changed() => {}
+        }
+    }
 }
 
 impl Backend {
@@ -77,13 +129,24 @@ impl Backend {
             .await?
             .run(&pool)
             .await?;
+        let (events, _) = broadcast::channel(EVENTS_KEPT);
+        let (closed, closed_rx) = watch::channel(false);
+        tokio::spawn(listen(pool.clone(), events.clone(), closed_rx));
         Ok(Self {
             write: pool.clone(),
             read: pool,
+            events,
+            closed,
         })
     }
 
+    /// The queue's notifications from now on.
+    pub(super) fn events(&self) -> broadcast::Receiver<QueueEvent> {
+        self.events.subscribe()
+    }
+
     pub async fn close(&self) {
+        let _ = self.closed.send(true);
         self.write.close().await;
     }
 

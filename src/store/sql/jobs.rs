@@ -4,11 +4,11 @@ use super::Backend;
 use super::dialect::*;
 use super::owner::{OWNER_COLUMNS, OWNER_VALUES, push_visibility};
 use super::runs::{insert_channels, insert_simulation_row};
-use crate::store::StoreError;
 use crate::store::ids::JobId;
 use crate::store::jobs::*;
 use crate::store::kinds::{JobKind, JobStatus, RunStatus};
 use crate::store::owner::Owner;
+use crate::store::{DONE_CHANNEL, QUEUED_CHANNEL, StoreError};
 use serde_json::Value;
 use sqlx::{FromRow, QueryBuilder, Row};
 
@@ -45,6 +45,7 @@ impl FromRow<'_, DbRow> for ClaimedJob {
             run_id: None,
             attempts: row.try_get("attempts")?,
             spec: row.try_get("spec")?,
+            worker_id: row.try_get("worker_id")?,
         })
     }
 }
@@ -70,44 +71,6 @@ pub(super) async fn ensure_room(tx: &mut DbConnection, capacity: usize) -> Resul
 }
 
 impl Backend {
-    pub async fn claim_next_job(&self) -> Result<Option<ClaimedJob>, StoreError> {
-        let mut tx = self.write.begin().await?;
-        let mut job: Option<ClaimedJob> = query_as(&format!(
-            "update jobs set status = 'running', attempts = attempts + 1, started_at = {NOW}, \
-             progress = 0 \
-             where seq = (select seq from jobs where status = 'queued' order by seq limit 1{SKIP_LOCKED}) \
-             and status = 'queued' \
-             returning seq, id, kind, run_seq, attempts, spec"
-        ))
-        .fetch_optional(&mut *tx)
-        .await?;
-        if let Some(job) = &mut job
-            && let Some(run_seq) = job.run_seq
-        {
-            job.run_id = Some(
-                query_scalar("update runs set status = 'running' where seq = ? returning id")
-                    .bind(run_seq)
-                    .fetch_one(&mut *tx)
-                    .await?,
-            );
-        }
-        tx.commit().await?;
-        Ok(job)
-    }
-
-    pub async fn set_progress(&self, job: &ClaimedJob, progress: f64) -> Result<bool, StoreError> {
-        let cancel: Option<bool> = query_scalar(
-            "update jobs set progress = ? where seq = ? and status = 'running' \
-             returning cancel_requested",
-        )
-        .bind(progress.clamp(0.0, 1.0))
-        .bind(job.seq)
-        .fetch_optional(&self.write)
-        .await?;
-        // A job that is gone (its run deleted) or no longer running should stop too.
-        Ok(cancel.unwrap_or(true))
-    }
-
     pub async fn complete_simulation(
         &self,
         job: &ClaimedJob,
@@ -118,10 +81,11 @@ impl Backend {
         let mut tx = self.write.begin().await?;
         let done = query(&format!(
             "update jobs set status = 'succeeded', progress = 1, finished_at = {NOW} \
-             where seq = ? and status = 'running' and attempts = ?"
+             where seq = ? and status = 'running' and attempts = ? and worker_id = ?"
         ))
         .bind(job.seq)
         .bind(job.attempts)
+        .bind(&job.worker_id)
         .execute(&mut *tx)
         .await?;
         if done.rows_affected() == 0 {
@@ -140,6 +104,7 @@ impl Backend {
         .bind(run_seq)
         .execute(&mut *tx)
         .await?;
+        notify(&mut tx, DONE_CHANNEL, job.id.as_str()).await?;
         tx.commit().await?;
         Ok(true)
     }
@@ -166,6 +131,7 @@ impl Backend {
         .bind(owner.author.as_ref())
         .execute(&mut *tx)
         .await?;
+        notify(&mut tx, QUEUED_CHANNEL, "").await?;
         tx.commit().await?;
         Ok(())
     }
@@ -179,11 +145,12 @@ impl Backend {
         let mut tx = self.write.begin().await?;
         let done = query(&format!(
             "update jobs set status = 'succeeded', progress = 1, finished_at = {NOW}, result = ? \
-             where seq = ? and status = 'running' and attempts = ?"
+             where seq = ? and status = 'running' and attempts = ? and worker_id = ?"
         ))
         .bind(result_json)
         .bind(job.seq)
         .bind(job.attempts)
+        .bind(&job.worker_id)
         .execute(&mut *tx)
         .await?;
         if done.rows_affected() == 0 {
@@ -211,6 +178,7 @@ impl Backend {
             .await?;
             insert_channels(&mut tx, run_seq, &run.channels).await?;
         }
+        notify(&mut tx, DONE_CHANNEL, job.id.as_str()).await?;
         tx.commit().await?;
         Ok(true)
     }
@@ -224,14 +192,17 @@ impl Backend {
         let mut tx = self.write.begin().await?;
         let done = query(&format!(
             "update jobs set status = ?, error = ?, finished_at = {NOW} \
-             where seq = ? and status = 'running'"
+             where seq = ? and status = 'running' and attempts = ? and worker_id = ?"
         ))
         .bind(status)
         .bind(reason)
         .bind(job.seq)
+        .bind(job.attempts)
+        .bind(&job.worker_id)
         .execute(&mut *tx)
         .await?;
         if done.rows_affected() > 0 {
+            notify(&mut tx, DONE_CHANNEL, job.id.as_str()).await?;
             query(&format!(
                 "update runs set status = ?, error = ?, finished_at = {NOW} where seq = ?"
             ))
@@ -249,14 +220,19 @@ impl Backend {
         let mut tx = self.write.begin().await?;
         let done = query(
             "update jobs set status = 'queued', progress = 0, started_at = null, \
-             attempts = case when attempts > 0 then attempts - 1 else 0 end \
-             where seq = ? and status = 'running' and attempts = ?",
+             attempts = case when attempts > 0 then attempts - 1 else 0 end, \
+             worker_id = null, lease_until = null \
+             where seq = ? and status = 'running' and attempts = ? and worker_id = ?",
         )
         .bind(job.seq)
         .bind(job.attempts)
+        .bind(&job.worker_id)
         .execute(&mut *tx)
         .await?;
         let requeued = done.rows_affected() > 0;
+        if requeued {
+            notify(&mut tx, QUEUED_CHANNEL, "").await?;
+        }
         if requeued && let Some(run_seq) = job.run_seq {
             query("update runs set status = 'queued' where seq = ?")
                 .bind(run_seq)
@@ -290,6 +266,7 @@ impl Backend {
                 .bind(run_seq)
                 .execute(&mut *tx)
                 .await?;
+                notify(&mut tx, DONE_CHANNEL, job_id.as_str()).await?;
                 CancelOutcome::Cancelled
             }
             JobStatus::Running => {
@@ -303,37 +280,6 @@ impl Backend {
         };
         tx.commit().await?;
         Ok(outcome)
-    }
-
-    pub async fn requeue_unfinished_jobs(
-        &self,
-        max_attempts: i64,
-    ) -> Result<(u64, u64), StoreError> {
-        let mut tx = self.write.begin().await?;
-        let reason = format!("gave up after {max_attempts} attempts that did not finish");
-        let failed = query(&format!(
-            "update jobs set status = 'failed', error = ?, finished_at = {NOW} \
-             where status = 'running' and attempts >= ?"
-        ))
-        .bind(&reason)
-        .bind(max_attempts)
-        .execute(&mut *tx)
-        .await?
-        .rows_affected();
-        let requeued =
-            query("update jobs set status = 'queued', progress = 0 where status = 'running'")
-                .execute(&mut *tx)
-                .await?
-                .rows_affected();
-        query(
-            "update runs set status = (select j.status from jobs j where j.run_seq = runs.seq), \
-             error = (select j.error from jobs j where j.run_seq = runs.seq) \
-             where status = 'running'",
-        )
-        .execute(&mut *tx)
-        .await?;
-        tx.commit().await?;
-        Ok((requeued, failed))
     }
 
     pub async fn get_job(&self, id: &JobId) -> Result<StoredJob, StoreError> {

@@ -145,6 +145,7 @@ impl Backend {
         .bind(run_seq)
         .execute(&mut *tx)
         .await?;
+        notify(&mut tx, crate::store::QUEUED_CHANNEL, "").await?;
         tx.commit().await?;
         Ok(run_id)
     }

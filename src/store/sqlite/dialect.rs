@@ -38,6 +38,18 @@ pub const NOW: &str = "strftime('%Y-%m-%dT%H:%M:%fZ', 'now')";
 /// see [`crate::store::plus`]), in the format of [`NOW`].
 pub const NOW_PLUS: &str = "strftime('%Y-%m-%dT%H:%M:%fZ', 'now', ?)";
 
+/// Whether several processes share the database: no, a SQLite file has one writing process.
+pub const SHARED: bool = false;
+
+/// Tells other processes of a queue event on `channel`: nobody to tell (see [`SHARED`]).
+pub async fn notify(
+    _conn: &mut DbConnection,
+    _channel: &str,
+    _payload: &str,
+) -> Result<(), sqlx::Error> {
+    Ok(())
+}
+
 /// The claim's row lock: none, the single writer claims one job at a time.
 pub const SKIP_LOCKED: &str = "";
 

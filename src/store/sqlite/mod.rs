@@ -25,6 +25,9 @@ mod experiments;
 #[path = "../sql/jobs.rs"]
 mod jobs;
 #[allow(clippy::duplicate_mod)]
+#[path = "../sql/leases.rs"]
+mod leases;
+#[allow(clippy::duplicate_mod)]
 #[path = "../sql/owner.rs"]
 mod owner;
 #[allow(clippy::duplicate_mod)]

@@ -1,0 +1,150 @@
+//! The queue's leases: claiming a job for a worker until a time its heartbeat moves
+//! forward, and queuing again (or failing, after the last attempt) the jobs whose lease
+//! ran out because their worker died. Every statement that changes a running job is
+//! fenced by its worker and attempt, so a worker that lost its lease changes nothing.
+
+use super::Backend;
+use super::dialect::*;
+use crate::store::ids::JobId;
+use crate::store::jobs::ClaimedJob;
+use crate::store::{DONE_CHANNEL, QUEUED_CHANNEL, StoreError, plus};
+use std::time::Duration;
+
+/// The wait before a job whose worker died is claimed again: 2 s after its first attempt,
+/// doubling with each one, at most a minute.
+fn backoff(attempts: i64) -> Duration {
+    let doublings = u32::try_from(attempts.clamp(1, 6) - 1).unwrap_or(0);
+    Duration::from_secs(2 << doublings).min(Duration::from_secs(60))
+}
+
+impl Backend {
+    pub async fn claim_next_job(
+        &self,
+        worker_id: &str,
+        lease: Duration,
+    ) -> Result<Option<ClaimedJob>, StoreError> {
+        let mut tx = self.write.begin().await?;
+        // The attempt counts from the claim: a job that takes its process down has used it.
+        let mut job: Option<ClaimedJob> = query_as(&format!(
+            "update jobs set status = 'running', attempts = attempts + 1, started_at = {NOW}, \
+             progress = 0, worker_id = ?, lease_until = {NOW_PLUS}, not_before = null \
+             where seq = (select seq from jobs where status = 'queued' \
+               and (not_before is null or not_before <= {NOW}) \
+               order by seq limit 1{SKIP_LOCKED}) \
+             and status = 'queued' \
+             returning seq, id, kind, run_seq, attempts, spec, worker_id"
+        ))
+        .bind(worker_id)
+        .bind(plus(lease))
+        .fetch_optional(&mut *tx)
+        .await?;
+        if let Some(job) = &mut job
+            && let Some(run_seq) = job.run_seq
+        {
+            job.run_id = Some(
+                query_scalar("update runs set status = 'running' where seq = ? returning id")
+                    .bind(run_seq)
+                    .fetch_one(&mut *tx)
+                    .await?,
+            );
+        }
+        tx.commit().await?;
+        Ok(job)
+    }
+
+    pub async fn set_progress(
+        &self,
+        job: &ClaimedJob,
+        progress: f64,
+        lease: Duration,
+    ) -> Result<bool, StoreError> {
+        let cancel: Option<bool> = query_scalar(&format!(
+            "update jobs set progress = ?, lease_until = {NOW_PLUS} \
+             where seq = ? and status = 'running' and attempts = ? and worker_id = ? \
+             returning cancel_requested"
+        ))
+        .bind(progress.clamp(0.0, 1.0))
+        .bind(plus(lease))
+        .bind(job.seq)
+        .bind(job.attempts)
+        .bind(&job.worker_id)
+        .fetch_optional(&self.write)
+        .await?;
+        // A job that is gone (its run deleted), no longer running or no longer this
+        // worker's (its lease ran out) should stop too.
+        Ok(cancel.unwrap_or(true))
+    }
+
+    pub async fn requeue_unfinished_jobs(
+        &self,
+        max_attempts: i64,
+        at_start: bool,
+    ) -> Result<(u64, u64), StoreError> {
+        // At the start of a SQLite store every running job is a dead process's: the file
+        // has one writing process, this one.
+        let all = at_start && !SHARED;
+        let mut tx = self.write.begin().await?;
+        let abandoned: Vec<(i64, i64, Option<i64>, JobId)> = query_as(&format!(
+            "select seq, attempts, run_seq, id from jobs where status = 'running' \
+             and (? or lease_until is null or lease_until < {NOW}) order by seq{SKIP_LOCKED}"
+        ))
+        .bind(all)
+        .fetch_all(&mut *tx)
+        .await?;
+        let reason = format!("gave up after {max_attempts} attempts that did not finish");
+        let (mut requeued, mut failed) = (0, 0);
+        for (seq, attempts, run_seq, id) in abandoned {
+            let fence = "where seq = ? and status = 'running' and attempts = ?";
+            if attempts >= max_attempts {
+                query(&format!(
+                    "update jobs set status = 'failed', error = ?, finished_at = {NOW}, \
+                     worker_id = null, lease_until = null {fence}"
+                ))
+                .bind(&reason)
+                .bind(seq)
+                .bind(attempts)
+                .execute(&mut *tx)
+                .await?;
+                query(&format!(
+                    "update runs set status = 'failed', error = ?, finished_at = {NOW} \
+                     where seq = ?"
+                ))
+                .bind(&reason)
+                .bind(run_seq)
+                .execute(&mut *tx)
+                .await?;
+                notify(&mut tx, DONE_CHANNEL, id.as_str()).await?;
+                failed += 1;
+            } else {
+                query(&format!(
+                    "update jobs set status = 'queued', progress = 0, started_at = null, \
+                     worker_id = null, lease_until = null, not_before = {NOW_PLUS} {fence}"
+                ))
+                .bind(plus(backoff(attempts)))
+                .bind(seq)
+                .bind(attempts)
+                .execute(&mut *tx)
+                .await?;
+                query("update runs set status = 'queued' where seq = ?")
+                    .bind(run_seq)
+                    .execute(&mut *tx)
+                    .await?;
+                notify(&mut tx, QUEUED_CHANNEL, "").await?;
+                requeued += 1;
+            }
+        }
+        tx.commit().await?;
+        Ok((requeued, failed))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_backoff_doubles_from_two_seconds_to_a_minute() {
+        let waits: Vec<u64> = (1..=8).map(|a| backoff(a).as_secs()).collect();
+        assert_eq!(waits, [2, 4, 8, 16, 32, 60, 60, 60]);
+    }
+}

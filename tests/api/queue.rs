@@ -1,0 +1,161 @@
+//! The queue's leases on the selected backend (SQLite, or PostgreSQL with
+//! `QUARTERCAR_TEST_BACKEND=postgres`): a job whose worker stops renewing its lease is
+//! queued again by anyone after a backoff, the worker that lost it can neither store a
+//! result nor keep its progress, another worker finishes it exactly once, and a job whose
+//! workers keep dying fails after its last attempt. On PostgreSQL, `?wait=` answers from
+//! a process that runs no workers when another process finishes the job.
+
+use crate::helpers::{harmonic_request, poll_until, spawn_app_with};
+use quartercar::store::{ClaimedJob, JobId, JobKind, JobStatus, Owner, Store};
+use std::time::Duration;
+
+/// A fresh store of the selected backend, and the folder of its SQLite file.
+async fn fresh_store() -> (Store, tempfile::TempDir) {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let database = if crate::postgres::selected() {
+        crate::postgres::fresh_database().await
+    } else {
+        dir.path().join("q.db").to_str().expect("utf-8").to_string()
+    };
+    (Store::open(&database).await.expect("open"), dir)
+}
+
+const SHORT: Duration = Duration::from_secs(1);
+
+/// Claims the job as `worker`, waiting out a backoff (generously bounded).
+async fn claim(store: &Store, worker: &str) -> ClaimedJob {
+    poll_until(&format!("{worker} claims the job"), async || {
+        store.claim_next_job(worker, SHORT).await.expect("claim")
+    })
+    .await
+}
+
+/// Queues again the job whose lease ran out, once it has (generously bounded).
+async fn expire(store: &Store, max_attempts: i64) -> (u64, u64) {
+    poll_until("the lease runs out", async || {
+        let outcome = store
+            .requeue_unfinished_jobs(max_attempts, false)
+            .await
+            .expect("requeue");
+        (outcome != (0, 0)).then_some(outcome)
+    })
+    .await
+}
+
+#[tokio::test]
+async fn a_lost_lease_is_taken_over_and_the_result_is_stored_once() {
+    let (store, _dir) = fresh_store().await;
+    let id = JobId::new();
+    store
+        .insert_study(&id, JobKind::Sweep, r#"{"kind":"sweep"}"#, 10, &Owner::NONE)
+        .await
+        .expect("queue");
+
+    let first = claim(&store, "a/0").await;
+    assert_eq!(first.attempts, 1, "the attempt counts from the claim");
+    assert_eq!(expire(&store, 3).await, (1, 0));
+    let job = store.get_job(&id).await.expect("job");
+    assert_eq!(job.status, JobStatus::Queued);
+
+    // The worker that lost its lease is told to stop and stores nothing.
+    assert!(
+        store
+            .set_progress(&first, 0.5, SHORT)
+            .await
+            .expect("progress")
+    );
+    assert!(
+        !store
+            .complete_study(&first, "{}", &[])
+            .await
+            .expect("fenced")
+    );
+
+    let second = claim(&store, "b/0").await;
+    assert_eq!(second.attempts, 2);
+    assert!(
+        !store
+            .complete_study(&first, "{}", &[])
+            .await
+            .expect("fenced")
+    );
+    assert!(
+        !store
+            .set_progress(&second, 0.5, SHORT)
+            .await
+            .expect("progress")
+    );
+    assert!(
+        store
+            .complete_study(&second, r#"{"n":1}"#, &[])
+            .await
+            .expect("store")
+    );
+    assert!(
+        !store
+            .complete_study(&second, r#"{"n":2}"#, &[])
+            .await
+            .expect("once")
+    );
+    let job = store.get_job(&id).await.expect("job");
+    assert_eq!(job.status, JobStatus::Succeeded);
+    assert_eq!(job.result, Some(serde_json::json!({"n": 1})));
+    assert_eq!(job.attempts, 2);
+    store.close().await;
+}
+
+#[tokio::test]
+async fn a_job_whose_workers_keep_dying_fails_after_its_last_attempt() {
+    let (store, _dir) = fresh_store().await;
+    let id = JobId::new();
+    store
+        .insert_study(&id, JobKind::Sweep, r#"{"kind":"sweep"}"#, 10, &Owner::NONE)
+        .await
+        .expect("queue");
+    claim(&store, "a/0").await;
+    assert_eq!(expire(&store, 2).await, (1, 0));
+    let second = claim(&store, "b/0").await;
+    assert_eq!(second.attempts, 2);
+    assert_eq!(expire(&store, 2).await, (0, 1));
+    let job = store.get_job(&id).await.expect("job");
+    assert_eq!(job.status, JobStatus::Failed);
+    assert!(
+        job.error
+            .as_deref()
+            .is_some_and(|e| e.contains("2 attempts")),
+        "{:?}",
+        job.error
+    );
+    assert!(
+        store
+            .claim_next_job("c/0", SHORT)
+            .await
+            .expect("claim")
+            .is_none()
+    );
+    store.close().await;
+}
+
+#[tokio::test]
+async fn wait_answers_from_a_process_without_workers_when_another_finishes_the_job() {
+    if !crate::postgres::selected() {
+        println!(
+            "skipped: needs QUARTERCAR_TEST_BACKEND=postgres (one SQLite file has one process)"
+        );
+        return;
+    }
+    let api = spawn_app_with(|c| c.workers = 0).await;
+    let database = api.database.clone();
+    let worker = spawn_app_with(|c| {
+        c.database = database;
+        c.workers = 1;
+    })
+    .await;
+    let (status, run) = api
+        .post_json("/api/v1/simulations?wait=60", &harmonic_request())
+        .await;
+    assert_eq!(status, 201, "{run}");
+    assert_eq!(run["status"], "succeeded", "{run}");
+    worker.stop().await;
+    api.stop().await;
+}
