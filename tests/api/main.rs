@@ -22,6 +22,7 @@ mod modal;
 mod nonlinear;
 mod openapi;
 mod postgres;
+mod processes;
 mod queue;
 mod races;
 mod restart;

@@ -1,0 +1,197 @@
+//! Several processes on one PostgreSQL database (the real binary, as child processes):
+//! two API processes (`serve --workers 0`) and two worker processes (`worker`). Jobs
+//! submitted through both APIs each complete exactly once; a worker killed with SIGKILL
+//! in the middle of a job loses its lease and the other worker finishes the job once; an
+//! API process killed leaves the other answering. Skipped, visibly, without
+//! `QUARTERCAR_TEST_BACKEND=postgres`.
+
+use crate::helpers::{follow_url, harmonic_request, poll_until};
+use serde_json::{Value, json};
+use std::io::{BufRead, BufReader};
+use std::process::{Child, Command, Stdio};
+
+/// A child process, killed if the test fails.
+struct Process {
+    child: Child,
+    /// The API's base URL (empty for a worker).
+    base: String,
+}
+
+impl Drop for Process {
+    fn drop(&mut self) {
+        let _ = self.child.kill();
+        let _ = self.child.wait();
+    }
+}
+
+/// Starts `quartercar args…` and reads its first line (an API's address).
+fn start(args: &[&str]) -> (Child, String) {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_quartercar"))
+        .args(args)
+        .env("RUST_LOG", "warn")
+        .stdout(Stdio::piped())
+        .stderr(Stdio::null())
+        .spawn()
+        .expect("the binary starts");
+    let mut line = String::new();
+    BufReader::new(child.stdout.take().expect("stdout"))
+        .read_line(&mut line)
+        .expect("a first line");
+    (child, line.trim().to_string())
+}
+
+fn api(database: &str) -> Process {
+    let (child, line) = start(&[
+        "serve",
+        "--bind",
+        "127.0.0.1:0",
+        "--workers",
+        "0",
+        "--database",
+        database,
+    ]);
+    let base = line
+        .strip_prefix("listening on ")
+        .unwrap_or_else(|| panic!("unexpected first line {line:?}"))
+        .to_string();
+    Process { child, base }
+}
+
+fn worker(database: &str) -> Process {
+    let (child, line) = start(&[
+        "worker",
+        "--concurrency",
+        "2",
+        "--lease-seconds",
+        "10",
+        "--database",
+        database,
+    ]);
+    assert!(line.starts_with("working with"), "{line}");
+    Process {
+        child,
+        base: String::new(),
+    }
+}
+
+/// A simulation of `duration_s` at 100 Hz.
+fn simulation(duration_s: f64) -> Value {
+    let mut request = harmonic_request();
+    request["duration_s"] = json!(duration_s);
+    request["sample_rate_hz"] = json!(100);
+    request
+}
+
+async fn submit(client: &reqwest::Client, base: &str, request: &Value) -> String {
+    let r = client
+        .post(format!("{base}/api/v1/simulations"))
+        .json(request)
+        .send()
+        .await
+        .expect("the API answers");
+    assert_eq!(r.status().as_u16(), 202);
+    let run: Value = r.json().await.expect("json");
+    run["id"].as_str().expect("id").to_string()
+}
+
+/// `select count(*) …` on the database.
+async fn count(pool: &sqlx::PgPool, sql: &str) -> i64 {
+    sqlx::query_scalar(sql).fetch_one(pool).await.expect(sql)
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn two_apis_and_two_workers_complete_every_job_once_through_kills() {
+    if !crate::postgres::selected() {
+        println!("skipped: needs QUARTERCAR_TEST_BACKEND=postgres");
+        return;
+    }
+    let database = crate::postgres::fresh_database().await;
+    // The schema exists before four processes race to migrate it.
+    quartercar::store::Store::open(&database)
+        .await
+        .expect("migrate")
+        .close()
+        .await;
+    let apis = [api(&database), api(&database)];
+    let mut workers = [worker(&database), worker(&database)];
+    let client = reqwest::Client::new();
+    let pool = sqlx::PgPool::connect(&database).await.expect("db");
+
+    // 1,000 short jobs, through both APIs in turn.
+    let request = simulation(1.0);
+    for k in 0..1000 {
+        submit(&client, &apis[k % 2].base, &request).await;
+    }
+    poll_until("1,000 jobs to succeed", async || {
+        (count(
+            &pool,
+            "select count(*) from jobs where status = 'succeeded'",
+        )
+        .await
+            == 1000)
+            .then_some(())
+    })
+    .await;
+    assert_eq!(count(&pool, "select count(*) from jobs").await, 1000);
+    assert_eq!(
+        count(&pool, "select count(*) from run_channels").await,
+        4000
+    );
+    assert_eq!(
+        count(&pool, "select count(*) from jobs where attempts <> 1").await,
+        0,
+        "no job ran twice"
+    );
+
+    // A long job, and the worker that runs it killed with SIGKILL.
+    let long = submit(&client, &apis[0].base, &simulation(10_000.0)).await;
+    let holder: String = poll_until("the long job to run", async || {
+        sqlx::query_scalar::<_, Option<String>>(
+            "select worker_id from jobs j join runs r on r.seq = j.run_seq \
+             where r.id = $1 and j.status = 'running'",
+        )
+        .bind(&long)
+        .fetch_optional(&pool)
+        .await
+        .expect("job")
+        .flatten()
+    })
+    .await;
+    let pid: u32 = holder
+        .split('-')
+        .next()
+        .and_then(|p| p.parse().ok())
+        .expect("worker ids start with the process id");
+    let victim = workers
+        .iter_mut()
+        .find(|w| w.child.id() == pid)
+        .expect("one of the two workers holds it");
+    victim.child.kill().expect("SIGKILL");
+    victim.child.wait().expect("reaped");
+    let done = follow_url(&client, &format!("{}/api/v1/runs/{long}", apis[1].base)).await;
+    assert_eq!(done["status"], "succeeded", "{done}");
+    let attempts: i64 = sqlx::query_scalar(
+        "select j.attempts from jobs j join runs r on r.seq = j.run_seq where r.id = $1",
+    )
+    .bind(&long)
+    .fetch_one(&pool)
+    .await
+    .expect("attempts");
+    assert_eq!(
+        attempts, 2,
+        "the killed attempt counts, the second one finished"
+    );
+    assert_eq!(
+        count(&pool, "select count(*) from run_channels").await,
+        4004
+    );
+
+    // An API process killed: the other keeps answering, and its jobs still run.
+    let [mut first, second] = apis;
+    first.child.kill().expect("SIGKILL");
+    first.child.wait().expect("reaped");
+    let after = submit(&client, &second.base, &request).await;
+    let run = follow_url(&client, &format!("{}/api/v1/runs/{after}", second.base)).await;
+    assert_eq!(run["status"], "succeeded", "{run}");
+    pool.close().await;
+}
