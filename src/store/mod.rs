@@ -21,6 +21,52 @@
 //! PostgreSQL, 8 bytes a value), flags are booleans (SQLite: 0/1). Each backend has its
 //! migration folder, `migrations/sqlite` and `migrations/postgres`.
 
+/// Declares the shared queries of `sql/` as modules of the backend module that invokes it
+/// (each backend compiles them against its own `dialect`; paths are from its folder).
+macro_rules! shared_queries {
+    () => {
+        #[allow(clippy::duplicate_mod)]
+        #[path = "../sql/audit.rs"]
+        mod audit;
+        #[allow(clippy::duplicate_mod)]
+        #[path = "../sql/courses.rs"]
+        mod courses;
+        #[allow(clippy::duplicate_mod)]
+        #[path = "../sql/experiments.rs"]
+        mod experiments;
+        #[allow(clippy::duplicate_mod)]
+        #[path = "../sql/jobs.rs"]
+        mod jobs;
+        #[allow(clippy::duplicate_mod)]
+        #[path = "../sql/leases.rs"]
+        mod leases;
+        #[allow(clippy::duplicate_mod)]
+        #[path = "../sql/owner.rs"]
+        mod owner;
+        #[allow(clippy::duplicate_mod)]
+        #[path = "../sql/password_links.rs"]
+        mod password_links;
+        #[allow(clippy::duplicate_mod)]
+        #[path = "../sql/people.rs"]
+        mod people;
+        #[allow(clippy::duplicate_mod)]
+        #[path = "../sql/run.rs"]
+        mod run;
+        #[allow(clippy::duplicate_mod)]
+        #[path = "../sql/runs.rs"]
+        mod runs;
+        #[allow(clippy::duplicate_mod)]
+        #[path = "../sql/series.rs"]
+        mod series;
+        #[allow(clippy::duplicate_mod)]
+        #[path = "../sql/sessions.rs"]
+        mod sessions;
+        #[allow(clippy::duplicate_mod)]
+        #[path = "../sql/tokens.rs"]
+        mod tokens;
+    };
+}
+
 mod audit;
 mod blob;
 mod column;

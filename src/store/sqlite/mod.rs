@@ -12,45 +12,7 @@ mod dialect;
 pub mod maintenance;
 
 // The shared queries, compiled for SQLite (the PostgreSQL backend compiles them again).
-#[allow(clippy::duplicate_mod)]
-#[path = "../sql/audit.rs"]
-mod audit;
-#[allow(clippy::duplicate_mod)]
-#[path = "../sql/courses.rs"]
-mod courses;
-#[allow(clippy::duplicate_mod)]
-#[path = "../sql/experiments.rs"]
-mod experiments;
-#[allow(clippy::duplicate_mod)]
-#[path = "../sql/jobs.rs"]
-mod jobs;
-#[allow(clippy::duplicate_mod)]
-#[path = "../sql/leases.rs"]
-mod leases;
-#[allow(clippy::duplicate_mod)]
-#[path = "../sql/owner.rs"]
-mod owner;
-#[allow(clippy::duplicate_mod)]
-#[path = "../sql/password_links.rs"]
-mod password_links;
-#[allow(clippy::duplicate_mod)]
-#[path = "../sql/people.rs"]
-mod people;
-#[allow(clippy::duplicate_mod)]
-#[path = "../sql/run.rs"]
-mod run;
-#[allow(clippy::duplicate_mod)]
-#[path = "../sql/runs.rs"]
-mod runs;
-#[allow(clippy::duplicate_mod)]
-#[path = "../sql/series.rs"]
-mod series;
-#[allow(clippy::duplicate_mod)]
-#[path = "../sql/sessions.rs"]
-mod sessions;
-#[allow(clippy::duplicate_mod)]
-#[path = "../sql/tokens.rs"]
-mod tokens;
+shared_queries!();
 
 use super::StoreError;
 use dialect::{query, query_scalar};
