@@ -49,7 +49,7 @@ const CLOSE_WITHIN: Duration = Duration::from_secs(2);
 pub struct ServeConfig {
     /// Address to bind, e.g. `127.0.0.1:8080` (port 0 allowed).
     pub bind: String,
-    /// SQLite file path or `sqlite://` URL.
+    /// SQLite file path or `sqlite://` URL, or a `postgres://` URL.
     pub database: String,
     pub workers: usize,
     pub queue_capacity: usize,
@@ -64,6 +64,9 @@ pub struct ServeConfig {
     /// What one job may compute and allocate, and its longest wall time.
     pub job_budget: Budget,
     pub max_job_time: Duration,
+    /// How long a claimed job stays its worker's without a heartbeat (see
+    /// [`crate::jobs::PoolConfig::lease`]).
+    pub lease: Duration,
     /// Longest the server takes to stop after the shutdown signal (see the module
     /// documentation).
     pub drain: Duration,
@@ -91,6 +94,7 @@ impl ServeConfig {
             max_attempts: 3,
             job_budget: Budget::default(),
             max_job_time: DEFAULT_MAX_JOB_TIME,
+            lease: Duration::from_secs(30),
             drain: DEFAULT_DRAIN,
             sessions: SessionConfig::default(),
             allowed_hosts: AllowedHosts::default(),
@@ -143,7 +147,9 @@ impl App {
     /// or the address cannot be bound.
     pub async fn build(config: &ServeConfig) -> Result<Self, StartError> {
         let store = Store::open(&config.database).await?;
-        let (requeued, failed) = store.requeue_unfinished_jobs(config.max_attempts).await?;
+        let (requeued, failed) = store
+            .requeue_unfinished_jobs(config.max_attempts, true)
+            .await?;
         if requeued + failed > 0 {
             tracing::info!(
                 requeued,
@@ -178,6 +184,7 @@ impl App {
                 max_samples: config.max_samples,
                 budget: config.job_budget,
                 max_job_time: config.max_job_time,
+                lease: config.lease,
             },
         );
         let limits = ServiceLimits {

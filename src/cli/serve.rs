@@ -21,7 +21,8 @@ pub struct ServeArgs {
     /// Address to listen on (port 0 picks a free port).
     #[arg(long, env = "QUARTERCAR_BIND", default_value = "127.0.0.1:8080")]
     pub bind: String,
-    /// SQLite file path or sqlite:// URL; the file and its folder are created.
+    /// SQLite file path or sqlite:// URL (the file and its folder are created), or a
+    /// postgres:// URL of a PostgreSQL database several processes share.
     #[arg(long, env = "QUARTERCAR_DATABASE", default_value = "./quartercar.db")]
     pub database: String,
     /// Simulation workers (default: number of cores; 0 queues jobs without running them).
@@ -93,6 +94,10 @@ pub struct ServeArgs {
     /// start.
     #[arg(long, env = "QUARTERCAR_DRAIN_SECONDS", default_value_t = DEFAULT_DRAIN.as_secs())]
     pub drain_seconds: u64,
+    /// Seconds a job claimed by a worker stays its own without a heartbeat (renewed
+    /// while it computes); a job whose worker died is queued again after its lease.
+    #[arg(long, env = "QUARTERCAR_LEASE_SECONDS", default_value_t = 30)]
+    pub lease_seconds: u64,
 }
 
 impl ServeArgs {
@@ -131,6 +136,7 @@ impl ServeArgs {
             memory_bytes: self.job_max_memory_mib.saturating_mul(1 << 20),
         };
         c.max_job_time = seconds(self.job_max_seconds);
+        c.lease = seconds(self.lease_seconds);
         Ok(c)
     }
 }
