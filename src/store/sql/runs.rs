@@ -103,6 +103,11 @@ pub(super) async fn get_channels(
     run_seq: i64,
     names: &[&str],
 ) -> Result<BTreeMap<String, Vec<f64>>, StoreError> {
+    let mut out = BTreeMap::new();
+    // `in ()` is a syntax error on PostgreSQL (SQLite accepts it): nothing to read.
+    if names.is_empty() {
+        return Ok(out);
+    }
     let mut q = QueryBuilder::<Db>::new("select name, data from run_channels where run_seq = ");
     q.push_bind(run_seq).push(" and name in (");
     let mut list = q.separated(", ");
@@ -111,7 +116,6 @@ pub(super) async fn get_channels(
     }
     q.push(")");
     let rows = q.build().fetch_all(&mut *conn).await?;
-    let mut out = BTreeMap::new();
     for row in rows {
         let name: String = row.get(0);
         let data: Vec<u8> = row.get(1);
