@@ -5,6 +5,7 @@ use super::error::{ApiError, ApiResult};
 use super::extract::{Acting, AppPath, AppQuery};
 use super::samples::{SampleFormat, Selection, render};
 use crate::export::CsvFormat;
+use crate::model::channels::Channel;
 use crate::service::runs::pick_channels;
 use crate::store::{RunFilter, RunId, RunKind, RunStatus};
 use crate::wire::views::{RunPage, RunView, runs_csv};
@@ -336,7 +337,12 @@ pub async fn get_samples(
     if run.status == RunStatus::Succeeded {
         selection.check_whole(run.n_samples(), channels.len())?;
     }
-    let series = state.service.series(&run, &channels).await?;
+    // A time window is found on `t`, asked for or not.
+    let mut reading = channels.clone();
+    if (selection.t_from.is_some() || selection.t_to.is_some()) && !reading.contains(&Channel::T) {
+        reading.push(Channel::T);
+    }
+    let series = state.service.series(&run, &reading).await?;
     tokio::task::spawn_blocking(move || render(&run, &series, &channels, &selection))
         .await
         .map_err(|_| ApiError::internal())?

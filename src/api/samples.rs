@@ -152,8 +152,13 @@ fn select(
         .iter()
         .filter_map(|c| series.channel(*c).map(|v| (*c, v)))
         .collect();
-    let t = series.channel(Channel::T).unwrap_or_default();
-    let range = window(&t, selection.t_from, selection.t_to);
+    let range = if selection.t_from.is_none() && selection.t_to.is_none() {
+        0..columns.first().map_or(0, |(_, v)| v.len())
+    } else {
+        // The caller reads `t` with the channels whenever a window is asked for.
+        let t = series.channel(Channel::T).unwrap_or_default();
+        window(&t, selection.t_from, selection.t_to)
+    };
     let signals: Vec<&[f64]> = columns
         .iter()
         .filter(|(c, _)| *c != Channel::T)

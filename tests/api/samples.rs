@@ -160,3 +160,41 @@ async fn bad_windows_and_point_counts_are_refused_with_their_parameter() {
         .await;
     assert_eq!((status, empty), (200, json!({"t": []})));
 }
+
+#[tokio::test]
+async fn an_experiments_channels_without_t_are_whole_and_windowed_on_its_times() {
+    let app = spawn_app().await;
+    let t: Vec<f64> = (0..121).map(|i| f64::from(i) / 60.0).collect();
+    let z: Vec<f64> = t
+        .iter()
+        .map(|t| 0.37 + 0.02 * (-0.8 * t).exp() * (std::f64::consts::TAU * 1.7 * t).cos())
+        .collect();
+    let id = app.upload_track(&t, &z).await;
+    let samples = async |query: &str| {
+        let (status, body) = app
+            .get_json(&format!("/api/v1/runs/{id}/samples?{query}"))
+            .await;
+        assert_eq!(status, 200, "{query}: {body}");
+        body
+    };
+    let both = samples("channels=t,z_s").await;
+    let alone = samples("channels=z_s").await;
+    assert_eq!(
+        alone,
+        json!({"z_s": both["z_s"]}),
+        "z_s asked alone is whole"
+    );
+    assert_eq!(both["z_s"].as_array().unwrap().len(), 121);
+    // The window is read on the stored times even when `t` is not asked for.
+    let window = samples("channels=z_s&t_from=0.5&t_to=1").await;
+    let times = both["t"].as_array().unwrap();
+    let inside: Vec<Value> = times
+        .iter()
+        .zip(both["z_s"].as_array().unwrap())
+        .filter(|(t, _)| (0.5..=1.0).contains(&t.as_f64().unwrap()))
+        .map(|(_, z)| z.clone())
+        .collect();
+    assert!(inside.len() >= 29, "{}", inside.len());
+    assert_eq!(window, json!({"z_s": inside}));
+    app.stop().await;
+}
