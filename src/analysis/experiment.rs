@@ -82,7 +82,7 @@ pub fn duplicate_key(owner: &str, sha256: &str, options: &ReadingOptions) -> Str
     };
     let json = serde_json::to_string(&options).unwrap_or_default();
     let digest = Sha256::digest(format!("quartercar upload v1\n{owner}\n{sha256}\n{json}"));
-    digest.iter().map(|b| format!("{b:02x}")).collect()
+    format!("{digest:x}")
 }
 
 impl ExperimentSpec {

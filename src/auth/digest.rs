@@ -10,13 +10,7 @@ use subtle::ConstantTimeEq;
 /// The lower-case hex SHA-256 of `text`: what the store keeps of a secret.
 #[must_use]
 pub fn sha256_hex(text: &str) -> String {
-    let digest = Sha256::digest(text.as_bytes());
-    let mut hex = String::with_capacity(64);
-    for byte in digest {
-        hex.push(char::from(b"0123456789abcdef"[usize::from(byte >> 4)]));
-        hex.push(char::from(b"0123456789abcdef"[usize::from(byte & 0xf)]));
-    }
-    hex
+    format!("{:x}", Sha256::digest(text.as_bytes()))
 }
 
 /// Whether two stored digests are equal, in time that does not depend on where they

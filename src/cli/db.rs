@@ -1,15 +1,17 @@
 //! `quartercar db backup PATH` and `quartercar db check`: an online, consistent copy of
 //! the database (safe while the server runs), and a check for damage whose exit status
-//! says whether it found any.
+//! says whether it found any. `quartercar db copy --from A --to B`: every row of one
+//! database into an empty other, between SQLite and PostgreSQL either way, verified.
 
-use crate::store::{backup, check};
+use crate::store::{backup, check, copy_database, redacted};
 use std::path::PathBuf;
 
 #[derive(Debug, clap::Args)]
 pub struct DbArgs {
     #[command(subcommand)]
     pub command: DbCommand,
-    /// SQLite file path or sqlite:// URL of the database.
+    /// SQLite file path or sqlite:// URL of the database (backup, check; the source of a
+    /// copy unless --from names one).
     #[arg(
         long,
         global = true,
@@ -29,6 +31,18 @@ pub enum DbCommand {
     },
     /// Check the database's structure and references; exit status 1 on any problem.
     Check,
+    /// Copy every row (runs, uploads with their original bytes, accounts, token and
+    /// session hashes, jobs, audit) into an empty database, SQLite or PostgreSQL, and
+    /// verify row counts and checksums before committing. The source may keep serving.
+    Copy {
+        /// The database copied: a SQLite path, sqlite:// or postgres:// URL (default:
+        /// --database).
+        #[arg(long)]
+        from: Option<String>,
+        /// The empty database written: a SQLite path, sqlite:// or postgres:// URL.
+        #[arg(long)]
+        to: String,
+    },
 }
 
 pub(super) async fn run(args: &DbArgs) -> anyhow::Result<()> {
@@ -53,6 +67,23 @@ pub(super) async fn run(args: &DbArgs) -> anyhow::Result<()> {
                 eprintln!("{database}: {problem}");
             }
             anyhow::bail!("{database}: {} problems found", problems.len())
+        }
+        DbCommand::Copy { from, to } => {
+            let from = from.as_deref().unwrap_or(database);
+            let tables = copy_database(from, to).await.map_err(|e| {
+                anyhow::anyhow!("copy of {} to {}: {e}", redacted(from), redacted(to))
+            })?;
+            for (table, sum) in &tables {
+                println!("{table}\t{} rows\tsha256 {}", sum.rows, sum.sha256);
+            }
+            let rows: usize = tables.iter().map(|(_, s)| s.rows).sum();
+            eprintln!(
+                "quartercar: {rows} rows of {} tables copied from {} to {} and verified",
+                tables.len(),
+                redacted(from),
+                redacted(to)
+            );
+            Ok(())
         }
     }
 }

@@ -45,14 +45,6 @@ pub struct Preview {
     pub duplicate_of: Option<RunId>,
 }
 
-fn hex(bytes: &[u8]) -> String {
-    use std::fmt::Write as _;
-    bytes.iter().fold(String::with_capacity(64), |mut s, b| {
-        let _ = write!(s, "{b:02x}");
-        s
-    })
-}
-
 /// Mean frame rate of the stored times [Hz]: (n − 1) / (t_last − t_first), which is the
 /// rate the parser rebuilt Tracker's 1 ms-rounded times at, or the given `fps`.
 fn sample_rate_hz(t: &[f64]) -> Option<f64> {
@@ -73,7 +65,7 @@ impl Service {
             let parsed = parse_tracker(&upload.bytes, &options)?;
             let analysis = analyse_run(&parsed.t, &parsed.z_s, parsed.z_u.as_deref(), &ctx);
             let prepared = Prepared {
-                sha256: hex(&Sha256::digest(&upload.bytes)),
+                sha256: format!("{:x}", Sha256::digest(&upload.bytes)),
                 analysis: document(&analysis)?,
                 parsed,
             };

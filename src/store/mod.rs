@@ -62,6 +62,9 @@ macro_rules! shared_queries {
         #[path = "../sql/sessions.rs"]
         mod sessions;
         #[allow(clippy::duplicate_mod)]
+        #[path = "../sql/tables.rs"]
+        mod tables;
+        #[allow(clippy::duplicate_mod)]
         #[path = "../sql/tokens.rs"]
         mod tokens;
     };
@@ -70,6 +73,7 @@ macro_rules! shared_queries {
 mod audit;
 mod blob;
 mod column;
+mod copy;
 mod courses;
 mod experiments;
 mod ids;
@@ -84,10 +88,12 @@ mod run;
 mod runs;
 mod sessions;
 mod sqlite;
+mod tables;
 mod tokens;
 
 pub use audit::{AuditEntry, NewAudit};
 pub(crate) use column::name_column;
+pub use copy::copy_database;
 pub use courses::{Course, NewCourse, Team};
 pub use experiments::{NewExperiment, Original, Stored, UnkeyedExperiment};
 pub use ids::{CourseId, JobId, PersonId, RunId, TeamId, TokenId};
@@ -103,6 +109,7 @@ pub use runs::RunFilter;
 pub use sessions::SessionInfo;
 pub use sqlite::connect_options;
 pub use sqlite::maintenance::{backup, check};
+pub use tables::Checksum;
 pub use tokens::{NewToken, TokenCheck, TokenGrant, TokenHolder, TokenInfo, TokenOwner};
 
 use std::path::PathBuf;
@@ -143,6 +150,14 @@ pub enum StoreError {
         path: PathBuf,
         source: std::io::Error,
     },
+    /// A copy's target already holds rows.
+    #[error(
+        "the target's table {table} holds {rows} rows: a copy goes into an empty database only"
+    )]
+    TargetNotEmpty { table: String, rows: i64 },
+    /// What a copy wrote is not what it read (or the source stopped before the end).
+    #[error("the copy does not match its source: {0}")]
+    Mismatch(String),
     /// A backup would overwrite an existing file.
     #[error("{} exists: a backup never overwrites a file", path.display())]
     TargetExists { path: PathBuf },
@@ -193,6 +208,40 @@ pub fn is_postgres(database: &str) -> bool {
     database.starts_with("postgres://") || database.starts_with("postgresql://")
 }
 
+/// `database` fit for a message or a log: a URL's password (before the host, or as the
+/// `password` parameter) replaced by `***` (`postgres://ana:***@db/class`).
+#[must_use]
+pub fn redacted(database: &str) -> String {
+    let Some((scheme, rest)) = database.split_once("://") else {
+        return database.to_owned();
+    };
+    let (authority, path) = rest.split_at(rest.find('/').unwrap_or(rest.len()));
+    let authority = match authority.rsplit_once('@') {
+        Some((user, host)) if user.contains(':') => {
+            let name = user.split_once(':').map_or(user, |(n, _)| n);
+            format!("{name}:***@{host}")
+        }
+        _ => authority.to_owned(),
+    };
+    let path = match path.split_once('?') {
+        Some((path, query)) => {
+            let query: Vec<&str> = query
+                .split('&')
+                .map(|p| {
+                    if p.starts_with("password=") {
+                        "password=***"
+                    } else {
+                        p
+                    }
+                })
+                .collect();
+            format!("{path}?{}", query.join("&"))
+        }
+        None => path.to_owned(),
+    };
+    format!("{scheme}://{authority}{path}")
+}
+
 impl Store {
     /// Opens and migrates the database `database` names: a `postgres://` URL, or a SQLite
     /// path or `sqlite://` URL (the file and its folder are created).
@@ -215,6 +264,31 @@ impl Store {
             Engine::Sqlite(_) => "sqlite",
             Engine::Postgres(_) => "postgres",
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn a_url_password_never_reaches_a_message() {
+        use super::redacted;
+        assert_eq!(
+            redacted("postgres://ana:s3cr%40t@db.example:5432/class?sslmode=require"),
+            "postgres://ana:***@db.example:5432/class?sslmode=require"
+        );
+        assert_eq!(
+            redacted("postgres://ana@db/class"),
+            "postgres://ana@db/class"
+        );
+        assert_eq!(
+            redacted("postgres:///class?host=/run/pg"),
+            "postgres:///class?host=/run/pg"
+        );
+        assert_eq!(
+            redacted("postgres://db/class?user=ana&password=x&sslmode=require"),
+            "postgres://db/class?user=ana&password=***&sslmode=require"
+        );
+        assert_eq!(redacted("./quartercar.db"), "./quartercar.db");
     }
 }
 

@@ -76,6 +76,17 @@ pub async fn start_app_on(
     start_app_at(dir, db_path, database, adjust).await
 }
 
+/// Starts the app on `database` (a SQLite path or a PostgreSQL URL), any folder it needs
+/// in `dir`.
+pub async fn start_app_at_database(
+    dir: TempDir,
+    database: &str,
+    adjust: impl FnOnce(&mut ServeConfig),
+) -> TestApp {
+    let db_path = dir.path().join("unused.db");
+    start_app_at(dir, db_path, database.to_string(), adjust).await
+}
+
 /// Starts the app on `database` (a SQLite path or a PostgreSQL URL).
 async fn start_app_at(
     dir: TempDir,

@@ -12,6 +12,7 @@ mod contract_common;
 mod contract_db;
 mod contract_lists;
 mod contract_physics;
+mod copy;
 mod csv_decimal;
 mod design;
 mod disk_full;

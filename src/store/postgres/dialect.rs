@@ -119,6 +119,33 @@ macro_rules! tags_object {
     };
 }
 
+/// The store's tables in the current schema (the migrations' bookkeeping left out).
+pub const TABLES: &str = "select cast(table_name as text) from information_schema.tables \
+    where table_schema = current_schema() and table_type = 'BASE TABLE' \
+    and table_name <> '_sqlx_migrations' order by 1";
+
+/// The columns of the table bound to `?`, in order: `(name, data type, 'YES' for an
+/// identity column)`.
+pub const COLUMNS: &str = "select cast(column_name as text), cast(data_type as text), \
+    cast(is_identity as text) from information_schema.columns \
+    where table_schema = current_schema() and cast(table_name as text) = ? \
+    order by ordinal_position";
+
+/// The tables the foreign keys of the table bound to `?` reference.
+pub const REFERENCES: &str = "select distinct cast(p.relname as text) from pg_constraint c \
+    join pg_class t on t.oid = c.conrelid join pg_class p on p.oid = c.confrelid \
+    join pg_namespace n on n.oid = t.relnamespace \
+    where c.contype = 'f' and n.nspname = current_schema() and cast(t.relname as text) = ?";
+
+/// The statement that makes the identity `column` of `table` continue after the largest
+/// value a copy wrote.
+pub fn continue_generated(table: &str, column: &str) -> String {
+    format!(
+        "select setval(pg_get_serial_sequence('\"{table}\"', '{column}'), \
+         coalesce(max(\"{column}\"), 0) + 1, false) from \"{table}\""
+    )
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

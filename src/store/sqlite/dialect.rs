@@ -67,3 +67,21 @@ macro_rules! tags_object {
         "json_group_object(t.key, t.value)"
     };
 }
+
+/// The store's tables (SQLite's own and the migrations' bookkeeping left out), by name.
+pub const TABLES: &str = "select name from sqlite_master where type = 'table' \
+    and name not like 'sqlite\\_%' escape '\\' and name <> '_sqlx_migrations' order by name";
+
+/// The columns of the table bound to `?`, in order: `(name, declared type, 'YES' when
+/// the database generates its values)`; SQLite's `integer primary key` continues after
+/// the largest value by itself, so none is marked.
+pub const COLUMNS: &str = "select name, type, 'NO' from pragma_table_info(?) order by cid";
+
+/// The tables the foreign keys of the table bound to `?` reference.
+pub const REFERENCES: &str = "select distinct \"table\" from pragma_foreign_key_list(?)";
+
+/// The statement that makes the generated `column` of `table` continue after the values
+/// a copy wrote: none is ever marked on SQLite (see [`COLUMNS`]), so it does nothing.
+pub fn continue_generated(_table: &str, _column: &str) -> String {
+    "select 1".into()
+}
