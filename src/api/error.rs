@@ -223,6 +223,17 @@ impl From<StoreError> for ApiError {
                 err.retry_after_s = Some(1);
                 err
             }
+            StoreError::Unavailable => {
+                tracing::error!("the database cannot be reached");
+                let mut err = Self::new(
+                    StatusCode::SERVICE_UNAVAILABLE,
+                    "unavailable",
+                    "Database unavailable",
+                    "the database cannot be reached: nothing was stored; retry shortly",
+                );
+                err.retry_after_s = Some(5);
+                err
+            }
             StoreError::Full => {
                 tracing::error!("storage full: a write was refused");
                 let mut err = Self::new(

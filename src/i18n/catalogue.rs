@@ -658,6 +658,10 @@ pub const PT_BR: &[Entry] = &[
         "o banco de dados continuou bloqueado; tente de novo daqui a pouco",
     ),
     entry(
+        "the database cannot be reached: nothing was stored; retry shortly",
+        "o banco de dados está fora de alcance: nada foi gravado; tente de novo daqui a pouco",
+    ),
+    entry(
         "the server failed to handle the request; it has been logged",
         "o servidor não conseguiu atender a requisição; a falha foi registrada",
     ),

@@ -336,9 +336,11 @@ async fn run_job(inner: &Inner, job: ClaimedJob) {
             elapsed_ms = started.elapsed().as_millis() as u64,
             "job done"
         ),
-        // Nothing was stored for a full disk or a busy database: the job goes back to the
-        // queue by itself, and its waiters keep waiting, so no `?wait` answers for it.
-        Err(e @ (StoreError::Full | StoreError::Busy)) => {
+        // Nothing was stored for a full disk, a busy database or one out of reach: the
+        // job goes back to the queue by itself (or, when the database cannot take even
+        // that, once its lease runs out), and its waiters keep waiting, so no `?wait`
+        // answers for it.
+        Err(e @ (StoreError::Full | StoreError::Busy | StoreError::Unavailable)) => {
             tracing::error!(error = %e, "cannot store the job's outcome; it is queued again");
             if let Err(e) = inner.store.requeue_job(&job).await {
                 tracing::error!(error = %e, "cannot queue the job again; it reruns after a restart");

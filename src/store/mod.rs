@@ -135,6 +135,11 @@ pub enum StoreError {
     /// The database stayed locked beyond the busy timeout.
     #[error("the database is busy")]
     Busy,
+    /// The database cannot be reached (its server restarts, the connection broke, no
+    /// connection came free in time): nothing was committed; the same call may succeed
+    /// once it is back.
+    #[error("the database cannot be reached")]
+    Unavailable,
     /// The disk (or the database's page limit) is full: the write was not committed.
     #[error("the database or its disk is full")]
     Full,
@@ -182,6 +187,20 @@ impl From<sqlx::Error> for StoreError {
             sqlx::Error::Database(db) if db.code().is_some_and(|c| c == "13" || c == "53100") => {
                 Self::Full
             }
+            // PostgreSQL: connection exceptions (class 08), the server shutting down or
+            // starting (57P01–57P03), too many connections (53300).
+            sqlx::Error::Database(db)
+                if db.code().is_some_and(|c| {
+                    c.starts_with("08") || matches!(&*c, "57P01" | "57P02" | "57P03" | "53300")
+                }) =>
+            {
+                Self::Unavailable
+            }
+            sqlx::Error::Io(_)
+            | sqlx::Error::Tls(_)
+            | sqlx::Error::PoolTimedOut
+            | sqlx::Error::PoolClosed
+            | sqlx::Error::WorkerCrashed => Self::Unavailable,
             _ => Self::Sqlx(e),
         }
     }

@@ -36,6 +36,14 @@ pub fn server() -> Result<&'static str, &'static str> {
 /// When there is no server or the database cannot be created.
 pub async fn fresh_database() -> String {
     let base = server().unwrap_or_else(|why| panic!("no PostgreSQL server: {why}"));
+    database_on(base).await
+}
+
+/// A fresh, empty database on the server whose maintenance database `base` names; its URL.
+///
+/// # Panics
+/// When the database cannot be created.
+pub async fn database_on(base: &str) -> String {
     let name = format!("qc_{}", uuid::Uuid::new_v4().simple());
     // A cluster just started may still refuse connections for a moment.
     let deadline = Instant::now() + Duration::from_secs(30);
@@ -90,70 +98,119 @@ fn is_root() -> bool {
         .is_ok_and(|o| o.stdout.trim_ascii() == b"0")
 }
 
-/// Starts a cluster listening only on a Unix socket in a temporary folder.
+/// Starts the shared cluster; its URL.
 fn start_cluster() -> Result<String, String> {
-    let bin = bin_dir().ok_or("PostgreSQL is not installed (no initdb)")?;
-    let dir = tempfile::Builder::new()
-        .prefix("quartercar-pg-")
-        .tempdir()
-        .map_err(|e| e.to_string())?
-        .keep();
-    if is_root() {
-        let uid = Command::new("id")
-            .args(["-u", "postgres"])
-            .output()
-            .map_err(|e| e.to_string())?;
-        let uid: u32 = String::from_utf8_lossy(&uid.stdout)
-            .trim()
-            .parse()
-            .map_err(|_| "no user postgres to run the cluster as".to_string())?;
-        chown(&dir, Some(uid), None).map_err(|e| e.to_string())?;
-    }
-    let data = dir.join("data");
-    let data_text = data.to_str().ok_or("non-UTF-8 temp dir")?;
-    let dir_text = dir.to_str().ok_or("non-UTF-8 temp dir")?;
-    let init = as_server_user(
-        &bin.join("initdb"),
-        &[
-            "-D",
-            data_text,
-            "-A",
-            "trust",
-            "-U",
-            "postgres",
-            "--no-sync",
-        ],
-    )
-    .output()
-    .map_err(|e| format!("initdb: {e}"))?;
-    if !init.status.success() {
-        return Err(format!(
-            "initdb failed: {}",
-            String::from_utf8_lossy(&init.stderr)
-        ));
-    }
-    // The server, and a watchdog that stops it and removes the folder once this test
-    // process is gone (looked up in /proc: the server's user may not signal it).
-    let postgres = bin.join("postgres");
-    let script = format!(
-        "{} -D {data_text} -k {dir_text} -c listen_addresses= -c fsync=off \
-         -c synchronous_commit=off -c max_connections=300 >{dir_text}/log 2>&1 & pg=$!; \
-         while [ -d /proc/{} ] && kill -0 $pg 2>/dev/null; do sleep 1; done; \
-         kill -INT $pg 2>/dev/null; wait $pg; rm -rf {dir_text}",
-        postgres.display(),
-        std::process::id()
-    );
-    as_server_user(Path::new("sh"), &["-c", &script])
-        .spawn()
-        .map_err(|e| format!("start postgres: {e}"))?;
-    let url = format!("postgres://postgres@localhost/postgres?host={dir_text}");
-    let socket = dir.join(".s.PGSQL.5432");
-    let deadline = Instant::now() + Duration::from_secs(60);
-    while !socket.exists() {
-        if Instant::now() > deadline {
-            return Err("the cluster did not start within 60 s".into());
+    Cluster::start().map(|c| c.url("postgres"))
+}
+
+/// A throwaway cluster listening only on a Unix socket in a temporary folder, which a test
+/// may stop and start again; a watchdog stops it and removes the folder once the test
+/// process is gone (looked up in /proc: the server's user may not signal it).
+pub struct Cluster {
+    bin: PathBuf,
+    dir: PathBuf,
+}
+
+impl Cluster {
+    /// Creates and starts a cluster.
+    pub fn start() -> Result<Self, String> {
+        let bin = bin_dir().ok_or("PostgreSQL is not installed (no initdb)")?;
+        let dir = tempfile::Builder::new()
+            .prefix("quartercar-pg-")
+            .tempdir()
+            .map_err(|e| e.to_string())?
+            .keep();
+        if is_root() {
+            let uid = Command::new("id")
+                .args(["-u", "postgres"])
+                .output()
+                .map_err(|e| e.to_string())?;
+            let uid: u32 = String::from_utf8_lossy(&uid.stdout)
+                .trim()
+                .parse()
+                .map_err(|_| "no user postgres to run the cluster as".to_string())?;
+            chown(&dir, Some(uid), None).map_err(|e| e.to_string())?;
         }
-        std::thread::sleep(Duration::from_millis(100));
+        let cluster = Self { bin, dir };
+        let init = as_server_user(
+            &cluster.bin.join("initdb"),
+            &[
+                "-D",
+                &cluster.data(),
+                "-A",
+                "trust",
+                "-U",
+                "postgres",
+                "--no-sync",
+            ],
+        )
+        .output()
+        .map_err(|e| format!("initdb: {e}"))?;
+        if !init.status.success() {
+            return Err(format!(
+                "initdb failed: {}",
+                String::from_utf8_lossy(&init.stderr)
+            ));
+        }
+        cluster.start_again()?;
+        let script = format!(
+            "while [ -d /proc/{} ]; do sleep 1; done; {} -D {} -m immediate stop; rm -rf {}",
+            std::process::id(),
+            cluster.bin.join("pg_ctl").display(),
+            cluster.data(),
+            cluster.dir.display()
+        );
+        as_server_user(Path::new("sh"), &["-c", &script])
+            .stdout(std::process::Stdio::null())
+            .stderr(std::process::Stdio::null())
+            .spawn()
+            .map_err(|e| format!("start the watchdog: {e}"))?;
+        Ok(cluster)
     }
-    Ok(url)
+
+    fn data(&self) -> String {
+        self.dir.join("data").display().to_string()
+    }
+
+    /// The URL of `database` on this cluster.
+    pub fn url(&self, database: &str) -> String {
+        format!(
+            "postgres://postgres@localhost/{database}?host={}",
+            self.dir.display()
+        )
+    }
+
+    fn pg_ctl(&self, args: &[&str]) -> Result<(), String> {
+        let data = self.data();
+        let mut all = vec!["-D", data.as_str()];
+        all.extend_from_slice(args);
+        let out = as_server_user(&self.bin.join("pg_ctl"), &all)
+            .output()
+            .map_err(|e| format!("pg_ctl: {e}"))?;
+        if out.status.success() {
+            Ok(())
+        } else {
+            Err(format!(
+                "pg_ctl {args:?}: {}",
+                String::from_utf8_lossy(&out.stderr)
+            ))
+        }
+    }
+
+    /// Starts the server (again) and waits until it accepts connections.
+    pub fn start_again(&self) -> Result<(), String> {
+        let log = self.dir.join("log").display().to_string();
+        let options = format!(
+            "-k {} -c listen_addresses= -c fsync=off -c synchronous_commit=off \
+             -c max_connections=300",
+            self.dir.display()
+        );
+        self.pg_ctl(&["-l", &log, "-w", "-t", "60", "-o", &options, "start"])
+    }
+
+    /// Stops the server the way an operator's restart does: active connections are
+    /// closed, and it shuts down cleanly.
+    pub fn stop(&self) -> Result<(), String> {
+        self.pg_ctl(&["-m", "fast", "-w", "-t", "60", "stop"])
+    }
 }

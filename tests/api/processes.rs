@@ -2,13 +2,17 @@
 //! two API processes (`serve --workers 0`) and two worker processes (`worker`). Jobs
 //! submitted through both APIs each complete exactly once; a worker killed with SIGKILL
 //! in the middle of a job loses its lease and the other worker finishes the job once; an
-//! API process killed leaves the other answering. Skipped, visibly, without
+//! API process killed leaves the other answering; PostgreSQL restarted under load: every
+//! process reconnects and no accepted job is lost or run twice. Skipped, visibly, without
 //! `QUARTERCAR_TEST_BACKEND=postgres`.
 
 use crate::helpers::{follow_url, harmonic_request, poll_until};
 use serde_json::{Value, json};
+use std::collections::BTreeMap;
 use std::io::{BufRead, BufReader};
 use std::process::{Child, Command, Stdio};
+use std::sync::{Arc, Mutex};
+use std::time::Duration;
 
 /// A child process, killed if the test fails.
 struct Process {
@@ -192,6 +196,125 @@ async fn two_apis_and_two_workers_complete_every_job_once_through_kills() {
     first.child.wait().expect("reaped");
     let after = submit(&client, &second.base, &request).await;
     let run = follow_url(&client, &format!("{}/api/v1/runs/{after}", second.base)).await;
+    assert_eq!(run["status"], "succeeded", "{run}");
+    pool.close().await;
+}
+
+/// Jobs accepted (their run ids) and the other answers (by status, 0 for no answer) of a
+/// client that submits without pause.
+#[derive(Default)]
+struct Submitted {
+    accepted: Vec<String>,
+    refused: BTreeMap<u16, usize>,
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn processes_reconnect_when_postgresql_restarts_under_load_and_lose_no_job() {
+    if !crate::postgres::selected() {
+        println!("skipped: needs QUARTERCAR_TEST_BACKEND=postgres");
+        return;
+    }
+    // A cluster of this test's own, since it is stopped in the middle.
+    let cluster = crate::postgres::Cluster::start().expect("a cluster of its own");
+    let database = crate::postgres::database_on(&cluster.url("postgres")).await;
+    quartercar::store::Store::open(&database)
+        .await
+        .expect("migrate")
+        .close()
+        .await;
+    let api = api(&database);
+    let mut workers = [worker(&database), worker(&database)];
+    let client = reqwest::Client::builder()
+        .timeout(Duration::from_secs(60))
+        .build()
+        .unwrap();
+
+    // One client submits without pause throughout.
+    let submitted = Arc::new(Mutex::new(Submitted::default()));
+    let (stop, mut stopped) = tokio::sync::watch::channel(false);
+    let submitter = {
+        let (client, base, submitted) = (client.clone(), api.base.clone(), submitted.clone());
+        tokio::spawn(async move {
+            let request = simulation(5.0);
+            while !*stopped.borrow_and_update() {
+                let sent = client
+                    .post(format!("{base}/api/v1/simulations"))
+                    .json(&request)
+                    .send()
+                    .await;
+                let mut s = submitted.lock().unwrap();
+                match sent {
+                    Ok(r) if r.status().as_u16() == 202 => {
+                        drop(s);
+                        let run: Value = r.json().await.expect("json");
+                        let id = run["id"].as_str().expect("id").to_string();
+                        submitted.lock().unwrap().accepted.push(id);
+                    }
+                    Ok(r) => *s.refused.entry(r.status().as_u16()).or_default() += 1,
+                    Err(_) => *s.refused.entry(0).or_default() += 1,
+                }
+            }
+        })
+    };
+    let accepted = || submitted.lock().unwrap().accepted.len();
+    poll_until("50 jobs accepted", async || {
+        (accepted() >= 50).then_some(())
+    })
+    .await;
+
+    // The database goes away for a few seconds, connections and all, and comes back.
+    cluster.stop().expect("stop PostgreSQL");
+    let at_stop = accepted();
+    tokio::time::sleep(Duration::from_secs(3)).await;
+    cluster.start_again().expect("start PostgreSQL again");
+    poll_until("50 more jobs accepted after the restart", async || {
+        (accepted() >= at_stop + 50).then_some(())
+    })
+    .await;
+    let _ = stop.send(true);
+    submitter.await.expect("the submitter ends");
+    let Submitted { accepted, refused } = std::mem::take(&mut *submitted.lock().unwrap());
+
+    // Every accepted job finishes, once; nothing was stored for a refused request.
+    let pool = sqlx::PgPool::connect(&database).await.expect("db");
+    poll_until("every accepted job to succeed", async || {
+        (count(
+            &pool,
+            "select count(*) from jobs where status = 'succeeded'",
+        )
+        .await
+            == accepted.len() as i64)
+            .then_some(())
+    })
+    .await;
+    let n = accepted.len() as i64;
+    assert_eq!(count(&pool, "select count(*) from jobs").await, n);
+    assert_eq!(count(&pool, "select count(*) from runs").await, n);
+    assert_eq!(
+        count(&pool, "select count(*) from run_channels").await,
+        4 * n
+    );
+    // A refusal while the database was away is a 503 that says to retry, never a 500.
+    assert!(
+        refused.keys().all(|status| *status == 503),
+        "answers other than 202: {refused:?}"
+    );
+    println!(
+        "{n} jobs accepted, refused {refused:?}, {} took more than one attempt",
+        count(&pool, "select count(*) from jobs where attempts > 1").await
+    );
+    // Every process is still up, and the API answers as before.
+    for w in &mut workers {
+        assert!(w.child.try_wait().unwrap().is_none(), "a worker exited");
+    }
+    let health = client
+        .get(format!("{}/readyz", api.base))
+        .send()
+        .await
+        .unwrap();
+    assert_eq!(health.status().as_u16(), 200);
+    let after = submit(&client, &api.base, &simulation(1.0)).await;
+    let run = follow_url(&client, &format!("{}/api/v1/runs/{after}", api.base)).await;
     assert_eq!(run["status"], "succeeded", "{run}");
     pool.close().await;
 }
