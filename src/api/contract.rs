@@ -88,7 +88,7 @@ fn added_statuses(
         ("500", "a fault of the server, logged (`internal`)"),
         (
             "503",
-            "the database stayed busy (`unavailable`, with `Retry-After`), or no answer in time (`timeout`)",
+            "the database stayed busy or cannot be reached (`unavailable`, with `Retry-After`), or no answer in time (`timeout`)",
         ),
     ];
     if body {

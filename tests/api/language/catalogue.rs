@@ -114,8 +114,11 @@ async fn every_catalogue_entry_translates_a_message_the_server_writes() {
     super::personal_cases::check(&mut report).await;
     super::limits_cases::check(&mut report).await;
     super::class_cases::check(&mut report).await;
-    let unprovoked: [(&str, MakeError); 3] = [
+    let unprovoked: [(&str, MakeError); 4] = [
         ("a locked database", || ApiError::from(StoreError::Busy)),
+        ("a database out of reach", || {
+            ApiError::from(StoreError::Unavailable)
+        }),
         ("a missing row", || ApiError::from(StoreError::NotFound)),
         ("a fault of the server", ApiError::internal),
     ];
