@@ -25,7 +25,7 @@ use crate::jobs::{Jobs, PoolConfig, Workers};
 use crate::model::budget::Budget;
 use crate::server::{ConnectionLimits, Stage};
 use crate::service::{Service, ServiceLimits};
-use crate::store::Store;
+use crate::store::{OpenOptions, Store};
 use std::net::SocketAddr;
 use std::sync::Arc;
 use std::time::Duration;
@@ -76,6 +76,8 @@ pub struct ServeConfig {
     pub allowed_hosts: AllowedHosts,
     /// Connection cap, timeouts and head limits.
     pub connections: ConnectionLimits,
+    /// How the store is opened (PostgreSQL: whether it hears the queue's notifications).
+    pub store: OpenOptions,
 }
 
 impl ServeConfig {
@@ -98,6 +100,7 @@ impl ServeConfig {
             drain: DEFAULT_DRAIN,
             sessions: SessionConfig::default(),
             allowed_hosts: AllowedHosts::default(),
+            store: OpenOptions::default(),
             connections: ConnectionLimits::default(),
         }
     }
@@ -146,7 +149,7 @@ impl App {
     /// When the database cannot be opened or migrated, an earlier upload cannot be keyed,
     /// or the address cannot be bound.
     pub async fn build(config: &ServeConfig) -> Result<Self, StartError> {
-        let store = Store::open(&config.database).await?;
+        let store = Store::open_with(&config.database, &config.store).await?;
         let (requeued, failed) = store
             .requeue_unfinished_jobs(config.max_attempts, true)
             .await?;

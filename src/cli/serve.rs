@@ -98,6 +98,11 @@ pub struct ServeArgs {
     /// while it computes); a job whose worker died is queued again after its lease.
     #[arg(long, env = "QUARTERCAR_LEASE_SECONDS", default_value_t = 30)]
     pub lease_seconds: u64,
+    /// PostgreSQL: poll the queue every second instead of hearing its notifications
+    /// (`LISTEN`); for connection poolers in transaction mode, which do not pass
+    /// `LISTEN` on.
+    #[arg(long, env = "QUARTERCAR_NO_LISTEN")]
+    pub no_listen: bool,
 }
 
 impl ServeArgs {
@@ -137,6 +142,7 @@ impl ServeArgs {
         };
         c.max_job_time = seconds(self.job_max_seconds);
         c.lease = seconds(self.lease_seconds);
+        c.store.listen = !self.no_listen;
         Ok(c)
     }
 }

@@ -9,7 +9,7 @@
 use crate::app::{DEFAULT_DRAIN, shutdown_signal};
 use crate::jobs::{Jobs, PoolConfig};
 use crate::model::spec::DEFAULT_MAX_SAMPLES;
-use crate::store::{Store, is_postgres};
+use crate::store::{OpenOptions, Store, is_postgres};
 use anyhow::bail;
 use std::time::{Duration, Instant};
 
@@ -33,6 +33,11 @@ pub struct WorkerArgs {
     /// Seconds the worker takes at most to stop after SIGTERM or Ctrl-C.
     #[arg(long, env = "QUARTERCAR_DRAIN_SECONDS", default_value_t = DEFAULT_DRAIN.as_secs())]
     pub drain_seconds: u64,
+    /// PostgreSQL: poll the queue every second instead of hearing its notifications
+    /// (`LISTEN`); for connection poolers in transaction mode, which do not pass
+    /// `LISTEN` on.
+    #[arg(long, env = "QUARTERCAR_NO_LISTEN")]
+    pub no_listen: bool,
 }
 
 /// Runs workers until Ctrl-C or SIGTERM.
@@ -43,7 +48,10 @@ pub(super) async fn run(args: &WorkerArgs) -> anyhow::Result<()> {
              a SQLite file is served by one `quartercar serve` with its own workers"
         );
     }
-    let store = Store::open(&args.database).await?;
+    let options = OpenOptions {
+        listen: !args.no_listen,
+    };
+    let store = Store::open_with(&args.database, &options).await?;
     let config = PoolConfig {
         workers: args
             .concurrency

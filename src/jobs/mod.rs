@@ -151,6 +151,35 @@ async fn relay(
     }
 }
 
+/// How often the `?wait=` waiters of a process on a shared database look up their jobs:
+/// a notification missed (the listener reconnecting, or not listening at all) delays an
+/// answer by at most this long.
+const WAITERS_POLL: Duration = Duration::from_secs(1);
+
+/// Answers this process's `?wait=` waiters whose jobs another process finished, as the
+/// database says, every [`WAITERS_POLL`], until the stop.
+async fn poll_waiters(inner: Arc<Inner>, mut stop: watch::Receiver<bool>) {
+    let mut tick = tokio::time::interval(WAITERS_POLL);
+    loop {
+        tokio::select! {
+            _ = tick.tick() => {}
+            _ = stop.changed() => break,
+        }
+        let waiting: Vec<JobId> = inner
+            .waiters
+            .lock()
+            .map(|w| w.keys().cloned().collect())
+            .unwrap_or_default();
+        // In slices, each far below the engines' limits on bound values.
+        for some in waiting.chunks(500) {
+            match inner.store.finished_jobs(some).await {
+                Ok(done) => done.iter().for_each(|job| inner.finished(job)),
+                Err(e) => tracing::warn!(error = %e, "cannot look up the jobs waited for"),
+            }
+        }
+    }
+}
+
 /// Handle to the job queue and its workers, cheap to clone.
 #[derive(Clone)]
 pub struct Jobs {
@@ -244,6 +273,7 @@ impl Jobs {
         )));
         if let Some(events) = inner.store.queue_events() {
             handles.push(tokio::spawn(relay(inner.clone(), events, stop_rx.clone())));
+            handles.push(tokio::spawn(poll_waiters(inner.clone(), stop_rx.clone())));
         }
         (
             Self { inner },

@@ -450,4 +450,10 @@ interface! {
     /// # Errors
     /// Database errors.
     pub async fn queued_jobs(&self) -> Result<i64, StoreError>;
+    /// Those of `ids` whose job has reached a final status (or no longer exists): what a
+    /// process's `?wait=` waiters look up when notifications may have been missed.
+    ///
+    /// # Errors
+    /// Database errors.
+    pub async fn finished_jobs(&self, ids: &[JobId]) -> Result<Vec<JobId>, StoreError>;
 }

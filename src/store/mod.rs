@@ -213,6 +213,21 @@ pub struct Store {
     engine: Engine,
 }
 
+/// How a [`Store`] is opened.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct OpenOptions {
+    /// PostgreSQL: hear the queue's notifications (`LISTEN`), which wake workers and
+    /// `?wait=` answers at once. Off, they poll the database every second instead: for
+    /// connection poolers in transaction mode, which do not pass `LISTEN` on.
+    pub listen: bool,
+}
+
+impl Default for OpenOptions {
+    fn default() -> Self {
+        Self { listen: true }
+    }
+}
+
 /// The backend a [`Store`] opened.
 #[derive(Debug, Clone)]
 enum Engine {
@@ -268,8 +283,16 @@ impl Store {
     /// # Errors
     /// When the database cannot be reached or created, or a migration fails.
     pub async fn open(database: &str) -> Result<Self, StoreError> {
+        Self::open_with(database, &OpenOptions::default()).await
+    }
+
+    /// [`Store::open`] with `options`.
+    ///
+    /// # Errors
+    /// As [`Store::open`].
+    pub async fn open_with(database: &str, options: &OpenOptions) -> Result<Self, StoreError> {
         let engine = if is_postgres(database) {
-            Engine::Postgres(postgres::Backend::open(database).await?)
+            Engine::Postgres(postgres::Backend::open(database, options.listen).await?)
         } else {
             Engine::Sqlite(sqlite::Backend::open(database).await?)
         };

@@ -3,7 +3,8 @@
 //! queued again by anyone after a backoff, the worker that lost it can neither store a
 //! result nor keep its progress, another worker finishes it exactly once, and a job whose
 //! workers keep dying fails after its last attempt. On PostgreSQL, `?wait=` answers from
-//! a process that runs no workers when another process finishes the job.
+//! a process that runs no workers when another process finishes the job, with the
+//! queue's notifications and without them (polling).
 
 use crate::helpers::{harmonic_request, poll_until, spawn_app_with};
 use quartercar::store::{ClaimedJob, JobId, JobKind, JobStatus, Owner, Store};
@@ -136,19 +137,19 @@ async fn a_job_whose_workers_keep_dying_fails_after_its_last_attempt() {
     store.close().await;
 }
 
-#[tokio::test]
-async fn wait_answers_from_a_process_without_workers_when_another_finishes_the_job() {
-    if !crate::postgres::selected() {
-        println!(
-            "skipped: needs QUARTERCAR_TEST_BACKEND=postgres (one SQLite file has one process)"
-        );
-        return;
-    }
-    let api = spawn_app_with(|c| c.workers = 0).await;
+/// `?wait=` on an API process without workers, the job run by another process; both
+/// hear the queue's notifications when `listen`, else they poll.
+async fn wait_across_processes(listen: bool) {
+    let api = spawn_app_with(|c| {
+        c.workers = 0;
+        c.store.listen = listen;
+    })
+    .await;
     let database = api.database.clone();
     let worker = spawn_app_with(|c| {
         c.database = database;
         c.workers = 1;
+        c.store.listen = listen;
     })
     .await;
     let (status, run) = api
@@ -158,4 +159,26 @@ async fn wait_answers_from_a_process_without_workers_when_another_finishes_the_j
     assert_eq!(run["status"], "succeeded", "{run}");
     worker.stop().await;
     api.stop().await;
+}
+
+#[tokio::test]
+async fn wait_answers_from_a_process_without_workers_when_another_finishes_the_job() {
+    if !crate::postgres::selected() {
+        println!(
+            "skipped: needs QUARTERCAR_TEST_BACKEND=postgres (one SQLite file has one process)"
+        );
+        return;
+    }
+    wait_across_processes(true).await;
+}
+
+#[tokio::test]
+async fn without_notifications_workers_and_waiters_poll_and_still_answer() {
+    if !crate::postgres::selected() {
+        println!(
+            "skipped: needs QUARTERCAR_TEST_BACKEND=postgres (notifications are PostgreSQL's)"
+        );
+        return;
+    }
+    wait_across_processes(false).await;
 }

@@ -78,8 +78,9 @@ async fn listen(
 }
 
 impl Backend {
-    /// Connects to and migrates the database of `url`.
-    pub(super) async fn open(url: &str) -> Result<Self, StoreError> {
+    /// Connects to and migrates the database of `url`; hears the queue's notifications
+    /// when `listen`.
+    pub(super) async fn open(url: &str, listen: bool) -> Result<Self, StoreError> {
         let options = PgConnectOptions::from_str(url)?.options([("TimeZone", "UTC")]);
         let pool = PgPoolOptions::new()
             .max_connections(MAX_CONNECTIONS)
@@ -93,7 +94,9 @@ impl Backend {
             .await?;
         let (events, _) = broadcast::channel(EVENTS_KEPT);
         let (closed, closed_rx) = watch::channel(false);
-        tokio::spawn(listen(pool.clone(), events.clone(), closed_rx));
+        if listen {
+            tokio::spawn(self::listen(pool.clone(), events.clone(), closed_rx));
+        }
         Ok(Self {
             write: pool.clone(),
             read: pool,

@@ -136,6 +136,32 @@ impl Backend {
         tx.commit().await?;
         Ok((requeued, failed))
     }
+
+    pub async fn finished_jobs(&self, ids: &[JobId]) -> Result<Vec<JobId>, StoreError> {
+        if ids.is_empty() {
+            return Ok(Vec::new());
+        }
+        let mut q = sqlx::QueryBuilder::<Db>::new(
+            "select id from jobs where status in ('queued', 'running') and id in (",
+        );
+        let mut list = q.separated(", ");
+        for id in ids {
+            list.push_bind(id.as_str());
+        }
+        q.push(")");
+        let open: std::collections::HashSet<String> = q
+            .build_query_scalar::<String>()
+            .fetch_all(&self.read)
+            .await?
+            .into_iter()
+            .collect();
+        Ok(ids
+            .iter()
+            .filter(|id| !open.contains(id.as_str()))
+            .cloned()
+            .collect())
+    }
+
 }
 
 #[cfg(test)]
