@@ -29,6 +29,7 @@ mod postgres;
 mod processes;
 mod queue;
 mod races;
+mod reliability;
 mod restart;
 mod samples;
 mod service;
