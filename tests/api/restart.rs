@@ -302,3 +302,150 @@ async fn sigterm_stops_within_the_drain_time_despite_slow_clients_and_a_long_swe
     server.child.kill().unwrap();
     server.child.wait().unwrap();
 }
+
+/// Runs `quartercar db check` on `db`: whether SQLite finds the file sound, and what it
+/// said.
+fn db_check(db: &Path) -> (bool, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_quartercar"))
+        .args(["db", "check", "--database"])
+        .arg(db)
+        .output()
+        .expect("the binary runs");
+    (
+        out.status.success(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+/// `select count(*) …` of `sql` on the database file.
+async fn count(db: &Path, sql: &str) -> i64 {
+    let pool = sqlx::SqlitePool::connect(&format!("sqlite://{}", db.display()))
+        .await
+        .unwrap();
+    let n = sqlx::query_scalar(sql).fetch_one(&pool).await.expect(sql);
+    pool.close().await;
+    n
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn a_sweep_killed_while_running_finishes_once_after_restart_with_its_whole_table() {
+    const TRACES: [usize; 2] = [3, 11_000];
+    let dir = tempfile::tempdir().unwrap();
+    let db = dir.path().join("class.db");
+    let client = reqwest::Client::new();
+    let mut server = start(&db, 2);
+    let mut request = long_sweep();
+    request["store_traces"] = serde_json::json!(TRACES);
+    let sweep: Value = client
+        .post(format!("{}/api/v1/sweeps", server.base))
+        .json(&request)
+        .send()
+        .await
+        .unwrap()
+        .json()
+        .await
+        .unwrap();
+    let sweep_id = sweep["id"].as_str().unwrap().to_string();
+    let mut simulations = Vec::new();
+    for _ in 0..3 {
+        simulations.push(submit(&client, &server.base, &harmonic_request()).await);
+    }
+    let job_url = format!("{}/api/v1/jobs/{sweep_id}", server.base);
+    let progress = poll_until("the sweep to make progress", async || {
+        let job: Value = client
+            .get(&job_url)
+            .send()
+            .await
+            .unwrap()
+            .json()
+            .await
+            .unwrap();
+        assert!(
+            !is_final(&job),
+            "the sweep ended before the test could kill it: {job}"
+        );
+        let progress = job["progress"].as_f64().unwrap();
+        (job["status"] == "running" && progress > 0.0).then_some(progress)
+    })
+    .await;
+    server.child.kill().unwrap(); // SIGKILL in the middle of the grid
+    server.child.wait().unwrap();
+    eprintln!("killed the sweep at progress {progress:.3}");
+    assert_eq!(
+        job_row(&db, &sweep_id).await,
+        ("running".to_string(), 1),
+        "the killed attempt is on record"
+    );
+
+    let mut server = start(&db, 2);
+    let done = follow_url(
+        &client,
+        &format!("{}/api/v1/sweeps/{sweep_id}", server.base),
+    )
+    .await;
+    assert_eq!(done["status"], "succeeded", "{done}");
+    let result = &done["result"];
+    assert_eq!(result["points"], 12000);
+    for (name, column) in result["table"].as_object().unwrap() {
+        assert_eq!(column.as_array().unwrap().len(), 12000, "column {name}");
+    }
+    let csv = client
+        .get(format!(
+            "{}/api/v1/sweeps/{sweep_id}?format=csv",
+            server.base
+        ))
+        .send()
+        .await
+        .unwrap()
+        .text()
+        .await
+        .unwrap();
+    assert_eq!(csv.lines().count(), 12001, "a header and one row a point");
+    let traces = result["traces"].as_array().unwrap();
+    assert_eq!(traces.len(), TRACES.len(), "{traces:?}");
+    for trace in traces {
+        let run = follow_url(
+            &client,
+            &format!(
+                "{}/api/v1/runs/{}",
+                server.base,
+                trace["run"].as_str().unwrap()
+            ),
+        )
+        .await;
+        assert_eq!(run["status"], "succeeded", "{run}");
+        assert_eq!(run["n_samples"], 2001, "{run}");
+    }
+    wait_all_succeeded(&client, &server.base, &simulations).await;
+    server.child.kill().unwrap();
+    server.child.wait().unwrap();
+
+    // Once each: the sweep's second attempt is its last, its traces were stored once,
+    // every simulation has one run of four channels.
+    assert_eq!(job_row(&db, &sweep_id).await, ("succeeded".to_string(), 2));
+    assert_eq!(
+        count(
+            &db,
+            "select count(*) from run_tags where key = 'sweep_point'"
+        )
+        .await,
+        TRACES.len() as i64,
+        "trace runs are not duplicated"
+    );
+    assert_eq!(
+        count(&db, "select count(*) from runs").await,
+        (simulations.len() + TRACES.len()) as i64
+    );
+    let rows = stored_rows(&db).await;
+    assert_eq!(rows.len(), simulations.len(), "{rows:?}");
+    for (id, channels, attempts) in rows {
+        assert_eq!(channels, 4, "run {id}");
+        assert!((1..=2).contains(&attempts), "run {id}: {attempts} attempts");
+    }
+    assert_eq!(
+        count(&db, "select count(*) from jobs where status <> 'succeeded'").await,
+        0
+    );
+    let (sound, said) = db_check(&db);
+    assert!(sound, "db check: {said}");
+}
