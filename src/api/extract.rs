@@ -32,7 +32,7 @@ pub fn body_timeout() -> ApiError {
         axum::http::StatusCode::REQUEST_TIMEOUT,
         "body_timeout",
         "Request body too slow",
-        "the request body stopped arriving before it was complete          (serve --body-timeout-seconds)",
+        "the request body stopped arriving before it was complete (serve --body-timeout-seconds)",
     )
 }
 

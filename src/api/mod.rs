@@ -101,18 +101,23 @@ async fn time_limit(request: axum::extract::Request, next: axum::middleware::Nex
         Ok(response) => response,
         Err(_) => {
             tracing::warn!("a request was not answered within {REQUEST_TIMEOUT:?}");
-            ApiError::new(
-                StatusCode::SERVICE_UNAVAILABLE,
-                "timeout",
-                "Request took too long",
-                format!(
-                    "the server did not answer within {} s; retry, or ask for less at once",
-                    REQUEST_TIMEOUT.as_secs()
-                ),
-            )
-            .into_response()
+            timed_out().into_response()
         }
     }
+}
+
+/// `503 timeout`: a request not answered within [`REQUEST_TIMEOUT`].
+#[must_use]
+pub fn timed_out() -> ApiError {
+    ApiError::new(
+        StatusCode::SERVICE_UNAVAILABLE,
+        "timeout",
+        "Request took too long",
+        format!(
+            "the server did not answer within {} s; retry, or ask for less at once",
+            REQUEST_TIMEOUT.as_secs()
+        ),
+    )
 }
 
 /// Bounds the pauses of the request body: reading it fails with

@@ -661,6 +661,27 @@ pub const PT_BR: &[Entry] = &[
         "the server failed to handle the request; it has been logged",
         "o servidor não conseguiu atender a requisição; a falha foi registrada",
     ),
+    // ---- The server's own limits: its disk, its time, its host names -----------------
+    entry(
+        "the server's disk is full: nothing was stored; retry once space is freed",
+        "o disco do servidor está cheio: nada foi gravado; tente de novo quando houver espaço livre",
+    ),
+    entry(
+        "the server's disk is full: writes are refused until space is freed",
+        "o disco do servidor está cheio: as gravações são recusadas até que haja espaço livre",
+    ),
+    entry(
+        "the server did not answer within {seconds} s; retry, or ask for less at once",
+        "o servidor não respondeu em {seconds} s; tente de novo ou peça menos de uma vez",
+    ),
+    entry(
+        "the request body stopped arriving before it was complete (serve --body-timeout-seconds)",
+        "o corpo da requisição parou de chegar antes de estar completo (serve --body-timeout-seconds)",
+    ),
+    entry(
+        "this server does not answer to the host name `{name}`: requests must name it by localhost, an IP address, or a name it was started with; if `{name}` is this server, start it with `--allowed-hosts {name}` (env QUARTERCAR_ALLOWED_HOSTS)",
+        "este servidor não atende pelo nome `{name}`: as requisições devem chamá-lo de localhost, por um endereço IP ou por um nome com que ele foi iniciado; se `{name}` for este servidor, inicie-o com `--allowed-hosts {name}` (variável de ambiente QUARTERCAR_ALLOWED_HOSTS)",
+    ),
     // ---- Conflicts ----------------------------------------------------------------------
     entry(
         "the run is {status}; samples exist once it has succeeded",

@@ -4,13 +4,14 @@
 //! class) are each sent in English and in Portuguese: the two answers must agree in all
 //! but their words, the Portuguese one must be translated, and the entry the catalogue
 //! chose for each English message is noted. Messages no request can provoke (a locked
-//! database, a fault of the server) are rendered from the errors the server makes of
-//! them. Every entry must have been chosen for some message: an entry whose English
+//! database, a full disk, a fault of the server, a request or body out of time) are
+//! rendered from the errors the server makes of them. Every entry must have been chosen for some message: an entry whose English
 //! drifted from what the code writes fails here.
 
 use super::case::{Case, Problem};
 use crate::helpers::TestApp;
 use quartercar::api::error::ApiError;
+use quartercar::api::{extract, health};
 use quartercar::i18n::Language;
 use quartercar::i18n::catalogue::PT_BR;
 use quartercar::i18n::lookup::find;
@@ -114,10 +115,14 @@ async fn every_catalogue_entry_translates_a_message_the_server_writes() {
     super::personal_cases::check(&mut report).await;
     super::limits_cases::check(&mut report).await;
     super::class_cases::check(&mut report).await;
-    let unprovoked: [(&str, MakeError); 3] = [
+    let unprovoked: [(&str, MakeError); 7] = [
         ("a locked database", || ApiError::from(StoreError::Busy)),
         ("a missing row", || ApiError::from(StoreError::NotFound)),
         ("a fault of the server", ApiError::internal),
+        ("a full disk", || ApiError::from(StoreError::Full)),
+        ("not ready on a full disk", health::not_ready_while_full),
+        ("a request not answered in time", quartercar::api::timed_out),
+        ("a body that stopped arriving", extract::body_timeout),
     ];
     for (what, error) in unprovoked {
         let (en, pt) = (

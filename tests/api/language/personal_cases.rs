@@ -428,6 +428,9 @@ pub async fn check(report: &mut Report) {
     assert_eq!(uploaded.status, 201, "{}", uploaded.body);
     let exp = uploaded.body["id"].as_str().expect("run id").to_string();
     check_cases(&app, &cases(&sim, &job, &exp), report).await;
+    // A host name the server was not started with (DNS rebinding).
+    let misdirected = get("/api/v1/runs").header("host", "lab.evil.example");
+    check_cases(&app, &[misdirected], report).await;
     // 500 001 samples of every channel: more values than one answer may hold.
     let mut long = harmonic_request();
     long["duration_s"] = serde_json::json!(50);
