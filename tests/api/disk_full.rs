@@ -1,6 +1,7 @@
 //! A full disk is named as such: SQLite's SQLITE_FULL (here from a real database at its
 //! page limit, `max_page_count`) is `StoreError::Full`, answered 507 `storage_full` with
-//! `Retry-After`, never a 500 or a 404.
+//! `Retry-After`, never a 500 or a 404, in the language the client asks for; on a full
+//! tmpfs (where the test may mount one) `/healthz` degrades and `/readyz` fails too.
 
 use axum::response::IntoResponse;
 use quartercar::api::error::ApiError;
@@ -129,6 +130,43 @@ async fn on_a_full_disk_writes_answer_507_health_degrades_and_all_recovers_with_
     );
     let ready = client.get(url("/readyz")).send().await.unwrap();
     assert_eq!(ready.status().as_u16(), 503);
+    // Both refusals in Portuguese to a client that asks for it. The write is a second
+    // one refused: it must not leave the writer inside a transaction that later writes
+    // would be acknowledged in and never committed (the write after recovery below).
+    let refused_pt = client
+        .post(url("/api/v1/simulations"))
+        .header("accept-language", "pt-BR")
+        .json(&request)
+        .send()
+        .await
+        .unwrap();
+    let ready_pt = client
+        .get(url("/readyz"))
+        .header("accept-language", "pt-BR,pt;q=0.9")
+        .send()
+        .await
+        .unwrap();
+    for (answer, status, detail) in [
+        (
+            refused_pt,
+            507,
+            "o disco do servidor está cheio: nada foi gravado; tente de novo quando houver \
+             espaço livre",
+        ),
+        (
+            ready_pt,
+            503,
+            "o disco do servidor está cheio: as gravações são recusadas até que haja espaço \
+             livre",
+        ),
+    ] {
+        assert_eq!(answer.status().as_u16(), status);
+        assert_eq!(answer.headers()["content-language"], "pt-BR");
+        assert_eq!(answer.headers()["retry-after"], "60");
+        let problem: serde_json::Value = answer.json().await.unwrap();
+        assert_eq!(problem["code"], "storage_full", "{problem}");
+        assert_eq!(problem["detail"], detail, "{problem}");
+    }
     // Every run acknowledged is stored, the refused one is not.
     let list: serde_json::Value = client
         .get(url("/api/v1/runs?limit=500"))
@@ -152,7 +190,9 @@ async fn on_a_full_disk_writes_answer_507_health_degrades_and_all_recovers_with_
         .send()
         .await
         .unwrap();
-    assert_eq!(again.status().as_u16(), 202);
+    let status = again.status().as_u16();
+    let stored: serde_json::Value = again.json().await.unwrap();
+    assert_eq!(status, 202, "{stored}");
     let health: serde_json::Value = client
         .get(url("/healthz"))
         .send()
@@ -164,6 +204,21 @@ async fn on_a_full_disk_writes_answer_507_health_degrades_and_all_recovers_with_
     assert_eq!(health["status"], "ok", "{health}");
     let ready = client.get(url("/readyz")).send().await.unwrap();
     assert_eq!(ready.status().as_u16(), 200);
+    // What was acknowledged is committed: in the file once the process is killed.
+    drop(server);
+    let url = format!("sqlite://{}", disk.join("full.db").display());
+    let mut db = sqlx::SqliteConnection::connect(&url).await.unwrap();
+    let runs: i64 = sqlx::query_scalar("select count(*) from runs where id = ?")
+        .bind(stored["id"].as_str().unwrap())
+        .fetch_one(&mut db)
+        .await
+        .unwrap();
+    assert_eq!(runs, 1, "the run acknowledged after recovery is stored");
+    let total: i64 = sqlx::query_scalar("select count(*) from runs")
+        .fetch_one(&mut db)
+        .await
+        .unwrap();
+    assert_eq!(total, accepted as i64 + 1);
 }
 
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]

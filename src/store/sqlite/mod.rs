@@ -53,6 +53,24 @@ fn location(database: &str) -> Result<SqliteConnectOptions, StoreError> {
     })
 }
 
+/// Whether the writer, about to be handed out, is outside any transaction, as every
+/// transaction of the store ends before its connection goes back to the pool. A write
+/// that fails for a full disk (or an I/O error) may have SQLite roll the transaction
+/// back by itself; the `ROLLBACK` that follows then fails, and sqlx still counts the
+/// transaction as open. Its next `begin` would be a `SAVEPOINT` whose release commits
+/// nothing, and every later write would be acknowledged inside a transaction that is
+/// never committed. Such a connection is closed instead (`false`) and the pool opens a
+/// fresh one. The ping first lets the connection's worker finish a rollback still queued.
+async fn outside_any_transaction(conn: &mut sqlx::SqliteConnection) -> Result<bool, sqlx::Error> {
+    use sqlx::Connection;
+    conn.ping().await?;
+    let clean = !conn.is_in_transaction();
+    if !clean {
+        tracing::warn!("the writer was left inside a transaction; reconnecting");
+    }
+    Ok(clean)
+}
+
 impl Backend {
     /// Opens (creating the file and its folder) and migrates the database.
     pub(super) async fn open(database: &str) -> Result<Self, StoreError> {
@@ -69,6 +87,7 @@ impl Backend {
         }
         let write = SqlitePoolOptions::new()
             .max_connections(1)
+            .before_acquire(|conn, _| Box::pin(outside_any_transaction(conn)))
             .connect_with(checkpoint::writer_options(options.clone()))
             .await?;
         sqlx::migrate::Migrator::new(super::migrations::Embedded::Sqlite)
