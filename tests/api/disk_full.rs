@@ -219,6 +219,8 @@ async fn on_a_full_disk_writes_answer_507_health_degrades_and_all_recovers_with_
         .await
         .unwrap();
     assert_eq!(total, accepted as i64 + 1);
+    // Closed before the tmpfs is unmounted, which an open file would keep busy.
+    db.close().await.unwrap();
 }
 
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
@@ -272,4 +274,115 @@ async fn a_result_that_does_not_fit_the_disk_is_not_claimed_and_is_stored_once_s
     assert_eq!(samples.status().as_u16(), 200);
     let last: serde_json::Value = samples.json().await.unwrap();
     assert_eq!(last["t"].as_array().unwrap().len(), 11, "{last}");
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn cancelling_on_a_full_disk_is_storage_full_and_changes_nothing_until_space_returns() {
+    let dir = tempfile::tempdir().unwrap();
+    let disk = dir.path().join("disk");
+    std::fs::create_dir(&disk).unwrap();
+    let Some(_mounted) = tmpfs(&disk, "3m") else {
+        eprintln!(
+            "SKIPPED cancelling_on_a_full_disk_…: this machine does not let the test mount \
+             a tmpfs (it needs root)"
+        );
+        return;
+    };
+    // No workers: what is queued stays queued.
+    let server = crate::binary::start_with(&disk.join("full.db"), 0, &[]);
+    let client = reqwest::Client::new();
+    let url = |path: &str| format!("{}{path}", server.base);
+    let post = async |path: &str, body: &serde_json::Value| {
+        let r = client.post(url(path)).json(body).send().await.unwrap();
+        let status = r.status().as_u16();
+        (status, r.json::<serde_json::Value>().await.unwrap())
+    };
+    let (status, run) = post("/api/v1/simulations", &crate::helpers::harmonic_request()).await;
+    assert_eq!(status, 202, "{run}");
+    let simulation_job = run["links"]["job"].as_str().unwrap().to_string();
+    let sweep = serde_json::json!({
+        "base": {
+            "params": crate::helpers::table1(),
+            "excitation": {"kind": "harmonic", "amplitude_m": 0.01, "frequency_hz": 2.9},
+            "duration_s": 1, "sample_rate_hz": 100
+        },
+        "vary": {"k_s": [100, 200]}
+    });
+    let (status, queued) = post("/api/v1/sweeps", &sweep).await;
+    assert_eq!(status, 202, "{queued}");
+    let sweep_job = queued["links"]["job"].as_str().unwrap().to_string();
+    let mut filler = crate::helpers::harmonic_request();
+    filler["notes"] = serde_json::json!("n".repeat(19_000));
+    for n in 0.. {
+        let (status, body) = post("/api/v1/simulations", &filler).await;
+        if status == 507 {
+            break;
+        }
+        assert_eq!(status, 202, "{body}");
+        assert!(n < 1_000, "3 MB took 1 000 runs of 19 kB notes");
+    }
+    let job = async |link: &str| -> serde_json::Value {
+        let r = client.get(url(link)).send().await.unwrap();
+        assert_eq!(r.status().as_u16(), 200);
+        r.json().await.unwrap()
+    };
+    // A cancel is a small write, which the disk may still take (SQLite reuses the room
+    // of its write-ahead log once folded): either it is refused as storage_full and the
+    // job is untouched, or it is answered and the job is cancelled. Never an answer that
+    // claims what is not stored.
+    let mut refused = Vec::new();
+    for link in [&simulation_job, &sweep_job] {
+        let r = client.delete(url(link)).send().await.unwrap();
+        let status = r.status().as_u16();
+        let retry_after = r.headers().get("retry-after").cloned();
+        let answer: serde_json::Value = r.json().await.unwrap();
+        let now = job(link).await;
+        match status {
+            507 => {
+                assert_eq!(answer["code"], "storage_full", "{answer}");
+                assert_eq!(retry_after.unwrap(), "60");
+                assert_eq!(
+                    (&now["status"], &now["cancel_requested"]),
+                    (&serde_json::json!("queued"), &serde_json::json!(false)),
+                    "refused, yet changed: {now}"
+                );
+                refused.push(link.clone());
+            }
+            200 => assert_eq!(now["status"], "cancelled", "answered, yet {now}"),
+            other => panic!("DELETE {link} on a full disk: {other} {answer}"),
+        }
+    }
+    eprintln!(
+        "on the full disk {} of 2 cancels were refused as storage_full",
+        refused.len()
+    );
+    let grown = std::process::Command::new("mount")
+        .args(["-o", "remount,size=64m"])
+        .arg(&disk)
+        .status()
+        .unwrap();
+    assert!(grown.success());
+    for link in &refused {
+        let r = client.delete(url(link)).send().await.unwrap();
+        assert_eq!(
+            r.status().as_u16(),
+            200,
+            "DELETE {link} once space returned"
+        );
+    }
+    let states: Vec<serde_json::Value> = vec![
+        job(&simulation_job).await["status"].clone(),
+        job(&sweep_job).await["status"].clone(),
+    ];
+    assert_eq!(states, ["cancelled", "cancelled"]);
+    // And the cancels are in the file, not only in the answers.
+    drop(server);
+    let url = format!("sqlite://{}", disk.join("full.db").display());
+    let mut db = sqlx::SqliteConnection::connect(&url).await.unwrap();
+    let cancelled: i64 = sqlx::query_scalar("select count(*) from jobs where status = 'cancelled'")
+        .fetch_one(&mut db)
+        .await
+        .unwrap();
+    assert_eq!(cancelled, 2);
+    db.close().await.unwrap();
 }
