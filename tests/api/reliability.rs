@@ -1,15 +1,16 @@
-//! Mixed load on the real server (127.0.0.1:0, a SQLite file, two workers): 16 clients,
+//! Mixed load on the real server (127.0.0.1:0, two workers, a SQLite file or with
+//! `QUARTERCAR_TEST_BACKEND=postgres` a PostgreSQL database): 16 clients,
 //! a fixed number of operations each (so the verdict never depends on the machine's
 //! speed), over simulations (waited for and not), uploads of the Tracker sample, samples
 //! (JSON, CSV, time windows, decimated), comparisons, plots (SVG, PNG), the lists and the
 //! pages. No answer may be a 5xx; every acknowledged write (201 or 202 with an id) is
 //! there afterwards and complete (each run's channels hold `n_samples` values, each
 //! upload's original matches the bytes sent by SHA-256, each job succeeded), and nothing
-//! is stored in part (SQLite's integrity and foreign-key checks, no channel of another
-//! length than its run, no job without its end). The counts of operations and answers
+//! is stored in part (no channel of another length than its run, no job without its end,
+//! and on SQLite its integrity and foreign-key checks). The counts of operations and answers
 //! are printed for the record.
 
-use crate::helpers::{TestApp, fixture, is_final, spawn_sqlite_app_with, table1};
+use crate::helpers::{TestApp, fixture, is_final, spawn_app, table1};
 use serde_json::{Value, json};
 use sha2::{Digest, Sha256};
 use std::collections::{BTreeMap, BTreeSet};
@@ -211,7 +212,7 @@ async fn seeded_simulation(app: &TestApp) -> String {
 
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 async fn mixed_load_answers_no_5xx_and_keeps_every_acknowledged_write_whole() {
-    let app = spawn_sqlite_app_with(|_| {}).await;
+    let app = spawn_app().await;
     let sample = fixture(SAMPLE);
     let upload = {
         let a = app
@@ -347,6 +348,11 @@ async fn mixed_load_answers_no_5xx_and_keeps_every_acknowledged_write_whole() {
         .count("select count(*) from runs where kind = 'simulation'")
         .await;
     assert_eq!(app.job_count().await, simulations_stored, "one job a run");
+    if crate::postgres::selected() {
+        // Its references are foreign keys PostgreSQL enforces on every write.
+        app.stop().await;
+        return;
+    }
     let db = app.db_path.clone();
     let _dir = app.stop().await;
     let problems = quartercar::store::check(db.to_str().expect("utf-8"))

@@ -329,6 +329,12 @@ async fn count(db: &Path, sql: &str) -> i64 {
 
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 async fn a_sweep_killed_while_running_finishes_once_after_restart_with_its_whole_table() {
+    if crate::postgres::selected() {
+        // The binary runs on a SQLite file here; the SQLite pass has run this already, and
+        // tests/api/processes.rs kills a worker on PostgreSQL.
+        println!("skipped on the PostgreSQL pass: a_sweep_killed_… runs on SQLite only");
+        return;
+    }
     const TRACES: [usize; 2] = [3, 11_000];
     let dir = tempfile::tempdir().unwrap();
     let db = dir.path().join("class.db");
