@@ -112,6 +112,14 @@ impl ApiError {
         )
     }
 
+    /// `status storage_full` with a `Retry-After` of a minute: the disk is full.
+    #[must_use]
+    pub fn storage_full(status: StatusCode, detail: &'static str) -> Self {
+        let mut err = Self::new(status, "storage_full", "Storage full", detail);
+        err.retry_after_s = Some(60);
+        err
+    }
+
     #[must_use]
     pub fn payload_too_large(detail: impl Into<String>) -> Self {
         Self::new(
@@ -225,14 +233,10 @@ impl From<StoreError> for ApiError {
             }
             StoreError::Full => {
                 tracing::error!("storage full: a write was refused");
-                let mut err = Self::new(
+                Self::storage_full(
                     StatusCode::INSUFFICIENT_STORAGE,
-                    "storage_full",
-                    "Storage full",
                     "the server's disk is full: nothing was stored; retry once space is freed",
-                );
-                err.retry_after_s = Some(60);
-                err
+                )
             }
             other => {
                 tracing::error!(error = %other, "storage failure");

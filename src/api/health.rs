@@ -53,14 +53,10 @@ pub async fn ready(State(state): State<AppState>) -> ApiResult<Json<Health>> {
 /// `503 storage_full` of `/readyz` while writes find the disk full.
 #[must_use]
 pub fn not_ready_while_full() -> ApiError {
-    let mut error = ApiError::new(
+    ApiError::storage_full(
         StatusCode::SERVICE_UNAVAILABLE,
-        "storage_full",
-        "Storage full",
         "the server's disk is full: writes are refused until space is freed",
-    );
-    error.retry_after_s = Some(60);
-    error
+    )
 }
 
 /// Records the outcome of every request that writes: a 507 marks the storage full, a

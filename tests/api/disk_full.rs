@@ -79,21 +79,65 @@ fn tmpfs(at: &std::path::Path, size: &str) -> Option<Mounted> {
     mounted.then(|| Mounted(at.to_path_buf()))
 }
 
+/// The real binary on a database in a tmpfs of 3 MiB. Fields drop in order: the server
+/// is killed, then the tmpfs unmounted, then the folder removed.
+struct SmallDisk {
+    server: crate::binary::Server,
+    _mounted: Mounted,
+    disk: std::path::PathBuf,
+    _dir: tempfile::TempDir,
+}
+
+impl SmallDisk {
+    /// Starts the binary with `workers` on a small disk; `None`, saying that `test` is
+    /// skipped, where this machine does not let the test mount a tmpfs (it needs root).
+    fn start(test: &str, workers: usize) -> Option<Self> {
+        let dir = tempfile::tempdir().unwrap();
+        let disk = dir.path().join("disk");
+        std::fs::create_dir(&disk).unwrap();
+        let Some(mounted) = tmpfs(&disk, "3m") else {
+            eprintln!("SKIPPED {test}: this machine does not let the test mount a tmpfs");
+            return None;
+        };
+        Some(Self {
+            server: crate::binary::start_with(&disk.join("full.db"), workers, &[]),
+            _mounted: mounted,
+            disk,
+            _dir: dir,
+        })
+    }
+
+    fn url(&self, path: &str) -> String {
+        format!("{}{path}", self.server.base)
+    }
+
+    /// Space returns: the tmpfs grows to `size`.
+    fn grow(&self, size: &str) {
+        let grown = std::process::Command::new("mount")
+            .args(["-o", &format!("remount,size={size}")])
+            .arg(&self.disk)
+            .status()
+            .unwrap();
+        assert!(grown.success());
+    }
+
+    /// Kills the server and opens its database file.
+    async fn killed_and_opened(&mut self) -> sqlx::SqliteConnection {
+        self.server.child.kill().unwrap();
+        self.server.child.wait().unwrap();
+        let url = format!("sqlite://{}", self.disk.join("full.db").display());
+        sqlx::SqliteConnection::connect(&url).await.unwrap()
+    }
+}
+
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 async fn on_a_full_disk_writes_answer_507_health_degrades_and_all_recovers_with_space() {
-    let dir = tempfile::tempdir().unwrap();
-    let disk = dir.path().join("disk");
-    std::fs::create_dir(&disk).unwrap();
-    let Some(_mounted) = tmpfs(&disk, "3m") else {
-        eprintln!(
-            "SKIPPED on_a_full_disk_…: this machine does not let the test mount a tmpfs \
-             (it needs root); the page-limit test covers the error mapping"
-        );
+    // Where it is skipped, the page-limit test above covers the error mapping.
+    let Some(mut small) = SmallDisk::start("on_a_full_disk_…", 0) else {
         return;
     };
-    let server = crate::binary::start_with(&disk.join("full.db"), 0, &[]);
     let client = reqwest::Client::new();
-    let url = |path: &str| format!("{}{path}", server.base);
+    let url = |path: &str| small.url(path);
     let mut request = crate::helpers::harmonic_request();
     request["notes"] = serde_json::json!("n".repeat(19_000));
     let mut accepted = 0;
@@ -178,12 +222,7 @@ async fn on_a_full_disk_writes_answer_507_health_degrades_and_all_recovers_with_
         .unwrap();
     assert_eq!(list["runs"].as_array().unwrap().len(), accepted);
     // Space returns: the next write is stored and the server is ready again.
-    let grown = std::process::Command::new("mount")
-        .args(["-o", "remount,size=64m"])
-        .arg(&disk)
-        .status()
-        .unwrap();
-    assert!(grown.success());
+    small.grow("64m");
     let again = client
         .post(url("/api/v1/simulations"))
         .json(&request)
@@ -205,9 +244,7 @@ async fn on_a_full_disk_writes_answer_507_health_degrades_and_all_recovers_with_
     let ready = client.get(url("/readyz")).send().await.unwrap();
     assert_eq!(ready.status().as_u16(), 200);
     // What was acknowledged is committed: in the file once the process is killed.
-    drop(server);
-    let url = format!("sqlite://{}", disk.join("full.db").display());
-    let mut db = sqlx::SqliteConnection::connect(&url).await.unwrap();
+    let mut db = small.killed_and_opened().await;
     let runs: i64 = sqlx::query_scalar("select count(*) from runs where id = ?")
         .bind(stored["id"].as_str().unwrap())
         .fetch_one(&mut db)
@@ -225,19 +262,11 @@ async fn on_a_full_disk_writes_answer_507_health_degrades_and_all_recovers_with_
 
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 async fn a_result_that_does_not_fit_the_disk_is_not_claimed_and_is_stored_once_space_returns() {
-    let dir = tempfile::tempdir().unwrap();
-    let disk = dir.path().join("disk");
-    std::fs::create_dir(&disk).unwrap();
-    let Some(_mounted) = tmpfs(&disk, "3m") else {
-        eprintln!(
-            "SKIPPED a_result_that_does_not_fit_…: this machine does not let the test mount \
-             a tmpfs (it needs root)"
-        );
+    let Some(small) = SmallDisk::start("a_result_that_does_not_fit_…", 1) else {
         return;
     };
-    let server = crate::binary::start_with(&disk.join("full.db"), 1, &[]);
     let client = reqwest::Client::new();
-    let url = |path: &str| format!("{}{path}", server.base);
+    let url = |path: &str| small.url(path);
     // 1 000 001 samples: 32 MB of states, ten times the disk.
     let mut request = crate::helpers::harmonic_request();
     request["duration_s"] = serde_json::json!(100);
@@ -258,12 +287,7 @@ async fn a_result_that_does_not_fit_the_disk_is_not_claimed_and_is_stored_once_s
     let link = run["links"]["self"].as_str().unwrap().to_string();
     // The job keeps going back to the queue by itself; it never ends failed or running
     // forever. Give the worker room and it finishes without a restart.
-    let grown = std::process::Command::new("mount")
-        .args(["-o", "remount,size=128m"])
-        .arg(&disk)
-        .status()
-        .unwrap();
-    assert!(grown.success());
+    small.grow("128m");
     let done = crate::helpers::follow_url(&client, &url(&link)).await;
     assert_eq!(done["status"], "succeeded", "{done}");
     let samples = client
@@ -278,20 +302,12 @@ async fn a_result_that_does_not_fit_the_disk_is_not_claimed_and_is_stored_once_s
 
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 async fn cancelling_on_a_full_disk_is_storage_full_and_changes_nothing_until_space_returns() {
-    let dir = tempfile::tempdir().unwrap();
-    let disk = dir.path().join("disk");
-    std::fs::create_dir(&disk).unwrap();
-    let Some(_mounted) = tmpfs(&disk, "3m") else {
-        eprintln!(
-            "SKIPPED cancelling_on_a_full_disk_…: this machine does not let the test mount \
-             a tmpfs (it needs root)"
-        );
+    // No workers: what is queued stays queued.
+    let Some(mut small) = SmallDisk::start("cancelling_on_a_full_disk_…", 0) else {
         return;
     };
-    // No workers: what is queued stays queued.
-    let server = crate::binary::start_with(&disk.join("full.db"), 0, &[]);
     let client = reqwest::Client::new();
-    let url = |path: &str| format!("{}{path}", server.base);
+    let url = |path: &str| small.url(path);
     let post = async |path: &str, body: &serde_json::Value| {
         let r = client.post(url(path)).json(body).send().await.unwrap();
         let status = r.status().as_u16();
@@ -356,12 +372,7 @@ async fn cancelling_on_a_full_disk_is_storage_full_and_changes_nothing_until_spa
         "on the full disk {} of 2 cancels were refused as storage_full",
         refused.len()
     );
-    let grown = std::process::Command::new("mount")
-        .args(["-o", "remount,size=64m"])
-        .arg(&disk)
-        .status()
-        .unwrap();
-    assert!(grown.success());
+    small.grow("64m");
     for link in &refused {
         let r = client.delete(url(link)).send().await.unwrap();
         assert_eq!(
@@ -376,9 +387,7 @@ async fn cancelling_on_a_full_disk_is_storage_full_and_changes_nothing_until_spa
     ];
     assert_eq!(states, ["cancelled", "cancelled"]);
     // And the cancels are in the file, not only in the answers.
-    drop(server);
-    let url = format!("sqlite://{}", disk.join("full.db").display());
-    let mut db = sqlx::SqliteConnection::connect(&url).await.unwrap();
+    let mut db = small.killed_and_opened().await;
     let cancelled: i64 = sqlx::query_scalar("select count(*) from jobs where status = 'cancelled'")
         .fetch_one(&mut db)
         .await

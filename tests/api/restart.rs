@@ -189,6 +189,39 @@ fn long_sweep() -> Value {
     })
 }
 
+/// Submits the sweep `request`; its id.
+async fn submit_sweep(client: &reqwest::Client, base: &str, request: &Value) -> String {
+    let r = client
+        .post(format!("{base}/api/v1/sweeps"))
+        .json(request)
+        .send()
+        .await
+        .unwrap();
+    assert_eq!(r.status().as_u16(), 202);
+    let sweep: Value = r.json().await.unwrap();
+    sweep["id"].as_str().unwrap().to_string()
+}
+
+/// Follows the job of sweep `id` until `far_enough` says so of its document, which it
+/// returns; the sweep must not end before.
+async fn watch_sweep(
+    client: &reqwest::Client,
+    base: &str,
+    id: &str,
+    far_enough: impl Fn(&Value) -> bool,
+) -> Value {
+    let url = format!("{base}/api/v1/jobs/{id}");
+    poll_until("the sweep to run", async || {
+        let job: Value = client.get(&url).send().await.unwrap().json().await.unwrap();
+        assert!(
+            !is_final(&job),
+            "the sweep ended before the test could stop it: {job}"
+        );
+        far_enough(&job).then_some(job)
+    })
+    .await
+}
+
 /// Status and attempts of the job whose id, or whose run's id, is `id`, read from the
 /// database file.
 async fn job_row(db: &Path, id: &str) -> (String, i64) {
@@ -221,33 +254,11 @@ async fn sigterm_stops_within_the_drain_time_despite_slow_clients_and_a_long_swe
     // A header timeout beyond the drain: only the deadline can end the slow clients.
     let flags = ["--drain-seconds", &drain, "--header-timeout-seconds", "300"];
     let mut server = start_with(&db, 1, &flags);
-    let sweep: Value = client
-        .post(format!("{}/api/v1/sweeps", server.base))
-        .json(&long_sweep())
-        .send()
-        .await
-        .unwrap()
-        .json()
-        .await
-        .unwrap();
-    let sweep_id = sweep["id"].as_str().unwrap().to_string();
+    let sweep_id = submit_sweep(&client, &server.base, &long_sweep()).await;
     // Queued behind the sweep on the one worker: it must not start once the signal came.
     let waiting = submit(&client, &server.base, &harmonic_request()).await;
-    let job_url = format!("{}/api/v1/jobs/{sweep_id}", server.base);
-    poll_until("the sweep to run", async || {
-        let job: Value = client
-            .get(&job_url)
-            .send()
-            .await
-            .unwrap()
-            .json()
-            .await
-            .unwrap();
-        assert!(
-            !is_final(&job),
-            "the sweep ended before the test could stop it: {job}"
-        );
-        (job["status"] == "running").then_some(())
+    watch_sweep(&client, &server.base, &sweep_id, |job| {
+        job["status"] == "running"
     })
     .await;
     let address = server.base.trim_start_matches("http://").to_string();
@@ -342,38 +353,16 @@ async fn a_sweep_killed_while_running_finishes_once_after_restart_with_its_whole
     let mut server = start(&db, 2);
     let mut request = long_sweep();
     request["store_traces"] = serde_json::json!(TRACES);
-    let sweep: Value = client
-        .post(format!("{}/api/v1/sweeps", server.base))
-        .json(&request)
-        .send()
-        .await
-        .unwrap()
-        .json()
-        .await
-        .unwrap();
-    let sweep_id = sweep["id"].as_str().unwrap().to_string();
+    let sweep_id = submit_sweep(&client, &server.base, &request).await;
     let mut simulations = Vec::new();
     for _ in 0..3 {
         simulations.push(submit(&client, &server.base, &harmonic_request()).await);
     }
-    let job_url = format!("{}/api/v1/jobs/{sweep_id}", server.base);
-    let progress = poll_until("the sweep to make progress", async || {
-        let job: Value = client
-            .get(&job_url)
-            .send()
-            .await
-            .unwrap()
-            .json()
-            .await
-            .unwrap();
-        assert!(
-            !is_final(&job),
-            "the sweep ended before the test could kill it: {job}"
-        );
-        let progress = job["progress"].as_f64().unwrap();
-        (job["status"] == "running" && progress > 0.0).then_some(progress)
+    let job = watch_sweep(&client, &server.base, &sweep_id, |job| {
+        job["status"] == "running" && job["progress"].as_f64().unwrap() > 0.0
     })
     .await;
+    let progress = job["progress"].as_f64().unwrap();
     server.child.kill().unwrap(); // SIGKILL in the middle of the grid
     server.child.wait().unwrap();
     eprintln!("killed the sweep at progress {progress:.3}");
