@@ -47,6 +47,8 @@ enum Acked {
 struct Seen {
     answers: Vec<(&'static str, u16)>,
     acked: Vec<Acked>,
+    /// The job links of its acknowledged simulations.
+    jobs: Vec<String>,
     /// The 5xx answers in full, for the failure message.
     faults: Vec<String>,
 }
@@ -124,6 +126,9 @@ impl Shared {
                     seen.acked
                         .push(Acked::Simulation(id.to_string(), seconds * 200 + 1));
                     mine.push(id.to_string());
+                    let job = run["links"]["job"].as_str();
+                    seen.jobs
+                        .push(job.expect("a simulation links its job").to_string());
                 }
             }
             2 => {
@@ -187,10 +192,9 @@ impl Shared {
                     .await;
             }
             12 => {
-                let (_, body) = self.get(seen, "run", &format!("/api/v1/runs/{own}")).await;
-                let run: Value = serde_json::from_slice(&body).unwrap_or_default();
-                if let Some(job) = run["links"]["job"].as_str() {
-                    self.get(seen, "job", job).await;
+                self.get(seen, "run", &format!("/api/v1/runs/{own}")).await;
+                if let Some(job) = seen.jobs.last().cloned() {
+                    self.get(seen, "job", &job).await;
                 }
             }
             _ => {
