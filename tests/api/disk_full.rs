@@ -1,6 +1,7 @@
 //! A full disk is named as such: SQLite's SQLITE_FULL (here from a real database at its
 //! page limit, `max_page_count`) is `StoreError::Full`, answered 507 `storage_full` with
-//! `Retry-After`, never a 500 or a 404.
+//! `Retry-After`, never a 500 or a 404, in the language the client asks for; on a full
+//! tmpfs (where the test may mount one) `/healthz` degrades and `/readyz` fails too.
 
 use axum::response::IntoResponse;
 use quartercar::api::error::ApiError;
@@ -78,21 +79,65 @@ fn tmpfs(at: &std::path::Path, size: &str) -> Option<Mounted> {
     mounted.then(|| Mounted(at.to_path_buf()))
 }
 
+/// The real binary on a database in a tmpfs of 3 MiB. Fields drop in order: the server
+/// is killed, then the tmpfs unmounted, then the folder removed.
+struct SmallDisk {
+    server: crate::binary::Server,
+    _mounted: Mounted,
+    disk: std::path::PathBuf,
+    _dir: tempfile::TempDir,
+}
+
+impl SmallDisk {
+    /// Starts the binary with `workers` on a small disk; `None`, saying that `test` is
+    /// skipped, where this machine does not let the test mount a tmpfs (it needs root).
+    fn start(test: &str, workers: usize) -> Option<Self> {
+        let dir = tempfile::tempdir().unwrap();
+        let disk = dir.path().join("disk");
+        std::fs::create_dir(&disk).unwrap();
+        let Some(mounted) = tmpfs(&disk, "3m") else {
+            eprintln!("SKIPPED {test}: this machine does not let the test mount a tmpfs");
+            return None;
+        };
+        Some(Self {
+            server: crate::binary::start_with(&disk.join("full.db"), workers, &[]),
+            _mounted: mounted,
+            disk,
+            _dir: dir,
+        })
+    }
+
+    fn url(&self, path: &str) -> String {
+        format!("{}{path}", self.server.base)
+    }
+
+    /// Space returns: the tmpfs grows to `size`.
+    fn grow(&self, size: &str) {
+        let grown = std::process::Command::new("mount")
+            .args(["-o", &format!("remount,size={size}")])
+            .arg(&self.disk)
+            .status()
+            .unwrap();
+        assert!(grown.success());
+    }
+
+    /// Kills the server and opens its database file.
+    async fn killed_and_opened(&mut self) -> sqlx::SqliteConnection {
+        self.server.child.kill().unwrap();
+        self.server.child.wait().unwrap();
+        let url = format!("sqlite://{}", self.disk.join("full.db").display());
+        sqlx::SqliteConnection::connect(&url).await.unwrap()
+    }
+}
+
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 async fn on_a_full_disk_writes_answer_507_health_degrades_and_all_recovers_with_space() {
-    let dir = tempfile::tempdir().unwrap();
-    let disk = dir.path().join("disk");
-    std::fs::create_dir(&disk).unwrap();
-    let Some(_mounted) = tmpfs(&disk, "3m") else {
-        eprintln!(
-            "SKIPPED on_a_full_disk_…: this machine does not let the test mount a tmpfs \
-             (it needs root); the page-limit test covers the error mapping"
-        );
+    // Where it is skipped, the page-limit test above covers the error mapping.
+    let Some(mut small) = SmallDisk::start("on_a_full_disk_…", 0) else {
         return;
     };
-    let server = crate::binary::start_with(&disk.join("full.db"), 0, &[]);
     let client = reqwest::Client::new();
-    let url = |path: &str| format!("{}{path}", server.base);
+    let url = |path: &str| small.url(path);
     let mut request = crate::helpers::harmonic_request();
     request["notes"] = serde_json::json!("n".repeat(19_000));
     let mut accepted = 0;
@@ -129,6 +174,43 @@ async fn on_a_full_disk_writes_answer_507_health_degrades_and_all_recovers_with_
     );
     let ready = client.get(url("/readyz")).send().await.unwrap();
     assert_eq!(ready.status().as_u16(), 503);
+    // Both refusals in Portuguese to a client that asks for it. The write is a second
+    // one refused: it must not leave the writer inside a transaction that later writes
+    // would be acknowledged in and never committed (the write after recovery below).
+    let refused_pt = client
+        .post(url("/api/v1/simulations"))
+        .header("accept-language", "pt-BR")
+        .json(&request)
+        .send()
+        .await
+        .unwrap();
+    let ready_pt = client
+        .get(url("/readyz"))
+        .header("accept-language", "pt-BR,pt;q=0.9")
+        .send()
+        .await
+        .unwrap();
+    for (answer, status, detail) in [
+        (
+            refused_pt,
+            507,
+            "o disco do servidor está cheio: nada foi gravado; tente de novo quando houver \
+             espaço livre",
+        ),
+        (
+            ready_pt,
+            503,
+            "o disco do servidor está cheio: as gravações são recusadas até que haja espaço \
+             livre",
+        ),
+    ] {
+        assert_eq!(answer.status().as_u16(), status);
+        assert_eq!(answer.headers()["content-language"], "pt-BR");
+        assert_eq!(answer.headers()["retry-after"], "60");
+        let problem: serde_json::Value = answer.json().await.unwrap();
+        assert_eq!(problem["code"], "storage_full", "{problem}");
+        assert_eq!(problem["detail"], detail, "{problem}");
+    }
     // Every run acknowledged is stored, the refused one is not.
     let list: serde_json::Value = client
         .get(url("/api/v1/runs?limit=500"))
@@ -140,19 +222,16 @@ async fn on_a_full_disk_writes_answer_507_health_degrades_and_all_recovers_with_
         .unwrap();
     assert_eq!(list["runs"].as_array().unwrap().len(), accepted);
     // Space returns: the next write is stored and the server is ready again.
-    let grown = std::process::Command::new("mount")
-        .args(["-o", "remount,size=64m"])
-        .arg(&disk)
-        .status()
-        .unwrap();
-    assert!(grown.success());
+    small.grow("64m");
     let again = client
         .post(url("/api/v1/simulations"))
         .json(&request)
         .send()
         .await
         .unwrap();
-    assert_eq!(again.status().as_u16(), 202);
+    let status = again.status().as_u16();
+    let stored: serde_json::Value = again.json().await.unwrap();
+    assert_eq!(status, 202, "{stored}");
     let health: serde_json::Value = client
         .get(url("/healthz"))
         .send()
@@ -164,23 +243,30 @@ async fn on_a_full_disk_writes_answer_507_health_degrades_and_all_recovers_with_
     assert_eq!(health["status"], "ok", "{health}");
     let ready = client.get(url("/readyz")).send().await.unwrap();
     assert_eq!(ready.status().as_u16(), 200);
+    // What was acknowledged is committed: in the file once the process is killed.
+    let mut db = small.killed_and_opened().await;
+    let runs: i64 = sqlx::query_scalar("select count(*) from runs where id = ?")
+        .bind(stored["id"].as_str().unwrap())
+        .fetch_one(&mut db)
+        .await
+        .unwrap();
+    assert_eq!(runs, 1, "the run acknowledged after recovery is stored");
+    let total: i64 = sqlx::query_scalar("select count(*) from runs")
+        .fetch_one(&mut db)
+        .await
+        .unwrap();
+    assert_eq!(total, accepted as i64 + 1);
+    // Closed before the tmpfs is unmounted, which an open file would keep busy.
+    db.close().await.unwrap();
 }
 
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 async fn a_result_that_does_not_fit_the_disk_is_not_claimed_and_is_stored_once_space_returns() {
-    let dir = tempfile::tempdir().unwrap();
-    let disk = dir.path().join("disk");
-    std::fs::create_dir(&disk).unwrap();
-    let Some(_mounted) = tmpfs(&disk, "3m") else {
-        eprintln!(
-            "SKIPPED a_result_that_does_not_fit_…: this machine does not let the test mount \
-             a tmpfs (it needs root)"
-        );
+    let Some(small) = SmallDisk::start("a_result_that_does_not_fit_…", 1) else {
         return;
     };
-    let server = crate::binary::start_with(&disk.join("full.db"), 1, &[]);
     let client = reqwest::Client::new();
-    let url = |path: &str| format!("{}{path}", server.base);
+    let url = |path: &str| small.url(path);
     // 1 000 001 samples: 32 MB of states, ten times the disk.
     let mut request = crate::helpers::harmonic_request();
     request["duration_s"] = serde_json::json!(100);
@@ -201,12 +287,7 @@ async fn a_result_that_does_not_fit_the_disk_is_not_claimed_and_is_stored_once_s
     let link = run["links"]["self"].as_str().unwrap().to_string();
     // The job keeps going back to the queue by itself; it never ends failed or running
     // forever. Give the worker room and it finishes without a restart.
-    let grown = std::process::Command::new("mount")
-        .args(["-o", "remount,size=128m"])
-        .arg(&disk)
-        .status()
-        .unwrap();
-    assert!(grown.success());
+    small.grow("128m");
     let done = crate::helpers::follow_url(&client, &url(&link)).await;
     assert_eq!(done["status"], "succeeded", "{done}");
     let samples = client
@@ -217,4 +298,100 @@ async fn a_result_that_does_not_fit_the_disk_is_not_claimed_and_is_stored_once_s
     assert_eq!(samples.status().as_u16(), 200);
     let last: serde_json::Value = samples.json().await.unwrap();
     assert_eq!(last["t"].as_array().unwrap().len(), 11, "{last}");
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn cancelling_on_a_full_disk_is_storage_full_and_changes_nothing_until_space_returns() {
+    // No workers: what is queued stays queued.
+    let Some(mut small) = SmallDisk::start("cancelling_on_a_full_disk_…", 0) else {
+        return;
+    };
+    let client = reqwest::Client::new();
+    let url = |path: &str| small.url(path);
+    let post = async |path: &str, body: &serde_json::Value| {
+        let r = client.post(url(path)).json(body).send().await.unwrap();
+        let status = r.status().as_u16();
+        (status, r.json::<serde_json::Value>().await.unwrap())
+    };
+    let (status, run) = post("/api/v1/simulations", &crate::helpers::harmonic_request()).await;
+    assert_eq!(status, 202, "{run}");
+    let simulation_job = run["links"]["job"].as_str().unwrap().to_string();
+    let sweep = serde_json::json!({
+        "base": {
+            "params": crate::helpers::table1(),
+            "excitation": {"kind": "harmonic", "amplitude_m": 0.01, "frequency_hz": 2.9},
+            "duration_s": 1, "sample_rate_hz": 100
+        },
+        "vary": {"k_s": [100, 200]}
+    });
+    let (status, queued) = post("/api/v1/sweeps", &sweep).await;
+    assert_eq!(status, 202, "{queued}");
+    let sweep_job = queued["links"]["job"].as_str().unwrap().to_string();
+    let mut filler = crate::helpers::harmonic_request();
+    filler["notes"] = serde_json::json!("n".repeat(19_000));
+    for n in 0.. {
+        let (status, body) = post("/api/v1/simulations", &filler).await;
+        if status == 507 {
+            break;
+        }
+        assert_eq!(status, 202, "{body}");
+        assert!(n < 1_000, "3 MB took 1 000 runs of 19 kB notes");
+    }
+    let job = async |link: &str| -> serde_json::Value {
+        let r = client.get(url(link)).send().await.unwrap();
+        assert_eq!(r.status().as_u16(), 200);
+        r.json().await.unwrap()
+    };
+    // A cancel is a small write, which the disk may still take (SQLite reuses the room
+    // of its write-ahead log once folded): either it is refused as storage_full and the
+    // job is untouched, or it is answered and the job is cancelled. Never an answer that
+    // claims what is not stored.
+    let mut refused = Vec::new();
+    for link in [&simulation_job, &sweep_job] {
+        let r = client.delete(url(link)).send().await.unwrap();
+        let status = r.status().as_u16();
+        let retry_after = r.headers().get("retry-after").cloned();
+        let answer: serde_json::Value = r.json().await.unwrap();
+        let now = job(link).await;
+        match status {
+            507 => {
+                assert_eq!(answer["code"], "storage_full", "{answer}");
+                assert_eq!(retry_after.unwrap(), "60");
+                assert_eq!(
+                    (&now["status"], &now["cancel_requested"]),
+                    (&serde_json::json!("queued"), &serde_json::json!(false)),
+                    "refused, yet changed: {now}"
+                );
+                refused.push(link.clone());
+            }
+            200 => assert_eq!(now["status"], "cancelled", "answered, yet {now}"),
+            other => panic!("DELETE {link} on a full disk: {other} {answer}"),
+        }
+    }
+    eprintln!(
+        "on the full disk {} of 2 cancels were refused as storage_full",
+        refused.len()
+    );
+    small.grow("64m");
+    for link in &refused {
+        let r = client.delete(url(link)).send().await.unwrap();
+        assert_eq!(
+            r.status().as_u16(),
+            200,
+            "DELETE {link} once space returned"
+        );
+    }
+    let states: Vec<serde_json::Value> = vec![
+        job(&simulation_job).await["status"].clone(),
+        job(&sweep_job).await["status"].clone(),
+    ];
+    assert_eq!(states, ["cancelled", "cancelled"]);
+    // And the cancels are in the file, not only in the answers.
+    let mut db = small.killed_and_opened().await;
+    let cancelled: i64 = sqlx::query_scalar("select count(*) from jobs where status = 'cancelled'")
+        .fetch_one(&mut db)
+        .await
+        .unwrap();
+    assert_eq!(cancelled, 2);
+    db.close().await.unwrap();
 }
