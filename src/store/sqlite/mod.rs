@@ -60,10 +60,10 @@ fn location(database: &str) -> Result<SqliteConnectOptions, StoreError> {
 /// transaction as open. Its next `begin` would be a `SAVEPOINT` whose release commits
 /// nothing, and every later write would be acknowledged inside a transaction that is
 /// never committed. Such a connection is closed instead (`false`) and the pool opens a
-/// fresh one. The ping first lets the connection's worker finish a rollback still queued.
+/// fresh one. The pool's own ping before this check (`test_before_acquire`, on by
+/// default) has let the connection's worker finish a rollback still queued.
 async fn outside_any_transaction(conn: &mut sqlx::SqliteConnection) -> Result<bool, sqlx::Error> {
     use sqlx::Connection;
-    conn.ping().await?;
     let clean = !conn.is_in_transaction();
     if !clean {
         tracing::warn!("the writer was left inside a transaction; reconnecting");
