@@ -28,7 +28,7 @@ pub struct Health {
     responses((status = 200, body = Health), (status = 503, description = "database unavailable")))]
 pub async fn health(State(state): State<AppState>) -> ApiResult<Json<Health>> {
     let queued_jobs = state.service.queue_length().await?;
-    let full = state.service.storage().is_full();
+    let full = state.service.storage_full().await;
     Ok(Json(Health {
         status: if full { "degraded" } else { "ok" },
         storage: if full { "full" } else { "ok" },

@@ -94,6 +94,19 @@ impl Service {
         Ok(self.store.queued_jobs().await?)
     }
 
+    /// Whether writes find the storage full, after a probe write when one is due (see
+    /// [`storage::StorageHealth`]).
+    pub async fn storage_full(&self) -> bool {
+        if self.storage.probe_due() {
+            match self.store.probe_write().await {
+                Ok(()) => self.storage.record_write(false),
+                Err(crate::store::StoreError::Full) => self.storage.record_write(true),
+                Err(e) => tracing::warn!(error = %e, "the storage probe failed"),
+            }
+        }
+        self.storage.is_full()
+    }
+
     /// Number of workers of this process.
     #[must_use]
     pub fn workers(&self) -> usize {

@@ -49,6 +49,16 @@ interface! {
     /// When it does not.
     pub async fn ping(&self) -> Result<(), StoreError>;
 
+    /// Checks that the database takes a write again after writes were refused for a full
+    /// disk. SQLite: rewrites the header's user version with its own value, a committed
+    /// one-page write. PostgreSQL refuses each write on a full disk by itself, and a probe
+    /// write there could fill its log (which stops the server): it only checks that the
+    /// server answers.
+    ///
+    /// # Errors
+    /// [`StoreError::Full`] while the disk is still full; database errors.
+    pub async fn probe_write(&self) -> Result<(), StoreError>;
+
     /// `text` (RFC 3339, any offset) as the store writes times: UTC with milliseconds
     /// (`2025-06-30T21:59:59.000Z`), so stored times compare as text.
     ///

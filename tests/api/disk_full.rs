@@ -221,8 +221,14 @@ async fn on_a_full_disk_writes_answer_507_health_degrades_and_all_recovers_with_
         .await
         .unwrap();
     assert_eq!(list["runs"].as_array().unwrap().len(), accepted);
-    // Space returns: the next write is stored and the server is ready again.
+    // Space returns: the server finds out by itself, without a write (a load balancer
+    // sends none to a server that is not ready), and the next write is stored.
     small.grow("64m");
+    crate::helpers::poll_until("/readyz to see the space back", async || {
+        let ready = client.get(url("/readyz")).send().await.ok()?;
+        (ready.status().as_u16() == 200).then_some(())
+    })
+    .await;
     let again = client
         .post(url("/api/v1/simulations"))
         .json(&request)

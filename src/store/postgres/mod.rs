@@ -120,6 +120,10 @@ impl Backend {
         Ok(())
     }
 
+    pub async fn probe_write(&self) -> Result<(), StoreError> {
+        self.ping().await
+    }
+
     pub async fn normalize_time(&self, text: &str) -> Result<String, StoreError> {
         if !super::looks_like_a_date(text) {
             return Err(super::not_a_time(text));

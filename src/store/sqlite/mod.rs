@@ -123,6 +123,17 @@ impl Backend {
         Ok(())
     }
 
+    pub async fn probe_write(&self) -> Result<(), StoreError> {
+        let mut writer = self.write.acquire().await?;
+        let version: i64 = query_scalar("pragma user_version")
+            .fetch_one(&mut *writer)
+            .await?;
+        query(&format!("pragma user_version = {version}"))
+            .execute(&mut *writer)
+            .await?;
+        Ok(())
+    }
+
     pub async fn normalize_time(&self, text: &str) -> Result<String, StoreError> {
         let normalized: Option<String> = if super::looks_like_a_date(text) {
             query_scalar("select strftime('%Y-%m-%dT%H:%M:%fZ', ?)")
