@@ -34,5 +34,5 @@ mod test_support;
 
 pub use axis::{Spacing, Vary};
 pub use metric::Metric;
-pub use run::{SweepTable, run_sweep};
+pub use run::{SweepTable, run_sweep, run_sweep_part};
 pub use spec::{MAX_POINTS, MAX_TRACES, MAX_WORK, SweepSpec, VARIABLE};

@@ -8,6 +8,7 @@ use super::spec::SweepSpec;
 use crate::model::iso2631::WkFilter;
 use crate::model::params::ParamSet;
 use crate::model::spec::Simulation;
+use std::ops::Range;
 
 pub(super) fn set(p: &mut ParamSet, name: &str, v: f64) {
     match name {
@@ -71,6 +72,32 @@ impl SweepSpec {
     }
 }
 
+impl SweepSpec {
+    /// The work of one point, in point-samples: its samples when a metric needs the
+    /// simulation, else 1 (a modal table).
+    #[must_use]
+    pub fn work_per_point(&self) -> u64 {
+        if self.metrics.iter().any(|m| m.needs_simulation()) {
+            self.base.spec.n_samples.max(1) as u64
+        } else {
+            1
+        }
+    }
+
+    /// The grid split into consecutive parts of at most `max_work` point-samples each (at
+    /// least one point a part), in point order: one part when the whole sweep fits.
+    #[must_use]
+    pub fn parts(&self, max_work: u64) -> Vec<Range<usize>> {
+        let per = usize::try_from(max_work / self.work_per_point())
+            .unwrap_or(usize::MAX)
+            .max(1);
+        (0..self.points)
+            .step_by(per)
+            .map(|start| start..(start + per).min(self.points))
+            .collect()
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use crate::model::sweep::test_support;
@@ -87,5 +114,18 @@ mod tests {
         assert!((ks[1] - 316.227_766_016_837_9).abs() < 1e-9);
         assert_eq!((ks[0], ks[2], ks[3]), (100.0, 1000.0, 100.0));
         assert_eq!((spec.point(0).c_s, spec.point(3).c_s), (4.0, 8.0));
+    }
+
+    #[test]
+    fn parts_cover_the_grid_in_order_within_their_work() {
+        // 12 points of 1 001 samples: 5 points (10 005 point-samples) a part at most.
+        let spec = test_support::spec(
+            json!({"k_s": {"from": 100, "to": 400, "steps": 4}, "c_s": [4, 8, 16]}),
+        );
+        assert_eq!(spec.work_per_point(), spec.base.spec.n_samples as u64);
+        let parts = spec.parts(5 * spec.work_per_point() + 1);
+        assert_eq!(parts, [0..5, 5..10, 10..12]);
+        assert_eq!(spec.parts(u64::MAX), [0..12]);
+        assert_eq!(spec.parts(1).len(), 12, "at least one point a part");
     }
 }

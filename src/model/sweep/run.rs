@@ -16,7 +16,7 @@ use crate::model::modal::{ModalTable, modal_table};
 use crate::model::nonlinear::{NonlinearError, simulate};
 use crate::model::params::{ParamSet, Params};
 use crate::model::terms::Terms;
-use std::ops::ControlFlow;
+use std::ops::{ControlFlow, Range};
 
 /// Most points per batch between two looks at `control`.
 const CHUNK: usize = 2048;
@@ -30,20 +30,38 @@ pub struct SweepTable {
     pub columns: Vec<(String, Vec<f64>)>,
 }
 
-/// Runs the sweep on `threads` threads. `control` is called with the fraction done
-/// between batches of points (each at most [`WORK_PER_CHUNK`] point-samples of linear
-/// points), and within each nonlinear point's integration, and may stop the sweep.
+/// Runs the whole sweep on `threads` threads (see [`run_sweep_part`]).
 ///
 /// # Errors
-/// [`Halted::Cancelled`] when `control` stops it, [`Halted::OverBudget`] when its points
-/// need more than `meter` allows.
+/// As [`run_sweep_part`].
 pub fn run_sweep(
     spec: &SweepSpec,
     threads: usize,
     meter: &Meter,
     control: &(dyn Fn(f64) -> ControlFlow<()> + Sync),
 ) -> Result<SweepTable, Halted> {
-    let inputs: Vec<ParamSet> = (0..spec.points).map(|i| spec.point(i)).collect();
+    run_sweep_part(spec, 0..spec.points, threads, meter, control)
+}
+
+/// Runs the grid points `part` (indices in the grid's row-major order, within
+/// `0..spec.points`) on `threads` threads: the table's rows are those points, in order.
+/// Every point is computed by itself, so the tables of consecutive parts, joined, are the
+/// table of the whole sweep, value for value. `control` is called with the fraction of
+/// the part done between batches of points (each at most [`WORK_PER_CHUNK`] point-samples
+/// of linear points), and within each nonlinear point's integration, and may stop it.
+///
+/// # Errors
+/// [`Halted::Cancelled`] when `control` stops it, [`Halted::OverBudget`] when its points
+/// need more than `meter` allows.
+pub fn run_sweep_part(
+    spec: &SweepSpec,
+    part: Range<usize>,
+    threads: usize,
+    meter: &Meter,
+    control: &(dyn Fn(f64) -> ControlFlow<()> + Sync),
+) -> Result<SweepTable, Halted> {
+    let inputs: Vec<ParamSet> = part.map(|i| spec.point(i)).collect();
+    let points = inputs.len();
     let params: Vec<Params> = inputs
         .iter()
         .map(|p| p.validate("").unwrap_or(spec.base.spec.params))
@@ -51,10 +69,12 @@ pub fn run_sweep(
     let need_sim = spec.metrics.iter().any(|m| m.needs_simulation());
     let need_modal = spec.metrics.iter().any(|m| m.is_modal());
     let wk = spec.weighting();
-    let mut summaries: Vec<Option<RunSummary>> = vec![None; spec.points];
+    let mut summaries: Vec<Option<RunSummary>> = vec![None; points];
     if need_sim {
         let sim = &spec.base.spec;
-        let linear = inputs.iter().all(|p| p.terms().is_linear());
+        // Decided for the whole grid, not the part: a part of linear points in a sweep
+        // with nonlinear ones is integrated as the whole sweep would be.
+        let linear = (0..spec.points).all(|i| spec.point(i).terms().is_linear());
         if linear {
             meter
                 .check_buffers(1, sim.n_samples)
@@ -66,12 +86,12 @@ pub fn run_sweep(
         } else {
             CHUNK
         };
-        for start in (0..spec.points).step_by(chunk) {
-            let done = start as f64 / spec.points as f64;
+        for start in (0..points).step_by(chunk) {
+            let done = start as f64 / points as f64;
             if control(done).is_break() {
                 return Err(Halted::Cancelled);
             }
-            let end = (start + chunk).min(spec.points);
+            let end = (start + chunk).min(points);
             let part: Vec<Option<RunSummary>> = match &z_r {
                 Some(z_r) => {
                     let work = (end - start) as u64 * sim.n_samples as u64;
@@ -90,8 +110,8 @@ pub fn run_sweep(
                 }
                 None => {
                     let go_on = |_: f64| control(done);
-                    let points = (&params[start..end], &inputs[start..end]);
-                    nonlinear_points(spec, points, &wk, threads, (meter, &go_on))
+                    let slices = (&params[start..end], &inputs[start..end]);
+                    nonlinear_points(spec, slices, &wk, threads, (meter, &go_on))
                         .map_err(Halted::OverBudget)?
                 }
             };
@@ -287,5 +307,38 @@ mod tests {
         let f = spec.factors.unwrap();
         assert!((col("body_f_hz_full")[0] - col("body_f_hz")[0] * f.frequency).abs() < 1e-12);
         assert!((col("travel_max_m_full")[0] - 10.0 * col("travel_max_m")[0]).abs() < 1e-12);
+    }
+
+    #[test]
+    fn the_tables_of_consecutive_parts_joined_are_the_whole_table_value_for_value() {
+        let mut nonlinear = table1();
+        nonlinear.lift_off = true;
+        // Linear (batched), and a grid whose first points are linear but not the others'.
+        for spec in [
+            crate::model::sweep::test_support::spec(
+                json!({"k_s": {"from": 100, "to": 400, "steps": 7}, "c_s": [3, 12]}),
+            ),
+            spec_with(json!({"f_c_s": [0.0, 0.0, 0.5, 1.0, 1.5]}), table1(), None),
+            spec_with(json!({"k_s": [150, 300, 450]}), nonlinear, None),
+        ] {
+            let whole = run_sweep(&spec, 2, &Meter::unlimited(), &go).unwrap();
+            let parts = spec.parts(2 * spec.work_per_point());
+            assert!(parts.len() > 1);
+            let tables: Vec<SweepTable> = parts
+                .into_iter()
+                .map(|p| run_sweep_part(&spec, p, 3, &Meter::unlimited(), &go).unwrap())
+                .collect();
+            for (k, (name, values)) in whole.columns.iter().enumerate() {
+                let joined: Vec<f64> = tables
+                    .iter()
+                    .flat_map(|t| {
+                        assert_eq!(&t.columns[k].0, name);
+                        t.columns[k].1.iter().copied()
+                    })
+                    .collect();
+                let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+                assert_eq!(bits(&joined), bits(values), "{name}");
+            }
+        }
     }
 }
