@@ -401,13 +401,36 @@ interface! {
     /// [`StoreError::QueueFull`] at capacity; database errors.
     pub async fn insert_study( &self, id: &JobId, kind: JobKind, spec_json: &str, capacity: usize, owner: &Owner) -> Result<(), StoreError>;
     /// Stores a study's result and the runs it produced, and marks it `succeeded`,
-    /// all in one transaction. Returns `false` (storing nothing) when the job is no longer
-    /// running in this attempt.
+    /// all in one transaction; a chunked sweep's assembly stores them on its sweep.
+    /// Returns `false` (storing nothing) when the job is no longer running in this
+    /// attempt, or its sweep has ended.
     ///
     /// # Errors
     /// Database errors.
     pub async fn complete_study( &self, job: &ClaimedJob, result_json: &str, runs: &[StudyRun<'_>]) -> Result<bool, StoreError>;
-    /// Ends a running job with `status` (failed or cancelled) and a reason.
+    /// Queues a sweep as chunks (see [`crate::store::jobs`]): the sweep `id` with its spec,
+    /// which no worker claims, and one child job per spec of `chunks`, in point order,
+    /// unless `capacity` jobs are already waiting (the sweep counts as one).
+    ///
+    /// # Errors
+    /// [`StoreError::QueueFull`] at capacity; database errors.
+    pub async fn insert_chunked_sweep( &self, id: &JobId, spec_json: &str, chunks: &[String], capacity: usize, owner: &Owner) -> Result<(), StoreError>;
+    /// Stores a running chunk's part of its sweep's table and counts it on the sweep; the
+    /// last part queues the sweep's assembly (spec `assembly_spec`), exactly once. Returns
+    /// `false` when the chunk is no longer running in this attempt (nothing stored), or
+    /// its sweep has ended (the chunk is cancelled).
+    ///
+    /// # Errors
+    /// [`StoreError::Corrupt`] for a job that is no chunk; database errors.
+    pub async fn complete_chunk( &self, job: &ClaimedJob, part_json: &str, assembly_spec: &str) -> Result<bool, StoreError>;
+    /// The parts of the sweep of `job` (its assembly), as the chunks stored them, in
+    /// point order.
+    ///
+    /// # Errors
+    /// [`StoreError::Corrupt`] when a part is missing; database errors.
+    pub async fn sweep_parts(&self, job: &ClaimedJob) -> Result<Vec<String>, StoreError>;
+    /// Ends a running job with `status` (failed or cancelled) and a reason; a chunk's
+    /// ends its sweep with the same status and reason.
     ///
     /// # Errors
     /// Database errors.

@@ -4,6 +4,23 @@
 //! writes the samples, the analysis and `succeeded` together, and only while the job is
 //! still `running` in this attempt, so a result is stored exactly once. The queue knows a
 //! job's spec only as the JSON text its submitter wrote (the `jobs` module's `JobSpec`).
+//!
+//! A large sweep is queued as chunks: its own row (the parent, the job clients see,
+//! which no worker claims) and one row per chunk, a job of its own over a range of the
+//! grid's points, claimed, leased, retried and fenced like any other. A chunk's result is
+//! its part of the table. The transaction that stores the last part queues one more child,
+//! the assembly, which joins the parts in point order, computes the traces and stores the
+//! sweep's result on the parent, marking it succeeded, in its own fenced transaction. The
+//! parent turns `running` when its first chunk is claimed; its progress is the stored
+//! parts over the chunks plus one (the assembly). A chunk that fails after its last
+//! attempt fails the parent with its error; cancelling the parent (or its failing) cancels
+//! the queued children, and a running child stops at its next heartbeat, which finds its
+//! parent no longer running (nothing it stores then counts). Children take part in no list,
+//! no count of the queue and no look-up by id: clients see one sweep. Every statement
+//! that changes both a child and its parent locks the child first, so concurrent ones on
+//! PostgreSQL wait for each other instead of deadlocking, and the counter of stored parts,
+//! incremented under the parent's row lock, lets exactly one of two last parts stored at
+//! once queue the assembly.
 
 use super::StoreError;
 use super::ids::{CourseId, JobId, PersonId, RunId, TeamId};
@@ -100,6 +117,17 @@ pub struct ClaimedJob {
     pub spec: String,
     /// The worker holding the job's lease.
     pub(crate) worker_id: String,
+    pub(crate) parent_seq: Option<i64>,
+    /// The sweep a chunk is part of, read in a second statement from `parent_seq`.
+    pub parent: Option<ParentJob>,
+}
+
+/// The sweep a claimed chunk is part of (see [`crate::store`]'s chunked sweeps): the
+/// job clients see, whose spec is the whole sweep's.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct ParentJob {
+    pub id: JobId,
+    pub spec: String,
 }
 
 /// A run produced by a study (a fitted model's run, a sweep point's trace), stored when

@@ -26,7 +26,7 @@ macro_rules! embed {
 
 /// Every file of `migrations/sqlite/`, oldest first. Their bytes never change: a database
 /// migrated by an earlier binary holds their checksums.
-const SQLITE: [(&str, &str); 8] = embed!["sqlite":
+const SQLITE: [(&str, &str); 9] = embed!["sqlite":
     "0001_runs.sql",
     "0002_jobs.sql",
     "0003_experiments.sql",
@@ -35,10 +35,15 @@ const SQLITE: [(&str, &str); 8] = embed!["sqlite":
     "0006_duplicate_keys.sql",
     "0007_class.sql",
     "0008_leases.sql",
+    "0009_sweep_chunks.sql",
 ];
 
 /// Every file of `migrations/postgres/`, oldest first.
-const POSTGRES: [(&str, &str); 2] = embed!["postgres": "0001_schema.sql", "0002_leases.sql"];
+const POSTGRES: [(&str, &str); 3] = embed!["postgres":
+    "0001_schema.sql",
+    "0002_leases.sql",
+    "0003_sweep_chunks.sql",
+];
 
 /// The embedded migrations of a backend, as a source for [`sqlx::migrate::Migrator::new`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

@@ -29,6 +29,9 @@ macro_rules! shared_queries {
         #[path = "../sql/audit.rs"]
         mod audit;
         #[allow(clippy::duplicate_mod)]
+        #[path = "../sql/chunks.rs"]
+        mod chunks;
+        #[allow(clippy::duplicate_mod)]
         #[path = "../sql/courses.rs"]
         mod courses;
         #[allow(clippy::duplicate_mod)]
@@ -91,7 +94,7 @@ pub(crate) use column::name_column;
 pub use courses::{Course, NewCourse, Team};
 pub use experiments::{NewExperiment, Original, Stored, UnkeyedExperiment};
 pub use ids::{CourseId, JobId, PersonId, RunId, TeamId, TokenId};
-pub use jobs::{CancelOutcome, ClaimedJob, StoredJob, StudyFilter, StudyRun};
+pub use jobs::{CancelOutcome, ClaimedJob, ParentJob, StoredJob, StudyFilter, StudyRun};
 pub use kinds::{JobKind, JobStatus, RunKind, RunStatus};
 pub use owner::{Owner, OwnerNames, Visibility};
 pub use people::{Membership, Memberships, NewMember, Person, RosterEntry};

@@ -3,6 +3,7 @@ mod accounts;
 mod admin;
 mod binary;
 mod budgets;
+mod chunk_queue;
 mod cli;
 mod compare;
 mod connections;

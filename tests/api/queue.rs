@@ -10,7 +10,7 @@ use quartercar::store::{ClaimedJob, JobId, JobKind, JobStatus, Owner, Store};
 use std::time::Duration;
 
 /// A fresh store of the selected backend, and the folder of its SQLite file.
-async fn fresh_store() -> (Store, tempfile::TempDir) {
+pub async fn fresh_store() -> (Store, tempfile::TempDir) {
     let dir = tempfile::tempdir().expect("temp dir");
     let database = if crate::postgres::selected() {
         crate::postgres::fresh_database().await
@@ -20,10 +20,10 @@ async fn fresh_store() -> (Store, tempfile::TempDir) {
     (Store::open(&database).await.expect("open"), dir)
 }
 
-const SHORT: Duration = Duration::from_secs(1);
+pub const SHORT: Duration = Duration::from_secs(1);
 
 /// Claims the job as `worker`, waiting out a backoff (generously bounded).
-async fn claim(store: &Store, worker: &str) -> ClaimedJob {
+pub async fn claim(store: &Store, worker: &str) -> ClaimedJob {
     poll_until(&format!("{worker} claims the job"), async || {
         store.claim_next_job(worker, SHORT).await.expect("claim")
     })
@@ -31,7 +31,7 @@ async fn claim(store: &Store, worker: &str) -> ClaimedJob {
 }
 
 /// Queues again the job whose lease ran out, once it has (generously bounded).
-async fn expire(store: &Store, max_attempts: i64) -> (u64, u64) {
+pub async fn expire(store: &Store, max_attempts: i64) -> (u64, u64) {
     poll_until("the lease runs out", async || {
         let outcome = store
             .requeue_unfinished_jobs(max_attempts, false)

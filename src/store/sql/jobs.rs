@@ -1,6 +1,7 @@
 //! The queries of [`crate::store::jobs`]'s rows, compiled once per backend (see [`crate::store`]).
 
 use super::Backend;
+use super::chunks::{end_orphan, end_sweep};
 use super::dialect::*;
 use super::owner::{OWNER_COLUMNS, OWNER_VALUES, push_visibility};
 use super::runs::{insert_channels, insert_simulation_row};
@@ -46,6 +47,8 @@ impl FromRow<'_, DbRow> for ClaimedJob {
             attempts: row.try_get("attempts")?,
             spec: row.try_get("spec")?,
             worker_id: row.try_get("worker_id")?,
+            parent_seq: row.try_get("parent_seq")?,
+            parent: None,
         })
     }
 }
@@ -59,9 +62,12 @@ const JOB_SOURCES: &str = "jobs j left join runs r on r.seq = j.run_seq \
     left join courses co on co.seq = j.course_seq left join teams tm on tm.seq = j.team_seq \
     left join people pa on pa.seq = j.author_seq";
 
+/// The queued jobs clients see (a chunked sweep's children are parts of one).
+const QUEUED: &str = "select count(*) from jobs where status = 'queued' and parent_seq is null";
+
 /// Refuses a new job, inside its write transaction, when `capacity` jobs are waiting.
 pub(super) async fn ensure_room(tx: &mut DbConnection, capacity: usize) -> Result<(), StoreError> {
-    let waiting: i64 = query_scalar("select count(*) from jobs where status = 'queued'")
+    let waiting: i64 = query_scalar(QUEUED)
         .fetch_one(&mut *tx)
         .await?;
     if waiting as usize >= capacity {
@@ -143,11 +149,12 @@ impl Backend {
         runs: &[StudyRun<'_>],
     ) -> Result<bool, StoreError> {
         let mut tx = self.write.begin().await?;
+        // A chunked sweep's assembly stores the result on the sweep, not on itself.
         let done = query(&format!(
             "update jobs set status = 'succeeded', progress = 1, finished_at = {NOW}, result = ? \
              where seq = ? and status = 'running' and attempts = ? and worker_id = ?"
         ))
-        .bind(result_json)
+        .bind(job.parent_seq.is_none().then_some(result_json))
         .bind(job.seq)
         .bind(job.attempts)
         .bind(&job.worker_id)
@@ -156,6 +163,26 @@ impl Backend {
         if done.rows_affected() == 0 {
             return Ok(false);
         }
+        let (owner_seq, done_id) = match job.parent_seq {
+            None => (job.seq, job.id.clone()),
+            Some(parent_seq) => {
+                let parent: Option<JobId> = query_scalar(&format!(
+                    "update jobs set status = 'succeeded', progress = 1, finished_at = {NOW}, \
+                     result = ? where seq = ? and status = 'running' returning id"
+                ))
+                .bind(result_json)
+                .bind(parent_seq)
+                .fetch_optional(&mut *tx)
+                .await?;
+                let Some(parent) = parent else {
+                    // The sweep was cancelled or failed meanwhile.
+                    end_orphan(&mut tx, job).await?;
+                    tx.commit().await?;
+                    return Ok(false);
+                };
+                (parent_seq, parent)
+            }
+        };
         for run in runs {
             let run_seq = insert_simulation_row(
                 &mut tx,
@@ -172,13 +199,13 @@ impl Backend {
                  where seq = ?"
             ))
             .bind(run.analysis.to_string())
-            .bind(job.seq)
+            .bind(owner_seq)
             .bind(run_seq)
             .execute(&mut *tx)
             .await?;
             insert_channels(&mut tx, run_seq, &run.channels).await?;
         }
-        notify(&mut tx, DONE_CHANNEL, job.id.as_str()).await?;
+        notify(&mut tx, DONE_CHANNEL, done_id.as_str()).await?;
         tx.commit().await?;
         Ok(true)
     }
@@ -211,6 +238,10 @@ impl Backend {
             .bind(job.run_seq)
             .execute(&mut *tx)
             .await?;
+            // A chunk that failed fails its sweep with its reason.
+            if let Some(parent_seq) = job.parent_seq {
+                end_sweep(&mut tx, parent_seq, status, reason).await?;
+            }
         }
         tx.commit().await?;
         Ok(())
@@ -245,12 +276,20 @@ impl Backend {
 
     pub async fn cancel_job(&self, job_id: &JobId) -> Result<CancelOutcome, StoreError> {
         let mut tx = self.write.begin().await?;
-        let (seq, run_seq, status): (i64, Option<i64>, JobStatus) =
-            query_as("select seq, run_seq, status from jobs where id = ?")
-                .bind(job_id)
-                .fetch_one(&mut *tx)
-                .await?;
+        let (seq, run_seq, status, chunks): (i64, Option<i64>, JobStatus, Option<i64>) =
+            query_as(
+                "select seq, run_seq, status, chunks from jobs \
+                 where id = ? and parent_seq is null",
+            )
+            .bind(job_id)
+            .fetch_one(&mut *tx)
+            .await?;
         let outcome = match status {
+            // A chunked sweep ends at once; its running chunks stop at their next heartbeat.
+            JobStatus::Queued | JobStatus::Running if chunks.is_some() => {
+                end_sweep(&mut tx, seq, JobStatus::Cancelled, "cancelled by request").await?;
+                CancelOutcome::Cancelled
+            }
             JobStatus::Queued => {
                 query(&format!(
                     "update jobs set status = 'cancelled', error = 'cancelled by request', \
@@ -284,7 +323,8 @@ impl Backend {
 
     pub async fn get_job(&self, id: &JobId) -> Result<StoredJob, StoreError> {
         let row: JobRow = query_as(&format!(
-            "select {JOB_COLUMNS}, j.result from {JOB_SOURCES} where j.id = ?"
+            "select {JOB_COLUMNS}, j.result from {JOB_SOURCES} \
+             where j.id = ? and j.parent_seq is null"
         ))
         .bind(id)
         .fetch_one(&self.read)
@@ -303,7 +343,8 @@ impl Backend {
             "j.result"
         };
         let mut q = QueryBuilder::<Db>::new(format!(
-            "select {JOB_COLUMNS}, {result} from {JOB_SOURCES} where j.kind = "
+            "select {JOB_COLUMNS}, {result} from {JOB_SOURCES} \
+             where j.parent_seq is null and j.kind = "
         ));
         q.push_bind(kind);
         if let Some(status) = filter.status {
@@ -321,7 +362,7 @@ impl Backend {
 
     pub async fn queued_jobs(&self) -> Result<i64, StoreError> {
         Ok(
-            query_scalar("select count(*) from jobs where status = 'queued'")
+            query_scalar(QUEUED)
                 .fetch_one(&self.read)
                 .await?,
         )

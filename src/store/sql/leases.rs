@@ -4,9 +4,11 @@
 //! fenced by its worker and attempt, so a worker that lost its lease changes nothing.
 
 use super::Backend;
+use super::chunks::end_sweep;
 use super::dialect::*;
 use crate::store::ids::JobId;
-use crate::store::jobs::ClaimedJob;
+use crate::store::jobs::{ClaimedJob, ParentJob};
+use crate::store::kinds::JobStatus;
 use crate::store::{DONE_CHANNEL, QUEUED_CHANNEL, StoreError, plus};
 use std::time::Duration;
 
@@ -16,6 +18,9 @@ fn backoff(attempts: i64) -> Duration {
     let doublings = u32::try_from(attempts.clamp(1, 6) - 1).unwrap_or(0);
     Duration::from_secs(2 << doublings).min(Duration::from_secs(60))
 }
+
+/// A running job whose lease ran out: its `seq`, attempts, run, public id and sweep.
+type Abandoned = (i64, i64, Option<i64>, JobId, Option<i64>);
 
 impl Backend {
     pub async fn claim_next_job(
@@ -28,11 +33,11 @@ impl Backend {
         let mut job: Option<ClaimedJob> = query_as(&format!(
             "update jobs set status = 'running', attempts = attempts + 1, started_at = {NOW}, \
              progress = 0, worker_id = ?, lease_until = {NOW_PLUS}, not_before = null \
-             where seq = (select seq from jobs where status = 'queued' \
+             where seq = (select seq from jobs where status = 'queued' and chunks is null \
                and (not_before is null or not_before <= {NOW}) \
                order by seq limit 1{SKIP_LOCKED}) \
              and status = 'queued' \
-             returning seq, id, kind, run_seq, attempts, spec, worker_id"
+             returning seq, id, kind, run_seq, attempts, spec, worker_id, parent_seq"
         ))
         .bind(worker_id)
         .bind(plus(lease))
@@ -48,6 +53,22 @@ impl Backend {
                     .await?,
             );
         }
+        // A chunk's sweep runs from its first claimed chunk (the chunk's row is locked
+        // first, as every statement on both does).
+        if let Some(job) = &mut job
+            && let Some(parent_seq) = job.parent_seq
+        {
+            let (id, spec) = query_as(&format!(
+                "update jobs set started_at = coalesce(started_at, {NOW}), \
+                 attempts = case when status = 'queued' then 1 else attempts end, \
+                 status = case when status = 'queued' then 'running' else status end \
+                 where seq = ? returning id, spec"
+            ))
+            .bind(parent_seq)
+            .fetch_one(&mut *tx)
+            .await?;
+            job.parent = Some(ParentJob { id, spec });
+        }
         tx.commit().await?;
         Ok(job)
     }
@@ -58,9 +79,12 @@ impl Backend {
         progress: f64,
         lease: Duration,
     ) -> Result<bool, StoreError> {
+        // A chunk whose sweep ended (cancelled, or failed by another chunk) stops too.
         let cancel: Option<bool> = query_scalar(&format!(
             "update jobs set progress = ?, lease_until = {NOW_PLUS} \
              where seq = ? and status = 'running' and attempts = ? and worker_id = ? \
+             and (parent_seq is null \
+               or parent_seq in (select seq from jobs where status = 'running')) \
              returning cancel_requested"
         ))
         .bind(progress.clamp(0.0, 1.0))
@@ -70,8 +94,8 @@ impl Backend {
         .bind(&job.worker_id)
         .fetch_optional(&self.write)
         .await?;
-        // A job that is gone (its run deleted), no longer running or no longer this
-        // worker's (its lease ran out) should stop too.
+        // A job that is gone (its run deleted), no longer running, no longer this
+        // worker's (its lease ran out) or part of a sweep that ended should stop too.
         Ok(cancel.unwrap_or(true))
     }
 
@@ -84,16 +108,18 @@ impl Backend {
         // has one writing process, this one.
         let all = at_start && !SHARED;
         let mut tx = self.write.begin().await?;
-        let abandoned: Vec<(i64, i64, Option<i64>, JobId)> = query_as(&format!(
-            "select seq, attempts, run_seq, id from jobs where status = 'running' \
-             and (? or lease_until is null or lease_until < {NOW}) order by seq{SKIP_LOCKED}"
+        // A chunked sweep's parent holds no lease: its children do.
+        let abandoned: Vec<Abandoned> = query_as(&format!(
+            "select seq, attempts, run_seq, id, parent_seq from jobs where status = 'running' \
+             and chunks is null and (? or lease_until is null or lease_until < {NOW}) \
+             order by seq{SKIP_LOCKED}"
         ))
         .bind(all)
         .fetch_all(&mut *tx)
         .await?;
         let reason = format!("gave up after {max_attempts} attempts that did not finish");
         let (mut requeued, mut failed) = (0, 0);
-        for (seq, attempts, run_seq, id) in abandoned {
+        for (seq, attempts, run_seq, id, parent_seq) in abandoned {
             let fence = "where seq = ? and status = 'running' and attempts = ?";
             if attempts >= max_attempts {
                 query(&format!(
@@ -114,6 +140,9 @@ impl Backend {
                 .execute(&mut *tx)
                 .await?;
                 notify(&mut tx, DONE_CHANNEL, id.as_str()).await?;
+                if let Some(parent_seq) = parent_seq {
+                    end_sweep(&mut tx, parent_seq, JobStatus::Failed, &reason).await?;
+                }
                 failed += 1;
             } else {
                 query(&format!(
