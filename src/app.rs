@@ -67,6 +67,9 @@ pub struct ServeConfig {
     /// How long a claimed job stays its worker's without a heartbeat (see
     /// [`crate::jobs::PoolConfig::lease`]).
     pub lease: Duration,
+    /// Most work of one job of a sweep, in point-samples; a larger sweep is queued as
+    /// chunks (see [`crate::jobs::PoolConfig::sweep_chunk_work`]).
+    pub sweep_chunk_work: u64,
     /// Longest the server takes to stop after the shutdown signal (see the module
     /// documentation).
     pub drain: Duration,
@@ -95,6 +98,7 @@ impl ServeConfig {
             job_budget: Budget::default(),
             max_job_time: DEFAULT_MAX_JOB_TIME,
             lease: Duration::from_secs(30),
+            sweep_chunk_work: crate::jobs::DEFAULT_CHUNK_WORK,
             drain: DEFAULT_DRAIN,
             sessions: SessionConfig::default(),
             allowed_hosts: AllowedHosts::default(),
@@ -185,6 +189,7 @@ impl App {
                 budget: config.job_budget,
                 max_job_time: config.max_job_time,
                 lease: config.lease,
+                sweep_chunk_work: config.sweep_chunk_work,
             },
         );
         let limits = ServiceLimits {

@@ -6,7 +6,7 @@ use crate::app::{
     App, DEFAULT_DRAIN, DEFAULT_MAX_UPLOAD_BYTES, DEFAULT_MAX_UPLOAD_ROWS, ServeConfig,
     shutdown_signal,
 };
-use crate::jobs::DEFAULT_MAX_JOB_TIME;
+use crate::jobs::{DEFAULT_CHUNK_WORK, DEFAULT_MAX_JOB_TIME};
 use crate::model::budget::Budget;
 use crate::model::spec::DEFAULT_MAX_SAMPLES;
 use crate::server::{
@@ -98,6 +98,11 @@ pub struct ServeArgs {
     /// while it computes); a job whose worker died is queued again after its lease.
     #[arg(long, env = "QUARTERCAR_LEASE_SECONDS", default_value_t = 30)]
     pub lease_seconds: u64,
+    /// Most work of one job of a sweep, in point-samples (points × samples per run; points
+    /// for modal metrics only): a larger sweep is queued as chunks that any worker of any
+    /// process may take, and its result is assembled when the last chunk is stored.
+    #[arg(long, env = "QUARTERCAR_SWEEP_CHUNK_WORK", default_value_t = DEFAULT_CHUNK_WORK)]
+    pub sweep_chunk_work: u64,
 }
 
 impl ServeArgs {
@@ -137,6 +142,7 @@ impl ServeArgs {
         };
         c.max_job_time = seconds(self.job_max_seconds);
         c.lease = seconds(self.lease_seconds);
+        c.sweep_chunk_work = self.sweep_chunk_work.max(1);
         Ok(c)
     }
 }

@@ -15,12 +15,14 @@
 //! check the computation calls ends it at its wall time. A job over budget fails with a
 //! `budget_exceeded` problem naming the budget ([`failure`]).
 
+mod chunks;
 pub mod fit;
 mod runner;
 pub mod simulation;
 mod spec;
 pub mod sweep;
 
+pub use chunks::DEFAULT_CHUNK_WORK;
 pub use spec::{FitJob, JobSpec, Submission};
 
 use crate::model::budget::Budget;
@@ -52,6 +54,10 @@ pub struct PoolConfig {
     /// renews it with every progress write. A job whose lease ran out is queued again
     /// by any process (see [`LEASE_CHECKS`]).
     pub lease: Duration,
+    /// Most work of one job of a sweep, in point-samples (points × samples per run, or
+    /// points for a sweep of modal metrics only): a larger sweep is queued as chunks that
+    /// any worker may take ([`chunks`]).
+    pub sweep_chunk_work: u64,
 }
 
 /// Default longest wall time of one job.
@@ -70,6 +76,7 @@ impl Default for PoolConfig {
             budget: Budget::default(),
             max_job_time: DEFAULT_MAX_JOB_TIME,
             lease: Duration::from_secs(30),
+            sweep_chunk_work: DEFAULT_CHUNK_WORK,
         }
     }
 }
@@ -288,7 +295,21 @@ impl Jobs {
                 .insert_simulation(&job_id, sim, &text, capacity, owner)
                 .await
                 .map(Some),
-            Submission::Fit(_) | Submission::Sweep(_) => store
+            Submission::Sweep(request) => {
+                let config = &self.inner.config;
+                match chunks::plan(request, config.max_samples, config.sweep_chunk_work) {
+                    Ok(Some(chunks)) => store
+                        .insert_chunked_sweep(&job_id, &text, &chunks, capacity, owner)
+                        .await
+                        .map(|()| None),
+                    Ok(None) => store
+                        .insert_study(&job_id, spec.kind(), &text, capacity, owner)
+                        .await
+                        .map(|()| None),
+                    Err(e) => Err(e),
+                }
+            }
+            Submission::Fit(_) => store
                 .insert_study(&job_id, spec.kind(), &text, capacity, owner)
                 .await
                 .map(|()| None),

@@ -6,7 +6,7 @@
 //! sweep's traces), in one transaction.
 
 use super::spec::JobSpec;
-use super::{Inner, fit, simulation, sweep};
+use super::{Inner, chunks, fit, simulation, sweep};
 use crate::model::budget::{Exceeded, Halted, Meter, Resource};
 use crate::model::channels::SimulatedSeries;
 use crate::model::spec::Simulation;
@@ -40,6 +40,8 @@ pub(super) enum Output {
         result_json: String,
         runs: Vec<ProducedRun>,
     },
+    /// A chunk's part of its sweep's table (columnar JSON).
+    Part { part_json: String },
 }
 
 /// A run a study produced: the simulation it is and its samples.
@@ -108,6 +110,8 @@ pub(super) enum Loaded {
     Simulation(Box<Simulation>),
     Fit(Box<fit::FitInput>),
     Sweep(Box<sweep::SweepInput>),
+    SweepChunk(Box<chunks::ChunkInput>),
+    SweepAssembly(Box<chunks::AssemblyInput>),
 }
 
 impl Loaded {
@@ -116,6 +120,8 @@ impl Loaded {
             Self::Simulation(sim) => simulation::compute(&sim, control),
             Self::Fit(input) => fit::compute(&input, control),
             Self::Sweep(input) => sweep::compute(&input, control),
+            Self::SweepChunk(input) => chunks::compute_chunk(&input, control),
+            Self::SweepAssembly(input) => chunks::assemble(&input, control),
         }
     }
 }
@@ -172,6 +178,13 @@ async fn load(inner: &Inner, job: &ClaimedJob) -> Result<Result<Loaded, Failure>
             .await?
             .map(|i| Loaded::Fit(Box::new(i))),
         JobSpec::Sweep(s) => sweep::load(*s, limit).map(|i| Loaded::Sweep(Box::new(i))),
+        JobSpec::SweepChunk { from, to } => {
+            chunks::load_chunk(job, from..to, limit).map(|i| Loaded::SweepChunk(Box::new(i)))
+        }
+        JobSpec::SweepAssembly => {
+            let parts = inner.store.sweep_parts(job).await?;
+            chunks::load_assembly(job, parts, limit).map(|i| Loaded::SweepAssembly(Box::new(i)))
+        }
     })
 }
 
@@ -200,6 +213,16 @@ async fn requeue(inner: &Inner, job: &ClaimedJob) {
         Err(e) => tracing::error!(error = %e, "cannot queue the job again; it reruns anyway"),
     }
     inner.finished(&job.id);
+    // A sweep ends with its assembly, or with a chunk that failed: its waiters are told.
+    if let Some(parent) = &job.parent
+        && inner
+            .store
+            .get_job(&parent.id)
+            .await
+            .is_ok_and(|j| j.status.is_final())
+    {
+        inner.finished(&parent.id);
+    }
 }
 
 async fn compute(inner: &Inner, job: &ClaimedJob, loaded: Loaded) -> Result<Output, Failure> {
@@ -292,6 +315,12 @@ async fn store_outcome(
             store.complete_study(job, &result_json, &runs).await?;
             Ok(JobStatus::Succeeded)
         }
+        Ok(Output::Part { part_json }) => {
+            store
+                .complete_chunk(job, &part_json, &JobSpec::SweepAssembly.encode()?)
+                .await?;
+            Ok(JobStatus::Succeeded)
+        }
         Err(Failure::Cancelled) => {
             store
                 .finish_job_unsuccessfully(job, JobStatus::Cancelled, "cancelled by request")
@@ -356,4 +385,14 @@ async fn run_job(inner: &Inner, job: ClaimedJob) {
         }
     }
     inner.finished(&job.id);
+    // A sweep ends with its assembly, or with a chunk that failed: its waiters are told.
+    if let Some(parent) = &job.parent
+        && inner
+            .store
+            .get_job(&parent.id)
+            .await
+            .is_ok_and(|j| j.status.is_final())
+    {
+        inner.finished(&parent.id);
+    }
 }

@@ -40,6 +40,15 @@ pub enum JobSpec {
     Simulation,
     Fit(Box<FitJob>),
     Sweep(Box<SweepRequest>),
+    /// The grid points `from..to` of the chunked sweep the job is part of (whose spec is
+    /// the sweep's request).
+    SweepChunk {
+        from: usize,
+        to: usize,
+    },
+    /// Joins the parts of the chunked sweep the job is part of, computes its traces and
+    /// stores its result.
+    SweepAssembly,
 }
 
 impl JobSpec {
@@ -58,7 +67,7 @@ impl JobSpec {
         match self {
             Self::Simulation => JobKind::Simulation,
             Self::Fit(_) => JobKind::Fit,
-            Self::Sweep(_) => JobKind::Sweep,
+            Self::Sweep(_) | Self::SweepChunk { .. } | Self::SweepAssembly => JobKind::Sweep,
         }
     }
 
@@ -94,5 +103,22 @@ mod tests {
             Ok(JobSpec::Simulation)
         ));
         assert!(JobSpec::decode(r#"{"kind":"dance"}"#).is_err());
+    }
+
+    #[test]
+    fn a_chunk_spec_is_its_range_of_points_and_an_assembly_only_its_kind() {
+        let chunk = JobSpec::SweepChunk { from: 5, to: 10 };
+        assert_eq!(
+            chunk.encode().unwrap(),
+            r#"{"kind":"sweep_chunk","from":5,"to":10}"#
+        );
+        assert_eq!(
+            JobSpec::SweepAssembly.encode().unwrap(),
+            r#"{"kind":"sweep_assembly"}"#
+        );
+        assert!(matches!(
+            JobSpec::decode(r#"{"kind":"sweep_chunk","from":5,"to":10}"#),
+            Ok(JobSpec::SweepChunk { from: 5, to: 10 })
+        ));
     }
 }

@@ -1,5 +1,6 @@
 //! Sweep jobs: the grid runs on all cores of a worker's blocking thread; the table is
-//! stored as the job's result, and the traces of selected points as runs.
+//! stored as the job's result, and the traces of selected points as runs. A large sweep
+//! runs as chunks instead ([`super::chunks`]), whose assembly ends here too.
 
 use super::runner::{Control, Failure, Output, ProducedRun};
 use super::simulation::simulate_checked;
@@ -14,7 +15,7 @@ use serde_json::json;
 /// its validated grid.
 pub(super) struct SweepInput {
     request: SweepRequest,
-    sweep: SweepSpec,
+    pub(super) sweep: SweepSpec,
 }
 
 /// Validates the stored request with the server's sample limit.
@@ -26,40 +27,69 @@ pub(super) fn load(request: SweepRequest, max_samples: usize) -> Result<SweepInp
     Ok(SweepInput { request, sweep })
 }
 
-/// The stored result: `{"points", "vary", "metrics", "factors", "traces", "table"}` where
-/// `table` is columnar (`{"k_s": [...], "body_f_hz": [...]}`), one value per point.
+/// A sweep's table as it is stored: its column names in order and its columnar JSON
+/// (`{"k_s": [...], "body_f_hz": [...]}`, one value per point).
+pub(super) struct TableText {
+    pub names: Vec<String>,
+    pub json: String,
+}
+
+impl TableText {
+    pub(super) fn of(table: &SweepTable) -> Self {
+        let columns: Vec<(&str, &[f64])> = table
+            .columns
+            .iter()
+            .map(|(n, v)| (n.as_str(), v.as_slice()))
+            .collect();
+        Self {
+            names: table.columns.iter().map(|(n, _)| n.clone()).collect(),
+            json: columns_json(&columns),
+        }
+    }
+}
+
+/// The stored result: `{"points", "vary", "columns", "factors", "traces", "table"}` where
+/// `table` is columnar, one value per point.
 fn result_json(
     points: usize,
     request: &SweepRequest,
-    table: &SweepTable,
+    table: &TableText,
     traces: &[(usize, RunId)],
     factors: Option<&crate::model::similitude::Factors>,
 ) -> String {
-    let columns: Vec<(&str, &[f64])> = table
-        .columns
-        .iter()
-        .map(|(n, v)| (n.as_str(), v.as_slice()))
-        .collect();
     let head = json!({
         "points": points,
         "vary": request.vary.keys().collect::<Vec<_>>(),
-        "columns": table.columns.iter().map(|(n, _)| n).collect::<Vec<_>>(),
+        "columns": table.names,
         "factors": factors,
         "traces": traces.iter().map(|(p, r)| json!({"point": p, "run": r})).collect::<Vec<_>>(),
     })
     .to_string();
     // Splice the columnar table (written without an intermediate `Value`) into the object.
-    format!(
-        "{},\"table\":{}}}",
-        &head[..head.len() - 1],
-        columns_json(&columns)
-    )
+    format!("{},\"table\":{}}}", &head[..head.len() - 1], table.json)
+}
+
+/// The grid of a part of a sweep (or of all of it) on every core of this worker.
+pub(super) fn threads() -> usize {
+    std::thread::available_parallelism().map_or(2, usize::from)
 }
 
 pub(super) fn compute(input: &SweepInput, control: &Control<'_>) -> Result<Output, Failure> {
+    let table = run_sweep(&input.sweep, threads(), control.meter, &|f| {
+        control.report(0.95 * f)
+    })?;
+    finish(input, &TableText::of(&table), control, 0.95)
+}
+
+/// The result of a sweep whose table is computed: the traces of its selected points are
+/// simulated (reporting `progress` meanwhile) and kept as runs.
+pub(super) fn finish(
+    input: &SweepInput,
+    table: &TableText,
+    control: &Control<'_>,
+    progress: f64,
+) -> Result<Output, Failure> {
     let (request, sweep) = (&input.request, &input.sweep);
-    let threads = std::thread::available_parallelism().map_or(2, usize::from);
-    let table = run_sweep(sweep, threads, control.meter, &|f| control.report(0.95 * f))?;
     let mut runs = Vec::new();
     let mut traces = Vec::new();
     for &point in &sweep.traces {
@@ -72,7 +102,7 @@ pub(super) fn compute(input: &SweepInput, control: &Control<'_>) -> Result<Outpu
             .tags
             .insert("sweep_point".into(), point.to_string());
         // A trace of millions of samples stops when told, like the grid.
-        let series = simulate_checked(&sim, control.meter, &mut |_| control.report(0.95))?;
+        let series = simulate_checked(&sim, control.meter, &mut |_| control.report(progress))?;
         let run_id = RunId::new();
         traces.push((point, run_id.clone()));
         runs.push(ProducedRun {
@@ -86,7 +116,7 @@ pub(super) fn compute(input: &SweepInput, control: &Control<'_>) -> Result<Outpu
         result_json: result_json(
             sweep.points,
             request,
-            &table,
+            table,
             &traces,
             sweep.factors.as_ref(),
         ),

@@ -4,6 +4,7 @@ mod admin;
 mod binary;
 mod budgets;
 mod chunk_queue;
+mod chunks;
 mod cli;
 mod compare;
 mod connections;

@@ -2,7 +2,8 @@
 //! two API processes (`serve --workers 0`) and two worker processes (`worker`). Jobs
 //! submitted through both APIs each complete exactly once; a worker killed with SIGKILL
 //! in the middle of a job loses its lease and the other worker finishes the job once; an
-//! API process killed leaves the other answering. Skipped, visibly, without
+//! API process killed leaves the other answering; a sweep in chunks is computed by both
+//! workers and equals the sweep computed in one piece. Skipped, visibly, without
 //! `QUARTERCAR_TEST_BACKEND=postgres`.
 
 use crate::helpers::{follow_url, harmonic_request, poll_until};
@@ -41,7 +42,12 @@ fn start(args: &[&str]) -> (Child, String) {
 }
 
 fn api(database: &str) -> Process {
-    let (child, line) = start(&[
+    api_with(database, &[])
+}
+
+/// An API process with `extra` flags.
+fn api_with(database: &str, extra: &[&str]) -> Process {
+    let mut args = vec![
         "serve",
         "--bind",
         "127.0.0.1:0",
@@ -49,7 +55,9 @@ fn api(database: &str) -> Process {
         "0",
         "--database",
         database,
-    ]);
+    ];
+    args.extend_from_slice(extra);
+    let (child, line) = start(&args);
     let base = line
         .strip_prefix("listening on ")
         .unwrap_or_else(|| panic!("unexpected first line {line:?}"))
@@ -193,5 +201,84 @@ async fn two_apis_and_two_workers_complete_every_job_once_through_kills() {
     let after = submit(&client, &second.base, &request).await;
     let run = follow_url(&client, &format!("{}/api/v1/runs/{after}", second.base)).await;
     assert_eq!(run["status"], "succeeded", "{run}");
+    pool.close().await;
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn a_sweep_in_chunks_is_computed_by_two_worker_processes_as_in_one_piece() {
+    if !crate::postgres::selected() {
+        println!("skipped: needs QUARTERCAR_TEST_BACKEND=postgres");
+        return;
+    }
+    let mut request = harmonic_request();
+    request["duration_s"] = json!(2);
+    request["sample_rate_hz"] = json!(1000);
+    let body = json!({
+        "base": request,
+        "vary": {"k_s": {"from": 100, "to": 400, "steps": 100}, "c_s": [4, 8, 12, 16]},
+        "store_traces": [0, 399],
+    });
+    // In one piece, by one process (the default work per chunk holds the whole sweep).
+    let single = crate::helpers::spawn_app().await;
+    let one = single.submit_and_follow("/api/v1/sweeps", &body).await;
+    assert_eq!(one["status"], "succeeded", "{one}");
+
+    // 20 points (of 2 001 samples) a chunk: 20 chunks for two worker processes.
+    let database = crate::postgres::fresh_database().await;
+    quartercar::store::Store::open(&database)
+        .await
+        .expect("migrate")
+        .close()
+        .await;
+    let front = api_with(&database, &["--sweep-chunk-work", "40020"]);
+    let _workers = [worker(&database), worker(&database)];
+    let client = reqwest::Client::new();
+    let r = client
+        .post(format!("{}/api/v1/sweeps", front.base))
+        .json(&body)
+        .send()
+        .await
+        .expect("the API answers");
+    assert_eq!(r.status().as_u16(), 202);
+    let accepted: Value = r.json().await.expect("json");
+    let link = format!(
+        "{}{}",
+        front.base,
+        accepted["links"]["self"].as_str().expect("link")
+    );
+    let parts = follow_url(&client, &link).await;
+    assert_eq!(parts["status"], "succeeded", "{parts}");
+    for key in ["points", "vary", "columns", "factors", "table"] {
+        assert_eq!(one["result"][key], parts["result"][key], "{key}");
+    }
+    let points = |r: &Value| -> Vec<Value> {
+        r["result"]["traces"]
+            .as_array()
+            .expect("traces")
+            .iter()
+            .map(|t| t["point"].clone())
+            .collect()
+    };
+    assert_eq!(points(&one), points(&parts));
+
+    let pool = sqlx::PgPool::connect(&database).await.expect("db");
+    assert_eq!(
+        count(
+            &pool,
+            "select count(*) from jobs where chunk is not null and status = 'succeeded'"
+        )
+        .await,
+        20
+    );
+    assert_eq!(
+        count(
+            &pool,
+            "select count(distinct split_part(worker_id, '/', 1)) from jobs \
+             where chunk is not null"
+        )
+        .await,
+        2,
+        "both worker processes took chunks"
+    );
     pool.close().await;
 }

@@ -125,7 +125,7 @@ mod tests {
         assert_eq!(spec.work_per_point(), spec.base.spec.n_samples as u64);
         let parts = spec.parts(5 * spec.work_per_point() + 1);
         assert_eq!(parts, [0..5, 5..10, 10..12]);
-        assert_eq!(spec.parts(u64::MAX), [0..12]);
+        assert_eq!(spec.parts(u64::MAX), vec![0..spec.points]);
         assert_eq!(spec.parts(1).len(), 12, "at least one point a part");
     }
 }
