@@ -213,16 +213,6 @@ async fn requeue(inner: &Inner, job: &ClaimedJob) {
         Err(e) => tracing::error!(error = %e, "cannot queue the job again; it reruns anyway"),
     }
     inner.finished(&job.id);
-    // A sweep ends with its assembly, or with a chunk that failed: its waiters are told.
-    if let Some(parent) = &job.parent
-        && inner
-            .store
-            .get_job(&parent.id)
-            .await
-            .is_ok_and(|j| j.status.is_final())
-    {
-        inner.finished(&parent.id);
-    }
 }
 
 async fn compute(inner: &Inner, job: &ClaimedJob, loaded: Loaded) -> Result<Output, Failure> {

@@ -87,11 +87,7 @@ async fn progress_counts_parts_and_two_last_parts_at_once_queue_one_assembly() {
     let assembly = claim(&store, "b/1").await;
     assert_eq!(assembly.spec, ASSEMBLY);
     assert!(
-        store
-            .claim_next_job("c/0", SHORT)
-            .await
-            .expect("claim")
-            .is_none(),
+        nothing_to_claim(&store).await,
         "one assembly, and the sweep itself is never claimed"
     );
     let parts = store.sweep_parts(&assembly).await.expect("parts");
@@ -163,21 +159,21 @@ async fn a_chunk_failing_after_its_last_attempt_fails_the_sweep_and_ends_the_oth
         job.error
     );
     // The queued chunk is cancelled; the running one is told to stop and stores nothing.
-    assert!(
-        store
-            .claim_next_job("c/0", SHORT)
-            .await
-            .expect("claim")
-            .is_none()
-    );
-    assert!(
-        store
-            .set_progress(&running, 0.5, SHORT)
-            .await
-            .expect("beat")
-    );
+    assert!(nothing_to_claim(&store).await);
+    assert!(told_to_stop(&store, &running).await);
     assert!(!complete(&store, &running).await);
     store.close().await;
+}
+
+/// Whether no job is there to claim.
+async fn nothing_to_claim(store: &Store) -> bool {
+    let claimed = store.claim_next_job("z/0", SHORT).await.expect("claim");
+    claimed.is_none()
+}
+
+/// Whether the heartbeat of `job` tells its worker to stop.
+async fn told_to_stop(store: &Store, job: &ClaimedJob) -> bool {
+    store.set_progress(job, 0.5, SHORT).await.expect("beat")
 }
 
 /// Claims the next job at once, leased far beyond the test.
@@ -201,13 +197,7 @@ async fn a_failing_chunk_fails_its_sweep_with_its_reason() {
     let job = store.get_job(&id).await.expect("job");
     assert_eq!(job.status, JobStatus::Failed);
     assert_eq!(job.error.as_deref(), Some("budget_exceeded: steps"));
-    assert!(
-        store
-            .claim_next_job("b/0", SHORT)
-            .await
-            .expect("claim")
-            .is_none()
-    );
+    assert!(nothing_to_claim(&store).await);
     store.close().await;
 }
 
@@ -222,19 +212,8 @@ async fn a_cancel_reaches_every_chunk_queued_or_running() {
     );
     let job = store.get_job(&id).await.expect("job");
     assert_eq!(job.status, JobStatus::Cancelled);
-    assert!(
-        store
-            .claim_next_job("b/0", SHORT)
-            .await
-            .expect("claim")
-            .is_none()
-    );
-    assert!(
-        store
-            .set_progress(&running, 0.5, SHORT)
-            .await
-            .expect("beat")
-    );
+    assert!(nothing_to_claim(&store).await);
+    assert!(told_to_stop(&store, &running).await);
     assert!(!complete(&store, &running).await, "its part counts no more");
     assert_eq!(
         store.cancel_job(&id).await.expect("again"),

@@ -4,21 +4,11 @@
 //! parts, and a cancel reaches every chunk.
 
 use crate::helpers::{TestApp, poll_until, spawn_app, spawn_app_with};
+use crate::sweeps::sweep;
 use serde_json::{Value, json};
 
 /// Samples of the base run of [`sweep`]: 2 s at 1 kHz, both ends included.
 const SAMPLES: u64 = 2001;
-
-fn sweep(vary: Value) -> Value {
-    json!({
-        "base": {
-            "params": {"m_s": 1.6, "m_u": 0.6, "k_s": 200, "c_s": 8, "k_t": 10000},
-            "excitation": {"kind": "harmonic", "amplitude_m": 0.01, "frequency_hz": 2.9},
-            "duration_s": 2, "sample_rate_hz": 1000
-        },
-        "vary": vary
-    })
-}
 
 /// The sweep's children (its chunks and assembly) in the database, with `condition`.
 async fn children(app: &TestApp, condition: &str) -> i64 {

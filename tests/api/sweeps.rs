@@ -3,7 +3,8 @@
 use crate::helpers::{assert_invalid, spawn_app};
 use serde_json::{Value, json};
 
-fn sweep(vary: Value) -> Value {
+/// A sweep of a 2 s, 1 kHz harmonic run over `vary`.
+pub fn sweep(vary: Value) -> Value {
     json!({
         "base": {
             "params": {"m_s": 1.6, "m_u": 0.6, "k_s": 200, "c_s": 8, "k_t": 10000},

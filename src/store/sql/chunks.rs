@@ -5,8 +5,8 @@
 
 use super::Backend;
 use super::dialect::*;
-use super::jobs::ensure_room;
-use super::owner::{OWNER_COLUMNS, OWNER_VALUES};
+use super::jobs::{ensure_room, insert_study_row};
+use super::owner::OWNER_COLUMNS;
 use crate::store::ids::JobId;
 use crate::store::jobs::ClaimedJob;
 use crate::store::kinds::{JobKind, JobStatus};
@@ -73,18 +73,14 @@ impl Backend {
     ) -> Result<(), StoreError> {
         let mut tx = self.write.begin().await?;
         ensure_room(&mut tx, capacity).await?;
-        let parent_seq: i64 = query_scalar(&format!(
-            "insert into jobs (id, kind, status, spec, chunks, created_at, {OWNER_COLUMNS}) \
-             values (?, ?, 'queued', ?, ?, {NOW}, {OWNER_VALUES}) returning seq"
-        ))
-        .bind(id)
-        .bind(JobKind::Sweep)
-        .bind(spec_json)
-        .bind(chunks.len() as i64)
-        .bind(owner.course.as_ref())
-        .bind(owner.team.as_ref())
-        .bind(owner.author.as_ref())
-        .fetch_one(&mut *tx)
+        let parent_seq = insert_study_row(
+            &mut tx,
+            id,
+            JobKind::Sweep,
+            spec_json,
+            Some(chunks.len()),
+            owner,
+        )
         .await?;
         for (k, chunk) in chunks.iter().enumerate() {
             insert_child(&mut tx, parent_seq, &format!("{id}.{k}"), chunk, Some(k)).await?;

@@ -76,6 +76,30 @@ pub(super) async fn ensure_room(tx: &mut DbConnection, capacity: usize) -> Resul
     Ok(())
 }
 
+/// Inserts a queued fit or sweep (with `chunks` when it is queued as chunks); its `seq`.
+pub(super) async fn insert_study_row(
+    tx: &mut DbConnection,
+    id: &JobId,
+    kind: JobKind,
+    spec_json: &str,
+    chunks: Option<usize>,
+    owner: &Owner,
+) -> Result<i64, StoreError> {
+    Ok(query_scalar(&format!(
+        "insert into jobs (id, kind, status, spec, chunks, created_at, {OWNER_COLUMNS}) \
+         values (?, ?, 'queued', ?, ?, {NOW}, {OWNER_VALUES}) returning seq"
+    ))
+    .bind(id)
+    .bind(kind)
+    .bind(spec_json)
+    .bind(chunks.map(|n| n as i64))
+    .bind(owner.course.as_ref())
+    .bind(owner.team.as_ref())
+    .bind(owner.author.as_ref())
+    .fetch_one(&mut *tx)
+    .await?)
+}
+
 impl Backend {
     pub async fn complete_simulation(
         &self,
@@ -125,18 +149,7 @@ impl Backend {
     ) -> Result<(), StoreError> {
         let mut tx = self.write.begin().await?;
         ensure_room(&mut tx, capacity).await?;
-        query(&format!(
-            "insert into jobs (id, kind, status, spec, created_at, {OWNER_COLUMNS}) \
-             values (?, ?, 'queued', ?, {NOW}, {OWNER_VALUES})"
-        ))
-        .bind(id)
-        .bind(kind)
-        .bind(spec_json)
-        .bind(owner.course.as_ref())
-        .bind(owner.team.as_ref())
-        .bind(owner.author.as_ref())
-        .execute(&mut *tx)
-        .await?;
+        insert_study_row(&mut tx, id, kind, spec_json, None, owner).await?;
         notify(&mut tx, QUEUED_CHANNEL, "").await?;
         tx.commit().await?;
         Ok(())
