@@ -10,7 +10,8 @@
 //! grid's points, claimed, leased, retried and fenced like any other. A chunk's result is
 //! its part of the table. The transaction that stores the last part queues one more child,
 //! the assembly, which joins the parts in point order, computes the traces and stores the
-//! sweep's result on the parent, marking it succeeded, in its own fenced transaction. The
+//! sweep's result on the parent, marking it succeeded, in its own fenced transaction
+//! (which drops the parts: the table is stored once). The
 //! parent turns `running` when its first chunk is claimed; its progress is the stored
 //! parts over the chunks plus one (the assembly). A chunk that fails after its last
 //! attempt fails the parent with its error; cancelling the parent (or its failing) cancels

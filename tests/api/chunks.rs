@@ -71,6 +71,11 @@ async fn a_sweep_in_chunks_gives_the_table_and_traces_it_gives_in_one_piece() {
     assert_eq!(whole.count("select count(*) from jobs").await, 1);
     assert_eq!(children(&chunked, "chunk is not null").await, 4);
     assert_eq!(children(&chunked, "status = 'succeeded'").await, 5);
+    assert_eq!(
+        children(&chunked, "result is not null").await,
+        0,
+        "the table once"
+    );
     let (status, list) = chunked.get_json("/api/v1/sweeps").await;
     assert_eq!(status, 200, "{list}");
     assert_eq!(list["studies"].as_array().map(Vec::len), Some(1), "{list}");

@@ -193,6 +193,11 @@ impl Backend {
                     tx.commit().await?;
                     return Ok(false);
                 };
+                // The table is stored once: on the sweep, no longer in its parts.
+                query("update jobs set result = null where parent_seq = ? and chunk is not null")
+                    .bind(parent_seq)
+                    .execute(&mut *tx)
+                    .await?;
                 (parent_seq, parent)
             }
         };
