@@ -8,7 +8,8 @@
 //! faster; nothing depends on them for correctness.
 //!
 //! One file per kind ([`simulation`], [`fit`], [`sweep`]) loads what its job needs and
-//! computes it; [`runner`] claims jobs and stores their outcomes.
+//! computes it; a large sweep runs as chunks any worker takes, then is assembled
+//! ([`chunks`]); [`runner`] claims jobs and stores their outcomes.
 //!
 //! Every job runs under a budget ([`crate::model::budget`]): the engines and the fit
 //! charge its steps, evaluations and buffers where the work happens, and the progress
