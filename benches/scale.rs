@@ -40,9 +40,11 @@ fn start(args: &[&str]) -> (Process, String) {
         .spawn()
         .expect("the binary starts");
     let mut line = String::new();
-    BufReader::new(child.stdout.take().expect("stdout"))
-        .read_line(&mut line)
-        .expect("a first line");
+    let mut out = BufReader::new(child.stdout.take().expect("stdout"));
+    out.read_line(&mut line).expect("a first line");
+    // The rest of its output (its log) is read and dropped: a closed pipe would fail
+    // the process's next write.
+    std::thread::spawn(move || std::io::copy(&mut out, &mut std::io::sink()));
     (Process(child), line.trim().to_string())
 }
 

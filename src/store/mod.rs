@@ -29,6 +29,9 @@ macro_rules! shared_queries {
         #[path = "../sql/audit.rs"]
         mod audit;
         #[allow(clippy::duplicate_mod)]
+        #[path = "../sql/chunks.rs"]
+        mod chunks;
+        #[allow(clippy::duplicate_mod)]
         #[path = "../sql/courses.rs"]
         mod courses;
         #[allow(clippy::duplicate_mod)]
@@ -97,7 +100,7 @@ pub use copy::copy_database;
 pub use courses::{Course, NewCourse, Team};
 pub use experiments::{NewExperiment, Original, Stored, UnkeyedExperiment};
 pub use ids::{CourseId, JobId, PersonId, RunId, TeamId, TokenId};
-pub use jobs::{CancelOutcome, ClaimedJob, StoredJob, StudyFilter, StudyRun};
+pub use jobs::{CancelOutcome, ClaimedJob, ParentJob, StoredJob, StudyFilter, StudyRun};
 pub use kinds::{JobKind, JobStatus, RunKind, RunStatus};
 pub use owner::{Owner, OwnerNames, Visibility};
 pub use people::{Membership, Memberships, NewMember, Person, RosterEntry};

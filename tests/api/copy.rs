@@ -2,7 +2,7 @@
 //! holding every kind of row: courses, teams, people with a password, enrollments, API
 //! tokens (live, expired, revoked), a session, set-password links, audit entries,
 //! simulated and uploaded runs with tags, channels and original bytes, and simulation, fit
-//! and sweep jobs. The copy serves the class as the original did (same token, same
+//! and sweep jobs (the sweep in chunks, jobs that reference their sweep's job). The copy serves the class as the original did (same token, same
 //! password, same session, same bytes), and a round trip SQLite → PostgreSQL → SQLite
 //! gives back every row of every table, value for value (compared here by SQLite's own
 //! typing, not by the copier's).
@@ -89,7 +89,8 @@ async fn used_class() -> (
     let link = link_for(&db_text, "ana").await;
     // A second link stays unused.
     link_for(&db_text, "bruno").await;
-    let app = start_app_on(dir, db.clone(), |_| {}).await;
+    // Small chunks, so that the sweep is stored as a parent and its chunk jobs.
+    let app = start_app_on(dir, db.clone(), |c| c.sweep_chunk_work = 200).await;
     let c = &app.client;
     let set = c
         .post(app.url("/api/v1/account/password"))
@@ -297,6 +298,11 @@ async fn a_class_copied_to_postgresql_and_back_is_the_same_class_row_for_row() {
     ] {
         assert!(!before[table].is_empty(), "the class has rows of {table}");
     }
+    let chunks = before["jobs"]
+        .iter()
+        .filter(|row| row.contains("parent_seq=i"))
+        .count();
+    assert!(chunks >= 3, "the sweep went in chunks: {:#?}", before["jobs"]);
 
     // SQLite → PostgreSQL: every table listed with its rows.
     let there = quartercar(&["db", "copy", "--from", db_text, "--to", &postgres]);

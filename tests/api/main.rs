@@ -3,6 +3,8 @@ mod accounts;
 mod admin;
 mod binary;
 mod budgets;
+mod chunk_queue;
+mod chunks;
 mod cli;
 mod compare;
 mod connections;

@@ -29,9 +29,20 @@ fn cells(row: &DbRow, kinds: impl Iterator<Item = Kind>) -> Result<Vec<Cell>, sq
         .collect()
 }
 
-/// `select` of every row of `plan`'s table, its columns in the plan's order.
+/// `select` of every row of `plan`'s table, its columns in the plan's order; by `seq`
+/// where the table has one, so that a row comes after the rows of its own table it
+/// references (a sweep's chunks after the sweep).
 fn select_all(plan: &TablePlan) -> String {
-    format!("select {} from \"{}\"", plan.column_list(), plan.name)
+    let order = if plan.columns.iter().any(|(c, _, _)| c == "seq") {
+        " order by \"seq\""
+    } else {
+        ""
+    };
+    format!(
+        "select {} from \"{}\"{order}",
+        plan.column_list(),
+        plan.name
+    )
 }
 
 /// The checksum of every row of `plan`'s table as this end (the target) holds it.
