@@ -483,8 +483,9 @@ interface! {
     /// # Errors
     /// Database errors.
     pub async fn queued_jobs(&self) -> Result<i64, StoreError>;
-    /// Those of `ids` whose job has reached a final status (or no longer exists): what a
-    /// process's `?wait=` waiters look up when notifications may have been missed.
+    /// Those of `ids` whose job has reached a final status: what a process's `?wait=`
+    /// waiters look up when notifications may have been missed. An id with no job is not
+    /// among them: a waiter is registered before its job is stored.
     ///
     /// # Errors
     /// Database errors.

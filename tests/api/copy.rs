@@ -302,7 +302,11 @@ async fn a_class_copied_to_postgresql_and_back_is_the_same_class_row_for_row() {
         .iter()
         .filter(|row| row.contains("parent_seq=i"))
         .count();
-    assert!(chunks >= 3, "the sweep went in chunks: {:#?}", before["jobs"]);
+    assert!(
+        chunks >= 3,
+        "the sweep went in chunks: {:#?}",
+        before["jobs"]
+    );
 
     // SQLite → PostgreSQL: every table listed with its rows.
     let there = quartercar(&["db", "copy", "--from", db_text, "--to", &postgres]);

@@ -44,6 +44,32 @@ pub async fn expire(store: &Store, max_attempts: i64) -> (u64, u64) {
 }
 
 #[tokio::test]
+async fn waiters_find_finished_jobs_only_never_jobs_not_stored_yet() {
+    let (store, _dir) = fresh_store().await;
+    let (queued, done, unknown) = (JobId::new(), JobId::new(), JobId::new());
+    for id in [&queued, &done] {
+        store
+            .insert_study(id, JobKind::Sweep, r#"{"kind":"sweep"}"#, 10, &Owner::NONE)
+            .await
+            .expect("queue");
+    }
+    // The oldest is claimed first: `queued` runs, then stores its result.
+    let running = claim(&store, "a/0").await;
+    assert_eq!(running.id, queued);
+    let ids = [queued.clone(), done.clone(), unknown.clone()];
+    assert!(store.finished_jobs(&ids).await.expect("look up").is_empty());
+    assert!(
+        store
+            .complete_study(&running, "{}", &[])
+            .await
+            .expect("store")
+    );
+    // A waiter registers before its job is stored: an id without a job is not finished.
+    assert_eq!(store.finished_jobs(&ids).await.expect("look up"), [queued]);
+    store.close().await;
+}
+
+#[tokio::test]
 async fn a_lost_lease_is_taken_over_and_the_result_is_stored_once() {
     let (store, _dir) = fresh_store().await;
     let id = JobId::new();

@@ -171,24 +171,15 @@ impl Backend {
             return Ok(Vec::new());
         }
         let mut q = sqlx::QueryBuilder::<Db>::new(
-            "select id from jobs where status in ('queued', 'running') and id in (",
+            "select id from jobs where status in ('succeeded', 'failed', 'cancelled') and id in (",
         );
         let mut list = q.separated(", ");
         for id in ids {
             list.push_bind(id.as_str());
         }
         q.push(")");
-        let open: std::collections::HashSet<String> = q
-            .build_query_scalar::<String>()
-            .fetch_all(&self.read)
-            .await?
-            .into_iter()
-            .collect();
-        Ok(ids
-            .iter()
-            .filter(|id| !open.contains(id.as_str()))
-            .cloned()
-            .collect())
+        let done: Vec<String> = q.build_query_scalar().fetch_all(&self.read).await?;
+        Ok(done.iter().map(|id| JobId::from_client(id)).collect())
     }
 
 }
