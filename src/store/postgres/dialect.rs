@@ -104,6 +104,10 @@ pub async fn notify(
 /// The claim's row lock: concurrent claims skip a job another one is taking.
 pub const SKIP_LOCKED: &str = " for update skip locked";
 
+/// A row lock held until the transaction ends: a claim, completion or other change of
+/// the row waits for it (and this statement for theirs).
+pub const FOR_UPDATE: &str = " for update";
+
 /// Case-insensitive `LIKE`.
 pub const LIKE: &str = "ilike";
 

@@ -294,11 +294,13 @@ impl Backend {
 
     pub async fn cancel_job(&self, job_id: &JobId) -> Result<CancelOutcome, StoreError> {
         let mut tx = self.write.begin().await?;
+        // Locked: a worker claiming the job meanwhile waits, so a job read as queued is
+        // cancelled as queued (on SQLite the single writer is alone anyway).
         let (seq, run_seq, status, chunks): (i64, Option<i64>, JobStatus, Option<i64>) =
-            query_as(
+            query_as(&format!(
                 "select seq, run_seq, status, chunks from jobs \
-                 where id = ? and parent_seq is null",
-            )
+                 where id = ? and parent_seq is null{FOR_UPDATE}"
+            ))
             .bind(job_id)
             .fetch_one(&mut *tx)
             .await?;

@@ -53,6 +53,9 @@ pub async fn notify(
 /// The claim's row lock: none, the single writer claims one job at a time.
 pub const SKIP_LOCKED: &str = "";
 
+/// A row lock held until the transaction ends: none, the single writer is alone.
+pub const FOR_UPDATE: &str = "";
+
 /// Case-insensitive `LIKE` (SQLite's is, for ASCII letters).
 pub const LIKE: &str = "like";
 
