@@ -60,7 +60,7 @@ impl Backend {
                scopes, created_by, created_at, expires_at) \
              select ?, ?, ?, ?, p.seq, t.seq, c.seq, ?, \
                (select seq from people where id = ?), {NOW}, coalesce(?, c.term_ends_at) \
-             from (select 1) \
+             from (select 1) as one \
              left join people p on p.id = ? \
              left join teams t on t.id = ? \
              left join courses c on c.seq = coalesce(t.course_seq, \
