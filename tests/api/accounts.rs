@@ -1,5 +1,6 @@
-//! The class database's queries on a real SQLite file: tokens, sessions, set-password
-//! links, rosters, memberships and the hand-over of personal-mode runs.
+//! The class database's queries on a real SQLite file (or, with
+//! `QUARTERCAR_TEST_BACKEND=postgres`, a PostgreSQL database): tokens, sessions,
+//! set-password links, rosters, memberships and the hand-over of personal-mode runs.
 
 use quartercar::access::{Role, Scopes};
 use quartercar::auth::{ApiToken, Secret};
@@ -13,14 +14,19 @@ const WEEK: Duration = Duration::from_secs(7 * 24 * 3600);
 pub struct Class {
     pub store: Store,
     pub course: Course,
-    pub db_path: std::path::PathBuf,
+    /// The SQLite path or PostgreSQL URL.
+    pub database: String,
     _dir: tempfile::TempDir,
 }
 
 pub async fn class() -> Class {
     let dir = tempfile::tempdir().unwrap();
-    let db_path = dir.path().join("class.db");
-    let store = Store::open(db_path.to_str().unwrap()).await.unwrap();
+    let database = if crate::postgres::selected() {
+        crate::postgres::fresh_database().await
+    } else {
+        dir.path().join("class.db").display().to_string()
+    };
+    let store = Store::open(&database).await.unwrap();
     let course = store
         .create_course(&NewCourse {
             code: "MECH-4410",
@@ -33,8 +39,27 @@ pub async fn class() -> Class {
     Class {
         store,
         course,
-        db_path,
+        database,
         _dir: dir,
+    }
+}
+
+/// The rows of `sql` (two text columns) on the class's database, read past the store.
+async fn raw_pairs(class: &Class, sql: &str) -> Vec<(String, String)> {
+    if quartercar::store::is_postgres(&class.database) {
+        let pool = sqlx::PgPool::connect(&class.database).await.unwrap();
+        let rows = sqlx::query_as(sql).fetch_all(&pool).await.unwrap();
+        pool.close().await;
+        rows
+    } else {
+        let pool = sqlx::SqlitePool::connect_with(
+            quartercar::store::connect_options(&class.database).unwrap(),
+        )
+        .await
+        .unwrap();
+        let rows = sqlx::query_as(sql).fetch_all(&pool).await.unwrap();
+        pool.close().await;
+        rows
     }
 }
 
@@ -54,15 +79,21 @@ fn member<'a>(
     }
 }
 
-/// Runs raw SQL on the file, to age rows past their expiry.
+/// Runs raw SQL on the database, to age rows past their expiry.
 async fn exec(class: &Class, sql: &str) {
-    let pool = sqlx::SqlitePool::connect_with(
-        quartercar::store::connect_options(class.db_path.to_str().unwrap()).unwrap(),
-    )
-    .await
-    .unwrap();
-    sqlx::query(sql).execute(&pool).await.unwrap();
-    pool.close().await;
+    if quartercar::store::is_postgres(&class.database) {
+        let pool = sqlx::PgPool::connect(&class.database).await.unwrap();
+        sqlx::query(sql).execute(&pool).await.unwrap();
+        pool.close().await;
+    } else {
+        let pool = sqlx::SqlitePool::connect_with(
+            quartercar::store::connect_options(&class.database).unwrap(),
+        )
+        .await
+        .unwrap();
+        sqlx::query(sql).execute(&pool).await.unwrap();
+        pool.close().await;
+    }
 }
 
 #[tokio::test]
@@ -406,17 +437,11 @@ async fn assign_runs_moves_only_runs_and_jobs_without_a_course() {
             .unwrap(),
         (0, 0)
     );
-    let pool = sqlx::SqlitePool::connect_with(
-        quartercar::store::connect_options(class.db_path.to_str().unwrap()).unwrap(),
-    )
-    .await
-    .unwrap();
-    let teams: Vec<(String, String)> = sqlx::query_as(
+    let teams = raw_pairs(
+        &class,
         "select r.id, t.name from runs r join teams t on t.seq = r.team_seq order by r.id",
     )
-    .fetch_all(&pool)
-    .await
-    .unwrap();
+    .await;
     assert_eq!(
         teams,
         [

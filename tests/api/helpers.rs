@@ -83,7 +83,11 @@ pub async fn start_app_at_database(
     database: &str,
     adjust: impl FnOnce(&mut ServeConfig),
 ) -> TestApp {
-    let db_path = dir.path().join("unused.db");
+    let db_path = if quartercar::store::is_postgres(database) {
+        dir.path().join("unused.db")
+    } else {
+        PathBuf::from(database)
+    };
     start_app_at(dir, db_path, database.to_string(), adjust).await
 }
 

@@ -88,6 +88,20 @@ pub(crate) async fn token(
     token.expose_secret().to_string()
 }
 
+/// The class written into a fresh database (a SQLite file, or a PostgreSQL database of
+/// its own with `QUARTERCAR_TEST_BACKEND=postgres`) and the app serving it.
+pub async fn class_app() -> (Class, TestApp) {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let database = if crate::postgres::selected() {
+        crate::postgres::fresh_database().await
+    } else {
+        dir.path().join("class.db").display().to_string()
+    };
+    let class = write_class(&database).await;
+    let app = crate::helpers::start_app_at_database(dir, &database, |_| {}).await;
+    (class, app)
+}
+
 /// Writes the class into the database of `db` (before the app starts on it).
 pub async fn write_class(db: &str) -> Class {
     let store = Store::open(db).await.expect("store");

@@ -4,8 +4,8 @@
 //! tidy export with a formula-like team name defused, and the class plots; the aggregate
 //! of repeated runs for any caller, checked the same way.
 
-use super::class::{Caller, Class, write_class};
-use crate::helpers::{TestApp, release_track, start_app_on};
+use super::class::{Caller, Class, class_app};
+use crate::helpers::{TestApp, release_track};
 use quartercar::store::Store;
 use reqwest::Method;
 use serde_json::Value;
@@ -57,10 +57,7 @@ async fn get(app: &TestApp, class: &Class, caller: Caller, path: &str) -> (u16, 
 
 #[tokio::test]
 async fn the_class_summary_states_each_teams_mean_sd_and_interval_of_what_the_caller_may_read() {
-    let dir = tempfile::tempdir().expect("temp dir");
-    let db = dir.path().join("class.db");
-    let class = write_class(db.to_str().expect("utf-8")).await;
-    let app = start_app_on(dir, db, |_| {}).await;
+    let (class, app) = class_app().await;
     let mut frequencies = Vec::new();
     for seed in 1..=3 {
         let run = upload(&app, &class, Caller::StudentA, seed).await;
@@ -107,9 +104,7 @@ async fn the_class_summary_states_each_teams_mean_sd_and_interval_of_what_the_ca
     let own: Value = serde_json::from_str(&body).expect("json");
     assert_eq!(own["rows"].as_array().expect("rows").len(), 1, "{own}");
     assert_eq!(own["rows"][0]["team"], "Team A");
-    let store = Store::open(app.db_path.to_str().expect("utf-8"))
-        .await
-        .expect("store");
+    let store = Store::open(&app.database).await.expect("store");
     store
         .set_release(&class.course, Some("2001-01-01T00:00:00Z"), false)
         .await
@@ -203,10 +198,7 @@ fn mean_sd_half(values: &[f64; 3]) -> (f64, f64, f64) {
 #[tokio::test]
 async fn the_aggregate_of_repeated_runs_states_every_quantity_and_the_mean_track_of_readable_runs()
 {
-    let dir = tempfile::tempdir().expect("temp dir");
-    let db = dir.path().join("class.db");
-    let class = write_class(db.to_str().expect("utf-8")).await;
-    let app = start_app_on(dir, db, |_| {}).await;
+    let (class, app) = class_app().await;
     let mut ids = Vec::new();
     let (mut f, mut zeta) = ([0.0; 3], [0.0; 3]);
     for (k, seed) in (21..=23).enumerate() {

@@ -6,8 +6,8 @@
 //! The expectations are written here from the table (README, "Accounts and
 //! permissions"), independently of the server's policy code.
 
-use super::class::{Caller, Class, small_simulation, write_class};
-use crate::helpers::{TestApp, release_track, start_app_on};
+use super::class::{Caller, Class, class_app, small_simulation};
+use crate::helpers::{TestApp, release_track};
 use reqwest::Method;
 use serde_json::{Value, json};
 
@@ -354,12 +354,9 @@ async fn run_matrix(app: &TestApp, class: &Class, released: bool) -> usize {
 
 #[tokio::test]
 async fn every_route_answers_every_kind_of_caller_as_the_table_says() {
-    let dir = tempfile::tempdir().expect("temp dir");
-    let db = dir.path().join("class.db");
-    let class = write_class(db.to_str().expect("utf-8")).await;
-    let app = start_app_on(dir, db, |_| {}).await;
+    let (class, app) = class_app().await;
     let before_release = run_matrix(&app, &class, false).await;
-    let store = quartercar::store::Store::open(app.db_path.to_str().expect("utf-8"))
+    let store = quartercar::store::Store::open(&app.database)
         .await
         .expect("store");
     store

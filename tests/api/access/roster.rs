@@ -2,8 +2,8 @@
 //! with a working set-password link each, or nothing stored and the line at fault named;
 //! refused to everyone below instructor.
 
-use super::class::{Caller, Class, write_class};
-use crate::helpers::{TestApp, start_app_on};
+use super::class::{Caller, Class, class_app};
+use crate::helpers::TestApp;
 use reqwest::Method;
 use serde_json::{Value, json};
 
@@ -47,10 +47,7 @@ async fn roster_size(app: &TestApp, class: &Class) -> usize {
 
 #[tokio::test]
 async fn an_instructor_imports_a_roster_whose_links_work_and_a_bad_one_stores_nothing() {
-    let dir = tempfile::tempdir().expect("temp dir");
-    let db = dir.path().join("class.db");
-    let class = write_class(db.to_str().expect("utf-8")).await;
-    let app = start_app_on(dir, db, |_| {}).await;
+    let (class, app) = class_app().await;
     let before = roster_size(&app, &class).await;
     let roster = "username,name,team,role\ncarla,\"Carla, M.\",Team C,student\n\
                   davi,Davi,Team A,student\nteo,Teo,,ta\n";

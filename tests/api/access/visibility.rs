@@ -2,8 +2,8 @@
 //! the staff's published runs before release, every team's runs after it (without names
 //! when the course hides them), and nothing of another course.
 
-use super::class::{Caller, Class, write_class};
-use crate::helpers::{TestApp, start_app_on};
+use super::class::{Caller, Class, class_app};
+use crate::helpers::TestApp;
 use quartercar::store::Store;
 use reqwest::Method;
 use serde_json::Value;
@@ -38,10 +38,7 @@ fn names(listed: &[(String, Value)]) -> Vec<&str> {
 
 #[tokio::test]
 async fn each_caller_lists_what_the_table_lets_them_read() {
-    let dir = tempfile::tempdir().expect("temp dir");
-    let db = dir.path().join("class.db");
-    let class = write_class(db.to_str().expect("utf-8")).await;
-    let app = start_app_on(dir, db, |_| {}).await;
+    let (class, app) = class_app().await;
     let a = class.simulate(&app, Caller::StudentA, "a").await;
     class.simulate(&app, Caller::StudentB, "b").await;
     class.simulate(&app, Caller::Instructor, "reference").await;
@@ -95,9 +92,7 @@ async fn each_caller_lists_what_the_table_lets_them_read() {
     );
 
     // After release: every team of the course, other teams without their names.
-    let store = Store::open(app.db_path.to_str().expect("utf-8"))
-        .await
-        .expect("store");
+    let store = Store::open(&app.database).await.expect("store");
     store
         .set_release(&class.course, Some("2001-01-01T00:00:00Z"), false)
         .await
@@ -113,9 +108,7 @@ async fn each_caller_lists_what_the_table_lets_them_read() {
     );
     assert_eq!(listed[0].1["team"], "Team A");
     // A course that shows team names shows them after release.
-    let store = Store::open(app.db_path.to_str().expect("utf-8"))
-        .await
-        .expect("store");
+    let store = Store::open(&app.database).await.expect("store");
     store
         .set_release(&class.course, Some("2001-01-01T00:00:00Z"), true)
         .await
