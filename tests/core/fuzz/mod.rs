@@ -23,10 +23,12 @@
 //! selection) are private to it and fuzzed by its own unit tests (`api::query_fuzz`).
 //!
 //! Case counts are modest so that the whole module runs in seconds in the debug test
-//! profile. Every target honours `PROPTEST_CASES`, which replaces its count:
+//! profile, and the cases come from a fixed seed, so that every run tries the same ones.
+//! Every target honours `PROPTEST_CASES`, which replaces its count, and
+//! `PROPTEST_RNG_SEED`, which draws other cases:
 //!
 //! ```text
-//! PROPTEST_CASES=5000 cargo test --test core fuzz::
+//! PROPTEST_CASES=5000 PROPTEST_RNG_SEED=7 cargo test --test core fuzz::
 //! ```
 //!
 //! A failure found that way belongs in a plain `#[test]` beside the target, with the

@@ -254,10 +254,28 @@ proptest! {
                 let first = first.replace("~1", "/").replace("~0", "~");
                 let first = first.as_str();
                 let nested = ["tags", "tracks", "params", "metadata"];
+                // Or a field of the document a `metadata` pair holds, into which the
+                // other pairs are merged.
+                let in_document = fields.iter().filter(|(k, _)| k == "metadata").any(|(_, v)| {
+                    serde_json::from_str::<serde_json::Value>(v)
+                        .is_ok_and(|d| d.get(first).is_some())
+                });
                 prop_assert!(first.is_empty() || fields.iter().any(|(k, _)| k == first)
-                    || nested.contains(&first), "{}", pointer);
+                    || nested.contains(&first) || in_document, "{}", pointer);
             }
             Err(_) => {}
         }
+    }
+}
+
+/// Found by `upload_metadata_as_query_parameters`: a field of the document in the
+/// `metadata` pair that the metadata has no place for is refused at its pointer inside
+/// that document.
+#[test]
+fn an_unknown_field_inside_the_metadata_pair_is_refused_at_its_pointer() {
+    let fields = vec![("metadata".to_string(), r#"{"z_s": 0.01}"#.to_string())];
+    match metadata_from_fields(&fields) {
+        Err(WireError::Json(JsonError::Data { pointer, .. })) => assert_eq!(pointer, "/z_s"),
+        other => panic!("{other:?}"),
     }
 }

@@ -5,14 +5,20 @@
 
 use proptest::prelude::*;
 use proptest::sample::Index;
-use proptest::test_runner::Config;
+use proptest::test_runner::{Config, RngSeed};
 use quartercar::model::validation::ValidationError;
 use quartercar::wire::JsonError;
 use serde_json::{Map, Number, Value};
 use std::time::{Duration, Instant};
 
-/// A configuration of `cases` cases, unless `PROPTEST_CASES` says how many. Failures are
-/// not written to files beside the sources: a failure found becomes a plain `#[test]`.
+/// The seed of the cases when `PROPTEST_RNG_SEED` names none: the same cases every run,
+/// so that a verdict does not change from one CI run to the next. Explore others with
+/// `PROPTEST_RNG_SEED=N` (and more cases with `PROPTEST_CASES`).
+const SEED: u64 = 0x9a17_e5c0_2026;
+
+/// A configuration of `cases` cases, unless `PROPTEST_CASES` says how many, from
+/// [`SEED`] unless `PROPTEST_RNG_SEED` gives one. Failures are not written to files
+/// beside the sources: a failure found becomes a plain `#[test]`.
 pub fn config(cases: u32) -> Config {
     let default = Config::default();
     let cases = if std::env::var_os("PROPTEST_CASES").is_some() {
@@ -20,8 +26,13 @@ pub fn config(cases: u32) -> Config {
     } else {
         cases
     };
+    let rng_seed = match default.rng_seed {
+        RngSeed::Random => RngSeed::Fixed(SEED),
+        given => given,
+    };
     Config {
         cases,
+        rng_seed,
         failure_persistence: None,
         ..default
     }
