@@ -44,25 +44,6 @@ pub async fn class() -> Class {
     }
 }
 
-/// The rows of `sql` (two text columns) on the class's database, read past the store.
-async fn raw_pairs(class: &Class, sql: &str) -> Vec<(String, String)> {
-    if quartercar::store::is_postgres(&class.database) {
-        let pool = sqlx::PgPool::connect(&class.database).await.unwrap();
-        let rows = sqlx::query_as(sql).fetch_all(&pool).await.unwrap();
-        pool.close().await;
-        rows
-    } else {
-        let pool = sqlx::SqlitePool::connect_with(
-            quartercar::store::connect_options(&class.database).unwrap(),
-        )
-        .await
-        .unwrap();
-        let rows = sqlx::query_as(sql).fetch_all(&pool).await.unwrap();
-        pool.close().await;
-        rows
-    }
-}
-
 fn member<'a>(
     username: &'a str,
     role: Role,
@@ -81,19 +62,7 @@ fn member<'a>(
 
 /// Runs raw SQL on the database, to age rows past their expiry.
 async fn exec(class: &Class, sql: &str) {
-    if quartercar::store::is_postgres(&class.database) {
-        let pool = sqlx::PgPool::connect(&class.database).await.unwrap();
-        sqlx::query(sql).execute(&pool).await.unwrap();
-        pool.close().await;
-    } else {
-        let pool = sqlx::SqlitePool::connect_with(
-            quartercar::store::connect_options(&class.database).unwrap(),
-        )
-        .await
-        .unwrap();
-        sqlx::query(sql).execute(&pool).await.unwrap();
-        pool.close().await;
-    }
+    crate::helpers::raw_rows::<(i64,)>(&class.database, sql).await;
 }
 
 #[tokio::test]
@@ -437,8 +406,8 @@ async fn assign_runs_moves_only_runs_and_jobs_without_a_course() {
             .unwrap(),
         (0, 0)
     );
-    let teams = raw_pairs(
-        &class,
+    let teams: Vec<(String, String)> = crate::helpers::raw_rows(
+        &class.database,
         "select r.id, t.name from runs r join teams t on t.seq = r.team_seq order by r.id",
     )
     .await;

@@ -306,21 +306,7 @@ impl TestApp {
     /// The number a `select count(*) …` of `sql` (no parameters) answers, read directly
     /// from the database on either backend.
     pub async fn count(&self, sql: &str) -> i64 {
-        if quartercar::store::is_postgres(&self.database) {
-            let pool = sqlx::PgPool::connect(&self.database).await.expect("db");
-            let n = sqlx::query_scalar(sql).fetch_one(&pool).await.expect(sql);
-            pool.close().await;
-            n
-        } else {
-            let pool = sqlx::SqlitePool::connect_with(
-                quartercar::store::connect_options(&self.database).unwrap(),
-            )
-            .await
-            .expect("db");
-            let n = sqlx::query_scalar(sql).fetch_one(&pool).await.expect(sql);
-            pool.close().await;
-            n
-        }
+        raw_rows::<(i64,)>(&self.database, sql).await[0].0
     }
 
     /// Uploads a Tracker table (mass A: `t`, `x`, `y`) of the sprung-mass track as an
@@ -395,6 +381,29 @@ pub async fn follow_url(client: &reqwest::Client, url: &str) -> Value {
         is_final(&doc).then_some(doc)
     })
     .await
+}
+
+/// The rows `sql` (no parameters; an `update` has none) answers on `database`, a SQLite
+/// path or PostgreSQL URL, read past the store.
+pub async fn raw_rows<T>(database: &str, sql: &str) -> Vec<T>
+where
+    T: Send
+        + Unpin
+        + for<'r> sqlx::FromRow<'r, sqlx::postgres::PgRow>
+        + for<'r> sqlx::FromRow<'r, sqlx::sqlite::SqliteRow>,
+{
+    if quartercar::store::is_postgres(database) {
+        let pool = sqlx::PgPool::connect(database).await.expect("db");
+        let rows = sqlx::query_as(sql).fetch_all(&pool).await.expect(sql);
+        pool.close().await;
+        rows
+    } else {
+        let options = quartercar::store::connect_options(database).expect("a SQLite path");
+        let pool = sqlx::SqlitePool::connect_with(options).await.expect("db");
+        let rows = sqlx::query_as(sql).fetch_all(&pool).await.expect(sql);
+        pool.close().await;
+        rows
+    }
 }
 
 /// Bytes of a file in `tests/fixtures/tracker`.
