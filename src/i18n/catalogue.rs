@@ -683,6 +683,22 @@ pub const PT_BR: &[Entry] = &[
         "o corpo da requisição parou de chegar antes de estar completo (serve --body-timeout-seconds)",
     ),
     entry(
+        "the request line and headers did not arrive within {seconds} s of their first byte (serve --header-timeout-seconds)",
+        "a linha de requisição e os cabeçalhos não chegaram em {seconds} s a partir do primeiro byte (serve --header-timeout-seconds)",
+    ),
+    entry(
+        "the request line and headers take more than {limit} bytes (serve --max-header-bytes)",
+        "a linha de requisição e os cabeçalhos ocupam mais de {limit} bytes (serve --max-header-bytes)",
+    ),
+    entry(
+        "the request has more than {limit} header fields",
+        "a requisição tem mais de {limit} campos de cabeçalho",
+    ),
+    entry(
+        "the request is not valid HTTP/1.1: its request line or a header field cannot be parsed",
+        "a requisição não é HTTP/1.1 válido: a linha de requisição ou um campo de cabeçalho não pode ser interpretado",
+    ),
+    entry(
         "this server does not answer to the host name `{name}`: requests must name it by localhost, an IP address, or a name it was started with; if `{name}` is this server, start it with `--allowed-hosts {name}` (env QUARTERCAR_ALLOWED_HOSTS)",
         "este servidor não atende pelo nome `{name}`: as requisições devem chamá-lo de localhost, por um endereço IP ou por um nome com que ele foi iniciado; se `{name}` for este servidor, inicie-o com `--allowed-hosts {name}` (variável de ambiente QUARTERCAR_ALLOWED_HOSTS)",
     ),

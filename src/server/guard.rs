@@ -21,12 +21,16 @@
 //! its place. Either way, before closing, the guard reads and discards what the client
 //! still sends for up to [`super::LINGER`], so the close does not reset the answer away.
 //!
+//! A refusal is written in the language the head's `Accept-Language` fields choose, as far
+//! as they arrived before it (a request line too long is refused before any field).
+//!
 //! Only bytes that can start a request head (an upper-case method, or the blank lines a
 //! client may send before one) are policed as a head; anything else is left to hyper's
 //! parser, whose refusal is rewritten as above.
 
 use super::reply::{Refusal, hypers_own_refusal, response};
 use super::{ConnectionLimits, LINGER, MAX_HEADERS};
+use crate::i18n::Language;
 use std::io;
 use std::pin::Pin;
 use std::task::{Context, Poll, ready};
@@ -82,6 +86,8 @@ pub(super) struct Guard<S> {
     timer: Pin<Box<Sleep>>,
     answer: Option<Answer>,
     ending: Ending,
+    /// The language of the last complete head, for hyper's refusal of it.
+    language: Language,
 }
 
 /// What a scan of a head's bytes found.
@@ -103,6 +109,50 @@ struct HeadScan {
     cr: bool,
     /// Complete non-empty lines: the request line and header fields.
     lines: usize,
+    accept_language: AcceptLanguage,
+}
+
+/// The name of the field a head's language comes from, lower case, with its colon.
+const ACCEPT_LANGUAGE: &[u8] = b"accept-language:";
+
+/// At most this many bytes of `Accept-Language` values are kept (ranges past them are
+/// not needed to choose between the two languages the server speaks).
+const MAX_ACCEPT_LANGUAGE: usize = 256;
+
+/// The `Accept-Language` fields of a head, picked out of its bytes as they pass.
+#[derive(Debug, Default)]
+struct AcceptLanguage {
+    /// How many bytes of the current line match [`ACCEPT_LANGUAGE`]; `None` on the
+    /// request line and once the line's name differs.
+    matched: Option<usize>,
+    /// The fields' values so far, joined by commas.
+    values: String,
+}
+
+impl AcceptLanguage {
+    /// A header field's line begins.
+    fn field_begins(&mut self) {
+        self.matched = Some(0);
+    }
+
+    fn byte(&mut self, b: u8) {
+        let Some(matched) = self.matched else {
+            return;
+        };
+        if matched < ACCEPT_LANGUAGE.len() {
+            self.matched =
+                (b.to_ascii_lowercase() == ACCEPT_LANGUAGE[matched]).then_some(matched + 1);
+            if self.matched == Some(ACCEPT_LANGUAGE.len()) && !self.values.is_empty() {
+                self.values.push(',');
+            }
+        } else if self.values.len() < MAX_ACCEPT_LANGUAGE && (b == b' ' || b.is_ascii_graphic()) {
+            self.values.push(char::from(b));
+        }
+    }
+
+    fn language(&self) -> Language {
+        Language::negotiate(&self.values)
+    }
 }
 
 impl HeadScan {
@@ -120,10 +170,12 @@ impl HeadScan {
                     if self.lines > MAX_HEADERS + 1 {
                         return Scan::Refused(Refusal::TooManyHeaders(MAX_HEADERS));
                     }
+                    self.accept_language.field_begins();
                 }
                 self.line = 0;
                 self.cr = false;
             } else {
+                self.accept_language.byte(b);
                 self.line += 1;
                 self.cr = b == b'\r';
                 if self.lines == 0 && self.line > limits.max_line {
@@ -166,6 +218,7 @@ impl<S> Guard<S> {
             phase: Phase::Idle,
             answer: None,
             ending: Ending::No,
+            language: Language::En,
         }
     }
 
@@ -173,8 +226,9 @@ impl<S> Guard<S> {
         self.timer.as_mut().reset(Instant::now() + after);
     }
 
-    /// Follows bytes read from the client; a refusal when they break a limit.
-    fn on_read(&mut self, bytes: &[u8]) -> Option<Refusal> {
+    /// Follows bytes read from the client; a refusal, and the language to write it in,
+    /// when they break a limit.
+    fn on_read(&mut self, bytes: &[u8]) -> Option<(Refusal, Language)> {
         if matches!(self.phase, Phase::Idle) {
             if !starts_a_head(bytes) {
                 self.phase = Phase::Message;
@@ -189,10 +243,11 @@ impl<S> Guard<S> {
         match scan.feed(bytes, &self.limits) {
             Scan::Incomplete => None,
             Scan::Complete => {
+                self.language = scan.accept_language.language();
                 self.phase = Phase::Message;
                 None
             }
-            Scan::Refused(refusal) => Some(refusal),
+            Scan::Refused(refusal) => Some((refusal, scan.accept_language.language())),
         }
     }
 
@@ -288,18 +343,22 @@ impl<S: AsyncRead + AsyncWrite + Unpin> AsyncRead for Guard<S> {
                 return Poll::Ready(Ok(()));
             }
             let refusal = Refusal::HeaderTimeout(this.limits.header_timeout);
-            this.begin_answer(response(&refusal.problem()), None);
+            let language = match &this.phase {
+                Phase::Head(scan) => scan.accept_language.language(),
+                _ => Language::En,
+            };
+            this.begin_answer(response(&refusal.problem(), language), None);
             ready!(this.poll_end(cx));
             return Poll::Ready(Ok(()));
         }
         let before = buf.filled().len();
         ready!(Pin::new(&mut this.inner).poll_read(cx, buf))?;
-        let Some(refusal) = this.on_read(&buf.filled()[before..]) else {
+        let Some((refusal, language)) = this.on_read(&buf.filled()[before..]) else {
             return Poll::Ready(Ok(()));
         };
         // hyper never sees the refused bytes; it reads the end of input instead.
         buf.set_filled(before);
-        this.begin_answer(response(&refusal.problem()), None);
+        this.begin_answer(response(&refusal.problem(), language), None);
         ready!(this.poll_end(cx));
         Poll::Ready(Ok(()))
     }
@@ -316,7 +375,7 @@ impl<S: AsyncRead + AsyncWrite + Unpin> AsyncWrite for Guard<S> {
             && let Some(status) = hypers_own_refusal(buf)
         {
             let problem = Refusal::Unparsable(status).problem();
-            this.begin_answer(response(&problem), Some(buf.len()));
+            this.begin_answer(response(&problem, this.language), Some(buf.len()));
         }
         if this.ending != Ending::No {
             // Whatever hyper writes now is replaced by (or comes after) the guard's answer.
@@ -403,6 +462,32 @@ mod tests {
             s.feed(head.as_bytes(), &many),
             Scan::Refused(Refusal::TooManyHeaders(MAX_HEADERS))
         );
+    }
+
+    #[test]
+    fn the_language_comes_from_the_accept_language_fields_as_they_arrive() {
+        let head = b"GET /accept-language:pt HTTP/1.1\r\nHost: a\r\nACCEPT-Language: de;q=0.1\r\n\
+                     X-Accept-Language: en\r\naccept-language:  pt-BR\r\n";
+        let mut s = HeadScan::default();
+        for chunk in head.chunks(3) {
+            assert_eq!(s.feed(chunk, &LIMITS), Scan::Incomplete);
+        }
+        assert_eq!(s.accept_language.values, " de;q=0.1,  pt-BR");
+        assert_eq!(s.accept_language.language(), Language::PtBr);
+        let mut none = HeadScan::default();
+        none.feed(
+            b"GET /x?accept-language:pt HTTP/1.1\r\nHost: a\r\n",
+            &LIMITS,
+        );
+        assert_eq!(none.accept_language.language(), Language::En);
+        let mut long = HeadScan::default();
+        let value = format!("GET / HTTP/1.1\r\nAccept-Language: {}\r\n", "x".repeat(500));
+        let roomy = HeadLimits {
+            max_head: 1 << 20,
+            ..LIMITS
+        };
+        long.feed(value.as_bytes(), &roomy);
+        assert_eq!(long.accept_language.values.len(), MAX_ACCEPT_LANGUAGE);
     }
 
     #[test]

@@ -4,6 +4,7 @@
 
 use crate::api::error::ApiError;
 use crate::api::security::CONTENT_SECURITY_POLICY;
+use crate::i18n::Language;
 use axum::http::StatusCode;
 use std::time::{Duration, SystemTime};
 
@@ -85,18 +86,20 @@ fn uri_too_long(limit: usize) -> ApiError {
 }
 
 /// `problem` as a whole HTTP/1.1 response that closes the connection, with the headers
-/// every answer of the server carries.
-pub(super) fn response(problem: &ApiError) -> Vec<u8> {
-    let body = problem.document();
+/// every answer of the server carries, in `language` where the catalogue translates it.
+pub(super) fn response(problem: &ApiError, language: Language) -> Vec<u8> {
+    let (language, body) = problem.document_in(language);
     let status = problem.status;
     format!(
         "HTTP/1.1 {} {}\r\ncontent-type: application/problem+json\r\n\
-         content-length: {}\r\nconnection: close\r\ndate: {}\r\n\
+         content-length: {}\r\ncontent-language: {}\r\nvary: accept-language\r\n\
+         connection: close\r\ndate: {}\r\n\
          content-security-policy: {CONTENT_SECURITY_POLICY}\r\n\
          x-content-type-options: nosniff\r\nreferrer-policy: same-origin\r\n\r\n{body}",
         status.as_u16(),
         status.canonical_reason().unwrap_or(""),
         body.len(),
+        language.tag(),
         httpdate::fmt_http_date(SystemTime::now()),
     )
     .into_bytes()
@@ -130,7 +133,7 @@ mod tests {
 
     #[test]
     fn a_refusal_is_a_whole_closing_response_with_a_problem_body() {
-        let bytes = response(&Refusal::LineTooLong(16384).problem());
+        let bytes = response(&Refusal::LineTooLong(16384).problem(), Language::En);
         let text = String::from_utf8(bytes).unwrap();
         let (head, body) = text.split_once("\r\n\r\n").unwrap();
         assert!(head.starts_with("HTTP/1.1 414 URI Too Long\r\n"), "{head}");
@@ -151,7 +154,10 @@ mod tests {
             hypers_own_refusal(hyper),
             Some(StatusCode::REQUEST_HEADER_FIELDS_TOO_LARGE)
         );
-        let ours = response(&Refusal::Unparsable(StatusCode::BAD_REQUEST).problem());
+        let ours = response(
+            &Refusal::Unparsable(StatusCode::BAD_REQUEST).problem(),
+            Language::PtBr,
+        );
         assert_eq!(hypers_own_refusal(&ours), None);
         for other in [
             &b"HTTP/1.1 200 OK\r\ncontent-length: 0\r\n\r\n"[..],

@@ -12,14 +12,22 @@ use tokio::net::TcpStream;
 /// Far beyond any answer of the suite: waiting this long means the server never answers.
 const PATIENCE: Duration = Duration::from_secs(120);
 
-/// A raw answer: the status, the head's lines (lower case) and the body.
-struct Raw {
-    status: u16,
+/// A raw answer: the status, the head's lines and the body.
+pub struct Raw {
+    pub status: u16,
     head: String,
-    body: String,
+    pub body: String,
 }
 
 impl Raw {
+    /// The value of the header field `name` (lower case), if the head has it.
+    pub fn header(&self, name: &str) -> Option<&str> {
+        self.head.split("\r\n").find_map(|line| {
+            let (field, value) = line.split_once(':')?;
+            field.eq_ignore_ascii_case(name).then(|| value.trim())
+        })
+    }
+
     fn problem(&self) -> Value {
         serde_json::from_str(&self.body).unwrap_or_else(|e| {
             panic!("not a problem document ({e}): {}\n{}", self.head, self.body)
@@ -29,9 +37,9 @@ impl Raw {
     /// Asserts a problem document of `status` and `code`, and returns it.
     fn assert_problem(&self, status: u16, code: &str) -> Value {
         assert_eq!(self.status, status, "{}\n{}", self.head, self.body);
-        assert!(
-            self.head
-                .contains("\r\ncontent-type: application/problem+json"),
+        assert_eq!(
+            self.header("content-type"),
+            Some("application/problem+json"),
             "{}",
             self.head
         );
@@ -75,12 +83,14 @@ async fn read_answer(stream: &mut TcpStream) -> Raw {
 fn parse(bytes: &[u8]) -> Option<Raw> {
     let text = String::from_utf8_lossy(bytes);
     let (head, body) = text.split_once("\r\n\r\n")?;
-    let head = head.to_ascii_lowercase();
     let status = head.get(9..12)?.parse().ok()?;
-    let length: usize = head
-        .lines()
-        .find_map(|l| l.strip_prefix("content-length: "))
-        .and_then(|v| v.trim().parse().ok())?;
+    let length: usize = head.lines().find_map(|l| {
+        l.to_ascii_lowercase()
+            .strip_prefix("content-length: ")?
+            .trim()
+            .parse()
+            .ok()
+    })?;
     (body.len() >= length).then(|| Raw {
         status,
         head: format!("{head}\r\n"),
@@ -89,7 +99,7 @@ fn parse(bytes: &[u8]) -> Option<Raw> {
 }
 
 /// Sends `request` on a new connection and reads the answer.
-async fn send(app: &TestApp, request: &[u8]) -> Raw {
+pub async fn send(app: &TestApp, request: &[u8]) -> Raw {
     let mut stream = TcpStream::connect(addr(app)).await.unwrap();
     // A refused request may be cut short by the server: the rest need not be sent.
     let _ = stream.write_all(request).await;

@@ -27,7 +27,7 @@ pub struct Report {
 
 impl Report {
     /// Checks that `pt` is `en` translated, and notes the English messages.
-    fn compare(&mut self, what: &str, en: &Problem, pt: &Problem) {
+    pub fn compare(&mut self, what: &str, en: &Problem, pt: &Problem) {
         let short = |p: &Problem| p.body.to_string().chars().take(400).collect::<String>();
         let mut fail = |why: &str| {
             self.failures.push(format!(
@@ -115,6 +115,7 @@ async fn every_catalogue_entry_translates_a_message_the_server_writes() {
     super::personal_cases::check(&mut report).await;
     super::limits_cases::check(&mut report).await;
     super::class_cases::check(&mut report).await;
+    super::connection_cases::check(&mut report).await;
     let unprovoked: [(&str, MakeError); 8] = [
         ("a locked database", || ApiError::from(StoreError::Busy)),
         ("a database out of reach", || {

@@ -5,6 +5,7 @@
 mod case;
 mod catalogue;
 mod class_cases;
+mod connection_cases;
 mod limits_cases;
 mod negotiation;
 mod personal_cases;
