@@ -339,6 +339,40 @@ async fn store_outcome(
     }
 }
 
+/// After a storage fault kept a job's outcome out: a cancelled job is recorded as
+/// cancelled, any other goes back to the queue. Retried every [`STORE_RETRY`] while the
+/// database refuses, the job's lease lasts and the workers are not interrupted (after
+/// that the lease checker takes the job back). Returns whether the job ended.
+async fn put_back(inner: &Inner, job: &ClaimedJob, cancelled: bool) -> bool {
+    let until = tokio::time::Instant::now() + inner.config.lease;
+    loop {
+        let stored = if cancelled {
+            let reason = "cancelled by request";
+            let status = JobStatus::Cancelled;
+            inner
+                .store
+                .finish_job_unsuccessfully(job, status, reason)
+                .await
+        } else {
+            inner.store.requeue_job(job).await.map(|_| ())
+        };
+        match stored {
+            Ok(()) => return cancelled,
+            Err(e)
+                if tokio::time::Instant::now() + STORE_RETRY < until
+                    && !inner.interrupt.load(Ordering::Relaxed) =>
+            {
+                tracing::debug!(error = %e, "cannot put the job back yet; retrying");
+                tokio::time::sleep(STORE_RETRY).await;
+            }
+            Err(e) => {
+                tracing::error!(error = %e, "cannot put the job back; its lease will run out");
+                return false;
+            }
+        }
+    }
+}
+
 async fn run_job(inner: &Inner, job: ClaimedJob) {
     let started = std::time::Instant::now();
     let outcome = match load(inner, &job).await {
@@ -349,6 +383,7 @@ async fn run_job(inner: &Inner, job: ClaimedJob) {
             return;
         }
     };
+    let cancelled = matches!(outcome, Err(Failure::Cancelled));
     match store_outcome(inner, &job, outcome).await {
         Ok(status) => tracing::info!(
             status = status.name(),
@@ -356,16 +391,15 @@ async fn run_job(inner: &Inner, job: ClaimedJob) {
             "job done"
         ),
         // Nothing was stored for a full disk, a busy database or one out of reach: the
-        // job goes back to the queue by itself (or, when the database cannot take even
-        // that, once its lease runs out), and its waiters keep waiting, so no `?wait`
-        // answers for it.
+        // job goes back to the queue (a cancelled one ends cancelled) as soon as the
+        // database takes it, or once its lease runs out; until it ends its waiters keep
+        // waiting, so no `?wait` answers for it.
         Err(e @ (StoreError::Full | StoreError::Busy | StoreError::Unavailable)) => {
-            tracing::error!(error = %e, "cannot store the job's outcome; it is queued again");
-            if let Err(e) = inner.store.requeue_job(&job).await {
-                tracing::error!(error = %e, "cannot queue the job again; it reruns after a restart");
+            tracing::error!(error = %e, "cannot store the job's outcome; it is put back");
+            if !put_back(inner, &job, cancelled).await {
+                tokio::time::sleep(STORE_RETRY).await;
+                return;
             }
-            tokio::time::sleep(STORE_RETRY).await;
-            return;
         }
         // Any other fault would recur: the job fails, saying why.
         Err(e) => {

@@ -92,6 +92,11 @@ impl SmallDisk {
     /// Starts the binary with `workers` on a small disk; `None`, saying that `test` is
     /// skipped, where this machine does not let the test mount a tmpfs (it needs root).
     fn start(test: &str, workers: usize) -> Option<Self> {
+        Self::start_with(test, workers, &[])
+    }
+
+    /// [`Self::start`] with more flags for the server.
+    fn start_with(test: &str, workers: usize, args: &[&str]) -> Option<Self> {
         let dir = tempfile::tempdir().unwrap();
         let disk = dir.path().join("disk");
         std::fs::create_dir(&disk).unwrap();
@@ -100,7 +105,7 @@ impl SmallDisk {
             return None;
         };
         Some(Self {
-            server: crate::binary::start_with(&disk.join("full.db"), workers, &[]),
+            server: crate::binary::start_with(&disk.join("full.db"), workers, args),
             _mounted: mounted,
             disk,
             _dir: dir,
@@ -399,5 +404,129 @@ async fn cancelling_on_a_full_disk_is_storage_full_and_changes_nothing_until_spa
         .await
         .unwrap();
     assert_eq!(cancelled, 2);
+    db.close().await.unwrap();
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn a_sweep_cancelled_while_it_runs_on_a_full_disk_ends_cancelled_without_a_restart() {
+    // One worker, and every sweep in one piece, so the sweep below runs while the disk
+    // fills and the runs queued behind it wait. A lease longer than the test's patience:
+    // the job must end without a lease running out.
+    let Some(mut small) = SmallDisk::start_with(
+        "a_sweep_cancelled_while_it_runs_…",
+        1,
+        &[
+            "--sweep-chunk-work",
+            "4000000000",
+            "--lease-seconds",
+            "3600",
+        ],
+    ) else {
+        return;
+    };
+    let client = reqwest::Client::new();
+    let url = |path: &str| small.url(path);
+    let post = async |path: &str, body: &serde_json::Value| {
+        let r = client.post(url(path)).json(body).send().await.unwrap();
+        let status = r.status().as_u16();
+        (status, r.json::<serde_json::Value>().await.unwrap())
+    };
+    let job = async |link: &str| -> serde_json::Value {
+        let r = client.get(url(link)).send().await.unwrap();
+        assert_eq!(r.status().as_u16(), 200);
+        r.json().await.unwrap()
+    };
+    // 100 000 points of 19 001 samples: 1.9e9 point-samples, near the cap; minutes of
+    // work on any machine, so it is still running when it is cancelled.
+    let sweep = serde_json::json!({
+        "base": {
+            "params": crate::helpers::table1(),
+            "excitation": {"kind": "harmonic", "amplitude_m": 0.01, "frequency_hz": 2.9},
+            "duration_s": 19, "sample_rate_hz": 1000
+        },
+        "vary": {
+            "k_s": {"from": 100, "to": 1000, "steps": 200},
+            "c_s": {"from": 2, "to": 40, "steps": 500}
+        }
+    });
+    let (status, queued) = post("/api/v1/sweeps", &sweep).await;
+    assert_eq!(status, 202, "{queued}");
+    let link = queued["links"]["job"].as_str().unwrap().to_string();
+    crate::helpers::poll_until("the sweep to start", async || {
+        (job(&link).await["status"] == "running").then_some(())
+    })
+    .await;
+    let mut filler = crate::helpers::harmonic_request();
+    filler["notes"] = serde_json::json!("n".repeat(19_000));
+    for n in 0.. {
+        let (status, body) = post("/api/v1/simulations", &filler).await;
+        if status == 507 {
+            break;
+        }
+        assert_eq!(status, 202, "{body}");
+        assert!(n < 1_000, "3 MB took 1 000 runs of 19 kB notes");
+    }
+    // Either the cancel is refused, and nothing about the job changed, or it is recorded.
+    let r = client.delete(url(&link)).send().await.unwrap();
+    let status = r.status().as_u16();
+    let answer: serde_json::Value = r.json().await.unwrap();
+    let now = job(&link).await;
+    match status {
+        507 => {
+            assert_eq!(answer["code"], "storage_full", "{answer}");
+            assert_eq!(
+                now["cancel_requested"], false,
+                "refused, yet changed: {now}"
+            );
+        }
+        // 202: a running job stops at its next check.
+        200 | 202 => assert!(
+            now["cancel_requested"] == true || now["status"] == "cancelled",
+            "answered, yet {now}"
+        ),
+        other => panic!("DELETE of the running sweep on a full disk: {other} {answer}"),
+    }
+    assert_ne!(now["status"], "succeeded", "{now}");
+    // The worker meets the cancel while the disk is still full; what it writes then may
+    // be refused too. Whatever it managed is honest: a final status is `cancelled`.
+    let deadline = std::time::Instant::now() + std::time::Duration::from_secs(3);
+    let mut seen = now;
+    while !crate::helpers::is_final(&seen) && std::time::Instant::now() < deadline {
+        tokio::time::sleep(std::time::Duration::from_millis(100)).await;
+        seen = job(&link).await;
+    }
+    assert!(
+        !crate::helpers::is_final(&seen) || seen["status"] == "cancelled",
+        "{seen}"
+    );
+    eprintln!(
+        "the cancel of the running sweep on the full disk answered {status}; the job was then {}",
+        seen["status"]
+    );
+    // Space returns; a refused cancel is sent again. The sweep then ends cancelled by
+    // itself: it neither stays running nor needs the server restarted.
+    small.grow("64m");
+    if status == 507 {
+        let r = client.delete(url(&link)).send().await.unwrap();
+        assert!(
+            matches!(r.status().as_u16(), 200 | 202),
+            "DELETE once space returned: {}",
+            r.status()
+        );
+    }
+    let done = crate::helpers::follow_url(&client, &url(&link)).await;
+    assert_eq!(done["status"], "cancelled", "{done}");
+    let mut db = small.killed_and_opened().await;
+    let (status, check): (String, String) = (
+        sqlx::query_scalar("select status from jobs where kind = 'sweep'")
+            .fetch_one(&mut db)
+            .await
+            .unwrap(),
+        sqlx::query_scalar("pragma integrity_check")
+            .fetch_one(&mut db)
+            .await
+            .unwrap(),
+    );
+    assert_eq!((status.as_str(), check.as_str()), ("cancelled", "ok"));
     db.close().await.unwrap();
 }
