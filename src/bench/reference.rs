@@ -7,11 +7,17 @@
 //! preallocated row of four states per sample, with no progress checks and no channels.
 //! The ratio engine ÷ reference on the same machine, in the same minute, tells whether
 //! the engine is as fast as straightforward compiled code there, whatever the machine.
+//!
+//! Two ratios are reported per case. `propagation_ratio` times the engine's own loop
+//! ([`crate::model::linear::propagate`]) on the reference's inputs, into preallocated
+//! outputs: like for like. `ratio` times the whole simulation, which also samples the
+//! excitation, discretises the model and allocates its four output channels, work the
+//! reference loop does not do (about a third of a 10 000-sample run).
 
 use super::{CaseResult, harmonic_spec, median_time, result};
 use crate::model::STATES;
 use crate::model::discrete::Discrete;
-use crate::model::linear::simulate_all;
+use crate::model::linear::{StateSlices, propagate, simulate_all};
 use serde::Serialize;
 use std::time::Duration;
 
@@ -47,15 +53,20 @@ impl Cpu {
     }
 }
 
-/// The engine's figure on a case against the reference loop's on the same run.
+/// The engine's figures on a case against the reference loop's on the same run.
 #[derive(Debug, Clone, Serialize)]
 pub struct EngineRatio {
     /// The engine case (e.g. `linear_single_10k`).
     pub case: String,
+    /// The whole simulation (excitation, discretisation, outputs, propagation).
     pub engine_samples_per_s: f64,
+    /// The engine's propagation loop alone, on the reference's inputs.
+    pub propagation_samples_per_s: f64,
     pub reference_samples_per_s: f64,
-    /// engine ÷ reference: 1 is as fast as the plain loop, above 1 faster.
+    /// Whole simulation ÷ reference: 1 is as fast as the plain loop, above 1 faster.
     pub ratio: f64,
+    /// Propagation ÷ reference: the engine's loop against the plain one, like for like.
+    pub propagation_ratio: f64,
 }
 
 /// Propagates `q0` through `z_r` with the update of [`crate::model::linear::propagate`],
@@ -92,9 +103,19 @@ pub fn reference_propagate(
 pub fn run_reference_cases(budget: Duration) -> (Vec<CaseResult>, Vec<EngineRatio>) {
     let mut cases = Vec::new();
     let mut ratios = Vec::new();
-    for (engine_case, reference_case, rate) in [
-        ("linear_single_10k", "reference_loop_10k", 1000.0),
-        ("linear_single_1m", "reference_loop_1m", 100_000.0),
+    for (engine_case, propagation_case, reference_case, rate) in [
+        (
+            "linear_single_10k",
+            "propagation_10k",
+            "reference_loop_10k",
+            1000.0,
+        ),
+        (
+            "linear_single_1m",
+            "propagation_1m",
+            "reference_loop_1m",
+            100_000.0,
+        ),
     ] {
         let spec = harmonic_spec(rate);
         let z_r = spec.excitation.sample(&spec.grid());
@@ -104,21 +125,35 @@ pub fn run_reference_cases(budget: Duration) -> (Vec<CaseResult>, Vec<EngineRati
             reference_propagate(&d, spec.initial, std::hint::black_box(&z_r), &mut out);
             std::hint::black_box(&out);
         });
+        let mut states: [Vec<f64>; STATES] = std::array::from_fn(|_| vec![0.0; z_r.len()]);
+        let propagation = median_time(budget, || {
+            let [z_u, v_u, z_s, v_s] = &mut states;
+            let out = StateSlices {
+                z_u: &mut z_u[1..],
+                v_u: &mut v_u[1..],
+                z_s: &mut z_s[1..],
+                v_s: &mut v_s[1..],
+            };
+            std::hint::black_box(propagate(&d, spec.initial, std::hint::black_box(&z_r), out));
+        });
         let engine = median_time(budget, || {
             std::hint::black_box(simulate_all(std::hint::black_box(&spec)));
         });
         let samples = spec.n_samples as u64;
-        let (reference, engine) = (
+        let (reference, propagation, engine) = (
             result(reference_case, samples, reference),
+            result(propagation_case, samples, propagation),
             result(engine_case, samples, engine),
         );
         ratios.push(EngineRatio {
             case: engine_case.to_string(),
             engine_samples_per_s: engine.samples_per_s,
+            propagation_samples_per_s: propagation.samples_per_s,
             reference_samples_per_s: reference.samples_per_s,
             ratio: engine.samples_per_s / reference.samples_per_s,
+            propagation_ratio: propagation.samples_per_s / reference.samples_per_s,
         });
-        cases.push(reference);
+        cases.extend([propagation, reference]);
     }
     (cases, ratios)
 }

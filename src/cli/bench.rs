@@ -33,8 +33,9 @@ pub(super) fn run(json: bool, threads: Option<usize>, seconds: f64) -> anyhow::R
         }
         for r in &ratios {
             println!(
-                "{} is {:.2}× the reference loop of the same update",
-                r.case, r.ratio
+                "{}: its propagation is {:.2}× the reference loop of the same update, the \
+                 whole simulation {:.2}×",
+                r.case, r.propagation_ratio, r.ratio
             );
         }
     }
