@@ -8,7 +8,8 @@
 //!   constant-time hash comparison) or the session cookie of the pages. A missing,
 //!   malformed, unknown, expired or revoked credential is `401 unauthenticated` on any
 //!   route that needs a caller; a cookie-borne change that is not same-origin is
-//!   `403 cross_site`.
+//!   `403 cross_site`, and so is a personal server's change that a browser says another
+//!   site's page made.
 //!
 //! The mode is read from the database at most once a second while it is personal, so the
 //! first account created by `quartercar admin init` beside a running server takes effect
@@ -17,7 +18,7 @@
 use super::AppState;
 use super::error::ApiError;
 use super::rules::{Rule, changes_state, rule_for};
-use super::security::is_same_origin;
+use super::security::{is_cross_site, is_same_origin};
 use crate::access::Actor;
 use crate::service::IdentityError;
 use crate::store::{Store, StoreError};
@@ -154,14 +155,23 @@ pub async fn authenticate(
         return ApiError::forbidden("a team bench token cannot do this; sign in as a person")
             .into_response();
     }
-    if actor.uses_cookie() && changes_state(&method) && !is_same_origin(request.headers()) {
-        return ApiError::new(
-            axum::http::StatusCode::FORBIDDEN,
-            "cross_site",
-            "Cross-site request",
-            "a change carried by the session cookie must come from this server's own pages",
-        )
-        .into_response();
+    if changes_state(&method) {
+        let headers = request.headers();
+        let refusal = if actor.uses_cookie() && !is_same_origin(headers) {
+            Some("a change carried by the session cookie must come from this server's own pages")
+        } else if actor == Actor::LocalOwner && is_cross_site(headers) {
+            Some(
+                "a change must come from this server's own pages or from a script, not from \
+                 another site's page",
+            )
+        } else {
+            None
+        };
+        if let Some(detail) = refusal {
+            let status = axum::http::StatusCode::FORBIDDEN;
+            return ApiError::new(status, "cross_site", "Cross-site request", detail)
+                .into_response();
+        }
     }
     request.extensions_mut().insert(actor);
     next.run(request).await

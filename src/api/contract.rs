@@ -8,7 +8,8 @@
 //!   (headers too large), 500 (`internal`), 503 (`unavailable`, `timeout`);
 //! - with a request body: 413 (body over `--max-body-bytes`) and 415 (not its media type);
 //! - with a path parameter: 404; with query parameters or a body: 422;
-//! - every operation that writes: 507 (`storage_full`);
+//! - every operation that writes: 507 (`storage_full`) and 403 (`cross_site`, a change a
+//!   browser says another site's page made);
 //! - behind a sign-in ([`super::rules`]): 401, and 403 for a caller without the right;
 //! - every error response the handlers document without a body gets the problem schema.
 
@@ -117,12 +118,25 @@ fn added_statuses(
         .iter()
         .find(|(m, p, _)| m.eq_ignore_ascii_case(method) && path.ends_with(p))
         .map(|(_, _, r)| *r);
-    if matches!(rule, Some(Rule::Caller | Rule::Person)) {
+    let changes = !method.eq_ignore_ascii_case("get");
+    let needs_caller = matches!(rule, Some(Rule::Caller | Rule::Person));
+    if needs_caller {
         out.push((
             "401",
             "on a class server, no valid session or API token (`unauthenticated`)",
         ));
-        out.push(("403", "the caller may not do this (`forbidden`, `csrf`)"));
+    }
+    match (needs_caller, changes) {
+        (true, true) => out.push((
+            "403",
+            "the caller may not do this (`forbidden`), or a browser says another site's page made the change (`cross_site`)",
+        )),
+        (true, false) => out.push(("403", "the caller may not do this (`forbidden`)")),
+        (false, true) => out.push((
+            "403",
+            "a browser says another site's page made the change (`cross_site`)",
+        )),
+        (false, false) => {}
     }
     out
 }

@@ -8,6 +8,10 @@
 //!   must come from the server's own pages. Browsers say so in `Sec-Fetch-Site`
 //!   (`same-origin`); older ones send `Origin`, which must then name this server's own
 //!   host. Bearer-token requests carry no ambient credential and are exempt.
+//! - A personal server's authority is ambient too (whoever reaches loopback is its
+//!   owner), so a change there is refused when a browser says it comes from another
+//!   site's page ([`is_cross_site`]): a page elsewhere cannot post a form or a `text/plain`
+//!   upload to the student's own server. Scripts send neither header and are served.
 
 use axum::extract::Request;
 use axum::http::{HeaderMap, HeaderValue, header};
@@ -50,6 +54,30 @@ pub fn is_same_origin(headers: &HeaderMap) -> bool {
     ) else {
         return false;
     };
+    names_host(origin, host)
+}
+
+/// Whether a browser says the request was made by another site's page: `Sec-Fetch-Site`
+/// other than `same-origin` (or `none`, a request the user typed), or without it an
+/// `Origin` that does not name the request's `Host` (`null` included). A request with
+/// neither header, as scripts send, is not cross-site.
+#[must_use]
+pub fn is_cross_site(headers: &HeaderMap) -> bool {
+    if let Some(site) = headers.get("sec-fetch-site") {
+        return !matches!(site.as_bytes(), b"same-origin" | b"none");
+    }
+    let Some(origin) = headers.get(header::ORIGIN) else {
+        return false;
+    };
+    let host = headers.get(header::HOST).and_then(|v| v.to_str().ok());
+    match (origin.to_str(), host) {
+        (Ok(origin), Some(host)) => !names_host(origin, host),
+        _ => true,
+    }
+}
+
+/// Whether the origin `http(s)://host[:port]` is `host` (with its port, as `Host` has it).
+fn names_host(origin: &str, host: &str) -> bool {
     origin
         .strip_prefix("http://")
         .or_else(|| origin.strip_prefix("https://"))
@@ -66,6 +94,38 @@ mod tests {
             h.insert(*k, HeaderValue::from_static(v));
         }
         h
+    }
+
+    #[test]
+    fn only_what_a_browser_says_is_another_sites_is_cross_site() {
+        // Scripts send neither header.
+        assert!(!is_cross_site(&with(&[("host", "localhost:8080")])));
+        for same in [
+            &[("sec-fetch-site", "same-origin")][..],
+            &[("sec-fetch-site", "none")],
+            &[
+                ("origin", "http://localhost:8080"),
+                ("host", "localhost:8080"),
+            ],
+        ] {
+            assert!(!is_cross_site(&with(same)), "{same:?}");
+        }
+        for cross in [
+            &[("sec-fetch-site", "cross-site")][..],
+            &[("sec-fetch-site", "same-site")],
+            &[
+                ("origin", "http://evil.example"),
+                ("host", "localhost:8080"),
+            ],
+            &[
+                ("origin", "http://localhost:9999"),
+                ("host", "localhost:8080"),
+            ],
+            &[("origin", "null"), ("host", "localhost:8080")],
+            &[("origin", "http://localhost:8080")],
+        ] {
+            assert!(is_cross_site(&with(cross)), "{cross:?}");
+        }
     }
 
     #[test]

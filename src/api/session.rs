@@ -147,10 +147,7 @@ pub async fn create_session(
     headers: HeaderMap,
     AppJson(request): AppJson<LoginRequest>,
 ) -> ApiResult<Response> {
-    if headers
-        .get("sec-fetch-site")
-        .is_some_and(|v| v.as_bytes() == b"cross-site" || v.as_bytes() == b"same-site")
-    {
+    if super::security::is_cross_site(&headers) {
         return Err(ApiError::new(
             StatusCode::FORBIDDEN,
             "cross_site",

@@ -551,6 +551,10 @@ pub const PT_BR: &[Entry] = &[
         "uma alteração levada pelo cookie da sessão deve vir das próprias páginas deste servidor",
     ),
     entry(
+        "a change must come from this server's own pages or from a script, not from another site's page",
+        "uma alteração deve vir das próprias páginas deste servidor ou de um script, não da página de outro site",
+    ),
+    entry(
         "signing in must come from this server's own pages",
         "o login deve ser feito pelas próprias páginas deste servidor",
     ),

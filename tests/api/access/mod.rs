@@ -6,5 +6,6 @@ pub(crate) mod class;
 mod class_view;
 pub(crate) mod credentials;
 mod matrix;
+mod personal;
 mod roster;
 mod visibility;

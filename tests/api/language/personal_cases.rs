@@ -430,7 +430,10 @@ pub async fn check(report: &mut Report) {
     check_cases(&app, &cases(&sim, &job, &exp), report).await;
     // A host name the server was not started with (DNS rebinding).
     let misdirected = get("/api/v1/runs").header("host", "lab.evil.example");
-    check_cases(&app, &[misdirected], report).await;
+    // A form another site's page posts to the student's own server.
+    let cross_site =
+        upload("", fixture("sample_tracker_tab.txt")).header("origin", "http://evil.example");
+    check_cases(&app, &[misdirected, cross_site], report).await;
     // 500 001 samples of every channel: more values than one answer may hold.
     let mut long = harmonic_request();
     long["duration_s"] = serde_json::json!(50);
