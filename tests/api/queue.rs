@@ -4,7 +4,8 @@
 //! result nor keep its progress, another worker finishes it exactly once, and a job whose
 //! workers keep dying fails after its last attempt. On PostgreSQL, `?wait=` answers from
 //! a process that runs no workers when another process finishes the job, with the
-//! queue's notifications and without them (polling).
+//! queue's notifications and without them (polling), and the queue's capacity holds for
+//! every process at once.
 
 use crate::helpers::{harmonic_request, poll_until, spawn_app_with};
 use quartercar::store::{ClaimedJob, JobId, JobKind, JobStatus, Owner, Store};
@@ -207,4 +208,53 @@ async fn without_notifications_workers_and_waiters_poll_and_still_answer() {
         return;
     }
     wait_across_processes(false).await;
+}
+
+#[tokio::test]
+async fn the_queue_capacity_holds_for_submissions_racing_through_two_processes() {
+    if !crate::postgres::selected() {
+        println!(
+            "skipped: needs QUARTERCAR_TEST_BACKEND=postgres (one SQLite file has one process)"
+        );
+        return;
+    }
+    const CAPACITY: usize = 5;
+    let first = spawn_app_with(|c| {
+        c.workers = 0;
+        c.queue_capacity = CAPACITY;
+    })
+    .await;
+    let database = first.database.clone();
+    let second = spawn_app_with(|c| {
+        c.database = database;
+        c.workers = 0;
+        c.queue_capacity = CAPACITY;
+    })
+    .await;
+    // No worker takes anything: exactly the capacity is accepted, however the 40
+    // submissions interleave across the two processes and their connections.
+    let request = harmonic_request();
+    let answers = futures_util::future::join_all((0..40).map(|i| {
+        let app = if i % 2 == 0 { &first } else { &second };
+        app.post_json("/api/v1/simulations", &request)
+    }))
+    .await;
+    let accepted = answers.iter().filter(|(status, _)| *status == 202).count();
+    for (status, body) in answers.iter().filter(|(status, _)| *status != 202) {
+        assert_eq!(
+            (*status, body["code"].as_str()),
+            (429, Some("queue_full")),
+            "{body}"
+        );
+    }
+    assert_eq!(accepted, CAPACITY);
+    let (status, runs) = first.get_json("/api/v1/runs?limit=100").await;
+    assert_eq!(status, 200);
+    assert_eq!(
+        runs["runs"].as_array().map(Vec::len),
+        Some(CAPACITY),
+        "{runs}"
+    );
+    second.stop().await;
+    first.stop().await;
 }

@@ -101,6 +101,20 @@ pub async fn notify(
     Ok(())
 }
 
+/// The key of the transaction-level advisory lock that queues take (`qc_queue`).
+const QUEUE_LOCK: i64 = 0x7163_5f71_7565_7565;
+
+/// Makes the queue's capacity check and the insert that follows it one step for every
+/// process: the transaction on `conn` holds the queue's advisory lock until it ends, and
+/// the next one to queue waits for it (so counts the job it committed).
+pub async fn lock_queue(conn: &mut DbConnection) -> Result<(), sqlx::Error> {
+    query("select pg_advisory_xact_lock(?)")
+        .bind(QUEUE_LOCK)
+        .execute(conn)
+        .await?;
+    Ok(())
+}
+
 /// The claim's row lock: concurrent claims skip a job another one is taking.
 pub const SKIP_LOCKED: &str = " for update skip locked";
 

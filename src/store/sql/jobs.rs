@@ -67,6 +67,7 @@ const QUEUED: &str = "select count(*) from jobs where status = 'queued' and pare
 
 /// Refuses a new job, inside its write transaction, when `capacity` jobs are waiting.
 pub(super) async fn ensure_room(tx: &mut DbConnection, capacity: usize) -> Result<(), StoreError> {
+    lock_queue(&mut *tx).await?;
     let waiting: i64 = query_scalar(QUEUED)
         .fetch_one(&mut *tx)
         .await?;

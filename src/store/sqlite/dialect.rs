@@ -50,6 +50,12 @@ pub async fn notify(
     Ok(())
 }
 
+/// Makes the queue's capacity check and its insert one step: they are already, inside
+/// the single writer's transaction.
+pub async fn lock_queue(_conn: &mut DbConnection) -> Result<(), sqlx::Error> {
+    Ok(())
+}
+
 /// The claim's row lock: none, the single writer claims one job at a time.
 pub const SKIP_LOCKED: &str = "";
 
