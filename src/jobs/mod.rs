@@ -130,6 +130,10 @@ async fn recover_expired(inner: Arc<Inner>, mut stop: watch::Receiver<bool>) {
             Ok((requeued, failed)) => {
                 tracing::info!(requeued, failed, "recovered jobs whose lease ran out");
                 inner.wake.notify_one();
+                // A job failed here ends without its worker: its waiters are told.
+                if failed > 0 {
+                    answer_finished_waiters(&inner).await;
+                }
             }
             Err(e) => tracing::warn!(error = %e, "cannot look for jobs whose lease ran out"),
         }
@@ -173,17 +177,22 @@ async fn poll_waiters(inner: Arc<Inner>, mut stop: watch::Receiver<bool>) {
             _ = tick.tick() => {}
             _ = stop.changed() => break,
         }
-        let waiting: Vec<JobId> = inner
-            .waiters
-            .lock()
-            .map(|w| w.keys().cloned().collect())
-            .unwrap_or_default();
-        // In slices, each far below the engines' limits on bound values.
-        for some in waiting.chunks(500) {
-            match inner.store.finished_jobs(some).await {
-                Ok(done) => done.iter().for_each(|job| inner.finished(job)),
-                Err(e) => tracing::warn!(error = %e, "cannot look up the jobs waited for"),
-            }
+        answer_finished_waiters(&inner).await;
+    }
+}
+
+/// Answers this process's `?wait=` waiters whose jobs the database says have ended.
+async fn answer_finished_waiters(inner: &Inner) {
+    let waiting: Vec<JobId> = inner
+        .waiters
+        .lock()
+        .map(|w| w.keys().cloned().collect())
+        .unwrap_or_default();
+    // In slices, each far below the engines' limits on bound values.
+    for some in waiting.chunks(500) {
+        match inner.store.finished_jobs(some).await {
+            Ok(done) => done.iter().for_each(|job| inner.finished(job)),
+            Err(e) => tracing::warn!(error = %e, "cannot look up the jobs waited for"),
         }
     }
 }

@@ -258,3 +258,46 @@ async fn the_queue_capacity_holds_for_submissions_racing_through_two_processes()
     second.stop().await;
     first.stop().await;
 }
+
+#[tokio::test]
+async fn a_wait_is_answered_when_the_lease_checker_fails_its_job() {
+    // No workers of its own: a worker elsewhere claims the job and dies with it, on its
+    // only attempt, and this process's lease checker fails it.
+    let app = spawn_app_with(|c| {
+        c.workers = 0;
+        c.lease = SHORT;
+        c.max_attempts = 1;
+    })
+    .await;
+    let (client, url) = (app.client.clone(), app.url("/api/v1/simulations?wait=60"));
+    let started = std::time::Instant::now();
+    let submission = tokio::spawn(async move {
+        let r = client.post(url).json(&harmonic_request()).send().await;
+        let r = r.expect("the server answers");
+        let status = r.status().as_u16();
+        (status, r.json::<serde_json::Value>().await.expect("JSON"))
+    });
+    // Once the job is queued (its run is listed), the other worker takes it.
+    poll_until("the run to be listed", async || {
+        let (_, page) = app.get_json("/api/v1/runs").await;
+        (page["runs"].as_array().is_some_and(|r| !r.is_empty())).then_some(())
+    })
+    .await;
+    let ghost = Store::open(&app.database).await.expect("open");
+    let claimed = ghost.claim_next_job("ghost/0", SHORT).await.expect("claim");
+    assert!(claimed.is_some(), "the queued job was not there to claim");
+    let (status, run) = submission.await.expect("the submission");
+    let waited = started.elapsed();
+    assert_eq!(
+        (status, &run["status"]),
+        (201, &serde_json::json!("failed")),
+        "{run}"
+    );
+    // The checker fails it within a few leases; the wait ends then, not at its timeout.
+    assert!(
+        waited < Duration::from_secs(40),
+        "answered after {waited:?}"
+    );
+    ghost.close().await;
+    app.stop().await;
+}
