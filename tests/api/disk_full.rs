@@ -83,6 +83,7 @@ fn tmpfs(at: &std::path::Path, size: &str) -> Option<Mounted> {
 /// is killed, then the tmpfs unmounted, then the folder removed.
 struct SmallDisk {
     server: crate::binary::Server,
+    client: reqwest::Client,
     _mounted: Mounted,
     disk: std::path::PathBuf,
     _dir: tempfile::TempDir,
@@ -106,6 +107,7 @@ impl SmallDisk {
         };
         Some(Self {
             server: crate::binary::start_with(&disk.join("full.db"), workers, args),
+            client: reqwest::Client::new(),
             _mounted: mounted,
             disk,
             _dir: dir,
@@ -114,6 +116,33 @@ impl SmallDisk {
 
     fn url(&self, path: &str) -> String {
         format!("{}{path}", self.server.base)
+    }
+
+    /// `POST path` with the JSON `body`: the status and the JSON answer.
+    async fn post(&self, path: &str, body: &serde_json::Value) -> (u16, serde_json::Value) {
+        let r = self.client.post(self.url(path)).json(body).send().await;
+        crate::helpers::status_and_json(r.unwrap()).await
+    }
+
+    /// The document of the job at `link`.
+    async fn job(&self, link: &str) -> serde_json::Value {
+        let r = self.client.get(self.url(link)).send().await.unwrap();
+        assert_eq!(r.status().as_u16(), 200);
+        r.json().await.unwrap()
+    }
+
+    /// Queues runs with 19 kB of notes until one is refused as `507`: the disk is full.
+    async fn fill(&self) {
+        let mut filler = crate::helpers::harmonic_request();
+        filler["notes"] = serde_json::json!("n".repeat(19_000));
+        for n in 0.. {
+            let (status, body) = self.post("/api/v1/simulations", &filler).await;
+            if status == 507 {
+                break;
+            }
+            assert_eq!(status, 202, "{body}");
+            assert!(n < 1_000, "3 MB took 1 000 runs of 19 kB notes");
+        }
     }
 
     /// Space returns: the tmpfs grows to `size`.
@@ -319,12 +348,9 @@ async fn cancelling_on_a_full_disk_is_storage_full_and_changes_nothing_until_spa
     };
     let client = reqwest::Client::new();
     let url = |path: &str| small.url(path);
-    let post = async |path: &str, body: &serde_json::Value| {
-        let r = client.post(url(path)).json(body).send().await.unwrap();
-        let status = r.status().as_u16();
-        (status, r.json::<serde_json::Value>().await.unwrap())
-    };
-    let (status, run) = post("/api/v1/simulations", &crate::helpers::harmonic_request()).await;
+    let (status, run) = small
+        .post("/api/v1/simulations", &crate::helpers::harmonic_request())
+        .await;
     assert_eq!(status, 202, "{run}");
     let simulation_job = run["links"]["job"].as_str().unwrap().to_string();
     let sweep = serde_json::json!({
@@ -335,24 +361,10 @@ async fn cancelling_on_a_full_disk_is_storage_full_and_changes_nothing_until_spa
         },
         "vary": {"k_s": [100, 200]}
     });
-    let (status, queued) = post("/api/v1/sweeps", &sweep).await;
+    let (status, queued) = small.post("/api/v1/sweeps", &sweep).await;
     assert_eq!(status, 202, "{queued}");
     let sweep_job = queued["links"]["job"].as_str().unwrap().to_string();
-    let mut filler = crate::helpers::harmonic_request();
-    filler["notes"] = serde_json::json!("n".repeat(19_000));
-    for n in 0.. {
-        let (status, body) = post("/api/v1/simulations", &filler).await;
-        if status == 507 {
-            break;
-        }
-        assert_eq!(status, 202, "{body}");
-        assert!(n < 1_000, "3 MB took 1 000 runs of 19 kB notes");
-    }
-    let job = async |link: &str| -> serde_json::Value {
-        let r = client.get(url(link)).send().await.unwrap();
-        assert_eq!(r.status().as_u16(), 200);
-        r.json().await.unwrap()
-    };
+    small.fill().await;
     // A cancel is a small write, which the disk may still take (SQLite reuses the room
     // of its write-ahead log once folded): either it is refused as storage_full and the
     // job is untouched, or it is answered and the job is cancelled. Never an answer that
@@ -363,7 +375,7 @@ async fn cancelling_on_a_full_disk_is_storage_full_and_changes_nothing_until_spa
         let status = r.status().as_u16();
         let retry_after = r.headers().get("retry-after").cloned();
         let answer: serde_json::Value = r.json().await.unwrap();
-        let now = job(link).await;
+        let now = small.job(link).await;
         match status {
             507 => {
                 assert_eq!(answer["code"], "storage_full", "{answer}");
@@ -393,8 +405,8 @@ async fn cancelling_on_a_full_disk_is_storage_full_and_changes_nothing_until_spa
         );
     }
     let states: Vec<serde_json::Value> = vec![
-        job(&simulation_job).await["status"].clone(),
-        job(&sweep_job).await["status"].clone(),
+        small.job(&simulation_job).await["status"].clone(),
+        small.job(&sweep_job).await["status"].clone(),
     ];
     assert_eq!(states, ["cancelled", "cancelled"]);
     // And the cancels are in the file, not only in the answers.
@@ -426,16 +438,6 @@ async fn a_sweep_cancelled_while_it_runs_on_a_full_disk_ends_cancelled_without_a
     };
     let client = reqwest::Client::new();
     let url = |path: &str| small.url(path);
-    let post = async |path: &str, body: &serde_json::Value| {
-        let r = client.post(url(path)).json(body).send().await.unwrap();
-        let status = r.status().as_u16();
-        (status, r.json::<serde_json::Value>().await.unwrap())
-    };
-    let job = async |link: &str| -> serde_json::Value {
-        let r = client.get(url(link)).send().await.unwrap();
-        assert_eq!(r.status().as_u16(), 200);
-        r.json().await.unwrap()
-    };
     // 100 000 points of 19 001 samples: 1.9e9 point-samples, near the cap; minutes of
     // work on any machine, so it is still running when it is cancelled.
     let sweep = serde_json::json!({
@@ -449,28 +451,19 @@ async fn a_sweep_cancelled_while_it_runs_on_a_full_disk_ends_cancelled_without_a
             "c_s": {"from": 2, "to": 40, "steps": 500}
         }
     });
-    let (status, queued) = post("/api/v1/sweeps", &sweep).await;
+    let (status, queued) = small.post("/api/v1/sweeps", &sweep).await;
     assert_eq!(status, 202, "{queued}");
     let link = queued["links"]["job"].as_str().unwrap().to_string();
     crate::helpers::poll_until("the sweep to start", async || {
-        (job(&link).await["status"] == "running").then_some(())
+        (small.job(&link).await["status"] == "running").then_some(())
     })
     .await;
-    let mut filler = crate::helpers::harmonic_request();
-    filler["notes"] = serde_json::json!("n".repeat(19_000));
-    for n in 0.. {
-        let (status, body) = post("/api/v1/simulations", &filler).await;
-        if status == 507 {
-            break;
-        }
-        assert_eq!(status, 202, "{body}");
-        assert!(n < 1_000, "3 MB took 1 000 runs of 19 kB notes");
-    }
+    small.fill().await;
     // Either the cancel is refused, and nothing about the job changed, or it is recorded.
     let r = client.delete(url(&link)).send().await.unwrap();
     let status = r.status().as_u16();
     let answer: serde_json::Value = r.json().await.unwrap();
-    let now = job(&link).await;
+    let now = small.job(&link).await;
     match status {
         507 => {
             assert_eq!(answer["code"], "storage_full", "{answer}");
@@ -493,7 +486,7 @@ async fn a_sweep_cancelled_while_it_runs_on_a_full_disk_ends_cancelled_without_a
     let mut seen = now;
     while !crate::helpers::is_final(&seen) && std::time::Instant::now() < deadline {
         tokio::time::sleep(std::time::Duration::from_millis(100)).await;
-        seen = job(&link).await;
+        seen = small.job(&link).await;
     }
     assert!(
         !crate::helpers::is_final(&seen) || seen["status"] == "cancelled",

@@ -140,7 +140,7 @@ async fn answer(response: reqwest::Response) -> Answer {
 }
 
 /// The status and the JSON body of an answer (`Null` when the body is not JSON).
-async fn status_and_json(response: reqwest::Response) -> (u16, Value) {
+pub async fn status_and_json(response: reqwest::Response) -> (u16, Value) {
     let status = response.status().as_u16();
     (status, response.json().await.unwrap_or(Value::Null))
 }
