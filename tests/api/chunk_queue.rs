@@ -1,7 +1,7 @@
 //! A chunked sweep's rows in the queue, on the selected backend (SQLite, or PostgreSQL
 //! with `QUARTERCAR_TEST_BACKEND=postgres`), driven through the store as workers drive
-//! it: the sweep is one job to clients, its progress counts stored parts, the last part
-//! queues the assembly exactly once (also when two last parts are stored at once), a
+//! it: the sweep is one job to clients, its progress counts its parts as far as each has
+//! got, the last part queues the assembly exactly once (also when two last parts are stored at once), a
 //! chunk whose lease ran out is retaken and stored once, a chunk failing after its last
 //! attempt fails the sweep, and a cancel reaches every chunk.
 
@@ -77,9 +77,14 @@ async fn progress_counts_parts_and_two_last_parts_at_once_queue_one_assembly() {
     assert_eq!(progress(&store, &id).await, (JobStatus::Running, 0.0));
     let second = claim(&store, "b/0").await;
     let third = claim(&store, "a/1").await;
+    // Three chunks and the assembly: a quarter per part, a running chunk's own progress
+    // counted as far as it has got.
+    assert!(store.set_progress(&first, 0.5, SHORT).await.is_ok());
+    assert_eq!(progress(&store, &id).await, (JobStatus::Running, 0.125));
     assert!(complete(&store, &first).await);
-    // Three chunks and the assembly: a quarter per stored part.
     assert_eq!(progress(&store, &id).await, (JobStatus::Running, 0.25));
+    assert!(store.set_progress(&second, 0.4, SHORT).await.is_ok());
+    assert_eq!(progress(&store, &id).await, (JobStatus::Running, 0.35));
     let (a, b) = tokio::join!(complete(&store, &second), complete(&store, &third));
     assert!(a && b);
     assert_eq!(progress(&store, &id).await, (JobStatus::Running, 0.75));

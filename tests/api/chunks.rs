@@ -1,7 +1,7 @@
 //! Chunked sweeps through the API, on the selected backend: a sweep above the server's
 //! work per chunk (`sweep_chunk_work`, forced small here) gives exactly the table and
-//! traces it gives in one piece, is one sweep to clients, shows its progress in stored
-//! parts, and a cancel reaches every chunk.
+//! traces it gives in one piece, is one sweep to clients, shows its progress as its
+//! parts make it, and a cancel reaches every chunk.
 
 use crate::helpers::{TestApp, poll_until, spawn_app, spawn_app_with};
 use crate::sweeps::sweep;
@@ -108,7 +108,7 @@ async fn a_chunked_sweep_waited_for_is_answered_when_its_assembly_stores_it() {
 }
 
 #[tokio::test]
-async fn progress_counts_stored_parts_and_a_cancel_reaches_every_chunk() {
+async fn progress_moves_with_the_running_chunk_and_a_cancel_reaches_every_chunk() {
     // One worker, 8 chunks of 1 000 points each: a chunk takes a while even on a fast
     // machine, so the cancel finds the sweep between its first part and its last.
     let app = spawn_app_with(|c| {
@@ -122,17 +122,16 @@ async fn progress_counts_stored_parts_and_a_cancel_reaches_every_chunk() {
     assert_eq!(status, 202, "{accepted}");
     let id = accepted["id"].as_str().unwrap().to_string();
     let path = format!("/api/v1/jobs/{id}");
-    // Progress counts the stored parts: eight chunks and the assembly, ninths.
-    let progress = poll_until("a first part to be stored", async || {
+    // Progress counts the parts, eight chunks and the assembly, each as far as it has got
+    // (exactly, in chunk_queue): it moves before the first part is stored.
+    let progress = poll_until("the first chunk to report progress", async || {
         let (_, job) = app.get_json(&path).await;
         let p = job["progress"].as_f64().unwrap();
         (p > 0.0).then_some((job["status"].clone(), p))
     })
     .await;
     assert_eq!(progress.0, "running");
-    let ninths = progress.1 * 9.0;
-    assert!((ninths - ninths.round()).abs() < 1e-9, "{}", progress.1);
-    assert!((1.0..8.0).contains(&ninths.round()), "{}", progress.1);
+    assert!(progress.1 < 8.0 / 9.0, "{}", progress.1);
 
     let (status, cancelled) = app.delete(&path).await;
     assert_eq!(status, 200, "{cancelled}");

@@ -53,7 +53,12 @@ impl FromRow<'_, DbRow> for ClaimedJob {
     }
 }
 
-const JOB_COLUMNS: &str = "j.seq, j.id, j.kind, r.id as run_id, j.status, j.progress, \
+/// A running chunked sweep's progress is its parts' (each chunk's own, and the assembly's)
+/// over their number; any other job's is its own.
+const JOB_COLUMNS: &str = "j.seq, j.id, j.kind, r.id as run_id, j.status, \
+    case when j.chunks is null or j.status <> 'running' then j.progress \
+    else (select coalesce(sum(c.progress), 0) from jobs c where c.parent_seq = j.seq) \
+    / (j.chunks + 1) end as progress, \
     j.attempts, j.cancel_requested, j.error, j.created_at, j.started_at, j.finished_at, \
     co.id as course_id, tm.id as team_id, pa.id as author_id";
 
