@@ -20,46 +20,21 @@ set -euo pipefail
 
 here="$(cd "$(dirname "$0")" && pwd)"
 repo="$(cd "$here/.." && pwd)"
-bin="${1:-${QUARTERCAR_BIN:-target/debug/quartercar}}"
-case "$bin" in /*) ;; *) bin="$repo/$bin" ;; esac
-if [ ! -x "$bin" ]; then
-    echo "contract.sh: no quartercar binary at $bin (run cargo build, or pass its path)" >&2
-    exit 2
-fi
+name="contract.sh"
+# shellcheck source=server.sh
+. "$here/server.sh"
+qc_binary "$repo" "${1:-}"
 python="${PYTHON:-python3}"
 seed="${SCHEMATHESIS_SEED:-1}"
 max_time="${SCHEMATHESIS_MAX_TIME:-240}"
-
-work="$(mktemp -d)"
-server_pid=""
-cleanup() {
-    if [ -n "$server_pid" ]; then
-        kill "$server_pid" 2>/dev/null || true
-        wait "$server_pid" 2>/dev/null || true
-    fi
-    rm -rf "$work"
-}
-trap cleanup EXIT
+qc_workdir
 
 echo "== contract: virtual environment"
 "$python" -m venv "$work/venv"
 "$work/venv/bin/python" -m pip install --quiet --disable-pip-version-check \
     "schemathesis==4.32.5" "openapi-spec-validator==0.9.0"
 
-"$bin" serve --database "$work/contract.db" --bind 127.0.0.1:0 --workers 1 \
-    >"$work/server.log" 2>&1 &
-server_pid=$!
-url=""
-for _ in $(seq 1 100); do
-    url="$(sed -n 's/.*listening on \(http:[^ ]*\).*/\1/p' "$work/server.log" | head -n 1)"
-    [ -n "$url" ] && break
-    sleep 0.1
-done
-if [ -z "$url" ]; then
-    echo "contract.sh: the server did not start:" >&2
-    cat "$work/server.log" >&2
-    exit 1
-fi
+qc_serve "$work/server.log" --database "$work/contract.db" --workers 1
 
 echo "== contract: the served OpenAPI document is valid"
 "$work/venv/bin/python" - "$url/api/v1/openapi.json" <<'PY'

@@ -13,28 +13,16 @@ set -euo pipefail
 
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 root="$(cd "$here/../.." && pwd)"
-bin="${QUARTERCAR_BIN:-target/debug/quartercar}"
-case "$bin" in /*) ;; *) bin="$root/$bin" ;; esac
-
-if [ ! -x "$bin" ]; then
-  echo "ci.sh: no server binary at $bin (build it with cargo build, or set QUARTERCAR_BIN)" >&2
-  exit 2
-fi
+name="ci.sh"
+# shellcheck source=../../.ci/server.sh
+. "$root/.ci/server.sh"
+qc_binary "$root"
 if ! command -v octave >/dev/null 2>&1; then
   echo "ci.sh: octave is not installed (Debian/Ubuntu: apt-get install octave)" >&2
   exit 2
 fi
 
-work="$(mktemp -d)"
-server_pid=""
-cleanup() {
-  if [ -n "$server_pid" ]; then
-    kill "$server_pid" 2>/dev/null || true
-    wait "$server_pid" 2>/dev/null || true
-  fi
-  rm -rf "$work"
-}
-trap cleanup EXIT
+qc_workdir
 
 # start_server NAME: a fresh class database $work/NAME.db with an instructor
 # token, and the server on it; sets $url, $token and $server_pid.
@@ -48,36 +36,9 @@ start_server() {
     printf '%s\n' "$init_out" >&2
     exit 1
   fi
-  # Port 0: the server picks a free port and says which in its first line.
-  "$bin" serve --bind 127.0.0.1:0 --database "$db" >"$work/$1.log" 2>&1 &
-  server_pid=$!
-  url=""
-  for _ in $(seq 1 100); do
-    url="$(sed -n 's/^listening on \(http:\/\/[0-9.:]*\).*$/\1/p' "$work/$1.log" | head -n 1)"
-    if [ -n "$url" ] && "$bin" health --url "$url/healthz" >/dev/null 2>&1; then
-      break
-    fi
-    if ! kill -0 "$server_pid" 2>/dev/null; then
-      echo "ci.sh: the server exited:" >&2
-      cat "$work/$1.log" >&2
-      exit 1
-    fi
-    url=""
-    sleep 0.1
-  done
-  if [ -z "$url" ]; then
-    echo "ci.sh: the server did not become healthy within 10 s:" >&2
-    cat "$work/$1.log" >&2
-    exit 1
-  fi
+  qc_serve "$work/$1.log" --database "$db"
   export QUARTERCAR_URL="$url" QUARTERCAR_TOKEN="$token"
   echo "ci.sh: server at $url on a fresh database"
-}
-
-stop_server() {
-  kill "$server_pid" 2>/dev/null || true
-  wait "$server_pid" 2>/dev/null || true
-  server_pid=""
 }
 
 octave_run() {
@@ -102,7 +63,7 @@ for transport in $transports; do
       "addpath('$here/tests'); try; n = run_tests(); catch e; disp(e.message); n = 1; end; exit(n > 0)"; then
     status=1
   fi
-  stop_server
+  qc_stop
 done
 
 echo "== examples"

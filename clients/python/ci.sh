@@ -16,25 +16,13 @@ set -euo pipefail
 
 here="$(cd "$(dirname "$0")" && pwd)"
 repo="$(cd "$here/../.." && pwd)"
-bin="${1:-${QUARTERCAR_BIN:-target/debug/quartercar}}"
-case "$bin" in /*) ;; *) bin="$repo/$bin" ;; esac
-if [ ! -x "$bin" ]; then
-    echo "ci.sh: no quartercar binary at $bin (run cargo build, or pass its path)" >&2
-    exit 2
-fi
+name="ci.sh"
+# shellcheck source=../../.ci/server.sh
+. "$repo/.ci/server.sh"
+qc_binary "$repo" "${1:-}"
 python="${PYTHON:-python3}"
 notebook="$repo/examples/notebook/quarter_car_lab.ipynb"
-
-work="$(mktemp -d)"
-server_pid=""
-cleanup() {
-    if [ -n "$server_pid" ]; then
-        kill "$server_pid" 2>/dev/null || true
-        wait "$server_pid" 2>/dev/null || true
-    fi
-    rm -rf "$work"
-}
-trap cleanup EXIT
+qc_workdir
 
 echo "== notebook: committed without outputs"
 "$python" "$repo/examples/notebook/run_notebook.py" --check-clean "$notebook"
@@ -55,19 +43,7 @@ if [ -z "$token" ]; then
     echo "ci.sh: admin init printed no token" >&2
     exit 1
 fi
-"$bin" serve --database "$db" --bind 127.0.0.1:0 --workers 2 >"$work/server.log" 2>&1 &
-server_pid=$!
-url=""
-for _ in $(seq 1 100); do
-    url="$(sed -n 's/.*listening on \(http:[^ ]*\).*/\1/p' "$work/server.log" | head -n 1)"
-    [ -n "$url" ] && break
-    sleep 0.1
-done
-if [ -z "$url" ]; then
-    echo "ci.sh: the server did not start:" >&2
-    cat "$work/server.log" >&2
-    exit 1
-fi
+qc_serve "$work/server.log" --database "$db" --workers 2
 export QUARTERCAR_URL="$url" QUARTERCAR_TOKEN="$token"
 passed=0
 failed=0
