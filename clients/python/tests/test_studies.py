@@ -25,9 +25,10 @@ def test_fit_follows_its_job(qc, experiment):
 
 
 def test_fit_times_out_and_can_be_cancelled(qc, experiment, capsys):
-    # a fit with friction takes ~10 s: the client polls (with a tqdm bar when installed)
+    # wait=0: the client gives up at its first look, however fast the machine finishes
+    # the fit (the progress bar is shown first, when tqdm is installed)
     with pytest.raises(quartercar.JobTimeout) as err:
-        qc.fit(experiment["id"], model=BENCH, free=["k_s", "c_s", "f_c_s"], wait=3)
+        qc.fit(experiment["id"], model=BENCH, free=["k_s", "c_s", "f_c_s"], wait=0)
     printed = capsys.readouterr().err
     if quartercar._optional.tqdm() is not None:
         assert "fit" in printed and "%" in printed
