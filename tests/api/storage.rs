@@ -61,10 +61,15 @@ async fn sqlite_bytes_and_values(db: &std::path::Path) -> (f64, i64) {
 
 /// The size on disk of the vacuumed tables of runs (rows, out-of-line values and
 /// indexes: the database's fixed catalog is not the runs' cost) and the number of stored
-/// values.
+/// values. The rows a run updates as it goes (its run and job rows: status, progress) are
+/// rewritten compactly first, as SQLite's `vacuum` rewrites its whole file: otherwise the
+/// pages their old versions spread over, which depend on when the updates met
+/// autovacuum, would count as the samples' cost. The channels are written once.
 async fn postgres_bytes_and_values(database: &str) -> (f64, i64) {
     let pool = sqlx::PgPool::connect(database).await.unwrap();
-    sqlx::raw_sql("vacuum").execute(&pool).await.unwrap();
+    for statement in ["vacuum full runs, jobs", "vacuum"] {
+        sqlx::raw_sql(statement).execute(&pool).await.unwrap();
+    }
     let values: i64 = sqlx::query("select sum(length(data))::bigint / 8 from run_channels")
         .fetch_one(&pool)
         .await
