@@ -97,7 +97,7 @@ async fn compare_100k(client: &reqwest::Client, base: &str) -> [f64; 3] {
 /// `GET /api/v1/runs` (first page and a filtered one) on a database of 10 000 runs.
 async fn list_10k() -> f64 {
     use quartercar::jobs::JobSpec;
-    use quartercar::store::{JobId, Owner, Store};
+    use quartercar::store::{JobId, NewJob, Owner, Store};
     use quartercar::wire::simulation::SimulationRequest;
     let dir = tempfile::tempdir().expect("temp dir");
     let db = dir.path().join("list.db");
@@ -115,7 +115,10 @@ async fn list_10k() -> f64 {
         .expect("request");
         let sim = request.validate(usize::MAX).expect("valid");
         store
-            .insert_simulation(&JobId::new(), &sim, &spec, usize::MAX, &Owner::NONE)
+            .insert_simulation(
+                &NewJob::new(&JobId::new(), &spec, usize::MAX, &Owner::NONE),
+                &sim,
+            )
             .await
             .expect("insert");
     }

@@ -67,6 +67,17 @@ pub struct Membership {
 }
 
 impl Actor {
+    /// Who the caller is, as a stable text no other caller has: `local`, `person:` and
+    /// their id, or `bench:` and the token's id.
+    #[must_use]
+    pub fn principal(&self) -> String {
+        match self {
+            Self::LocalOwner => "local".into(),
+            Self::Person(p) => format!("person:{}", p.id),
+            Self::Bench(b) => format!("bench:{}", b.token),
+        }
+    }
+
     /// The scopes the credential carries (every scope for the local owner).
     #[must_use]
     pub fn scopes(&self) -> Scopes {

@@ -221,6 +221,13 @@ impl From<StoreError> for ApiError {
                 err.retry_after_s = Some(1);
                 err
             }
+            StoreError::KeyReused => Self::new(
+                StatusCode::UNPROCESSABLE_ENTITY,
+                "idempotency_key_reused",
+                "Idempotency key reused",
+                "this Idempotency-Key came before with another request; a new request needs a new key",
+            )
+            .with("parameter", "Idempotency-Key"),
             StoreError::Busy => {
                 let mut err = Self::new(
                     StatusCode::SERVICE_UNAVAILABLE,
@@ -238,6 +245,17 @@ impl From<StoreError> for ApiError {
                     "unavailable",
                     "Database unavailable",
                     "the database cannot be reached: nothing was stored; retry shortly",
+                );
+                err.retry_after_s = Some(5);
+                err
+            }
+            StoreError::Unconfirmed => {
+                tracing::error!("the database went away while a job was being committed");
+                let mut err = Self::new(
+                    StatusCode::SERVICE_UNAVAILABLE,
+                    "unavailable",
+                    "Database unavailable",
+                    "the database went away while the job was being committed, so it may have been queued; repeat the request with the same Idempotency-Key to learn which",
                 );
                 err.retry_after_s = Some(5);
                 err

@@ -4,7 +4,9 @@
 use super::AppState;
 use super::error::ApiResult;
 use super::extract::{Acting, AppJson, AppPath, AppQuery};
+use super::idempotency::{IdempotencyKey, KeyHeader};
 use super::simulations::{WaitQuery, created_or_accepted, parse_wait};
+use crate::service::Submit;
 use crate::store::{JobId, JobKind};
 use crate::wire::fit::FitRequest;
 use crate::wire::views::{StudyPage, StudyView};
@@ -18,7 +20,7 @@ use axum::response::Response;
 /// and correlations, RMS residuals before and after, iterations and the stop reason, the
 /// model-choice table (viscous vs viscous + Coulomb, AIC/BIC, verdict) and the id of the
 /// stored simulated run of the fitted model.
-#[utoipa::path(post, path = "/fits", tag = "fits", params(WaitQuery), request_body = FitRequest,
+#[utoipa::path(post, path = "/fits", tag = "fits", params(WaitQuery, KeyHeader), request_body = FitRequest,
     responses(
         (status = 201, body = StudyView, description = "finished within `wait`"),
         (status = 202, body = StudyView, description = "queued"),
@@ -28,10 +30,14 @@ pub async fn create_fit(
     State(state): State<AppState>,
     Acting(actor): Acting,
     AppQuery(q): AppQuery<WaitQuery>,
+    key: IdempotencyKey,
     AppJson(request): AppJson<FitRequest>,
 ) -> ApiResult<Response> {
-    let wait = parse_wait(q.wait)?;
-    let done = state.service.fit(&actor, request, wait).await?;
+    let how = Submit {
+        wait: parse_wait(q.wait)?,
+        retry: key.retry("fits", &request),
+    };
+    let done = state.service.fit(&actor, request, &how).await?;
     let view = StudyView::from(&done.value);
     let location = view.links.get("self").cloned().unwrap_or_default();
     Ok(created_or_accepted(done.finished, &location, view))

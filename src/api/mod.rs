@@ -17,6 +17,7 @@ pub mod extract;
 pub mod fits;
 pub mod health;
 pub mod hosts;
+pub mod idempotency;
 pub mod jobs;
 pub mod locale;
 pub mod login_limit;

@@ -2,7 +2,9 @@
 
 use super::error::{ApiError, ApiResult};
 use super::extract::{Acting, AppJson, AppQuery};
+use super::idempotency::{IdempotencyKey, KeyHeader};
 use super::{AppState, located};
+use crate::service::Submit;
 use crate::wire::simulation::SimulationRequest;
 use crate::wire::views::RunView;
 use axum::extract::State;
@@ -40,7 +42,7 @@ pub fn parse_wait(wait: Option<f64>) -> ApiResult<Option<Duration>> {
 }
 
 /// Queues a simulation.
-#[utoipa::path(post, path = "/simulations", tag = "simulations", params(WaitQuery),
+#[utoipa::path(post, path = "/simulations", tag = "simulations", params(WaitQuery, KeyHeader),
     request_body = SimulationRequest,
     responses(
         (status = 201, body = RunView, description = "finished within `wait`"),
@@ -52,11 +54,15 @@ pub async fn create_simulation(
     State(state): State<AppState>,
     Acting(actor): Acting,
     AppQuery(q): AppQuery<WaitQuery>,
+    key: IdempotencyKey,
     AppJson(request): AppJson<SimulationRequest>,
 ) -> ApiResult<Response> {
-    let wait = parse_wait(q.wait)?;
+    let how = Submit {
+        wait: parse_wait(q.wait)?,
+        retry: key.retry("simulations", &request),
+    };
     let sim = request.validate(state.service.limits().max_samples)?;
-    let done = state.service.simulate(&actor, sim, wait).await?;
+    let done = state.service.simulate(&actor, sim, &how).await?;
     let location = format!("/api/v1/runs/{}", done.value.id);
     Ok(created_or_accepted(
         done.finished,

@@ -3,9 +3,11 @@
 use super::AppState;
 use super::error::ApiResult;
 use super::extract::{Acting, AppJson, AppPath, AppQuery};
+use super::idempotency::{IdempotencyKey, KeyHeader};
 use super::samples::{SampleFormat, download_name};
 use super::simulations::{WaitQuery, created_or_accepted, parse_wait};
 use crate::export::columns_csv;
+use crate::service::Submit;
 use crate::service::studies::sweep_table;
 use crate::store::{JobId, JobKind};
 use crate::wire::sweep::SweepRequest;
@@ -19,7 +21,7 @@ use serde::Deserialize;
 ///
 /// The result holds `points`, `vary`, `columns`, the scale `factors` (when scaled), the
 /// stored `traces`, and the columnar `table` (`{"k_s": [...], "body_f_hz": [...]}`).
-#[utoipa::path(post, path = "/sweeps", tag = "sweeps", params(WaitQuery), request_body = SweepRequest,
+#[utoipa::path(post, path = "/sweeps", tag = "sweeps", params(WaitQuery, KeyHeader), request_body = SweepRequest,
     responses(
         (status = 201, body = StudyView, description = "finished within `wait`"),
         (status = 202, body = StudyView, description = "queued"),
@@ -29,10 +31,14 @@ pub async fn create_sweep(
     State(state): State<AppState>,
     Acting(actor): Acting,
     AppQuery(q): AppQuery<WaitQuery>,
+    key: IdempotencyKey,
     AppJson(request): AppJson<SweepRequest>,
 ) -> ApiResult<Response> {
-    let wait = parse_wait(q.wait)?;
-    let done = state.service.sweep(&actor, request, wait).await?;
+    let how = Submit {
+        wait: parse_wait(q.wait)?,
+        retry: key.retry("sweeps", &request),
+    };
+    let done = state.service.sweep(&actor, request, &how).await?;
     let view = StudyView::from(&done.value);
     let location = view.links.get("self").cloned().unwrap_or_default();
     Ok(created_or_accepted(done.finished, &location, view))

@@ -666,6 +666,18 @@ pub const PT_BR: &[Entry] = &[
         "o banco de dados está fora de alcance: nada foi gravado; tente de novo daqui a pouco",
     ),
     entry(
+        "the database went away while the job was being committed, so it may have been queued; repeat the request with the same Idempotency-Key to learn which",
+        "o banco de dados caiu enquanto a tarefa era gravada, então ela pode ter entrado na fila; repita a requisição com o mesmo Idempotency-Key para saber",
+    ),
+    entry(
+        "this Idempotency-Key came before with another request; a new request needs a new key",
+        "este Idempotency-Key já veio com outra requisição; uma requisição nova precisa de uma chave nova",
+    ),
+    entry(
+        "Idempotency-Key must be one key of 1 to {max} visible ASCII characters",
+        "Idempotency-Key deve ser uma só chave de 1 a {max} caracteres ASCII visíveis",
+    ),
+    entry(
         "the server failed to handle the request; it has been logged",
         "o servidor não conseguiu atender a requisição; a falha foi registrada",
     ),

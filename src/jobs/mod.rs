@@ -28,7 +28,9 @@ pub use spec::{FitJob, JobSpec, Submission};
 
 use crate::model::budget::Budget;
 use crate::model::spec::DEFAULT_MAX_SAMPLES;
-use crate::store::{JobId, Owner, QueueEvent, RunId, Store, StoreError};
+use crate::store::{
+    JobId, KeyedJob, NewJob, Owner, QueueEvent, RunId, Store, StoreError, SubmissionKey,
+};
 use std::collections::HashMap;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, Mutex};
@@ -98,6 +100,15 @@ pub(crate) struct Inner {
 }
 
 impl Inner {
+    /// Registers a waiter for `job`'s end.
+    fn waiter(&self, job: &JobId) -> oneshot::Receiver<()> {
+        let (tx, rx) = oneshot::channel();
+        if let Ok(mut w) = self.waiters.lock() {
+            w.entry(job.clone()).or_default().push(tx);
+        }
+        rx
+    }
+
     /// Wakes everyone waiting for `job`.
     pub(crate) fn finished(&self, job: &JobId) {
         let senders = self
@@ -310,54 +321,57 @@ impl Jobs {
     /// Commits a job (with its run, for a simulation) and wakes a worker. With `wait`, a
     /// completion signal is registered before the job exists, so none can be missed.
     ///
+    /// With a submission `key`, the job that key already queued is answered instead,
+    /// whatever its status, when it was queued for the same request: a retry of a
+    /// submission whose answer was lost queues nothing more.
+    ///
     /// # Errors
-    /// [`StoreError::QueueFull`] when the queue is at capacity; database errors.
+    /// [`StoreError::QueueFull`] when the queue is at capacity; [`StoreError::KeyReused`]
+    /// when the key queued a job for another request; database errors.
     pub async fn submit(
         &self,
         submission: Submission,
         owner: &Owner,
         wait: bool,
+        key: Option<SubmissionKey>,
     ) -> Result<Submitted, StoreError> {
-        let job_id = JobId::new();
-        let done = wait.then(|| {
-            let (tx, rx) = oneshot::channel();
-            if let Ok(mut w) = self.inner.waiters.lock() {
-                w.entry(job_id.clone()).or_default().push(tx);
-            }
-            rx
-        });
-        let capacity = self.inner.config.queue_capacity;
         let spec = JobSpec::of(&submission);
         let text = spec.encode()?;
+        if let Some(key) = &key
+            && let Some(queued) = self.inner.store.job_by_key(&key.key).await?
+        {
+            return self.queued_before(queued, key, wait).await;
+        }
+        let job_id = JobId::new();
+        let done = wait.then(|| self.inner.waiter(&job_id));
+        let job = NewJob {
+            key: key.as_ref(),
+            ..NewJob::new(&job_id, &text, self.inner.config.queue_capacity, owner)
+        };
         let store = &self.inner.store;
         let queued = match &submission {
-            Submission::Simulation(sim) => store
-                .insert_simulation(&job_id, sim, &text, capacity, owner)
-                .await
-                .map(Some),
+            Submission::Simulation(sim) => store.insert_simulation(&job, sim).await.map(Some),
             Submission::Sweep(request) => {
                 let config = &self.inner.config;
                 match chunks::plan(request, config.max_samples, config.sweep_chunk_work) {
-                    Ok(Some(chunks)) => store
-                        .insert_chunked_sweep(&job_id, &text, &chunks, capacity, owner)
-                        .await
-                        .map(|()| None),
-                    Ok(None) => store
-                        .insert_study(&job_id, spec.kind(), &text, capacity, owner)
-                        .await
-                        .map(|()| None),
+                    Ok(Some(chunks)) => store.insert_chunked_sweep(&job, &chunks).await,
+                    Ok(None) => store.insert_study(&job, spec.kind()).await,
                     Err(e) => Err(e),
                 }
+                .map(|()| None)
             }
-            Submission::Fit(_) => store
-                .insert_study(&job_id, spec.kind(), &text, capacity, owner)
-                .await
-                .map(|()| None),
+            Submission::Fit(_) => store.insert_study(&job, spec.kind()).await.map(|()| None),
         };
         let run_id = match queued {
             Ok(run_id) => run_id,
             Err(e) => {
                 self.inner.finished(&job_id);
+                // A retry that raced the first submission of its key, which committed first.
+                if let (StoreError::Conflict(_), Some(key)) = (&e, &key)
+                    && let Some(queued) = self.inner.store.job_by_key(&key.key).await?
+                {
+                    return self.queued_before(queued, key, wait).await;
+                }
                 return Err(e);
             }
         };
@@ -365,6 +379,38 @@ impl Jobs {
         Ok(Submitted {
             job_id,
             run_id,
+            done,
+            stopping: self.inner.stopping.clone(),
+        })
+    }
+
+    /// The answer to a submission whose key queued `queued` before: that job, waited
+    /// for like a new one (at once when it has finished, read again once the waiter is
+    /// registered so that an end in between is not missed).
+    async fn queued_before(
+        &self,
+        queued: KeyedJob,
+        key: &SubmissionKey,
+        wait: bool,
+    ) -> Result<Submitted, StoreError> {
+        if queued.request != key.request {
+            return Err(StoreError::KeyReused);
+        }
+        let done = wait.then(|| self.inner.waiter(&queued.id));
+        let ended = queued.status.is_final()
+            || (wait
+                && self
+                    .inner
+                    .store
+                    .job_by_key(&key.key)
+                    .await?
+                    .is_some_and(|now| now.status.is_final()));
+        if ended {
+            self.inner.finished(&queued.id);
+        }
+        Ok(Submitted {
+            job_id: queued.id,
+            run_id: queued.run_id,
             done,
             stopping: self.inner.stopping.clone(),
         })

@@ -20,11 +20,13 @@ pub mod simulations;
 pub mod spectrum;
 pub mod storage;
 pub mod studies;
+mod submit;
 pub mod token_cache;
 
 pub use crate::access::Actor;
 pub use error::ServiceError;
 pub use identity::IdentityError;
+pub use submit::{Retry, Submit};
 
 use crate::ingest::Limits;
 use crate::jobs::Jobs;

@@ -1,7 +1,7 @@
 //! Fits, sweeps and jobs: queueing a study (optionally waiting for it), reading it back,
 //! following and cancelling any job.
 
-use super::{Actor, Service, ServiceError, Waited};
+use super::{Actor, Service, ServiceError, Submit, Waited};
 use crate::access::Scope;
 use crate::analysis::track_fit::track_of;
 use crate::jobs::FitJob;
@@ -10,21 +10,15 @@ use crate::model::validation::ValidationError;
 use crate::store::{CancelOutcome, JobId, JobKind, RunId, RunKind, StoredJob, StudyFilter};
 use crate::wire::fit::FitRequest;
 use crate::wire::sweep::SweepRequest;
-use std::time::Duration;
 
 impl Service {
     async fn submit_study(
         &self,
         actor: &Actor,
         submission: Submission,
-        wait: Option<Duration>,
+        how: &Submit,
     ) -> Result<Waited<StoredJob>, ServiceError> {
-        let owner = actor.home().map_err(ServiceError::denied("course"))?;
-        let mut submitted = self.jobs.submit(submission, &owner, wait.is_some()).await?;
-        let finished = match wait {
-            Some(w) => submitted.wait(w).await,
-            None => false,
-        };
+        let (submitted, finished) = self.queue(actor, submission, how).await?;
         Ok(Waited {
             value: self.store.get_job(&submitted.job_id).await?,
             finished,
@@ -36,12 +30,12 @@ impl Service {
     ///
     /// # Errors
     /// `invalid_parameters` at `/experiment` for an unknown or unusable experiment, or at
-    /// the fields at fault; `queue_full`; storage errors.
+    /// the fields at fault; `queue_full`; `idempotency_key_reused`; storage errors.
     pub async fn fit(
         &self,
         actor: &Actor,
         request: FitRequest,
-        wait: Option<Duration>,
+        how: &Submit,
     ) -> Result<Waited<StoredJob>, ServiceError> {
         let bad_experiment = |message: String| ValidationError::single("/experiment", message);
         let id = RunId::from_client(&request.experiment);
@@ -68,23 +62,23 @@ impl Service {
             experiment_name: run.meta.name,
             experiment_tags: run.meta.tags,
         };
-        self.submit_study(actor, Submission::Fit(Box::new(job)), wait)
+        self.submit_study(actor, Submission::Fit(Box::new(job)), how)
             .await
     }
 
     /// Queues a sweep, after validating it under the server's sample limit.
     ///
     /// # Errors
-    /// `invalid_parameters` at the fields at fault; `queue_full`; storage errors.
+    /// `invalid_parameters` at the fields at fault; `queue_full`; `idempotency_key_reused`; storage errors.
     pub async fn sweep(
         &self,
         actor: &Actor,
         request: SweepRequest,
-        wait: Option<Duration>,
+        how: &Submit,
     ) -> Result<Waited<StoredJob>, ServiceError> {
         actor.home().map_err(ServiceError::denied("course"))?;
         request.clone().validate(self.limits.max_samples)?;
-        self.submit_study(actor, Submission::Sweep(Box::new(request)), wait)
+        self.submit_study(actor, Submission::Sweep(Box::new(request)), how)
             .await
     }
 

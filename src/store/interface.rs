@@ -5,10 +5,10 @@
 
 use super::{
     AuditEntry, CancelOutcome, ClaimedJob, Course, CourseId, Engine, JobId, JobKind, JobStatus,
-    Memberships, NewAudit, NewCourse, NewExperiment, NewMember, NewToken, Original, Owner, Person,
-    PersonId, RosterEntry, RunFilter, RunId, SessionInfo, Store, StoreError, Stored, StoredJob,
-    StoredRun, StudyFilter, StudyRun, Team, TeamId, TokenCheck, TokenGrant, TokenId, TokenInfo,
-    UnkeyedExperiment,
+    KeyedJob, Memberships, NewAudit, NewCourse, NewExperiment, NewJob, NewMember, NewToken,
+    Original, Person, PersonId, RosterEntry, RunFilter, RunId, SessionInfo, Store, StoreError,
+    Stored, StoredJob, StoredRun, StudyFilter, StudyRun, Team, TeamId, TokenCheck, TokenGrant,
+    TokenId, TokenInfo, UnkeyedExperiment,
 };
 use crate::access::Role;
 use crate::model::channels::Channel;
@@ -313,12 +313,13 @@ interface! {
     pub async fn course_audit( &self, course: &CourseId, before_seq: Option<i64>, limit: i64) -> Result<Vec<AuditEntry>, StoreError>;
 
     // runs
-    /// Inserts a run and its queued job `job_id` (whose spec is `job_spec`) in one
-    /// transaction, unless `capacity` jobs are already waiting. Returns the run's id.
+    /// Inserts the run of `sim` and its queued job in one transaction, unless the job's
+    /// capacity of jobs are already waiting. Returns the run's id.
     ///
     /// # Errors
-    /// [`StoreError::QueueFull`] at capacity; database errors.
-    pub async fn insert_simulation( &self, job_id: &JobId, sim: &Simulation, job_spec: &str, capacity: usize, owner: &Owner) -> Result<RunId, StoreError>;
+    /// [`StoreError::QueueFull`] at capacity; [`StoreError::Conflict`] when a job with
+    /// the same key exists; database errors.
+    pub async fn insert_simulation( &self, job: &NewJob<'_>, sim: &Simulation) -> Result<RunId, StoreError>;
     /// One run by its public id.
     ///
     /// # Errors
@@ -404,12 +405,19 @@ interface! {
     /// # Errors
     /// Database errors.
     pub async fn complete_simulation( &self, job: &ClaimedJob, channels: &[(&str, &[f64])], analysis: &Value, n_samples: usize) -> Result<bool, StoreError>;
-    /// Queues a fit or sweep (`kind`) with its spec, unless `capacity` jobs are already
-    /// waiting. Returns the job's public id.
+    /// Queues a fit or sweep (`kind`), unless the job's capacity of jobs are already
+    /// waiting.
     ///
     /// # Errors
-    /// [`StoreError::QueueFull`] at capacity; database errors.
-    pub async fn insert_study( &self, id: &JobId, kind: JobKind, spec_json: &str, capacity: usize, owner: &Owner) -> Result<(), StoreError>;
+    /// [`StoreError::QueueFull`] at capacity; [`StoreError::Conflict`] when a job with
+    /// the same key exists; database errors.
+    pub async fn insert_study( &self, job: &NewJob<'_>, kind: JobKind) -> Result<(), StoreError>;
+    /// The job queued with the submission key `key` (a [`crate::store::SubmissionKey`]'s),
+    /// if any, read where writes go (so a job just committed is found).
+    ///
+    /// # Errors
+    /// Database errors.
+    pub async fn job_by_key(&self, key: &str) -> Result<Option<KeyedJob>, StoreError>;
     /// Stores a study's result and the runs it produced, and marks it `succeeded`,
     /// all in one transaction; a chunked sweep's assembly stores them on its sweep.
     /// Returns `false` (storing nothing) when the job is no longer running in this
@@ -418,13 +426,14 @@ interface! {
     /// # Errors
     /// Database errors.
     pub async fn complete_study( &self, job: &ClaimedJob, result_json: &str, runs: &[StudyRun<'_>]) -> Result<bool, StoreError>;
-    /// Queues a sweep as chunks (see [`crate::store::jobs`]): the sweep `id` with its spec,
-    /// which no worker claims, and one child job per spec of `chunks`, in point order,
-    /// unless `capacity` jobs are already waiting (the sweep counts as one).
+    /// Queues a sweep as chunks (see [`crate::store::jobs`]): the sweep `job`, which no
+    /// worker claims, and one child job per spec of `chunks`, in point order, unless the
+    /// job's capacity of jobs are already waiting (the sweep counts as one).
     ///
     /// # Errors
-    /// [`StoreError::QueueFull`] at capacity; database errors.
-    pub async fn insert_chunked_sweep( &self, id: &JobId, spec_json: &str, chunks: &[String], capacity: usize, owner: &Owner) -> Result<(), StoreError>;
+    /// [`StoreError::QueueFull`] at capacity; [`StoreError::Conflict`] when a job with
+    /// the same key exists; database errors.
+    pub async fn insert_chunked_sweep( &self, job: &NewJob<'_>, chunks: &[String]) -> Result<(), StoreError>;
     /// Stores a running chunk's part of its sweep's table and counts it on the sweep; the
     /// last part queues the sweep's assembly (spec `assembly_spec`), exactly once. Returns
     /// `false` when the chunk is no longer running in this attempt (nothing stored), or

@@ -30,6 +30,53 @@ use super::owner::{Owner, Visibility};
 use crate::model::spec::Simulation;
 use serde_json::Value;
 
+/// A job to queue: what every new job row holds besides its kind.
+#[derive(Debug, Clone, Copy)]
+pub struct NewJob<'a> {
+    pub id: &'a JobId,
+    /// Its specification, as the JSON text its submitter wrote.
+    pub spec: &'a str,
+    /// It is refused when this many jobs are already waiting.
+    pub capacity: usize,
+    pub owner: &'a Owner,
+    /// The key of a submission that may be retried.
+    pub key: Option<&'a SubmissionKey>,
+}
+
+impl<'a> NewJob<'a> {
+    /// A job without a key.
+    #[must_use]
+    pub fn new(id: &'a JobId, spec: &'a str, capacity: usize, owner: &'a Owner) -> Self {
+        Self {
+            id,
+            spec,
+            capacity,
+            owner,
+            key: None,
+        }
+    }
+}
+
+/// What makes a submission retryable: the digest (SHA-256, hex) of its caller and the
+/// `Idempotency-Key` they chose, unique among jobs, and the fingerprint of its request,
+/// which a retry must repeat.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct SubmissionKey {
+    pub key: String,
+    pub request: String,
+}
+
+/// The job a [`SubmissionKey`] queued.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct KeyedJob {
+    pub id: JobId,
+    /// A simulation's run.
+    pub run_id: Option<RunId>,
+    pub status: JobStatus,
+    /// The fingerprint of the request it was queued for.
+    pub request: String,
+}
+
 /// A job as clients see it.
 #[derive(Debug, Clone, PartialEq)]
 pub struct StoredJob {

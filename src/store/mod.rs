@@ -100,7 +100,10 @@ pub use copy::copy_database;
 pub use courses::{Course, NewCourse, Team};
 pub use experiments::{NewExperiment, Original, Stored, UnkeyedExperiment};
 pub use ids::{CourseId, JobId, PersonId, RunId, TeamId, TokenId};
-pub use jobs::{CancelOutcome, ClaimedJob, ParentJob, StoredJob, StudyFilter, StudyRun};
+pub use jobs::{
+    CancelOutcome, ClaimedJob, KeyedJob, NewJob, ParentJob, StoredJob, StudyFilter, StudyRun,
+    SubmissionKey,
+};
 pub use kinds::{JobKind, JobStatus, RunKind, RunStatus};
 pub use owner::{Owner, OwnerNames, Visibility};
 pub use people::{Membership, Memberships, NewMember, Person, RosterEntry};
@@ -132,6 +135,9 @@ pub enum StoreError {
     /// A value the store checks (a time, a team of another course) is not acceptable.
     #[error("{0}")]
     Invalid(String),
+    /// A submission's `Idempotency-Key` already queued a job of another specification.
+    #[error("the idempotency key was used for another request")]
+    KeyReused,
     /// The job queue is at capacity.
     #[error("the job queue is full ({capacity} jobs waiting)")]
     QueueFull { capacity: usize },
@@ -143,6 +149,10 @@ pub enum StoreError {
     /// once it is back.
     #[error("the database cannot be reached")]
     Unavailable,
+    /// The connection broke while a submitted job was being committed: it may or may not
+    /// have been queued (a retry under the same `Idempotency-Key` tells which).
+    #[error("the database went away while the job was being committed")]
+    Unconfirmed,
     /// The disk (or the database's page limit) is full: the write was not committed.
     #[error("the database or its disk is full")]
     Full,
@@ -367,6 +377,15 @@ impl Store {
 
 /// Writes within this long of the last one are skipped (`last_used_at`, `last_seen_at`).
 const TOUCH_EVERY: Duration = Duration::from_secs(60);
+
+/// Maps an error of a submission's commit: a broken connection leaves its outcome unknown
+/// ([`StoreError::Unconfirmed`]); any other error means it was not committed.
+fn unconfirmed(e: sqlx::Error) -> StoreError {
+    match StoreError::from(e) {
+        StoreError::Unavailable => StoreError::Unconfirmed,
+        other => other,
+    }
+}
 
 /// Maps a database error to [`StoreError::Conflict`] naming `what` when it is a unique
 /// constraint's violation (a name or id already taken), else to the database error.

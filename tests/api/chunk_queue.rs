@@ -7,7 +7,8 @@
 
 use crate::queue::{SHORT, claim, expire, fresh_store};
 use quartercar::store::{
-    CancelOutcome, ClaimedJob, JobId, JobKind, JobStatus, Owner, Store, StoreError, StudyFilter,
+    CancelOutcome, ClaimedJob, JobId, JobKind, JobStatus, NewJob, Owner, Store, StoreError,
+    StudyFilter,
 };
 use std::time::Duration;
 
@@ -20,7 +21,10 @@ async fn queue_sweep(store: &Store, n: usize) -> JobId {
         .map(|k| format!(r#"{{"kind":"sweep_chunk","from":{k},"to":{}}}"#, k + 1))
         .collect();
     store
-        .insert_chunked_sweep(&id, r#"{"kind":"sweep"}"#, &chunks, 10, &Owner::NONE)
+        .insert_chunked_sweep(
+            &NewJob::new(&id, r#"{"kind":"sweep"}"#, 10, &Owner::NONE),
+            &chunks,
+        )
         .await
         .expect("queue");
     id

@@ -21,6 +21,7 @@ mod disk_full;
 mod experiments;
 mod fits;
 mod helpers;
+mod idempotency;
 mod jobs;
 mod language;
 mod lists;

@@ -8,7 +8,7 @@
 //! every process at once.
 
 use crate::helpers::{harmonic_request, poll_until, spawn_app_with};
-use quartercar::store::{ClaimedJob, JobId, JobKind, JobStatus, Owner, Store};
+use quartercar::store::{ClaimedJob, JobId, JobKind, JobStatus, NewJob, Owner, Store};
 use std::time::Duration;
 
 /// A fresh store of the selected backend, and the folder of its SQLite file.
@@ -50,7 +50,10 @@ async fn waiters_find_finished_jobs_only_never_jobs_not_stored_yet() {
     let (queued, done, unknown) = (JobId::new(), JobId::new(), JobId::new());
     for id in [&queued, &done] {
         store
-            .insert_study(id, JobKind::Sweep, r#"{"kind":"sweep"}"#, 10, &Owner::NONE)
+            .insert_study(
+                &NewJob::new(id, r#"{"kind":"sweep"}"#, 10, &Owner::NONE),
+                JobKind::Sweep,
+            )
             .await
             .expect("queue");
     }
@@ -75,7 +78,10 @@ async fn a_lost_lease_is_taken_over_and_the_result_is_stored_once() {
     let (store, _dir) = fresh_store().await;
     let id = JobId::new();
     store
-        .insert_study(&id, JobKind::Sweep, r#"{"kind":"sweep"}"#, 10, &Owner::NONE)
+        .insert_study(
+            &NewJob::new(&id, r#"{"kind":"sweep"}"#, 10, &Owner::NONE),
+            JobKind::Sweep,
+        )
         .await
         .expect("queue");
 
@@ -137,7 +143,10 @@ async fn a_job_whose_workers_keep_dying_fails_after_its_last_attempt() {
     let (store, _dir) = fresh_store().await;
     let id = JobId::new();
     store
-        .insert_study(&id, JobKind::Sweep, r#"{"kind":"sweep"}"#, 10, &Owner::NONE)
+        .insert_study(
+            &NewJob::new(&id, r#"{"kind":"sweep"}"#, 10, &Owner::NONE),
+            JobKind::Sweep,
+        )
         .await
         .expect("queue");
     claim(&store, "a/0").await;

@@ -8,9 +8,8 @@ use super::dialect::*;
 use super::jobs::{ensure_room, insert_study_row};
 use super::owner::OWNER_COLUMNS;
 use crate::store::ids::JobId;
-use crate::store::jobs::ClaimedJob;
+use crate::store::jobs::{ClaimedJob, NewJob};
 use crate::store::kinds::{JobKind, JobStatus};
-use crate::store::owner::Owner;
 use crate::store::{DONE_CHANNEL, QUEUED_CHANNEL, StoreError};
 
 /// The reason stored on a child whose sweep ended (cancelled or failed) before it did.
@@ -65,28 +64,17 @@ pub(super) async fn end_sweep(
 impl Backend {
     pub async fn insert_chunked_sweep(
         &self,
-        id: &JobId,
-        spec_json: &str,
+        job: &NewJob<'_>,
         chunks: &[String],
-        capacity: usize,
-        owner: &Owner,
     ) -> Result<(), StoreError> {
         let mut tx = self.write.begin().await?;
-        ensure_room(&mut tx, capacity).await?;
-        let parent_seq = insert_study_row(
-            &mut tx,
-            id,
-            JobKind::Sweep,
-            spec_json,
-            Some(chunks.len()),
-            owner,
-        )
-        .await?;
+        ensure_room(&mut tx, job.capacity).await?;
+        let parent_seq = insert_study_row(&mut tx, job, JobKind::Sweep, Some(chunks.len())).await?;
         for (k, chunk) in chunks.iter().enumerate() {
-            insert_child(&mut tx, parent_seq, &format!("{id}.{k}"), chunk, Some(k)).await?;
+            insert_child(&mut tx, parent_seq, &format!("{}.{k}", job.id), chunk, Some(k)).await?;
         }
         notify(&mut tx, QUEUED_CHANNEL, "").await?;
-        tx.commit().await?;
+        tx.commit().await.map_err(crate::store::unconfirmed)?;
         Ok(())
     }
 

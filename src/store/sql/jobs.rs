@@ -82,28 +82,48 @@ pub(super) async fn ensure_room(tx: &mut DbConnection, capacity: usize) -> Resul
     Ok(())
 }
 
+/// The columns of a new job that [`job_values`] binds, after its id.
+pub(super) const NEW_JOB_COLUMNS: &str = "spec, idempotency_key, request_digest";
+
+/// Binds a new job's spec and key (see [`NEW_JOB_COLUMNS`]).
+pub(super) fn job_values<'q>(q: JobQuery<'q>, job: &NewJob<'q>) -> JobQuery<'q> {
+    q.bind(job.spec)
+        .bind(job.key.map(|k| k.key.as_str()))
+        .bind(job.key.map(|k| k.request.as_str()))
+}
+
+/// A statement inserting a job.
+pub(super) type JobQuery<'q> =
+    sqlx::query::Query<'q, Db, <Db as sqlx::Database>::Arguments<'q>>;
+
+/// A unique key taken: another submission with this key was committed first.
+pub(super) fn key_taken(e: sqlx::Error) -> StoreError {
+    crate::store::conflict_on_unique(|| "idempotency key".into())(e)
+}
+
 /// Inserts a queued fit or sweep (with `chunks` when it is queued as chunks); its `seq`.
 pub(super) async fn insert_study_row(
     tx: &mut DbConnection,
-    id: &JobId,
+    job: &NewJob<'_>,
     kind: JobKind,
-    spec_json: &str,
     chunks: Option<usize>,
-    owner: &Owner,
 ) -> Result<i64, StoreError> {
-    Ok(query_scalar(&format!(
-        "insert into jobs (id, kind, status, spec, chunks, created_at, {OWNER_COLUMNS}) \
-         values (?, ?, 'queued', ?, ?, {NOW}, {OWNER_VALUES}) returning seq"
-    ))
-    .bind(id)
-    .bind(kind)
-    .bind(spec_json)
-    .bind(chunks.map(|n| n as i64))
-    .bind(owner.course.as_ref())
-    .bind(owner.team.as_ref())
-    .bind(owner.author.as_ref())
-    .fetch_one(&mut *tx)
-    .await?)
+    let sql = format!(
+        "insert into jobs (id, {NEW_JOB_COLUMNS}, kind, status, chunks, created_at, \
+         {OWNER_COLUMNS}) values (?, ?, ?, ?, ?, 'queued', ?, {NOW}, {OWNER_VALUES}) \
+         returning seq"
+    );
+    let q = job_values(query(&sql).bind(job.id), job);
+    let row = q
+        .bind(kind)
+        .bind(chunks.map(|n| n as i64))
+        .bind(job.owner.course.as_ref())
+        .bind(job.owner.team.as_ref())
+        .bind(job.owner.author.as_ref())
+        .fetch_one(&mut *tx)
+        .await
+        .map_err(key_taken)?;
+    Ok(row.try_get(0)?)
 }
 
 impl Backend {
@@ -145,20 +165,32 @@ impl Backend {
         Ok(true)
     }
 
-    pub async fn insert_study(
-        &self,
-        id: &JobId,
-        kind: JobKind,
-        spec_json: &str,
-        capacity: usize,
-        owner: &Owner,
-    ) -> Result<(), StoreError> {
+    pub async fn insert_study(&self, job: &NewJob<'_>, kind: JobKind) -> Result<(), StoreError> {
         let mut tx = self.write.begin().await?;
-        ensure_room(&mut tx, capacity).await?;
-        insert_study_row(&mut tx, id, kind, spec_json, None, owner).await?;
+        ensure_room(&mut tx, job.capacity).await?;
+        insert_study_row(&mut tx, job, kind, None).await?;
         notify(&mut tx, QUEUED_CHANNEL, "").await?;
-        tx.commit().await?;
+        tx.commit().await.map_err(crate::store::unconfirmed)?;
         Ok(())
+    }
+
+    pub async fn job_by_key(&self, key: &str) -> Result<Option<KeyedJob>, StoreError> {
+        let row = query(
+            "select j.id, r.id as run_id, j.status, j.request_digest from jobs j \
+             left join runs r on r.seq = j.run_seq where j.idempotency_key = ?",
+        )
+        .bind(key)
+        .fetch_optional(&self.write)
+        .await?;
+        row.map(|row| {
+            Ok(KeyedJob {
+                id: row.try_get("id")?,
+                run_id: row.try_get("run_id")?,
+                status: row.try_get("status")?,
+                request: row.try_get("request_digest")?,
+            })
+        })
+        .transpose()
     }
 
     pub async fn complete_study(

@@ -2,12 +2,13 @@
 
 use super::Backend;
 use super::dialect::*;
-use super::jobs::ensure_room;
+use super::jobs::{NEW_JOB_COLUMNS, ensure_room, job_values, key_taken};
 use super::owner::{OWNER_COLUMNS, OWNER_VALUES, push_visibility};
 use super::run::{RUN_COLUMNS, RUN_SOURCES};
 use crate::model::params::ParamSet;
 use crate::model::spec::Simulation;
-use crate::store::ids::{JobId, RunId};
+use crate::store::ids::RunId;
+use crate::store::jobs::NewJob;
 use crate::store::kinds::{RunKind, RunStatus};
 use crate::store::owner::Owner;
 use crate::store::run::{RunRow, StoredRun};
@@ -129,28 +130,26 @@ pub(super) async fn get_channels(
 impl Backend {
     pub async fn insert_simulation(
         &self,
-        job_id: &JobId,
+        job: &NewJob<'_>,
         sim: &Simulation,
-        job_spec: &str,
-        capacity: usize,
-        owner: &Owner,
     ) -> Result<RunId, StoreError> {
         let mut tx = self.write.begin().await?;
-        ensure_room(&mut tx, capacity).await?;
+        ensure_room(&mut tx, job.capacity).await?;
         let run_id = RunId::new();
         let run_seq =
-            insert_simulation_row(&mut tx, &run_id, sim, RunStatus::Queued, owner).await?;
-        query(&format!(
-            "insert into jobs (id, kind, run_seq, status, spec, created_at, {OWNER_COLUMNS}) \
-             select ?, 'simulation', seq, 'queued', ?, {NOW}, {OWNER_COLUMNS} from runs where seq = ?"
-        ))
-        .bind(job_id)
-        .bind(job_spec)
-        .bind(run_seq)
-        .execute(&mut *tx)
-        .await?;
+            insert_simulation_row(&mut tx, &run_id, sim, RunStatus::Queued, job.owner).await?;
+        let sql = format!(
+            "insert into jobs (id, {NEW_JOB_COLUMNS}, kind, run_seq, status, created_at, \
+             {OWNER_COLUMNS}) select ?, ?, ?, ?, 'simulation', seq, 'queued', {NOW}, \
+             {OWNER_COLUMNS} from runs where seq = ?"
+        );
+        job_values(query(&sql).bind(job.id), job)
+            .bind(run_seq)
+            .execute(&mut *tx)
+            .await
+            .map_err(key_taken)?;
         notify(&mut tx, crate::store::QUEUED_CHANNEL, "").await?;
-        tx.commit().await?;
+        tx.commit().await.map_err(crate::store::unconfirmed)?;
         Ok(run_id)
     }
 

@@ -433,7 +433,23 @@ pub async fn check(report: &mut Report) {
     // A form another site's page posts to the student's own server.
     let cross_site =
         upload("", fixture("sample_tracker_tab.txt")).header("origin", "http://evil.example");
-    check_cases(&app, &[misdirected, cross_site], report).await;
+    // An Idempotency-Key that is no key, and one sent again with another request.
+    let keyed = app
+        .client
+        .post(app.url("/api/v1/simulations"))
+        .header("idempotency-key", "first-submission")
+        .json(&harmonic_request())
+        .send()
+        .await
+        .expect("post");
+    assert_eq!(keyed.status().as_u16(), 202);
+    let bad_key = post("/api/v1/simulations", &harmonic_request()).header("idempotency-key", "a b");
+    let reused = post(
+        "/api/v1/simulations",
+        &simulation(|b| b["duration_s"] = json!(3)),
+    )
+    .header("idempotency-key", "first-submission");
+    check_cases(&app, &[misdirected, cross_site, bad_key, reused], report).await;
     // 500 001 samples of every channel: more values than one answer may hold.
     let mut long = harmonic_request();
     long["duration_s"] = serde_json::json!(50);
