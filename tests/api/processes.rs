@@ -238,29 +238,43 @@ async fn processes_reconnect_when_postgresql_restarts_under_load_and_lose_no_job
         .build()
         .unwrap();
 
-    // One client submits without pause throughout.
+    // One client submits without pause throughout, as a lab script does: each submission
+    // under a key of its own, repeated until it is accepted. A submission whose answer was
+    // lost with the database (its commit may have happened) is repeated safely.
     let submitted = Arc::new(Mutex::new(Submitted::default()));
     let (stop, mut stopped) = tokio::sync::watch::channel(false);
     let submitter = {
         let (client, base, submitted) = (client.clone(), api.base.clone(), submitted.clone());
         tokio::spawn(async move {
             let request = simulation(5.0);
+            let mut n = 0;
             while !*stopped.borrow_and_update() {
-                let sent = client
-                    .post(format!("{base}/api/v1/simulations"))
-                    .json(&request)
-                    .send()
-                    .await;
-                let mut s = submitted.lock().unwrap();
-                match sent {
-                    Ok(r) if r.status().as_u16() == 202 => {
-                        drop(s);
-                        let run: Value = r.json().await.expect("json");
-                        let id = run["id"].as_str().expect("id").to_string();
-                        submitted.lock().unwrap().accepted.push(id);
-                    }
-                    Ok(r) => *s.refused.entry(r.status().as_u16()).or_default() += 1,
-                    Err(_) => *s.refused.entry(0).or_default() += 1,
+                n += 1;
+                let key = format!("load-{n}");
+                let since = std::time::Instant::now();
+                loop {
+                    assert!(
+                        since.elapsed() < Duration::from_secs(300),
+                        "{key} never accepted"
+                    );
+                    let sent = client
+                        .post(format!("{base}/api/v1/simulations"))
+                        .header("idempotency-key", &key)
+                        .json(&request)
+                        .send()
+                        .await;
+                    let status = match sent {
+                        Ok(r) if r.status().as_u16() == 202 => {
+                            let run: Value = r.json().await.expect("json");
+                            let id = run["id"].as_str().expect("id").to_string();
+                            submitted.lock().unwrap().accepted.push(id);
+                            break;
+                        }
+                        Ok(r) => r.status().as_u16(),
+                        Err(_) => 0,
+                    };
+                    *submitted.lock().unwrap().refused.entry(status).or_default() += 1;
+                    tokio::time::sleep(Duration::from_millis(100)).await;
                 }
             }
         })
@@ -284,20 +298,35 @@ async fn processes_reconnect_when_postgresql_restarts_under_load_and_lose_no_job
     submitter.await.expect("the submitter ends");
     let Submitted { accepted, refused } = std::mem::take(&mut *submitted.lock().unwrap());
 
-    // Every accepted job finishes, once; nothing was stored for a refused request.
+    // Every submission was accepted once, and its job finishes, once: nothing more was
+    // stored for a refused or repeated request.
+    let distinct: std::collections::BTreeSet<&String> = accepted.iter().collect();
+    assert_eq!(
+        distinct.len(),
+        accepted.len(),
+        "a run accepted for two submissions"
+    );
     let pool = sqlx::PgPool::connect(&database).await.expect("db");
-    poll_until("every accepted job to succeed", async || {
+    poll_until("every job to finish", async || {
         (count(
             &pool,
-            "select count(*) from jobs where status = 'succeeded'",
+            "select count(*) from jobs where status in ('queued', 'running')",
         )
         .await
-            == accepted.len() as i64)
+            == 0)
             .then_some(())
     })
     .await;
     let n = accepted.len() as i64;
     assert_eq!(count(&pool, "select count(*) from jobs").await, n);
+    assert_eq!(
+        count(
+            &pool,
+            "select count(*) from jobs where status = 'succeeded'"
+        )
+        .await,
+        n
+    );
     assert_eq!(count(&pool, "select count(*) from runs").await, n);
     assert_eq!(
         count(&pool, "select count(*) from run_channels").await,
