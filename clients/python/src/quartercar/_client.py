@@ -9,6 +9,7 @@ import os
 import re
 import sys
 import time
+import uuid
 from pathlib import Path
 from typing import (
     Any,
@@ -27,7 +28,7 @@ import requests
 
 from . import _optional
 from ._errors import JobError, JobTimeout, ProblemError
-from ._routes import META_ROUTES, ROUTES
+from ._routes import META_ROUTES, ROUTES, SUBMISSIONS
 
 __all__ = ["Client", "DEFAULT_URL"]
 
@@ -120,7 +121,9 @@ class Client:
         timeout: seconds to wait for the server's answer to each request (on calls that
             ask the server to wait for a job, that wait is added).
         retries: how many times a request answered 429 (too many requests) or 503
-            (unavailable) is sent again, after the ``Retry-After`` the server asked for.
+            (unavailable) is sent again, after the ``Retry-After`` the server asked for;
+            a submission (a simulation, fit or sweep) is sent again as well when its
+            connection failed, under the same ``Idempotency-Key``.
         max_retry_wait: the longest ``Retry-After`` [s] the client sleeps through; a longer
             one raises the :class:`ProblemError` at once (its ``retry_after`` tells when to
             come back).
@@ -194,9 +197,16 @@ class Client:
         extra_wait: float = 0.0,
         accept: Optional[str] = None,
     ) -> requests.Response:
-        """Sends one request of the route table, retrying 429 and 503 as configured."""
+        """Sends one request of the route table, retrying 429 and 503 as configured.
+
+        A submission (a route of ``SUBMISSIONS``) carries an ``Idempotency-Key``, the same
+        on each retry, and is retried as well when its connection failed or timed out:
+        the server answers a repetition with the job the first attempt queued, if it did.
+        """
         method, url = self._url(route, path)
         headers: Dict[str, str] = {}
+        if route in SUBMISSIONS:
+            headers["Idempotency-Key"] = str(uuid.uuid4())
         if self.token:
             headers["Authorization"] = f"Bearer {self.token}"
         if content_type:
@@ -206,15 +216,22 @@ class Client:
         timeout = self.timeout + max(0.0, extra_wait)
         attempt = 0
         while True:
-            response = self._http.request(
-                method,
-                url,
-                params=query or None,
-                json=body if data is None else None,
-                data=data,
-                headers=headers,
-                timeout=timeout,
-            )
+            try:
+                response = self._http.request(
+                    method,
+                    url,
+                    params=query or None,
+                    json=body if data is None else None,
+                    data=data,
+                    headers=headers,
+                    timeout=timeout,
+                )
+            except (requests.ConnectionError, requests.Timeout):
+                if route not in SUBMISSIONS or attempt >= self.retries:
+                    raise
+                time.sleep(min(0.5 * 2**attempt, 8.0))
+                attempt += 1
+                continue
             status = response.status_code
             if status in (429, 503) and attempt < self.retries:
                 delay = _retry_after(response)

@@ -65,3 +65,8 @@ ROUTES: Dict[str, Tuple[str, str]] = {
 META_ROUTES: Dict[str, Tuple[str, str]] = {
     "openapi": ("GET", "/api/v1/openapi.json"),
 }
+
+#: The routes that queue a job. The client sends each such request with an
+#: ``Idempotency-Key`` of its own, the same on every retry, so that a retry of a
+#: submission whose answer was lost is answered with the job it queued instead of a second.
+SUBMISSIONS = frozenset({"simulate", "fit", "sweep"})
