@@ -170,6 +170,9 @@ function choose(chosen) {
 }
 
 $("file").addEventListener("change", (e) => choose(e.target.files[0]));
+// A file chosen before this script ran (it waits for the messages first), or kept by the
+// browser on a return to the page, fired its change event unheard: take it now.
+if ($("file").files[0]) choose($("file").files[0]);
 const drop = $("drop");
 drop.addEventListener("dragover", (e) => {
   e.preventDefault();

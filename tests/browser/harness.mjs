@@ -72,11 +72,13 @@ async function withPolicy(page, base) {
 /// `open(path, name, options)` for a server: a page (of `within`, a browser context that
 /// keeps its cookies, or else of a context of its own in `locale`, English unless told)
 /// watched for errors into `problems`; `expected` matches the console errors the test
-/// provokes (a request answered with a problem is logged by the browser).
+/// provokes (a request answered with a problem is logged by the browser); `prepare` runs
+/// on the page before it is opened (to hold back a request, say).
 export function opener(target, problems) {
-  return async (path, name, { viewport = { width: 1200, height: 900 }, expected = null, within = null, locale = "en-US" } = {}) => {
+  return async (path, name, { viewport = { width: 1200, height: 900 }, expected = null, within = null, locale = "en-US", prepare = null } = {}) => {
     const page = within ? await within.newPage() : await target.browser.newPage({ viewport, locale });
     await withPolicy(page, target.base);
+    if (prepare) await prepare(page);
     page.on("console", (message) => {
       if (message.type() === "error" && !expected?.test(message.text())) problems.push(`${name}: console error: ${message.text()}`);
     });

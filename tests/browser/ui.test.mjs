@@ -98,6 +98,25 @@ test("the runs list tells 'no runs yet' from 'no runs match', keeps its filters 
   await page.close();
 });
 
+test("a file chosen before the upload page's script has started is previewed", async () => {
+  // The page's script waits for its messages before it listens for a chosen file: hold
+  // them back, choose the file meanwhile, then let them through.
+  let release;
+  const held = new Promise((resolve) => (release = resolve));
+  const page = await open("/upload", "upload before ready", {
+    prepare: (p) => p.route("**/static/i18n/en.json", async (route) => {
+      await held;
+      await route.continue();
+    }),
+  });
+  await page.setInputFiles("#file", sample);
+  assert.equal(await page.locator("#preview").isVisible(), false, "nothing is previewed before the script runs");
+  release();
+  await page.locator("#preview").waitFor({ state: "visible" });
+  assert.match(await page.locator("#summary").innerText(), /tab/i);
+  await page.close();
+});
+
 test("a Tracker file uploaded through the form lands on its run with its analysis", async () => {
   const page = await open("/upload", "upload");
   await page.setInputFiles("#file", sample);
