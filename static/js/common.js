@@ -303,12 +303,33 @@ function showNav(who) {
 
 session().then(showNav, () => {});
 
-export function postJson(path, value) {
+export function postJson(path, value, headers = {}) {
   return api(path, {
     method: "POST",
-    headers: { "content-type": "application/json" },
+    headers: { "content-type": "application/json", ...headers },
     body: JSON.stringify(value),
   });
+}
+
+/// The `Idempotency-Key` of a job's submission: the same for the same request until it
+/// is forgotten, so that sending a request again after a failure (which may have queued
+/// the job: an answer lost, or the database gone while it committed) is answered with
+/// the job it queued instead of a second one. A different request gets a new key.
+export function submissionKeys() {
+  let last = { request: null, key: null };
+  return {
+    headers(value) {
+      const request = JSON.stringify(value);
+      if (request !== last.request) {
+        const bytes = crypto.getRandomValues(new Uint8Array(16));
+        last = { request, key: Array.from(bytes, (b) => b.toString(16).padStart(2, "0")).join("") };
+      }
+      return { "idempotency-key": last.key };
+    },
+    forget() {
+      last = { request: null, key: null };
+    },
+  };
 }
 
 export function el(tag, attrs = {}, ...children) {

@@ -2,7 +2,7 @@
 // and |z_s/z_r| updated as the parameters change, and submission of the simulation.
 
 import { lineChart } from "./charts.js";
-import { api, clearFieldErrors, el, inputNumber, num, parseNumber, parseTags, postJson, showError, showFieldErrors, t, tValue } from "./common.js";
+import { api, clearFieldErrors, el, inputNumber, num, parseNumber, parseTags, postJson, showError, showFieldErrors, submissionKeys, t, tValue } from "./common.js";
 
 const form = document.getElementById("form");
 const errorBox = document.getElementById("error");
@@ -125,13 +125,17 @@ form.addEventListener("input", (event) => {
 document.getElementById("kind").addEventListener("change", renderKind);
 document.getElementById("preset-table1").addEventListener("click", () => preset(TABLE1));
 document.getElementById("preset-400").addEventListener("click", () => preset({ ...TABLE1, k_s: 400 }));
+// Submitting the same form again after a failure sends the same key (see submissionKeys).
+const keys = submissionKeys();
 form.addEventListener("submit", async (event) => {
   event.preventDefault();
   errorBox.hidden = true;
   clearFieldErrors();
   statusText.textContent = t("simulate.running");
   try {
-    let run = await postJson("/api/v1/simulations?wait=30", request());
+    const body = request();
+    let run = await postJson("/api/v1/simulations?wait=30", body, keys.headers(body));
+    keys.forget();
     while (run.status === "queued" || run.status === "running") {
       await new Promise((resolve) => setTimeout(resolve, 500));
       run = await api(`/api/v1/runs/${encodeURIComponent(run.id)}`);

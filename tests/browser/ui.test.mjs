@@ -117,6 +117,37 @@ test("a file chosen before the upload page's script has started is previewed", a
   await page.close();
 });
 
+test("submitting the simulate form again after a lost answer lands on the one run it queued", async () => {
+  // The first submission reaches the server, which queues it; its answer is replaced by
+  // the 503 a cut-off commit gets. The student submits again.
+  const name = `lost answer ${Date.now()}`;
+  let lost = 0;
+  const page = await open("/simulate", "simulate-lost-answer", {
+    expected: /503/,
+    prepare: (p) => p.route((url) => url.pathname === "/api/v1/simulations", async (route) => {
+      if (lost++ > 0) return route.continue();
+      await route.fetch();
+      return route.fulfill({
+        status: 503,
+        contentType: "application/problem+json",
+        headers: { "retry-after": "1" },
+        body: JSON.stringify({ status: 503, code: "unavailable", title: "Database unavailable", detail: "the database went away while the job was being committed, so it may have been queued" }),
+      });
+    }),
+  });
+  await page.click("#preset-table1");
+  await page.fill('input[name="name"]', name);
+  await page.fill('input[name="duration_s"]', "1");
+  await page.click("#submit");
+  await page.locator("#error").waitFor({ state: "visible" });
+  await Promise.all([page.waitForURL(/\/run\?id=/, { timeout: 30000 }), page.click("#submit")]);
+  const shown = new URL(page.url()).searchParams.get("id");
+  const listed = await (await fetch(`${base}/api/v1/runs?name=${encodeURIComponent(name)}`)).json();
+  assert.deepEqual(listed.runs.map((run) => run.id), [shown], "one run was queued, and the page shows it");
+  assert.equal(lost, 2);
+  await page.close();
+});
+
 test("a Tracker file uploaded through the form lands on its run with its analysis", async () => {
   const page = await open("/upload", "upload");
   await page.setInputFiles("#file", sample);
