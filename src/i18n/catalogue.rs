@@ -703,6 +703,10 @@ pub const PT_BR: &[Entry] = &[
         "a linha de requisição e os cabeçalhos não chegaram em {seconds} s a partir do primeiro byte (serve --header-timeout-seconds)",
     ),
     entry(
+        "the request line is longer than {limit} bytes: send long lists (of run ids, say) in the body of a POST where the route takes one",
+        "a linha de requisição passa de {limit} bytes: envie listas longas (de ids de execuções, por exemplo) no corpo de um POST, onde a rota aceitar um",
+    ),
+    entry(
         "the request line and headers take more than {limit} bytes (serve --max-header-bytes)",
         "a linha de requisição e os cabeçalhos ocupam mais de {limit} bytes (serve --max-header-bytes)",
     ),

@@ -22,7 +22,10 @@
 //! still sends for up to [`super::LINGER`], so the close does not reset the answer away.
 //!
 //! A refusal is written in the language the head's `Accept-Language` fields choose, as far
-//! as they arrived before it (a request line too long is refused before any field).
+//! as they arrived before it. A request line too long is refused once the fields after it
+//! have arrived (or another limit is broken first): the guard reads past the rest of the
+//! line, up to [`MAX_SKIPPED_LINE`] bytes that count towards no limit but the header
+//! timeout, and passes none of it (nor the fields) to hyper.
 //!
 //! Only bytes that can start a request head (an upper-case method, or the blank lines a
 //! client may send before one) are policed as a head; anything else is left to hyper's
@@ -90,6 +93,17 @@ pub(super) struct Guard<S> {
     language: Language,
 }
 
+/// What becomes of bytes read from the client.
+#[derive(Debug, PartialEq, Eq)]
+enum Read {
+    /// hyper reads them.
+    Pass,
+    /// They belong to a head that will be refused, once it has been read.
+    Withhold,
+    /// The connection is refused, in this language; hyper reads the end of input.
+    Refuse(Refusal, Language),
+}
+
 /// What a scan of a head's bytes found.
 #[derive(Debug, PartialEq, Eq)]
 enum Scan {
@@ -109,8 +123,16 @@ struct HeadScan {
     cr: bool,
     /// Complete non-empty lines: the request line and header fields.
     lines: usize,
+    /// Whether the request line broke the line limit: its `414` waits for the fields.
+    overlong: bool,
+    /// Bytes of the overlong request line read past the limit.
+    skipped: usize,
     accept_language: AcceptLanguage,
 }
+
+/// Most bytes of an overlong request line read past its limit, in search of the fields
+/// (and their language) after it; a longer line is refused without them.
+const MAX_SKIPPED_LINE: usize = 1 << 20;
 
 /// The name of the field a head's language comes from, lower case, with its colon.
 const ACCEPT_LANGUAGE: &[u8] = b"accept-language:";
@@ -158,17 +180,29 @@ impl AcceptLanguage {
 impl HeadScan {
     fn feed(&mut self, bytes: &[u8], limits: &HeadLimits) -> Scan {
         for &b in bytes {
+            if self.overlong && self.lines == 0 && b != b'\n' {
+                self.skipped += 1;
+                if self.skipped > MAX_SKIPPED_LINE {
+                    return Scan::Refused(self.first(limits, None));
+                }
+                continue;
+            }
             self.len += 1;
             if b == b'\n' {
                 let empty = self.line == 0 || (self.line == 1 && self.cr);
                 if empty && self.lines > 0 {
-                    return Scan::Complete;
+                    return if self.overlong {
+                        Scan::Refused(self.first(limits, None))
+                    } else {
+                        Scan::Complete
+                    };
                 }
                 // An empty line before the request line is tolerated (RFC 9112 §2.2).
                 if !empty {
                     self.lines += 1;
                     if self.lines > MAX_HEADERS + 1 {
-                        return Scan::Refused(Refusal::TooManyHeaders(MAX_HEADERS));
+                        let refusal = Refusal::TooManyHeaders(MAX_HEADERS);
+                        return Scan::Refused(self.first(limits, Some(refusal)));
                     }
                     self.accept_language.field_begins();
                 }
@@ -179,14 +213,23 @@ impl HeadScan {
                 self.line += 1;
                 self.cr = b == b'\r';
                 if self.lines == 0 && self.line > limits.max_line {
-                    return Scan::Refused(Refusal::LineTooLong(limits.max_line));
+                    self.overlong = true;
                 }
             }
             if self.len > limits.max_head {
-                return Scan::Refused(Refusal::HeadTooLarge(limits.max_head));
+                let refusal = Refusal::HeadTooLarge(limits.max_head);
+                return Scan::Refused(self.first(limits, Some(refusal)));
             }
         }
         Scan::Incomplete
+    }
+
+    /// The first limit the head broke: its request line's, else `other`'s.
+    fn first(&self, limits: &HeadLimits, other: Option<Refusal>) -> Refusal {
+        match other {
+            Some(refusal) if !self.overlong => refusal,
+            _ => Refusal::LineTooLong(limits.max_line),
+        }
     }
 }
 
@@ -226,28 +269,28 @@ impl<S> Guard<S> {
         self.timer.as_mut().reset(Instant::now() + after);
     }
 
-    /// Follows bytes read from the client; a refusal, and the language to write it in,
-    /// when they break a limit.
-    fn on_read(&mut self, bytes: &[u8]) -> Option<(Refusal, Language)> {
+    /// Follows bytes read from the client: what to do with them.
+    fn on_read(&mut self, bytes: &[u8]) -> Read {
         if matches!(self.phase, Phase::Idle) {
             if !starts_a_head(bytes) {
                 self.phase = Phase::Message;
-                return None;
+                return Read::Pass;
             }
             self.phase = Phase::Head(HeadScan::default());
             self.set_timer(self.limits.header_timeout);
         }
         let Phase::Head(scan) = &mut self.phase else {
-            return None;
+            return Read::Pass;
         };
         match scan.feed(bytes, &self.limits) {
-            Scan::Incomplete => None,
+            Scan::Incomplete if scan.overlong => Read::Withhold,
+            Scan::Incomplete => Read::Pass,
             Scan::Complete => {
                 self.language = scan.accept_language.language();
                 self.phase = Phase::Message;
-                None
+                Read::Pass
             }
-            Scan::Refused(refusal) => Some((refusal, scan.accept_language.language())),
+            Scan::Refused(refusal) => Read::Refuse(refusal, scan.accept_language.language()),
         }
     }
 
@@ -330,37 +373,40 @@ impl<S: AsyncRead + AsyncWrite + Unpin> AsyncRead for Guard<S> {
         buf: &mut ReadBuf<'_>,
     ) -> Poll<io::Result<()>> {
         let this = self.get_mut();
-        if this.ending != Ending::No {
-            // The connection is being refused: hyper reads the end of input once it is.
-            ready!(this.poll_end(cx));
-            return Poll::Ready(Ok(()));
-        }
-        if matches!(this.phase, Phase::Idle | Phase::Head(_))
-            && this.timer.as_mut().poll(cx).is_ready()
-        {
-            if matches!(this.phase, Phase::Idle) {
-                // Idle too long: the end of input, and hyper closes the connection.
+        loop {
+            if this.ending != Ending::No {
+                // The connection is being refused: hyper reads the end of input once it is.
+                ready!(this.poll_end(cx));
                 return Poll::Ready(Ok(()));
             }
-            let refusal = Refusal::HeaderTimeout(this.limits.header_timeout);
-            let language = match &this.phase {
-                Phase::Head(scan) => scan.accept_language.language(),
-                _ => Language::En,
-            };
-            this.begin_answer(response(&refusal.problem(), language), None);
-            ready!(this.poll_end(cx));
-            return Poll::Ready(Ok(()));
+            if matches!(this.phase, Phase::Idle | Phase::Head(_))
+                && this.timer.as_mut().poll(cx).is_ready()
+            {
+                let Phase::Head(scan) = &this.phase else {
+                    // Idle too long: the end of input, and hyper closes the connection.
+                    return Poll::Ready(Ok(()));
+                };
+                let timeout = Refusal::HeaderTimeout(this.limits.header_timeout);
+                let refusal = scan.first(&this.limits, Some(timeout));
+                let language = scan.accept_language.language();
+                this.begin_answer(response(&refusal.problem(), language), None);
+                continue;
+            }
+            let before = buf.filled().len();
+            ready!(Pin::new(&mut this.inner).poll_read(cx, buf))?;
+            let ended = buf.filled().len() == before;
+            match this.on_read(&buf.filled()[before..]) {
+                Read::Pass => return Poll::Ready(Ok(())),
+                // The client stopped sending: hyper reads the end of input.
+                Read::Withhold if ended => return Poll::Ready(Ok(())),
+                Read::Withhold => buf.set_filled(before),
+                Read::Refuse(refusal, language) => {
+                    // hyper never sees the refused bytes; it reads the end of input instead.
+                    buf.set_filled(before);
+                    this.begin_answer(response(&refusal.problem(), language), None);
+                }
+            }
         }
-        let before = buf.filled().len();
-        ready!(Pin::new(&mut this.inner).poll_read(cx, buf))?;
-        let Some((refusal, language)) = this.on_read(&buf.filled()[before..]) else {
-            return Poll::Ready(Ok(()));
-        };
-        // hyper never sees the refused bytes; it reads the end of input instead.
-        buf.set_filled(before);
-        this.begin_answer(response(&refusal.problem(), language), None);
-        ready!(this.poll_end(cx));
-        Poll::Ready(Ok(()))
     }
 }
 
@@ -461,6 +507,42 @@ mod tests {
         assert_eq!(
             s.feed(head.as_bytes(), &many),
             Scan::Refused(Refusal::TooManyHeaders(MAX_HEADERS))
+        );
+    }
+
+    #[test]
+    fn an_overlong_request_line_is_refused_once_its_fields_have_arrived() {
+        let line = format!("GET /{} HTTP/1.1\r\n", "a".repeat(10_000));
+        let mut s = HeadScan::default();
+        for chunk in line.as_bytes().chunks(700) {
+            assert_eq!(s.feed(chunk, &LIMITS), Scan::Incomplete);
+        }
+        // The skipped part of the line counts towards no head limit.
+        assert!(s.overlong && s.len <= LIMITS.max_head, "{s:?}");
+        assert_eq!(
+            s.feed(b"Accept-Language: pt-BR\r\n", &LIMITS),
+            Scan::Incomplete
+        );
+        assert_eq!(
+            s.feed(b"\r\n", &LIMITS),
+            Scan::Refused(Refusal::LineTooLong(64))
+        );
+        assert_eq!(s.accept_language.language(), Language::PtBr);
+        // Whatever other limit the fields break, the line's refusal comes first.
+        let big = format!(
+            "GET /{} HTTP/1.1\r\nX: {}\r\n",
+            "a".repeat(80),
+            "b".repeat(300)
+        );
+        assert_eq!(
+            scan(&[big.as_bytes()]),
+            Scan::Refused(Refusal::LineTooLong(64))
+        );
+        // A line past what the guard reads through is refused without its fields.
+        let endless = vec![b'a'; MAX_SKIPPED_LINE + 100];
+        assert_eq!(
+            scan(&[b"GET /", &endless]),
+            Scan::Refused(Refusal::LineTooLong(64))
         );
     }
 

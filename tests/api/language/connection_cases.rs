@@ -1,6 +1,6 @@
 //! The refusals the connection guard writes before any handler runs, sent byte by byte
 //! over TCP with the language in the head: a head that stops arriving, one too large,
-//! one with too many fields, and one hyper cannot parse.
+//! one with too many fields, one hyper cannot parse, and a request line too long.
 
 use super::case::Problem;
 use super::catalogue::Report;
@@ -44,5 +44,16 @@ pub async fn check(report: &mut Report) {
         let pt = problem(&send(&app, &head("pt-BR", fields, end)).await);
         report.compare(what, &en, &pt);
     }
+    // A request line of 100 kB: refused once the fields after it have arrived.
+    let long_line = |language: &str| {
+        format!(
+            "GET /api/v1/runs?name={} HTTP/1.1\r\nhost: localhost\r\naccept-language: {language}\r\n\r\n",
+            "a".repeat(100_000)
+        )
+        .into_bytes()
+    };
+    let en = problem(&send(&app, &long_line("en")).await);
+    let pt = problem(&send(&app, &long_line("pt-BR")).await);
+    report.compare("a request line too long", &en, &pt);
     app.stop().await;
 }
