@@ -5,8 +5,8 @@
 //! know whether the job was queued. Sent with a key of its choosing, the same request can
 //! be repeated: the first one queues the job, and every repetition by the same caller is
 //! answered with that job instead of queuing another. The key is a token of 1 to 255
-//! visible ASCII characters (a UUID is usual), bare or as a structured-field string
-//! (`"…"`, as the IETF draft writes it). A key sent again with another request is refused
+//! visible ASCII characters other than `"`, `\` and `,` (a UUID is usual), in one field,
+//! bare or as a structured-field string (`"…"`, as the IETF draft writes it). A key sent again with another request is refused
 //! (`422 idempotency_key_reused`). Keys are the caller's own (another caller's equal key
 //! names another job) and last as long as the job.
 
@@ -32,11 +32,13 @@ impl IdempotencyKey {
     #[must_use]
     pub fn retry(self, route: &str, request: &impl serde::Serialize) -> Option<Retry> {
         let key = self.0?;
-        let read = serde_json::to_string(request).unwrap_or_default();
-        let request = format!(
-            "{:x}",
-            Sha256::digest(format!("{route}\n{read}").as_bytes())
-        );
+        let mut digest = Sha256::new();
+        digest.update(route.as_bytes());
+        digest.update(b"\n");
+        // Written into the digest as it is serialised, never held whole; a request the
+        // server has read always serialises.
+        serde_json::to_writer(&mut digest, request).ok()?;
+        let request = format!("{:x}", digest.finalize());
         Some(Retry { key, request })
     }
 }

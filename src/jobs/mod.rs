@@ -335,13 +335,13 @@ impl Jobs {
         wait: bool,
         key: Option<SubmissionKey>,
     ) -> Result<Submitted, StoreError> {
-        let spec = JobSpec::of(&submission);
-        let text = spec.encode()?;
         if let Some(key) = &key
             && let Some(queued) = self.inner.store.job_by_key(&key.key).await?
         {
             return self.queued_before(queued, key, wait).await;
         }
+        let spec = JobSpec::of(&submission);
+        let text = spec.encode()?;
         let job_id = JobId::new();
         let done = wait.then(|| self.inner.waiter(&job_id));
         let job = NewJob {

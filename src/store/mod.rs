@@ -135,7 +135,7 @@ pub enum StoreError {
     /// A value the store checks (a time, a team of another course) is not acceptable.
     #[error("{0}")]
     Invalid(String),
-    /// A submission's `Idempotency-Key` already queued a job of another specification.
+    /// A submission's `Idempotency-Key` already queued a job for another request.
     #[error("the idempotency key was used for another request")]
     KeyReused,
     /// The job queue is at capacity.

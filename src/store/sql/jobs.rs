@@ -82,12 +82,14 @@ pub(super) async fn ensure_room(tx: &mut DbConnection, capacity: usize) -> Resul
     Ok(())
 }
 
-/// The columns of a new job that [`job_values`] binds, after its id.
-pub(super) const NEW_JOB_COLUMNS: &str = "spec, idempotency_key, request_digest";
+/// The columns of a new job that [`job_values`] binds, and their placeholders.
+pub(super) const NEW_JOB_COLUMNS: &str = "id, spec, idempotency_key, request_digest";
+pub(super) const NEW_JOB_VALUES: &str = "?, ?, ?, ?";
 
-/// Binds a new job's spec and key (see [`NEW_JOB_COLUMNS`]).
+/// Binds a new job's id, spec and key (see [`NEW_JOB_COLUMNS`]).
 pub(super) fn job_values<'q>(q: JobQuery<'q>, job: &NewJob<'q>) -> JobQuery<'q> {
-    q.bind(job.spec)
+    q.bind(job.id)
+        .bind(job.spec)
         .bind(job.key.map(|k| k.key.as_str()))
         .bind(job.key.map(|k| k.request.as_str()))
 }
@@ -109,12 +111,11 @@ pub(super) async fn insert_study_row(
     chunks: Option<usize>,
 ) -> Result<i64, StoreError> {
     let sql = format!(
-        "insert into jobs (id, {NEW_JOB_COLUMNS}, kind, status, chunks, created_at, \
-         {OWNER_COLUMNS}) values (?, ?, ?, ?, ?, 'queued', ?, {NOW}, {OWNER_VALUES}) \
+        "insert into jobs ({NEW_JOB_COLUMNS}, kind, status, chunks, created_at, \
+         {OWNER_COLUMNS}) values ({NEW_JOB_VALUES}, ?, 'queued', ?, {NOW}, {OWNER_VALUES}) \
          returning seq"
     );
-    let q = job_values(query(&sql).bind(job.id), job);
-    let row = q
+    let row = job_values(query(&sql), job)
         .bind(kind)
         .bind(chunks.map(|n| n as i64))
         .bind(job.owner.course.as_ref())

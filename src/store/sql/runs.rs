@@ -2,7 +2,7 @@
 
 use super::Backend;
 use super::dialect::*;
-use super::jobs::{NEW_JOB_COLUMNS, ensure_room, job_values, key_taken};
+use super::jobs::{NEW_JOB_COLUMNS, NEW_JOB_VALUES, ensure_room, job_values, key_taken};
 use super::owner::{OWNER_COLUMNS, OWNER_VALUES, push_visibility};
 use super::run::{RUN_COLUMNS, RUN_SOURCES};
 use crate::model::params::ParamSet;
@@ -139,11 +139,11 @@ impl Backend {
         let run_seq =
             insert_simulation_row(&mut tx, &run_id, sim, RunStatus::Queued, job.owner).await?;
         let sql = format!(
-            "insert into jobs (id, {NEW_JOB_COLUMNS}, kind, run_seq, status, created_at, \
-             {OWNER_COLUMNS}) select ?, ?, ?, ?, 'simulation', seq, 'queued', {NOW}, \
+            "insert into jobs ({NEW_JOB_COLUMNS}, kind, run_seq, status, created_at, \
+             {OWNER_COLUMNS}) select {NEW_JOB_VALUES}, 'simulation', seq, 'queued', {NOW}, \
              {OWNER_COLUMNS} from runs where seq = ?"
         );
-        job_values(query(&sql).bind(job.id), job)
+        job_values(query(&sql), job)
             .bind(run_seq)
             .execute(&mut *tx)
             .await
