@@ -13,7 +13,8 @@
 //! - behind a sign-in ([`super::rules`]): 401, and 403 for a caller without the right;
 //! - every error response the handlers document without a body gets the problem schema.
 
-use super::rules::{API_RULES, Rule};
+use super::rules::{API_RULES, Rule, changes_state};
+use axum::http::Method;
 use serde_json::{Map, Value, json};
 
 /// The name of the problem document's schema under `#/components/schemas/`.
@@ -70,6 +71,8 @@ fn added_statuses(
         .get("parameters")
         .and_then(Value::as_array)
         .is_some_and(|ps| ps.iter().any(|p| p["in"] == "query"));
+    let changes =
+        Method::from_bytes(method.to_ascii_uppercase().as_bytes()).is_ok_and(|m| changes_state(&m));
     let mut out = vec![
         (
             "400",
@@ -102,7 +105,7 @@ fn added_statuses(
     if path.contains('{') {
         out.push(("404", "no such resource (or one the caller may not see)"));
     }
-    if !method.eq_ignore_ascii_case("get") {
+    if changes {
         out.push((
             "507",
             "the disk is full: nothing was stored (`storage_full`, with `Retry-After`)",
@@ -118,7 +121,6 @@ fn added_statuses(
         .iter()
         .find(|(m, p, _)| m.eq_ignore_ascii_case(method) && path.ends_with(p))
         .map(|(_, _, r)| *r);
-    let changes = !method.eq_ignore_ascii_case("get");
     let needs_caller = matches!(rule, Some(Rule::Caller | Rule::Person));
     if needs_caller {
         out.push((

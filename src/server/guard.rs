@@ -183,7 +183,7 @@ impl HeadScan {
             if self.overlong && self.lines == 0 && b != b'\n' {
                 self.skipped += 1;
                 if self.skipped > MAX_SKIPPED_LINE {
-                    return Scan::Refused(self.first(limits, None));
+                    return Scan::Refused(Refusal::LineTooLong(limits.max_line));
                 }
                 continue;
             }
@@ -192,7 +192,7 @@ impl HeadScan {
                 let empty = self.line == 0 || (self.line == 1 && self.cr);
                 if empty && self.lines > 0 {
                     return if self.overlong {
-                        Scan::Refused(self.first(limits, None))
+                        Scan::Refused(Refusal::LineTooLong(limits.max_line))
                     } else {
                         Scan::Complete
                     };
@@ -202,7 +202,7 @@ impl HeadScan {
                     self.lines += 1;
                     if self.lines > MAX_HEADERS + 1 {
                         let refusal = Refusal::TooManyHeaders(MAX_HEADERS);
-                        return Scan::Refused(self.first(limits, Some(refusal)));
+                        return Scan::Refused(self.first(limits, refusal));
                     }
                     self.accept_language.field_begins();
                 }
@@ -218,17 +218,18 @@ impl HeadScan {
             }
             if self.len > limits.max_head {
                 let refusal = Refusal::HeadTooLarge(limits.max_head);
-                return Scan::Refused(self.first(limits, Some(refusal)));
+                return Scan::Refused(self.first(limits, refusal));
             }
         }
         Scan::Incomplete
     }
 
-    /// The first limit the head broke: its request line's, else `other`'s.
-    fn first(&self, limits: &HeadLimits, other: Option<Refusal>) -> Refusal {
-        match other {
-            Some(refusal) if !self.overlong => refusal,
-            _ => Refusal::LineTooLong(limits.max_line),
+    /// The first limit the head broke: its request line's, else `other`.
+    fn first(&self, limits: &HeadLimits, other: Refusal) -> Refusal {
+        if self.overlong {
+            Refusal::LineTooLong(limits.max_line)
+        } else {
+            other
         }
     }
 }
@@ -387,7 +388,7 @@ impl<S: AsyncRead + AsyncWrite + Unpin> AsyncRead for Guard<S> {
                     return Poll::Ready(Ok(()));
                 };
                 let timeout = Refusal::HeaderTimeout(this.limits.header_timeout);
-                let refusal = scan.first(&this.limits, Some(timeout));
+                let refusal = scan.first(&this.limits, timeout);
                 let language = scan.accept_language.language();
                 this.begin_answer(response(&refusal.problem(), language), None);
                 continue;
