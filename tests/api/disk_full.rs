@@ -346,7 +346,7 @@ async fn cancelling_on_a_full_disk_is_storage_full_and_changes_nothing_until_spa
     let Some(mut small) = SmallDisk::start("cancelling_on_a_full_disk_…", 0) else {
         return;
     };
-    let client = reqwest::Client::new();
+    let client = &small.client;
     let url = |path: &str| small.url(path);
     let (status, run) = small
         .post("/api/v1/simulations", &crate::helpers::harmonic_request())
@@ -436,7 +436,7 @@ async fn a_sweep_cancelled_while_it_runs_on_a_full_disk_ends_cancelled_without_a
     ) else {
         return;
     };
-    let client = reqwest::Client::new();
+    let client = &small.client;
     let url = |path: &str| small.url(path);
     // 100 000 points of 19 001 samples: 1.9e9 point-samples, near the cap; minutes of
     // work on any machine, so it is still running when it is cancelled.
@@ -507,7 +507,7 @@ async fn a_sweep_cancelled_while_it_runs_on_a_full_disk_ends_cancelled_without_a
             r.status()
         );
     }
-    let done = crate::helpers::follow_url(&client, &url(&link)).await;
+    let done = crate::helpers::follow_url(client, &url(&link)).await;
     assert_eq!(done["status"], "cancelled", "{done}");
     let mut db = small.killed_and_opened().await;
     let (status, check): (String, String) = (

@@ -84,6 +84,11 @@ def _param_pairs(param: Union[None, str, Mapping[str, Any], Iterable[str]]) -> Q
     return [("param", str(p)) for p in param]
 
 
+def _backoff(attempt: int) -> float:
+    """Seconds to wait before retry ``attempt + 1`` when the server named no time."""
+    return min(0.5 * 2**attempt, 8.0)
+
+
 def _retry_after(response: requests.Response) -> Optional[float]:
     """The ``Retry-After`` header in seconds (delta-seconds or an HTTP date), if any."""
     value = response.headers.get("Retry-After")
@@ -229,14 +234,14 @@ class Client:
             except (requests.ConnectionError, requests.Timeout):
                 if route not in SUBMISSIONS or attempt >= self.retries:
                     raise
-                time.sleep(min(0.5 * 2**attempt, 8.0))
+                time.sleep(_backoff(attempt))
                 attempt += 1
                 continue
             status = response.status_code
             if status in (429, 503) and attempt < self.retries:
                 delay = _retry_after(response)
                 if delay is None:
-                    delay = min(0.5 * 2**attempt, 8.0)
+                    delay = _backoff(attempt)
                 if delay <= self.max_retry_wait:
                     attempt += 1
                     response.close()
