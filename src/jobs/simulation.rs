@@ -9,7 +9,7 @@ use crate::model::engine;
 use crate::model::modal::modal_table;
 use crate::model::nonlinear::NonlinearError;
 use crate::model::spec::{SimSpec, Simulation};
-use crate::store::{ClaimedJob, RunSource, Store, StoreError};
+use crate::store::{ClaimedJob, RunSource, Store, StoreError, StoredExcitation};
 use serde_json::Value;
 use std::ops::ControlFlow;
 
@@ -31,12 +31,18 @@ pub(super) async fn load(
         Err(e) => return Err(e),
     };
     Ok(match run.source {
-        RunSource::Simulation(source) => Ok(Simulation {
-            meta: run.meta,
-            spec: source.spec,
-            initial_input: source.initial_input,
-            terms: source.terms,
-        }),
+        RunSource::Simulation(source) => {
+            let Some(spec) = source.spec.try_map(StoredExcitation::into_whole) else {
+                let reason = "the run was read without its road profile";
+                return Err(StoreError::Corrupt(reason.into()));
+            };
+            Ok(Simulation {
+                meta: run.meta,
+                spec,
+                initial_input: source.initial_input,
+                terms: source.terms,
+            })
+        }
         RunSource::Experiment(_) => Err(Failure::Failed(
             "the job's run is an experiment, not a simulation".into(),
         )),

@@ -74,10 +74,13 @@ impl RunMeta {
 }
 
 /// A validated simulation: everything the engine needs, nothing it must re-check.
+///
+/// `E` is how the excitation is held: whole ([`Excitation`], what the engine runs), or
+/// as a reader of stored runs has it (a list leaves a long profile's samples in storage).
 #[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct SimSpec {
+pub struct SimSpec<E = Excitation> {
     pub params: Params,
-    pub excitation: Excitation,
+    pub excitation: E,
     /// Initial state `[z_u, v_u, z_s, v_s]` [m, m/s].
     pub initial: [f64; STATES],
     pub duration_s: f64,
@@ -85,7 +88,7 @@ pub struct SimSpec {
     pub n_samples: usize,
 }
 
-impl SimSpec {
+impl<E> SimSpec<E> {
     #[must_use]
     pub fn grid(&self) -> Grid {
         Grid {
@@ -98,6 +101,18 @@ impl SimSpec {
     #[must_use]
     pub fn step_s(&self) -> f64 {
         1.0 / self.sample_rate_hz
+    }
+
+    /// The same spec with its excitation changed by `f` (`None` when `f` gives none).
+    pub fn try_map<F>(self, f: impl FnOnce(E) -> Option<F>) -> Option<SimSpec<F>> {
+        Some(SimSpec {
+            params: self.params,
+            excitation: f(self.excitation)?,
+            initial: self.initial,
+            duration_s: self.duration_s,
+            sample_rate_hz: self.sample_rate_hz,
+            n_samples: self.n_samples,
+        })
     }
 }
 

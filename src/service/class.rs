@@ -107,9 +107,13 @@ fn condition_of(run: &StoredRun, k_s_n_m: Option<f64>) -> Condition {
             (test, facts.load_kg, facts.rpm)
         }
         RunSource::Simulation(s) => {
-            let test = AnalysisContext::for_excitation(&s.spec.excitation, &s.spec.params).test;
-            let rpm = match &s.spec.excitation {
-                Excitation::Cam(cam) => Some(cam.rpm),
+            // A list reads a road profile without its samples: a profile drives the
+            // wheel, a forced test.
+            let test = s.spec.excitation.whole().map_or(TestKind::Forced, |e| {
+                AnalysisContext::for_excitation(e, &s.spec.params).test
+            });
+            let rpm = match s.spec.excitation.whole() {
+                Some(Excitation::Cam(cam)) => Some(cam.rpm),
                 _ => None,
             };
             (test, None, rpm)

@@ -166,9 +166,9 @@ impl Service {
         // release or free response, the step time and height for a step (plus the rest
         // height); a track's release is where its analysis found it.
         let (release_s, rest) = match &run.source {
-            RunSource::Simulation(s) => match &s.spec.excitation {
-                Excitation::None | Excitation::Release(_) => (Some(0.0), offset),
-                Excitation::Step(step) if channel.is_position() => {
+            RunSource::Simulation(s) => match s.spec.excitation.whole() {
+                Some(Excitation::None | Excitation::Release(_)) => (Some(0.0), offset),
+                Some(Excitation::Step(step)) if channel.is_position() => {
                     (Some(step.t0_s), offset + step.amplitude_m)
                 }
                 _ => (None, analysed_rest),

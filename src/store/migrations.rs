@@ -26,7 +26,7 @@ macro_rules! embed {
 
 /// Every file of `migrations/sqlite/`, oldest first. Their bytes never change: a database
 /// migrated by an earlier binary holds their checksums.
-const SQLITE: [(&str, &str); 10] = embed!["sqlite":
+const SQLITE: [(&str, &str); 11] = embed!["sqlite":
     "0001_runs.sql",
     "0002_jobs.sql",
     "0003_experiments.sql",
@@ -37,14 +37,16 @@ const SQLITE: [(&str, &str); 10] = embed!["sqlite":
     "0008_leases.sql",
     "0009_sweep_chunks.sql",
     "0010_idempotency_keys.sql",
+    "0011_profiles.sql",
 ];
 
 /// Every file of `migrations/postgres/`, oldest first.
-const POSTGRES: [(&str, &str); 4] = embed!["postgres":
+const POSTGRES: [(&str, &str); 5] = embed!["postgres":
     "0001_schema.sql",
     "0002_leases.sql",
     "0003_sweep_chunks.sql",
     "0004_idempotency_keys.sql",
+    "0005_profiles.sql",
 ];
 
 /// The embedded migrations of a backend, as a source for [`sqlx::migrate::Migrator::new`].

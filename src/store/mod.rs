@@ -53,6 +53,9 @@ macro_rules! shared_queries {
         #[path = "../sql/people.rs"]
         mod people;
         #[allow(clippy::duplicate_mod)]
+        #[path = "../sql/profiles.rs"]
+        mod profiles;
+        #[allow(clippy::duplicate_mod)]
         #[path = "../sql/run.rs"]
         mod run;
         #[allow(clippy::duplicate_mod)]
@@ -87,6 +90,7 @@ mod migrations;
 mod owner;
 mod people;
 mod postgres;
+mod profiles;
 mod run;
 mod runs;
 mod sessions;
@@ -107,6 +111,7 @@ pub use jobs::{
 pub use kinds::{JobKind, JobStatus, RunKind, RunStatus};
 pub use owner::{Owner, OwnerNames, Visibility};
 pub use people::{Membership, Memberships, NewMember, Person, RosterEntry};
+pub use profiles::StoredExcitation;
 pub use run::{
     ChannelFacts, ExperimentSource, JobRef, OriginalInfo, RunSource, SimulationSource,
     StoredAnalysis, StoredJson, StoredRun,

@@ -11,9 +11,10 @@ use super::ids::{CourseId, PersonId, TeamId};
 use super::ids::{JobId, RunId};
 use super::kinds::{JobStatus, RunKind, RunStatus};
 use super::owner::{Owner, OwnerNames};
+use super::profiles::{self, StoredExcitation};
 use crate::analysis::TestKind;
 use crate::model::channels::Channel;
-use crate::model::excitation::{Excitation, Initial};
+use crate::model::excitation::Initial;
 use crate::model::params::ParamSet;
 use crate::model::series::MeasuredSeries;
 use crate::model::spec::{RunMeta, SimSpec};
@@ -56,7 +57,8 @@ pub enum RunSource {
 /// What the engine runs (or ran) for a simulated run.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SimulationSource {
-    pub spec: SimSpec,
+    /// Whole when the run was read alone; a list leaves a profile's samples out.
+    pub spec: SimSpec<StoredExcitation>,
     /// The nonlinear terms ([`Terms::NONE`] for the exact linear engine).
     pub terms: Terms,
     /// The initial state as given (`None` when the excitation sets it).
@@ -206,6 +208,11 @@ pub(super) struct RunRow {
     pub(super) finished_at: Option<String>,
     pub(super) params: Option<String>,
     pub(super) excitation: Option<String>,
+    /// The `profiles` row of a profile kept apart (see [`super::profiles`]).
+    pub(super) profile_digest: Option<String>,
+    /// Its times and heights, when the query joined them (a run read alone): `None` when
+    /// it did not (a list), `Some(None)` when it found no row.
+    pub(super) profile_samples: Option<Option<profiles::SampleBlobs>>,
     pub(super) initial: Option<String>,
     pub(super) duration_s: Option<f64>,
     pub(super) sample_rate_hz: Option<f64>,
@@ -256,14 +263,23 @@ impl RunRow {
         let source = match self.kind {
             RunKind::Simulation => {
                 let params = params.ok_or_else(|| corrupt("params", &id))?;
-                let excitation: Excitation =
-                    document(self.excitation.as_deref(), "excitation", &id)?
-                        .ok_or_else(|| corrupt("excitation", &id))?;
+                let column = self
+                    .excitation
+                    .as_deref()
+                    .ok_or_else(|| corrupt("excitation", &id))?;
+                let samples = self
+                    .profile_samples
+                    .as_ref()
+                    .map(|joined| joined.as_ref().map(|(t, z)| (t.as_slice(), z.as_slice())));
+                let excitation =
+                    profiles::decode(column, self.profile_digest.is_some(), samples)
+                        .map_err(|e| StoreError::Corrupt(format!("excitation of run {id}: {e}")))?;
                 let initial_input: Option<Initial> =
                     document(self.initial.as_deref(), "initial", &id)?;
                 let linear = params.validate("").map_err(|_| corrupt("params", &id))?;
                 let initial = excitation
-                    .initial_state(&linear)
+                    .whole()
+                    .and_then(|e| e.initial_state(&linear))
                     .unwrap_or_else(|| initial_input.unwrap_or_default().state());
                 let n_samples = self
                     .n_samples

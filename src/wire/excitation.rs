@@ -2,8 +2,9 @@
 //! fields are then read strictly (unknown fields refused), with errors pointing at the
 //! offending field under the given pointer.
 
-use crate::model::excitation::Excitation;
+use crate::model::excitation::{Excitation, ProfileSummary};
 use crate::model::validation::ValidationError;
+use crate::store::StoredExcitation;
 use serde::Deserialize;
 use serde::de::DeserializeOwned;
 use serde_json::{Value, json};
@@ -11,18 +12,14 @@ use serde_json::{Value, json};
 /// An excitation as a list shows it: kinds of a few numbers whole, a `profile` as its
 /// size (`points`) and span (`duration_s` [s]) with `summary: true`, never its samples.
 #[must_use]
-pub fn excitation_summary(excitation: &Excitation) -> Value {
+pub fn excitation_summary(excitation: &StoredExcitation) -> Value {
+    let profile = |s: ProfileSummary| json!({"kind": "profile", "summary": true, "points": s.points, "duration_s": s.duration_s});
     match excitation {
-        Excitation::Profile(p) => json!({
-            "kind": "profile",
-            "summary": true,
-            "points": p.t_s.len(),
-            "duration_s": match (p.t_s.first(), p.t_s.last()) {
-                (Some(a), Some(b)) => b - a,
-                _ => 0.0,
-            },
-        }),
-        other => serde_json::to_value(other).unwrap_or_else(|_| json!({"kind": other.kind()})),
+        StoredExcitation::Whole(Excitation::Profile(p)) => profile(p.summary()),
+        StoredExcitation::Profile(summary) => profile(*summary),
+        StoredExcitation::Whole(other) => {
+            serde_json::to_value(other).unwrap_or_else(|_| json!({"kind": other.kind()}))
+        }
     }
 }
 

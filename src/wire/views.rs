@@ -169,10 +169,9 @@ impl RunView {
             (None, None, None, None);
         let (duration_s, sample_rate_hz) = match &run.source {
             RunSource::Simulation(s) => {
-                excitation = if summary {
-                    Some(excitation_summary(&s.spec.excitation))
-                } else {
-                    json(&s.spec.excitation)
+                excitation = match s.spec.excitation.whole() {
+                    Some(whole) if !summary => json(whole),
+                    _ => Some(excitation_summary(&s.spec.excitation)),
                 };
                 initial = s.initial_input.as_ref().and_then(json);
                 (Some(s.spec.duration_s), Some(s.spec.sample_rate_hz))

@@ -110,6 +110,18 @@ async fn used_class() -> (
 
     class.simulate(&app, Caller::Instructor, "staff run").await;
     class.simulate(&app, Caller::StudentA, "team A run").await;
+    let profile = class
+        .request(&app, Caller::StudentA, Method::POST, "/api/v1/simulations")
+        .json(&json!({
+            "name": "road profile",
+            "params": {"m_s": 1.6, "m_u": 0.6, "k_s": 200, "c_s": 8, "k_t": 10000},
+            "excitation": {"kind": "profile", "t_s": [0, 0.25, 0.5, 1], "z_r_m": [0, 0.01, -0.005, 0]},
+            "duration_s": 1, "sample_rate_hz": 200
+        }))
+        .send()
+        .await
+        .unwrap();
+    assert_eq!(profile.status().as_u16(), 202);
     let upload = class
         .request(
             &app,
@@ -214,7 +226,7 @@ async fn what_the_class_sees(
         }
     };
     let runs = get(Caller::Instructor, "/api/v1/runs?limit=100").await;
-    let mut originals = Vec::new();
+    let (mut originals, mut profiles) = (Vec::new(), Vec::new());
     for run in runs["runs"].as_array().unwrap() {
         if run["kind"] == "experiment" {
             let id = run["id"].as_str().unwrap();
@@ -232,6 +244,28 @@ async fn what_the_class_sees(
                 .await
                 .unwrap();
             originals.push(json!({"id": id, "bytes": bytes.len(), "sha256": format!("{:x}", <sha2::Sha256 as sha2::Digest>::digest(&bytes))}));
+        }
+        // A road profile, kept apart from its run, comes back whole.
+        if run["excitation"]["kind"] == "profile" {
+            let id = run["id"].as_str().unwrap();
+            let whole: Value = class
+                .request(
+                    &app,
+                    Caller::Instructor,
+                    Method::GET,
+                    &format!("/api/v1/runs/{id}"),
+                )
+                .send()
+                .await
+                .unwrap()
+                .json()
+                .await
+                .unwrap();
+            assert_eq!(
+                whole["excitation"]["z_r_m"],
+                json!([0.0, 0.01, -0.005, 0.0])
+            );
+            profiles.push(json!({"id": id, "excitation": whole["excitation"]}));
         }
     }
     let fits = get(Caller::StudentA, "/api/v1/fits").await;
@@ -264,7 +298,7 @@ async fn what_the_class_sees(
         .as_u16();
     app.stop().await;
     json!({
-        "runs": runs["runs"], "originals": originals, "fits": fits, "sweeps": sweeps,
+        "runs": runs["runs"], "originals": originals, "profiles": profiles, "fits": fits, "sweeps": sweeps,
         "login": login, "session": with_session, "revoked": revoked,
     })
 }
@@ -285,6 +319,7 @@ async fn a_class_copied_to_postgresql_and_back_is_the_same_class_row_for_row() {
         "runs",
         "run_tags",
         "run_channels",
+        "profiles",
         "experiments",
         "courses",
         "teams",
@@ -358,8 +393,9 @@ async fn a_class_copied_to_postgresql_and_back_is_the_same_class_row_for_row() {
         .collect();
     assert!(names.contains(&"copied track"), "{names:?}");
     assert_eq!(seen["revoked"], 401);
-    assert_eq!(seen["runs"].as_array().unwrap().len(), 6);
+    assert_eq!(seen["runs"].as_array().unwrap().len(), 7);
     assert_eq!(seen["originals"].as_array().unwrap().len(), 2);
+    assert_eq!(seen["profiles"].as_array().unwrap().len(), 1);
     assert_eq!(what_the_class_sees(&postgres, &class, &cookie).await, seen);
     assert_eq!(what_the_class_sees(back_text, &class, &cookie).await, seen);
 

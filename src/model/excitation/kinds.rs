@@ -152,6 +152,27 @@ pub struct Profile {
     pub z_r_m: Vec<f64>,
 }
 
+/// What a list shows of a road profile: its size and span, not its samples.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ProfileSummary {
+    pub points: usize,
+    /// From its first time to its last [s].
+    pub duration_s: f64,
+}
+
+impl Profile {
+    #[must_use]
+    pub fn summary(&self) -> ProfileSummary {
+        ProfileSummary {
+            points: self.t_s.len(),
+            duration_s: match (self.t_s.first(), self.t_s.last()) {
+                (Some(a), Some(b)) => b - a,
+                _ => 0.0,
+            },
+        }
+    }
+}
+
 impl Excitation {
     /// The wire names of every kind.
     pub const KINDS: [&'static str; 9] = [

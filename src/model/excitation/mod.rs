@@ -14,5 +14,7 @@ mod sample;
 mod validate;
 
 pub use initial::{Initial, check_release_lift};
-pub use kinds::{Bump, Cam, Chirp, Excitation, Harmonic, Lift, Profile, Release, Step, Sweep};
+pub use kinds::{
+    Bump, Cam, Chirp, Excitation, Harmonic, Lift, Profile, ProfileSummary, Release, Step, Sweep,
+};
 pub use validate::{MAX_DISPLACEMENT_M, MAX_PROFILE_POINTS};

@@ -5,6 +5,7 @@ use super::chunks::{end_orphan, end_sweep};
 use super::dialect::*;
 use super::owner::{OWNER_COLUMNS, OWNER_VALUES, push_visibility};
 use super::runs::{insert_channels, insert_simulation_row};
+use crate::store::profiles::ProfileBlobs;
 use crate::store::ids::JobId;
 use crate::store::jobs::*;
 use crate::store::kinds::{JobKind, JobStatus, RunStatus};
@@ -200,6 +201,10 @@ impl Backend {
         result_json: &str,
         runs: &[StudyRun<'_>],
     ) -> Result<bool, StoreError> {
+        let profiles: Vec<_> = runs
+            .iter()
+            .map(|r| ProfileBlobs::of_excitation(&r.simulation.spec.excitation))
+            .collect();
         let mut tx = self.write.begin().await?;
         // A chunked sweep's assembly stores the result on the sweep, not on itself.
         let done = query(&format!(
@@ -240,11 +245,11 @@ impl Backend {
                 (parent_seq, parent)
             }
         };
-        for run in runs {
+        for (run, profile) in runs.iter().zip(&profiles) {
             let run_seq = insert_simulation_row(
                 &mut tx,
                 &run.run_id,
-                &run.simulation,
+                (&run.simulation, profile.as_ref()),
                 RunStatus::Succeeded,
                 &Owner::NONE,
             )

@@ -1,6 +1,7 @@
 //! The queries of [`crate::store::run`]'s rows, compiled once per backend (see [`crate::store`]).
 
 use super::dialect::*;
+use crate::store::profiles::SampleBlobs;
 use crate::store::run::*;
 use sqlx::types::Json;
 use sqlx::{FromRow, Row};
@@ -18,6 +19,8 @@ impl FromRow<'_, DbRow> for RunRow {
             finished_at: row.try_get("finished_at")?,
             params: row.try_get("params")?,
             excitation: row.try_get("excitation")?,
+            profile_digest: row.try_get("profile_digest")?,
+            profile_samples: profile_samples(row)?,
             initial: row.try_get("initial")?,
             duration_s: row.try_get("duration_s")?,
             sample_rate_hz: row.try_get("sample_rate_hz")?,
@@ -45,10 +48,28 @@ impl FromRow<'_, DbRow> for RunRow {
     }
 }
 
+/// A profile's samples, where the query joined them ([`PROFILE_COLUMNS`]; `None` for a
+/// list, which leaves those columns out).
+fn profile_samples(row: &DbRow) -> sqlx::Result<Option<Option<SampleBlobs>>> {
+    let t_s: Option<Vec<u8>> = match row.try_get("profile_t") {
+        Err(sqlx::Error::ColumnNotFound(_)) => return Ok(None),
+        other => other?,
+    };
+    let z_r_m: Option<Vec<u8>> = row.try_get("profile_z")?;
+    Ok(Some(t_s.zip(z_r_m)))
+}
+
+/// What a run read alone adds to [`RUN_COLUMNS`]: its profile's samples, over
+/// [`RUN_SOURCES`] and [`PROFILE_JOIN`].
+pub(super) const PROFILE_COLUMNS: &str = "p.t_s as profile_t, p.z_r_m as profile_z";
+
+/// The join of a run's profile, after [`RUN_SOURCES`].
+pub(super) const PROFILE_JOIN: &str = "left join profiles p on p.digest = r.profile_digest";
+
 /// The columns [`RunRow`] reads, over [`RUN_SOURCES`].
 pub(super) const RUN_COLUMNS: &str = concat!(
     "r.seq, r.id, r.kind, r.name, r.status, r.error, \
-    r.created_at, r.finished_at, r.params, r.excitation, r.initial, r.duration_s, \
+    r.created_at, r.finished_at, r.params, r.excitation, r.profile_digest, r.initial, r.duration_s, \
     r.sample_rate_hz, r.n_samples, r.notes, r.analysis, j.id as job_id, \
     j.status as job_status, j.progress as job_progress, \
     (select string_agg(c.name, ',') from run_channels c where c.run_seq = r.seq) as stored_channels, \

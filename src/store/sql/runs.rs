@@ -4,7 +4,7 @@ use super::Backend;
 use super::dialect::*;
 use super::jobs::{NEW_JOB_COLUMNS, NEW_JOB_VALUES, ensure_room, job_values, key_taken};
 use super::owner::{OWNER_COLUMNS, OWNER_VALUES, push_visibility};
-use super::run::{RUN_COLUMNS, RUN_SOURCES};
+use super::run::{PROFILE_COLUMNS, PROFILE_JOIN, RUN_COLUMNS, RUN_SOURCES};
 use crate::model::params::ParamSet;
 use crate::model::spec::Simulation;
 use crate::store::ids::RunId;
@@ -13,6 +13,8 @@ use crate::store::kinds::{RunKind, RunStatus};
 use crate::store::owner::Owner;
 use crate::store::run::{RunRow, StoredRun};
 use crate::store::runs::*;
+use super::profiles::{delete_unused_profile, insert_profile};
+use crate::store::profiles::{self, ProfileBlobs};
 use crate::store::{StoreError, blob};
 use sqlx::{QueryBuilder, Row};
 use std::collections::BTreeMap;
@@ -22,27 +24,33 @@ fn encode<T: serde::Serialize>(value: &T) -> Result<String, StoreError> {
 }
 
 /// Inserts a simulation run's row and tags with `status` inside a write transaction;
-/// returns its `seq`. The row holds the whole simulation: parameters, excitation, initial
-/// state and grid.
+/// returns its `seq`. The row holds the whole simulation (parameters, excitation, initial
+/// state and grid) but a profile's samples, which go to `profiles` once: `profile` is
+/// their blobs, from [`ProfileBlobs::of_excitation`] of the same simulation.
 pub(super) async fn insert_simulation_row(
     tx: &mut DbConnection,
     run_id: &RunId,
-    sim: &Simulation,
+    (sim, profile): (&Simulation, Option<&ProfileBlobs>),
     status: RunStatus,
     owner: &Owner,
 ) -> Result<i64, StoreError> {
     let spec = &sim.spec;
+    if let Some(profile) = profile {
+        insert_profile(tx, profile).await?;
+    }
     let run_seq: i64 = query_scalar(&format!(
-        "insert into runs (id, kind, name, status, created_at, params, excitation, initial, \
-         duration_s, sample_rate_hz, n_samples, notes, {OWNER_COLUMNS}) \
-         values (?, ?, ?, ?, {NOW}, ?, ?, ?, ?, ?, ?, ?, {OWNER_VALUES}) returning seq"
+        "insert into runs (id, kind, name, status, created_at, params, excitation, \
+         profile_digest, initial, duration_s, sample_rate_hz, n_samples, notes, \
+         {OWNER_COLUMNS}) \
+         values (?, ?, ?, ?, {NOW}, ?, ?, ?, ?, ?, ?, ?, ?, {OWNER_VALUES}) returning seq"
     ))
     .bind(run_id)
     .bind(RunKind::Simulation)
     .bind(&sim.meta.name)
     .bind(status)
     .bind(encode(&ParamSet::from_parts(spec.params, sim.terms))?)
-    .bind(encode(&spec.excitation)?)
+    .bind(profiles::column_of(&spec.excitation)?)
+    .bind(profile.map(|p| p.digest.as_str()))
     .bind(sim.initial_input.as_ref().map(encode).transpose()?)
     .bind(spec.duration_s)
     .bind(spec.sample_rate_hz)
@@ -133,11 +141,13 @@ impl Backend {
         job: &NewJob<'_>,
         sim: &Simulation,
     ) -> Result<RunId, StoreError> {
+        let profile = ProfileBlobs::of_excitation(&sim.spec.excitation);
         let mut tx = self.write.begin().await?;
         ensure_room(&mut tx, job.capacity).await?;
         let run_id = RunId::new();
+        let new = (sim, profile.as_ref());
         let run_seq =
-            insert_simulation_row(&mut tx, &run_id, sim, RunStatus::Queued, job.owner).await?;
+            insert_simulation_row(&mut tx, &run_id, new, RunStatus::Queued, job.owner).await?;
         let sql = format!(
             "insert into jobs ({NEW_JOB_COLUMNS}, kind, run_seq, status, created_at, \
              {OWNER_COLUMNS}) select {NEW_JOB_VALUES}, 'simulation', seq, 'queued', {NOW}, \
@@ -155,7 +165,8 @@ impl Backend {
 
     pub async fn get_run(&self, id: &RunId) -> Result<StoredRun, StoreError> {
         let row: RunRow = query_as(&format!(
-            "select {RUN_COLUMNS} from {RUN_SOURCES} where r.id = ?"
+            "select {RUN_COLUMNS}, {PROFILE_COLUMNS} from {RUN_SOURCES} {PROFILE_JOIN} \
+             where r.id = ?"
         ))
         .bind(id)
         .fetch_one(&self.read)
@@ -220,13 +231,19 @@ impl Backend {
     }
 
     pub async fn delete_run(&self, id: &RunId) -> Result<(), StoreError> {
-        let done = query("delete from runs where id = ?")
-            .bind(id)
-            .execute(&self.write)
-            .await?;
-        if done.rows_affected() == 0 {
+        let mut tx = self.write.begin().await?;
+        let deleted: Option<Option<String>> =
+            query_scalar("delete from runs where id = ? returning profile_digest")
+                .bind(id)
+                .fetch_optional(&mut *tx)
+                .await?;
+        let Some(profile) = deleted else {
             return Err(StoreError::NotFound);
+        };
+        if let Some(digest) = profile {
+            delete_unused_profile(&mut tx, &digest).await?;
         }
+        tx.commit().await?;
         Ok(())
     }
 }

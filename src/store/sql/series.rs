@@ -69,11 +69,11 @@ impl Backend {
         }
         let mut road_velocity = Vec::new();
         if needed.contains(&Channel::ZR.name()) {
-            let (excitation, grid, terms) = (
-                source.spec.excitation.clone(),
-                source.spec.grid(),
-                source.terms,
-            );
+            let excitation = source.spec.excitation.whole().cloned().ok_or_else(|| {
+                StoreError::Corrupt(format!("simulation {} was read without its profile", run.id))
+            })?;
+            let (grid, terms) = (
+source.spec.grid(), source.terms);
             let (z_r, velocity) = tokio::task::spawn_blocking(move || {
                 let z_r = excitation.sample(&grid);
                 (z_r, integrated_road_velocity(&excitation, &grid, &terms))
