@@ -6,7 +6,9 @@
 # database in a temporary folder, on a free port of 127.0.0.1, with an
 # instructor token made by `quartercar admin init`; then runs
 # clients/matlab/tests/run_tests.m (once per HTTP transport that is
-# available: Java, and curl) and every script of examples/matlab/.
+# available: Java, and curl), with a relay that loses its first answer
+# (python3 clients/python/tests/losing_relay.py), and every script of
+# examples/matlab/.
 # Installs nothing: it says what is missing and exits 2.
 # Exit status: 0 when everything passed, 1 on a failure, 2 when a tool is missing.
 set -euo pipefail
@@ -21,8 +23,14 @@ if ! command -v octave >/dev/null 2>&1; then
   echo "ci.sh: octave is not installed (Debian/Ubuntu: apt-get install octave)" >&2
   exit 2
 fi
+if ! command -v python3 >/dev/null 2>&1; then
+  echo "ci.sh: python3 is not installed (it runs the relay of the lost-answer test)" >&2
+  exit 2
+fi
 
 qc_workdir
+relay_pid=""
+trap 'if [ -n "$relay_pid" ]; then kill "$relay_pid" 2>/dev/null || true; fi; qc_stop; rm -rf "$work"' EXIT
 
 # start_server NAME: a fresh class database $work/NAME.db with an instructor
 # token, and the server on it; sets $url, $token and $server_pid.
@@ -39,6 +47,21 @@ start_server() {
   qc_serve "$work/$1.log" --database "$db"
   export QUARTERCAR_URL="$url" QUARTERCAR_TOKEN="$token"
   echo "ci.sh: server at $url on a fresh database"
+}
+
+# start_relay: a relay to $url that loses its first answer (see
+# clients/python/tests/losing_relay.py); sets $relay_url and $relay_pid.
+start_relay() {
+  local out="$work/relay-$transport.out"
+  python3 "$root/clients/python/tests/losing_relay.py" "$url" > "$out" &
+  relay_pid=$!
+  for _ in $(seq 50); do
+    relay_url="$(head -n 1 "$out")"
+    [ -n "$relay_url" ] && return 0
+    sleep 0.1
+  done
+  echo "ci.sh: the relay did not start" >&2
+  exit 1
 }
 
 octave_run() {
@@ -59,10 +82,13 @@ for transport in $transports; do
   # each round on a fresh database: the tests expect their first upload of
   # a file to be new
   start_server "tests-$transport"
-  if ! QUARTERCAR_HTTP="$transport" octave_run \
+  start_relay
+  if ! QUARTERCAR_HTTP="$transport" QUARTERCAR_RELAY_URL="$relay_url" octave_run \
       "addpath('$here/tests'); try; n = run_tests(); catch e; disp(e.message); n = 1; end; exit(n > 0)"; then
     status=1
   fi
+  kill "$relay_pid" 2>/dev/null || true
+  relay_pid=""
   qc_stop
 done
 

@@ -1,10 +1,13 @@
-function [status, ctype, text] = qc_http(method, url, body, content_type, token, timeout_s)
+function [status, ctype, text, retry_after] = qc_http(method, url, body, content_type, token, timeout_s, key)
 % QC_HTTP  One HTTP exchange that keeps the status and body of errors (internal).
-%   [STATUS, CTYPE, TEXT] = QC_HTTP(METHOD, URL, BODY, CONTENT_TYPE, TOKEN, TIMEOUT_S)
-%   sends BODY (char, sent as UTF-8, or uint8 bytes; empty for none) and
-%   returns the status code, the response's content type and its body as
-%   text, for every status: a 4xx or 5xx answer is returned, not raised.
-%   Only a failure to reach the server raises quartercar:connection.
+%   [STATUS, CTYPE, TEXT, RETRY_AFTER] = QC_HTTP(METHOD, URL, BODY,
+%   CONTENT_TYPE, TOKEN, TIMEOUT_S, KEY) sends BODY (char, sent as UTF-8, or
+%   uint8 bytes; empty for none), with KEY as its Idempotency-Key header
+%   unless KEY is empty, and returns the status code, the response's content
+%   type, its body as text and its Retry-After in seconds (NaN when absent or
+%   not a number), for every status: a 4xx or 5xx answer is returned, not
+%   raised. Only a failure to reach the server, or an answer that does not
+%   arrive, raises quartercar:connection.
 %
 %   Why not webread/webwrite: GNU Octave 7's webwrite cannot send a raw JSON
 %   or text body (it splits the text at '=' and '&' into form fields) and
@@ -16,6 +19,9 @@ function [status, ctype, text] = qc_http(method, url, body, content_type, token,
 %   Env QUARTERCAR_HTTP = java | curl forces one of the two.
   if nargin < 6 || isempty(timeout_s)
     timeout_s = 60;
+  end
+  if nargin < 7
+    key = '';
   end
   if ischar(body)
     body = unicode2native(body, 'UTF-8');
@@ -31,16 +37,16 @@ function [status, ctype, text] = qc_http(method, url, body, content_type, token,
   end
   switch backend
     case 'java'
-      [status, ctype, text] = via_java(method, url, body, content_type, token, timeout_s);
+      [status, ctype, text, retry_after] = via_java(method, url, body, content_type, token, timeout_s, key);
     case 'curl'
-      [status, ctype, text] = via_curl(method, url, body, content_type, token, timeout_s);
+      [status, ctype, text, retry_after] = via_curl(method, url, body, content_type, token, timeout_s, key);
     otherwise
       error('quartercar:usage', ...
             'quartercar: QUARTERCAR_HTTP must be java or curl, not "%s"', backend);
   end
 end
 
-function [status, ctype, text] = via_java(method, url, body, content_type, token, timeout_s)
+function [status, ctype, text, retry_after] = via_java(method, url, body, content_type, token, timeout_s, key)
   try
     conn = javaObject('java.net.URL', url).openConnection();
     conn.setRequestMethod(upper(method));
@@ -50,6 +56,9 @@ function [status, ctype, text] = via_java(method, url, body, content_type, token
     conn.setRequestProperty('Accept', 'application/json, application/problem+json, */*');
     if ~isempty(token)
       conn.setRequestProperty('Authorization', ['Bearer ' token]);
+    end
+    if ~isempty(key)
+      conn.setRequestProperty('Idempotency-Key', key);
     end
     if ~isempty(body)
       conn.setDoOutput(true);
@@ -70,6 +79,7 @@ function [status, ctype, text] = via_java(method, url, body, content_type, token
     else
       ctype = char(ctype);
     end
+    retry_after = seconds(conn.getHeaderField('Retry-After'));
     text = '';
     if ~isempty(stream)
       scanner = javaObject('java.util.Scanner', stream, 'UTF-8');
@@ -85,7 +95,7 @@ function [status, ctype, text] = via_java(method, url, body, content_type, token
   end
 end
 
-function [status, ctype, text] = via_curl(method, url, body, content_type, token, timeout_s)
+function [status, ctype, text, retry_after] = via_curl(method, url, body, content_type, token, timeout_s, key)
   [rc, ~] = system('curl --version');
   if rc ~= 0
     error('quartercar:connection', ...
@@ -95,7 +105,8 @@ function [status, ctype, text] = via_curl(method, url, body, content_type, token
   headers = [stem '.headers'];
   payload = [stem '.body'];
   answer = [stem '.answer'];
-  cleanup = onCleanup(@() remove_files({headers, payload, answer}));
+  received = [stem '.received'];
+  cleanup = onCleanup(@() remove_files({headers, payload, answer, received}));
   % The token goes into a header file, not onto the command line, so that
   % it does not show in the process list.
   fid = fopen(headers, 'w');
@@ -103,12 +114,15 @@ function [status, ctype, text] = via_curl(method, url, body, content_type, token
   if ~isempty(token)
     fprintf(fid, 'Authorization: Bearer %s\n', token);
   end
+  if ~isempty(key)
+    fprintf(fid, 'Idempotency-Key: %s\n', key);
+  end
   if ~isempty(body)
     fprintf(fid, 'Content-Type: %s\n', content_type);
   end
   fclose(fid);
-  cmd = sprintf('curl -sS -X %s -H @%s -o %s -w %s --max-time %d', ...
-                upper(method), quote(headers), quote(answer), ...
+  cmd = sprintf('curl -sS -X %s -H @%s -o %s -D %s -w %s --max-time %d', ...
+                upper(method), quote(headers), quote(answer), quote(received), ...
                 quote('%{http_code} %{content_type}'), ceil(timeout_s));
   if ~isempty(body)
     fid = fopen(payload, 'w');
@@ -137,6 +151,25 @@ function [status, ctype, text] = via_curl(method, url, body, content_type, token
     bytes = fread(fid, Inf, 'uint8=>uint8')';
     fclose(fid);
     text = native2unicode(bytes, 'UTF-8');
+  end
+  retry_after = NaN;
+  fid = fopen(received, 'r');
+  if fid >= 0
+    head = fread(fid, Inf, 'uint8=>char')';
+    fclose(fid);
+    found = regexpi(head, 'retry-after:\s*([^\r\n]*)', 'tokens', 'once');
+    if ~isempty(found)
+      retry_after = seconds(found{1});
+    end
+  end
+end
+
+function s = seconds(value)
+% A Retry-After value in seconds: NaN unless it is a number of seconds (an
+% HTTP date, which this server never sends, counts as none).
+  s = NaN;
+  if ~isempty(value)
+    s = str2double(strtrim(char(value)));
   end
 end
 

@@ -1,18 +1,61 @@
-function [data, status, text] = qc_send(base, method, route, body, content_type, token, timeout_s)
+function [data, status, text] = qc_send(base, method, route, body, content_type, token, timeout_s, key)
 % QC_SEND  Send a request to the server and decode its JSON answer (internal).
 %   BASE is the server address, ROUTE the path with its (encoded) query.
 %   A struct or cell BODY is sent as JSON. An answer of status 400 or more
 %   raises an error: with the server's problem document the identifier is
 %   quartercar:<code>, otherwise quartercar:http_<status>.
-  if nargin < 7
+%
+%   Retries: an answer 429 (too many requests) or 503 (unavailable) is sent
+%   again, up to RETRIES times, after the Retry-After the server asked for
+%   (at most MAX_RETRY_WAIT seconds; a longer one is raised at once) or a
+%   doubling pause. A submission (POST of a simulation, fit or sweep)
+%   carries an Idempotency-Key, KEY or a fresh one, kept across its retries,
+%   and is also sent again when the connection fails or its answer does not
+%   arrive: the server answers a repetition with the job the first one
+%   queued, so a lost answer never queues the work twice.
+  if nargin < 7 || isempty(timeout_s)
     timeout_s = 60;
+  end
+  if nargin < 8
+    key = '';
   end
   if isstruct(body) || iscell(body)
     body = jsonencode(body);
     content_type = 'application/json';
   end
+  retries = 3;
+  max_retry_wait = 10;
+  submission = strcmpi(method, 'POST') && is_submission(route);
+  if submission && isempty(key)
+    key = qc_key();
+  end
   url = [base route];
-  [status, ctype, text] = qc_http(method, url, body, content_type, token, timeout_s);
+  attempt = 0;
+  while true
+    try
+      [status, ctype, text, retry_after] = ...
+          qc_http(method, url, body, content_type, token, timeout_s, key);
+    catch err
+      if ~submission || attempt >= retries || ~strcmp(err.identifier, 'quartercar:connection')
+        rethrow(err);
+      end
+      pause(backoff(attempt));
+      attempt = attempt + 1;
+      continue;
+    end
+    if (status == 429 || status == 503) && attempt < retries
+      delay = retry_after;
+      if isnan(delay)
+        delay = backoff(attempt);
+      end
+      if delay <= max_retry_wait
+        pause(delay);
+        attempt = attempt + 1;
+        continue;
+      end
+    end
+    break;
+  end
   if status >= 400
     raise_problem(method, route, status, ctype, text);
   end
@@ -20,6 +63,17 @@ function [data, status, text] = qc_send(base, method, route, body, content_type,
   if ~isempty(strfind(lower(ctype), 'json')) && ~isempty(strtrim(text))
     data = jsondecode(text);
   end
+end
+
+function yes = is_submission(route)
+% Whether ROUTE (with or without its query) queues a job.
+  path = strtok(route, '?');
+  yes = any(strcmp(path, {'/api/v1/simulations', '/api/v1/fits', '/api/v1/sweeps'}));
+end
+
+function s = backoff(attempt)
+% Seconds before retry ATTEMPT + 1 when the server named no time.
+  s = min(0.5 * 2 ^ attempt, 8);
 end
 
 function raise_problem(method, route, status, ctype, text)

@@ -31,6 +31,8 @@ function failures = run_tests()
     'an unknown run raises quartercar:not_found', @test_not_found
     'a missing token raises quartercar:unauthenticated', @test_missing_token
     'an unreachable server raises quartercar:connection', @test_connection
+    'one Idempotency-Key names one run', @test_same_key
+    'a submission whose answer was lost is queued once', @test_lost_answer
   };
   failures = 0;
   state = struct();
@@ -87,6 +89,17 @@ function f = natural_frequency(run)
         isfield(run.analysis, 'z_s') && isfield(run.analysis.z_s, 'free') && ...
         isstruct(run.analysis.z_s.free), 'run %s has no free-vibration analysis of z_s', run.id);
   f = run.analysis.z_s.free.natural_frequency_hz;
+end
+
+function n = runs_tagged(value)
+  page = qc_api('', 'GET', ['/api/v1/runs?limit=100&tag=octave:' value]);
+  n = numel(page.runs);
+end
+
+function request = tagged_release(ctx, value)
+  request = struct('name', ['keyed ' value], 'params', ctx.bench, ...
+                   'excitation', ctx.release, 'duration_s', 1, 'sample_rate_hz', 100, ...
+                   'tags', struct('octave', value));
 end
 
 % ---- tests ----------------------------------------------------------------
@@ -252,3 +265,35 @@ function state = test_connection(ctx, state)
   % port 9 (discard) on the loopback: nothing listens there
   expect_error(@() qc_samples('http://127.0.0.1:9', 'x'), 'quartercar:connection');
 end
+
+function state = test_same_key(ctx, state)
+  value = sprintf('same-key-%d', round(rem(now, 1) * 1e9));
+  request = tagged_release(ctx, value);
+  key = ['octave-' value];
+  first = qc_api('', 'POST', '/api/v1/simulations?wait=30', request, '', key);
+  again = qc_api('', 'POST', '/api/v1/simulations?wait=30', request, '', key);
+  check(strcmp(first.id, again.id), 'the repetition made run %s after %s', again.id, first.id);
+  other = qc_api('', 'POST', '/api/v1/simulations?wait=30', request, '', [key '-2']);
+  check(~strcmp(other.id, first.id), 'another key named the same run');
+  % Without a key of the script's own, each call is a new submission.
+  fresh = qc_api('', 'POST', '/api/v1/simulations?wait=30', request);
+  check(~any(strcmp(fresh.id, {first.id, other.id})), 'a call without a key reused a run');
+  check(runs_tagged(value) == 3, '%d runs tagged %s, expected 3', runs_tagged(value), value);
+  err = expect_error(@() qc_api('', 'POST', '/api/v1/simulations', ...
+                                 tagged_release(ctx, [value '-changed']), '', key), ...
+                     'quartercar:idempotency_key_reused');
+  check(~isempty(strfind(err.message, 'Idempotency-Key')), 'message: %s', err.message);
+end
+
+function state = test_lost_answer(ctx, state)
+  relay = getenv('QUARTERCAR_RELAY_URL');
+  check(~isempty(relay), 'QUARTERCAR_RELAY_URL is not set (ci.sh starts the relay)');
+  value = sprintf('lost-%d', round(rem(now, 1) * 1e9));
+  % The relay passes the first request on, waits for the server's answer and
+  % throws it away: the client must send it again, under the same key.
+  run = qc_api(relay, 'POST', '/api/v1/simulations?wait=30', tagged_release(ctx, value));
+  check(strcmp(run.name, ['keyed ' value]), 'answered run "%s"', run.name);
+  check(runs_tagged(value) == 1, '%d runs tagged %s after the lost answer, expected 1', ...
+        runs_tagged(value), value);
+end
+

@@ -3,8 +3,6 @@
 from __future__ import annotations
 
 import http.server
-import re
-import socket
 import threading
 import time
 import uuid
@@ -15,6 +13,7 @@ import requests
 
 import quartercar
 from conftest import BENCH, RELEASE
+from losing_relay import LosingRelay
 
 
 def test_bad_request_raises_problem_with_pointer(qc):
@@ -199,68 +198,6 @@ def test_from_env(monkeypatch, scripted):
 
 
 # ------------------------------------------------- a submission whose answer is lost
-
-
-class LosingRelay:
-    """Relays TCP connections to ``upstream``, except that the answer to the first
-    connection's request is thrown away and that connection closed once the server has
-    had time to commit: the client sent a submission and never learns what became of it.
-    """
-
-    def __init__(self, upstream: str) -> None:
-        host, port = upstream.removeprefix("http://").rsplit(":", 1)
-        self.upstream = (host, int(port))
-        self.listener = socket.create_server(("127.0.0.1", 0))
-        self.url = f"http://127.0.0.1:{self.listener.getsockname()[1]}"
-        self.connections = 0
-        threading.Thread(target=self._accept, daemon=True).start()
-
-    def _accept(self) -> None:
-        while True:
-            try:
-                client, _ = self.listener.accept()
-            except OSError:
-                return
-            self.connections += 1
-            server = socket.create_connection(self.upstream)
-            if self.connections == 1:
-                threading.Thread(target=self._lose, args=(client, server), daemon=True).start()
-            else:
-                for source, sink in ((client, server), (server, client)):
-                    threading.Thread(target=self._pump, args=(source, sink), daemon=True).start()
-
-    @staticmethod
-    def _pump(source: socket.socket, sink: socket.socket) -> None:
-        try:
-            while chunk := source.recv(65536):
-                sink.sendall(chunk)
-        except OSError:
-            pass
-        finally:
-            for end in (source, sink):
-                try:
-                    end.shutdown(socket.SHUT_RDWR)
-                except OSError:
-                    pass
-
-    @staticmethod
-    def _lose(client: socket.socket, server: socket.socket) -> None:
-        client.settimeout(5)
-        server.settimeout(5)
-        request = b""
-        while b"\r\n\r\n" not in request:
-            request += client.recv(65536)
-        head, _, body = request.partition(b"\r\n\r\n")
-        length = int(re.search(rb"(?i)content-length:\s*(\d+)", head).group(1))
-        while len(body) < length:
-            body += client.recv(65536)
-        server.sendall(head + b"\r\n\r\n" + body)
-        server.recv(65536)  # the answer, once the job is committed: thrown away
-        client.close()
-        server.close()
-
-    def close(self) -> None:
-        self.listener.close()
 
 
 def test_a_submission_whose_answer_was_lost_is_retried_and_queued_once(server, qc):
