@@ -82,7 +82,7 @@ pub struct ServeArgs {
     /// Most model evaluations of one fit job.
     #[arg(long, env = "QUARTERCAR_JOB_MAX_EVALUATIONS", default_value_t = Budget::default().evaluations)]
     pub job_max_evaluations: u64,
-    /// Most memory one simulation of a job may take for its samples, in MiB.
+    /// Most memory the sample buffers of one job may hold at once, in MiB.
     #[arg(long, env = "QUARTERCAR_JOB_MAX_MEMORY_MIB", default_value_t = Budget::default().memory_bytes >> 20)]
     pub job_max_memory_mib: u64,
     /// Longest wall time of one job's computation, in seconds.

@@ -5,6 +5,7 @@
 use super::runner::{Control, Failure, Output, ProducedRun};
 use super::simulation::simulate_checked;
 use crate::export::columns_json;
+use crate::model::channels::SimulatedSeries;
 use crate::model::modal::modal_table;
 use crate::model::sweep::{SweepSpec, SweepTable, run_sweep};
 use crate::store::RunId;
@@ -92,6 +93,8 @@ pub(super) fn finish(
     let (request, sweep) = (&input.request, &input.sweep);
     let mut runs = Vec::new();
     let mut traces = Vec::new();
+    // The traces simulated so far stay charged while the next is simulated.
+    let mut kept = Vec::new();
     for &point in &sweep.traces {
         let mut sim = sweep.point_simulation(point);
         sim.meta.name = format!("{} · sweep point {point}", sim.meta.name)
@@ -103,6 +106,12 @@ pub(super) fn finish(
             .insert("sweep_point".into(), point.to_string());
         // A trace of millions of samples stops when told, like the grid.
         let series = simulate_checked(&sim, control.meter, &mut |_| control.report(progress))?;
+        kept.push(
+            control
+                .meter
+                .hold(SimulatedSeries::BUFFERS, series.len())
+                .map_err(Failure::OverBudget)?,
+        );
         let run_id = RunId::new();
         traces.push((point, run_id.clone()));
         runs.push(ProducedRun {

@@ -8,8 +8,10 @@
 //!   point-sample of a sweep's batch);
 //! - **evaluations**: model evaluations of a fit (every simulation the solver asks for,
 //!   Jacobian columns included);
-//! - **memory**: bytes one simulation may hold in its sample buffers [B], checked before
-//!   they are allocated.
+//! - **memory**: bytes the job's sample buffers hold at once [B]: each simulation's
+//!   buffers are charged before they are allocated and given back when its engine returns
+//!   ([`Held`]), so a sweep's simulations running side by side, and the traces it keeps
+//!   while it simulates the next, count together.
 //!
 //! Wall time is the fourth budget; it is read from the clock, so the shell checks it in
 //! the progress callback the engines call (see `jobs`). The meter is shared between a
@@ -25,7 +27,7 @@ pub enum Resource {
     Steps,
     /// Model evaluations of a fit.
     Evaluations,
-    /// Bytes of one simulation's sample buffers.
+    /// Bytes of the sample buffers the job holds at once.
     Memory,
     /// Seconds of wall time.
     WallTime,
@@ -78,7 +80,7 @@ pub struct Budget {
     pub steps: u64,
     /// Most model evaluations of a fit.
     pub evaluations: u64,
-    /// Most bytes one simulation may hold in its sample buffers [B].
+    /// Most bytes the job's sample buffers may hold at once [B].
     pub memory_bytes: u64,
 }
 
@@ -93,7 +95,8 @@ impl Budget {
 
 impl Default for Budget {
     /// 4·10⁹ steps (a minute or two of the exact engine), 20 000 evaluations (several
-    /// fits with friction), 512 MiB per simulation (over 10 M samples of every channel).
+    /// fits with friction), 512 MiB of sample buffers (over 10 M samples of every channel
+    /// of one simulation).
     fn default() -> Self {
         Self {
             steps: 4_000_000_000,
@@ -109,6 +112,22 @@ pub struct Meter {
     budget: Budget,
     steps: AtomicU64,
     evaluations: AtomicU64,
+    /// Bytes of sample buffers held now.
+    held: AtomicU64,
+}
+
+/// Sample buffers charged to a job's memory budget: given back when this is dropped.
+#[derive(Debug)]
+#[must_use = "the buffers are charged only while this lives"]
+pub struct Held<'a> {
+    meter: &'a Meter,
+    bytes: u64,
+}
+
+impl Drop for Held<'_> {
+    fn drop(&mut self) {
+        self.meter.held.fetch_sub(self.bytes, Ordering::Relaxed);
+    }
 }
 
 impl Meter {
@@ -118,6 +137,7 @@ impl Meter {
             budget,
             steps: AtomicU64::new(0),
             evaluations: AtomicU64::new(0),
+            held: AtomicU64::new(0),
         }
     }
 
@@ -180,23 +200,27 @@ impl Meter {
         )
     }
 
-    /// Checks that `channels` buffers of `samples` values each fit the memory budget,
-    /// before they are allocated.
+    /// Charges `channels` buffers of `samples` values each to the memory budget, before
+    /// they are allocated, for as long as the returned [`Held`] lives.
     ///
     /// # Errors
-    /// [`Exceeded`] when they would not.
-    pub fn check_buffers(&self, channels: usize, samples: usize) -> Result<(), Exceeded> {
+    /// [`Exceeded`] when they and what the job holds already would pass the budget
+    /// (nothing is charged then).
+    pub fn hold(&self, channels: usize, samples: usize) -> Result<Held<'_>, Exceeded> {
         let bytes = (channels as u64)
             .saturating_mul(samples as u64)
             .saturating_mul(std::mem::size_of::<f64>() as u64);
-        if bytes > self.budget.memory_bytes {
-            return Err(Exceeded {
+        let limit = self.budget.memory_bytes;
+        self.held
+            .fetch_update(Ordering::Relaxed, Ordering::Relaxed, |held| {
+                held.checked_add(bytes).filter(|total| *total <= limit)
+            })
+            .map(|_| Held { meter: self, bytes })
+            .map_err(|held| Exceeded {
                 resource: Resource::Memory,
-                limit: self.budget.memory_bytes,
-                needed: bytes,
-            });
-        }
-        Ok(())
+                limit,
+                needed: held.saturating_add(bytes),
+            })
     }
 }
 
@@ -238,16 +262,46 @@ mod tests {
     }
 
     #[test]
-    fn buffers_are_checked_in_bytes_without_overflow() {
+    fn buffers_are_charged_in_bytes_without_overflow() {
         let meter = Meter::new(Budget {
             memory_bytes: 8 * 4 * 1000,
             ..Budget::UNLIMITED
         });
-        assert!(meter.check_buffers(4, 1000).is_ok());
-        let e = meter.check_buffers(4, 1001).unwrap_err();
+        drop(meter.hold(4, 1000).unwrap());
+        let e = meter.hold(4, 1001).unwrap_err();
         assert_eq!((e.resource, e.needed), (Resource::Memory, 8 * 4 * 1001));
-        let huge = meter.check_buffers(usize::MAX, usize::MAX).unwrap_err();
+        let huge = meter.hold(usize::MAX, usize::MAX).unwrap_err();
         assert_eq!(huge.needed, u64::MAX);
         assert!(huge.to_string().contains("memory budget"), "{huge}");
+    }
+
+    #[test]
+    fn buffers_held_at_once_count_together_until_they_are_given_back() {
+        let meter = Meter::new(Budget {
+            memory_bytes: 8 * 1000,
+            ..Budget::UNLIMITED
+        });
+        let first = meter.hold(1, 600).unwrap();
+        // 600 + 600 values would pass the 1 000 the budget allows at once.
+        let e = meter.hold(1, 600).unwrap_err();
+        assert_eq!((e.limit, e.needed), (8000, 8 * 1200));
+        // A refusal charged nothing: what is left still fits.
+        let second = meter.hold(1, 400).unwrap();
+        assert!(meter.hold(1, 1).is_err());
+        drop(first);
+        let third = meter.hold(1, 600).unwrap();
+        drop((second, third));
+        drop(meter.hold(1, 1000).unwrap());
+        // Charges from several threads add up the same way.
+        std::thread::scope(|s| {
+            let held: Vec<_> = (0..4)
+                .map(|_| s.spawn(|| meter.hold(1, 250).is_ok()))
+                .collect();
+            assert!(held.into_iter().all(|h| h.join().unwrap()));
+        });
+        assert!(
+            meter.hold(1, 1000).is_ok(),
+            "every thread's buffers were given back"
+        );
     }
 }

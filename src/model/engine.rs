@@ -5,7 +5,8 @@
 //! Both take the same [`SimSpec`] (SI units, states `[z_u, v_u, z_s, v_s]` as deviations
 //! from static equilibrium) and give the same [`SimulatedSeries`]; the progress callback
 //! receives the fraction of the run done, in [0, 1], and may stop it. Both are charged to
-//! the job's [`Meter`]: the sample buffers before they are allocated, the steps as taken.
+//! the job's [`Meter`]: the sample buffers before they are allocated (held until the engine
+//! returns), the steps as taken.
 
 use super::budget::Meter;
 use super::channels::SimulatedSeries;
@@ -27,9 +28,11 @@ pub fn simulate(
     control: &mut dyn FnMut(f64) -> ControlFlow<()>,
 ) -> Result<SimulatedSeries, NonlinearError> {
     if terms.is_linear() {
+        let _buffers = meter
+            .hold(SimulatedSeries::BUFFERS, spec.n_samples)
+            .map_err(NonlinearError::OverBudget)?;
         meter
-            .check_buffers(SimulatedSeries::BUFFERS, spec.n_samples)
-            .and_then(|()| meter.charge_steps(spec.n_samples as u64))
+            .charge_steps(spec.n_samples as u64)
             .map_err(NonlinearError::OverBudget)?;
         super::linear::simulate(spec, control).map_err(|_| NonlinearError::Cancelled)
     } else {

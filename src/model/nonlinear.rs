@@ -114,8 +114,8 @@ pub fn simulate(
     control: &mut dyn FnMut(f64) -> ControlFlow<()>,
 ) -> Result<SimulatedSeries, NonlinearError> {
     let n = spec.n_samples;
-    meter
-        .check_buffers(SimulatedSeries::BUFFERS, n)
+    let _buffers = meter
+        .hold(SimulatedSeries::BUFFERS, n)
         .map_err(NonlinearError::OverBudget)?;
     let fs = spec.sample_rate_hz;
     let grid = spec.grid();

@@ -157,3 +157,45 @@ async fn a_sweep_past_the_step_budget_fails_and_a_job_within_it_succeeds() {
     assert_eq!(within["status"], "succeeded", "{within}");
     assert!(within.get("problem").is_none(), "{within}");
 }
+
+#[tokio::test]
+async fn a_sweep_whose_kept_traces_pass_the_memory_budget_together_fails_naming_it() {
+    // One simulation of 10 001 samples holds 6 buffers of 80 kB: 480 kB. The budget
+    // allows two at once, not three.
+    let per_simulation = 6 * 8 * 10_001;
+    let app = spawn_app_with(|c| {
+        c.job_budget = Budget {
+            memory_bytes: 2 * per_simulation + per_simulation / 2,
+            ..Budget::default()
+        };
+    })
+    .await;
+    let sweep = |traces: Vec<u32>| {
+        json!({
+            "base": {
+                "name": "traces",
+                "params": {"m_s": 1.6, "m_u": 0.6, "k_s": 200, "c_s": 8, "k_t": 10000},
+                "excitation": {"kind": "harmonic", "amplitude_m": 0.01, "frequency_hz": 2.9},
+                "duration_s": 10,
+                "sample_rate_hz": 1000
+            },
+            "vary": {"k_s": [150, 200, 250]},
+            "store_traces": traces
+        })
+    };
+    // Each trace fits alone; the third, simulated while the first two are kept, does not.
+    let over = app
+        .submit_and_follow("/api/v1/sweeps", &sweep(vec![0, 1, 2]))
+        .await;
+    assert_budget_problem(&over, "memory");
+    assert_eq!(
+        over["problem"]["needed"].as_u64(),
+        Some(3 * per_simulation),
+        "{over}"
+    );
+    let within = app
+        .submit_and_follow("/api/v1/sweeps", &sweep(vec![0, 2]))
+        .await;
+    assert_eq!(within["status"], "succeeded", "{within}");
+    assert_eq!(within["result"]["traces"].as_array().map(Vec::len), Some(2));
+}

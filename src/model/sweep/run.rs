@@ -75,11 +75,10 @@ pub fn run_sweep_part(
         // Decided for the whole grid, not the part: a part of linear points in a sweep
         // with nonlinear ones is integrated as the whole sweep would be.
         let linear = (0..spec.points).all(|i| spec.point(i).terms().is_linear());
-        if linear {
-            meter
-                .check_buffers(1, sim.n_samples)
-                .map_err(Halted::OverBudget)?;
-        }
+        let _road = linear
+            .then(|| meter.hold(1, sim.n_samples))
+            .transpose()
+            .map_err(Halted::OverBudget)?;
         let z_r = linear.then(|| sim.excitation.sample(&sim.grid()));
         let chunk = if linear {
             (WORK_PER_CHUNK / sim.n_samples.max(1)).clamp(threads.max(1), CHUNK)
