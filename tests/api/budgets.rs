@@ -199,3 +199,44 @@ async fn a_sweep_whose_kept_traces_pass_the_memory_budget_together_fails_naming_
     assert_eq!(within["status"], "succeeded", "{within}");
     assert_eq!(within["result"]["traces"].as_array().map(Vec::len), Some(2));
 }
+
+#[tokio::test]
+async fn a_job_past_its_wall_time_is_stopped_and_failed_naming_it() {
+    // A sweep of 19 000 points of the friction model, each 100 001 samples: 1.9·10⁹
+    // point-samples of the adaptive integrator, minutes of work on any machine; its wall
+    // time is one second. It is one job (not split into chunks, each with its own time).
+    let app = spawn_app_with(|c| {
+        c.max_job_time = std::time::Duration::from_secs(1);
+        c.sweep_chunk_work = u64::MAX;
+    })
+    .await;
+    let sweep = json!({
+        "base": {
+            "name": "endless",
+            "params": {"m_s": 1.6, "m_u": 0.6, "k_s": 200, "c_s": 8, "k_t": 10000, "f_c_s": 0.3},
+            "excitation": {"kind": "harmonic", "amplitude_m": 0.01, "frequency_hz": 2.9},
+            "duration_s": 100,
+            "sample_rate_hz": 1000
+        },
+        "vary": {"k_s": {"from": 100, "to": 400, "steps": 19_000}}
+    });
+    let started = std::time::Instant::now();
+    let over = app.submit_and_follow("/api/v1/sweeps", &sweep).await;
+    assert_budget_problem(&over, "wall_time");
+    assert_eq!(over["problem"]["limit"], 1, "{over}");
+    // Stopped at its next progress report, not run to its end, and not queued again.
+    assert!(started.elapsed().as_secs() < 120, "{:?}", started.elapsed());
+    let job = app.follow(over["links"]["job"].as_str().unwrap()).await;
+    assert_eq!(
+        (&job["status"], &job["attempts"]),
+        (&json!("failed"), &json!(1)),
+        "{job}"
+    );
+    let small = app
+        .submit_and_follow("/api/v1/simulations", &harmonic_request())
+        .await;
+    assert_eq!(
+        small["status"], "succeeded",
+        "the server still computes: {small}"
+    );
+}

@@ -195,6 +195,10 @@ fn nonlinear_points(
                     ps.iter()
                         .zip(is)
                         .map(|(p, i)| {
+                            // Once told to stop, the points left are not started.
+                            if control(0.0).is_break() {
+                                return Ok(None);
+                            }
                             let mut sim = spec.base.spec.clone();
                             sim.params = *p;
                             let terms: Terms = i.terms();
@@ -287,6 +291,23 @@ mod tests {
             }
         };
         assert!(run_sweep(&spec, 2, &Meter::unlimited(), &once) == Err(Halted::Cancelled));
+        // Told to stop before its points start, it starts none of them: not one step is
+        // taken (each used to run to its first look within the integration).
+        let again = std::sync::atomic::AtomicBool::new(true);
+        let once_more = |_: f64| {
+            if again.swap(false, std::sync::atomic::Ordering::Relaxed) {
+                ControlFlow::Continue(())
+            } else {
+                ControlFlow::Break(())
+            }
+        };
+        let meter = Meter::unlimited();
+        assert!(run_sweep(&spec, 2, &meter, &once_more) == Err(Halted::Cancelled));
+        assert_eq!(
+            meter.steps_left(),
+            u64::MAX,
+            "steps were taken after the stop"
+        );
     }
 
     #[test]
