@@ -10,8 +10,8 @@ function [data, status] = qc_api(url, method, route, body, token, key)
 %   visible ASCII characters but " \ and ,) as the request's Idempotency-Key:
 %   a script that keeps its own key can repeat a submission after a crash and
 %   get the job the first one queued. Without KEY a submission (POST of
-%   /api/v1/simulations, /fits or /sweeps) gets a fresh key, which its
-%   retries keep.
+%   /api/v1/simulations, /fits, /sweeps or /experiments) gets a fresh key,
+%   which its retries keep.
 %   [DATA, STATUS] = QC_API(...) also returns the HTTP status (200, 201, 202).
 %
 %   URL: the server address; '' or [] means env QUARTERCAR_URL, and when

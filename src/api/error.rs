@@ -250,12 +250,12 @@ impl From<StoreError> for ApiError {
                 err
             }
             StoreError::Unconfirmed => {
-                tracing::error!("the database went away while a job was being committed");
+                tracing::error!("the database went away while a request was being committed");
                 let mut err = Self::new(
                     StatusCode::SERVICE_UNAVAILABLE,
                     "unavailable",
                     "Database unavailable",
-                    "the database went away while the job was being committed, so it may have been queued; repeat the request with the same Idempotency-Key to learn which",
+                    "the database went away while the request was being committed, so it may have been stored; repeat the request with the same Idempotency-Key to learn whether",
                 );
                 err.retry_after_s = Some(5);
                 err

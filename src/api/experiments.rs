@@ -11,6 +11,7 @@
 use super::AppState;
 use super::error::{ApiError, ApiResult};
 use super::extract::{Acting, AppPath, read_body};
+use super::idempotency::{IdempotencyKey, KeyHeader};
 use super::located;
 use crate::service::experiments::Upload;
 use crate::store::RunId;
@@ -164,6 +165,7 @@ async fn read_upload(state: &AppState, raw_query: Option<&str>, req: Request) ->
         ("units" = Option<String>, Query, description = "length unit of columns without one in their header: m, cm or mm (not stated: m, and a position column that does not fit the bench is refused)"),
         ("force" = Option<bool>, Query, description = "store even when a position column does not fit the bench in a unit nobody stated"),
         ("filename" = Option<String>, Query, description = "file name of a raw upload"),
+        KeyHeader,
     ),
     request_body(content = ExperimentMetadata, description = "multipart/form-data with parts `file` and `metadata` (JSON) or plain fields of the metadata's names; or a text/csv or text/plain body with the metadata as query parameters (`tag=KEY:VALUE`, `sprung`, `unsprung`, `m_s` … flat)",
         content_type = "multipart/form-data"),
@@ -173,15 +175,16 @@ async fn read_upload(state: &AppState, raw_query: Option<&str>, req: Request) ->
         (status = 400, description = "malformed metadata JSON or multipart body"),
         (status = 413, description = "over the size, row or column limit"),
         (status = 415, description = "not text (binary or compressed), or a wrong content type"),
-        (status = 422, description = "a bad Tracker file (with `line`/`column`), bad metadata (with `pointer`), or `implausible_units` (with `likely_unit`)")))]
+        (status = 422, description = "a bad Tracker file (with `line`/`column`), bad metadata (with `pointer`), `implausible_units` (with `likely_unit`), or a malformed or reused `Idempotency-Key` (with `parameter`)")))]
 pub async fn create_experiment(
     State(state): State<AppState>,
     Acting(actor): Acting,
     RawQuery(raw): RawQuery,
+    IdempotencyKey(key): IdempotencyKey,
     req: Request,
 ) -> ApiResult<Response> {
     let upload = read_upload(&state, raw.as_deref(), req).await?;
-    let (run, duplicate) = state.service.upload(&actor, upload).await?;
+    let (run, duplicate) = state.service.upload(&actor, upload, key).await?;
     let location = format!("/api/v1/runs/{}", run.id);
     let body = ExperimentResponse {
         run: RunView::from(&run),

@@ -1,20 +1,20 @@
-//! `Idempotency-Key`: the header that makes a job's submission safe to retry.
+//! `Idempotency-Key`: the header that makes a job's submission, or an upload, safe to retry.
 //!
-//! A client that sent `POST /simulations`, `/sweeps` or `/fits` and got no answer (the
-//! connection broke, or the database went away while the job was being committed) cannot
-//! know whether the job was queued. Sent with a key of its choosing, the same request can
-//! be repeated: the first one queues the job, and every repetition by the same caller is
-//! answered with that job instead of queuing another. The key is a token of 1 to 255
+//! A client that sent `POST /simulations`, `/sweeps`, `/fits` or `/experiments` and got no
+//! answer (the connection broke, or the database went away while the request was being
+//! committed) cannot know whether the job was queued or the upload stored. Sent with a key
+//! of its choosing, the same request can be repeated: the first one queues the job (or
+//! stores the run), and every repetition by the same caller is answered with that job (or
+//! run) instead of another. The key is a token of 1 to 255
 //! visible ASCII characters other than `"`, `\` and `,` (a UUID is usual), in one field,
 //! bare or as a structured-field string (`"…"`, as the IETF draft writes it). A key sent again with another request is refused
 //! (`422 idempotency_key_reused`). Keys are the caller's own (another caller's equal key
-//! names another job) and last as long as the job.
+//! names another job) and last as long as the job or the run.
 
 use super::error::ApiError;
 use crate::service::Retry;
 use axum::extract::FromRequestParts;
 use axum::http::request::Parts;
-use sha2::{Digest, Sha256};
 
 /// The header's name.
 pub const HEADER: &str = "Idempotency-Key";
@@ -31,15 +31,7 @@ impl IdempotencyKey {
     /// server reads it (so equal requests written differently are one request).
     #[must_use]
     pub fn retry(self, route: &str, request: &impl serde::Serialize) -> Option<Retry> {
-        let key = self.0?;
-        let mut digest = Sha256::new();
-        digest.update(route.as_bytes());
-        digest.update(b"\n");
-        // Written into the digest as it is serialised, never held whole; a request the
-        // server has read always serialises.
-        serde_json::to_writer(&mut digest, request).ok()?;
-        let request = format!("{:x}", digest.finalize());
-        Some(Retry { key, request })
+        Retry::of(self.0?, route, request)
     }
 }
 
@@ -47,9 +39,9 @@ impl IdempotencyKey {
 #[derive(utoipa::IntoParams)]
 #[into_params(parameter_in = Header)]
 pub struct KeyHeader {
-    /// A key of the caller's choosing (a UUID, say) that makes this submission safe to
+    /// A key of the caller's choosing (a UUID, say) that makes this request safe to
     /// retry: the same request with the same key is answered with the job the first one
-    /// queued, instead of queuing another.
+    /// queued (or the run it stored), instead of another.
     #[param(
         rename = "Idempotency-Key",
         nullable = false,

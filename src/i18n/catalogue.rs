@@ -666,8 +666,8 @@ pub const PT_BR: &[Entry] = &[
         "o banco de dados está fora de alcance: nada foi gravado; tente de novo daqui a pouco",
     ),
     entry(
-        "the database went away while the job was being committed, so it may have been queued; repeat the request with the same Idempotency-Key to learn which",
-        "o banco de dados caiu enquanto a tarefa era gravada, então ela pode ter entrado na fila; repita a requisição com o mesmo Idempotency-Key para saber",
+        "the database went away while the request was being committed, so it may have been stored; repeat the request with the same Idempotency-Key to learn whether",
+        "o banco de dados caiu enquanto a requisição era gravada, então ela pode ter sido gravada; repita a requisição com o mesmo Idempotency-Key para saber",
     ),
     entry(
         "this Idempotency-Key came before with another request; a new request needs a new key",

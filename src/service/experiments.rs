@@ -8,7 +8,7 @@
 //! (`ingest`'s `plausible` rule) is refused unless `force` is given; the preview only
 //! warns of it.
 
-use super::{Actor, Service, ServiceError, blocking};
+use super::{Actor, Retry, Service, ServiceError, blocking};
 use crate::analysis::analyse_run;
 use crate::analysis::experiment::{ExperimentSpec, ReadingOptions, duplicate_key};
 use crate::ingest::{ParsedTrack, parse_tracker};
@@ -16,6 +16,9 @@ use crate::store::{NewExperiment, Original, RunId, Stored, StoredRun};
 use serde::Deserialize;
 use serde_json::Value;
 use sha2::{Digest, Sha256};
+
+/// The route of uploads, part of an upload's fingerprint under its `Idempotency-Key`.
+const UPLOAD_ROUTE: &str = "/api/v1/experiments";
 
 /// An upload as received: the file, its name and media type as the client gave them, and
 /// what the uploader said about it.
@@ -75,16 +78,30 @@ impl Service {
     }
 
     /// Stores an upload; returns the run and whether it is the earlier run of the same
-    /// bytes.
+    /// bytes. Under a `key` (the caller's `Idempotency-Key`) it is stored once: a
+    /// repetition of the same upload is answered with the run the first one stored, even
+    /// when it asked for a copy.
     ///
     /// # Errors
-    /// The parser's refusal (with line and column); storage errors.
+    /// The parser's refusal (with line and column); `idempotency_key_reused` when the key
+    /// came with another upload; storage errors.
     pub async fn upload(
         &self,
         actor: &Actor,
         upload: Upload,
+        key: Option<String>,
     ) -> Result<(StoredRun, bool), ServiceError> {
         let (upload, prepared) = self.prepare(upload).await?;
+        // A repetition is the same file, named and typed the same, said the same of.
+        let retry = key.and_then(|key| {
+            let request = (
+                &prepared.sha256,
+                &upload.filename,
+                &upload.media_type,
+                &upload.spec,
+            );
+            Retry::of(key, UPLOAD_ROUTE, &request)
+        });
         let Prepared {
             sha256,
             parsed,
@@ -117,9 +134,10 @@ impl Service {
             },
             duplicate_key,
             owner,
+            key: retry.map(|r| r.scoped(actor)),
         };
         let (run_id, duplicate) = match self.store.insert_experiment(&new, spec.copy).await? {
-            Stored::Created { run_id } => (run_id, false),
+            Stored::Created { run_id } | Stored::Repeated { run_id } => (run_id, false),
             Stored::Duplicate { run_id } => (run_id, true),
         };
         Ok((self.run(actor, &run_id).await?, duplicate))

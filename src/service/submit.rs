@@ -24,6 +24,32 @@ pub struct Retry {
     pub request: String,
 }
 
+impl Retry {
+    /// The retry under `key` of a request to `route` whose content is `request`: its
+    /// fingerprint is the SHA-256 of the route and the request as the server read it (so
+    /// equal requests written differently are one request). `None` when `request` does
+    /// not serialise (a request the server has read always does).
+    pub fn of(key: String, route: &str, request: &impl serde::Serialize) -> Option<Self> {
+        let mut digest = Sha256::new();
+        digest.update(route.as_bytes());
+        digest.update(b"\n");
+        // Written into the digest as it is serialised, never held whole.
+        serde_json::to_writer(&mut digest, request).ok()?;
+        let request = format!("{:x}", digest.finalize());
+        Some(Self { key, request })
+    }
+
+    /// The key as the store keeps it: scoped to `actor` (another caller's equal key names
+    /// something else), with the request's fingerprint.
+    pub(super) fn scoped(&self, actor: &Actor) -> SubmissionKey {
+        let scoped = format!("{}\n{}", actor.principal(), self.key);
+        SubmissionKey {
+            key: format!("{:x}", Sha256::digest(scoped.as_bytes())),
+            request: self.request.clone(),
+        }
+    }
+}
+
 impl Service {
     /// Queues `submission` for `actor` (or finds the job their key queued before) and
     /// waits for it as `how` says; returns the job and whether it finished in the wait.
@@ -38,14 +64,7 @@ impl Service {
         how: &Submit,
     ) -> Result<(Submitted, bool), ServiceError> {
         let owner = actor.home().map_err(ServiceError::denied("course"))?;
-        // Scoped to the caller: another caller's equal key names another job.
-        let key = how.retry.as_ref().map(|retry| {
-            let scoped = format!("{}\n{}", actor.principal(), retry.key);
-            SubmissionKey {
-                key: format!("{:x}", Sha256::digest(scoped.as_bytes())),
-                request: retry.request.clone(),
-            }
-        });
+        let key = how.retry.as_ref().map(|retry| retry.scoped(actor));
         let mut submitted = self
             .jobs
             .submit(submission, &owner, how.wait.is_some(), key)

@@ -1,9 +1,10 @@
 //! Queries on experiments: storing an upload whole (run, channels, tags, original bytes,
-//! metadata, diagnostics, analysis) in one transaction, finding a previous upload by its
+//! metadata, diagnostics, analysis) in one transaction, once per `Idempotency-Key`, finding a previous upload by its
 //! duplicate key (the same bytes read the same way by the same owner), giving the rows
 //! stored before there were such keys theirs, and reading the original back.
 
 use super::ids::RunId;
+use super::jobs::SubmissionKey;
 use super::owner::Owner;
 use crate::model::params::ParamSet;
 use serde_json::Value;
@@ -25,7 +26,6 @@ pub struct NewExperiment {
     pub name: String,
     pub tags: BTreeMap<String, String>,
     pub notes: Option<String>,
-    /// The bench parameters the students measured, when given (JSON).
     /// The bench's parameters as the uploader gave them.
     pub params: Option<ParamSet>,
     /// The upload's metadata as validated.
@@ -47,6 +47,8 @@ pub struct NewExperiment {
     pub duplicate_key: String,
     /// The course, team and author the run belongs to.
     pub owner: Owner,
+    /// The caller's scoped `Idempotency-Key` and the upload's fingerprint, when sent.
+    pub key: Option<SubmissionKey>,
 }
 
 /// What storing an upload did.
@@ -57,6 +59,9 @@ pub enum Stored {
     /// A run with the same duplicate key exists and no copy was asked for: nothing was
     /// written.
     Duplicate { run_id: RunId },
+    /// The upload's `Idempotency-Key` stored this run before, for the same request:
+    /// nothing was written.
+    Repeated { run_id: RunId },
 }
 
 /// An experiment stored before duplicate keys existed, with what its key is made of.

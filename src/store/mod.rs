@@ -154,9 +154,9 @@ pub enum StoreError {
     /// once it is back.
     #[error("the database cannot be reached")]
     Unavailable,
-    /// The connection broke while a submitted job was being committed: it may or may not
-    /// have been queued (a retry under the same `Idempotency-Key` tells which).
-    #[error("the database went away while the job was being committed")]
+    /// The connection broke while a submitted job or an upload was being committed: it may
+    /// or may not have been stored (a retry under the same `Idempotency-Key` tells which).
+    #[error("the database went away while the request was being committed")]
     Unconfirmed,
     /// The disk (or the database's page limit) is full: the write was not committed.
     #[error("the database or its disk is full")]
@@ -383,7 +383,7 @@ impl Store {
 /// Writes within this long of the last one are skipped (`last_used_at`, `last_seen_at`).
 const TOUCH_EVERY: Duration = Duration::from_secs(60);
 
-/// Maps an error of a submission's commit: a broken connection leaves its outcome unknown
+/// Maps an error of a submission's or upload's commit: a broken connection leaves its outcome unknown
 /// ([`StoreError::Unconfirmed`]); any other error means it was not committed.
 fn unconfirmed(e: sqlx::Error) -> StoreError {
     match StoreError::from(e) {

@@ -205,3 +205,58 @@ async fn keys_are_their_callers_own() {
     );
     assert_eq!(app.job_count().await, before + 3);
 }
+
+/// Uploads `bytes` raw with `query` under `Idempotency-Key: key`: the status and body.
+async fn upload_keyed(app: &TestApp, query: &str, key: &str, bytes: &[u8]) -> (u16, Value) {
+    let response = app
+        .client
+        .post(app.url(&format!("/api/v1/experiments?{query}")))
+        .header("idempotency-key", key)
+        .header("content-type", "text/plain")
+        .body(bytes.to_vec())
+        .send()
+        .await
+        .expect("post");
+    let status = response.status().as_u16();
+    (status, response.json().await.expect("json"))
+}
+
+#[tokio::test]
+async fn a_repeated_upload_is_answered_with_the_run_the_first_one_stored_even_as_a_copy() {
+    let app = spawn_app().await;
+    let track = crate::helpers::fixture("sample_tracker_tab.txt");
+    // A copy is asked for: without a key, every repetition would store one more run.
+    let (status, first) = upload_keyed(&app, "copy=true&name=bench", "upload-1", &track).await;
+    assert_eq!(status, 201, "{first}");
+    for _ in 0..2 {
+        let (status, again) = upload_keyed(&app, "copy=true&name=bench", "upload-1", &track).await;
+        assert_eq!(status, 201, "{again}");
+        assert_eq!(again["id"], first["id"]);
+        assert_eq!(again["duplicate"], false);
+    }
+    assert_eq!(app.count("select count(*) from experiments").await, 1);
+    // Another key is another upload.
+    let (status, other) = upload_keyed(&app, "copy=true&name=bench", "upload-2", &track).await;
+    assert_eq!(status, 201, "{other}");
+    assert_ne!(other["id"], first["id"]);
+    // The key with another file, or the same file said of differently, is refused and
+    // stores nothing.
+    let (t, z) = release_track(0.0, 0.7e-3, 3);
+    let mut other_file = String::from("\tmass A\t\t\nt\tx\ty\t\n");
+    for (t, z) in t.iter().zip(&z) {
+        other_file.push_str(&format!("{t:.3}\t0.1\t{z:.6}\n"));
+    }
+    for (query, bytes) in [
+        ("copy=true&name=bench", other_file.as_bytes()),
+        ("copy=true&name=renamed", &track[..]),
+    ] {
+        let (status, refused) = upload_keyed(&app, query, "upload-1", bytes).await;
+        assert_eq!(status, 422, "{refused}");
+        assert_eq!(refused["code"], "idempotency_key_reused");
+        assert_eq!(refused["parameter"], "Idempotency-Key");
+    }
+    let (status, bad) = upload_keyed(&app, "copy=true", "two words", &track).await;
+    assert_eq!(status, 422, "{bad}");
+    assert_eq!(bad["parameter"], "Idempotency-Key");
+    assert_eq!(app.count("select count(*) from experiments").await, 2);
+}

@@ -8,11 +8,11 @@ function [data, status, text] = qc_send(base, method, route, body, content_type,
 %   Retries: an answer 429 (too many requests) or 503 (unavailable) is sent
 %   again, up to RETRIES times, after the Retry-After the server asked for
 %   (at most MAX_RETRY_WAIT seconds; a longer one is raised at once) or a
-%   doubling pause. A submission (POST of a simulation, fit or sweep)
-%   carries an Idempotency-Key, KEY or a fresh one, kept across its retries,
-%   and is also sent again when the connection fails or its answer does not
-%   arrive: the server answers a repetition with the job the first one
-%   queued, so a lost answer never queues the work twice.
+%   doubling pause. A submission (POST of a simulation, fit, sweep or
+%   upload) carries an Idempotency-Key, KEY or a fresh one, kept across its
+%   retries, and is also sent again when the connection fails or its answer
+%   does not arrive: the server answers a repetition with the job the first
+%   one queued or the run it stored, so a lost answer never does the work twice.
   if nargin < 7 || isempty(timeout_s)
     timeout_s = 60;
   end
@@ -66,9 +66,10 @@ function [data, status, text] = qc_send(base, method, route, body, content_type,
 end
 
 function yes = is_submission(route)
-% Whether ROUTE (with or without its query) queues a job.
+% Whether ROUTE (with or without its query) queues a job or stores an upload.
   path = strtok(route, '?');
-  yes = any(strcmp(path, {'/api/v1/simulations', '/api/v1/fits', '/api/v1/sweeps'}));
+  yes = any(strcmp(path, {'/api/v1/simulations', '/api/v1/fits', '/api/v1/sweeps', ...
+                          '/api/v1/experiments'}));
 end
 
 function s = backoff(attempt)

@@ -12,7 +12,7 @@ import pytest
 import requests
 
 import quartercar
-from conftest import BENCH, RELEASE
+from conftest import BENCH, FIXTURES, RELEASE
 from losing_relay import LosingRelay
 
 
@@ -212,5 +212,22 @@ def test_a_submission_whose_answer_was_lost_is_retried_and_queued_once(server, q
         relay.close()
     assert relay.connections >= 2  # the lost attempt and its retry
     assert run["status"] == "succeeded"
+    stored = qc.runs(name=name)
+    assert [r["id"] for r in stored] == [run["id"]]
+
+
+def test_an_upload_whose_answer_was_lost_is_retried_and_stored_once(server, qc):
+    relay = LosingRelay(server.url)
+    try:
+        client = quartercar.Client(relay.url, token=server.token, retries=2)
+        name = f"lost upload {uuid.uuid4()}"
+        # A copy: without the key, the retry would store a second run.
+        run = client.upload_tracker(
+            FIXTURES / "sample_tracker_tab.txt", name=name, test="free", copy=True
+        )
+    finally:
+        relay.close()
+    assert relay.connections >= 2
+    assert run["duplicate"] is False
     stored = qc.runs(name=name)
     assert [r["id"] for r in stored] == [run["id"]]

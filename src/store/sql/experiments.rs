@@ -3,6 +3,7 @@
 use super::Backend;
 use super::dialect::*;
 use super::owner::{OWNER_COLUMNS, OWNER_VALUES};
+use super::jobs::key_taken;
 use super::runs::{insert_channels, insert_tags};
 use crate::store::StoreError;
 use crate::store::experiments::*;
@@ -13,6 +14,34 @@ use serde_json::Value;
 /// The newest experiment run with a given duplicate key.
 const BY_KEY: &str = "select r.id from experiments e join runs r on r.seq = e.run_seq \
     where e.duplicate_key = ? order by r.seq desc limit 1";
+
+/// What an upload's key stored before: the run, when the request is the same; `None`
+/// when the key stored nothing (or the upload has none).
+///
+/// # Errors
+/// [`StoreError::KeyReused`] when the key came with another request.
+async fn stored_under(
+    conn: &mut DbConnection,
+    new: &NewExperiment,
+) -> Result<Option<Stored>, StoreError> {
+    let Some(key) = &new.key else {
+        return Ok(None);
+    };
+    let found: Option<(RunId, Option<String>)> = query_as(
+        "select r.id, e.request_digest from experiments e join runs r on r.seq = e.run_seq \
+         where e.idempotency_key = ?",
+    )
+    .bind(&key.key)
+    .fetch_optional(&mut *conn)
+    .await?;
+    match found {
+        None => Ok(None),
+        Some((run_id, request)) if request.as_deref() == Some(key.request.as_str()) => {
+            Ok(Some(Stored::Repeated { run_id }))
+        }
+        Some(_) => Err(StoreError::KeyReused),
+    }
+}
 
 impl Backend {
     pub async fn find_duplicate(&self, duplicate_key: &str) -> Result<Option<RunId>, StoreError> {
@@ -63,7 +92,28 @@ impl Backend {
         new: &NewExperiment,
         allow_duplicate: bool,
     ) -> Result<Stored, StoreError> {
+        match self.insert_experiment_once(new, allow_duplicate).await {
+            // Two repetitions raced past the look-up: the second is the first's.
+            Err(StoreError::Conflict(_)) if new.key.is_some() => {
+                let mut conn = self.write.acquire().await?;
+                match stored_under(&mut conn, new).await? {
+                    Some(stored) => Ok(stored),
+                    None => Err(StoreError::Conflict("the upload's key".into())),
+                }
+            }
+            other => other,
+        }
+    }
+
+    async fn insert_experiment_once(
+        &self,
+        new: &NewExperiment,
+        allow_duplicate: bool,
+    ) -> Result<Stored, StoreError> {
         let mut tx = self.write.begin().await?;
+        if let Some(stored) = stored_under(&mut tx, new).await? {
+            return Ok(stored);
+        }
         if !allow_duplicate {
             let existing: Option<RunId> = query_scalar(BY_KEY)
                 .bind(&new.duplicate_key)
@@ -114,7 +164,8 @@ impl Backend {
         let original = &new.original;
         query(
             "insert into experiments (run_seq, sha256, filename, media_type, size_bytes, \
-             original, metadata, diagnostics, duplicate_key) values (?, ?, ?, ?, ?, ?, ?, ?, ?)",
+             original, metadata, diagnostics, duplicate_key, idempotency_key, request_digest) \
+             values (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
         )
         .bind(run_seq)
         .bind(&original.sha256)
@@ -125,9 +176,12 @@ impl Backend {
         .bind(json(&new.metadata))
         .bind(json(&new.diagnostics))
         .bind(&new.duplicate_key)
+        .bind(new.key.as_ref().map(|k| k.key.as_str()))
+        .bind(new.key.as_ref().map(|k| k.request.as_str()))
         .execute(&mut *tx)
-        .await?;
-        tx.commit().await?;
+        .await
+        .map_err(key_taken)?;
+        tx.commit().await.map_err(crate::store::unconfirmed)?;
         Ok(Stored::Created { run_id })
     }
 

@@ -204,9 +204,10 @@ class Client:
     ) -> requests.Response:
         """Sends one request of the route table, retrying 429 and 503 as configured.
 
-        A submission (a route of ``SUBMISSIONS``) carries an ``Idempotency-Key``, the same
-        on each retry, and is retried as well when its connection failed or timed out:
-        the server answers a repetition with the job the first attempt queued, if it did.
+        A submission or upload (a route of ``SUBMISSIONS``) carries an ``Idempotency-Key``,
+        the same on each retry, and is retried as well when its connection failed or timed
+        out: the server answers a repetition with the job the first attempt queued, or the
+        run it stored, if it did.
         """
         method, url = self._url(route, path)
         headers: Dict[str, str] = {}

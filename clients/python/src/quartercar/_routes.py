@@ -66,7 +66,8 @@ META_ROUTES: Dict[str, Tuple[str, str]] = {
     "openapi": ("GET", "/api/v1/openapi.json"),
 }
 
-#: The routes that queue a job. The client sends each such request with an
-#: ``Idempotency-Key`` of its own, the same on every retry, so that a retry of a
-#: submission whose answer was lost is answered with the job it queued instead of a second.
-SUBMISSIONS = frozenset({"simulate", "fit", "sweep"})
+#: The routes that queue a job or store an upload. The client sends each such request
+#: with an ``Idempotency-Key`` of its own, the same on every retry, so that a retry of a
+#: request whose answer was lost is answered with the job it queued or the run it stored
+#: instead of a second.
+SUBMISSIONS = frozenset({"simulate", "fit", "sweep", "upload"})
