@@ -290,19 +290,10 @@ mod tests {
                 ControlFlow::Break(())
             }
         };
-        assert!(run_sweep(&spec, 2, &Meter::unlimited(), &once) == Err(Halted::Cancelled));
         // Told to stop before its points start, it starts none of them: not one step is
         // taken (each used to run to its first look within the integration).
-        let again = std::sync::atomic::AtomicBool::new(true);
-        let once_more = |_: f64| {
-            if again.swap(false, std::sync::atomic::Ordering::Relaxed) {
-                ControlFlow::Continue(())
-            } else {
-                ControlFlow::Break(())
-            }
-        };
         let meter = Meter::unlimited();
-        assert!(run_sweep(&spec, 2, &meter, &once_more) == Err(Halted::Cancelled));
+        assert!(run_sweep(&spec, 2, &meter, &once) == Err(Halted::Cancelled));
         assert_eq!(
             meter.steps_left(),
             u64::MAX,
