@@ -1,8 +1,9 @@
 //! Reads racing deletes: a run's samples are served from one snapshot of the database,
 //! whole (200, every channel as long as the run) or not at all (404), never in part and
-//! never as a 500.
+//! never as a 500. A run stored with a road profile while the last other run with it is
+//! deleted keeps its profile.
 
-use crate::helpers::{TestApp, release_track, spawn_app, table1};
+use crate::helpers::{TestApp, release_track, spawn_app, spawn_app_with, table1};
 use serde_json::{Value, json};
 
 /// Rounds of the race, and downloads racing each delete.
@@ -96,4 +97,40 @@ async fn samples_downloaded_while_their_run_is_deleted_are_whole_or_not_found() 
         }
     }
     assert_eq!(answered, ROUNDS * DOWNLOADS);
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn a_profile_stored_while_its_last_other_run_is_deleted_stays() {
+    let app = spawn_app_with(|c| c.workers = 0).await;
+    for round in 0..ROUNDS {
+        let amplitude = 0.001 * (round + 1) as f64;
+        let request = json!({
+            "name": "profile race",
+            "params": table1(),
+            "excitation": {"kind": "profile", "t_s": [0.0, 0.5, 1.0], "z_r_m": [0.0, amplitude, 0.0]},
+            "duration_s": 1,
+            "sample_rate_hz": 100,
+        });
+        let (status, first) = app.post_json("/api/v1/simulations", &request).await;
+        assert_eq!(status, 202, "{first}");
+        let first = format!("/api/v1/runs/{}", first["id"].as_str().unwrap());
+        let (deleted, (status, second)) = tokio::join!(
+            app.delete(&first),
+            app.post_json("/api/v1/simulations", &request),
+        );
+        assert_eq!(deleted.0, 204, "round {round}: {}", deleted.1);
+        assert_eq!(status, 202, "round {round}: {second}");
+        let (status, run) = app
+            .get_json(&format!("/api/v1/runs/{}", second["id"].as_str().unwrap()))
+            .await;
+        assert_eq!(status, 200, "round {round}: {run}");
+        assert_eq!(run["excitation"]["z_r_m"], json!([0.0, amplitude, 0.0]));
+    }
+    let orphans = "select count(*) from profiles p \
+                   where not exists (select 1 from runs r where r.profile_digest = p.digest)";
+    assert_eq!(app.count(orphans).await, 0);
+    assert_eq!(
+        app.count("select count(*) from profiles").await,
+        ROUNDS as i64
+    );
 }

@@ -5,13 +5,17 @@ use crate::store::StoreError;
 use crate::store::profiles::ProfileBlobs;
 
 /// Stores a profile's samples inside a write transaction, unless a run already did.
+///
+/// A profile already there is locked, not rewritten (an upsert whose update changes no
+/// row still locks it, on PostgreSQL): the deletion of its last other run
+/// ([`delete_unused_profile`]) then waits for this transaction and sees its run.
 pub(super) async fn insert_profile(
     tx: &mut DbConnection,
     profile: &ProfileBlobs,
 ) -> Result<(), StoreError> {
     query(
         "insert into profiles (digest, points, t_s, z_r_m) values (?, ?, ?, ?) \
-         on conflict (digest) do nothing",
+         on conflict (digest) do update set points = excluded.points where false",
     )
     .bind(&profile.digest)
     .bind(profile.points)
@@ -27,6 +31,17 @@ pub(super) async fn delete_unused_profile(
     tx: &mut DbConnection,
     digest: &str,
 ) -> Result<(), StoreError> {
+    // On PostgreSQL the row is locked first: a run being inserted with this profile holds
+    // a lock on it ([`insert_profile`]), so the look for users below waits for that
+    // insert to commit and sees its run; an insert after this lock waits for this
+    // transaction and stores the profile again if it went. (SQLite's single writer does
+    // one of the two transactions after the other.)
+    query_scalar::<i64>(&format!(
+        "select points from profiles where digest = ?{FOR_UPDATE}"
+    ))
+    .bind(digest)
+    .fetch_optional(&mut *tx)
+    .await?;
     query(
         "delete from profiles where digest = ? \
          and not exists (select 1 from runs where profile_digest = ?)",
