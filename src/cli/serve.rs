@@ -160,9 +160,11 @@ fn seconds(s: u64) -> Duration {
 
 /// Builds the server, says where it listens, and serves until Ctrl-C or SIGTERM.
 pub(super) async fn run(args: &ServeArgs) -> anyhow::Result<()> {
+    // Listening from the start: a signal during the start stops the server once it runs.
+    let stop = shutdown_signal();
     let app = App::build(&args.config()?).await?;
     println!("listening on http://{}", app.addr);
     std::io::stdout().flush()?;
-    app.run(shutdown_signal()).await?;
+    app.run(stop).await?;
     Ok(())
 }

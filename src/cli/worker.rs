@@ -51,6 +51,7 @@ pub(super) async fn run(args: &WorkerArgs) -> anyhow::Result<()> {
     let options = OpenOptions {
         listen: !args.no_listen,
     };
+    let stop = shutdown_signal();
     let store = Store::open_with(&args.database, &options).await?;
     let config = PoolConfig {
         workers: args
@@ -64,7 +65,7 @@ pub(super) async fn run(args: &WorkerArgs) -> anyhow::Result<()> {
     };
     let (_jobs, mut workers) = Jobs::start(store.clone(), config);
     println!("working with {} workers", config.workers);
-    shutdown_signal().await;
+    stop.await;
     let drain = Duration::from_secs(args.drain_seconds.max(1));
     let started = Instant::now();
     workers.drain();

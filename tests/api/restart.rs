@@ -176,6 +176,22 @@ async fn sigterm_drains_and_exits_cleanly_after_finishing_the_running_job() {
     server.child.wait().unwrap();
 }
 
+#[test]
+fn sigterm_the_moment_the_server_says_it_listens_is_a_clean_stop() {
+    // The handler used to be installed only once the serving task awaited its signal,
+    // a moment after it could already answer: a SIGTERM then took the default action and
+    // killed the process. Sent as soon as the address is printed, each must be a stop.
+    let dir = tempfile::tempdir().unwrap();
+    for round in 0..20 {
+        let mut server = start(&dir.path().join(format!("early-{round}.db")), 1);
+        let pid = server.child.id().to_string();
+        let sent = Command::new("kill").args(["-TERM", &pid]).status().unwrap();
+        assert!(sent.success());
+        let code = server.child.wait().unwrap();
+        assert!(code.success(), "round {round}: exit status {code}");
+    }
+}
+
 /// A sweep that keeps one debug-build worker busy for many seconds (12 000 points of 2 001
 /// samples).
 fn long_sweep() -> Value {
