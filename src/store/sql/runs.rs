@@ -102,37 +102,54 @@ pub(super) async fn insert_channels(
     Ok(())
 }
 
-/// The stored channels `names` of the run at `run_seq`, decoded, read on `conn` (inside
-/// the caller's transaction, so with the run's row from the same snapshot).
+/// The stored channels `names` of the run `run_id` at `run_seq`, decoded, in one
+/// statement (so from one snapshot of the database: the run and its channels, whole);
+/// `None` when that run is gone or not finished (SQLite may give a deleted run's `seq` to
+/// a new one, hence the id).
 ///
 /// # Errors
 /// [`StoreError::Corrupt`] when a blob is not a whole number of f64 values.
-pub(super) async fn get_channels(
-    conn: &mut DbConnection,
-    run_seq: i64,
+pub(super) async fn get_run_channels(
+    pool: &sqlx::Pool<Db>,
+    (run_seq, run_id): (i64, &RunId),
     names: &[&str],
-) -> Result<BTreeMap<String, Vec<f64>>, StoreError> {
-    let mut out = BTreeMap::new();
-    // `in ()` is a syntax error on PostgreSQL (SQLite accepts it): nothing to read.
+) -> Result<Option<BTreeMap<String, Vec<f64>>>, StoreError> {
+    let mut q = QueryBuilder::<Db>::new(
+        "select c.name, c.data from runs r left join run_channels c on c.run_seq = r.seq",
+    );
+    // `in ()` is a syntax error on PostgreSQL (SQLite accepts it): no channel then.
     if names.is_empty() {
-        return Ok(out);
+        q.push(" and 1 = 0");
+    } else {
+        q.push(" and c.name in (");
+        let mut list = q.separated(", ");
+        for n in names {
+            list.push_bind(n.to_string());
+        }
+        q.push(")");
     }
-    let mut q = QueryBuilder::<Db>::new("select name, data from run_channels where run_seq = ");
-    q.push_bind(run_seq).push(" and name in (");
-    let mut list = q.separated(", ");
-    for n in names {
-        list.push_bind(n.to_string());
+    q.push(" where r.seq = ")
+        .push_bind(run_seq)
+        .push(" and r.id = ")
+        .push_bind(run_id.as_str().to_string())
+        .push(" and r.status = 'succeeded'");
+    let rows = q.build().fetch_all(pool).await?;
+    if rows.is_empty() {
+        return Ok(None);
     }
-    q.push(")");
-    let rows = q.build().fetch_all(&mut *conn).await?;
+    let mut out = BTreeMap::new();
     for row in rows {
-        let name: String = row.get(0);
-        let data: Vec<u8> = row.get(1);
+        let (Some(name), Some(data)) = (
+            row.get::<Option<String>, _>(0),
+            row.get::<Option<Vec<u8>>, _>(1),
+        ) else {
+            continue;
+        };
         let values = blob::decode(&data)
             .ok_or_else(|| StoreError::Corrupt(format!("channel {name} of run {run_seq}")))?;
         out.insert(name, values);
     }
-    Ok(out)
+    Ok(Some(out))
 }
 
 impl Backend {

@@ -3,8 +3,7 @@
 //! integrated.
 
 use super::Backend;
-use super::dialect::*;
-use super::runs::get_channels;
+use super::runs::get_run_channels;
 use crate::model::channels::{Channel, SimulatedSeries};
 use crate::model::nonlinear::integrated_road_velocity;
 use crate::model::series::{MeasuredSeries, RunSeries};
@@ -19,24 +18,9 @@ impl Backend {
     ) -> Result<RunSeries, StoreError> {
         let simulated = matches!(run.source, RunSource::Simulation(_));
         let needed = RunSeries::needed_for(simulated, channels);
-        let mut stored = {
-            let mut snapshot = self.snapshot().await?;
-            // The same run (its unique id at its seq, which SQLite may reuse after a
-            // delete), still finished, in this snapshot.
-            let same: Option<i64> = query_scalar(
-                "select seq from runs where seq = ? and id = ? and status = 'succeeded'",
-            )
-            .bind(run.seq)
-            .bind(&run.id)
-            .fetch_optional(&mut *snapshot)
-            .await?;
-            if same.is_none() {
-                return Err(StoreError::NotFound);
-            }
-            let stored = get_channels(&mut snapshot, run.seq, &needed).await?;
-            snapshot.commit().await?;
-            stored
-        };
+        let mut stored = get_run_channels(&self.read, (run.seq, &run.id), &needed)
+            .await?
+            .ok_or(StoreError::NotFound)?;
         let corrupt = |e: crate::model::channels::InconsistentSeries| {
             StoreError::Corrupt(format!("run {}: {e}", run.id))
         };
