@@ -221,6 +221,10 @@ impl App {
         if keyed > 0 {
             tracing::info!(keyed, "gave earlier uploads their duplicate keys");
         }
+        let moved = store.move_earlier_profiles().await?;
+        if moved > 0 {
+            tracing::info!(moved, "kept the road profiles of earlier runs apart");
+        }
         if !addr.ip().is_loopback() && !config.allowed_hosts.has_names() {
             tracing::info!(
                 "serving {addr}: requests naming it by IP address or localhost are answered; \

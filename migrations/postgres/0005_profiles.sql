@@ -3,7 +3,8 @@
 -- lower-case hex SHA-256 of their bytes, and a run refers to them by `profile_digest`
 -- while its `excitation` column keeps only the profile's size and span. Runs sharing a
 -- profile share its row; the last run's deletion deletes it. Runs stored before this
--- migration keep their profile whole in `excitation` and no digest.
+-- migration, their profile whole in `excitation` and no digest, are moved apart by the
+-- server when it starts.
 create table profiles (
     digest text   primary key check (length(digest) = 64),
     points bigint not null check (points >= 2),

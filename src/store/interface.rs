@@ -330,11 +330,18 @@ interface! {
     /// # Errors
     /// Database errors.
     pub async fn list_runs(&self, filter: &RunFilter) -> Result<Vec<StoredRun>, StoreError>;
-    /// Deletes a run with its samples, tags and job.
+    /// Deletes a run with its samples, tags and job (and its road profile, when no other
+    /// run uses it).
     ///
     /// # Errors
     /// [`StoreError::NotFound`] when there is none.
     pub async fn delete_run(&self, id: &RunId) -> Result<(), StoreError>;
+    /// Moves the road profiles of runs stored before profiles were kept apart into
+    /// `profiles`, one run a transaction; returns how many runs it moved.
+    ///
+    /// # Errors
+    /// Database errors; [`StoreError::Corrupt`] for a stored excitation that is not one.
+    pub async fn move_earlier_profiles(&self) -> Result<usize, StoreError>;
 
     // series
     /// Loads from storage what reading `channels` of `run` needs, as the run's kind of

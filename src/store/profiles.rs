@@ -7,7 +7,9 @@
 //! same profile. The run's `excitation` column keeps the profile's stub, its size and span
 //! (what a list shows), and `profile_digest` names the row. A run read whole joins the
 //! row and has its profile back, bit for bit; a run read by a list does not, and has its
-//! summary. Runs stored before the table existed keep their profile in `excitation`.
+//! summary. Runs stored before the table existed, their profile whole in `excitation`,
+//! are moved apart when the server starts (`Store::move_earlier_profiles`) and read whole
+//! until then.
 
 use super::StoreError;
 use super::blob;

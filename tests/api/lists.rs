@@ -158,3 +158,33 @@ async fn a_profile_run_is_simulated_from_its_stored_samples() {
         );
     }
 }
+
+#[tokio::test]
+async fn a_profile_stored_whole_by_an_earlier_version_is_moved_apart_at_the_next_start() {
+    let app = spawn_app_with(|c| c.workers = 0).await;
+    let request = profile_request(1_000, 0.01);
+    let (status, run) = app.post_json("/api/v1/simulations", &request).await;
+    assert_eq!(status, 202, "{run}");
+    let id = run["id"].as_str().unwrap().to_string();
+    let database = app.database.clone();
+    let dir = app.stop().await;
+    // The row as a version before `profiles` wrote it: the excitation whole, no digest.
+    let whole = serde_json::to_string(&request["excitation"]).unwrap();
+    assert!(
+        whole.starts_with(r#"{"kind":"profile","#),
+        "{}",
+        &whole[..40]
+    );
+    let old_row =
+        format!("update runs set excitation = '{whole}', profile_digest = null where id = '{id}'");
+    crate::helpers::raw_rows::<(i64,)>(&database, &old_row).await;
+    crate::helpers::raw_rows::<(i64,)>(&database, "delete from profiles").await;
+    let app = crate::helpers::start_app_at_database(dir, &database, |c| c.workers = 0).await;
+    assert_eq!(app.count("select count(*) from profiles").await, 1);
+    let small = "select count(*) from runs where profile_digest is not null \
+                 and length(excitation) < 100";
+    assert_eq!(app.count(small).await, 1);
+    let (status, served) = app.get_json(&format!("/api/v1/runs/{id}")).await;
+    assert_eq!(status, 200, "{served}");
+    assert_eq!(served["excitation"], request["excitation"]);
+}

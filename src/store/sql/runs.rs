@@ -5,6 +5,7 @@ use super::dialect::*;
 use super::jobs::{NEW_JOB_COLUMNS, NEW_JOB_VALUES, ensure_room, job_values, key_taken};
 use super::owner::{OWNER_COLUMNS, OWNER_VALUES, push_visibility};
 use super::run::{PROFILE_COLUMNS, PROFILE_JOIN, RUN_COLUMNS, RUN_SOURCES};
+use crate::model::excitation::Excitation;
 use crate::model::params::ParamSet;
 use crate::model::spec::Simulation;
 use crate::store::ids::RunId;
@@ -245,6 +246,38 @@ impl Backend {
         .push_bind(filter.limit);
         let rows: Vec<RunRow> = q.build_query_as().fetch_all(&self.read).await?;
         rows.into_iter().map(RunRow::decode).collect()
+    }
+
+    pub async fn move_earlier_profiles(&self) -> Result<usize, StoreError> {
+        // A profile excitation written whole starts with its tag (serde writes `kind`
+        // first); a stub has a digest beside it.
+        let earlier: Vec<i64> = query_scalar(
+            "select seq from runs where kind = 'simulation' and profile_digest is null \
+             and excitation like '{\"kind\":\"profile\",%' order by seq",
+        )
+        .fetch_all(&self.read)
+        .await?;
+        for seq in &earlier {
+            let column: String = query_scalar("select excitation from runs where seq = ?")
+                .bind(seq)
+                .fetch_one(&self.read)
+                .await?;
+            let excitation: Excitation = serde_json::from_str(&column)
+                .map_err(|e| StoreError::Corrupt(format!("excitation of run {seq}: {e}")))?;
+            let Some(profile) = ProfileBlobs::of_excitation(&excitation) else {
+                continue;
+            };
+            let mut tx = self.write.begin().await?;
+            insert_profile(&mut tx, &profile).await?;
+            query("update runs set excitation = ?, profile_digest = ? where seq = ?")
+                .bind(profiles::column_of(&excitation)?)
+                .bind(&profile.digest)
+                .bind(seq)
+                .execute(&mut *tx)
+                .await?;
+            tx.commit().await?;
+        }
+        Ok(earlier.len())
     }
 
     pub async fn delete_run(&self, id: &RunId) -> Result<(), StoreError> {
