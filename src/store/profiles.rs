@@ -45,15 +45,6 @@ impl StoredExcitation {
         }
     }
 
-    /// The wire name of its kind.
-    #[must_use]
-    pub fn kind(&self) -> &'static str {
-        match self {
-            Self::Whole(e) => e.kind(),
-            Self::Profile(_) => "profile",
-        }
-    }
-
     /// The height to add to displacements for absolute heights [m] (see
     /// [`Excitation::offset_m`]; a profile has none).
     #[must_use]
@@ -195,7 +186,6 @@ mod tests {
         );
         let listed = decode(&column, true, None).unwrap();
         assert_eq!(listed, StoredExcitation::Profile(p.summary()));
-        assert_eq!(listed.kind(), "profile");
     }
 
     #[test]
@@ -237,7 +227,7 @@ mod tests {
     fn other_kinds_and_older_rows_are_read_whole() {
         let harmonic = r#"{"kind":"harmonic","amplitude_m":0.01,"frequency_hz":2.0}"#;
         let read = decode(harmonic, false, None).unwrap();
-        assert_eq!(read.kind(), "harmonic");
+        assert_eq!(read.whole().map(Excitation::kind), Some("harmonic"));
         let old = serde_json::to_string(&Excitation::Profile(profile())).unwrap();
         let read = decode(&old, false, None).unwrap();
         assert_eq!(

@@ -79,7 +79,7 @@ function [status, ctype, text, retry_after] = via_java(method, url, body, conten
     else
       ctype = char(ctype);
     end
-    retry_after = seconds(conn.getHeaderField('Retry-After'));
+    retry_after = retry_seconds(conn.getHeaderField('Retry-After'));
     text = '';
     if ~isempty(stream)
       scanner = javaObject('java.util.Scanner', stream, 'UTF-8');
@@ -159,12 +159,12 @@ function [status, ctype, text, retry_after] = via_curl(method, url, body, conten
     fclose(fid);
     found = regexpi(head, 'retry-after:\s*([^\r\n]*)', 'tokens', 'once');
     if ~isempty(found)
-      retry_after = seconds(found{1});
+      retry_after = retry_seconds(found{1});
     end
   end
 end
 
-function s = seconds(value)
+function s = retry_seconds(value)
 % A Retry-After value in seconds: NaN unless it is a number of seconds (an
 % HTTP date, which this server never sends, counts as none).
   s = NaN;
