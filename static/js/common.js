@@ -40,6 +40,10 @@ async function loadMessages(code) {
   return response.json();
 }
 
+// The switch works from the first moment: a click before the messages arrive still
+// chooses the language.
+languageSwitch();
+
 let messages = {};
 try {
   messages = await loadMessages(lang);
@@ -190,7 +194,6 @@ export function inputNumber(value) {
 }
 
 translate();
-languageSwitch();
 // Said last, once the text is in that language.
 document.documentElement.lang = lang;
 
