@@ -7,6 +7,7 @@
 
 #[macro_use]
 mod dialect;
+mod writer;
 
 // The shared queries, compiled for PostgreSQL (the SQLite backend compiles them too).
 shared_queries!();
@@ -22,10 +23,10 @@ use tokio::sync::{broadcast, watch};
 const MAX_CONNECTIONS: u32 = 16;
 
 /// The pool of an open PostgreSQL database (`write` and `read` are one pool, named as the
-/// shared queries name the SQLite backend's two).
+/// shared queries name the SQLite backend's writer and readers).
 #[derive(Debug, Clone)]
 pub struct Backend {
-    write: PgPool,
+    write: writer::Writer,
     read: PgPool,
     /// The queue's notifications, as [`listen`] receives them.
     events: broadcast::Sender<QueueEvent>,
@@ -98,7 +99,7 @@ impl Backend {
             tokio::spawn(self::listen(pool.clone(), events.clone(), closed_rx));
         }
         Ok(Self {
-            write: pool.clone(),
+            write: writer::Writer(pool.clone()),
             read: pool,
             events,
             closed,
@@ -112,7 +113,8 @@ impl Backend {
 
     pub async fn close(&self) {
         let _ = self.closed.send(true);
-        self.write.close().await;
+        // The one pool, writer's and readers'.
+        self.read.close().await;
     }
 
     pub async fn ping(&self) -> Result<(), StoreError> {
@@ -161,7 +163,7 @@ impl Backend {
 
     pub async fn vacuum(&self) -> Result<(), StoreError> {
         // Outside any transaction, as VACUUM must run.
-        sqlx::raw_sql("vacuum").execute(&self.write).await?;
+        sqlx::raw_sql("vacuum").execute(&self.write.0).await?;
         Ok(())
     }
 }

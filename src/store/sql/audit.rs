@@ -32,7 +32,7 @@ impl Backend {
         .bind(entry.action)
         .bind(entry.target)
         .bind(entry.detail)
-        .execute(&self.write)
+        .execute(&mut *self.write.acquire().await?)
         .await?;
         Ok(())
     }

@@ -65,7 +65,7 @@ impl Backend {
         .bind(course.title)
         .bind(course.term)
         .bind(term_ends_at)
-        .fetch_one(&self.write)
+        .fetch_one(&mut *self.write.acquire().await?)
         .await
         .map_err(conflict_on_unique(|| format!("course {}", course.code)))
     }
@@ -99,7 +99,7 @@ impl Backend {
         .bind(&id)
         .bind(name)
         .bind(course)
-        .execute(&self.write)
+        .execute(&mut *self.write.acquire().await?)
         .await
         .map_err(conflict_on_unique(|| format!("team {name}")))?;
         self.get_team(&id).await
@@ -140,7 +140,7 @@ impl Backend {
         let done = query("update teams set name = ? where id = ?")
             .bind(name)
             .bind(team)
-            .execute(&self.write)
+            .execute(&mut *self.write.acquire().await?)
             .await
             .map_err(conflict_on_unique(|| format!("team {name}")))?;
         if done.rows_affected() == 0 {
@@ -166,7 +166,7 @@ impl Backend {
                 .bind(release_at)
                 .bind(show_team_names)
                 .bind(course)
-                .execute(&self.write)
+                .execute(&mut *self.write.acquire().await?)
                 .await?;
         if done.rows_affected() == 0 {
             return Err(StoreError::NotFound);

@@ -82,7 +82,7 @@ impl Backend {
         )
         .bind(key)
         .bind(run_seq)
-        .execute(&self.write)
+        .execute(&mut *self.write.acquire().await?)
         .await?;
         Ok(())
     }

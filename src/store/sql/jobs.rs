@@ -182,7 +182,7 @@ impl Backend {
              left join runs r on r.seq = j.run_seq where j.idempotency_key = ?",
         )
         .bind(key)
-        .fetch_optional(&self.write)
+        .fetch_optional(&mut *self.write.acquire().await?)
         .await?;
         row.map(|row| {
             Ok(KeyedJob {

@@ -92,7 +92,7 @@ impl Backend {
         .bind(job.seq)
         .bind(job.attempts)
         .bind(&job.worker_id)
-        .fetch_optional(&self.write)
+        .fetch_optional(&mut *self.write.acquire().await?)
         .await?;
         // A job that is gone (its run deleted), no longer running, no longer this
         // worker's (its lease ran out) or part of a sweep that ended should stop too.

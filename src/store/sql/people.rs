@@ -92,7 +92,7 @@ impl Backend {
         .bind(&id)
         .bind(username)
         .bind(display_name)
-        .execute(&self.write)
+        .execute(&mut *self.write.acquire().await?)
         .await
         .map_err(conflict_on_unique(|| format!("username {username}")))?;
         self.get_person(&id).await
@@ -132,7 +132,7 @@ impl Backend {
         let done = query("update people set site_admin = ? where id = ?")
             .bind(admin)
             .bind(person)
-            .execute(&self.write)
+            .execute(&mut *self.write.acquire().await?)
             .await?;
         if done.rows_affected() == 0 {
             return Err(StoreError::NotFound);
@@ -159,7 +159,7 @@ impl Backend {
         .bind(person)
         .bind(course)
         .bind(team)
-        .execute(&self.write)
+        .execute(&mut *self.write.acquire().await?)
         .await
         .map_err(conflict_on_unique(|| "enrollment".into()))?;
         if done.rows_affected() == 0 {

@@ -53,7 +53,7 @@ impl Backend {
         .bind(hash)
         .bind(plus(lifetime))
         .bind(person)
-        .execute(&self.write)
+        .execute(&mut *self.write.acquire().await?)
         .await?;
         if done.rows_affected() == 0 {
             return Err(StoreError::NotFound);
@@ -83,7 +83,7 @@ impl Backend {
                 "update sessions set last_seen_at = {NOW} where hash = ?"
             ))
             .bind(hash)
-            .execute(&self.write)
+            .execute(&mut *self.write.acquire().await?)
             .await?;
         }
         Ok(Some(row.info))
@@ -92,7 +92,7 @@ impl Backend {
     pub async fn delete_session(&self, hash: &str) -> Result<(), StoreError> {
         query("delete from sessions where hash = ?")
             .bind(hash)
-            .execute(&self.write)
+            .execute(&mut *self.write.acquire().await?)
             .await?;
         Ok(())
     }
@@ -107,7 +107,7 @@ impl Backend {
             "delete from sessions where expires_at <= {NOW} or last_seen_at <= {NOW_PLUS}"
         ))
         .bind(minus(idle))
-        .execute(&self.write)
+        .execute(&mut *self.write.acquire().await?)
         .await?
         .rows_affected())
     }

@@ -81,7 +81,7 @@ impl Backend {
         .bind(person)
         .bind(team)
         .bind(token.course)
-        .execute(&self.write)
+        .execute(&mut *self.write.acquire().await?)
         .await
         .map_err(conflict_on_unique(|| "token lookup".into()))?;
         if done.rows_affected() == 0 {
@@ -145,7 +145,7 @@ impl Backend {
             "update api_tokens set last_used_at = {NOW} where id = ?"
         ))
         .bind(&grant.token)
-        .execute(&self.write)
+        .execute(&mut *self.write.acquire().await?)
         .await?;
         Ok(true)
     }
@@ -183,7 +183,7 @@ impl Backend {
             "update api_tokens set revoked_at = coalesce(revoked_at, {NOW}) where id = ?"
         ))
         .bind(id)
-        .execute(&self.write)
+        .execute(&mut *self.write.acquire().await?)
         .await?;
         if done.rows_affected() == 0 {
             return Err(StoreError::NotFound);

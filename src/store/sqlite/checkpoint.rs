@@ -91,19 +91,19 @@ mod tests {
             .await
             .expect("open");
         let backstop: i64 = sqlx::query("pragma wal_autocheckpoint")
-            .fetch_one(&store.write)
+            .fetch_one(&mut *store.write.acquire().await.unwrap())
             .await
             .expect("pragma")
             .get(0);
         assert_eq!(backstop, i64::from(BACKSTOP_PAGES));
         sqlx::query("create table scratch (x integer)")
-            .execute(&store.write)
+            .execute(&mut *store.write.acquire().await.unwrap())
             .await
             .expect("create");
         for i in 0..3 {
             sqlx::query("insert into scratch (x) values (?)")
                 .bind(i)
-                .execute(&store.write)
+                .execute(&mut *store.write.acquire().await.unwrap())
                 .await
                 .expect("insert");
         }

@@ -1,8 +1,8 @@
 //! The SQLite backend: one database file, written by one process.
 //!
-//! Writes go through a pool of exactly one connection, so write transactions never race
+//! Writes go through exactly one connection ([`writer`]), so write transactions never race
 //! each other for the lock ("database is locked" cannot happen inside one process), and
-//! reads use a separate pool that WAL mode lets run beside the writer. A third connection
+//! reads use a pool that WAL mode lets run beside the writer. A third connection
 //! folds the write-ahead log into the database file in the background (see
 //! [`checkpoint`]), so that no commit waits for that copy and its `fsync`.
 
@@ -10,6 +10,7 @@ mod checkpoint;
 #[macro_use]
 mod dialect;
 pub mod maintenance;
+mod writer;
 
 // The shared queries, compiled for SQLite (the PostgreSQL backend compiles them again).
 shared_queries!();
@@ -21,10 +22,10 @@ use sqlx::sqlite::{
 };
 use std::str::FromStr;
 
-/// The pools of an open SQLite database.
+/// The connections of an open SQLite database.
 #[derive(Debug, Clone)]
 pub struct Backend {
-    write: SqlitePool,
+    write: writer::Writer,
     read: SqlitePool,
     checkpoint: SqlitePool,
 }
@@ -53,24 +54,6 @@ fn location(database: &str) -> Result<SqliteConnectOptions, StoreError> {
     })
 }
 
-/// Whether the writer, about to be handed out, is outside any transaction, as every
-/// transaction of the store ends before its connection goes back to the pool. A write
-/// that fails for a full disk (or an I/O error) may have SQLite roll the transaction
-/// back by itself; the `ROLLBACK` that follows then fails, and sqlx still counts the
-/// transaction as open. Its next `begin` would be a `SAVEPOINT` whose release commits
-/// nothing, and every later write would be acknowledged inside a transaction that is
-/// never committed. Such a connection is closed instead (`false`) and the pool opens a
-/// fresh one. The pool's own ping before this check (`test_before_acquire`, on by
-/// default) has let the connection's worker finish a rollback still queued.
-async fn outside_any_transaction(conn: &mut sqlx::SqliteConnection) -> Result<bool, sqlx::Error> {
-    use sqlx::Connection;
-    let clean = !conn.is_in_transaction();
-    if !clean {
-        tracing::warn!("the writer was left inside a transaction; reconnecting");
-    }
-    Ok(clean)
-}
-
 impl Backend {
     /// Opens (creating the file and its folder) and migrates the database.
     pub(super) async fn open(database: &str) -> Result<Self, StoreError> {
@@ -85,18 +68,16 @@ impl Backend {
                 source,
             })?;
         }
-        let write = SqlitePoolOptions::new()
-            .max_connections(1)
-            .before_acquire(|conn, _| Box::pin(outside_any_transaction(conn)))
-            .connect_with(checkpoint::writer_options(options.clone()))
-            .await?;
+        let write = writer::Writer::connect(checkpoint::writer_options(options.clone())).await?;
         sqlx::migrate::Migrator::new(super::migrations::Embedded::Sqlite)
             .await?
-            .run(&write)
+            .run(&mut *write.acquire().await?)
             .await?;
         let checkpoint = checkpoint::start(options.clone()).await?;
         let read = SqlitePoolOptions::new()
             .max_connections(8)
+            // Read-only connections of this process's own file: nothing to test.
+            .test_before_acquire(false)
             .connect_with(options.read_only(true))
             .await?;
         Ok(Self {
@@ -109,10 +90,14 @@ impl Backend {
     pub async fn close(&self) {
         self.checkpoint.close().await;
         self.read.close().await;
-        if let Err(e) = query("pragma wal_checkpoint(truncate)")
-            .execute(&self.write)
-            .await
-        {
+        let folded = match self.write.acquire().await {
+            Ok(mut writer) => query("pragma wal_checkpoint(truncate)")
+                .execute(&mut *writer)
+                .await
+                .map(|_| ()),
+            Err(e) => Err(e),
+        };
+        if let Err(e) = folded {
             tracing::warn!(error = %e, "could not fold the write-ahead log into the database");
         }
         self.write.close().await;
@@ -153,19 +138,21 @@ impl Backend {
     }
 
     pub async fn file_size_bytes(&self) -> Result<i64, StoreError> {
+        let mut writer = self.write.acquire().await?;
         let pages: i64 = query_scalar("pragma page_count")
-            .fetch_one(&self.write)
+            .fetch_one(&mut *writer)
             .await?;
         let size: i64 = query_scalar("pragma page_size")
-            .fetch_one(&self.write)
+            .fetch_one(&mut *writer)
             .await?;
         Ok(pages * size)
     }
 
     pub async fn vacuum(&self) -> Result<(), StoreError> {
-        query("vacuum").execute(&self.write).await?;
+        let mut writer = self.write.acquire().await?;
+        query("vacuum").execute(&mut *writer).await?;
         query("pragma wal_checkpoint(truncate)")
-            .execute(&self.write)
+            .execute(&mut *writer)
             .await?;
         Ok(())
     }
