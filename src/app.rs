@@ -140,6 +140,9 @@ pub enum StartError {
          a loopback address (127.0.0.1) for personal use"
     )]
     OpenWithoutAccounts { bind: String },
+    /// The job workers' thread could not be started.
+    #[error("starting the job workers: {0}")]
+    Workers(#[source] std::io::Error),
     /// The duplicate keys of uploads stored by an earlier version could not be made.
     #[error("keying earlier uploads: {0}")]
     Keys(#[from] crate::service::ServiceError),
@@ -194,7 +197,8 @@ impl App {
                 lease: config.lease,
                 sweep_chunk_work: config.sweep_chunk_work,
             },
-        );
+        )
+        .map_err(StartError::Workers)?;
         let limits = ServiceLimits {
             max_samples: config.max_samples,
             upload: Limits {

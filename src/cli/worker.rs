@@ -63,7 +63,7 @@ pub(super) async fn run(args: &WorkerArgs) -> anyhow::Result<()> {
         lease: Duration::from_secs(args.lease_seconds.max(1)),
         ..PoolConfig::default()
     };
-    let (_jobs, mut workers) = Jobs::start(store.clone(), config);
+    let (_jobs, mut workers) = Jobs::start(store.clone(), config)?;
     println!("working with {} workers", config.workers);
     stop.await;
     let drain = Duration::from_secs(args.drain_seconds.max(1));

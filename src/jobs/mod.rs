@@ -1,5 +1,5 @@
 //! Durable jobs: simulations, fits and sweeps queued in the database, a fixed number of
-//! workers, CPU work on blocking threads, waiters for `?wait=`, cancellation and a graceful
+//! workers, each computing on a thread of its own at a lower priority, waiters for `?wait=`, cancellation and a graceful
 //! stop.
 //!
 //! The database row is the truth: [`Jobs::submit`] commits the job before it returns, a
@@ -22,6 +22,7 @@ mod runner;
 pub mod simulation;
 mod spec;
 pub mod sweep;
+mod thread;
 
 pub use chunks::DEFAULT_CHUNK_WORK;
 pub use spec::{FitJob, JobSpec, Submission};
@@ -220,6 +221,17 @@ pub struct Workers {
     stop: watch::Sender<bool>,
     interrupt: Arc<AtomicBool>,
     handles: Vec<JoinHandle<()>>,
+    /// The runtime the workers' tasks run on; `None` once dropped.
+    runtime: Option<tokio::runtime::Runtime>,
+}
+
+impl Drop for Workers {
+    fn drop(&mut self) {
+        // Dropping a runtime would block; the async thread this may run on must not.
+        if let Some(runtime) = self.runtime.take() {
+            runtime.shutdown_background();
+        }
+    }
 }
 
 impl Workers {
@@ -274,8 +286,20 @@ impl Submitted {
 
 impl Jobs {
     /// Starts `config.workers` workers on `store`.
-    #[must_use]
-    pub fn start(store: Store, config: PoolConfig) -> (Self, Workers) {
+    ///
+    /// The workers' tasks (claiming, loading, storing outcomes) run on an async thread of
+    /// their own, so their database round trips, made while they hold the SQLite
+    /// writer, never wait behind the requests the server's async threads are answering;
+    /// their computing is on threads of their own again ([`thread`]).
+    ///
+    /// # Errors
+    /// When the operating system refuses that thread.
+    pub fn start(store: Store, config: PoolConfig) -> std::io::Result<(Self, Workers)> {
+        let runtime = tokio::runtime::Builder::new_multi_thread()
+            .worker_threads(1)
+            .thread_name("jobs")
+            .enable_all()
+            .build()?;
         let (stop, stop_rx) = watch::channel(false);
         let interrupt = Arc::new(AtomicBool::new(false));
         let process = format!(
@@ -293,24 +317,22 @@ impl Jobs {
             stopping: stop_rx.clone(),
         });
         let mut handles: Vec<JoinHandle<()>> = (0..config.workers)
-            .map(|n| tokio::spawn(runner::work(inner.clone(), stop_rx.clone(), n)))
+            .map(|n| runtime.spawn(runner::work(inner.clone(), stop_rx.clone(), n)))
             .collect();
-        handles.push(tokio::spawn(recover_expired(
-            inner.clone(),
-            stop_rx.clone(),
-        )));
+        handles.push(runtime.spawn(recover_expired(inner.clone(), stop_rx.clone())));
         if let Some(events) = inner.store.queue_events() {
-            handles.push(tokio::spawn(relay(inner.clone(), events, stop_rx.clone())));
-            handles.push(tokio::spawn(poll_waiters(inner.clone(), stop_rx.clone())));
+            handles.push(runtime.spawn(relay(inner.clone(), events, stop_rx.clone())));
+            handles.push(runtime.spawn(poll_waiters(inner.clone(), stop_rx.clone())));
         }
-        (
+        Ok((
             Self { inner },
             Workers {
                 stop,
                 interrupt,
                 handles,
+                runtime: Some(runtime),
             },
-        )
+        ))
     }
 
     #[must_use]

@@ -1,16 +1,17 @@
-//! One worker: claim a job, load what it needs, compute it on a blocking thread, store
-//! the outcome.
+//! One worker: claim a job, load what it needs, compute it on the worker's own thread
+//! ([`super::thread`]), store the outcome (and claim the next job with it).
 //!
 //! Simulations store their samples and analysis on their run; fits and sweeps store their
 //! result on the job row together with the runs they produced (a fit's fitted run, a
 //! sweep's traces), in one transaction.
 
 use super::spec::JobSpec;
+use super::thread::{ComputeThread, Gone};
 use super::{Inner, chunks, fit, simulation, sweep};
 use crate::model::budget::{Exceeded, Halted, Meter, Resource};
 use crate::model::channels::SimulatedSeries;
 use crate::model::spec::Simulation;
-use crate::store::{ClaimedJob, JobStatus, RunId, StoreError, StudyRun};
+use crate::store::{ClaimedJob, JobStatus, NextClaim, RunId, StoreError, StudyRun};
 use crate::wire::job_problem::JobProblem;
 use serde_json::Value;
 use std::ops::ControlFlow;
@@ -130,20 +131,39 @@ impl Loaded {
 /// the queue unstarted.
 pub(crate) async fn work(inner: Arc<Inner>, mut stop: watch::Receiver<bool>, n: usize) {
     let worker_id = format!("{}/{n}", inner.process);
+    let thread = match ComputeThread::spawn(format!("job-{n}")) {
+        Ok(thread) => thread,
+        Err(e) => {
+            tracing::error!(error = %e, worker = %worker_id, "cannot start the worker's thread");
+            return;
+        }
+    };
     tracing::debug!(worker = %worker_id, "worker started");
+    let claimant = NextClaim {
+        worker_id: &worker_id,
+        lease: inner.config.lease,
+    };
+    // The job claimed as the last one's outcome was stored, if any.
+    let mut next: Option<ClaimedJob> = None;
     while !*stop.borrow() {
-        match inner
-            .store
-            .claim_next_job(&worker_id, inner.config.lease)
-            .await
-        {
+        let claimed = match next.take() {
+            Some(job) => Ok(Some(job)),
+            None => {
+                inner
+                    .store
+                    .claim_next_job(&worker_id, inner.config.lease)
+                    .await
+            }
+        };
+        match claimed {
             Ok(Some(job)) if *stop.borrow() => {
                 requeue(&inner, &job).await;
                 break;
             }
             Ok(Some(job)) => {
                 let span = tracing::info_span!("job", job_id = %job.id, attempt = job.attempts);
-                run_job(&inner, job).instrument(span).await;
+                let then = (!*stop.borrow()).then_some(claimant);
+                next = run_job(&inner, &thread, job, then).instrument(span).await;
             }
             Ok(None) => {
                 tokio::select! {
@@ -157,6 +177,9 @@ pub(crate) async fn work(inner: Arc<Inner>, mut stop: watch::Receiver<bool>, n: 
                 tokio::time::sleep(IDLE_POLL).await;
             }
         }
+    }
+    if let Some(job) = next {
+        requeue(&inner, &job).await;
     }
     tracing::debug!(worker = %worker_id, "worker stopped");
 }
@@ -215,15 +238,20 @@ async fn requeue(inner: &Inner, job: &ClaimedJob) {
     inner.finished(&job.id);
 }
 
-async fn compute(inner: &Inner, job: &ClaimedJob, loaded: Loaded) -> Result<Output, Failure> {
+async fn compute(
+    inner: &Inner,
+    thread: &ComputeThread,
+    job: &ClaimedJob,
+    loaded: Loaded,
+) -> Result<Output, Failure> {
     let progress = Arc::new(AtomicU64::new(0f64.to_bits()));
     let cancel = Arc::new(AtomicBool::new(false));
     let out_of_time = Arc::new(AtomicBool::new(false));
     let (budget, max_time) = (inner.config.budget, inner.config.max_job_time);
-    let mut task = {
+    let task = {
         let (progress, cancel) = (progress.clone(), cancel.clone());
         let (interrupt, out_of_time) = (inner.interrupt.clone(), out_of_time.clone());
-        tokio::task::spawn_blocking(move || {
+        thread.run(move || {
             let meter = Meter::new(budget);
             std::panic::catch_unwind(AssertUnwindSafe(|| {
                 loaded.compute(&Control {
@@ -237,6 +265,7 @@ async fn compute(inner: &Inner, job: &ClaimedJob, loaded: Loaded) -> Result<Outp
             }))
         })
     };
+    tokio::pin!(task);
     let mut tick = tokio::time::interval(PROGRESS_INTERVAL);
     tick.tick().await;
     let joined = loop {
@@ -275,22 +304,28 @@ async fn compute(inner: &Inner, job: &ClaimedJob, loaded: Loaded) -> Result<Outp
             "internal error while computing: {}",
             panic_message(panic.as_ref())
         ))),
-        Err(e) => Err(Failure::Failed(format!("internal error: {e}"))),
+        Err(Gone) => Err(Failure::Failed(
+            "internal error: the computing thread stopped".into(),
+        )),
     }
 }
 
+/// Stores what the job came to; a simulation's success also claims `next`'s next job, in
+/// the same transaction, and returns it.
 async fn store_outcome(
     inner: &Inner,
     job: &ClaimedJob,
     outcome: Result<Output, Failure>,
-) -> Result<JobStatus, StoreError> {
+    next: Option<NextClaim<'_>>,
+) -> Result<(JobStatus, Option<ClaimedJob>), StoreError> {
     let store = &inner.store;
-    match outcome {
+    let status = match outcome {
         Ok(Output::Simulation { series, analysis }) => {
-            store
-                .complete_simulation(job, &stored_channels(&series), &analysis, series.len())
+            let channels = stored_channels(&series);
+            let claimed = store
+                .complete_simulation(job, &channels, &analysis, series.len(), next)
                 .await?;
-            Ok(JobStatus::Succeeded)
+            return Ok((JobStatus::Succeeded, claimed));
         }
         Ok(Output::Study { result_json, runs }) => {
             let runs: Vec<StudyRun<'_>> = runs
@@ -303,30 +338,30 @@ async fn store_outcome(
                 })
                 .collect();
             store.complete_study(job, &result_json, &runs).await?;
-            Ok(JobStatus::Succeeded)
+            JobStatus::Succeeded
         }
         Ok(Output::Part { part_json }) => {
             store
                 .complete_chunk(job, &part_json, &JobSpec::SweepAssembly.encode()?)
                 .await?;
-            Ok(JobStatus::Succeeded)
+            JobStatus::Succeeded
         }
         Err(Failure::Cancelled) => {
             store
                 .finish_job_unsuccessfully(job, JobStatus::Cancelled, "cancelled by request")
                 .await?;
-            Ok(JobStatus::Cancelled)
+            JobStatus::Cancelled
         }
         Err(Failure::Interrupted) => {
             store.requeue_job(job).await?;
-            Ok(JobStatus::Queued)
+            JobStatus::Queued
         }
         Err(Failure::Failed(reason)) => {
             tracing::warn!(%reason, "job failed");
             store
                 .finish_job_unsuccessfully(job, JobStatus::Failed, &reason)
                 .await?;
-            Ok(JobStatus::Failed)
+            JobStatus::Failed
         }
         Err(Failure::OverBudget(exceeded)) => {
             tracing::warn!(%exceeded, "job over budget");
@@ -334,9 +369,10 @@ async fn store_outcome(
             store
                 .finish_job_unsuccessfully(job, JobStatus::Failed, &problem)
                 .await?;
-            Ok(JobStatus::Failed)
+            JobStatus::Failed
         }
-    }
+    };
+    Ok((status, None))
 }
 
 /// After a storage fault kept a job's outcome out: a cancelled job is recorded as
@@ -373,23 +409,33 @@ async fn put_back(inner: &Inner, job: &ClaimedJob, cancelled: bool) -> bool {
     }
 }
 
-async fn run_job(inner: &Inner, job: ClaimedJob) {
+/// Runs the job and stores its outcome; returns the job claimed for `next` with it.
+async fn run_job(
+    inner: &Inner,
+    thread: &ComputeThread,
+    job: ClaimedJob,
+    next: Option<NextClaim<'_>>,
+) -> Option<ClaimedJob> {
     let started = std::time::Instant::now();
     let outcome = match load(inner, &job).await {
-        Ok(Ok(loaded)) => compute(inner, &job, loaded).await,
+        Ok(Ok(loaded)) => compute(inner, thread, &job, loaded).await,
         Ok(Err(failure)) => Err(failure),
         Err(e) => {
             tracing::error!(error = %e, "cannot load the job's inputs; it will rerun");
-            return;
+            return None;
         }
     };
     let cancelled = matches!(outcome, Err(Failure::Cancelled));
-    match store_outcome(inner, &job, outcome).await {
-        Ok(status) => tracing::info!(
-            status = status.name(),
-            elapsed_ms = started.elapsed().as_millis() as u64,
-            "job done"
-        ),
+    let mut claimed = None;
+    match store_outcome(inner, &job, outcome, next).await {
+        Ok((status, then)) => {
+            claimed = then;
+            tracing::info!(
+                status = status.name(),
+                elapsed_ms = started.elapsed().as_millis() as u64,
+                "job done"
+            );
+        }
         // Nothing was stored for a full disk, a busy database or one out of reach: the
         // job goes back to the queue (a cancelled one ends cancelled) as soon as the
         // database takes it, or once its lease runs out; until it ends its waiters keep
@@ -398,14 +444,14 @@ async fn run_job(inner: &Inner, job: ClaimedJob) {
             tracing::error!(error = %e, "cannot store the job's outcome; it is put back");
             if !put_back(inner, &job, cancelled).await {
                 tokio::time::sleep(STORE_RETRY).await;
-                return;
+                return None;
             }
         }
         // Any other fault would recur: the job fails, saying why.
         Err(e) => {
             tracing::error!(error = %e, "cannot store the job's outcome");
             let reason = format!("the result could not be stored: {e}");
-            if let Err(e) = store_outcome(inner, &job, Err(Failure::Failed(reason))).await {
+            if let Err(e) = store_outcome(inner, &job, Err(Failure::Failed(reason)), None).await {
                 tracing::error!(error = %e, "cannot record the failure; it reruns after a restart");
             }
         }
@@ -421,4 +467,5 @@ async fn run_job(inner: &Inner, job: ClaimedJob) {
     {
         inner.finished(&parent.id);
     }
+    claimed
 }

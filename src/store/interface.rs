@@ -6,9 +6,9 @@
 use super::{
     AuditEntry, CancelOutcome, ClaimedJob, Course, CourseId, Engine, JobId, JobKind, JobStatus,
     KeyedJob, Memberships, NewAudit, NewCourse, NewExperiment, NewJob, NewMember, NewToken,
-    Original, Person, PersonId, RosterEntry, RunFilter, RunId, SessionInfo, Store, StoreError,
-    Stored, StoredJob, StoredRun, StudyFilter, StudyRun, Team, TeamId, TokenCheck, TokenGrant,
-    TokenId, TokenInfo, UnkeyedExperiment,
+    NextClaim, Original, Person, PersonId, RosterEntry, RunFilter, RunId, SessionInfo, Store,
+    StoreError, Stored, StoredJob, StoredRun, StudyFilter, StudyRun, Team, TeamId, TokenCheck,
+    TokenGrant, TokenId, TokenInfo, UnkeyedExperiment,
 };
 use crate::access::Role;
 use crate::model::channels::Channel;
@@ -406,12 +406,14 @@ interface! {
     /// # Errors
     /// Database errors.
     pub async fn set_progress(&self, job: &ClaimedJob, progress: f64, lease: Duration) -> Result<bool, StoreError>;
-    /// Stores the results of a running job and marks it `succeeded`. Returns `false` (and
-    /// stores nothing) when the job is no longer running: cancelled, deleted or requeued.
+    /// Stores the results of a running simulation and marks it `succeeded`, storing
+    /// nothing when the job is no longer running (cancelled, deleted or requeued); with
+    /// `next`, claims that worker's next job in the same transaction (as
+    /// [`Store::claim_next_job`] would: one write instead of two) and returns it.
     ///
     /// # Errors
-    /// Database errors.
-    pub async fn complete_simulation( &self, job: &ClaimedJob, channels: &[(&str, &[f64])], analysis: &Value, n_samples: usize) -> Result<bool, StoreError>;
+    /// Database errors; nothing is stored or claimed then.
+    pub async fn complete_simulation( &self, job: &ClaimedJob, channels: &[(&str, &[f64])], analysis: &Value, n_samples: usize, next: Option<NextClaim<'_>>) -> Result<Option<ClaimedJob>, StoreError>;
     /// Queues a fit or sweep (`kind`), unless the job's capacity of jobs are already
     /// waiting.
     ///

@@ -29,6 +29,7 @@ use super::kinds::{JobKind, JobStatus};
 use super::owner::{Owner, Visibility};
 use crate::model::spec::Simulation;
 use serde_json::Value;
+use std::time::Duration;
 
 /// A job to queue: what every new job row holds besides its kind.
 #[derive(Debug, Clone, Copy)]
@@ -149,6 +150,13 @@ impl JobRow {
             },
         })
     }
+}
+
+/// A worker claiming its next job: its id and how long the lease of what it claims runs.
+#[derive(Debug, Clone, Copy)]
+pub struct NextClaim<'a> {
+    pub worker_id: &'a str,
+    pub lease: Duration,
 }
 
 /// A job a worker has claimed.

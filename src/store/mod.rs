@@ -105,8 +105,8 @@ pub use courses::{Course, NewCourse, Team};
 pub use experiments::{NewExperiment, Original, Stored, UnkeyedExperiment};
 pub use ids::{CourseId, JobId, PersonId, RunId, TeamId, TokenId};
 pub use jobs::{
-    CancelOutcome, ClaimedJob, KeyedJob, NewJob, ParentJob, StoredJob, StudyFilter, StudyRun,
-    SubmissionKey,
+    CancelOutcome, ClaimedJob, KeyedJob, NewJob, NextClaim, ParentJob, StoredJob, StudyFilter,
+    StudyRun, SubmissionKey,
 };
 pub use kinds::{JobKind, JobStatus, RunKind, RunStatus};
 pub use owner::{Owner, OwnerNames, Visibility};

@@ -4,7 +4,7 @@ use super::Backend;
 use super::dialect::*;
 use super::owner::{OWNER_COLUMNS, OWNER_VALUES};
 use super::jobs::key_taken;
-use super::runs::{insert_channels, insert_tags};
+use super::runs::{encode_channels, insert_channels, insert_tags};
 use crate::store::StoreError;
 use crate::store::experiments::*;
 use crate::store::ids::RunId;
@@ -110,6 +110,11 @@ impl Backend {
         new: &NewExperiment,
         allow_duplicate: bool,
     ) -> Result<Stored, StoreError> {
+        let mut channels: Vec<(&str, &[f64])> = vec![("t", &new.t), ("z_s", &new.z_s)];
+        if let Some(z_u) = &new.z_u {
+            channels.push(("z_u", z_u));
+        }
+        let channels = encode_channels(&channels);
         let mut tx = self.write.begin().await?;
         if let Some(stored) = stored_under(&mut tx, new).await? {
             return Ok(stored);
@@ -156,10 +161,6 @@ impl Backend {
         .fetch_one(&mut *tx)
         .await?;
         insert_tags(&mut tx, run_seq, &new.tags).await?;
-        let mut channels: Vec<(&str, &[f64])> = vec![("t", &new.t), ("z_s", &new.z_s)];
-        if let Some(z_u) = &new.z_u {
-            channels.push(("z_u", z_u));
-        }
         insert_channels(&mut tx, run_seq, &channels).await?;
         let original = &new.original;
         query(

@@ -4,7 +4,8 @@ use super::Backend;
 use super::chunks::{end_orphan, end_sweep};
 use super::dialect::*;
 use super::owner::{OWNER_COLUMNS, OWNER_VALUES, push_visibility};
-use super::runs::{insert_channels, insert_simulation_row};
+use super::leases::claim_in;
+use super::runs::{encode_channels, insert_channels, insert_simulation_row};
 use crate::store::profiles::ProfileBlobs;
 use crate::store::ids::JobId;
 use crate::store::jobs::*;
@@ -68,13 +69,14 @@ const JOB_SOURCES: &str = "jobs j left join runs r on r.seq = j.run_seq \
     left join courses co on co.seq = j.course_seq left join teams tm on tm.seq = j.team_seq \
     left join people pa on pa.seq = j.author_seq";
 
-/// The queued jobs clients see (a chunked sweep's children are parts of one).
-const QUEUED: &str = "select count(*) from jobs where status = 'queued' and parent_seq is null";
+/// The number of queued jobs clients see (a chunked sweep's children are parts of one).
+pub(super) const QUEUED: &str =
+    "(select count(*) from jobs where status = 'queued' and parent_seq is null)";
 
 /// Refuses a new job, inside its write transaction, when `capacity` jobs are waiting.
 pub(super) async fn ensure_room(tx: &mut DbConnection, capacity: usize) -> Result<(), StoreError> {
     lock_queue(&mut *tx).await?;
-    let waiting: i64 = query_scalar(QUEUED)
+    let waiting: i64 = query_scalar(&format!("select {QUEUED}"))
         .fetch_one(&mut *tx)
         .await?;
     if waiting as usize >= capacity {
@@ -135,7 +137,12 @@ impl Backend {
         channels: &[(&str, &[f64])],
         analysis: &Value,
         n_samples: usize,
-    ) -> Result<bool, StoreError> {
+        next: Option<NextClaim<'_>>,
+    ) -> Result<Option<ClaimedJob>, StoreError> {
+        let run_seq = job
+            .run_seq
+            .ok_or_else(|| StoreError::Corrupt(format!("simulation job {} has no run", job.id)))?;
+        let (channels, analysis) = (encode_channels(channels), analysis.to_string());
         let mut tx = self.write.begin().await?;
         let done = query(&format!(
             "update jobs set status = 'succeeded', progress = 1, finished_at = {NOW} \
@@ -146,25 +153,26 @@ impl Backend {
         .bind(&job.worker_id)
         .execute(&mut *tx)
         .await?;
-        if done.rows_affected() == 0 {
-            return Ok(false);
+        // Nothing is stored for a job no longer running; the next one is claimed anyway.
+        if done.rows_affected() > 0 {
+            insert_channels(&mut tx, run_seq, &channels).await?;
+            query(&format!(
+                "update runs set status = 'succeeded', finished_at = {NOW}, analysis = ?, \
+                 n_samples = ? where seq = ?"
+            ))
+            .bind(analysis)
+            .bind(n_samples as i64)
+            .bind(run_seq)
+            .execute(&mut *tx)
+            .await?;
+            notify(&mut tx, DONE_CHANNEL, job.id.as_str()).await?;
         }
-        let run_seq = job
-            .run_seq
-            .ok_or_else(|| StoreError::Corrupt(format!("simulation job {} has no run", job.id)))?;
-        insert_channels(&mut tx, run_seq, channels).await?;
-        query(&format!(
-            "update runs set status = 'succeeded', finished_at = {NOW}, analysis = ?, \
-             n_samples = ? where seq = ?"
-        ))
-        .bind(analysis.to_string())
-        .bind(n_samples as i64)
-        .bind(run_seq)
-        .execute(&mut *tx)
-        .await?;
-        notify(&mut tx, DONE_CHANNEL, job.id.as_str()).await?;
+        let claimed = match next {
+            Some(next) => claim_in(&mut tx, next).await?,
+            None => None,
+        };
         tx.commit().await?;
-        Ok(true)
+        Ok(claimed)
     }
 
     pub async fn insert_study(&self, job: &NewJob<'_>, kind: JobKind) -> Result<(), StoreError> {
@@ -201,9 +209,13 @@ impl Backend {
         result_json: &str,
         runs: &[StudyRun<'_>],
     ) -> Result<bool, StoreError> {
-        let profiles: Vec<_> = runs
+        // Encoded before the transaction: the single writer is not held meanwhile.
+        let encoded: Vec<_> = runs
             .iter()
-            .map(|r| ProfileBlobs::of_excitation(&r.simulation.spec.excitation))
+            .map(|r| {
+                let profile = ProfileBlobs::of_excitation(&r.simulation.spec.excitation);
+                (profile, encode_channels(&r.channels), r.analysis.to_string())
+            })
             .collect();
         let mut tx = self.write.begin().await?;
         // A chunked sweep's assembly stores the result on the sweep, not on itself.
@@ -245,7 +257,7 @@ impl Backend {
                 (parent_seq, parent)
             }
         };
-        for (run, profile) in runs.iter().zip(&profiles) {
+        for (run, (profile, channels, analysis)) in runs.iter().zip(&encoded) {
             let run_seq = insert_simulation_row(
                 &mut tx,
                 &run.run_id,
@@ -260,12 +272,12 @@ impl Backend {
                  ({OWNER_COLUMNS}) = (select {OWNER_COLUMNS} from jobs where seq = ?) \
                  where seq = ?"
             ))
-            .bind(run.analysis.to_string())
+            .bind(analysis)
             .bind(owner_seq)
             .bind(run_seq)
             .execute(&mut *tx)
             .await?;
-            insert_channels(&mut tx, run_seq, &run.channels).await?;
+            insert_channels(&mut tx, run_seq, channels).await?;
         }
         notify(&mut tx, DONE_CHANNEL, done_id.as_str()).await?;
         tx.commit().await?;
@@ -426,7 +438,7 @@ impl Backend {
 
     pub async fn queued_jobs(&self) -> Result<i64, StoreError> {
         Ok(
-            query_scalar(QUEUED)
+            query_scalar(&format!("select {QUEUED}"))
                 .fetch_one(&self.read)
                 .await?,
         )

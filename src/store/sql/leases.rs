@@ -7,7 +7,7 @@ use super::Backend;
 use super::chunks::end_sweep;
 use super::dialect::*;
 use crate::store::ids::JobId;
-use crate::store::jobs::{ClaimedJob, ParentJob};
+use crate::store::jobs::{ClaimedJob, NextClaim, ParentJob};
 use crate::store::kinds::JobStatus;
 use crate::store::{DONE_CHANNEL, QUEUED_CHANNEL, StoreError, plus};
 use std::time::Duration;
@@ -22,6 +22,55 @@ fn backoff(attempts: i64) -> Duration {
 /// A running job whose lease ran out: its `seq`, attempts, run, public id and sweep.
 type Abandoned = (i64, i64, Option<i64>, JobId, Option<i64>);
 
+/// Claims the oldest due job for the worker `next` names, inside a write transaction (see
+/// [`crate::store::Store::claim_next_job`]).
+pub(super) async fn claim_in(
+    tx: &mut DbConnection,
+    NextClaim { worker_id, lease }: NextClaim<'_>,
+) -> Result<Option<ClaimedJob>, StoreError> {
+    // The attempt counts from the claim: a job that takes its process down has used it.
+    let mut job: Option<ClaimedJob> = query_as(&format!(
+        "update jobs set status = 'running', attempts = attempts + 1, started_at = {NOW}, \
+         progress = 0, worker_id = ?, lease_until = {NOW_PLUS}, not_before = null \
+         where seq = (select seq from jobs where status = 'queued' and chunks is null \
+           and (not_before is null or not_before <= {NOW}) \
+           order by seq limit 1{SKIP_LOCKED}) \
+         and status = 'queued' \
+         returning seq, id, kind, run_seq, attempts, spec, worker_id, parent_seq"
+    ))
+    .bind(worker_id)
+    .bind(plus(lease))
+    .fetch_optional(&mut *tx)
+    .await?;
+    if let Some(job) = &mut job
+        && let Some(run_seq) = job.run_seq
+    {
+        job.run_id = Some(
+            query_scalar("update runs set status = 'running' where seq = ? returning id")
+                .bind(run_seq)
+                .fetch_one(&mut *tx)
+                .await?,
+        );
+    }
+    // A chunk's sweep runs from its first claimed chunk (the chunk's row is locked
+    // first, as every statement on both does).
+    if let Some(job) = &mut job
+        && let Some(parent_seq) = job.parent_seq
+    {
+        let (id, spec) = query_as(&format!(
+            "update jobs set started_at = coalesce(started_at, {NOW}), \
+             attempts = case when status = 'queued' then 1 else attempts end, \
+             status = case when status = 'queued' then 'running' else status end \
+             where seq = ? returning id, spec"
+        ))
+        .bind(parent_seq)
+        .fetch_one(&mut *tx)
+        .await?;
+        job.parent = Some(ParentJob { id, spec });
+    }
+    Ok(job)
+}
+
 impl Backend {
     pub async fn claim_next_job(
         &self,
@@ -29,46 +78,7 @@ impl Backend {
         lease: Duration,
     ) -> Result<Option<ClaimedJob>, StoreError> {
         let mut tx = self.write.begin().await?;
-        // The attempt counts from the claim: a job that takes its process down has used it.
-        let mut job: Option<ClaimedJob> = query_as(&format!(
-            "update jobs set status = 'running', attempts = attempts + 1, started_at = {NOW}, \
-             progress = 0, worker_id = ?, lease_until = {NOW_PLUS}, not_before = null \
-             where seq = (select seq from jobs where status = 'queued' and chunks is null \
-               and (not_before is null or not_before <= {NOW}) \
-               order by seq limit 1{SKIP_LOCKED}) \
-             and status = 'queued' \
-             returning seq, id, kind, run_seq, attempts, spec, worker_id, parent_seq"
-        ))
-        .bind(worker_id)
-        .bind(plus(lease))
-        .fetch_optional(&mut *tx)
-        .await?;
-        if let Some(job) = &mut job
-            && let Some(run_seq) = job.run_seq
-        {
-            job.run_id = Some(
-                query_scalar("update runs set status = 'running' where seq = ? returning id")
-                    .bind(run_seq)
-                    .fetch_one(&mut *tx)
-                    .await?,
-            );
-        }
-        // A chunk's sweep runs from its first claimed chunk (the chunk's row is locked
-        // first, as every statement on both does).
-        if let Some(job) = &mut job
-            && let Some(parent_seq) = job.parent_seq
-        {
-            let (id, spec) = query_as(&format!(
-                "update jobs set started_at = coalesce(started_at, {NOW}), \
-                 attempts = case when status = 'queued' then 1 else attempts end, \
-                 status = case when status = 'queued' then 'running' else status end \
-                 where seq = ? returning id, spec"
-            ))
-            .bind(parent_seq)
-            .fetch_one(&mut *tx)
-            .await?;
-            job.parent = Some(ParentJob { id, spec });
-        }
+        let job = claim_in(&mut tx, NextClaim { worker_id, lease }).await?;
         tx.commit().await?;
         Ok(job)
     }

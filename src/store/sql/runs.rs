@@ -2,7 +2,7 @@
 
 use super::Backend;
 use super::dialect::*;
-use super::jobs::{NEW_JOB_COLUMNS, NEW_JOB_VALUES, ensure_room, job_values, key_taken};
+use super::jobs::{NEW_JOB_COLUMNS, NEW_JOB_VALUES, QUEUED, job_values, key_taken};
 use super::owner::{OWNER_COLUMNS, OWNER_VALUES, push_visibility};
 use super::run::{PROFILE_COLUMNS, PROFILE_JOIN, RUN_COLUMNS, RUN_SOURCES};
 use crate::model::excitation::Excitation;
@@ -83,21 +83,31 @@ pub(super) async fn insert_tags(
     Ok(())
 }
 
-/// Inserts a run's sample channels (little-endian f64 blobs) inside a write transaction.
+/// A run's sample channels, named, as the little-endian f64 blobs they are stored as.
+pub(super) type EncodedChannels<'a> = Vec<(&'a str, Vec<u8>)>;
+
+/// Encodes channels for [`insert_channels`], before the write transaction begins (the
+/// single writer is not held while they are copied).
+pub(super) fn encode_channels<'a>(channels: &[(&'a str, &[f64])]) -> EncodedChannels<'a> {
+    channels
+        .iter()
+        .map(|(name, values)| (*name, blob::encode(values)))
+        .collect()
+}
+
+/// Inserts a run's sample channels inside a write transaction.
 pub(super) async fn insert_channels(
     tx: &mut DbConnection,
     run_seq: i64,
-    channels: &[(&str, &[f64])],
+    channels: &[(&str, Vec<u8>)],
 ) -> Result<(), StoreError> {
     if channels.is_empty() {
         return Ok(());
     }
     // One statement for all channels: one round trip to the database thread.
     let mut insert = QueryBuilder::<Db>::new("insert into run_channels (run_seq, name, data) ");
-    insert.push_values(channels, |mut row, (name, values)| {
-        row.push_bind(run_seq)
-            .push_bind(*name)
-            .push_bind(blob::encode(values));
+    insert.push_values(channels, |mut row, (name, blob)| {
+        row.push_bind(run_seq).push_bind(*name).push_bind(blob.as_slice());
     });
     insert.build().execute(&mut *tx).await?;
     Ok(())
@@ -161,21 +171,29 @@ impl Backend {
     ) -> Result<RunId, StoreError> {
         let profile = ProfileBlobs::of_excitation(&sim.spec.excitation);
         let mut tx = self.write.begin().await?;
-        ensure_room(&mut tx, job.capacity).await?;
+        lock_queue(&mut tx).await?;
         let run_id = RunId::new();
         let new = (sim, profile.as_ref());
         let run_seq =
             insert_simulation_row(&mut tx, &run_id, new, RunStatus::Queued, job.owner).await?;
+        // The queue's room is checked in the job's insert (one statement fewer while the
+        // writer is held); with no room the transaction, run and all, is rolled back.
         let sql = format!(
             "insert into jobs ({NEW_JOB_COLUMNS}, kind, run_seq, status, created_at, \
              {OWNER_COLUMNS}) select {NEW_JOB_VALUES}, 'simulation', seq, 'queued', {NOW}, \
-             {OWNER_COLUMNS} from runs where seq = ?"
+             {OWNER_COLUMNS} from runs where seq = ? and {QUEUED} < ?"
         );
-        job_values(query(&sql), job)
+        let inserted = job_values(query(&sql), job)
             .bind(run_seq)
+            .bind(i64::try_from(job.capacity).unwrap_or(i64::MAX))
             .execute(&mut *tx)
             .await
             .map_err(key_taken)?;
+        if inserted.rows_affected() == 0 {
+            return Err(StoreError::QueueFull {
+                capacity: job.capacity,
+            });
+        }
         notify(&mut tx, crate::store::QUEUED_CHANNEL, "").await?;
         tx.commit().await.map_err(crate::store::unconfirmed)?;
         Ok(run_id)
