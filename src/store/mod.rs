@@ -68,6 +68,9 @@ macro_rules! shared_queries {
         #[path = "../sql/sessions.rs"]
         mod sessions;
         #[allow(clippy::duplicate_mod)]
+        #[path = "../sql/statements.rs"]
+        mod statements;
+        #[allow(clippy::duplicate_mod)]
         #[path = "../sql/tables.rs"]
         mod tables;
         #[allow(clippy::duplicate_mod)]

@@ -310,3 +310,128 @@ async fn a_wait_is_answered_when_the_lease_checker_fails_its_job() {
     ghost.close().await;
     app.stop().await;
 }
+
+/// A queued simulation of the Table 1 bench released by the body (2 s at 100 Hz).
+fn release_simulation() -> quartercar::model::spec::Simulation {
+    use quartercar::model::excitation::{Excitation, Lift, Release};
+    use quartercar::model::params::Params;
+    use quartercar::model::spec::{RunMeta, SimSpec, Simulation};
+    use quartercar::model::terms::Terms;
+    let excitation = Excitation::Release(Release {
+        from_height_m: None,
+        rest_height_m: None,
+        displacement_m: Some(0.05),
+        lift: Lift::Body,
+    });
+    let initial = excitation
+        .initial_state(&Params::TABLE1)
+        .expect("initial state");
+    Simulation {
+        meta: RunMeta {
+            name: "release".into(),
+            tags: Default::default(),
+            notes: None,
+        },
+        spec: SimSpec {
+            params: Params::TABLE1,
+            excitation,
+            initial,
+            duration_s: 2.0,
+            sample_rate_hz: 100.0,
+            n_samples: 201,
+        },
+        initial_input: None,
+        terms: Terms::NONE,
+    }
+}
+
+/// The text of a run's stored analysis document.
+fn analysis_text(run: &quartercar::store::StoredRun) -> String {
+    let analysis = run.analysis.as_ref().expect("an analysis");
+    analysis.document().expect("a document").get().to_string()
+}
+
+#[tokio::test]
+async fn a_simulation_is_stored_only_by_the_worker_holding_it_and_its_store_claims_the_next() {
+    use quartercar::store::{NextClaim, RunStatus};
+    let (store, _dir) = fresh_store().await;
+    let sim = release_simulation();
+    let queue = |id| NewJob::new(id, r#"{"kind":"simulation"}"#, 10, &Owner::NONE);
+    let (first, second) = (JobId::new(), JobId::new());
+    let run = store
+        .insert_simulation(&queue(&first), &sim)
+        .await
+        .expect("queue");
+
+    let stale = claim(&store, "a/0").await;
+    assert_eq!(stale.id, first);
+    assert_eq!(expire(&store, 3).await, (1, 0));
+    let holder = claim(&store, "b/0").await;
+    assert_eq!((holder.id.clone(), holder.attempts), (first.clone(), 2));
+    store
+        .insert_simulation(&queue(&second), &sim)
+        .await
+        .expect("queue");
+
+    let z: Vec<f64> = (0..201).map(|k| f64::from(k) * 1e-4).collect();
+    let channels: Vec<(&str, &[f64])> = ["z_u", "v_u", "z_s", "v_s"]
+        .into_iter()
+        .map(|name| (name, z.as_slice()))
+        .collect();
+    let analysis = serde_json::json!({"stored_by": "a"});
+    let next = NextClaim {
+        worker_id: "a/0",
+        lease: Duration::from_secs(600),
+    };
+    // The worker that lost the job stores nothing, and is given the next job all the same.
+    let claimed = store
+        .complete_simulation(&stale, &channels, &analysis, 201, Some(next))
+        .await
+        .expect("fenced");
+    let claimed = claimed.expect("the next job is claimed with the outcome");
+    assert_eq!((claimed.id.clone(), claimed.attempts), (second.clone(), 1));
+    assert!(claimed.run_id.is_some(), "the claimed job names its run");
+    let (job, stored) = (
+        store.get_job(&first).await.expect("job"),
+        store.get_run(&run).await.expect("run"),
+    );
+    assert_eq!(
+        (job.status, stored.status),
+        (JobStatus::Running, RunStatus::Running)
+    );
+    assert!(
+        stored.analysis.is_none(),
+        "no analysis from the stale worker"
+    );
+
+    // The worker holding it stores it: samples (which the stale worker would have made
+    // conflict had it inserted them), analysis and status; once, and nothing is claimed
+    // without asking.
+    let analysis = serde_json::json!({"stored_by": "b"});
+    let none = store
+        .complete_simulation(&holder, &channels, &analysis, 201, None)
+        .await
+        .expect("stored");
+    assert!(none.is_none());
+    let (job, stored) = (
+        store.get_job(&first).await.expect("job"),
+        store.get_run(&run).await.expect("run"),
+    );
+    assert_eq!(
+        (job.status, stored.status),
+        (JobStatus::Succeeded, RunStatus::Succeeded)
+    );
+    assert_eq!(stored.n_samples(), 201);
+    let text = analysis_text(&stored);
+    assert!(text.contains(r#""stored_by":"b""#), "{text}");
+    let again = store
+        .complete_simulation(&holder, &channels, &serde_json::json!({}), 201, None)
+        .await;
+    assert!(
+        again.is_ok(),
+        "a repeated outcome changes nothing: {again:?}"
+    );
+    let text = analysis_text(&store.get_run(&run).await.expect("run"));
+    assert!(text.contains(r#""stored_by":"b""#), "{text}");
+    store.close().await;
+}

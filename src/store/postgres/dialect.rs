@@ -115,6 +115,9 @@ pub async fn lock_queue(conn: &mut DbConnection) -> Result<(), sqlx::Error> {
     Ok(())
 }
 
+/// Whether one query may hold several statements: no, a prepared statement is one statement.
+pub const SEVERAL_STATEMENTS: bool = false;
+
 /// The claim's row lock: concurrent claims skip a job another one is taking.
 pub const SKIP_LOCKED: &str = " for update skip locked";
 

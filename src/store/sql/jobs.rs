@@ -6,6 +6,7 @@ use super::dialect::*;
 use super::owner::{OWNER_COLUMNS, OWNER_VALUES, push_visibility};
 use super::leases::claim_in;
 use super::runs::{encode_channels, insert_channels, insert_simulation_row};
+use super::statements::Statements;
 use crate::store::profiles::ProfileBlobs;
 use crate::store::ids::JobId;
 use crate::store::jobs::*;
@@ -130,6 +131,17 @@ pub(super) async fn insert_study_row(
     Ok(row.try_get(0)?)
 }
 
+/// `exists (…)`: `job` is running, in this attempt of this worker.
+fn held_by<'a>(q: &mut QueryBuilder<'a, Db>, job: &'a ClaimedJob) {
+    q.push(" exists (select 1 from jobs where seq = ")
+        .push_bind(job.seq)
+        .push(" and status = 'running' and attempts = ")
+        .push_bind(job.attempts)
+        .push(" and worker_id = ")
+        .push_bind(job.worker_id.as_str())
+        .push(")");
+}
+
 impl Backend {
     pub async fn complete_simulation(
         &self,
@@ -143,28 +155,45 @@ impl Backend {
             .run_seq
             .ok_or_else(|| StoreError::Corrupt(format!("simulation job {} has no run", job.id)))?;
         let (channels, analysis) = (encode_channels(channels), analysis.to_string());
-        let mut tx = self.write.begin().await?;
-        let done = query(&format!(
-            "update jobs set status = 'succeeded', progress = 1, finished_at = {NOW} \
-             where seq = ? and status = 'running' and attempts = ? and worker_id = ?"
-        ))
-        .bind(job.seq)
-        .bind(job.attempts)
-        .bind(&job.worker_id)
-        .execute(&mut *tx)
-        .await?;
-        // Nothing is stored for a job no longer running; the next one is claimed anyway.
-        if done.rows_affected() > 0 {
-            insert_channels(&mut tx, run_seq, &channels).await?;
-            query(&format!(
-                "update runs set status = 'succeeded', finished_at = {NOW}, analysis = ?, \
-                 n_samples = ? where seq = ?"
+        // The samples and the run are stored only while the job is still this worker's
+        // attempt, running, and the job is marked done last: all three change, or none.
+        let mut statements = Statements::new(&format!(
+            "update runs set status = 'succeeded', finished_at = {NOW}, analysis = "
+        ));
+        statements
+            .current()
+            .push_bind(analysis.as_str())
+            .push(", n_samples = ")
+            .push_bind(n_samples as i64)
+            .push(" where seq = ")
+            .push_bind(run_seq)
+            .push(" and");
+        held_by(statements.current(), job);
+        if !channels.is_empty() {
+            let insert = statements
+                .then("insert into run_channels (run_seq, name, data) select * from (");
+            insert.push_values(&channels, |mut row, (name, blob)| {
+                row.push_bind(run_seq)
+                    .push_bind(*name)
+                    .push_bind(blob.as_slice());
+            });
+            insert.push(") as c where");
+            held_by(insert, job);
+        }
+        statements
+            .then(&format!(
+                "update jobs set status = 'succeeded', progress = 1, finished_at = {NOW} \
+                 where seq = "
             ))
-            .bind(analysis)
-            .bind(n_samples as i64)
-            .bind(run_seq)
-            .execute(&mut *tx)
-            .await?;
+            .push_bind(job.seq)
+            .push(" and status = 'running' and attempts = ")
+            .push_bind(job.attempts)
+            .push(" and worker_id = ")
+            .push_bind(job.worker_id.as_str())
+            .push(" returning seq");
+        let mut tx = self.write.begin().await?;
+        let done = !statements.run(&mut tx).await?.is_empty();
+        if done {
             notify(&mut tx, DONE_CHANNEL, job.id.as_str()).await?;
         }
         let claimed = match next {

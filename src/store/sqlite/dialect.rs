@@ -56,6 +56,9 @@ pub async fn lock_queue(_conn: &mut DbConnection) -> Result<(), sqlx::Error> {
     Ok(())
 }
 
+/// Whether one query may hold several statements: yes, run in order in one round trip to the connection's thread.
+pub const SEVERAL_STATEMENTS: bool = true;
+
 /// The claim's row lock: none, the single writer claims one job at a time.
 pub const SKIP_LOCKED: &str = "";
 
