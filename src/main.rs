@@ -29,8 +29,9 @@ fn main() -> std::process::ExitCode {
         }
     };
     let code = runtime.block_on(run(cli));
-    // A computation that did not stop by the drain deadline must not hold the process:
-    // dropping the runtime would wait for its blocking thread without end.
+    // A blocking task still running (a plot, an upload's parsing) must not hold the
+    // process: dropping the runtime would wait for its thread without end. (A job's
+    // computation is on a thread of its own, which the exit ends.)
     runtime.shutdown_timeout(EXIT_WITHIN);
     code
 }

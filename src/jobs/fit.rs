@@ -1,5 +1,5 @@
 //! Fit jobs: the experiment's track is read from its run, the fit runs on a worker's
-//! blocking thread, and the simulated run of the fitted model is stored with the result.
+//! computing thread, and the simulated run of the fitted model is stored with the result.
 
 use super::runner::{Control, Failure, Output, ProducedRun};
 use super::simulation::simulate_checked;

@@ -1,4 +1,4 @@
-//! Sweep jobs: the grid runs on all cores of a worker's blocking thread; the table is
+//! Sweep jobs: the grid runs on all cores from a worker's computing thread; the table is
 //! stored as the job's result, and the traces of selected points as runs. A large sweep
 //! runs as chunks instead ([`super::chunks`]), whose assembly ends here too.
 
