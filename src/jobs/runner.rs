@@ -15,7 +15,6 @@ use crate::store::{ClaimedJob, JobStatus, NextClaim, RunId, StoreError, StudyRun
 use crate::wire::job_problem::JobProblem;
 use serde_json::Value;
 use std::ops::ControlFlow;
-use std::panic::AssertUnwindSafe;
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::time::{Duration, Instant};
@@ -211,14 +210,6 @@ async fn load(inner: &Inner, job: &ClaimedJob) -> Result<Result<Loaded, Failure>
     })
 }
 
-fn panic_message(panic: &(dyn std::any::Any + Send)) -> String {
-    panic
-        .downcast_ref::<&str>()
-        .map(|s| (*s).to_string())
-        .or_else(|| panic.downcast_ref::<String>().cloned())
-        .unwrap_or_else(|| "unknown panic".to_string())
-}
-
 /// The channels of a simulated series that are kept in storage.
 fn stored_channels(series: &SimulatedSeries) -> Vec<(&'static str, &[f64])> {
     SimulatedSeries::STORED
@@ -253,16 +244,14 @@ async fn compute(
         let (interrupt, out_of_time) = (inner.interrupt.clone(), out_of_time.clone());
         thread.run(move || {
             let meter = Meter::new(budget);
-            std::panic::catch_unwind(AssertUnwindSafe(|| {
-                loaded.compute(&Control {
-                    progress: &progress,
-                    cancel: &cancel,
-                    interrupt: &interrupt,
-                    meter: &meter,
-                    deadline: Instant::now() + max_time,
-                    out_of_time: &out_of_time,
-                })
-            }))
+            loaded.compute(&Control {
+                progress: &progress,
+                cancel: &cancel,
+                interrupt: &interrupt,
+                meter: &meter,
+                deadline: Instant::now() + max_time,
+                out_of_time: &out_of_time,
+            })
         })
     };
     tokio::pin!(task);
@@ -283,13 +272,13 @@ async fn compute(
     };
     match joined {
         // Stopped by the shutdown rather than by a cancel request.
-        Ok(Ok(Err(Failure::Cancelled)))
+        Ok(Err(Failure::Cancelled))
             if inner.interrupt.load(Ordering::Relaxed) && !cancel.load(Ordering::Relaxed) =>
         {
             Err(Failure::Interrupted)
         }
         // Stopped by its wall time.
-        Ok(Ok(Err(Failure::Cancelled)))
+        Ok(Err(Failure::Cancelled))
             if out_of_time.load(Ordering::Relaxed) && !cancel.load(Ordering::Relaxed) =>
         {
             let limit = max_time.as_secs();
@@ -299,12 +288,11 @@ async fn compute(
                 needed: limit.saturating_add(1),
             }))
         }
-        Ok(Ok(result)) => result,
-        Ok(Err(panic)) => Err(Failure::Failed(format!(
-            "internal error while computing: {}",
-            panic_message(panic.as_ref())
+        Ok(result) => result,
+        Err(Gone::Panicked(message)) => Err(Failure::Failed(format!(
+            "internal error while computing: {message}"
         ))),
-        Err(Gone) => Err(Failure::Failed(
+        Err(Gone::Stopped) => Err(Failure::Failed(
             "internal error: the computing thread stopped".into(),
         )),
     }

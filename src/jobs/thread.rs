@@ -26,10 +26,14 @@ pub(super) struct ComputeThread {
     tasks: mpsc::Sender<Task>,
 }
 
-/// The task ended without an answer: it panicked (the thread goes on with the next), or
-/// the thread no longer runs.
+/// Why a task gave no answer.
 #[derive(Debug)]
-pub(super) struct Gone;
+pub(super) enum Gone {
+    /// It panicked, saying this; the thread goes on with the next task.
+    Panicked(String),
+    /// The thread no longer runs.
+    Stopped,
+}
 
 impl ComputeThread {
     /// Starts the thread, named `name`.
@@ -41,8 +45,7 @@ impl ComputeThread {
         std::thread::Builder::new().name(name).spawn(move || {
             lower_priority();
             for task in queue {
-                // A panic drops the task's answer, which tells its caller.
-                let _ = std::panic::catch_unwind(std::panic::AssertUnwindSafe(task));
+                task();
             }
         })?;
         Ok(Self { tasks })
@@ -60,11 +63,21 @@ impl ComputeThread {
         let (answer, answered) = oneshot::channel();
         self.tasks
             .send(Box::new(move || {
-                let _ = answer.send(work());
+                let outcome = std::panic::catch_unwind(std::panic::AssertUnwindSafe(work));
+                let _ = answer.send(outcome.map_err(|panic| Gone::Panicked(message_of(&*panic))));
             }))
-            .map_err(|_| Gone)?;
-        answered.await.map_err(|_| Gone)
+            .map_err(|_| Gone::Stopped)?;
+        answered.await.map_err(|_| Gone::Stopped)?
     }
+}
+
+/// What a panic said, when it said it as text.
+fn message_of(panic: &(dyn std::any::Any + Send)) -> String {
+    panic
+        .downcast_ref::<&str>()
+        .map(|s| (*s).to_string())
+        .or_else(|| panic.downcast_ref::<String>().cloned())
+        .unwrap_or_else(|| "unknown panic".to_string())
 }
 
 /// Makes the calling thread [`NICENESS`] steps nicer than it is (at most [`NICEST`]); a
@@ -133,10 +146,13 @@ mod tests {
     }
 
     #[tokio::test]
-    async fn a_panicking_task_answers_gone_and_the_thread_goes_on() {
+    async fn a_panicking_task_answers_with_its_message_and_the_thread_goes_on() {
         let thread = ComputeThread::spawn("test-panic".into()).expect("thread");
         let panicked = thread.run(|| -> u32 { panic!("a task that fails") }).await;
-        assert!(panicked.is_err(), "no answer from a task that panicked");
+        assert!(
+            matches!(&panicked, Err(Gone::Panicked(m)) if m == "a task that fails"),
+            "{panicked:?}"
+        );
         assert_eq!(thread.run(|| 6 * 7).await.expect("answer"), 42);
     }
 }

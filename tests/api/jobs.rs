@@ -88,3 +88,49 @@ async fn a_running_job_stops_when_cancelled() {
     assert_eq!(run["status"], "succeeded", "{run}");
     app.stop().await;
 }
+
+#[tokio::test]
+async fn a_full_queue_refuses_sweeps_whole_and_in_chunks_and_stores_none() {
+    // 1 s at 1 kHz is 1,001 samples a point: 1,500 samples of work a chunk puts each of
+    // the 4 points of the second sweep in a chunk of its own.
+    let app = spawn_app_with(|c| {
+        c.workers = 0;
+        c.queue_capacity = 1;
+        c.sweep_chunk_work = 1_500;
+    })
+    .await;
+    let sweep = |name: &str, steps: u32| {
+        serde_json::json!({
+            "base": {
+                "name": name,
+                "params": {"m_s": 1.6, "m_u": 0.6, "k_s": 200, "c_s": 8, "k_t": 10000},
+                "excitation": {"kind": "harmonic", "amplitude_m": 0.01, "frequency_hz": 2.9},
+                "duration_s": 1,
+                "sample_rate_hz": 1000
+            },
+            "vary": {"k_s": {"from": 100, "to": 400, "steps": steps}}
+        })
+    };
+    let (status, first) = app.post_json("/api/v1/sweeps", &sweep("first", 1)).await;
+    assert_eq!(status, 202, "{first}");
+    for (name, steps) in [("whole", 1), ("in chunks", 4)] {
+        let r = app
+            .client
+            .post(app.url("/api/v1/sweeps"))
+            .json(&sweep(name, steps))
+            .send()
+            .await
+            .unwrap();
+        assert_problem(r, 429, "queue_full").await;
+    }
+    let (status, list) = app.get_json("/api/v1/sweeps").await;
+    assert_eq!(status, 200);
+    let ids: Vec<&str> = list["studies"]
+        .as_array()
+        .expect("studies")
+        .iter()
+        .filter_map(|s| s["id"].as_str())
+        .collect();
+    assert_eq!(ids, [first["id"].as_str().expect("id")], "{list}");
+    app.stop().await;
+}

@@ -5,7 +5,7 @@
 
 use super::Backend;
 use super::dialect::*;
-use super::jobs::{ensure_room, insert_study_row};
+use super::jobs::insert_study_row;
 use super::owner::OWNER_COLUMNS;
 use crate::store::ids::JobId;
 use crate::store::jobs::{ClaimedJob, NewJob};
@@ -68,7 +68,6 @@ impl Backend {
         chunks: &[String],
     ) -> Result<(), StoreError> {
         let mut tx = self.write.begin().await?;
-        ensure_room(&mut tx, job.capacity).await?;
         let parent_seq = insert_study_row(&mut tx, job, JobKind::Sweep, Some(chunks.len())).await?;
         for (k, chunk) in chunks.iter().enumerate() {
             insert_child(&mut tx, parent_seq, &format!("{}.{k}", job.id), chunk, Some(k)).await?;

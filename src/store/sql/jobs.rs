@@ -74,18 +74,6 @@ const JOB_SOURCES: &str = "jobs j left join runs r on r.seq = j.run_seq \
 pub(super) const QUEUED: &str =
     "(select count(*) from jobs where status = 'queued' and parent_seq is null)";
 
-/// Refuses a new job, inside its write transaction, when `capacity` jobs are waiting.
-pub(super) async fn ensure_room(tx: &mut DbConnection, capacity: usize) -> Result<(), StoreError> {
-    lock_queue(&mut *tx).await?;
-    let waiting: i64 = query_scalar(&format!("select {QUEUED}"))
-        .fetch_one(&mut *tx)
-        .await?;
-    if waiting as usize >= capacity {
-        return Err(StoreError::QueueFull { capacity });
-    }
-    Ok(())
-}
-
 /// The columns of a new job that [`job_values`] binds, and their placeholders.
 pub(super) const NEW_JOB_COLUMNS: &str = "id, spec, idempotency_key, request_digest";
 pub(super) const NEW_JOB_VALUES: &str = "?, ?, ?, ?";
@@ -108,16 +96,21 @@ pub(super) fn key_taken(e: sqlx::Error) -> StoreError {
 }
 
 /// Inserts a queued fit or sweep (with `chunks` when it is queued as chunks); its `seq`.
+/// The queue's room is checked in the insert itself, as for simulations.
+///
+/// # Errors
+/// [`StoreError::QueueFull`] when `job.capacity` jobs are waiting (nothing inserted).
 pub(super) async fn insert_study_row(
     tx: &mut DbConnection,
     job: &NewJob<'_>,
     kind: JobKind,
     chunks: Option<usize>,
 ) -> Result<i64, StoreError> {
+    lock_queue(&mut *tx).await?;
     let sql = format!(
         "insert into jobs ({NEW_JOB_COLUMNS}, kind, status, chunks, created_at, \
-         {OWNER_COLUMNS}) values ({NEW_JOB_VALUES}, ?, 'queued', ?, {NOW}, {OWNER_VALUES}) \
-         returning seq"
+         {OWNER_COLUMNS}) select {NEW_JOB_VALUES}, ?, 'queued', ?, {NOW}, {OWNER_VALUES} \
+         where {QUEUED} < ? returning seq"
     );
     let row = job_values(query(&sql), job)
         .bind(kind)
@@ -125,10 +118,19 @@ pub(super) async fn insert_study_row(
         .bind(job.owner.course.as_ref())
         .bind(job.owner.team.as_ref())
         .bind(job.owner.author.as_ref())
-        .fetch_one(&mut *tx)
+        .bind(capacity_bound(job))
+        .fetch_optional(&mut *tx)
         .await
         .map_err(key_taken)?;
+    let row = row.ok_or(StoreError::QueueFull {
+        capacity: job.capacity,
+    })?;
     Ok(row.try_get(0)?)
+}
+
+/// `job.capacity` as the bound of a room check (`{QUEUED} < ?`).
+pub(super) fn capacity_bound(job: &NewJob<'_>) -> i64 {
+    i64::try_from(job.capacity).unwrap_or(i64::MAX)
 }
 
 /// `exists (…)`: `job` is running, in this attempt of this worker.
@@ -206,7 +208,6 @@ impl Backend {
 
     pub async fn insert_study(&self, job: &NewJob<'_>, kind: JobKind) -> Result<(), StoreError> {
         let mut tx = self.write.begin().await?;
-        ensure_room(&mut tx, job.capacity).await?;
         insert_study_row(&mut tx, job, kind, None).await?;
         notify(&mut tx, QUEUED_CHANNEL, "").await?;
         tx.commit().await.map_err(crate::store::unconfirmed)?;

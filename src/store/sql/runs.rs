@@ -2,7 +2,7 @@
 
 use super::Backend;
 use super::dialect::*;
-use super::jobs::{NEW_JOB_COLUMNS, NEW_JOB_VALUES, QUEUED, job_values, key_taken};
+use super::jobs::{NEW_JOB_COLUMNS, NEW_JOB_VALUES, QUEUED, capacity_bound, job_values, key_taken};
 use super::owner::{OWNER_COLUMNS, OWNER_VALUES, push_visibility};
 use super::run::{PROFILE_COLUMNS, PROFILE_JOIN, RUN_COLUMNS, RUN_SOURCES};
 use crate::model::excitation::Excitation;
@@ -185,7 +185,7 @@ impl Backend {
         );
         let inserted = job_values(query(&sql), job)
             .bind(run_seq)
-            .bind(i64::try_from(job.capacity).unwrap_or(i64::MAX))
+            .bind(capacity_bound(job))
             .execute(&mut *tx)
             .await
             .map_err(key_taken)?;
