@@ -166,15 +166,15 @@ pub struct ClaimedJob {
     pub id: JobId,
     pub kind: JobKind,
     pub(crate) run_seq: Option<i64>,
-    /// Read in a second statement, from `run_seq`, once the job is claimed.
+    /// Set by the statement after the claim, which marks the run `running` too.
     pub run_id: Option<RunId>,
     pub attempts: i64,
     /// The spec as its submitter wrote it.
     pub spec: String,
-    /// The worker holding the job's lease.
+    /// The name the job's lease is held under: its worker's id and the claim's number.
     pub(crate) worker_id: String,
     pub(crate) parent_seq: Option<i64>,
-    /// The sweep a chunk is part of, read in a second statement from `parent_seq`.
+    /// The sweep a chunk is part of, marked running by a statement after the claim.
     pub parent: Option<ParentJob>,
 }
 

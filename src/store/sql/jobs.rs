@@ -4,9 +4,9 @@ use super::Backend;
 use super::chunks::{end_orphan, end_sweep};
 use super::dialect::*;
 use super::owner::{OWNER_COLUMNS, OWNER_VALUES, push_visibility};
-use super::leases::claim_in;
+use super::leases::Claim;
 use super::runs::{encode_channels, insert_channels, insert_simulation_row};
-use super::statements::Statements;
+use super::statements::{Statements, returned_by};
 use crate::store::profiles::ProfileBlobs;
 use crate::store::ids::JobId;
 use crate::store::jobs::*;
@@ -159,18 +159,17 @@ impl Backend {
         let (channels, analysis) = (encode_channels(channels), analysis.to_string());
         // The samples and the run are stored only while the job is still this worker's
         // attempt, running, and the job is marked done last: all three change, or none.
-        let mut statements = Statements::new(&format!(
+        let mut statements = Statements::new();
+        let run = statements.then(&format!(
             "update runs set status = 'succeeded', finished_at = {NOW}, analysis = "
         ));
-        statements
-            .current()
-            .push_bind(analysis.as_str())
+        run.push_bind(analysis.as_str())
             .push(", n_samples = ")
             .push_bind(n_samples as i64)
             .push(" where seq = ")
             .push_bind(run_seq)
             .push(" and");
-        held_by(statements.current(), job);
+        held_by(run, job);
         if !channels.is_empty() {
             let insert = statements
                 .then("insert into run_channels (run_seq, name, data) select * from (");
@@ -192,18 +191,19 @@ impl Backend {
             .push_bind(job.attempts)
             .push(" and worker_id = ")
             .push_bind(job.worker_id.as_str())
-            .push(" returning seq");
+            .push(" returning seq as done_seq");
+        // The next job is claimed in the same batch, whether this one was stored or not.
+        let claim = next.map(Claim::new);
+        if let Some(claim) = &claim {
+            claim.push(&mut statements);
+        }
         let mut tx = self.write.begin().await?;
-        let done = !statements.run(&mut tx).await?.is_empty();
-        if done {
+        let rows = statements.run(&mut tx).await?;
+        if returned_by(&rows, "done_seq").next().is_some() {
             notify(&mut tx, DONE_CHANNEL, job.id.as_str()).await?;
         }
-        let claimed = match next {
-            Some(next) => claim_in(&mut tx, next).await?,
-            None => None,
-        };
         tx.commit().await?;
-        Ok(claimed)
+        Claim::claimed(&rows)
     }
 
     pub async fn insert_study(&self, job: &NewJob<'_>, kind: JobKind) -> Result<(), StoreError> {

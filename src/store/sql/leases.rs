@@ -6,10 +6,13 @@
 use super::Backend;
 use super::chunks::end_sweep;
 use super::dialect::*;
+use super::statements::{Statements, returned_by};
 use crate::store::ids::JobId;
 use crate::store::jobs::{ClaimedJob, NextClaim, ParentJob};
 use crate::store::kinds::JobStatus;
 use crate::store::{DONE_CHANNEL, QUEUED_CHANNEL, StoreError, plus};
+use sqlx::{FromRow, Row};
+use std::sync::atomic::{AtomicU64, Ordering};
 use std::time::Duration;
 
 /// The wait before a job whose worker died is claimed again: 2 s after its first attempt,
@@ -22,53 +25,87 @@ fn backoff(attempts: i64) -> Duration {
 /// A running job whose lease ran out: its `seq`, attempts, run, public id and sweep.
 type Abandoned = (i64, i64, Option<i64>, JobId, Option<i64>);
 
-/// Claims the oldest due job for the worker `next` names, inside a write transaction (see
-/// [`crate::store::Store::claim_next_job`]).
-pub(super) async fn claim_in(
-    tx: &mut DbConnection,
-    NextClaim { worker_id, lease }: NextClaim<'_>,
-) -> Result<Option<ClaimedJob>, StoreError> {
-    // The attempt counts from the claim: a job that takes its process down has used it.
-    let mut job: Option<ClaimedJob> = query_as(&format!(
-        "update jobs set status = 'running', attempts = attempts + 1, started_at = {NOW}, \
-         progress = 0, worker_id = ?, lease_until = {NOW_PLUS}, not_before = null \
-         where seq = (select seq from jobs where status = 'queued' and chunks is null \
-           and (not_before is null or not_before <= {NOW}) \
-           order by seq limit 1{SKIP_LOCKED}) \
-         and status = 'queued' \
-         returning seq, id, kind, run_seq, attempts, spec, worker_id, parent_seq"
-    ))
-    .bind(worker_id)
-    .bind(plus(lease))
-    .fetch_optional(&mut *tx)
-    .await?;
-    if let Some(job) = &mut job
-        && let Some(run_seq) = job.run_seq
-    {
-        job.run_id = Some(
-            query_scalar("update runs set status = 'running' where seq = ? returning id")
-                .bind(run_seq)
-                .fetch_one(&mut *tx)
-                .await?,
-        );
+/// Claims told apart from each other within this process (see [`Claim`]).
+static CLAIMS: AtomicU64 = AtomicU64::new(0);
+
+/// A claim of the oldest due job for a worker, as statements run inside a write
+/// transaction (see [`crate::store::Store::claim_next_job`]), after others of the same
+/// batch if need be.
+///
+/// The claimed job is held under a name of its own, the worker's and a number no other
+/// claim of this process takes, so the statements after the claim find it again from the
+/// database alone: the claim's run and a chunk's sweep turn `running` in the same round
+/// trip, without waiting for the claim's answer.
+pub(super) struct Claim {
+    holder: String,
+    lease: String,
+}
+
+impl Claim {
+    pub(super) fn new(NextClaim { worker_id, lease }: NextClaim<'_>) -> Self {
+        let n = CLAIMS.fetch_add(1, Ordering::Relaxed);
+        Self {
+            holder: format!("{worker_id}#{n}"),
+            lease: plus(lease),
+        }
     }
-    // A chunk's sweep runs from its first claimed chunk (the chunk's row is locked
-    // first, as every statement on both does).
-    if let Some(job) = &mut job
-        && let Some(parent_seq) = job.parent_seq
-    {
-        let (id, spec) = query_as(&format!(
-            "update jobs set started_at = coalesce(started_at, {NOW}), \
-             attempts = case when status = 'queued' then 1 else attempts end, \
-             status = case when status = 'queued' then 'running' else status end \
-             where seq = ? returning id, spec"
-        ))
-        .bind(parent_seq)
-        .fetch_one(&mut *tx)
-        .await?;
-        job.parent = Some(ParentJob { id, spec });
+
+    /// Appends the claim's statements to `statements`.
+    pub(super) fn push<'a>(&'a self, statements: &mut Statements<'a>) {
+        let (before, after) = NOW_PLUS.split_once('?').unwrap_or((NOW_PLUS, ""));
+        // The attempt counts from the claim: a job that takes its process down has used it.
+        statements
+            .then(&format!(
+                "update jobs set status = 'running', attempts = attempts + 1, \
+                 started_at = {NOW}, progress = 0, not_before = null, worker_id = "
+            ))
+            .push_bind(self.holder.as_str())
+            .push(format!(", lease_until = {before}"))
+            .push_bind(self.lease.as_str())
+            .push(format!(
+                "{after} where seq = (select seq from jobs where status = 'queued' \
+                 and chunks is null and (not_before is null or not_before <= {NOW}) \
+                 order by seq limit 1{SKIP_LOCKED}) and status = 'queued' \
+                 returning seq, id, kind, run_seq, attempts, spec, worker_id, parent_seq"
+            ));
+        statements
+            .then(
+                "update runs set status = 'running' where seq = \
+                 (select run_seq from jobs where status = 'running' and worker_id = ",
+            )
+            .push_bind(self.holder.as_str())
+            .push(") returning id as claimed_run_id");
+        // A chunk's sweep runs from its first claimed chunk (the chunk's row is locked
+        // first, as every statement on both does).
+        statements
+            .then(&format!(
+                "update jobs set started_at = coalesce(started_at, {NOW}), \
+                 attempts = case when status = 'queued' then 1 else attempts end, \
+                 status = case when status = 'queued' then 'running' else status end \
+                 where seq = (select parent_seq from jobs where status = 'running' \
+                 and worker_id = "
+            ))
+            .push_bind(self.holder.as_str())
+            .push(") returning id as parent_id, spec as parent_spec");
     }
-    Ok(job)
+
+    /// The job claimed, from the rows the statements of a batch returned.
+    pub(super) fn claimed(rows: &[DbRow]) -> Result<Option<ClaimedJob>, StoreError> {
+        let Some(row) = returned_by(rows, "worker_id").next() else {
+            return Ok(None);
+        };
+        let mut job = ClaimedJob::from_row(row)?;
+        if let Some(row) = returned_by(rows, "claimed_run_id").next() {
+            job.run_id = Some(row.try_get("claimed_run_id")?);
+        }
+        if let Some(row) = returned_by(rows, "parent_id").next() {
+            job.parent = Some(ParentJob {
+                id: row.try_get("parent_id")?,
+                spec: row.try_get("parent_spec")?,
+            });
+        }
+        Ok(Some(job))
+    }
 }
 
 impl Backend {
@@ -77,10 +114,13 @@ impl Backend {
         worker_id: &str,
         lease: Duration,
     ) -> Result<Option<ClaimedJob>, StoreError> {
+        let claim = Claim::new(NextClaim { worker_id, lease });
+        let mut statements = Statements::new();
+        claim.push(&mut statements);
         let mut tx = self.write.begin().await?;
-        let job = claim_in(&mut tx, NextClaim { worker_id, lease }).await?;
+        let rows = statements.run(&mut tx).await?;
         tx.commit().await?;
-        Ok(job)
+        Claim::claimed(&rows)
     }
 
     pub async fn set_progress(
