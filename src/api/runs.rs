@@ -337,12 +337,16 @@ pub async fn get_samples(
     if run.status == RunStatus::Succeeded {
         selection.check_whole(run.n_samples(), channels.len())?;
     }
-    // A time window is found on `t`, asked for or not.
+    // A time window is found on `t`, asked for or not; a simulation's rows outside it
+    // are not read.
     let mut reading = channels.clone();
-    if (selection.t_from.is_some() || selection.t_to.is_some()) && !reading.contains(&Channel::T) {
+    if selection.window().is_some() && !reading.contains(&Channel::T) {
         reading.push(Channel::T);
     }
-    let series = state.service.series(&run, &reading).await?;
+    let series = state
+        .service
+        .series(&run, &reading, selection.window())
+        .await?;
     tokio::task::spawn_blocking(move || render(&run, &series, &channels, &selection))
         .await
         .map_err(|_| ApiError::internal())?

@@ -12,6 +12,7 @@ use super::error::{ApiError, ApiResult};
 use crate::compare::decimate::min_max_rows;
 use crate::export::{CsvChunks, CsvFormat, JsonChunks};
 use crate::model::channels::Channel;
+use crate::model::grid::TimeWindow;
 use crate::model::series::RunSeries;
 use crate::store::StoredRun;
 use axum::body::Body;
@@ -19,7 +20,6 @@ use axum::http::{HeaderValue, StatusCode, header};
 use axum::response::{IntoResponse, Response};
 use std::borrow::Cow;
 use std::convert::Infallible;
-use std::ops::Range;
 
 /// Most values (rows × channels) one samples answer may hold: all of `t` and one
 /// channel of a run of 2 M samples.
@@ -80,6 +80,15 @@ impl Selection {
         Ok(self)
     }
 
+    /// The time window asked for, if any.
+    #[must_use]
+    pub fn window(&self) -> Option<TimeWindow> {
+        (self.t_from.is_some() || self.t_to.is_some()).then_some(TimeWindow {
+            from_s: self.t_from,
+            to_s: self.t_to,
+        })
+    }
+
     /// Whether the whole run of `n` samples over `channels` columns is asked for and is
     /// more than one answer may hold (known before the samples are read).
     ///
@@ -132,13 +141,6 @@ pub fn download_name(name: &str, id: &str, extension: &str) -> String {
     format!("{stem}-{}.{extension}", &id[..id.len().min(8)])
 }
 
-/// The rows of `t` within `[t_from, t_to]` (`t` increasing).
-fn window(t: &[f64], t_from: Option<f64>, t_to: Option<f64>) -> Range<usize> {
-    let start = t_from.map_or(0, |a| t.partition_point(|x| *x < a));
-    let end = t_to.map_or(t.len(), |b| t.partition_point(|x| *x <= b));
-    start..end.max(start)
-}
-
 /// The selected rows of the channels, as owned columns.
 ///
 /// # Errors
@@ -152,12 +154,11 @@ fn select(
         .iter()
         .filter_map(|c| series.channel(*c).map(|v| (*c, v)))
         .collect();
-    let range = if selection.t_from.is_none() && selection.t_to.is_none() {
-        0..columns.first().map_or(0, |(_, v)| v.len())
-    } else {
-        // The caller reads `t` with the channels whenever a window is asked for.
-        let t = series.channel(Channel::T).unwrap_or_default();
-        window(&t, selection.t_from, selection.t_to)
+    let range = match selection.window() {
+        // The caller reads `t` with the channels whenever a window is asked for (a
+        // simulation's series holds the window's rows alone already).
+        Some(window) => window.rows_of(&series.channel(Channel::T).unwrap_or_default()),
+        None => 0..columns.first().map_or(0, |(_, v)| v.len()),
     };
     let signals: Vec<&[f64]> = columns
         .iter()
@@ -220,15 +221,6 @@ pub fn render(
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn the_window_is_inclusive_and_empty_when_nothing_falls_in_it() {
-        let t: Vec<f64> = (0..=10).map(f64::from).collect();
-        assert_eq!(window(&t, Some(2.0), Some(4.0)), 2..5);
-        assert_eq!(window(&t, Some(2.5), None), 3..11);
-        assert_eq!(window(&t, None, Some(-1.0)), 0..0);
-        assert_eq!(window(&t, Some(20.0), Some(30.0)), 11..11);
-    }
 
     #[test]
     fn too_large_names_the_parameter_and_a_point_count_that_fits() {

@@ -193,6 +193,9 @@ pub struct SimulatedSeries {
     pub sample_rate_hz: f64,
     /// Samples per channel.
     pub n_samples: usize,
+    /// The index in its run of the first sample held: 0 for a whole run, the window's
+    /// start for part of one (sample k is at t = (first_sample + k) / sample_rate_hz).
+    pub first_sample: usize,
 }
 
 impl SimulatedSeries {
@@ -218,6 +221,7 @@ impl SimulatedSeries {
             terms: Terms::NONE,
             sample_rate_hz,
             n_samples: n,
+            first_sample: 0,
         }
     }
 
@@ -247,6 +251,7 @@ impl SimulatedSeries {
             terms: Terms::NONE,
             sample_rate_hz,
             n_samples,
+            first_sample: 0,
         })
     }
 
@@ -298,7 +303,6 @@ impl SimulatedSeries {
 
     fn road_velocity(&self) -> Vec<f64> {
         let n = self.len();
-        let fs = self.sample_rate_hz;
         if self.z_r_dot.len() == n {
             return self.z_r_dot.clone();
         }
@@ -306,13 +310,18 @@ impl SimulatedSeries {
             // Not loaded: only channels that do not depend on the road are being read.
             return vec![0.0; n];
         }
-        (0..n)
-            .map(|k| match n {
-                0 | 1 => 0.0,
-                _ if k + 1 < n => (self.z_r[k + 1] - self.z_r[k]) * fs,
-                _ => (self.z_r[k] - self.z_r[k - 1]) * fs,
-            })
-            .collect()
+        held_road_slope(&self.z_r, self.sample_rate_hz)
+    }
+
+    /// The same series, as the part of its run from the run's sample `first_sample` on
+    /// (its road velocity, if derived, given with [`Self::with_road_velocity`]: the last
+    /// sample's slope needs the sample after it).
+    #[must_use]
+    pub fn starting_at(self, first_sample: usize) -> Self {
+        Self {
+            first_sample,
+            ..self
+        }
     }
 
     /// Any channel, computed from the stored ones when it is not stored.
@@ -324,7 +333,12 @@ impl SimulatedSeries {
         let p = self.params;
         let n = self.len();
         let derived: Vec<f64> = match channel {
-            Channel::T => (0..n).map(|k| k as f64 / self.sample_rate_hz).collect(),
+            Channel::T => {
+                let first = self.first_sample;
+                (first..first + n)
+                    .map(|k| k as f64 / self.sample_rate_hz)
+                    .collect()
+            }
             Channel::Travel => self.z_s.iter().zip(&self.z_u).map(|(s, u)| s - u).collect(),
             Channel::AS | Channel::AU | Channel::TireForce | Channel::Contact => {
                 let zr_dot = self.road_velocity();
@@ -384,6 +398,21 @@ pub fn check_lengths(
     }
 }
 
+/// The road velocity a held road sampled at `fs` [Hz] implies [m/s]: each sample the
+/// slope to the next, the last the slope from the one before (what the exact engine
+/// integrates between samples).
+#[must_use]
+pub fn held_road_slope(z_r: &[f64], fs: f64) -> Vec<f64> {
+    let n = z_r.len();
+    (0..n)
+        .map(|k| match n {
+            0 | 1 => 0.0,
+            _ if k + 1 < n => (z_r[k + 1] - z_r[k]) * fs,
+            _ => (z_r[k] - z_r[k - 1]) * fs,
+        })
+        .collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -440,6 +469,7 @@ mod tests {
             },
             sample_rate_hz: 10.0,
             n_samples: n,
+            first_sample: 0,
         };
         for c in Channel::EVERY {
             let stored = c

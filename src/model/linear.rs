@@ -114,6 +114,7 @@ pub fn simulate(
         terms: super::terms::Terms::NONE,
         sample_rate_hz: spec.sample_rate_hz,
         n_samples: n,
+        first_sample: 0,
     })
 }
 

@@ -204,6 +204,7 @@ pub fn simulate(
         terms: *terms,
         sample_rate_hz: fs,
         n_samples: n,
+        first_sample: 0,
     })
 }
 

@@ -145,7 +145,7 @@ impl Service {
                 run: Some(id.to_string()),
             });
         }
-        let series = self.series(&run, &[Channel::T, channel]).await?;
+        let series = self.series(&run, &[Channel::T, channel], None).await?;
         let (Some(t), Some(y)) = (series.channel(Channel::T), series.channel(channel)) else {
             return Err(StoreError::NotFound.into());
         };

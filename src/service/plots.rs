@@ -91,7 +91,7 @@ impl Service {
     ) -> Result<Figure, ServiceError> {
         let run = self.run(actor, id).await?;
         let channel = pick_channel(&run, channel)?;
-        let series = self.series(&run, &[Channel::T, channel]).await?;
+        let series = self.series(&run, &[Channel::T, channel], None).await?;
         let (Some(t), Some(y)) = (series.channel(Channel::T), series.channel(channel)) else {
             return Err(ServiceError::Internal("a loaded channel is missing".into()));
         };

@@ -3,6 +3,7 @@
 use super::{Actor, Service, ServiceError};
 use crate::access::{Scope, Sight};
 use crate::model::channels::Channel;
+use crate::model::grid::TimeWindow;
 use crate::model::series::RunSeries;
 use crate::store::{Original, RunFilter, RunId, RunStatus, StoreError, StoredRun};
 
@@ -74,8 +75,8 @@ impl Service {
         Ok(())
     }
 
-    /// The samples of `channels` of a run that has succeeded. Every channel must be one
-    /// the run offers.
+    /// The samples of `channels` of a run that has succeeded (of a simulation, with a
+    /// `window`, only the part within it). Every channel must be one the run offers.
     ///
     /// # Errors
     /// `not_ready` before the run succeeded; `not_found` when it is deleted meanwhile.
@@ -83,12 +84,13 @@ impl Service {
         &self,
         run: &StoredRun,
         channels: &[Channel],
+        window: Option<TimeWindow>,
     ) -> Result<RunSeries, ServiceError> {
         if run.status != RunStatus::Succeeded {
             return Err(ServiceError::NotReady { status: run.status });
         }
         self.store
-            .load_series(run, channels)
+            .load_series(run, channels, window)
             .await
             .map_err(ServiceError::not_found("run"))
     }

@@ -34,7 +34,7 @@ impl Service {
                 format!("points must be 2 to {MAX_SPECTRUM_POINTS}"),
             ));
         }
-        let series = self.series(&run, &[Channel::T, channel]).await?;
+        let series = self.series(&run, &[Channel::T, channel], None).await?;
         let spectrum = blocking(move || {
             let t = series.channel(Channel::T).unwrap_or_default();
             let z = series.channel(channel).unwrap_or_default();

@@ -12,6 +12,7 @@ use super::{
 };
 use crate::access::Role;
 use crate::model::channels::Channel;
+use crate::model::grid::TimeWindow;
 use crate::model::series::{MeasuredSeries, RunSeries};
 use crate::model::spec::Simulation;
 use serde_json::Value;
@@ -348,13 +349,15 @@ interface! {
     /// series. The run's row and its channels are read in one read transaction, so they
     /// come from one snapshot of the database: a run deleted meanwhile is not found, never
     /// read in part. Regenerating a road (an ISO profile over many samples) is CPU work,
-    /// so it runs on a blocking thread.
+    /// so it runs on a blocking thread. With a `window`, a simulation is read as the part
+    /// of it within that time (its rows found on its grid, only their bytes read; its road
+    /// still regenerated whole); an experiment is read whole.
     ///
     /// # Errors
     /// [`StoreError::NotFound`] when the run was deleted meanwhile (or is no longer
     /// finished); [`StoreError::Corrupt`] when a finished run lacks a channel or its
     /// channels disagree with it on the number of samples; database errors.
-    pub async fn load_series( &self, run: &StoredRun, channels: &[Channel]) -> Result<RunSeries, StoreError>;
+    pub async fn load_series( &self, run: &StoredRun, channels: &[Channel], window: Option<TimeWindow>) -> Result<RunSeries, StoreError>;
     /// The measured track of an experiment: `t`, `z_s` and, when stored, `z_u`.
     ///
     /// # Errors

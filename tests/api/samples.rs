@@ -198,3 +198,61 @@ async fn an_experiments_channels_without_t_are_whole_and_windowed_on_its_times()
     assert_eq!(window, json!({"z_s": inside}));
     app.stop().await;
 }
+
+/// A simulation's window is read from the rows inside it alone; every channel of it,
+/// the road and what is derived from the road's slope included, is the whole answer's
+/// rows in that window, bit for bit, up to the run's last sample.
+#[tokio::test]
+async fn a_simulations_window_is_the_whole_answers_rows_for_every_channel() {
+    let app = spawn_app().await;
+    let runs = [
+        // The friction model integrates a smooth road's velocity itself.
+        json!({"name": "friction", "params": {"m_s": 1.6, "m_u": 0.6, "k_s": 200, "c_s": 8,
+            "k_t": 10000, "c_t": 5, "f_c_s": 0.3, "lift_off": true},
+            "excitation": {"kind": "harmonic", "amplitude_m": 0.01, "frequency_hz": 3.0},
+            "duration_s": 2, "sample_rate_hz": 500}),
+        // A held random road: its slope to the next sample drives the tire's damping.
+        json!({"name": "road", "params": {"m_s": 1.6, "m_u": 0.6, "k_s": 200, "c_s": 8,
+            "k_t": 10000, "c_t": 5},
+            "excitation": {"kind": "road", "class": "C", "speed_m_s": 2.0, "seed": 7,
+                "length_scale": 0.1},
+            "duration_s": 2, "sample_rate_hz": 500}),
+    ];
+    for request in runs {
+        let run = app.submit_and_follow("/api/v1/simulations", &request).await;
+        assert_eq!(run["status"], "succeeded", "{run}");
+        let url = format!("/api/v1/runs/{}/samples", run["id"].as_str().unwrap());
+        let (status, whole) = app.get_json(&url).await;
+        assert_eq!(status, 200, "{whole}");
+        let columns = whole.as_object().unwrap();
+        assert!(columns.len() >= 10, "every channel: {columns:?}");
+        let t = floats(&whole, "t");
+        assert_eq!(t.len(), 1001);
+        for (from, to, rows) in [
+            ("0.5", "1.25", 250..626),
+            ("1.9", "", 950..1001),
+            ("", "0", 0..1),
+            ("5", "", 1001..1001),
+        ] {
+            let mut query = String::new();
+            if !from.is_empty() {
+                query.push_str(&format!("&t_from={from}"));
+            }
+            if !to.is_empty() {
+                query.push_str(&format!("&t_to={to}"));
+            }
+            let (status, part) = app.get_json(&format!("{url}?{}", &query[1..])).await;
+            assert_eq!(status, 200, "{query}: {part}");
+            for (name, values) in columns {
+                let expected = &values.as_array().unwrap()[rows.clone()];
+                assert_eq!(
+                    part[name].as_array().map(Vec::as_slice),
+                    Some(expected),
+                    "{} {name} in {query}",
+                    request["name"]
+                );
+            }
+        }
+    }
+    app.stop().await;
+}

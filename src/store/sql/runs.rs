@@ -19,6 +19,7 @@ use crate::store::profiles::{self, ProfileBlobs};
 use crate::store::{StoreError, blob};
 use sqlx::{QueryBuilder, Row};
 use std::collections::BTreeMap;
+use std::ops::Range;
 
 fn encode<T: serde::Serialize>(value: &T) -> Result<String, StoreError> {
     serde_json::to_string(value).map_err(|e| StoreError::Corrupt(e.to_string()))
@@ -114,7 +115,8 @@ pub(super) async fn insert_channels(
 }
 
 /// The stored channels `names` of the run `run_id` at `run_seq`, decoded, in one
-/// statement (so from one snapshot of the database: the run and its channels, whole);
+/// statement (so from one snapshot of the database: the run and its channels, whole or
+/// the samples `rows` of each, read from the database as that part of their bytes);
 /// `None` when that run is gone or not finished (SQLite may give a deleted run's `seq` to
 /// a new one, hence the id).
 ///
@@ -124,10 +126,22 @@ pub(super) async fn get_run_channels(
     pool: &sqlx::Pool<Db>,
     (run_seq, run_id): (i64, &RunId),
     names: &[&str],
+    rows: Option<Range<usize>>,
 ) -> Result<Option<BTreeMap<String, Vec<f64>>>, StoreError> {
-    let mut q = QueryBuilder::<Db>::new(
-        "select c.name, c.data from runs r left join run_channels c on c.run_seq = r.seq",
-    );
+    let mut q = QueryBuilder::<Db>::new("select c.name, ");
+    match rows {
+        // `substr` counts bytes from 1, on both backends.
+        Some(rows) => {
+            let byte = |k: usize| i64::try_from(k.saturating_mul(8)).unwrap_or(i64::MAX);
+            q.push("substr(c.data, cast(")
+                .push_bind(byte(rows.start).saturating_add(1))
+                .push(" as integer), cast(")
+                .push_bind(byte(rows.len()))
+                .push(" as integer))")
+        }
+        None => q.push("c.data"),
+    };
+    q.push(" from runs r left join run_channels c on c.run_seq = r.seq");
     // `in ()` is a syntax error on PostgreSQL (SQLite accepts it): no channel then.
     if names.is_empty() {
         q.push(" and 1 = 0");

@@ -4,7 +4,8 @@
 
 use super::Backend;
 use super::runs::get_run_channels;
-use crate::model::channels::{Channel, SimulatedSeries};
+use crate::model::channels::{Channel, SimulatedSeries, held_road_slope};
+use crate::model::grid::TimeWindow;
 use crate::model::nonlinear::integrated_road_velocity;
 use crate::model::series::{MeasuredSeries, RunSeries};
 use crate::store::StoreError;
@@ -15,10 +16,18 @@ impl Backend {
         &self,
         run: &StoredRun,
         channels: &[Channel],
+        window: Option<TimeWindow>,
     ) -> Result<RunSeries, StoreError> {
-        let simulated = matches!(run.source, RunSource::Simulation(_));
-        let needed = RunSeries::needed_for(simulated, channels);
-        let mut stored = get_run_channels(&self.read, (run.seq, &run.id), &needed)
+        let simulated = match &run.source {
+            RunSource::Simulation(source) => Some(source.spec.grid()),
+            RunSource::Experiment(_) => None,
+        };
+        let needed = RunSeries::needed_for(simulated.is_some(), channels);
+        // A simulation's window is found on its grid, so only its rows are read.
+        let rows = simulated
+            .zip(window)
+            .map(|(grid, window)| grid.window(window));
+        let mut stored = get_run_channels(&self.read, (run.seq, &run.id), &needed, rows.clone())
             .await?
             .ok_or(StoreError::NotFound)?;
         let corrupt = |e: crate::model::channels::InconsistentSeries| {
@@ -41,7 +50,8 @@ impl Backend {
             }
             RunSource::Simulation(source) => source,
         };
-        let n = source.spec.n_samples;
+        let rows = rows.unwrap_or(0..source.spec.n_samples);
+        let n = rows.len();
         if let Some(missing) = needed
             .iter()
             .find(|n| **n != Channel::ZR.name() && !stored.contains_key(**n))
@@ -56,11 +66,22 @@ impl Backend {
             let excitation = source.spec.excitation.whole().cloned().ok_or_else(|| {
                 StoreError::Corrupt(format!("simulation {} was read without its profile", run.id))
             })?;
-            let (grid, terms) = (
-source.spec.grid(), source.terms);
+            let (grid, terms) = (source.spec.grid(), source.terms);
+            let whole = rows.len() == grid.n_samples;
+            let part = rows.clone();
+            // The road is regenerated whole (a random road is one draw over the run) and
+            // cut to the window with its velocity.
             let (z_r, velocity) = tokio::task::spawn_blocking(move || {
                 let z_r = excitation.sample(&grid);
-                (z_r, integrated_road_velocity(&excitation, &grid, &terms))
+                let mut velocity = integrated_road_velocity(&excitation, &grid, &terms);
+                if whole {
+                    return (z_r, velocity);
+                }
+                if velocity.is_empty() {
+                    velocity = held_road_slope(&z_r, grid.sample_rate_hz);
+                }
+                let cut = |v: &[f64]| v.get(part.clone()).map(<[f64]>::to_vec);
+                (cut(&z_r).unwrap_or_default(), cut(&velocity).unwrap_or_default())
             })
             .await
             .map_err(|e| StoreError::Corrupt(format!("road regeneration failed: {e}")))?;
@@ -80,12 +101,13 @@ source.spec.grid(), source.terms);
         Ok(RunSeries::Simulated(
             series
                 .with_terms(source.terms)
-                .with_road_velocity(road_velocity),
+                .with_road_velocity(road_velocity)
+                .starting_at(rows.start),
         ))
     }
 
     pub async fn load_track(&self, run: &StoredRun) -> Result<MeasuredSeries, StoreError> {
-        match self.load_series(run, &MeasuredSeries::STORED).await? {
+        match self.load_series(run, &MeasuredSeries::STORED, None).await? {
             RunSeries::Measured(m) => Ok(m),
             RunSeries::Simulated(_) => Err(StoreError::NotFound),
         }
