@@ -54,7 +54,9 @@ use serde::Serialize;
 pub use error::AnalysisError;
 pub use forced::ForcedResponse;
 pub use free::FreeVibration;
-pub use run::{AnalysedRecord, ChannelAnalysis, RunAnalysis, analyse_run, analysed_record};
+pub use run::{
+    ANALYSIS_BUFFERS, AnalysedRecord, ChannelAnalysis, RunAnalysis, analyse_run, analysed_record,
+};
 pub use segment::Segment;
 pub use spectrum::{Spectrum, amplitude_spectrum, unpadded_fft_peak};
 pub use summary::Summary;

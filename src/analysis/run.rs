@@ -41,6 +41,12 @@ pub struct RunAnalysis {
 /// Most samples of a simulated record that its stored analysis reads.
 pub const MAX_ANALYSED_SAMPLES: usize = 100_000;
 
+/// Buffers of f64, each as long as the analysed record ([`AnalysedRecord::len`]), that
+/// analysing a simulated record holds at most: the record read (t, z_s, z_u) and the
+/// analysis's own work (the most measured is 28.75, a forced record at the cap of
+/// [`MAX_ANALYSED_SAMPLES`]). A job's memory budget is charged this much for it.
+pub const ANALYSIS_BUFFERS: usize = 32;
+
 /// Fewest samples per period of the fastest motion that thinning keeps.
 pub const MIN_SAMPLES_PER_PERIOD: f64 = 20.0;
 
@@ -53,6 +59,35 @@ pub struct AnalysedRecord {
     pub samples: usize,
     /// Samples in the record.
     pub of: usize,
+}
+
+impl AnalysedRecord {
+    /// Samples read: every `stride`-th of the first `samples`.
+    #[must_use]
+    pub fn len(&self) -> usize {
+        self.samples.div_ceil(self.stride)
+    }
+
+    #[must_use]
+    pub fn is_empty(&self) -> bool {
+        self.samples == 0
+    }
+
+    /// The samples of `channel` (a whole record's) that are read.
+    #[must_use]
+    pub fn pick(&self, channel: &[f64]) -> Vec<f64> {
+        let read = &channel[..self.samples.min(channel.len())];
+        read.iter().step_by(self.stride).copied().collect()
+    }
+
+    /// The instants [s] of the samples read, on the uniform grid of `sample_rate_hz`.
+    #[must_use]
+    pub fn times(&self, sample_rate_hz: f64) -> Vec<f64> {
+        (0..self.samples)
+            .step_by(self.stride)
+            .map(|k| k as f64 / sample_rate_hz)
+            .collect()
+    }
 }
 
 /// Thins a record of `n` samples at `sample_rate_hz` by the largest stride that keeps

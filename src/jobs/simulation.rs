@@ -2,7 +2,7 @@
 //! the analysis of both masses is stored with them.
 
 use super::runner::{Control, Failure, Output};
-use crate::analysis::{AnalysisContext, analyse_run, analysed_record};
+use crate::analysis::{ANALYSIS_BUFFERS, AnalysisContext, analyse_run, analysed_record};
 use crate::model::budget::Meter;
 use crate::model::channels::SimulatedSeries;
 use crate::model::engine;
@@ -51,8 +51,7 @@ pub(super) async fn load(
 
 pub(super) fn compute(sim: &Simulation, control: &Control<'_>) -> Result<Output, Failure> {
     let series = simulate_checked(sim, control.meter, &mut |f| control.report(f))?;
-    let analysis = run_analysis(&sim.spec, &series)
-        .map_err(|e| Failure::Failed(format!("cannot record the analysis: {e}")))?;
+    let analysis = run_analysis(&sim.spec, &series, control.meter)?;
     Ok(Output::Simulation {
         series: Box::new(series),
         analysis,
@@ -86,8 +85,16 @@ pub(super) fn simulate_checked(
 
 /// `{"modal": …, "z_s": …, "z_u": …, "record": …}`: the modes of the parameters and the
 /// displacement analysis of both masses, read as [`AnalysisContext::for_excitation`] says,
-/// on the part of the record [`analysed_record`] picks.
-pub(super) fn run_analysis(spec: &SimSpec, series: &SimulatedSeries) -> serde_json::Result<Value> {
+/// on the part of the record [`analysed_record`] picks; `meter` is charged
+/// [`ANALYSIS_BUFFERS`] of that part's length meanwhile.
+///
+/// # Errors
+/// [`Failure::OverBudget`] when that does not fit the job's memory budget.
+pub(super) fn run_analysis(
+    spec: &SimSpec,
+    series: &SimulatedSeries,
+    meter: &Meter,
+) -> Result<Value, Failure> {
     let modal = modal_table(&spec.params);
     let ctx = AnalysisContext::for_excitation(&spec.excitation, &spec.params);
     let fastest_hz = modal
@@ -95,22 +102,18 @@ pub(super) fn run_analysis(spec: &SimSpec, series: &SimulatedSeries) -> serde_js
         .f_natural_hz
         .max(ctx.excitation_frequency_hz.unwrap_or(0.0));
     let record = analysed_record(series.len(), spec.sample_rate_hz, fastest_hz);
-    let pick = |v: &[f64]| -> Vec<f64> {
-        v[..record.samples]
-            .iter()
-            .step_by(record.stride)
-            .copied()
-            .collect()
+    let _held = meter
+        .hold(ANALYSIS_BUFFERS, record.len())
+        .map_err(Failure::OverBudget)?;
+    let t = record.times(spec.sample_rate_hz);
+    let (z_s, z_u) = (record.pick(&series.z_s), record.pick(&series.z_u));
+    let document = || -> serde_json::Result<Value> {
+        let mut doc = serde_json::to_value(analyse_run(&t, &z_s, Some(&z_u), &ctx))?;
+        if let Value::Object(map) = &mut doc {
+            map.insert("modal".into(), serde_json::to_value(&modal)?);
+            map.insert("record".into(), serde_json::to_value(record)?);
+        }
+        Ok(doc)
     };
-    let t: Vec<f64> = (0..record.samples)
-        .step_by(record.stride)
-        .map(|k| k as f64 / spec.sample_rate_hz)
-        .collect();
-    let (z_s, z_u) = (pick(&series.z_s), pick(&series.z_u));
-    let mut doc = serde_json::to_value(analyse_run(&t, &z_s, Some(&z_u), &ctx))?;
-    if let Value::Object(map) = &mut doc {
-        map.insert("modal".into(), serde_json::to_value(&modal)?);
-        map.insert("record".into(), serde_json::to_value(record)?);
-    }
-    Ok(doc)
+    document().map_err(|e| Failure::Failed(format!("cannot record the analysis: {e}")))
 }

@@ -240,3 +240,45 @@ async fn a_job_past_its_wall_time_is_stopped_and_failed_naming_it() {
         "the server still computes: {small}"
     );
 }
+
+/// A simulation's analysis is charged too: its engine's buffers fit the budget, the
+/// analysis of the record does not, and the run fails naming what it needed; with room
+/// for the analysis it succeeds.
+#[tokio::test]
+async fn a_simulation_whose_analysis_passes_the_memory_budget_fails_naming_it() {
+    use quartercar::analysis::{ANALYSIS_BUFFERS, analysed_record};
+    use quartercar::model::modal::modal_table;
+    use quartercar::model::params::Params;
+    let engine = 6 * 8 * 10_001;
+    let wheel_hop_hz = modal_table(&Params::TABLE1).wheel_hop.f_natural_hz;
+    let analysed = analysed_record(10_001, 1000.0, wheel_hop_hz).len();
+    let analysis = ANALYSIS_BUFFERS * 8 * analysed;
+    assert!(
+        analysis > engine,
+        "the case needs an analysis larger than the engine's buffers"
+    );
+    for (memory_bytes, fits) in [(engine + 1, false), (analysis, true)] {
+        let app = spawn_app_with(|c| {
+            c.job_budget = Budget {
+                memory_bytes: memory_bytes as u64,
+                ..Budget::default()
+            };
+        })
+        .await;
+        // 10 s at 1 kHz of the Table 1 bench: 10 001 samples.
+        let run = app
+            .submit_and_follow("/api/v1/simulations", &harmonic_request())
+            .await;
+        if fits {
+            assert_eq!(run["status"], "succeeded", "{run}");
+        } else {
+            assert_budget_problem(&run, "memory");
+            assert_eq!(
+                run["problem"]["needed"].as_u64(),
+                Some(analysis as u64),
+                "{run}"
+            );
+        }
+        app.stop().await;
+    }
+}

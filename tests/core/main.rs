@@ -1,3 +1,4 @@
+mod alloc;
 mod analysis;
 mod fuzz;
 mod ingest;

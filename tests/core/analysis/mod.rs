@@ -3,6 +3,7 @@
 mod common;
 mod forced;
 mod friction;
+mod memory;
 mod reference;
 mod robustness;
 mod synthetic_free;

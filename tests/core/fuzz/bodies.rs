@@ -10,8 +10,8 @@
 //! sent; an accepted body is finite and inside every bound its documentation states; and
 //! a sweep grid above the cap is refused before its values are made.
 
-use super::alloc::allocated_by;
 use super::support::{body, check_invalid, check_json_error, config, nested, points_into};
+use crate::alloc::allocated_by;
 use proptest::prelude::*;
 use quartercar::access::Scopes;
 use quartercar::analysis::identify::Track;

@@ -34,7 +34,6 @@
 //! A failure found that way belongs in a plain `#[test]` beside the target, with the
 //! minimal input proptest shrank it to.
 
-mod alloc;
 mod bodies;
 mod queries;
 mod roster;

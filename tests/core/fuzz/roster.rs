@@ -7,8 +7,8 @@
 //! on the lines they were read from. Its cost is linear: a roster of 32 times the people
 //! costs about 32 times as much, and what it allocates is bounded by its size.
 
-use super::alloc::allocated_by;
 use super::support::{config, fastest, linear};
+use crate::alloc::allocated_by;
 use proptest::prelude::*;
 use quartercar::access::Role;
 use quartercar::access::roster::{check_username, parse_roster};

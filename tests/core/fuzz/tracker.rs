@@ -10,8 +10,8 @@
 //! lines, track names, columns) must cost about the same per byte. The bytes allocated
 //! are bounded by the input's size, for all of these inputs.
 
-use super::alloc::allocated_by;
 use super::support::{config, fastest, linear};
+use crate::alloc::allocated_by;
 use proptest::prelude::*;
 use proptest::sample::Index;
 use quartercar::ingest::{
