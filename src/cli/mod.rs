@@ -157,9 +157,16 @@ impl From<TrackUnit> for LengthUnit {
 
 /// Runs the parsed command.
 ///
+/// The future is boxed here, so its code (the whole server's, awaited within it) is
+/// compiled once, in this crate: a caller awaiting an unboxed one compiles it again.
+///
 /// # Errors
 /// Whatever stopped the command, with context for the user.
-pub async fn run(cli: Cli) -> anyhow::Result<()> {
+pub fn run(cli: Cli) -> std::pin::Pin<Box<dyn Future<Output = anyhow::Result<()>>>> {
+    Box::pin(run_command(cli))
+}
+
+async fn run_command(cli: Cli) -> anyhow::Result<()> {
     match cli.command {
         Command::Serve(args) => serve::run(&args).await,
         Command::Worker(args) => worker::run(&args).await,
