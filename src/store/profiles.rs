@@ -74,6 +74,23 @@ impl ProfileBlobs {
         }
     }
 
+    /// [`Self::of_excitation`] worked out on a blocking thread (a profile of a million
+    /// points takes tens of milliseconds to encode and hash; the profile is copied there).
+    ///
+    /// # Errors
+    /// [`StoreError::Corrupt`] when that thread panicked.
+    pub(super) async fn of_excitation_blocking(
+        excitation: &Excitation,
+    ) -> Result<Option<Self>, StoreError> {
+        let Excitation::Profile(profile) = excitation else {
+            return Ok(None);
+        };
+        let profile = profile.clone();
+        tokio::task::spawn_blocking(move || Some(Self::of(&profile)))
+            .await
+            .map_err(|e| StoreError::Corrupt(format!("encoding a road profile failed: {e}")))
+    }
+
     fn of(profile: &Profile) -> Self {
         let (t_s, z_r_m) = (blob::encode(&profile.t_s), blob::encode(&profile.z_r_m));
         let points = profile.t_s.len();

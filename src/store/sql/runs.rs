@@ -183,7 +183,7 @@ impl Backend {
         job: &NewJob<'_>,
         sim: &Simulation,
     ) -> Result<RunId, StoreError> {
-        let profile = ProfileBlobs::of_excitation(&sim.spec.excitation);
+        let profile = ProfileBlobs::of_excitation_blocking(&sim.spec.excitation).await?;
         let mut tx = self.write.begin().await?;
         lock_queue(&mut tx).await?;
         let run_id = RunId::new();
