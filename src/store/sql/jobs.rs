@@ -133,15 +133,21 @@ pub(super) fn capacity_bound(job: &NewJob<'_>) -> i64 {
     i64::try_from(job.capacity).unwrap_or(i64::MAX)
 }
 
-/// `exists (…)`: `job` is running, in this attempt of this worker.
-fn held_by<'a>(q: &mut QueryBuilder<'a, Db>, job: &'a ClaimedJob) {
-    q.push(" exists (select 1 from jobs where seq = ")
+/// `seq = … and …`: the row of `jobs` is `job`, running, in this attempt of this worker.
+fn push_fence<'a>(q: &mut QueryBuilder<'a, Db>, job: &'a ClaimedJob) {
+    q.push(" seq = ")
         .push_bind(job.seq)
         .push(" and status = 'running' and attempts = ")
         .push_bind(job.attempts)
         .push(" and worker_id = ")
-        .push_bind(job.worker_id.as_str())
-        .push(")");
+        .push_bind(job.worker_id.as_str());
+}
+
+/// `exists (…)`: `job` is running, in this attempt of this worker.
+fn held_by<'a>(q: &mut QueryBuilder<'a, Db>, job: &'a ClaimedJob) {
+    q.push(" exists (select 1 from jobs where");
+    push_fence(q, job);
+    q.push(")");
 }
 
 impl Backend {
@@ -181,17 +187,11 @@ impl Backend {
             insert.push(") as c where");
             held_by(insert, job);
         }
-        statements
-            .then(&format!(
-                "update jobs set status = 'succeeded', progress = 1, finished_at = {NOW} \
-                 where seq = "
-            ))
-            .push_bind(job.seq)
-            .push(" and status = 'running' and attempts = ")
-            .push_bind(job.attempts)
-            .push(" and worker_id = ")
-            .push_bind(job.worker_id.as_str())
-            .push(" returning seq as done_seq");
+        let done = statements.then(&format!(
+            "update jobs set status = 'succeeded', progress = 1, finished_at = {NOW} where"
+        ));
+        push_fence(done, job);
+        done.push(" returning seq as done_seq");
         // The next job is claimed in the same batch, whether this one was stored or not.
         let claim = next.map(Claim::new);
         if let Some(claim) = &claim {
