@@ -9,6 +9,7 @@
 use super::runner::{Control, Failure, Output};
 use super::spec::JobSpec;
 use super::sweep::{self, SweepInput, TableText};
+use crate::model::excitation::Profile;
 use crate::model::sweep::run_sweep_part;
 use crate::store::{ClaimedJob, StoreError};
 use crate::wire::sweep::SweepRequest;
@@ -48,16 +49,18 @@ pub(super) fn plan(
         .map(Some)
 }
 
-/// The request of the sweep a chunk or assembly is part of, from its parent's spec.
-fn parent_request(job: &ClaimedJob) -> Result<SweepRequest, Failure> {
-    let spec = job.parent.as_ref().map(|p| JobSpec::decode(&p.spec));
+/// The request of the sweep a chunk or assembly is part of, from its parent's spec and
+/// the sweep's road profile, if it has one (see [`JobSpec::take_profile`]).
+fn parent_request(job: &ClaimedJob, profile: Option<Profile>) -> Result<SweepRequest, Failure> {
+    let not_part = || Failure::Failed(format!("job {} is not part of a sweep", job.id));
+    let parent = job.parent.as_ref().ok_or_else(not_part)?;
+    let mut spec = JobSpec::decode(&parent.spec).map_err(Failure::Failed)?;
+    if let Some(profile) = profile {
+        spec.restore_profile(profile).map_err(Failure::Failed)?;
+    }
     match spec {
-        Some(Ok(JobSpec::Sweep(request))) => Ok(*request),
-        Some(Err(reason)) => Err(Failure::Failed(reason)),
-        _ => Err(Failure::Failed(format!(
-            "job {} is not part of a sweep",
-            job.id
-        ))),
+        JobSpec::Sweep(request) => Ok(*request),
+        _ => Err(not_part()),
     }
 }
 
@@ -70,10 +73,11 @@ pub(super) struct ChunkInput {
 /// The chunk `job` of points `from..to`, with its sweep validated as any sweep is.
 pub(super) fn load_chunk(
     job: &ClaimedJob,
+    profile: Option<Profile>,
     points: Range<usize>,
     max_samples: usize,
 ) -> Result<ChunkInput, Failure> {
-    let sweep = sweep::load(parent_request(job)?, max_samples)?;
+    let sweep = sweep::load(parent_request(job, profile)?, max_samples)?;
     if points.is_empty() || points.end > sweep.sweep.points {
         return Err(Failure::Failed(format!(
             "points {}..{} are not part of a grid of {} points",
@@ -105,10 +109,11 @@ pub(super) struct AssemblyInput {
 
 pub(super) fn load_assembly(
     job: &ClaimedJob,
+    profile: Option<Profile>,
     parts: Vec<String>,
     max_samples: usize,
 ) -> Result<AssemblyInput, Failure> {
-    let sweep = sweep::load(parent_request(job)?, max_samples)?;
+    let sweep = sweep::load(parent_request(job, profile)?, max_samples)?;
     Ok(AssemblyInput { sweep, parts })
 }
 

@@ -25,6 +25,7 @@ pub mod sweep;
 mod thread;
 
 pub use chunks::DEFAULT_CHUNK_WORK;
+use spec::queued_spec;
 pub use spec::{FitJob, JobSpec, Submission};
 
 use crate::model::budget::Budget;
@@ -362,12 +363,13 @@ impl Jobs {
         {
             return self.queued_before(queued, key, wait).await;
         }
-        let spec = JobSpec::of(&submission);
-        let text = spec.encode()?;
+        let kind = submission.kind();
+        let (text, profile) = queued_spec(&submission).await?;
         let job_id = JobId::new();
         let done = wait.then(|| self.inner.waiter(&job_id));
         let job = NewJob {
             key: key.as_ref(),
+            profile: profile.as_ref(),
             ..NewJob::new(&job_id, &text, self.inner.config.queue_capacity, owner)
         };
         let store = &self.inner.store;
@@ -377,12 +379,12 @@ impl Jobs {
                 let config = &self.inner.config;
                 match chunks::plan(request, config.max_samples, config.sweep_chunk_work) {
                     Ok(Some(chunks)) => store.insert_chunked_sweep(&job, &chunks).await,
-                    Ok(None) => store.insert_study(&job, spec.kind()).await,
+                    Ok(None) => store.insert_study(&job, kind).await,
                     Err(e) => Err(e),
                 }
                 .map(|()| None)
             }
-            Submission::Fit(_) => store.insert_study(&job, spec.kind()).await.map(|()| None),
+            Submission::Fit(_) => store.insert_study(&job, kind).await.map(|()| None),
         };
         let run_id = match queued {
             Ok(run_id) => run_id,

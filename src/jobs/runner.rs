@@ -187,9 +187,21 @@ pub(crate) async fn work(inner: Arc<Inner>, mut stop: watch::Receiver<bool>, n: 
 /// the job itself (an unreadable spec, a deleted experiment); `Err(_)` a storage fault, for
 /// which the job is left to run again.
 async fn load(inner: &Inner, job: &ClaimedJob) -> Result<Result<Loaded, Failure>, StoreError> {
-    let spec = match JobSpec::decode(&job.spec) {
+    let profile = inner.store.job_profile(job).await?;
+    let mut spec = match JobSpec::decode(&job.spec) {
         Ok(spec) => spec,
         Err(reason) => return Ok(Err(Failure::Failed(reason))),
+    };
+    // A chunk's and an assembly's profile is their sweep's, restored in that spec.
+    let part_of_sweep = matches!(spec, JobSpec::SweepChunk { .. } | JobSpec::SweepAssembly);
+    let profile = match profile {
+        Some(profile) if !part_of_sweep => {
+            if let Err(reason) = spec.restore_profile(profile) {
+                return Ok(Err(Failure::Failed(reason)));
+            }
+            None
+        }
+        profile => profile,
     };
     let limit = inner.config.max_samples;
     Ok(match spec {
@@ -200,12 +212,12 @@ async fn load(inner: &Inner, job: &ClaimedJob) -> Result<Result<Loaded, Failure>
             .await?
             .map(|i| Loaded::Fit(Box::new(i))),
         JobSpec::Sweep(s) => sweep::load(*s, limit).map(|i| Loaded::Sweep(Box::new(i))),
-        JobSpec::SweepChunk { from, to } => {
-            chunks::load_chunk(job, from..to, limit).map(|i| Loaded::SweepChunk(Box::new(i)))
-        }
+        JobSpec::SweepChunk { from, to } => chunks::load_chunk(job, profile, from..to, limit)
+            .map(|i| Loaded::SweepChunk(Box::new(i))),
         JobSpec::SweepAssembly => {
             let parts = inner.store.sweep_parts(job).await?;
-            chunks::load_assembly(job, parts, limit).map(|i| Loaded::SweepAssembly(Box::new(i)))
+            chunks::load_assembly(job, profile, parts, limit)
+                .map(|i| Loaded::SweepAssembly(Box::new(i)))
         }
     })
 }

@@ -5,12 +5,21 @@
 //! (parameters, excitation, grid, initial state), so the fact is stored once. A fit keeps
 //! its request (which names the experiment run) and a sweep its request; both are turned
 //! into domain values by the same conversion the API uses when the job runs.
+//!
+//! A fit's or sweep's road profile (its `excitation`, or its base's) is kept apart, as a
+//! run's is: the queue row holds a stub in its place (`kind`, `points`, `duration_s`) and
+//! the store keeps the samples in `profiles` ([`JobSpec::take_profile`]); the job gets it
+//! back when it runs ([`JobSpec::restore_profile`]). A million-point profile is then 16 MB
+//! of blobs stored once instead of tens of megabytes of JSON in the row, which every
+//! chunk of a sweep read again.
 
+use crate::model::excitation::{Excitation, Profile};
 use crate::model::spec::Simulation;
 use crate::store::{JobKind, StoreError};
 use crate::wire::fit::FitRequest;
 use crate::wire::sweep::SweepRequest;
 use serde::{Deserialize, Serialize};
+use serde_json::{Value, json};
 use std::collections::BTreeMap;
 
 /// A job to queue.
@@ -20,6 +29,36 @@ pub enum Submission {
     Simulation(Box<Simulation>),
     Fit(Box<FitJob>),
     Sweep(Box<SweepRequest>),
+}
+
+impl Submission {
+    #[must_use]
+    pub fn kind(&self) -> JobKind {
+        match self {
+            Self::Simulation(_) => JobKind::Simulation,
+            Self::Fit(_) => JobKind::Fit,
+            Self::Sweep(_) => JobKind::Sweep,
+        }
+    }
+}
+
+/// The spec text the queue row of `submission` keeps, and the road profile taken out of
+/// it (see [`JobSpec::take_profile`]). A fit's or sweep's is worked out on a blocking
+/// thread: reading and writing a profile of a million points takes tens of milliseconds.
+///
+/// # Errors
+/// [`StoreError::Corrupt`] when the spec cannot be written or that thread panicked.
+pub async fn queued_spec(submission: &Submission) -> Result<(String, Option<Profile>), StoreError> {
+    let mut spec = JobSpec::of(submission);
+    if matches!(spec, JobSpec::Simulation) {
+        return Ok((spec.encode()?, None));
+    }
+    tokio::task::spawn_blocking(move || {
+        let profile = spec.take_profile();
+        Ok((spec.encode()?, profile))
+    })
+    .await
+    .map_err(|e| StoreError::Corrupt(format!("writing a job's spec failed: {e}")))?
 }
 
 /// A fit: the request as validated against its experiment, and that run's name and tags
@@ -86,6 +125,45 @@ impl JobSpec {
     pub fn decode(text: &str) -> Result<Self, String> {
         serde_json::from_str(text).map_err(|e| format!("stored job spec unreadable: {e}"))
     }
+
+    /// The excitation of a fit's or sweep's request (as its submitter wrote it), where a
+    /// road profile can be.
+    fn excitation_mut(&mut self) -> Option<&mut Value> {
+        match self {
+            Self::Fit(f) => f.request.excitation.as_mut(),
+            Self::Sweep(s) => Some(&mut s.base.excitation),
+            Self::Simulation | Self::SweepChunk { .. } | Self::SweepAssembly => None,
+        }
+    }
+
+    /// Takes the road profile out of a fit's or sweep's request, leaving its stub, and
+    /// returns it; `None` (the spec unchanged) for any other excitation or job.
+    pub fn take_profile(&mut self) -> Option<Profile> {
+        let slot = self.excitation_mut()?;
+        let Ok(Excitation::Profile(profile)) = Excitation::deserialize(&*slot) else {
+            return None;
+        };
+        let summary = profile.summary();
+        *slot = json!({
+            "kind": "profile",
+            "points": summary.points,
+            "duration_s": summary.duration_s,
+        });
+        Some(profile)
+    }
+
+    /// Puts a profile [`Self::take_profile`] took back in its place.
+    ///
+    /// # Errors
+    /// A message when the spec has no excitation to hold it.
+    pub fn restore_profile(&mut self, profile: Profile) -> Result<(), String> {
+        let slot = self
+            .excitation_mut()
+            .ok_or("a road profile is stored for a job whose spec has no excitation")?;
+        *slot = serde_json::to_value(Excitation::Profile(profile))
+            .map_err(|e| format!("a road profile could not be restored: {e}"))?;
+        Ok(())
+    }
 }
 
 #[cfg(test)]
@@ -120,5 +198,73 @@ mod tests {
             JobSpec::decode(r#"{"kind":"sweep_chunk","from":5,"to":10}"#),
             Ok(JobSpec::SweepChunk { from: 5, to: 10 })
         ));
+    }
+
+    fn profile() -> Profile {
+        Profile {
+            t_s: vec![0.0, 0.1, 0.3, 1.0 / 3.0 + 1.0],
+            z_r_m: vec![0.0, -1e-300, 0.012_345_678_901_234_5, 0.5],
+        }
+    }
+
+    fn sweep(excitation: &Value) -> JobSpec {
+        JobSpec::Sweep(Box::new(
+            serde_json::from_value(json!({
+                "base": {"params": {"m_s": 1.6, "m_u": 0.6, "k_s": 200, "c_s": 8,
+                    "k_t": 10000}, "excitation": excitation, "duration_s": 1,
+                    "sample_rate_hz": 500},
+                "vary": {"k_s": [100, 200]}
+            }))
+            .unwrap(),
+        ))
+    }
+
+    fn fit(excitation: &Value) -> JobSpec {
+        JobSpec::Fit(Box::new(FitJob {
+            request: serde_json::from_value(json!({
+                "experiment": "x", "free": ["k_s"], "excitation": excitation,
+                "model": {"m_s": 1.6, "m_u": 0.6, "k_s": 200, "c_s": 8, "k_t": 10000}
+            }))
+            .unwrap(),
+            experiment_name: "bench".into(),
+            experiment_tags: BTreeMap::new(),
+        }))
+    }
+
+    #[test]
+    fn a_studys_profile_is_taken_out_for_its_stub_and_restored_bit_for_bit() {
+        let whole = serde_json::to_value(Excitation::Profile(profile())).unwrap();
+        for mut spec in [sweep(&whole), fit(&whole)] {
+            let written = spec.encode().unwrap();
+            assert_eq!(spec.take_profile(), Some(profile()));
+            let text = spec.encode().unwrap();
+            assert!(!text.contains("t_s") && !text.contains("z_r_m"), "{text}");
+            assert!(
+                text.contains(
+                    r#""excitation":{"duration_s":1.3333333333333333,"kind":"profile","points":4}"#
+                ),
+                "{text}"
+            );
+            let mut back = JobSpec::decode(&text).unwrap();
+            assert_eq!(back.take_profile(), None, "a stub is no profile");
+            back.restore_profile(profile()).unwrap();
+            assert_eq!(back.encode().unwrap(), written);
+        }
+    }
+
+    #[test]
+    fn other_excitations_and_jobs_keep_their_spec() {
+        let harmonic = json!({"kind": "harmonic", "amplitude_m": 0.01, "frequency_hz": 2.9});
+        for mut spec in [
+            sweep(&harmonic),
+            fit(&harmonic),
+            JobSpec::Simulation,
+            JobSpec::SweepChunk { from: 0, to: 2 },
+        ] {
+            let written = spec.encode().unwrap();
+            assert_eq!(spec.take_profile(), None);
+            assert_eq!(spec.encode().unwrap(), written);
+        }
+        assert!(JobSpec::Simulation.restore_profile(profile()).is_err());
     }
 }

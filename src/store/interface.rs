@@ -12,6 +12,7 @@ use super::{
 };
 use crate::access::Role;
 use crate::model::channels::Channel;
+use crate::model::excitation::Profile;
 use crate::model::grid::TimeWindow;
 use crate::model::series::{MeasuredSeries, RunSeries};
 use crate::model::spec::Simulation;
@@ -460,6 +461,12 @@ interface! {
     /// # Errors
     /// [`StoreError::Corrupt`] when a part is missing; database errors.
     pub async fn sweep_parts(&self, job: &ClaimedJob) -> Result<Vec<String>, StoreError>;
+    /// The road profile the spec of `job` refers to by its stub (a chunk's or assembly's:
+    /// its sweep's), read whole; `None` for a job without one.
+    ///
+    /// # Errors
+    /// [`StoreError::Corrupt`] when its samples are missing or damaged; database errors.
+    pub async fn job_profile(&self, job: &ClaimedJob) -> Result<Option<Profile>, StoreError>;
     /// Ends a running job with `status` (failed or cancelled) and a reason; a chunk's
     /// ends its sweep with the same status and reason.
     ///

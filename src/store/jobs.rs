@@ -27,6 +27,7 @@ use super::StoreError;
 use super::ids::{CourseId, JobId, PersonId, RunId, TeamId};
 use super::kinds::{JobKind, JobStatus};
 use super::owner::{Owner, Visibility};
+use crate::model::excitation::Profile;
 use crate::model::spec::Simulation;
 use serde_json::Value;
 use std::time::Duration;
@@ -42,6 +43,9 @@ pub struct NewJob<'a> {
     pub owner: &'a Owner,
     /// The key of a submission that may be retried.
     pub key: Option<&'a SubmissionKey>,
+    /// The road profile a fit's or sweep's spec refers to by its stub (see
+    /// [`crate::store`]'s profiles), stored with the job.
+    pub profile: Option<&'a Profile>,
 }
 
 impl<'a> NewJob<'a> {
@@ -54,6 +58,7 @@ impl<'a> NewJob<'a> {
             capacity,
             owner,
             key: None,
+            profile: None,
         }
     }
 }
@@ -176,6 +181,9 @@ pub struct ClaimedJob {
     pub(crate) parent_seq: Option<i64>,
     /// The sweep a chunk is part of, marked running by a statement after the claim.
     pub parent: Option<ParentJob>,
+    /// The digest of the road profile its spec refers to (a chunk's or assembly's: its
+    /// sweep's), read with [`crate::store::Store::job_profile`].
+    pub(crate) profile: Option<String>,
 }
 
 /// The sweep a claimed chunk is part of (see [`crate::store`]'s chunked sweeps): the

@@ -26,7 +26,7 @@ macro_rules! embed {
 
 /// Every file of `migrations/sqlite/`, oldest first. Their bytes never change: a database
 /// migrated by an earlier binary holds their checksums.
-const SQLITE: [(&str, &str); 12] = embed!["sqlite":
+const SQLITE: [(&str, &str); 13] = embed!["sqlite":
     "0001_runs.sql",
     "0002_jobs.sql",
     "0003_experiments.sql",
@@ -39,16 +39,18 @@ const SQLITE: [(&str, &str); 12] = embed!["sqlite":
     "0010_idempotency_keys.sql",
     "0011_profiles.sql",
     "0012_upload_keys.sql",
+    "0013_job_profiles.sql",
 ];
 
 /// Every file of `migrations/postgres/`, oldest first.
-const POSTGRES: [(&str, &str); 6] = embed!["postgres":
+const POSTGRES: [(&str, &str); 7] = embed!["postgres":
     "0001_schema.sql",
     "0002_leases.sql",
     "0003_sweep_chunks.sql",
     "0004_idempotency_keys.sql",
     "0005_profiles.sql",
     "0006_upload_keys.sql",
+    "0007_job_profiles.sql",
 ];
 
 /// The embedded migrations of a backend, as a source for [`sqlx::migrate::Migrator::new`].

@@ -10,6 +10,11 @@
 //! summary. Runs stored before the table existed, their profile whole in `excitation`,
 //! are moved apart when the server starts (`Store::move_earlier_profiles`) and read whole
 //! until then.
+//!
+//! A fit or sweep given a profile refers to its row the same way (`jobs.profile_digest`;
+//! its spec holds the stub, see `crate::jobs`), and reads it back when it runs
+//! (`Store::job_profile`). A profile is deleted once no run and no job refers to it; jobs
+//! are kept, so a study's profile stays with its record.
 
 use super::StoreError;
 use super::blob;
@@ -82,11 +87,20 @@ impl ProfileBlobs {
     pub(super) async fn of_excitation_blocking(
         excitation: &Excitation,
     ) -> Result<Option<Self>, StoreError> {
-        let Excitation::Profile(profile) = excitation else {
-            return Ok(None);
-        };
+        match excitation {
+            Excitation::Profile(profile) => Self::of_profile_blocking(profile).await.map(Some),
+            _ => Ok(None),
+        }
+    }
+
+    /// The blobs of `profile`, worked out on a blocking thread (see
+    /// [`Self::of_excitation_blocking`]).
+    ///
+    /// # Errors
+    /// [`StoreError::Corrupt`] when that thread panicked.
+    pub(super) async fn of_profile_blocking(profile: &Profile) -> Result<Self, StoreError> {
         let profile = profile.clone();
-        tokio::task::spawn_blocking(move || Some(Self::of(&profile)))
+        tokio::task::spawn_blocking(move || Self::of(&profile))
             .await
             .map_err(|e| StoreError::Corrupt(format!("encoding a road profile failed: {e}")))
     }
@@ -162,21 +176,34 @@ pub(super) fn decode(
         }));
     };
     let (t_s, z_r_m) = joined.ok_or("its profile's samples are missing")?;
-    let (Some(t_s), Some(z_r_m)) = (blob::decode(t_s), blob::decode(z_r_m)) else {
-        return Err("profile samples are not whole f64 values".into());
-    };
-    if t_s.len() != stub.points || z_r_m.len() != stub.points {
+    let profile = profile_of(t_s, z_r_m)?;
+    if profile.t_s.len() != stub.points {
         return Err(format!(
-            "profile has {} times and {} heights where its stub says {}",
-            t_s.len(),
-            z_r_m.len(),
+            "profile has {} points where its stub says {}",
+            profile.t_s.len(),
             stub.points
         ));
     }
-    Ok(StoredExcitation::Whole(Excitation::Profile(Profile {
-        t_s,
-        z_r_m,
-    })))
+    Ok(StoredExcitation::Whole(Excitation::Profile(profile)))
+}
+
+/// A profile from its two stored blobs.
+///
+/// # Errors
+/// A description of what is damaged: blobs that are not whole f64 values, or times and
+/// heights of different counts.
+pub(super) fn profile_of(t_s: &[u8], z_r_m: &[u8]) -> Result<Profile, String> {
+    let (Some(t_s), Some(z_r_m)) = (blob::decode(t_s), blob::decode(z_r_m)) else {
+        return Err("profile samples are not whole f64 values".into());
+    };
+    if t_s.len() != z_r_m.len() {
+        return Err(format!(
+            "profile has {} times and {} heights",
+            t_s.len(),
+            z_r_m.len()
+        ));
+    }
+    Ok(Profile { t_s, z_r_m })
 }
 
 #[cfg(test)]
@@ -237,6 +264,8 @@ mod tests {
             .is_err()
         );
         assert!(decode(&column, true, Some(None)).is_err());
+        assert!(profile_of(&blobs.t_s, &blobs.z_r_m[..16]).is_err());
+        assert_eq!(profile_of(&blobs.t_s, &blobs.z_r_m), Ok(p));
         assert!(decode("{\"kind\":\"profile\"}", true, None).is_err());
     }
 

@@ -74,7 +74,8 @@ async fn dump(db: &Path) -> std::collections::BTreeMap<String, Vec<String>> {
 }
 
 /// A class, used: a password set and a session opened, runs simulated and uploaded with
-/// tags, a fit and a sweep finished. Returns the folder, the file, the class and ana's
+/// tags, a fit and a sweep (on a road profile of its own, which its job refers to)
+/// finished. Returns the folder, the file, the class and ana's
 /// session cookie.
 async fn used_class() -> (
     tempfile::TempDir,
@@ -173,7 +174,7 @@ async fn used_class() -> (
         .json(&json!({
             "base": {
                 "params": {"m_s": 1.6, "m_u": 0.6, "k_s": 200, "c_s": 8, "k_t": 10000},
-                "excitation": {"kind": "harmonic", "amplitude_m": 0.01, "frequency_hz": 2.9},
+                "excitation": {"kind": "profile", "t_s": [0, 0.5, 1], "z_r_m": [0, 0.005, 0]},
                 "duration_s": 1, "sample_rate_hz": 200
             },
             "vary": {"k_s": [150, 200, 250]},
@@ -261,9 +262,11 @@ async fn what_the_class_sees(
                 .json()
                 .await
                 .unwrap();
-            assert_eq!(
-                whole["excitation"]["z_r_m"],
-                json!([0.0, 0.01, -0.005, 0.0])
+            // The simulation's, or the sweep's (on its trace).
+            let heights = &whole["excitation"]["z_r_m"];
+            assert!(
+                *heights == json!([0.0, 0.01, -0.005, 0.0]) || *heights == json!([0.0, 0.005, 0.0]),
+                "{heights}"
             );
             profiles.push(json!({"id": id, "excitation": whole["excitation"]}));
         }
@@ -342,6 +345,15 @@ async fn a_class_copied_to_postgresql_and_back_is_the_same_class_row_for_row() {
         "the sweep went in chunks: {:#?}",
         before["jobs"]
     );
+    // The sweep refers to its road profile; the simulation's is another.
+    assert!(
+        before["jobs"]
+            .iter()
+            .any(|row| row.contains("profile_digest=t")),
+        "{:#?}",
+        before["jobs"]
+    );
+    assert_eq!(before["profiles"].len(), 2);
 
     // SQLite → PostgreSQL: every table listed with its rows.
     let there = quartercar(&["db", "copy", "--from", db_text, "--to", &postgres]);
@@ -395,7 +407,8 @@ async fn a_class_copied_to_postgresql_and_back_is_the_same_class_row_for_row() {
     assert_eq!(seen["revoked"], 401);
     assert_eq!(seen["runs"].as_array().unwrap().len(), 7);
     assert_eq!(seen["originals"].as_array().unwrap().len(), 2);
-    assert_eq!(seen["profiles"].as_array().unwrap().len(), 1);
+    // The simulation's and the sweep's trace's.
+    assert_eq!(seen["profiles"].as_array().unwrap().len(), 2);
     assert_eq!(what_the_class_sees(&postgres, &class, &cookie).await, seen);
     assert_eq!(what_the_class_sees(back_text, &class, &cookie).await, seen);
 

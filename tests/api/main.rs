@@ -39,6 +39,7 @@ mod samples;
 mod service;
 mod simulations;
 mod storage;
+mod study_profiles;
 mod sweeps;
 mod uploads_duplicates;
 mod uploads_gaps;

@@ -5,7 +5,7 @@
 
 use super::Backend;
 use super::dialect::*;
-use super::jobs::insert_study_row;
+use super::jobs::{insert_study_row, study_profile};
 use super::owner::OWNER_COLUMNS;
 use crate::store::ids::JobId;
 use crate::store::jobs::{ClaimedJob, NewJob};
@@ -67,8 +67,15 @@ impl Backend {
         job: &NewJob<'_>,
         chunks: &[String],
     ) -> Result<(), StoreError> {
+        let profile = study_profile(job).await?;
         let mut tx = self.write.begin().await?;
-        let parent_seq = insert_study_row(&mut tx, job, JobKind::Sweep, Some(chunks.len())).await?;
+        let parent_seq = insert_study_row(
+            &mut tx,
+            job,
+            (JobKind::Sweep, Some(chunks.len())),
+            profile.as_ref(),
+        )
+        .await?;
         for (k, chunk) in chunks.iter().enumerate() {
             insert_child(&mut tx, parent_seq, &format!("{}.{k}", job.id), chunk, Some(k)).await?;
         }

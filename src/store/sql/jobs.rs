@@ -5,6 +5,7 @@ use super::chunks::{end_orphan, end_sweep};
 use super::dialect::*;
 use super::owner::{OWNER_COLUMNS, OWNER_VALUES, push_visibility};
 use super::leases::Claim;
+use super::profiles::insert_profile;
 use super::runs::{encode_channels, insert_channels, insert_simulation_row};
 use super::statements::{Statements, returned_by};
 use crate::store::profiles::ProfileBlobs;
@@ -52,6 +53,7 @@ impl FromRow<'_, DbRow> for ClaimedJob {
             worker_id: row.try_get("worker_id")?,
             parent_seq: row.try_get("parent_seq")?,
             parent: None,
+            profile: row.try_get("profile_digest")?,
         })
     }
 }
@@ -95,26 +97,40 @@ pub(super) fn key_taken(e: sqlx::Error) -> StoreError {
     crate::store::conflict_on_unique(|| "idempotency key".into())(e)
 }
 
-/// Inserts a queued fit or sweep (with `chunks` when it is queued as chunks); its `seq`.
-/// The queue's room is checked in the insert itself, as for simulations.
+/// The blobs of a study's road profile (see [`NewJob::profile`]), encoded before the
+/// write transaction that stores them.
+pub(super) async fn study_profile(job: &NewJob<'_>) -> Result<Option<ProfileBlobs>, StoreError> {
+    match job.profile {
+        Some(profile) => ProfileBlobs::of_profile_blocking(profile).await.map(Some),
+        None => Ok(None),
+    }
+}
+
+/// Inserts a queued fit or sweep (with `chunks` when it is queued as chunks), and the road
+/// profile its spec refers to unless it is stored already; its `seq`. The queue's room is
+/// checked in the insert itself, as for simulations.
 ///
 /// # Errors
 /// [`StoreError::QueueFull`] when `job.capacity` jobs are waiting (nothing inserted).
 pub(super) async fn insert_study_row(
     tx: &mut DbConnection,
     job: &NewJob<'_>,
-    kind: JobKind,
-    chunks: Option<usize>,
+    (kind, chunks): (JobKind, Option<usize>),
+    profile: Option<&ProfileBlobs>,
 ) -> Result<i64, StoreError> {
     lock_queue(&mut *tx).await?;
+    if let Some(profile) = profile {
+        insert_profile(tx, profile).await?;
+    }
     let sql = format!(
-        "insert into jobs ({NEW_JOB_COLUMNS}, kind, status, chunks, created_at, \
-         {OWNER_COLUMNS}) select {NEW_JOB_VALUES}, ?, 'queued', ?, {NOW}, {OWNER_VALUES} \
-         where {QUEUED} < ? returning seq"
+        "insert into jobs ({NEW_JOB_COLUMNS}, kind, status, chunks, profile_digest, \
+         created_at, {OWNER_COLUMNS}) select {NEW_JOB_VALUES}, ?, 'queued', ?, ?, {NOW}, \
+         {OWNER_VALUES} where {QUEUED} < ? returning seq"
     );
     let row = job_values(query(&sql), job)
         .bind(kind)
         .bind(chunks.map(|n| n as i64))
+        .bind(profile.map(|p| p.digest.as_str()))
         .bind(job.owner.course.as_ref())
         .bind(job.owner.team.as_ref())
         .bind(job.owner.author.as_ref())
@@ -207,8 +223,9 @@ impl Backend {
     }
 
     pub async fn insert_study(&self, job: &NewJob<'_>, kind: JobKind) -> Result<(), StoreError> {
+        let profile = study_profile(job).await?;
         let mut tx = self.write.begin().await?;
-        insert_study_row(&mut tx, job, kind, None).await?;
+        insert_study_row(&mut tx, job, (kind, None), profile.as_ref()).await?;
         notify(&mut tx, QUEUED_CHANNEL, "").await?;
         tx.commit().await.map_err(crate::store::unconfirmed)?;
         Ok(())

@@ -66,7 +66,8 @@ impl Claim {
                 "{after} where seq = (select seq from jobs where status = 'queued' \
                  and chunks is null and (not_before is null or not_before <= {NOW}) \
                  order by seq limit 1{SKIP_LOCKED}) and status = 'queued' \
-                 returning seq, id, kind, run_seq, attempts, spec, worker_id, parent_seq"
+                 returning seq, id, kind, run_seq, attempts, spec, worker_id, parent_seq, \
+                 profile_digest"
             ));
         statements
             .then(
@@ -86,7 +87,7 @@ impl Claim {
                  and worker_id = "
             ))
             .push_bind(self.holder.as_str())
-            .push(") returning id as parent_id, spec as parent_spec");
+            .push(") returning id as parent_id, spec as parent_spec, profile_digest as parent_profile");
     }
 
     /// The job claimed, from the rows the statements of a batch returned.
@@ -103,6 +104,7 @@ impl Claim {
                 id: row.try_get("parent_id")?,
                 spec: row.try_get("parent_spec")?,
             });
+            job.profile = row.try_get("parent_profile")?;
         }
         Ok(Some(job))
     }

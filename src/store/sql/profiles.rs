@@ -1,8 +1,11 @@
 //! The queries of [`crate::store::profiles`], compiled once per backend (see [`crate::store`]).
 
+use super::Backend;
 use super::dialect::*;
+use crate::model::excitation::Profile;
 use crate::store::StoreError;
-use crate::store::profiles::ProfileBlobs;
+use crate::store::jobs::ClaimedJob;
+use crate::store::profiles::{self, ProfileBlobs};
 
 /// Stores a profile's samples inside a write transaction, unless a run already did.
 ///
@@ -26,7 +29,8 @@ pub(super) async fn insert_profile(
     Ok(())
 }
 
-/// Deletes the profile `digest` inside a write transaction once no run uses it.
+/// Deletes the profile `digest` inside a write transaction once no run or job refers to
+/// it (jobs are kept, so a profile a fit or sweep was given stays with its record).
 pub(super) async fn delete_unused_profile(
     tx: &mut DbConnection,
     digest: &str,
@@ -44,11 +48,31 @@ pub(super) async fn delete_unused_profile(
     .await?;
     query(
         "delete from profiles where digest = ? \
-         and not exists (select 1 from runs where profile_digest = ?)",
+         and not exists (select 1 from runs where profile_digest = ?) \
+         and not exists (select 1 from jobs where profile_digest = ?)",
     )
+    .bind(digest)
     .bind(digest)
     .bind(digest)
     .execute(&mut *tx)
     .await?;
     Ok(())
+}
+
+impl Backend {
+    pub async fn job_profile(&self, job: &ClaimedJob) -> Result<Option<Profile>, StoreError> {
+        let Some(digest) = &job.profile else {
+            return Ok(None);
+        };
+        let samples: Option<(Vec<u8>, Vec<u8>)> =
+            query_as("select t_s, z_r_m from profiles where digest = ?")
+                .bind(digest)
+                .fetch_optional(&self.read)
+                .await?;
+        let damaged = |reason: &str| StoreError::Corrupt(format!("job {}: {reason}", job.id));
+        let (t_s, z_r_m) = samples.ok_or_else(|| damaged("its road profile is missing"))?;
+        profiles::profile_of(&t_s, &z_r_m)
+            .map(Some)
+            .map_err(|reason| damaged(&reason))
+    }
 }
