@@ -55,20 +55,30 @@ fn sample_rate_hz(t: &[f64]) -> Option<f64> {
     Some((t.len() - 1) as f64 / span).filter(|f| f.is_finite() && *f > 0.0)
 }
 
+/// Lower-case hex SHA-256 of an upload's bytes.
+fn hash(bytes: &[u8]) -> String {
+    format!("{:x}", Sha256::digest(bytes))
+}
+
 fn document<T: serde::Serialize>(value: &T) -> Result<Value, ServiceError> {
     serde_json::to_value(value).map_err(|e| ServiceError::Internal(e.to_string()))
 }
 
 impl Service {
-    /// Parses, hashes and analyses an upload off the async threads.
-    async fn prepare(&self, upload: Upload) -> Result<(Upload, Prepared), ServiceError> {
+    /// Parses, hashes (unless `sha256` is its hash already) and analyses an upload off
+    /// the async threads.
+    async fn prepare(
+        &self,
+        upload: Upload,
+        sha256: Option<String>,
+    ) -> Result<(Upload, Prepared), ServiceError> {
         let options = upload.spec.parse_options(self.limits.upload);
         let ctx = upload.spec.analysis_context();
         blocking(move || {
             let parsed = parse_tracker(&upload.bytes, &options)?;
             let analysis = analyse_run(&parsed.t, &parsed.z_s, parsed.z_u.as_deref(), &ctx);
             let prepared = Prepared {
-                sha256: format!("{:x}", Sha256::digest(&upload.bytes)),
+                sha256: sha256.unwrap_or_else(|| hash(&upload.bytes)),
                 analysis: document(&analysis)?,
                 parsed,
             };
@@ -91,17 +101,28 @@ impl Service {
         upload: Upload,
         key: Option<String>,
     ) -> Result<(StoredRun, bool), ServiceError> {
-        let (upload, prepared) = self.prepare(upload).await?;
-        // A repetition is the same file, named and typed the same, said the same of.
-        let retry = key.and_then(|key| {
-            let request = (
-                &prepared.sha256,
-                &upload.filename,
-                &upload.media_type,
-                &upload.spec,
-            );
-            Retry::of(key, UPLOAD_ROUTE, &request)
-        });
+        let owner = actor.home().map_err(ServiceError::denied("course"))?;
+        // A repetition is the same file, named and typed the same, said the same of: it
+        // is answered with the run the first one stored before the file is read again.
+        let (upload, sha256, retry) = match key {
+            None => (upload, None, None),
+            Some(key) => {
+                let (upload, sha256) = blocking(move || {
+                    let sha256 = hash(&upload.bytes);
+                    (upload, sha256)
+                })
+                .await?;
+                let request = (&sha256, &upload.filename, &upload.media_type, &upload.spec);
+                let retry = Retry::of(key, UPLOAD_ROUTE, &request).map(|r| r.scoped(actor));
+                if let Some(key) = &retry
+                    && let Some(run_id) = self.store.experiment_by_key(key).await?
+                {
+                    return Ok((self.run(actor, &run_id).await?, false));
+                }
+                (upload, Some(sha256), retry)
+            }
+        };
+        let (upload, prepared) = self.prepare(upload, sha256).await?;
         let Prepared {
             sha256,
             parsed,
@@ -112,7 +133,6 @@ impl Service {
         if !implausible.is_empty() && !spec.force {
             return Err(ServiceError::ImplausibleUnits(implausible.clone()));
         }
-        let owner = actor.home().map_err(ServiceError::denied("course"))?;
         let duplicate_key = duplicate_key(&actor.owner_key(), &sha256, &spec.reading_options());
         let new = NewExperiment {
             name: spec.meta.name.clone(),
@@ -134,7 +154,7 @@ impl Service {
             },
             duplicate_key,
             owner,
-            key: retry.map(|r| r.scoped(actor)),
+            key: retry,
         };
         let (run_id, duplicate) = match self.store.insert_experiment(&new, spec.copy).await? {
             Stored::Created { run_id } | Stored::Repeated { run_id } => (run_id, false),
@@ -149,7 +169,7 @@ impl Service {
     /// The parser's refusal; storage errors.
     pub async fn preview(&self, actor: &Actor, upload: Upload) -> Result<Preview, ServiceError> {
         actor.home().map_err(ServiceError::denied("course"))?;
-        let (upload, prepared) = self.prepare(upload).await?;
+        let (upload, prepared) = self.prepare(upload, None).await?;
         let key = duplicate_key(
             &actor.owner_key(),
             &prepared.sha256,

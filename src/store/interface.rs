@@ -7,8 +7,8 @@ use super::{
     AuditEntry, CancelOutcome, ClaimedJob, Course, CourseId, Engine, JobId, JobKind, JobStatus,
     KeyedJob, Memberships, NewAudit, NewCourse, NewExperiment, NewJob, NewMember, NewToken,
     NextClaim, Original, Person, PersonId, RosterEntry, RunFilter, RunId, SessionInfo, Store,
-    StoreError, Stored, StoredJob, StoredRun, StudyFilter, StudyRun, Team, TeamId, TokenCheck,
-    TokenGrant, TokenId, TokenInfo, UnkeyedExperiment,
+    StoreError, Stored, StoredJob, StoredRun, StudyFilter, StudyRun, SubmissionKey, Team, TeamId,
+    TokenCheck, TokenGrant, TokenId, TokenInfo, UnkeyedExperiment,
 };
 use crate::access::Role;
 use crate::model::channels::Channel;
@@ -388,6 +388,13 @@ interface! {
     /// # Errors
     /// Database errors; nothing is stored then.
     pub async fn insert_experiment( &self, new: &NewExperiment, allow_duplicate: bool) -> Result<Stored, StoreError>;
+    /// The run an upload under `key` stored before, when it came with the same request;
+    /// `None` when the key stored nothing. (A repetition is answered from this before its
+    /// file is read again; [`Store::insert_experiment`] still settles two that race.)
+    ///
+    /// # Errors
+    /// [`StoreError::KeyReused`] when the key came with another request; database errors.
+    pub async fn experiment_by_key(&self, key: &SubmissionKey) -> Result<Option<RunId>, StoreError>;
     /// The original upload of an experiment.
     ///
     /// # Errors

@@ -260,3 +260,24 @@ async fn a_repeated_upload_is_answered_with_the_run_the_first_one_stored_even_as
     assert_eq!(bad["parameter"], "Idempotency-Key");
     assert_eq!(app.count("select count(*) from experiments").await, 2);
 }
+
+#[tokio::test]
+async fn a_repeated_upload_is_answered_from_its_key_without_reading_the_file_again() {
+    let app = spawn_app().await;
+    let track = crate::helpers::fixture("sample_tracker_tab.txt");
+    let (status, first) = upload_keyed(&app, "name=bench", "upload-1", &track).await;
+    assert_eq!(status, 201, "{first}");
+    let database = app.database.clone();
+    let dir = app.stop().await;
+    // The server comes back refusing files of more than ten rows, as this one is.
+    let app =
+        crate::helpers::start_app_at_database(dir, &database, |c| c.max_upload_rows = 10).await;
+    let (status, again) = upload_keyed(&app, "name=bench", "upload-1", &track).await;
+    assert_eq!(status, 201, "{again}");
+    assert_eq!(again["id"], first["id"]);
+    assert_eq!(again["analysis"], first["analysis"]);
+    // Read again, the file is refused: the repetition was answered without reading it.
+    let (status, read) = upload_keyed(&app, "name=bench", "upload-2", &track).await;
+    assert_eq!(status, 413, "{read}");
+    assert_eq!(app.count("select count(*) from experiments").await, 1);
+}

@@ -8,6 +8,7 @@ use super::runs::{encode_channels, insert_channels, insert_tags};
 use crate::store::StoreError;
 use crate::store::experiments::*;
 use crate::store::ids::RunId;
+use crate::store::jobs::SubmissionKey;
 use crate::store::kinds::{RunKind, RunStatus};
 use serde_json::Value;
 
@@ -22,9 +23,9 @@ const BY_KEY: &str = "select r.id from experiments e join runs r on r.seq = e.ru
 /// [`StoreError::KeyReused`] when the key came with another request.
 async fn stored_under(
     conn: &mut DbConnection,
-    new: &NewExperiment,
+    key: Option<&SubmissionKey>,
 ) -> Result<Option<Stored>, StoreError> {
-    let Some(key) = &new.key else {
+    let Some(key) = key else {
         return Ok(None);
     };
     let found: Option<(RunId, Option<String>)> = query_as(
@@ -44,6 +45,14 @@ async fn stored_under(
 }
 
 impl Backend {
+    pub async fn experiment_by_key(&self, key: &SubmissionKey) -> Result<Option<RunId>, StoreError> {
+        let mut conn = self.read.acquire().await?;
+        Ok(match stored_under(&mut conn, Some(key)).await? {
+            Some(Stored::Repeated { run_id }) => Some(run_id),
+            _ => None,
+        })
+    }
+
     pub async fn find_duplicate(&self, duplicate_key: &str) -> Result<Option<RunId>, StoreError> {
         Ok(query_scalar(BY_KEY)
             .bind(duplicate_key)
@@ -96,7 +105,7 @@ impl Backend {
             // Two repetitions raced past the look-up: the second is the first's.
             Err(StoreError::Conflict(_)) if new.key.is_some() => {
                 let mut conn = self.write.acquire().await?;
-                match stored_under(&mut conn, new).await? {
+                match stored_under(&mut conn, new.key.as_ref()).await? {
                     Some(stored) => Ok(stored),
                     None => Err(StoreError::Conflict("the upload's key".into())),
                 }
@@ -116,7 +125,7 @@ impl Backend {
         }
         let channels = encode_channels(&channels);
         let mut tx = self.write.begin().await?;
-        if let Some(stored) = stored_under(&mut tx, new).await? {
+        if let Some(stored) = stored_under(&mut tx, new.key.as_ref()).await? {
             return Ok(stored);
         }
         if !allow_duplicate {
