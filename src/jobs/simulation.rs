@@ -3,7 +3,7 @@
 
 use super::runner::{Control, Failure, Output};
 use crate::analysis::{ANALYSIS_BUFFERS, AnalysisContext, analyse_run, analysed_record};
-use crate::model::budget::Meter;
+use crate::model::budget::{Held, Meter};
 use crate::model::channels::SimulatedSeries;
 use crate::model::engine;
 use crate::model::modal::modal_table;
@@ -50,7 +50,7 @@ pub(super) async fn load(
 }
 
 pub(super) fn compute(sim: &Simulation, control: &Control<'_>) -> Result<Output, Failure> {
-    let series = simulate_checked(sim, control.meter, &mut |f| control.report(f))?;
+    let (series, _held) = simulate_held(sim, control.meter, &mut |f| control.report(f))?;
     let analysis = run_analysis(&sim.spec, &series, control.meter)?;
     Ok(Output::Simulation {
         series: Box::new(series),
@@ -81,6 +81,25 @@ pub(super) fn simulate_checked(
         }
     }
     Ok(series)
+}
+
+/// [`simulate_checked`], with the series charged to `meter` for as long as the returned
+/// [`Held`] lives: the engine gives its buffers back when it returns, and the series
+/// outlives it (while it is analysed, or while other traces are computed).
+///
+/// # Errors
+/// As [`simulate_checked`]; [`Failure::OverBudget`] when the series no longer fits what
+/// is left of the budget.
+pub(super) fn simulate_held<'m>(
+    sim: &Simulation,
+    meter: &'m Meter,
+    control: &mut dyn FnMut(f64) -> ControlFlow<()>,
+) -> Result<(SimulatedSeries, Held<'m>), Failure> {
+    let series = simulate_checked(sim, meter, control)?;
+    let held = meter
+        .hold(SimulatedSeries::BUFFERS, series.len())
+        .map_err(Failure::OverBudget)?;
+    Ok((series, held))
 }
 
 /// `{"modal": …, "z_s": …, "z_u": …, "record": …}`: the modes of the parameters and the

@@ -3,9 +3,8 @@
 //! runs as chunks instead ([`super::chunks`]), whose assembly ends here too.
 
 use super::runner::{Control, Failure, Output, ProducedRun};
-use super::simulation::simulate_checked;
+use super::simulation::simulate_held;
 use crate::export::columns_json;
-use crate::model::channels::SimulatedSeries;
 use crate::model::modal::modal_table;
 use crate::model::sweep::{SweepSpec, SweepTable, run_sweep};
 use crate::store::RunId;
@@ -105,13 +104,8 @@ pub(super) fn finish(
             .tags
             .insert("sweep_point".into(), point.to_string());
         // A trace of millions of samples stops when told, like the grid.
-        let series = simulate_checked(&sim, control.meter, &mut |_| control.report(progress))?;
-        kept.push(
-            control
-                .meter
-                .hold(SimulatedSeries::BUFFERS, series.len())
-                .map_err(Failure::OverBudget)?,
-        );
+        let (series, held) = simulate_held(&sim, control.meter, &mut |_| control.report(progress))?;
+        kept.push(held);
         let run_id = RunId::new();
         traces.push((point, run_id.clone()));
         runs.push(ProducedRun {

@@ -241,9 +241,9 @@ async fn a_job_past_its_wall_time_is_stopped_and_failed_naming_it() {
     );
 }
 
-/// A simulation's analysis is charged too: its engine's buffers fit the budget, the
-/// analysis of the record does not, and the run fails naming what it needed; with room
-/// for the analysis it succeeds.
+/// A simulation's analysis is charged too, beside its series, which stays charged while
+/// it is analysed: a byte short of both, the run fails naming what it needed; with room
+/// for both it succeeds.
 #[tokio::test]
 async fn a_simulation_whose_analysis_passes_the_memory_budget_fails_naming_it() {
     use quartercar::analysis::{ANALYSIS_BUFFERS, analysed_record};
@@ -257,7 +257,9 @@ async fn a_simulation_whose_analysis_passes_the_memory_budget_fails_naming_it() 
         analysis > engine,
         "the case needs an analysis larger than the engine's buffers"
     );
-    for (memory_bytes, fits) in [(engine + 1, false), (analysis, true)] {
+    // The series stays charged while it is analysed: the analysis needs both.
+    let needed = engine + analysis;
+    for (memory_bytes, fits) in [(needed - 1, false), (needed, true)] {
         let app = spawn_app_with(|c| {
             c.job_budget = Budget {
                 memory_bytes: memory_bytes as u64,
@@ -275,7 +277,7 @@ async fn a_simulation_whose_analysis_passes_the_memory_budget_fails_naming_it() 
             assert_budget_problem(&run, "memory");
             assert_eq!(
                 run["problem"]["needed"].as_u64(),
-                Some(analysis as u64),
+                Some(needed as u64),
                 "{run}"
             );
         }
