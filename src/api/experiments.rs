@@ -12,6 +12,7 @@ use super::AppState;
 use super::error::{ApiError, ApiResult};
 use super::extract::{Acting, AppPath, read_body};
 use super::idempotency::{IdempotencyKey, KeyHeader};
+use super::locale;
 use super::located;
 use crate::service::experiments::Upload;
 use crate::store::RunId;
@@ -187,7 +188,7 @@ pub async fn create_experiment(
     let (run, duplicate) = state.service.upload(&actor, upload, key).await?;
     let location = format!("/api/v1/runs/{}", run.id);
     let body = ExperimentResponse {
-        run: RunView::from(&run),
+        run: RunView::of(&run, locale::current()),
         duplicate,
     };
     // A duplicate answers 200 with the run stored before.

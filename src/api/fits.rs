@@ -5,6 +5,7 @@ use super::AppState;
 use super::error::ApiResult;
 use super::extract::{Acting, AppJson, AppPath, AppQuery};
 use super::idempotency::{IdempotencyKey, KeyHeader};
+use super::locale;
 use super::simulations::{WaitQuery, created_or_accepted, parse_wait};
 use crate::service::Submit;
 use crate::store::{JobId, JobKind};
@@ -38,7 +39,7 @@ pub async fn create_fit(
         retry: key.retry("fits", &request),
     };
     let done = state.service.fit(&actor, request, &how).await?;
-    let view = StudyView::from(&done.value);
+    let view = StudyView::of(&done.value, locale::current());
     let location = view.links.get("self").cloned().unwrap_or_default();
     Ok(created_or_accepted(done.finished, &location, view))
 }
@@ -69,5 +70,5 @@ pub async fn get_fit(
         .service
         .study(&actor, JobKind::Fit, &JobId::from_client(&id))
         .await?;
-    Ok(Json(StudyView::from(&job)))
+    Ok(Json(StudyView::of(&job, locale::current())))
 }

@@ -3,6 +3,7 @@
 use super::AppState;
 use super::error::ApiResult;
 use super::extract::{Acting, AppPath};
+use super::locale;
 use crate::store::JobId;
 use crate::wire::views::JobView;
 use axum::Json;
@@ -18,7 +19,7 @@ pub async fn get_job(
     AppPath(id): AppPath,
 ) -> ApiResult<Json<JobView>> {
     let job = state.service.job(&actor, &JobId::from_client(&id)).await?;
-    Ok(Json(JobView::from(&job)))
+    Ok(Json(JobView::of(&job, locale::current())))
 }
 
 #[utoipa::path(delete, path = "/jobs/{id}", tag = "jobs",
@@ -41,5 +42,5 @@ pub async fn cancel_job(
     } else {
         StatusCode::ACCEPTED
     };
-    Ok((status, Json(JobView::from(&job))))
+    Ok((status, Json(JobView::of(&job, locale::current()))))
 }

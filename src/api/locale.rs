@@ -1,10 +1,11 @@
 //! The language of a request: read from its `Accept-Language` headers by a middleware
 //! around the whole application, and held for the request's task, where problem documents
-//! are rendered ([`super::error`]) in it.
+//! are rendered ([`super::error`]) in it, and the reasons jobs did not succeed. Its JSON
+//! answers say `Vary: Accept-Language`.
 
 use crate::i18n::Language;
 use axum::extract::Request;
-use axum::http::header;
+use axum::http::{HeaderValue, header};
 use axum::middleware::Next;
 use axum::response::Response;
 
@@ -21,7 +22,22 @@ pub async fn negotiate(request: Request, next: Next) -> Response {
         .filter_map(|v| v.to_str().ok())
         .collect();
     let language = Language::negotiate(&values.join(","));
-    LANGUAGE.scope(language, next.run(request)).await
+    let mut response = LANGUAGE.scope(language, next.run(request)).await;
+    // A JSON document may hold text in the request's language (why a job failed): caches
+    // keep one per `Accept-Language`, as for problem documents.
+    let headers = response.headers_mut();
+    let json = headers
+        .get(header::CONTENT_TYPE)
+        .and_then(|v| v.to_str().ok())
+        .is_some_and(|v| v.starts_with("application/json"));
+    let varies = headers.get_all(header::VARY).iter().any(|v| {
+        v.to_str()
+            .is_ok_and(|v| v.to_ascii_lowercase().contains("accept-language"))
+    });
+    if json && !varies {
+        headers.append(header::VARY, HeaderValue::from_static("accept-language"));
+    }
+    response
 }
 
 /// The language of the request being handled (English outside of one).

@@ -3,6 +3,7 @@
 use super::AppState;
 use super::error::{ApiError, ApiResult};
 use super::extract::{Acting, AppPath, AppQuery};
+use super::locale;
 use super::samples::{SampleFormat, Selection, render};
 use crate::export::CsvFormat;
 use crate::model::channels::Channel;
@@ -253,7 +254,10 @@ pub async fn list_runs(
         .flatten();
     if format == SampleFormat::Json {
         return Ok(Json(RunPage {
-            runs: runs.iter().map(RunView::listed).collect(),
+            runs: runs
+                .iter()
+                .map(|r| RunView::listed(r, locale::current()))
+                .collect(),
             next_cursor,
         })
         .into_response());
@@ -289,7 +293,7 @@ pub async fn get_run(
     AppPath(id): AppPath,
 ) -> ApiResult<Json<RunView>> {
     let run = state.service.run(&actor, &RunId::from_client(&id)).await?;
-    Ok(Json(RunView::from(&run)))
+    Ok(Json(RunView::of(&run, locale::current())))
 }
 
 /// Deletes a run with its samples and job.

@@ -3,6 +3,7 @@
 use super::error::{ApiError, ApiResult};
 use super::extract::{Acting, AppJson, AppQuery};
 use super::idempotency::{IdempotencyKey, KeyHeader};
+use super::locale;
 use super::{AppState, located};
 use crate::service::Submit;
 use crate::wire::simulation::SimulationRequest;
@@ -67,7 +68,7 @@ pub async fn create_simulation(
     Ok(created_or_accepted(
         done.finished,
         &location,
-        RunView::from(&done.value),
+        RunView::of(&done.value, locale::current()),
     ))
 }
 

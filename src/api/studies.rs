@@ -3,6 +3,7 @@
 
 use super::AppState;
 use super::error::{ApiError, ApiResult};
+use super::locale;
 use super::runs::{DEFAULT_LIMIT, MAX_LIMIT, decode_cursor, encode_cursor};
 use crate::service::Actor;
 use crate::store::{JobKind, JobStatus, StudyFilter};
@@ -77,7 +78,10 @@ pub(super) async fn list(
         .then(|| jobs.last().map(|j| encode_cursor(j.seq())))
         .flatten();
     Ok(StudyPage {
-        studies: jobs.iter().map(StudyView::from).collect(),
+        studies: jobs
+            .iter()
+            .map(|j| StudyView::of(j, locale::current()))
+            .collect(),
         next_cursor,
     })
 }

@@ -4,6 +4,7 @@ use super::AppState;
 use super::error::ApiResult;
 use super::extract::{Acting, AppJson, AppPath, AppQuery};
 use super::idempotency::{IdempotencyKey, KeyHeader};
+use super::locale;
 use super::samples::{SampleFormat, download_name};
 use super::simulations::{WaitQuery, created_or_accepted, parse_wait};
 use crate::export::columns_csv;
@@ -39,7 +40,7 @@ pub async fn create_sweep(
         retry: key.retry("sweeps", &request),
     };
     let done = state.service.sweep(&actor, request, &how).await?;
-    let view = StudyView::from(&done.value);
+    let view = StudyView::of(&done.value, locale::current());
     let location = view.links.get("self").cloned().unwrap_or_default();
     Ok(created_or_accepted(done.finished, &location, view))
 }
@@ -86,7 +87,7 @@ pub async fn get_sweep(
         .await?;
     let csv = super::csv::decimal(q.decimal.as_deref())?;
     if q.format != Some(SampleFormat::Csv) {
-        return Ok(Json(StudyView::from(&job)).into_response());
+        return Ok(Json(StudyView::of(&job, locale::current())).into_response());
     }
     let table = sweep_table(&job)?;
     let columns: Vec<(&str, &[f64])> = table

@@ -735,6 +735,16 @@ pub const PT_BR: &[Entry] = &[
         "the job has already {status}",
         "a tarefa já {status|succeeded:foi concluída|failed:falhou|cancelled:foi cancelada}",
     ),
+    // ---- Why a job did not succeed (its `error` and `problem`) ---------------------------
+    entry("cancelled by request", "cancelada a pedido"),
+    entry(
+        "the job's {budget} budget is exhausted: it needs at least {needed} {unit}, the limit is {limit}; the job was stopped. Ask for less (a shorter run, fewer free parameters, tighter bounds or better start values), or raise the limit with `serve {flag}`",
+        "a tarefa esgotou sua cota de {budget|steps:passos|evaluations:avaliações|memory:memória|wall_time:tempo} e foi interrompida: ela precisa de pelo menos {needed} {unit|integrator steps:passos do integrador|model evaluations:avaliações do modelo|bytes:bytes|seconds:segundos}, e o limite é {limit}. Peça menos (uma simulação mais curta, menos parâmetros livres, limites mais estreitos ou valores iniciais melhores) ou aumente o limite com `serve {flag}`",
+    ),
+    entry(
+        "the experiment of this fit is no longer stored",
+        "o experimento deste ajuste não está mais armazenado",
+    ),
 ];
 
 #[cfg(test)]

@@ -5,6 +5,7 @@
 //! both: `error` is always the human detail, `problem` the document, with the code
 //! `job_failed` or `job_cancelled` when the stored text has none.
 
+use crate::i18n::{Language, translate};
 use crate::model::budget::{Exceeded, Resource};
 use serde::{Deserialize, Serialize};
 
@@ -17,7 +18,7 @@ pub struct JobProblem {
     /// Stable machine code: `budget_exceeded`, `job_failed` or `job_cancelled`.
     pub code: String,
     pub title: String,
-    /// In English.
+    /// In the request's language where the catalogue has the message, else in English.
     pub detail: String,
     /// The budget that ran out (`budget_exceeded`): `steps`, `evaluations`, `memory`
     /// or `wall_time`.
@@ -79,6 +80,16 @@ impl JobProblem {
         }
     }
 
+    /// The problem with its detail in `language`, where the catalogue has the message
+    /// (the detail stays as written otherwise; codes, titles and numbers never change).
+    #[must_use]
+    pub fn in_language(mut self, language: Language) -> Self {
+        if let Some(detail) = translate(&self.detail, language) {
+            self.detail = detail;
+        }
+        self
+    }
+
     /// The text stored as the job's error.
     #[must_use]
     pub fn encode(&self) -> String {
@@ -129,5 +140,36 @@ mod tests {
             ("job_failed", "the experiment is gone")
         );
         assert_eq!(JobProblem::decode("{not json", true).code, "job_cancelled");
+    }
+
+    #[test]
+    fn every_budget_problem_reads_in_portuguese_with_its_numbers_and_setting() {
+        let resources = [
+            (Resource::Steps, "passos do integrador"),
+            (Resource::Evaluations, "avaliações do modelo"),
+            (Resource::Memory, "bytes"),
+            (Resource::WallTime, "segundos"),
+        ];
+        for (resource, unit) in resources {
+            let e = Exceeded {
+                resource,
+                limit: 1_000,
+                needed: 1_234,
+            };
+            let english = JobProblem::budget_exceeded(&e);
+            let pt = english.clone().in_language(Language::PtBr);
+            assert!(pt.detail.starts_with("a tarefa esgotou"), "{}", pt.detail);
+            assert!(pt.detail.contains(&format!("1234 {unit}")), "{}", pt.detail);
+            assert!(pt.detail.contains("o limite é 1000"), "{}", pt.detail);
+            assert!(pt.detail.contains(setting(resource)), "{}", pt.detail);
+            assert_eq!(
+                (&pt.code, &pt.title, pt.needed),
+                (&english.code, &english.title, english.needed)
+            );
+            assert_eq!(english.clone().in_language(Language::En), english);
+        }
+        // A message the catalogue lacks stays as written.
+        let plain = JobProblem::decode("an unforeseen reason", false);
+        assert_eq!(plain.clone().in_language(Language::PtBr), plain);
     }
 }

@@ -4,6 +4,7 @@
 use super::excitation::excitation_summary;
 use super::job_problem::JobProblem;
 use crate::export::{Cell, CsvFormat, records_csv};
+use crate::i18n::Language;
 use crate::model::channels::Channel;
 use crate::model::params::ParamSet;
 use crate::store::{
@@ -135,22 +136,22 @@ fn json<T: Serialize>(value: &T) -> Option<Value> {
     serde_json::to_value(value).ok()
 }
 
-impl From<&StoredRun> for RunView {
-    fn from(run: &StoredRun) -> Self {
-        Self::of(run, false)
-    }
-}
-
 impl RunView {
+    /// A run as its resource shows it, its error in `language` where the catalogue has it.
+    #[must_use]
+    pub fn of(run: &StoredRun, language: Language) -> Self {
+        Self::build(run, false, language)
+    }
+
     /// A run as a list shows it: its excitation summarised ([`excitation_summary`]), so
     /// a run with a long road profile costs the list a few bytes; the run resource has it
     /// whole.
     #[must_use]
-    pub fn listed(run: &StoredRun) -> Self {
-        Self::of(run, true)
+    pub fn listed(run: &StoredRun, language: Language) -> Self {
+        Self::build(run, true, language)
     }
 
-    fn of(run: &StoredRun, summary: bool) -> Self {
+    fn build(run: &StoredRun, summary: bool, language: Language) -> Self {
         let base = format!("/api/v1/runs/{}", run.id);
         let mut links = BTreeMap::from([("self", base.clone())]);
         links.insert("samples", format!("{base}/samples"));
@@ -191,7 +192,7 @@ impl RunView {
                 (Some(e.duration_s), e.sample_rate_hz)
             }
         };
-        let problem = problem_of(run.error.as_deref(), run.status);
+        let problem = problem_of(run.error.as_deref(), run.status, language);
         let job = run.job.as_ref().map(|j| {
             links.insert("job", format!("/api/v1/jobs/{}", j.id));
             JobRefView {
@@ -295,9 +296,10 @@ pub fn runs_csv(runs: &[StoredRun], format: CsvFormat) -> String {
     records_csv(&RUNS_CSV_COLUMNS, rows, format)
 }
 
-/// The problem document of a stored error.
-fn problem_of(error: Option<&str>, status: JobStatus) -> Option<JobProblem> {
-    error.map(|e| JobProblem::decode(e, status == JobStatus::Cancelled))
+/// The problem document of a stored error, its detail in `language` where the catalogue
+/// has it.
+fn problem_of(error: Option<&str>, status: JobStatus, language: Language) -> Option<JobProblem> {
+    error.map(|e| JobProblem::decode(e, status == JobStatus::Cancelled).in_language(language))
 }
 
 /// The human detail of a stored error: the problem's detail when it was stored as one.
@@ -331,9 +333,11 @@ pub struct JobView {
     pub links: BTreeMap<&'static str, String>,
 }
 
-impl From<&StoredJob> for JobView {
-    fn from(j: &StoredJob) -> Self {
-        let problem = problem_of(j.error.as_deref(), j.status);
+impl JobView {
+    /// A job, its error in `language` where the catalogue has it.
+    #[must_use]
+    pub fn of(j: &StoredJob, language: Language) -> Self {
+        let problem = problem_of(j.error.as_deref(), j.status, language);
         let mut links = BTreeMap::from([("self", format!("/api/v1/jobs/{}", j.id))]);
         if let Some(run) = &j.run_id {
             links.insert("run", format!("/api/v1/runs/{run}"));
@@ -381,9 +385,11 @@ pub struct StudyView {
     pub links: BTreeMap<&'static str, String>,
 }
 
-impl From<&StoredJob> for StudyView {
-    fn from(j: &StoredJob) -> Self {
-        let problem = problem_of(j.error.as_deref(), j.status);
+impl StudyView {
+    /// A fit or sweep, its error in `language` where the catalogue has it.
+    #[must_use]
+    pub fn of(j: &StoredJob, language: Language) -> Self {
+        let problem = problem_of(j.error.as_deref(), j.status, language);
         let collection = j.kind.collection().unwrap_or("jobs");
         let mut links = BTreeMap::from([
             ("self", format!("/api/v1/{collection}/{}", j.id)),

@@ -116,6 +116,7 @@ async fn every_catalogue_entry_translates_a_message_the_server_writes() {
     super::limits_cases::check(&mut report).await;
     super::class_cases::check(&mut report).await;
     super::connection_cases::check(&mut report).await;
+    super::job_cases::check(&mut report).await;
     let unprovoked: [(&str, MakeError); 9] = [
         ("a locked database", || ApiError::from(StoreError::Busy)),
         ("a database out of reach", || {
