@@ -153,7 +153,7 @@ impl GridWave {
         let omega = std::f64::consts::TAU * frequency_hz;
         let n = tb.z.len();
         let (mut sin, mut cos) = (Vec::with_capacity(n), Vec::with_capacity(n));
-        for_each_phasor_block(n, omega * tb.dt, omega * tb.t0, |_, s, c| {
+        for_each_phasor_block(0..n, omega * tb.dt, omega * tb.t0, |_, s, c| {
             sin.extend_from_slice(s);
             cos.extend_from_slice(c);
         });

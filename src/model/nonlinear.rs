@@ -17,7 +17,7 @@
 //! it was integrated with ([`integrated_road_velocity`]).
 
 use super::budget::{Exceeded, Meter, Resource};
-use super::channels::SimulatedSeries;
+use super::channels::{SimulatedSeries, held_road_slope};
 use super::dopri::{Dopri5, DopriError, SampleCursor, System, Tolerances};
 use super::excitation::Excitation;
 use super::force::ForceLaw;
@@ -26,7 +26,7 @@ use super::smooth_road::SmoothRoad;
 use super::spec::SimSpec;
 use super::terms::Terms;
 use super::{STATES, V_S, V_U};
-use std::ops::ControlFlow;
+use std::ops::{ControlFlow, Range};
 
 /// Samples between two calls of the progress callback.
 const PROGRESS_EVERY: usize = 1 << 14;
@@ -89,15 +89,45 @@ impl<R: SegmentRoad> System<STATES> for Bench<R> {
     }
 }
 
-/// The road velocity [m/s] on `grid` that the engine chosen for `terms` integrates, when
-/// it is not the slope of the held samples: the smooth roads of the adaptive integrator.
-/// Empty otherwise. (For [`SimulatedSeries::z_r_dot`] of a run rebuilt from storage.)
+/// The road velocity [m/s] on the samples `rows` of `grid` that the engine chosen for
+/// `terms` integrates, when it is not the slope of the held samples: the smooth roads of
+/// the adaptive integrator. Empty otherwise. (For [`SimulatedSeries::z_r_dot`] of a run,
+/// or a part of one, rebuilt from storage.)
 #[must_use]
-pub fn integrated_road_velocity(excitation: &Excitation, grid: &Grid, terms: &Terms) -> Vec<f64> {
+pub fn integrated_road_velocity(
+    excitation: &Excitation,
+    grid: &Grid,
+    rows: Range<usize>,
+    terms: &Terms,
+) -> Vec<f64> {
     if terms.is_linear() {
         return Vec::new();
     }
-    SmoothRoad::of(excitation, grid).map_or_else(Vec::new, |road| road.velocity_samples(grid))
+    SmoothRoad::of(excitation, grid).map_or_else(Vec::new, |road| road.velocity_samples(grid, rows))
+}
+
+/// The road `z_r` [m] on the samples `rows` of `grid`, and its velocity [m/s] when a part
+/// of the run is asked for: the same, bit for bit, as those rows of the whole run. The
+/// velocity is [`integrated_road_velocity`], or for a held road the slope
+/// [`held_road_slope`] gives, read from the samples either side of the rows. For the
+/// whole run a held road's velocity is left empty (the series takes the slope itself).
+#[must_use]
+pub fn road_in_rows(
+    excitation: &Excitation,
+    grid: &Grid,
+    rows: Range<usize>,
+    terms: &Terms,
+) -> (Vec<f64>, Vec<f64>) {
+    let velocity = integrated_road_velocity(excitation, grid, rows.clone(), terms);
+    let whole = rows.start == 0 && rows.end == grid.n_samples;
+    if !velocity.is_empty() || whole || rows.is_empty() {
+        return (excitation.sample_rows(grid, rows), velocity);
+    }
+    let around = rows.start.saturating_sub(1)..(rows.end + 1).min(grid.n_samples);
+    let z_r = excitation.sample_rows(grid, around.clone());
+    let slope = held_road_slope(&z_r, grid.sample_rate_hz);
+    let part = rows.start - around.start..rows.end - around.start;
+    (z_r[part.clone()].to_vec(), slope[part].to_vec())
 }
 
 /// Simulates `spec` with `terms` by adaptive integration on the spec's grid. `control` is
@@ -199,7 +229,7 @@ pub fn simulate(
         v_u,
         z_s,
         v_s,
-        z_r_dot: smooth.map_or_else(Vec::new, |road| road.velocity_samples(&grid)),
+        z_r_dot: smooth.map_or_else(Vec::new, |road| road.velocity_samples(&grid, 0..n)),
         params: spec.params,
         terms: *terms,
         sample_rate_hz: fs,
@@ -324,7 +354,7 @@ mod tests {
             let exact = SmoothRoad::of(&road, &coarse_grid(&coarse)).unwrap();
             assert_eq!(
                 coarse.z_r_dot,
-                exact.velocity_samples(&coarse_grid(&coarse))
+                exact.velocity_samples(&coarse_grid(&coarse), 0..coarse.n_samples)
             );
         }
     }
@@ -470,6 +500,67 @@ mod tests {
                     prop_assert!(e.is_finite());
                     prop_assert!(e <= previous * (1.0 + 1e-7) + 1e-12, "energy rose at {}: {} -> {}", k, previous, e);
                     previous = e;
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn a_window_of_the_road_is_its_rows_of_the_whole_run_bit_for_bit() {
+        let grid = Grid {
+            n_samples: 1_003,
+            sample_rate_hz: 100.0,
+        };
+        let t_s: Vec<f64> = (0..40).map(|k| f64::from(k) * 0.27).collect();
+        let z_r_m: Vec<f64> = (0..40).map(|k| 0.01 * f64::from(k % 7) - 0.02).collect();
+        let kinds = [
+            serde_json::json!({"kind": "none"}),
+            serde_json::json!({"kind": "release", "displacement_m": 0.01}),
+            serde_json::json!({"kind": "step", "amplitude_m": 0.01, "t0_s": 2.345}),
+            serde_json::json!({"kind": "harmonic", "amplitude_m": 0.01, "frequency_hz": 2.9,
+                "phase_deg": 30}),
+            serde_json::json!({"kind": "cam", "rpm": 150, "lift_m": 0.02, "lobes": 2}),
+            serde_json::json!({"kind": "chirp", "amplitude_m": 0.004, "f_start_hz": 0.5,
+                "f_end_hz": 12, "sweep": "log"}),
+            serde_json::json!({"kind": "bump", "height_m": 0.02, "length_m": 0.3,
+                "speed_m_s": 1.5, "t0_s": 3.0}),
+            serde_json::json!({"kind": "road", "class": "C", "speed_m_s": 2.0, "seed": 7,
+                "length_scale": 0.1}),
+            serde_json::json!({"kind": "profile", "t_s": t_s, "z_r_m": z_r_m}),
+        ];
+        let friction = Terms {
+            f_c_s: 0.4,
+            ..Terms::NONE
+        };
+        let windows = [
+            0..1,
+            0..256,
+            3..300,
+            255..257,
+            256..512,
+            511..1_003,
+            700..701,
+            1_002..1_003,
+            1_003..1_003,
+        ];
+        let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+        for kind in kinds {
+            let e: Excitation = serde_json::from_value(kind.clone()).expect("an excitation");
+            for terms in [Terms::NONE, friction] {
+                let z_r = e.sample(&grid);
+                let mut velocity = integrated_road_velocity(&e, &grid, 0..grid.n_samples, &terms);
+                if velocity.is_empty() {
+                    velocity = held_road_slope(&z_r, grid.sample_rate_hz);
+                }
+                for rows in windows.clone() {
+                    let (part, part_velocity) = road_in_rows(&e, &grid, rows.clone(), &terms);
+                    let what = format!("{kind} {rows:?} linear {}", terms.is_linear());
+                    assert_eq!(bits(&part), bits(&z_r[rows.clone()]), "z_r of {what}");
+                    assert_eq!(
+                        bits(&part_velocity),
+                        bits(&velocity[rows]),
+                        "velocity of {what}"
+                    );
                 }
             }
         }

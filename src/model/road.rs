@@ -18,6 +18,7 @@ use rand_chacha::ChaCha8Rng;
 use rand_core::{RngCore, SeedableRng};
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
+use std::ops::Range;
 
 /// Number of logarithmic frequency bands in a generated road.
 pub const BANDS: usize = 256;
@@ -95,10 +96,11 @@ fn components(class: RoadClass, seed: u64) -> Vec<Component> {
         .collect()
 }
 
-/// Samples the road under the wheel on `grid` [m].
+/// Samples the road under the wheel on the samples `rows` of `grid` [m] (each sample the
+/// same, bit for bit, whatever the rows).
 #[must_use]
-pub fn road_profile(road: &Road, grid: &Grid) -> Vec<f64> {
-    let mut out = vec![0.0; grid.n_samples];
+pub fn road_profile(road: &Road, grid: &Grid, rows: Range<usize>) -> Vec<f64> {
+    let mut out = vec![0.0; rows.len()];
     let s = road.length_scale;
     for c in components(road.class, road.seed) {
         let f_hz = c.n_cycles_per_m * road.speed_m_s / s;
@@ -107,6 +109,7 @@ pub fn road_profile(road: &Road, grid: &Grid) -> Vec<f64> {
         }
         add_sine(
             &mut out,
+            rows.start,
             s * c.amplitude_m,
             2.0 * PI * f_hz / grid.sample_rate_hz,
             c.phase_rad + PI / 2.0,
@@ -134,7 +137,7 @@ mod tests {
             n_samples: 2_000_001,
             sample_rate_hz: 1000.0,
         };
-        let z = road_profile(&road(RoadClass::C, 7), &grid);
+        let z = road_profile(&road(RoadClass::C, 7), &grid, 0..grid.n_samples);
         let mean = z.iter().sum::<f64>() / z.len() as f64;
         let var = z.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / z.len() as f64;
         // ∫ G0·(n/n0)^-2 dn over [N_MIN, N_MAX] = G0·n0²·(1/N_MIN − 1/N_MAX).
@@ -148,9 +151,15 @@ mod tests {
             n_samples: 1000,
             sample_rate_hz: 100.0,
         };
-        let a = road_profile(&road(RoadClass::B, 1), &grid);
-        assert_eq!(a, road_profile(&road(RoadClass::B, 1), &grid));
-        assert_ne!(a, road_profile(&road(RoadClass::B, 2), &grid));
+        let a = road_profile(&road(RoadClass::B, 1), &grid, 0..grid.n_samples);
+        assert_eq!(
+            a,
+            road_profile(&road(RoadClass::B, 1), &grid, 0..grid.n_samples)
+        );
+        assert_ne!(
+            a,
+            road_profile(&road(RoadClass::B, 2), &grid, 0..grid.n_samples)
+        );
     }
 
     #[test]
@@ -165,14 +174,14 @@ mod tests {
             n_samples: 500,
             sample_rate_hz: 200.0,
         };
-        let full = road_profile(&road(RoadClass::D, 3), &full_grid);
+        let full = road_profile(&road(RoadClass::D, 3), &full_grid, 0..full_grid.n_samples);
         let bench = Road {
             speed_m_s: 2.0,
             length_scale: 0.1,
             ..road(RoadClass::D, 3)
         };
         // Same time history scaled by 0.1: distance/scale over time is the same.
-        let scaled = road_profile(&bench, &full_grid);
+        let scaled = road_profile(&bench, &full_grid, 0..full_grid.n_samples);
         for (a, b) in full.iter().zip(&scaled) {
             assert!((a * 0.1 - b).abs() < 1e-12);
         }

@@ -14,6 +14,7 @@ use super::grid::Grid;
 use super::oscillator::add_sine;
 use super::trig::sin_cos;
 use std::f64::consts::PI;
+use std::ops::Range;
 
 /// A road `z_r(t)` [m] known in closed form, with its velocity.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -85,9 +86,10 @@ impl SmoothRoad {
         }
     }
 
-    /// `ż_r` on every sample of `grid` [m/s].
+    /// `ż_r` on the samples `rows` of `grid` [m/s] (each sample the same, bit for bit,
+    /// whatever the rows).
     #[must_use]
-    pub fn velocity_samples(&self, grid: &Grid) -> Vec<f64> {
+    pub fn velocity_samples(&self, grid: &Grid, rows: Range<usize>) -> Vec<f64> {
         match self {
             // A·ω·cos θ = A·ω·sin(θ + π/2), by the sampled-sinusoid recurrence.
             Self::Sine {
@@ -96,16 +98,17 @@ impl SmoothRoad {
                 phase_rad,
                 ..
             } => {
-                let mut out = vec![0.0; grid.n_samples];
+                let mut out = vec![0.0; rows.len()];
                 add_sine(
                     &mut out,
+                    rows.start,
                     amplitude_m * omega_rad_s,
                     omega_rad_s / grid.sample_rate_hz,
                     phase_rad + PI / 2.0,
                 );
                 out
             }
-            Self::Chirp { .. } => (0..grid.n_samples)
+            Self::Chirp { .. } => rows
                 .map(|k| self.at(k as f64 / grid.sample_rate_hz).1)
                 .collect(),
         }
@@ -180,7 +183,11 @@ mod tests {
         let grid = grid();
         for e in smooth_kinds() {
             let road = SmoothRoad::of(&e, &grid).unwrap();
-            for (k, v) in road.velocity_samples(&grid).iter().enumerate() {
+            for (k, v) in road
+                .velocity_samples(&grid, 0..grid.n_samples)
+                .iter()
+                .enumerate()
+            {
                 let (_, exact) = road.at(k as f64 / grid.sample_rate_hz);
                 assert!((v - exact).abs() < 1e-13, "{e:?} at {k}: {v} vs {exact}");
             }

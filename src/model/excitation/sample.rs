@@ -10,17 +10,25 @@ use crate::model::grid::Grid;
 use crate::model::oscillator::add_sine;
 use crate::model::road::road_profile;
 use std::f64::consts::PI;
+use std::ops::Range;
 
 impl Excitation {
     /// Samples z_r on `grid` [m].
     #[must_use]
     pub fn sample(&self, grid: &Grid) -> Vec<f64> {
-        let n = grid.n_samples;
+        self.sample_rows(grid, 0..grid.n_samples)
+    }
+
+    /// Samples z_r on the samples `rows` of `grid` [m]: the same values, bit for bit, as
+    /// those rows of [`Self::sample`] (a random road is still one draw over the run).
+    #[must_use]
+    pub fn sample_rows(&self, grid: &Grid, rows: Range<usize>) -> Vec<f64> {
         let fs = grid.sample_rate_hz;
         let time = |k: usize| k as f64 / fs;
+        let (first, n) = (rows.start, rows.len());
         match self {
             Self::None | Self::Release(_) => vec![0.0; n],
-            Self::Step(s) => (0..n)
+            Self::Step(s) => rows
                 .map(|k| {
                     if time(k) >= s.t0_s {
                         s.amplitude_m
@@ -33,6 +41,7 @@ impl Excitation {
                 let mut out = vec![0.0; n];
                 add_sine(
                     &mut out,
+                    first,
                     h.amplitude_m,
                     2.0 * PI * h.frequency_hz / fs,
                     h.phase_deg.to_radians(),
@@ -44,16 +53,15 @@ impl Excitation {
                 let mut out = vec![half; n];
                 let omega = 2.0 * PI * c.rpm / 60.0 * f64::from(c.lobes);
                 // −cos(x) = sin(x − π/2).
-                add_sine(&mut out, half, omega / fs, -PI / 2.0);
+                add_sine(&mut out, first, half, omega / fs, -PI / 2.0);
                 out
             }
             Self::Chirp(c) => {
                 let span = grid.duration_s().max(f64::MIN_POSITIVE);
-                (0..n)
-                    .map(|k| c.amplitude_m * c.phase(time(k), span).0.sin())
+                rows.map(|k| c.amplitude_m * c.phase(time(k), span).0.sin())
                     .collect()
             }
-            Self::Bump(b) => (0..n)
+            Self::Bump(b) => rows
                 .map(|k| {
                     let x = (time(k) - b.t0_s) * b.speed_m_s;
                     if (0.0..=b.length_m).contains(&x) {
@@ -63,8 +71,8 @@ impl Excitation {
                     }
                 })
                 .collect(),
-            Self::Road(r) => road_profile(r, grid),
-            Self::Profile(p) => interpolate_profile(p, grid),
+            Self::Road(r) => road_profile(r, grid, rows),
+            Self::Profile(p) => interpolate_profile(p, grid, rows),
         }
     }
 }
@@ -99,26 +107,31 @@ impl Chirp {
     }
 }
 
-fn interpolate_profile(p: &Profile, grid: &Grid) -> Vec<f64> {
-    let mut seg = 0;
-    (0..grid.n_samples)
-        .map(|k| {
-            let t = k as f64 / grid.sample_rate_hz;
-            let last = p.t_s.len() - 1;
-            if t <= p.t_s[0] {
-                return p.z_r_m[0];
-            }
-            if t >= p.t_s[last] {
-                return p.z_r_m[last];
-            }
-            while p.t_s[seg + 1] < t {
-                seg += 1;
-            }
-            let (t0, t1) = (p.t_s[seg], p.t_s[seg + 1]);
-            let w = (t - t0) / (t1 - t0);
-            p.z_r_m[seg] + w * (p.z_r_m[seg + 1] - p.z_r_m[seg])
-        })
-        .collect()
+fn interpolate_profile(p: &Profile, grid: &Grid, rows: Range<usize>) -> Vec<f64> {
+    // The segment of the first sample's time, as a walk from the profile's start finds it.
+    let t_first = rows.start as f64 / grid.sample_rate_hz;
+    let mut seg = p
+        .t_s
+        .partition_point(|t| *t < t_first)
+        .saturating_sub(1)
+        .min(p.t_s.len().saturating_sub(2));
+    rows.map(|k| {
+        let t = k as f64 / grid.sample_rate_hz;
+        let last = p.t_s.len() - 1;
+        if t <= p.t_s[0] {
+            return p.z_r_m[0];
+        }
+        if t >= p.t_s[last] {
+            return p.z_r_m[last];
+        }
+        while p.t_s[seg + 1] < t {
+            seg += 1;
+        }
+        let (t0, t1) = (p.t_s[seg], p.t_s[seg + 1]);
+        let w = (t - t0) / (t1 - t0);
+        p.z_r_m[seg] + w * (p.z_r_m[seg + 1] - p.z_r_m[seg])
+    })
+    .collect()
 }
 
 #[cfg(test)]

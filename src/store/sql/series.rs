@@ -1,12 +1,12 @@
 //! Reading a run's samples back: the stored channels, and for a simulation the road
 //! regenerated from its excitation (it is never stored) with the velocity its engine
-//! integrated.
+//! integrated, for a window only on the window's rows.
 
 use super::Backend;
 use super::runs::get_run_channels;
-use crate::model::channels::{Channel, SimulatedSeries, held_road_slope};
+use crate::model::channels::{Channel, SimulatedSeries};
 use crate::model::grid::TimeWindow;
-use crate::model::nonlinear::integrated_road_velocity;
+use crate::model::nonlinear::road_in_rows;
 use crate::model::series::{MeasuredSeries, RunSeries};
 use crate::store::StoreError;
 use crate::store::run::{RunSource, StoredRun};
@@ -67,21 +67,10 @@ impl Backend {
                 StoreError::Corrupt(format!("simulation {} was read without its profile", run.id))
             })?;
             let (grid, terms) = (source.spec.grid(), source.terms);
-            let whole = rows.len() == grid.n_samples;
             let part = rows.clone();
-            // The road is regenerated whole (a random road is one draw over the run) and
-            // cut to the window with its velocity.
+            // Only the window's rows of the road are regenerated.
             let (z_r, velocity) = tokio::task::spawn_blocking(move || {
-                let z_r = excitation.sample(&grid);
-                let mut velocity = integrated_road_velocity(&excitation, &grid, &terms);
-                if whole {
-                    return (z_r, velocity);
-                }
-                if velocity.is_empty() {
-                    velocity = held_road_slope(&z_r, grid.sample_rate_hz);
-                }
-                let cut = |v: &[f64]| v.get(part.clone()).map(<[f64]>::to_vec);
-                (cut(&z_r).unwrap_or_default(), cut(&velocity).unwrap_or_default())
+                road_in_rows(&excitation, &grid, part, &terms)
             })
             .await
             .map_err(|e| StoreError::Corrupt(format!("road regeneration failed: {e}")))?;
