@@ -229,6 +229,13 @@ impl App {
         if moved > 0 {
             tracing::info!(moved, "kept the road profiles of earlier runs apart");
         }
+        let moved = crate::jobs::move_earlier_profiles(&store).await?;
+        if moved > 0 {
+            tracing::info!(
+                moved,
+                "kept the road profiles of earlier fits and sweeps apart"
+            );
+        }
         if !addr.ip().is_loopback() && !config.allowed_hosts.has_names() {
             tracing::info!(
                 "serving {addr}: requests naming it by IP address or localhost are answered; \

@@ -26,7 +26,7 @@ mod thread;
 
 pub use chunks::DEFAULT_CHUNK_WORK;
 use spec::queued_spec;
-pub use spec::{FitJob, JobSpec, Submission};
+pub use spec::{FitJob, JobSpec, Submission, move_earlier_profiles};
 
 use crate::model::budget::Budget;
 use crate::model::spec::DEFAULT_MAX_SAMPLES;

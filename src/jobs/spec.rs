@@ -9,13 +9,14 @@
 //! A fit's or sweep's road profile (its `excitation`, or its base's) is kept apart, as a
 //! run's is: the queue row holds a stub in its place (`kind`, `points`, `duration_s`) and
 //! the store keeps the samples in `profiles` ([`JobSpec::take_profile`]); the job gets it
-//! back when it runs ([`JobSpec::restore_profile`]). A million-point profile is then 16 MB
+//! back when it runs ([`JobSpec::restore_profile`]); jobs queued before, their profile
+//! whole, are moved apart when the server starts ([`move_earlier_profiles`]). A million-point profile is then 16 MB
 //! of blobs stored once instead of tens of megabytes of JSON in the row, which every
 //! chunk of a sweep read again.
 
 use crate::model::excitation::{Excitation, Profile};
 use crate::model::spec::Simulation;
-use crate::store::{JobKind, StoreError};
+use crate::store::{JobKind, Store, StoreError};
 use crate::wire::fit::FitRequest;
 use crate::wire::sweep::SweepRequest;
 use serde::{Deserialize, Serialize};
@@ -59,6 +60,32 @@ pub async fn queued_spec(submission: &Submission) -> Result<(String, Option<Prof
     })
     .await
     .map_err(|e| StoreError::Corrupt(format!("writing a job's spec failed: {e}")))?
+}
+
+/// Keeps apart the road profiles of the fits and sweeps queued before they were (their
+/// spec holding the profile whole), one job at a time; returns how many it moved.
+///
+/// # Errors
+/// Database errors.
+pub async fn move_earlier_profiles(store: &Store) -> Result<usize, StoreError> {
+    let mut moved = 0;
+    for id in store.jobs_with_whole_profiles().await? {
+        let Some(text) = store.job_spec(&id).await? else {
+            continue;
+        };
+        // A spec this version cannot read is left as it is; its job fails when it runs.
+        let Ok(mut spec) = JobSpec::decode(&text) else {
+            continue;
+        };
+        let Some(profile) = spec.take_profile() else {
+            continue;
+        };
+        store
+            .keep_job_profile_apart(&id, &spec.encode()?, &profile)
+            .await?;
+        moved += 1;
+    }
+    Ok(moved)
 }
 
 /// A fit: the request as validated against its experiment, and that run's name and tags

@@ -344,6 +344,24 @@ interface! {
     /// # Errors
     /// Database errors; [`StoreError::Corrupt`] for a stored excitation that is not one.
     pub async fn move_earlier_profiles(&self) -> Result<usize, StoreError>;
+    /// The fits and sweeps whose spec holds a road profile whole (queued before their
+    /// profiles were kept apart), oldest first.
+    ///
+    /// # Errors
+    /// Database errors.
+    pub async fn jobs_with_whole_profiles(&self) -> Result<Vec<JobId>, StoreError>;
+    /// The spec of job `id` as stored; `None` when there is no such job.
+    ///
+    /// # Errors
+    /// Database errors.
+    pub async fn job_spec(&self, id: &JobId) -> Result<Option<String>, StoreError>;
+    /// Keeps the road profile of job `id` apart, as a new fit's or sweep's is: stores
+    /// `profile` in `profiles` and `spec` (with the profile's stub in its place) with the
+    /// reference to it, unless the job has one already.
+    ///
+    /// # Errors
+    /// Database errors.
+    pub async fn keep_job_profile_apart(&self, id: &JobId, spec: &str, profile: &Profile) -> Result<(), StoreError>;
 
     // series
     /// Loads from storage what reading `channels` of `run` needs, as the run's kind of

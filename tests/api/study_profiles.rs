@@ -120,3 +120,44 @@ async fn a_fit_of_a_road_driven_track_reads_its_profile_back_and_finds_the_bench
     assert!((estimate("k_s") / 200.0 - 1.0).abs() < 0.01, "{body}");
     assert!((estimate("c_s") / 8.0 - 1.0).abs() < 0.01, "{body}");
 }
+
+#[tokio::test]
+async fn a_sweeps_profile_stored_whole_by_an_earlier_version_is_moved_apart_at_the_next_start() {
+    let app = spawn_app_with(|c| c.workers = 0).await;
+    let base = json!({"params": table1(), "excitation": profile(3_000, 0.01), "duration_s": 2,
+        "sample_rate_hz": 500});
+    let sweep = json!({"base": base, "vary": {"k_s": [100, 200]}, "store_traces": [1]});
+    let (status, queued) = app.post_json("/api/v1/sweeps", &sweep).await;
+    assert_eq!(status, 202, "{queued}");
+    let id = queued["id"].as_str().unwrap().to_string();
+    let database = app.database.clone();
+    let dir = app.stop().await;
+    // The row as a version before `jobs.profile_digest` wrote it: the profile whole.
+    let request = serde_json::from_value(sweep.clone()).expect("a sweep request");
+    let whole = quartercar::jobs::JobSpec::Sweep(Box::new(request))
+        .encode()
+        .unwrap();
+    assert!(
+        whole.contains(r#"{"kind":"profile","t_s":"#),
+        "{}",
+        &whole[..200]
+    );
+    let old_row =
+        format!("update jobs set spec = '{whole}', profile_digest = null where id = '{id}'");
+    crate::helpers::raw_rows::<(i64,)>(&database, &old_row).await;
+    crate::helpers::raw_rows::<(i64,)>(&database, "delete from profiles").await;
+    let app = crate::helpers::start_app_at_database(dir, &database, |_| ()).await;
+    let kept = "select count(*) from jobs where profile_digest is not null \
+                and length(spec) < 1000";
+    assert_eq!(app.count(kept).await, 1);
+    let done = app.follow(queued["links"]["self"].as_str().unwrap()).await;
+    assert_eq!(done["status"], "succeeded", "{done}");
+    // The trace was driven by the profile the row held.
+    let trace = done["result"]["traces"][0]["run"]
+        .as_str()
+        .expect("a trace");
+    let (status, run) = app.get_json(&format!("/api/v1/runs/{trace}")).await;
+    assert_eq!(status, 200, "{run}");
+    assert_eq!(run["excitation"], base["excitation"]);
+    assert_eq!(app.count("select count(*) from profiles").await, 1);
+}

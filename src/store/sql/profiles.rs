@@ -4,6 +4,7 @@ use super::Backend;
 use super::dialect::*;
 use crate::model::excitation::Profile;
 use crate::store::StoreError;
+use crate::store::ids::JobId;
 use crate::store::jobs::ClaimedJob;
 use crate::store::profiles::{self, ProfileBlobs};
 
@@ -60,6 +61,49 @@ pub(super) async fn delete_unused_profile(
 }
 
 impl Backend {
+    pub async fn jobs_with_whole_profiles(&self) -> Result<Vec<JobId>, StoreError> {
+        // A request's excitation is written with its keys in order: a profile whole starts
+        // with its kind and times; a stub has `duration_s` first.
+        Ok(query_scalar(
+            "select id from jobs where kind in ('fit', 'sweep') and parent_seq is null \
+             and profile_digest is null and spec like '%{\"kind\":\"profile\",\"t_s\":%' \
+             order by seq",
+        )
+        .fetch_all(&self.read)
+        .await?)
+    }
+
+    pub async fn job_spec(&self, id: &JobId) -> Result<Option<String>, StoreError> {
+        Ok(query_scalar("select spec from jobs where id = ?")
+            .bind(id)
+            .fetch_optional(&self.read)
+            .await?)
+    }
+
+    pub async fn keep_job_profile_apart(
+        &self,
+        id: &JobId,
+        spec: &str,
+        profile: &Profile,
+    ) -> Result<(), StoreError> {
+        let blobs = ProfileBlobs::of_profile_blocking(profile).await?;
+        let mut tx = self.write.begin().await?;
+        insert_profile(&mut tx, &blobs).await?;
+        let moved = query(
+            "update jobs set spec = ?, profile_digest = ? where id = ? and profile_digest is null",
+        )
+        .bind(spec)
+        .bind(&blobs.digest)
+        .bind(id)
+        .execute(&mut *tx)
+        .await?;
+        if moved.rows_affected() == 0 {
+            delete_unused_profile(&mut tx, &blobs.digest).await?;
+        }
+        tx.commit().await?;
+        Ok(())
+    }
+
     pub async fn job_profile(&self, job: &ClaimedJob) -> Result<Option<Profile>, StoreError> {
         let Some(digest) = &job.profile else {
             return Ok(None);
