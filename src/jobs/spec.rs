@@ -16,11 +16,11 @@
 
 use crate::model::excitation::{Excitation, Profile};
 use crate::model::spec::Simulation;
-use crate::store::{JobKind, Store, StoreError};
+use crate::store::{JobKind, Store, StoreError, profile_stub};
 use crate::wire::fit::FitRequest;
 use crate::wire::sweep::SweepRequest;
 use serde::{Deserialize, Serialize};
-use serde_json::{Value, json};
+use serde_json::Value;
 use std::collections::BTreeMap;
 
 /// A job to queue.
@@ -170,12 +170,7 @@ impl JobSpec {
         let Ok(Excitation::Profile(profile)) = Excitation::deserialize(&*slot) else {
             return None;
         };
-        let summary = profile.summary();
-        *slot = json!({
-            "kind": "profile",
-            "points": summary.points,
-            "duration_s": summary.duration_s,
-        });
+        *slot = profile_stub(&profile);
         Some(profile)
     }
 
@@ -196,6 +191,7 @@ impl JobSpec {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use serde_json::json;
 
     #[test]
     fn a_simulation_spec_is_only_its_kind() {

@@ -114,7 +114,7 @@ pub use jobs::{
 pub use kinds::{JobKind, JobStatus, RunKind, RunStatus};
 pub use owner::{Owner, OwnerNames, Visibility};
 pub use people::{Membership, Memberships, NewMember, Person, RosterEntry};
-pub use profiles::StoredExcitation;
+pub use profiles::{StoredExcitation, profile_stub};
 pub use run::{
     ChannelFacts, ExperimentSource, JobRef, OriginalInfo, RunSource, SimulationSource,
     StoredAnalysis, StoredJson, StoredRun,

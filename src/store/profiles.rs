@@ -136,20 +136,31 @@ enum StubKind {
     Profile,
 }
 
+impl Stub {
+    fn of(profile: &Profile) -> Self {
+        let ProfileSummary { points, duration_s } = profile.summary();
+        Self {
+            kind: StubKind::Profile,
+            points,
+            duration_s,
+        }
+    }
+}
+
 /// The `excitation` column of a new run: the profile's stub, or the excitation whole.
 pub(super) fn column_of(excitation: &Excitation) -> Result<String, StoreError> {
     let encoded = match excitation {
-        Excitation::Profile(p) => {
-            let ProfileSummary { points, duration_s } = p.summary();
-            serde_json::to_string(&Stub {
-                kind: StubKind::Profile,
-                points,
-                duration_s,
-            })
-        }
+        Excitation::Profile(p) => serde_json::to_string(&Stub::of(p)),
         other => serde_json::to_string(other),
     };
     encoded.map_err(|e| StoreError::Corrupt(e.to_string()))
+}
+
+/// What stands for `profile` where it is kept apart (a run's `excitation` column, a
+/// fit's or sweep's request): `{"kind": "profile", "points": …, "duration_s": …}`.
+#[must_use]
+pub fn profile_stub(profile: &Profile) -> serde_json::Value {
+    serde_json::json!(Stub::of(profile))
 }
 
 /// Decodes a run's excitation from its column and, for a profile kept in `profiles`,
