@@ -188,10 +188,15 @@ async fn on_a_full_disk_writes_answer_507_health_degrades_and_all_recovers_with_
         }
         assert!(accepted < 1_000, "3 MB took 1 000 runs of 19 kB notes");
     };
-    assert_eq!(refused.status().as_u16(), 507);
-    assert_eq!(refused.headers()["retry-after"], "60");
+    let status = refused.status().as_u16();
+    let retry_after = refused.headers().get("retry-after").cloned();
     let problem: serde_json::Value = refused.json().await.unwrap();
-    assert_eq!(problem["code"], "storage_full", "{problem}");
+    assert_eq!(
+        (status, problem["code"].as_str()),
+        (507, Some("storage_full")),
+        "after {accepted} runs: {problem}"
+    );
+    assert_eq!(retry_after.unwrap(), "60");
     assert!(accepted > 10, "only {accepted} runs before the disk filled");
     let health: serde_json::Value = client
         .get(url("/healthz"))
@@ -211,13 +216,23 @@ async fn on_a_full_disk_writes_answer_507_health_degrades_and_all_recovers_with_
     // Both refusals in Portuguese to a client that asks for it. The write is a second
     // one refused: it must not leave the writer inside a transaction that later writes
     // would be acknowledged in and never committed (the write after recovery below).
-    let refused_pt = client
-        .post(url("/api/v1/simulations"))
-        .header("accept-language", "pt-BR")
-        .json(&request)
-        .send()
-        .await
-        .unwrap();
+    // SQLite reuses the room of its write-ahead log once the background checkpoint has
+    // folded it into the file, so a write may still be taken here: it is then stored
+    // like any other acknowledged one, and the next is sent until one is refused.
+    let refused_pt = loop {
+        let r = client
+            .post(url("/api/v1/simulations"))
+            .header("accept-language", "pt-BR")
+            .json(&request)
+            .send()
+            .await
+            .unwrap();
+        match r.status().as_u16() {
+            202 => accepted += 1,
+            _ => break r,
+        }
+        assert!(accepted < 1_000, "the full disk kept taking runs");
+    };
     let ready_pt = client
         .get(url("/readyz"))
         .header("accept-language", "pt-BR,pt;q=0.9")
