@@ -745,6 +745,42 @@ pub const PT_BR: &[Entry] = &[
         "the experiment of this fit is no longer stored",
         "o experimento deste ajuste não está mais armazenado",
     ),
+    entry(
+        "the fit no longer passes its checks",
+        "o ajuste não passa mais nas verificações",
+    ),
+    entry(
+        "the sweep no longer passes its checks",
+        "a varredura não passa mais nas verificações",
+    ),
+    entry(
+        "step size underflow at t = {t_s} s: the system is too stiff for the integrator",
+        "o passo de integração ficou abaixo do arredondamento do tempo em t = {t_s} s: o \
+         sistema é rígido demais para o integrador",
+    ),
+    entry(
+        "more than {steps} integration steps: the system is too stiff for the integrator",
+        "mais de {steps} passos de integração: o sistema é rígido demais para o integrador",
+    ),
+    entry(
+        "the state became non-finite at t = {t_s} s",
+        "o estado deixou de ser finito em t = {t_s} s",
+    ),
+    entry(
+        "the simulation produced non-finite {channel} values: the parameters are beyond \
+         double precision",
+        "a simulação produziu valores não finitos de {channel}: os parâmetros estão além da \
+         precisão dupla",
+    ),
+    entry(
+        "the model cannot be simulated at the start values: choose others",
+        "o modelo não pode ser simulado nos valores iniciais: escolha outros",
+    ),
+    entry(
+        "the fitted model cannot be simulated",
+        "o modelo ajustado não pode ser simulado",
+    ),
+    entry("internal error: {reason}", "erro interno: {reason}"),
 ];
 
 #[cfg(test)]

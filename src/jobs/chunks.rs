@@ -6,7 +6,8 @@
 //! the table is the one the sweep gives in one piece, value for value and byte for byte,
 //! then computes the traces and stores the result as an unchunked sweep does.
 
-use super::runner::{Control, Failure, Output};
+use super::failure::Failure;
+use super::runner::{Control, Output};
 use super::spec::JobSpec;
 use super::sweep::{self, SweepInput, TableText};
 use crate::model::excitation::Profile;
@@ -52,11 +53,11 @@ pub(super) fn plan(
 /// The request of the sweep a chunk or assembly is part of, from its parent's spec and
 /// the sweep's road profile, if it has one (see [`JobSpec::take_profile`]).
 fn parent_request(job: &ClaimedJob, profile: Option<Profile>) -> Result<SweepRequest, Failure> {
-    let not_part = || Failure::Failed(format!("job {} is not part of a sweep", job.id));
+    let not_part = || Failure::Internal(format!("job {} is not part of a sweep", job.id));
     let parent = job.parent.as_ref().ok_or_else(not_part)?;
-    let mut spec = JobSpec::decode(&parent.spec).map_err(Failure::Failed)?;
+    let mut spec = JobSpec::decode(&parent.spec).map_err(Failure::Internal)?;
     if let Some(profile) = profile {
-        spec.restore_profile(profile).map_err(Failure::Failed)?;
+        spec.restore_profile(profile).map_err(Failure::Internal)?;
     }
     match spec {
         JobSpec::Sweep(request) => Ok(*request),
@@ -79,7 +80,7 @@ pub(super) fn load_chunk(
 ) -> Result<ChunkInput, Failure> {
     let sweep = sweep::load(parent_request(job, profile)?, max_samples)?;
     if points.is_empty() || points.end > sweep.sweep.points {
-        return Err(Failure::Failed(format!(
+        return Err(Failure::Internal(format!(
             "points {}..{} are not part of a grid of {} points",
             points.start, points.end, sweep.sweep.points
         )));
@@ -119,7 +120,7 @@ pub(super) fn load_assembly(
 
 /// The sweep's result: its parts joined, its traces computed.
 pub(super) fn assemble(input: &AssemblyInput, control: &Control<'_>) -> Result<Output, Failure> {
-    let table = join(&input.parts).map_err(Failure::Failed)?;
+    let table = join(&input.parts).map_err(Failure::Internal)?;
     sweep::finish(&input.sweep, &table, control, 0.0)
 }
 

@@ -1,10 +1,11 @@
 //! Fit jobs: the experiment's track is read from its run, the fit runs on a worker's
 //! computing thread, and the simulated run of the fitted model is stored with the result.
 
-use super::runner::{Control, Failure, Output, ProducedRun};
+use super::failure::{Failure, Study};
+use super::runner::{Control, Output, ProducedRun};
 use super::simulation::simulate_checked;
 use super::spec::FitJob;
-use crate::analysis::identify::{FitError, FitOutcome, FitSpec, ModelChoice};
+use crate::analysis::identify::{FitOutcome, FitSpec, ModelChoice};
 use crate::analysis::track_fit::{identify, track_of};
 use crate::model::excitation::{Excitation, Release};
 use crate::model::modal::modal_table;
@@ -56,25 +57,17 @@ pub(super) async fn load(
     let track = store.load_track(&run).await?;
     let spec = match track_of(&track) {
         Ok(t) => job.request.validate(&t),
-        Err(reason) => return Ok(Err(Failure::Failed(reason))),
+        Err(reason) => return Ok(Err(Failure::Internal(reason))),
     };
     Ok(match spec {
         Ok(spec) => Ok(FitInput { job, track, spec }),
-        Err(e) => Err(Failure::Failed(format!("the fit does not apply: {e}"))),
+        Err(e) => Err(Failure::Inapplicable(Study::Fit, e)),
     })
-}
-
-fn fit_failure(e: FitError) -> Failure {
-    match e {
-        FitError::Cancelled => Failure::Cancelled,
-        FitError::OverBudget(e) => Failure::OverBudget(e),
-        other @ FitError::BadStart(_) => Failure::Failed(other.to_string()),
-    }
 }
 
 pub(super) fn compute(input: &FitInput, control: &Control<'_>) -> Result<Output, Failure> {
     let started = std::time::Instant::now();
-    let track = track_of(&input.track).map_err(Failure::Failed)?;
+    let track = track_of(&input.track).map_err(Failure::Internal)?;
     let request = &input.job.request;
     let report = |n: usize| control.report(0.95 * n as f64 / (n as f64 + 200.0));
     let identified = identify(
@@ -83,8 +76,7 @@ pub(super) fn compute(input: &FitInput, control: &Control<'_>) -> Result<Output,
         request.compare_models,
         control.meter,
         &report,
-    )
-    .map_err(fit_failure)?;
+    )?;
     if control.report(0.99).is_break() {
         return Err(Failure::Cancelled);
     }
@@ -104,7 +96,7 @@ pub(super) fn compute(input: &FitInput, control: &Control<'_>) -> Result<Output,
         seconds: started.elapsed().as_secs_f64(),
     };
     let result_json = serde_json::to_string(&result)
-        .map_err(|e| Failure::Failed(format!("cannot encode the result: {e}")))?;
+        .map_err(|e| Failure::Internal(format!("cannot encode the result: {e}")))?;
     Ok(Output::Study {
         result_json,
         runs: vec![run],
@@ -135,7 +127,7 @@ fn fitted_run(
             lift: spec.lift,
         }));
     let n_samples = sample_count(duration_s, rate)
-        .ok_or_else(|| Failure::Failed("the fitted run's grid is not representable".into()))?;
+        .ok_or_else(|| Failure::Internal("the fitted run's grid is not representable".into()))?;
     let initial = excitation
         .initial_state(&m.params)
         .unwrap_or([0.0; crate::model::STATES]);

@@ -17,6 +17,7 @@
 //! `budget_exceeded` problem naming the budget ([`failure`]).
 
 mod chunks;
+pub mod failure;
 pub mod fit;
 mod runner;
 pub mod simulation;

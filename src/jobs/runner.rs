@@ -5,14 +5,14 @@
 //! result on the job row together with the runs they produced (a fit's fitted run, a
 //! sweep's traces), in one transaction.
 
+use super::failure::Failure;
 use super::spec::JobSpec;
 use super::thread::{ComputeThread, Gone};
 use super::{Inner, chunks, fit, simulation, sweep};
-use crate::model::budget::{Exceeded, Halted, Meter, Resource};
+use crate::model::budget::{Exceeded, Meter, Resource};
 use crate::model::channels::SimulatedSeries;
 use crate::model::spec::Simulation;
 use crate::store::{ClaimedJob, JobStatus, NextClaim, RunId, StoreError, StudyRun};
-use crate::wire::job_problem::JobProblem;
 use serde_json::Value;
 use std::ops::ControlFlow;
 use std::sync::Arc;
@@ -50,25 +50,6 @@ pub(super) struct ProducedRun {
     pub simulation: Simulation,
     pub series: SimulatedSeries,
     pub analysis: Value,
-}
-
-/// Why a job did not succeed.
-pub(super) enum Failure {
-    Cancelled,
-    /// Stopped by the server's shutdown: queued again, to run after the next start.
-    Interrupted,
-    Failed(String),
-    /// One of the job's budgets ran out.
-    OverBudget(Exceeded),
-}
-
-impl From<Halted> for Failure {
-    fn from(h: Halted) -> Self {
-        match h {
-            Halted::Cancelled => Self::Cancelled,
-            Halted::OverBudget(e) => Self::OverBudget(e),
-        }
-    }
 }
 
 /// Progress reporting, cancellation and the job's budget as seen by a computation.
@@ -190,14 +171,14 @@ async fn load(inner: &Inner, job: &ClaimedJob) -> Result<Result<Loaded, Failure>
     let profile = inner.store.job_profile(job).await?;
     let mut spec = match JobSpec::decode(&job.spec) {
         Ok(spec) => spec,
-        Err(reason) => return Ok(Err(Failure::Failed(reason))),
+        Err(reason) => return Ok(Err(Failure::Internal(reason))),
     };
     // A chunk's and an assembly's profile is their sweep's, restored in that spec.
     let part_of_sweep = matches!(spec, JobSpec::SweepChunk { .. } | JobSpec::SweepAssembly);
     let profile = match profile {
         Some(profile) if !part_of_sweep => {
             if let Err(reason) = spec.restore_profile(profile) {
-                return Ok(Err(Failure::Failed(reason)));
+                return Ok(Err(Failure::Internal(reason)));
             }
             None
         }
@@ -301,12 +282,10 @@ async fn compute(
             }))
         }
         Ok(result) => result,
-        Err(Gone::Panicked(message)) => Err(Failure::Failed(format!(
-            "internal error while computing: {message}"
+        Err(Gone::Panicked(message)) => Err(Failure::Internal(format!(
+            "the computation panicked: {message}"
         ))),
-        Err(Gone::Stopped) => Err(Failure::Failed(
-            "internal error: the computing thread stopped".into(),
-        )),
+        Err(Gone::Stopped) => Err(Failure::Internal("the computing thread stopped".into())),
     }
 }
 
@@ -346,31 +325,21 @@ async fn store_outcome(
                 .await?;
             JobStatus::Succeeded
         }
-        Err(Failure::Cancelled) => {
-            store
-                .finish_job_unsuccessfully(job, JobStatus::Cancelled, "cancelled by request")
-                .await?;
-            JobStatus::Cancelled
-        }
-        Err(Failure::Interrupted) => {
-            store.requeue_job(job).await?;
-            JobStatus::Queued
-        }
-        Err(Failure::Failed(reason)) => {
-            tracing::warn!(%reason, "job failed");
-            store
-                .finish_job_unsuccessfully(job, JobStatus::Failed, &reason)
-                .await?;
-            JobStatus::Failed
-        }
-        Err(Failure::OverBudget(exceeded)) => {
-            tracing::warn!(%exceeded, "job over budget");
-            let problem = JobProblem::budget_exceeded(&exceeded).encode();
-            store
-                .finish_job_unsuccessfully(job, JobStatus::Failed, &problem)
-                .await?;
-            JobStatus::Failed
-        }
+        Err(failure) => match failure.record() {
+            None => {
+                store.requeue_job(job).await?;
+                JobStatus::Queued
+            }
+            Some((status, reason)) => {
+                if status == JobStatus::Failed {
+                    tracing::warn!(%reason, "job failed");
+                }
+                store
+                    .finish_job_unsuccessfully(job, status, &reason)
+                    .await?;
+                status
+            }
+        },
     };
     Ok((status, None))
 }
@@ -382,12 +351,10 @@ async fn store_outcome(
 async fn put_back(inner: &Inner, job: &ClaimedJob, cancelled: bool) -> bool {
     let until = tokio::time::Instant::now() + inner.config.lease;
     loop {
-        let stored = if cancelled {
-            let reason = "cancelled by request";
-            let status = JobStatus::Cancelled;
+        let stored = if cancelled && let Some((status, reason)) = Failure::Cancelled.record() {
             inner
                 .store
-                .finish_job_unsuccessfully(job, status, reason)
+                .finish_job_unsuccessfully(job, status, &reason)
                 .await
         } else {
             inner.store.requeue_job(job).await.map(|_| ())
@@ -451,7 +418,7 @@ async fn run_job(
         Err(e) => {
             tracing::error!(error = %e, "cannot store the job's outcome");
             let reason = format!("the result could not be stored: {e}");
-            if let Err(e) = store_outcome(inner, &job, Err(Failure::Failed(reason)), None).await {
+            if let Err(e) = store_outcome(inner, &job, Err(Failure::Internal(reason)), None).await {
                 tracing::error!(error = %e, "cannot record the failure; it reruns after a restart");
             }
         }

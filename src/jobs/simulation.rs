@@ -1,13 +1,13 @@
 //! Simulation jobs: the run row holds the simulation; the engine computes its samples and
 //! the analysis of both masses is stored with them.
 
-use super::runner::{Control, Failure, Output};
+use super::failure::Failure;
+use super::runner::{Control, Output};
 use crate::analysis::{ANALYSIS_BUFFERS, AnalysisContext, analyse_run, analysed_record};
 use crate::model::budget::{Held, Meter};
 use crate::model::channels::SimulatedSeries;
 use crate::model::engine;
 use crate::model::modal::modal_table;
-use crate::model::nonlinear::NonlinearError;
 use crate::model::spec::{SimSpec, Simulation};
 use crate::store::{ClaimedJob, RunSource, Store, StoreError, StoredExcitation};
 use serde_json::Value;
@@ -22,7 +22,9 @@ pub(super) async fn load(
     job: &ClaimedJob,
 ) -> Result<Result<Simulation, Failure>, StoreError> {
     let Some(run_id) = &job.run_id else {
-        return Ok(Err(Failure::Failed("the simulation job has no run".into())));
+        return Ok(Err(Failure::Internal(
+            "the simulation job has no run".into(),
+        )));
     };
     let run = match store.get_run(run_id).await {
         Ok(run) => run,
@@ -43,7 +45,7 @@ pub(super) async fn load(
                 terms: source.terms,
             })
         }
-        RunSource::Experiment(_) => Err(Failure::Failed(
+        RunSource::Experiment(_) => Err(Failure::Internal(
             "the job's run is an experiment, not a simulation".into(),
         )),
     })
@@ -64,20 +66,13 @@ pub(super) fn simulate_checked(
     meter: &Meter,
     control: &mut dyn FnMut(f64) -> ControlFlow<()>,
 ) -> Result<SimulatedSeries, Failure> {
-    let series = engine::simulate(&sim.spec, &sim.terms, meter, control).map_err(|e| match e {
-        NonlinearError::Cancelled => Failure::Cancelled,
-        NonlinearError::Integrator(e) => Failure::Failed(e.to_string()),
-        NonlinearError::OverBudget(e) => Failure::OverBudget(e),
-    })?;
+    let series = engine::simulate(&sim.spec, &sim.terms, meter, control)?;
     for channel in SimulatedSeries::STORED {
         if series
             .stored(channel)
             .is_some_and(|v| v.iter().any(|x| !x.is_finite()))
         {
-            return Err(Failure::Failed(format!(
-                "the simulation produced non-finite {} values: the parameters are beyond double precision",
-                channel.name()
-            )));
+            return Err(Failure::non_finite(channel.name()));
         }
     }
     Ok(series)
@@ -134,5 +129,5 @@ pub(super) fn run_analysis(
         }
         Ok(doc)
     };
-    document().map_err(|e| Failure::Failed(format!("cannot record the analysis: {e}")))
+    document().map_err(|e| Failure::Internal(format!("cannot record the analysis: {e}")))
 }

@@ -2,7 +2,8 @@
 //! stored as the job's result, and the traces of selected points as runs. A large sweep
 //! runs as chunks instead ([`super::chunks`]), whose assembly ends here too.
 
-use super::runner::{Control, Failure, Output, ProducedRun};
+use super::failure::{Failure, Study};
+use super::runner::{Control, Output, ProducedRun};
 use super::simulation::simulate_held;
 use crate::export::columns_json;
 use crate::model::modal::modal_table;
@@ -23,7 +24,7 @@ pub(super) fn load(request: SweepRequest, max_samples: usize) -> Result<SweepInp
     let sweep = request
         .clone()
         .validate(max_samples)
-        .map_err(|e| Failure::Failed(format!("the sweep does not apply: {e}")))?;
+        .map_err(|e| Failure::Inapplicable(Study::Sweep, e))?;
     Ok(SweepInput { request, sweep })
 }
 

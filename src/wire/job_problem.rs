@@ -4,10 +4,24 @@
 //! code of its own such as `budget_exceeded`, this document encoded as JSON. Views read
 //! both: `error` is always the human detail, `problem` the document, with the code
 //! `job_failed` or `job_cancelled` when the stored text has none.
+//!
+//! A job whose stored request no longer passes its checks lists the fields at fault in
+//! `errors`, as a `422` does; its detail is a leading sentence, `: `, and the fields'
+//! messages each after its pointer (as [`summary`] joins them), and it is translated as
+//! those pieces are.
 
 use crate::i18n::{Language, translate};
 use crate::model::budget::{Exceeded, Resource};
+use crate::model::validation::{ValidationError, summary};
 use serde::{Deserialize, Serialize};
+
+/// One field at fault: its JSON pointer in the job's request and what is wrong with it.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize, utoipa::ToSchema)]
+pub struct JobFieldProblem {
+    pub pointer: String,
+    /// In the request's language where the catalogue has the message, else in English.
+    pub detail: String,
+}
 
 /// Why a job did not succeed.
 #[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize, utoipa::ToSchema)]
@@ -33,6 +47,9 @@ pub struct JobProblem {
     /// The server setting that raises the limit.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub setting: Option<String>,
+    /// The fields at fault of a request that no longer passes its checks.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub errors: Vec<JobFieldProblem>,
 }
 
 /// The `serve` flag that sets the limit of `resource`.
@@ -56,7 +73,34 @@ impl JobProblem {
             limit: None,
             needed: None,
             setting: None,
+            errors: Vec::new(),
         }
+    }
+
+    /// A `job_failed` problem whose detail is `lead` followed by the fields of `errors`.
+    #[must_use]
+    pub fn with_fields(lead: &str, errors: &ValidationError) -> Self {
+        Self {
+            errors: errors
+                .errors
+                .iter()
+                .map(|f| JobFieldProblem {
+                    pointer: f.pointer.clone(),
+                    detail: f.message.clone(),
+                })
+                .collect(),
+            ..Self::plain("job_failed", "Job failed", &format!("{lead}: {errors}"))
+        }
+    }
+
+    /// The fields' messages joined after their pointers, as the detail ends with them.
+    fn fields(&self, messages: &[String]) -> String {
+        summary(
+            self.errors
+                .iter()
+                .zip(messages)
+                .map(|(f, m)| (f.pointer.as_str(), m.as_str())),
+        )
     }
 
     /// The problem of a job over one of its budgets.
@@ -84,8 +128,26 @@ impl JobProblem {
     /// (the detail stays as written otherwise; codes, titles and numbers never change).
     #[must_use]
     pub fn in_language(mut self, language: Language) -> Self {
-        if let Some(detail) = translate(&self.detail, language) {
-            self.detail = detail;
+        if self.errors.is_empty() {
+            if let Some(detail) = translate(&self.detail, language) {
+                self.detail = detail;
+            }
+            return self;
+        }
+        // With fields, the lead and every field's message must translate, or nothing is.
+        let english: Vec<String> = self.errors.iter().map(|f| f.detail.clone()).collect();
+        let lead = self
+            .detail
+            .strip_suffix(self.fields(&english).as_str())
+            .and_then(|lead| lead.strip_suffix(": "))
+            .and_then(|lead| translate(lead, language));
+        let messages: Option<Vec<String>> =
+            english.iter().map(|m| translate(m, language)).collect();
+        if let (Some(lead), Some(messages)) = (lead, messages) {
+            self.detail = format!("{lead}: {}", self.fields(&messages));
+            for (field, message) in self.errors.iter_mut().zip(messages) {
+                field.detail = message;
+            }
         }
         self
     }

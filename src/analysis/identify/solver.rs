@@ -131,7 +131,8 @@ fn describe(reason: &TerminationReason) -> (String, bool) {
 ///
 /// # Errors
 /// [`FitError::Cancelled`] when `control` breaks; [`FitError::BadStart`] when the model
-/// cannot be evaluated at the start values; [`FitError::OverBudget`] when the fit needs
+/// cannot be simulated at the start values, [`FitError::Unsimulable`] at the values the
+/// solver ended at; [`FitError::OverBudget`] when the fit needs
 /// more evaluations, steps or memory than `meter` allows.
 ///
 /// # Panics
@@ -154,9 +155,7 @@ pub fn fit(
     };
     let start = model.apply(&[]);
     let start_theta: Vec<f64> = spec.free.iter().map(|p| value_of(&start, *p)).collect();
-    let before = model
-        .residuals(&start)?
-        .ok_or_else(|| FitError::BadStart("the simulation failed".into()))?;
+    let before = model.residuals(&start)?.ok_or(FitError::BadStart)?;
     let m = before.len();
     assert!(m > spec.free.len(), "more free parameters than residuals");
     let u0 = DVector::from_iterator(
@@ -187,9 +186,7 @@ pub fn fit(
     let theta = problem.theta(&problem.u);
     let fitted = model.apply(&theta);
     // A failed last trial point is reported, but the best point is the one the solver holds.
-    let after = model
-        .residuals(&fitted)?
-        .ok_or_else(|| FitError::BadStart("the fitted model cannot be simulated".into()))?;
+    let after = model.residuals(&fitted)?.ok_or(FitError::Unsimulable)?;
     let rss: f64 = after.iter().map(|r| r * r).sum();
     let (stop_reason, converged) = describe(&report.termination);
     let (std_errors, correlation) = uncertainties(&problem, &theta, rss);

@@ -122,8 +122,12 @@ pub struct FitOutcome {
 pub enum FitError {
     #[error("fit cancelled")]
     Cancelled,
-    #[error("the model cannot be evaluated at the start values: {0}")]
-    BadStart(String),
+    /// The model cannot be simulated at the start values.
+    #[error("the model cannot be simulated at the start values: choose others")]
+    BadStart,
+    /// The model the solver ended at cannot be simulated.
+    #[error("the fitted model cannot be simulated")]
+    Unsimulable,
     /// The job's budget ran out (see [`crate::model::budget`]).
     #[error(transparent)]
     OverBudget(#[from] Exceeded),

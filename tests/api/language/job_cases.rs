@@ -1,11 +1,21 @@
-//! Why a job did not succeed, in the reader's language: jobs cancelled, over a budget and
-//! left without their experiment are read in English and in Portuguese through every
-//! view that shows the reason (the job, its run, the fit), and the two documents must
-//! agree in all but the reason's words.
+//! Why a job did not succeed, in the reader's language: jobs cancelled, over a budget,
+//! left without their experiment and no longer passing their checks are read in English
+//! and in Portuguese through every view that shows the reason (the job, its run, the fit,
+//! the sweep), and the two documents must agree in all but the reason's words. Failures
+//! no request can provoke on this server (the integrator's, non-finite samples, a fit
+//! that cannot start, an internal fault) are recorded from the errors the code makes and
+//! read back as a job's stored reason is.
 
 use super::catalogue::Report;
 use crate::helpers::{TestApp, harmonic_request, release_track, spawn_app_with, table1};
+use quartercar::analysis::identify::FitError;
+use quartercar::i18n::Language;
+use quartercar::jobs::failure::{Failure, Study};
 use quartercar::model::budget::Budget;
+use quartercar::model::dopri::DopriError;
+use quartercar::model::nonlinear::NonlinearError;
+use quartercar::model::validation::{Checker, ValidationError};
+use quartercar::wire::job_problem::JobProblem;
 use serde_json::{Value, json};
 
 /// `GET path` with `Accept-Language: language`: the JSON document.
@@ -51,16 +61,70 @@ async fn compare(app: &TestApp, path: &str, report: &mut Report) {
     if en_reason == pt_reason {
         fail("the reason left untranslated");
     }
+    let fields = |doc: &Value| -> Vec<String> {
+        doc["problem"]["errors"]
+            .as_array()
+            .into_iter()
+            .flatten()
+            .filter_map(|f| f["detail"].as_str().map(str::to_string))
+            .collect()
+    };
+    let (en_fields, pt_fields) = (fields(&en), fields(&pt));
+    if en_fields.iter().zip(&pt_fields).any(|(e, p)| e == p) {
+        fail("a field's message left untranslated");
+    }
     let without_reason = |doc: &Value| {
         let mut doc = doc.clone();
         doc["error"] = Value::Null;
         doc["problem"]["detail"] = Value::Null;
+        if let Some(errors) = doc["problem"]["errors"].as_array_mut() {
+            for field in errors {
+                field["detail"] = Value::Null;
+            }
+        }
         doc
     };
     if without_reason(&en) != without_reason(&pt) {
         fail("not the same document in both languages");
     }
-    report.messages.push(en_reason);
+    report.messages.extend(messages_of(&en_reason, en_fields));
+}
+
+/// The catalogue's messages in a reason: itself, or with fields at fault, the sentence
+/// that leads them and each field's message.
+fn messages_of(reason: &str, fields: Vec<String>) -> Vec<String> {
+    if fields.is_empty() {
+        return vec![reason.to_string()];
+    }
+    let lead = reason.split_once(": ").map_or(reason, |(lead, _)| lead);
+    std::iter::once(lead.to_string()).chain(fields).collect()
+}
+
+/// Reads the text a job's row keeps for `failure` in both languages, as the views do.
+fn compare_recorded(what: &str, failure: Failure, report: &mut Report) {
+    let Some((status, text)) = failure.record() else {
+        report.failures.push(format!("{what}: nothing recorded"));
+        return;
+    };
+    let cancelled = status == quartercar::store::JobStatus::Cancelled;
+    let en = JobProblem::decode(&text, cancelled).in_language(Language::En);
+    let pt = JobProblem::decode(&text, cancelled).in_language(Language::PtBr);
+    let field_details =
+        |p: &JobProblem| -> Vec<String> { p.errors.iter().map(|f| f.detail.clone()).collect() };
+    let (en_fields, pt_fields) = (field_details(&en), field_details(&pt));
+    if en.detail == pt.detail || en_fields.iter().zip(&pt_fields).any(|(e, p)| e == p) {
+        report.failures.push(format!(
+            "{what}: left untranslated\n  en: {en:?}\n  pt: {pt:?}"
+        ));
+    }
+    report.messages.extend(messages_of(&en.detail, en_fields));
+}
+
+/// A validation error as the request checks make it.
+fn checked(pointer: &str, value: f64) -> ValidationError {
+    let mut checker = Checker::new();
+    checker.positive(pointer, value);
+    checker.finish(()).expect_err("a field at fault")
 }
 
 /// The job's link, after `doc` ended.
@@ -123,4 +187,76 @@ pub async fn check(report: &mut Report) {
     assert_eq!(done["status"], "failed", "{done}");
     compare(&working, &fit_link, report).await;
     compare(&working, &job_link(&done), report).await;
+
+    // A sweep queued for 10 001 samples a point, run by a server restarted with a limit
+    // of 5 000: it fails naming the field at fault.
+    let waiting = spawn_app_with(|c| c.workers = 0).await;
+    let sweep = json!({
+        "base": {
+            "params": table1(),
+            "excitation": {"kind": "harmonic", "amplitude_m": 0.01, "frequency_hz": 2.9},
+            "duration_s": 10, "sample_rate_hz": 1000
+        },
+        "vary": {"k_s": [100, 200]}
+    });
+    let (status, queued) = waiting.post_json("/api/v1/sweeps", &sweep).await;
+    assert_eq!(status, 202, "{queued}");
+    let database = waiting.database.clone();
+    let dir = waiting.stop().await;
+    let strict = crate::helpers::start_app_at_database(dir, &database, |c| {
+        c.max_samples = 5_000;
+    })
+    .await;
+    let sweep_link = queued["links"]["self"].as_str().unwrap().to_string();
+    let done = strict.follow(&sweep_link).await;
+    assert_eq!(done["status"], "failed", "{done}");
+    assert!(
+        done["problem"]["errors"][0]["pointer"]
+            .as_str()
+            .is_some_and(|p| p.starts_with("/base")),
+        "{done}"
+    );
+    compare(&strict, &sweep_link, report).await;
+    compare(&strict, &job_link(&done), report).await;
+
+    let unprovoked = [
+        (
+            "an integrator's step below round-off",
+            Failure::from(NonlinearError::Integrator(DopriError::StepUnderflow {
+                t_s: 0.25,
+            })),
+        ),
+        (
+            "an integrator out of steps",
+            Failure::from(NonlinearError::Integrator(DopriError::TooManySteps {
+                steps: 5_000_000,
+            })),
+        ),
+        (
+            "an integrator's state leaving the numbers",
+            Failure::from(NonlinearError::Integrator(DopriError::NonFinite {
+                t_s: 1.5,
+            })),
+        ),
+        (
+            "samples beyond double precision",
+            Failure::non_finite("z_s"),
+        ),
+        ("a fit that cannot start", Failure::from(FitError::BadStart)),
+        (
+            "a fit that ends unsimulable",
+            Failure::from(FitError::Unsimulable),
+        ),
+        (
+            "a fit that no longer passes its checks",
+            Failure::Inapplicable(Study::Fit, checked("/model/k_s", -1.0)),
+        ),
+        (
+            "a fault of the server",
+            Failure::Internal("the computing thread stopped".into()),
+        ),
+    ];
+    for (what, failure) in unprovoked {
+        compare_recorded(what, failure, report);
+    }
 }
