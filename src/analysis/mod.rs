@@ -55,7 +55,8 @@ pub use error::AnalysisError;
 pub use forced::ForcedResponse;
 pub use free::FreeVibration;
 pub use run::{
-    ANALYSIS_BUFFERS, AnalysedRecord, ChannelAnalysis, RunAnalysis, analyse_run, analysed_record,
+    ANALYSIS_BUFFERS, AnalysedRecord, ChannelAnalysis, PROFILE_TEST, RunAnalysis, analyse_run,
+    analysed_record,
 };
 pub use segment::Segment;
 pub use spectrum::{Spectrum, amplitude_spectrum, unpadded_fft_peak};

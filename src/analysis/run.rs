@@ -159,6 +159,10 @@ pub fn analyse_run(
     }
 }
 
+/// The test a road profile makes (it drives the wheel): what a reader that has only a
+/// profile's summary, not its samples, takes a run on one for.
+pub const PROFILE_TEST: TestKind = TestKind::Forced;
+
 impl AnalysisContext {
     /// How a simulated run is analysed: free after `none`, `release`, `step` and `bump`
     /// (the response decays after the input stops changing); forced at the known
@@ -182,9 +186,8 @@ impl AnalysisContext {
                 Some(c.rpm / 60.0 * f64::from(c.lobes)),
                 Some(c.lift_m.abs() / 2.0).filter(|a| *a > 0.0),
             ),
-            Excitation::Chirp(_) | Excitation::Road(_) | Excitation::Profile(_) => {
-                (TestKind::Forced, None, None)
-            }
+            Excitation::Chirp(_) | Excitation::Road(_) => (TestKind::Forced, None, None),
+            Excitation::Profile(_) => (PROFILE_TEST, None, None),
         };
         Self {
             test,

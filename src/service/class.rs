@@ -17,7 +17,7 @@
 //!   free.
 
 use super::{Actor, Service, ServiceError, blocking};
-use crate::analysis::{AnalysisContext, TestKind};
+use crate::analysis::{AnalysisContext, PROFILE_TEST, TestKind};
 use crate::class::summary::{Condition, Fitted, Measured, ModelValues, Origin};
 use crate::class::{ClassRun, ClassSummary, MeanTrace, mean_trace, summarise, summary_csv};
 use crate::model::channels::Channel;
@@ -107,9 +107,8 @@ fn condition_of(run: &StoredRun, k_s_n_m: Option<f64>) -> Condition {
             (test, facts.load_kg, facts.rpm)
         }
         RunSource::Simulation(s) => {
-            // A list reads a road profile without its samples: a profile drives the
-            // wheel, a forced test.
-            let test = s.spec.excitation.whole().map_or(TestKind::Forced, |e| {
+            // A list reads a road profile without its samples.
+            let test = s.spec.excitation.whole().map_or(PROFILE_TEST, |e| {
                 AnalysisContext::for_excitation(e, &s.spec.params).test
             });
             let rpm = match s.spec.excitation.whole() {
