@@ -11,7 +11,7 @@ use crate::analysis::identify::FitError;
 use crate::model::budget::{Exceeded, Halted};
 use crate::model::nonlinear::NonlinearError;
 use crate::model::validation::ValidationError;
-use crate::store::JobStatus;
+use crate::store::{CANCELLED_REASON, JobStatus};
 use crate::wire::job_problem::JobProblem;
 
 /// The kinds of job whose stored request is validated again when it runs.
@@ -65,7 +65,7 @@ impl Failure {
     pub fn record(&self) -> Option<(JobStatus, String)> {
         let failed = |text: String| Some((JobStatus::Failed, text));
         match self {
-            Self::Cancelled => Some((JobStatus::Cancelled, "cancelled by request".into())),
+            Self::Cancelled => Some((JobStatus::Cancelled, CANCELLED_REASON.into())),
             Self::Interrupted => None,
             Self::Failed(reason) => failed(reason.clone()),
             Self::Inapplicable(study, errors) => {

@@ -132,6 +132,10 @@ use std::time::Duration;
 /// How long a connection waits for a lock held by another process before giving up.
 pub const BUSY_TIMEOUT: Duration = Duration::from_secs(10);
 
+/// The error a cancelled job and its run keep: whether the store cancels it while it is
+/// queued or its worker stops it.
+pub const CANCELLED_REASON: &str = "cancelled by request";
+
 /// Storage failures, split by what the caller can do about them.
 #[derive(Debug, thiserror::Error)]
 pub enum StoreError {

@@ -13,7 +13,7 @@ use crate::store::ids::JobId;
 use crate::store::jobs::*;
 use crate::store::kinds::{JobKind, JobStatus, RunStatus};
 use crate::store::owner::Owner;
-use crate::store::{DONE_CHANNEL, QUEUED_CHANNEL, StoreError};
+use crate::store::{CANCELLED_REASON, DONE_CHANNEL, QUEUED_CHANNEL, StoreError};
 use serde_json::Value;
 use sqlx::{FromRow, QueryBuilder, Row};
 
@@ -410,21 +410,23 @@ impl Backend {
         let outcome = match status {
             // A chunked sweep ends at once; its running chunks stop at their next heartbeat.
             JobStatus::Queued | JobStatus::Running if chunks.is_some() => {
-                end_sweep(&mut tx, seq, JobStatus::Cancelled, "cancelled by request").await?;
+                end_sweep(&mut tx, seq, JobStatus::Cancelled, CANCELLED_REASON).await?;
                 CancelOutcome::Cancelled
             }
             JobStatus::Queued => {
                 query(&format!(
-                    "update jobs set status = 'cancelled', error = 'cancelled by request', \
-                     finished_at = {NOW} where seq = ?"
+                    "update jobs set status = 'cancelled', error = ?, finished_at = {NOW} \
+                     where seq = ?"
                 ))
+                .bind(CANCELLED_REASON)
                 .bind(seq)
                 .execute(&mut *tx)
                 .await?;
                 query(&format!(
-                    "update runs set status = 'cancelled', error = 'cancelled by request', \
-                     finished_at = {NOW} where seq = ?"
+                    "update runs set status = 'cancelled', error = ?, finished_at = {NOW} \
+                     where seq = ?"
                 ))
+                .bind(CANCELLED_REASON)
                 .bind(run_seq)
                 .execute(&mut *tx)
                 .await?;
