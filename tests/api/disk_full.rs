@@ -133,15 +133,29 @@ impl SmallDisk {
 
     /// Queues runs with 19 kB of notes until one is refused as `507`: the disk is full.
     async fn fill(&self) {
+        let (refused, _) = self.queue_until_refused(None).await;
+        let status = refused.status().as_u16();
+        let body = refused.text().await.unwrap();
+        assert_eq!(status, 507, "{body}");
+    }
+
+    /// Queues runs with 19 kB of notes (asking for answers in `language`, when given)
+    /// until one is answered other than `202`: that answer, and how many were queued.
+    async fn queue_until_refused(&self, language: Option<&str>) -> (reqwest::Response, usize) {
         let mut filler = crate::helpers::harmonic_request();
         filler["notes"] = serde_json::json!("n".repeat(19_000));
-        for n in 0.. {
-            let (status, body) = self.post("/api/v1/simulations", &filler).await;
-            if status == 507 {
-                break;
+        let mut queued = 0;
+        loop {
+            let mut post = self.client.post(self.url("/api/v1/simulations"));
+            if let Some(language) = language {
+                post = post.header("accept-language", language);
             }
-            assert_eq!(status, 202, "{body}");
-            assert!(n < 1_000, "3 MB took 1 000 runs of 19 kB notes");
+            let r = post.json(&filler).send().await.unwrap();
+            if r.status().as_u16() != 202 {
+                return (r, queued);
+            }
+            queued += 1;
+            assert!(queued < 1_000, "3 MB took 1 000 runs of 19 kB notes");
         }
     }
 
@@ -170,24 +184,9 @@ async fn on_a_full_disk_writes_answer_507_health_degrades_and_all_recovers_with_
     let Some(mut small) = SmallDisk::start("on_a_full_disk_…", 0) else {
         return;
     };
-    let client = reqwest::Client::new();
+    let client = small.client.clone();
     let url = |path: &str| small.url(path);
-    let mut request = crate::helpers::harmonic_request();
-    request["notes"] = serde_json::json!("n".repeat(19_000));
-    let mut accepted = 0;
-    let refused = loop {
-        let r = client
-            .post(url("/api/v1/simulations"))
-            .json(&request)
-            .send()
-            .await
-            .unwrap();
-        match r.status().as_u16() {
-            202 => accepted += 1,
-            _ => break r,
-        }
-        assert!(accepted < 1_000, "3 MB took 1 000 runs of 19 kB notes");
-    };
+    let (refused, mut accepted) = small.queue_until_refused(None).await;
     let status = refused.status().as_u16();
     let retry_after = refused.headers().get("retry-after").cloned();
     let problem: serde_json::Value = refused.json().await.unwrap();
@@ -219,20 +218,8 @@ async fn on_a_full_disk_writes_answer_507_health_degrades_and_all_recovers_with_
     // SQLite reuses the room of its write-ahead log once the background checkpoint has
     // folded it into the file, so a write may still be taken here: it is then stored
     // like any other acknowledged one, and the next is sent until one is refused.
-    let refused_pt = loop {
-        let r = client
-            .post(url("/api/v1/simulations"))
-            .header("accept-language", "pt-BR")
-            .json(&request)
-            .send()
-            .await
-            .unwrap();
-        match r.status().as_u16() {
-            202 => accepted += 1,
-            _ => break r,
-        }
-        assert!(accepted < 1_000, "the full disk kept taking runs");
-    };
+    let (refused_pt, taken) = small.queue_until_refused(Some("pt-BR")).await;
+    accepted += taken;
     let ready_pt = client
         .get(url("/readyz"))
         .header("accept-language", "pt-BR,pt;q=0.9")
@@ -278,14 +265,9 @@ async fn on_a_full_disk_writes_answer_507_health_degrades_and_all_recovers_with_
         (ready.status().as_u16() == 200).then_some(())
     })
     .await;
-    let again = client
-        .post(url("/api/v1/simulations"))
-        .json(&request)
-        .send()
-        .await
-        .unwrap();
-    let status = again.status().as_u16();
-    let stored: serde_json::Value = again.json().await.unwrap();
+    let (status, stored) = small
+        .post("/api/v1/simulations", &crate::helpers::harmonic_request())
+        .await;
     assert_eq!(status, 202, "{stored}");
     let health: serde_json::Value = client
         .get(url("/healthz"))
