@@ -2,7 +2,7 @@
 //! computing thread, and the simulated run of the fitted model is stored with the result.
 
 use super::failure::{Failure, Study};
-use super::runner::{Control, Output, ProducedRun};
+use super::runner::{Control, Output, ProducedRun, off_runtime};
 use super::simulation::simulate_checked;
 use super::spec::FitJob;
 use crate::analysis::identify::{FitOutcome, FitSpec, ModelChoice};
@@ -36,7 +36,8 @@ pub(super) struct FitInput {
     spec: FitSpec,
 }
 
-/// Reads the experiment's track and validates the request against it.
+/// Reads the experiment's track and validates the request against it (off the async
+/// runtime: a request's road profile can be a million points).
 ///
 /// # Errors
 /// Storage faults (the job runs again later).
@@ -55,14 +56,15 @@ pub(super) async fn load(
         Err(e) => return Err(e),
     };
     let track = store.load_track(&run).await?;
-    let spec = match track_of(&track) {
-        Ok(t) => job.request.validate(&t),
-        Err(reason) => return Ok(Err(Failure::Internal(reason))),
-    };
-    Ok(match spec {
-        Ok(spec) => Ok(FitInput { job, track, spec }),
-        Err(e) => Err(Failure::Inapplicable(Study::Fit, e)),
+    Ok(off_runtime(move || {
+        let spec = track_of(&track).map_err(Failure::Internal).and_then(|t| {
+            job.request
+                .validate(&t)
+                .map_err(|e| Failure::Inapplicable(Study::Fit, e))
+        })?;
+        Ok(FitInput { job, track, spec })
     })
+    .await)
 }
 
 pub(super) fn compute(input: &FitInput, control: &Control<'_>) -> Result<Output, Failure> {

@@ -164,25 +164,42 @@ pub(crate) async fn work(inner: Arc<Inner>, mut stop: watch::Receiver<bool>, n: 
     tracing::debug!(worker = %worker_id, "worker stopped");
 }
 
+/// Runs `work` on a blocking thread, off the jobs' async runtime: a study's road profile
+/// put back in its request and validated again can be tens of milliseconds of work,
+/// during which the runtime's other workers would wait.
+pub(super) async fn off_runtime<T: Send + 'static>(
+    work: impl FnOnce() -> Result<T, Failure> + Send + 'static,
+) -> Result<T, Failure> {
+    tokio::task::spawn_blocking(work)
+        .await
+        .unwrap_or_else(|e| Err(Failure::Internal(format!("loading the job failed: {e}"))))
+}
+
 /// Reads the job's spec and what it needs from the store. `Ok(Err(_))` is a failure of
 /// the job itself (an unreadable spec, a deleted experiment); `Err(_)` a storage fault, for
-/// which the job is left to run again.
+/// which the job is left to run again. A fit's or sweep's request (with its road profile
+/// put back) is validated off the async runtime ([`off_runtime`]).
 async fn load(inner: &Inner, job: &ClaimedJob) -> Result<Result<Loaded, Failure>, StoreError> {
     let profile = inner.store.job_profile(job).await?;
-    let mut spec = match JobSpec::decode(&job.spec) {
+    let spec = match JobSpec::decode(&job.spec) {
         Ok(spec) => spec,
         Err(reason) => return Ok(Err(Failure::Internal(reason))),
     };
     // A chunk's and an assembly's profile is their sweep's, restored in that spec.
     let part_of_sweep = matches!(spec, JobSpec::SweepChunk { .. } | JobSpec::SweepAssembly);
-    let profile = match profile {
+    let (spec, profile) = match profile {
         Some(profile) if !part_of_sweep => {
-            if let Err(reason) = spec.restore_profile(profile) {
-                return Ok(Err(Failure::Internal(reason)));
+            let restored = off_runtime(move || {
+                let mut spec = spec;
+                spec.restore_profile(profile).map_err(Failure::Internal)?;
+                Ok(spec)
+            });
+            match restored.await {
+                Ok(spec) => (spec, None),
+                Err(failure) => return Ok(Err(failure)),
             }
-            None
         }
-        profile => profile,
+        profile => (spec, profile),
     };
     let limit = inner.config.max_samples;
     Ok(match spec {
@@ -192,12 +209,20 @@ async fn load(inner: &Inner, job: &ClaimedJob) -> Result<Result<Loaded, Failure>
         JobSpec::Fit(f) => fit::load(&inner.store, *f)
             .await?
             .map(|i| Loaded::Fit(Box::new(i))),
-        JobSpec::Sweep(s) => sweep::load(*s, limit).map(|i| Loaded::Sweep(Box::new(i))),
-        JobSpec::SweepChunk { from, to } => chunks::load_chunk(job, profile, from..to, limit)
-            .map(|i| Loaded::SweepChunk(Box::new(i))),
+        JobSpec::Sweep(s) => off_runtime(move || sweep::load(*s, limit))
+            .await
+            .map(|i| Loaded::Sweep(Box::new(i))),
+        JobSpec::SweepChunk { from, to } => {
+            let job = job.clone();
+            off_runtime(move || chunks::load_chunk(&job, profile, from..to, limit))
+                .await
+                .map(|i| Loaded::SweepChunk(Box::new(i)))
+        }
         JobSpec::SweepAssembly => {
             let parts = inner.store.sweep_parts(job).await?;
-            chunks::load_assembly(job, profile, parts, limit)
+            let job = job.clone();
+            off_runtime(move || chunks::load_assembly(&job, profile, parts, limit))
+                .await
                 .map(|i| Loaded::SweepAssembly(Box::new(i)))
         }
     })
